@@ -1,0 +1,4 @@
+//! `cooplearn`: the learning, route-sharing robot team of Kirke (1998), "Learning and
+//! Co-operation in Mobile Multi-Robot Systems", rule for rule.
+
+pub mod testbed;
