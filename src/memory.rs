@@ -1,0 +1,702 @@
+//! A robot's sequence memory (§3.3.2, §3.3.2.1): sensory-action pairs in chunks, recalled one by one, relearned on novelty, stored as routes between cues.
+
+use serde::Serialize;
+
+use crate::robot::Action;
+use crate::testbed::{Cell, CueId};
+
+/// §3.3.2: a sensory-action pair, "an action taken ... paired with the resulting sensory
+/// input of the space in front of it". A `None` action is the thesis's null action; only a
+/// chunk's head has one. The null sense of an empty SAP is never stored: an empty SAP is a
+/// place the chunk has not yet learned, so it is represented by the chunk being shorter
+/// (following past a chunk's end is exactly "following empty SAPs": babbling).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sap {
+    pub action: Option<Action>,
+    pub sense: Cell,
+}
+
+impl Sap {
+    /// §3.3.2.1: the head a chunk gets on reaching a cue, (null action, cue).
+    pub fn head(cue: CueId) -> Sap {
+        Sap {
+            action: None,
+            sense: Cell::cue(cue),
+        }
+    }
+}
+
+/// How a robot came by a stored chunk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Origin {
+    /// Learned by the robot's own babbling from a cue (§4.1 "learned by experience").
+    Experience,
+    /// Received from another robot as an SAS (§3.3.4.1).
+    Received,
+    /// A stored chunk whose replay met a mismatch and was finished by babbling (§3.3.2).
+    /// It counts as learned by experience: the stored route is the robot's own new
+    /// version (docs/MODEL.md, "Relearned routes").
+    Relearned,
+}
+
+impl Origin {
+    pub fn is_experience(self) -> bool {
+        !matches!(self, Origin::Received)
+    }
+}
+
+/// §3.3.2.1: a chunk, a sequence of SAPs. A stored chunk is a route: its head is
+/// (null, cue) and its last SAP (the "tail") senses another cue.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Chunk {
+    saps: Vec<Sap>,
+    origin: Origin,
+}
+
+impl Chunk {
+    /// An empty chunk with no head: what a robot babbles into before it meets a cue.
+    fn empty() -> Chunk {
+        Chunk {
+            saps: Vec::new(),
+            origin: Origin::Experience,
+        }
+    }
+
+    /// An empty chunk headed (null, cue).
+    fn headed(cue: CueId) -> Chunk {
+        Chunk {
+            saps: vec![Sap::head(cue)],
+            origin: Origin::Experience,
+        }
+    }
+
+    /// A route built from its parts (for tests, benchmarks and scripted scenarios).
+    pub fn route(head: CueId, steps: &[(Action, Cell)], origin: Origin) -> Chunk {
+        let mut saps = vec![Sap::head(head)];
+        saps.extend(steps.iter().map(|&(a, s)| Sap {
+            action: Some(a),
+            sense: s,
+        }));
+        let chunk = Chunk { saps, origin };
+        debug_assert!(chunk.tail().is_some(), "a route ends in a cue");
+        chunk
+    }
+
+    /// The cue this chunk starts from, if its first SAP is a (null, cue) head.
+    pub fn head(&self) -> Option<CueId> {
+        match self.saps.first() {
+            Some(Sap {
+                action: None,
+                sense,
+            }) => sense.as_cue(),
+            _ => None,
+        }
+    }
+
+    /// The cue this chunk ends in, if it has more than its head and ends facing a cue.
+    pub fn tail(&self) -> Option<CueId> {
+        match self.saps.as_slice() {
+            [_, .., last] => last.sense.as_cue(),
+            _ => None,
+        }
+    }
+
+    pub fn saps(&self) -> &[Sap] {
+        &self.saps
+    }
+
+    /// The number of actions in the route (the head is not an action).
+    pub fn len(&self) -> usize {
+        self.saps.len() - usize::from(self.head().is_some())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn origin(&self) -> Origin {
+        self.origin
+    }
+
+    /// The same route as another robot stores it on receipt.
+    pub fn received(&self) -> Chunk {
+        Chunk {
+            saps: self.saps.clone(),
+            origin: Origin::Received,
+        }
+    }
+}
+
+/// Names a stored chunk within one robot's memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ChunkId(pub u32);
+
+/// What the robot is following: the chunk it is learning into, or a stored route it is
+/// replaying from SAP `next` on (§3.3.2: "a robot will *always* be following a sequence").
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Recall {
+    Learning(Chunk),
+    Replaying { id: ChunkId, next: usize },
+}
+
+/// What recording one SAP did to the memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recorded {
+    /// Nothing beyond storing or matching the SAP.
+    Stepped,
+    /// §3.3.2.1: the chunk reached M SAPs without a cue and was emptied.
+    Reset,
+    /// The robot now faces a cue. `learned` is the route this completed, if it completed
+    /// one; `replayed` tells whether it got here by replaying a stored route to its end.
+    AtCue {
+        cue: CueId,
+        learned: Option<ChunkId>,
+        replayed: bool,
+    },
+}
+
+/// A robot's sequence memory: its stored routes, indexed by head and tail cue, and the
+/// sequence it is following now.
+#[derive(Clone, Debug)]
+pub struct Memory {
+    /// Stored routes by [`ChunkId`]. A route taken out for relearning leaves an empty
+    /// slot, so ids stay stable.
+    chunks: Vec<Chunk>,
+    by_head: Vec<Vec<ChunkId>>,
+    by_tail: Vec<Vec<ChunkId>>,
+    recall: Recall,
+    /// M, the most SAPs a chunk may hold, head included (§3.3.2.1).
+    limit: usize,
+    /// SAPs compared against a recalled sense that did not match (§3.3.2 novelty).
+    mismatches: u64,
+}
+
+impl Memory {
+    /// An empty memory for a testbed with `cues` cues and chunk limit `limit` (M ≥ 2: a
+    /// head and one move).
+    pub fn new(cues: usize, limit: usize) -> Memory {
+        assert!(limit >= 2, "a chunk needs room for a head and one move");
+        Memory {
+            chunks: Vec::new(),
+            by_head: vec![Vec::new(); cues],
+            by_tail: vec![Vec::new(); cues],
+            recall: Recall::Learning(Chunk::empty()),
+            limit,
+            mismatches: 0,
+        }
+    }
+
+    pub fn chunk(&self, id: ChunkId) -> &Chunk {
+        &self.chunks[id.0 as usize]
+    }
+
+    /// All stored routes, oldest first.
+    pub fn routes(&self) -> impl Iterator<Item = (ChunkId, &Chunk)> {
+        self.chunks
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.saps.is_empty())
+            .map(|(i, c)| (ChunkId(i as u32), c))
+    }
+
+    /// Stored routes ending in `cue`, oldest first.
+    pub fn ending_in(&self, cue: CueId) -> &[ChunkId] {
+        &self.by_tail[cue.index()]
+    }
+
+    /// Stored routes starting at `cue`, oldest first.
+    pub fn starting_at(&self, cue: CueId) -> &[ChunkId] {
+        &self.by_head[cue.index()]
+    }
+
+    pub fn mismatches(&self) -> u64 {
+        self.mismatches
+    }
+
+    /// The chunk being learned into, when not replaying.
+    pub fn working(&self) -> Option<&Chunk> {
+        match &self.recall {
+            Recall::Learning(c) => Some(c),
+            Recall::Replaying { .. } => None,
+        }
+    }
+
+    /// The stored route being replayed and the index of the SAP to recall next.
+    pub fn replaying(&self) -> Option<(ChunkId, usize)> {
+        match self.recall {
+            Recall::Replaying { id, next } => Some((id, next)),
+            Recall::Learning(_) => None,
+        }
+    }
+
+    /// Stores a complete route and indexes it by head and tail.
+    pub fn store(&mut self, chunk: Chunk) -> ChunkId {
+        let (Some(head), Some(tail)) = (chunk.head(), chunk.tail()) else {
+            panic!("only routes from cue to cue are stored");
+        };
+        let id = ChunkId(self.chunks.len() as u32);
+        self.by_head[head.index()].push(id);
+        self.by_tail[tail.index()].push(id);
+        self.chunks.push(chunk);
+        id
+    }
+
+    /// Takes a stored route out of memory and its indexes (to relearn it).
+    fn take(&mut self, id: ChunkId) -> Chunk {
+        let chunk = std::mem::replace(
+            &mut self.chunks[id.0 as usize],
+            Chunk {
+                saps: Vec::new(),
+                origin: Origin::Experience,
+            },
+        );
+        let (head, tail) = (chunk.head().unwrap(), chunk.tail().unwrap());
+        self.by_head[head.index()].retain(|&c| c != id);
+        self.by_tail[tail.index()].retain(|&c| c != id);
+        chunk
+    }
+
+    /// The best of `candidates` by (key, length), earliest stored on ties.
+    fn shortest<K: Ord>(
+        &self,
+        candidates: &[ChunkId],
+        mut key: impl FnMut(&Chunk) -> Option<K>,
+    ) -> Option<ChunkId> {
+        candidates
+            .iter()
+            .filter_map(|&id| {
+                let c = self.chunk(id);
+                key(c).map(|k| (k, c.len(), id))
+            })
+            .min()
+            .map(|(_, _, id)| id)
+    }
+
+    /// The route to follow from `from` to `to`: the shortest stored one, the earliest
+    /// stored on ties (docs/MODEL.md, "Choosing among own routes").
+    pub fn best_route(&self, from: CueId, to: CueId) -> Option<ChunkId> {
+        self.shortest(self.starting_at(from), |c| {
+            (c.tail() == Some(to)).then_some(())
+        })
+    }
+
+    /// §3.3.3: at cue `from`, try the goals in order for a route from here: the route to
+    /// the earliest goal in the list that has one (the shortest such route, then the
+    /// earliest stored). `rank` gives a cue's place in the goal list, `None` if no goal.
+    pub fn route_to_first_goal(
+        &self,
+        from: CueId,
+        rank: impl Fn(CueId) -> Option<u32>,
+    ) -> Option<ChunkId> {
+        self.shortest(self.starting_at(from), |c| c.tail().and_then(&rank))
+    }
+
+    /// §3.3.4.1: the offers this memory makes for an RGC on `goal`, one per distinct head
+    /// cue with the length of the shortest route from it: the rRGCs (R, r, Q, q_i).
+    pub fn offers(&self, goal: CueId, out: &mut Vec<(CueId, usize)>) {
+        out.clear();
+        for &id in self.ending_in(goal) {
+            let c = self.chunk(id);
+            let head = c.head().unwrap();
+            match out.iter_mut().find(|(h, _)| *h == head) {
+                Some((_, len)) => *len = (*len).min(c.len()),
+                None => out.push((head, c.len())),
+            }
+        }
+    }
+
+    /// §3.3.2: the action the SAP being recalled holds; `None` is the null action, on
+    /// which the robot babbles (draws an action from the §3.3.1 distribution).
+    #[inline]
+    pub fn recalled_action(&self) -> Option<Action> {
+        match self.recall {
+            Recall::Replaying { id, next } => self.chunks[id.0 as usize].saps[next].action,
+            Recall::Learning(_) => None,
+        }
+    }
+
+    /// §3.3.3: start following stored route `id` from its second SAP (the robot is
+    /// facing its head). The chunk being learned, which holds only that head, is dropped.
+    pub fn follow(&mut self, id: ChunkId) {
+        debug_assert!(!self.chunk(id).is_empty());
+        self.recall = Recall::Replaying { id, next: 1 };
+    }
+
+    /// Records the outcome of the action just taken: `sense` is what the robot now
+    /// faces. This is where §3.3.2 and §3.3.2.1 happen:
+    ///
+    /// - replaying, a matching sense moves on to the next SAP; a mismatch is novelty:
+    ///   the route is taken out of store, the SAPs before the mismatch are kept, the new
+    ///   sense is stored, and from here on the robot babbles into it ("relearning");
+    /// - learning, the SAP (action, sense) is stored;
+    /// - on facing a cue the chunk ends: a chunk with a different cue at its head is a
+    ///   route and is stored; a circular chunk (A→A) or a chunk without a cue head is
+    ///   reset with the cue at its head; either way learning goes on from its second SAP;
+    /// - a chunk that holds M SAPs and has not reached a cue is emptied, head and all,
+    ///   and learning goes on from where the robot is, storing from the chunk's start.
+    pub fn record(&mut self, action: Action, sense: Cell) -> Recorded {
+        if let Recall::Replaying { id, next } = self.recall {
+            let route = &self.chunks[id.0 as usize];
+            if route.saps[next].sense == sense {
+                if next + 1 < route.saps.len() {
+                    self.recall = Recall::Replaying { id, next: next + 1 };
+                    return Recorded::Stepped;
+                }
+                let cue = sense.as_cue().expect("a stored route ends in a cue");
+                self.recall = Recall::Learning(Chunk::headed(cue));
+                return Recorded::AtCue {
+                    cue,
+                    learned: None,
+                    replayed: true,
+                };
+            }
+            self.mismatches += 1;
+            let mut chunk = self.take(id);
+            chunk.saps.truncate(next);
+            chunk.origin = Origin::Relearned;
+            self.recall = Recall::Learning(chunk);
+        }
+        let Recall::Learning(working) = &mut self.recall else {
+            unreachable!("replaying returned above or switched to learning")
+        };
+        working.saps.push(Sap {
+            action: Some(action),
+            sense,
+        });
+        if let Some(cue) = sense.as_cue() {
+            let head = working.head();
+            let finished = std::mem::replace(working, Chunk::headed(cue));
+            let learned = match head {
+                Some(h) if h != cue => Some(self.store(finished)),
+                // Circular (A→A) or headless: reset with the cue at the head.
+                _ => None,
+            };
+            return Recorded::AtCue {
+                cue,
+                learned,
+                replayed: false,
+            };
+        }
+        if working.saps.len() >= self.limit {
+            *working = Chunk::empty();
+            return Recorded::Reset;
+        }
+        Recorded::Stepped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Action::*;
+
+    const A: CueId = CueId(0);
+    const B: CueId = CueId(1);
+    const C: CueId = CueId(2);
+
+    fn cue(c: CueId) -> Cell {
+        Cell::cue(c)
+    }
+
+    /// Reaching a cue while learning: a headless chunk is reset with the cue at its head.
+    #[test]
+    fn first_cue_heads_the_chunk() {
+        let mut m = Memory::new(3, 10);
+        assert_eq!(m.record(Forward, Cell::FREE), Recorded::Stepped);
+        let r = m.record(Forward, cue(A));
+        assert_eq!(
+            r,
+            Recorded::AtCue {
+                cue: A,
+                learned: None,
+                replayed: false
+            }
+        );
+        assert_eq!(m.working().unwrap().saps(), &[Sap::head(A)]);
+        assert_eq!(m.routes().count(), 0);
+    }
+
+    /// §3.3.2.1: from A, babbling until B stores the chunk A→B, then a new chunk headed B.
+    #[test]
+    fn reaching_a_second_cue_stores_a_route() {
+        let mut m = Memory::new(3, 10);
+        m.record(Forward, cue(A));
+        m.record(Right, Cell::FREE);
+        m.record(Forward, Cell::OBSTACLE);
+        let Recorded::AtCue {
+            cue: got,
+            learned: Some(id),
+            ..
+        } = m.record(Left, cue(B))
+        else {
+            panic!("expected a learned route")
+        };
+        assert_eq!(got, B);
+        let route = m.chunk(id);
+        assert_eq!(
+            (route.head(), route.tail(), route.len()),
+            (Some(A), Some(B), 3)
+        );
+        assert_eq!(route.origin(), Origin::Experience);
+        assert_eq!(m.ending_in(B), &[id]);
+        assert_eq!(m.starting_at(A), &[id]);
+        assert_eq!(m.working().unwrap().saps(), &[Sap::head(B)]);
+    }
+
+    /// §3.3.2.1: a circular chunk A→A is reset with head (null, A).
+    #[test]
+    fn circular_chunk_is_reset() {
+        let mut m = Memory::new(3, 10);
+        m.record(Forward, cue(A));
+        m.record(Right, Cell::FREE);
+        let r = m.record(Left, cue(A));
+        assert_eq!(
+            r,
+            Recorded::AtCue {
+                cue: A,
+                learned: None,
+                replayed: false
+            }
+        );
+        assert_eq!(m.routes().count(), 0);
+        assert_eq!(m.working().unwrap().saps(), &[Sap::head(A)]);
+    }
+
+    /// §3.3.2.1: after M SAPs without a cue the chunk is emptied, head and all; a cue
+    /// reached afterwards heads a fresh chunk, and no route is stored.
+    #[test]
+    fn chunk_limit_resets() {
+        let m_limit = 4;
+        let mut m = Memory::new(3, m_limit);
+        m.record(Forward, cue(A)); // head (null, A)
+        m.record(Forward, Cell::FREE);
+        m.record(Forward, Cell::FREE);
+        assert_eq!(m.record(Forward, Cell::FREE), Recorded::Reset); // 4 SAPs
+        assert!(m.working().unwrap().saps().is_empty());
+        m.record(Forward, Cell::FREE);
+        let r = m.record(Forward, cue(B));
+        assert_eq!(
+            r,
+            Recorded::AtCue {
+                cue: B,
+                learned: None,
+                replayed: false
+            }
+        );
+        assert_eq!(m.routes().count(), 0);
+    }
+
+    /// A route of exactly M SAPs (head plus M−1 moves) still fits.
+    #[test]
+    fn route_of_m_saps_fits() {
+        let mut m = Memory::new(3, 4);
+        m.record(Forward, cue(A));
+        m.record(Forward, Cell::FREE);
+        m.record(Forward, Cell::FREE);
+        let r = m.record(Forward, cue(B));
+        assert!(matches!(
+            r,
+            Recorded::AtCue {
+                learned: Some(_),
+                ..
+            }
+        ));
+    }
+
+    /// §3.3.2's worked example: following (forward,0),(right,0),(forward,1),(left,[A,red])
+    /// after the obstacle has been removed. The robot relearns (forward,1) as (forward,0),
+    /// then — now babbling, since relearning ignores the stored actions from the
+    /// mismatch on — stores what it does next.
+    #[test]
+    fn thesis_example_relearns_a_removed_obstacle() {
+        let mut m = Memory::new(3, 20);
+        let id = m.store(Chunk::route(
+            C,
+            &[
+                (Forward, Cell::FREE),
+                (Right, Cell::FREE),
+                (Forward, Cell::OBSTACLE),
+                (Left, cue(A)),
+            ],
+            Origin::Experience,
+        ));
+        m.follow(id);
+        assert_eq!(m.recalled_action(), Some(Forward));
+        assert_eq!(m.record(Forward, Cell::FREE), Recorded::Stepped);
+        assert_eq!(m.recalled_action(), Some(Right));
+        assert_eq!(m.record(Right, Cell::FREE), Recorded::Stepped);
+        assert_eq!(m.recalled_action(), Some(Forward));
+        // The obstacle is gone: a mismatch.
+        assert_eq!(m.record(Forward, Cell::FREE), Recorded::Stepped);
+        assert_eq!(m.mismatches(), 1);
+        // The route is out of store while it is relearned; the earlier SAPs are kept and
+        // the new sense replaces the old.
+        assert!(m.ending_in(A).is_empty());
+        let w = m.working().unwrap();
+        assert_eq!(
+            w.saps(),
+            &[
+                Sap::head(C),
+                Sap {
+                    action: Some(Forward),
+                    sense: Cell::FREE
+                },
+                Sap {
+                    action: Some(Right),
+                    sense: Cell::FREE
+                },
+                Sap {
+                    action: Some(Forward),
+                    sense: Cell::FREE
+                },
+            ]
+        );
+        // From here the robot babbles: no recalled action.
+        assert_eq!(m.recalled_action(), None);
+        let r = m.record(Left, cue(A));
+        let Recorded::AtCue {
+            learned: Some(new), ..
+        } = r
+        else {
+            panic!("relearned route stored")
+        };
+        let route = m.chunk(new);
+        assert_eq!(
+            (route.head(), route.tail(), route.len()),
+            (Some(C), Some(A), 4)
+        );
+        assert_eq!(route.saps()[3].sense, Cell::FREE);
+        assert_eq!(route.origin(), Origin::Relearned);
+        assert_eq!(m.ending_in(A), &[new]);
+    }
+
+    /// Replaying an unchanged route reaches its tail, learns nothing new, and starts a
+    /// chunk headed at the tail.
+    #[test]
+    fn replay_reaches_the_tail() {
+        let mut m = Memory::new(3, 20);
+        let id = m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Left, cue(B))],
+            Origin::Received,
+        ));
+        m.follow(id);
+        assert_eq!(m.replaying(), Some((id, 1)));
+        m.record(Forward, Cell::FREE);
+        let r = m.record(Left, cue(B));
+        assert_eq!(
+            r,
+            Recorded::AtCue {
+                cue: B,
+                learned: None,
+                replayed: true
+            }
+        );
+        assert_eq!(m.working().unwrap().saps(), &[Sap::head(B)]);
+        assert_eq!(m.mismatches(), 0);
+    }
+
+    /// A replay that meets an unexpected cue mid-route ends there: the relearned chunk
+    /// becomes a route to that cue.
+    #[test]
+    fn mismatch_on_a_cue_ends_the_route_there() {
+        let mut m = Memory::new(3, 20);
+        let id = m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Forward, Cell::FREE), (Left, cue(B))],
+            Origin::Received,
+        ));
+        m.follow(id);
+        let r = m.record(Forward, cue(C));
+        let Recorded::AtCue {
+            cue: got,
+            learned: Some(new),
+            replayed: false,
+        } = r
+        else {
+            panic!("{r:?}")
+        };
+        assert_eq!(got, C);
+        assert_eq!(m.chunk(new).tail(), Some(C));
+        assert!(m.ending_in(B).is_empty());
+        assert_eq!(m.chunk(new).origin(), Origin::Relearned);
+    }
+
+    /// A relearned route that runs past M SAPs is lost: the chunk is emptied.
+    #[test]
+    fn relearning_past_the_limit_empties_the_chunk() {
+        let mut m = Memory::new(3, 3);
+        let id = m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Left, cue(B))],
+            Origin::Experience,
+        ));
+        m.follow(id);
+        // Mismatch on the first move.
+        assert_eq!(m.record(Forward, Cell::OBSTACLE), Recorded::Stepped);
+        assert_eq!(m.record(Forward, Cell::FREE), Recorded::Reset);
+        assert_eq!(m.routes().count(), 0);
+    }
+
+    #[test]
+    fn best_route_is_the_shortest_then_the_oldest() {
+        let mut m = Memory::new(3, 20);
+        m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Forward, Cell::FREE), (Left, cue(B))],
+            Origin::Experience,
+        ));
+        let short1 = m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Left, cue(B))],
+            Origin::Experience,
+        ));
+        let _short2 = m.store(Chunk::route(
+            A,
+            &[(Right, Cell::FREE), (Left, cue(B))],
+            Origin::Received,
+        ));
+        assert_eq!(m.best_route(A, B), Some(short1));
+        assert_eq!(m.best_route(B, A), None);
+        assert_eq!(m.best_route(A, C), None);
+    }
+
+    #[test]
+    fn route_to_first_goal_prefers_the_earlier_goal() {
+        let mut m = Memory::new(3, 20);
+        let to_b = m.store(Chunk::route(A, &[(Left, cue(B))], Origin::Experience));
+        let to_c = m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Left, cue(C))],
+            Origin::Experience,
+        ));
+        // Goal list (C, B): C comes first even though its route is longer.
+        let rank = |c: CueId| match c {
+            C => Some(0),
+            B => Some(1),
+            _ => None,
+        };
+        assert_eq!(m.route_to_first_goal(A, rank), Some(to_c));
+        let rank = |c: CueId| (c == B).then_some(0);
+        assert_eq!(m.route_to_first_goal(A, rank), Some(to_b));
+        assert_eq!(m.route_to_first_goal(A, |_| None), None);
+    }
+
+    #[test]
+    fn offers_give_one_rrgc_per_head_with_the_shortest_length() {
+        let mut m = Memory::new(3, 20);
+        m.store(Chunk::route(
+            A,
+            &[(Forward, Cell::FREE), (Left, cue(C))],
+            Origin::Experience,
+        ));
+        m.store(Chunk::route(B, &[(Left, cue(C))], Origin::Experience));
+        m.store(Chunk::route(A, &[(Left, cue(C))], Origin::Received));
+        let mut out = Vec::new();
+        m.offers(C, &mut out);
+        assert_eq!(out, vec![(A, 1), (B, 1)]);
+        m.offers(A, &mut out);
+        assert!(out.is_empty());
+    }
+}

@@ -1,0 +1,230 @@
+//! The robot's body (§3.3.1): its pose, its four actions drawn from the thesis's distribution, motion and sensing of the cell in front.
+
+use std::fmt;
+
+use rand::Rng;
+use serde::Serialize;
+
+use crate::testbed::{Cell, Heading, Start, Testbed};
+
+/// One of the robot's four movements (§3.3.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Action {
+    Forward,
+    Right,
+    Left,
+    Back,
+}
+
+/// §3.3.1: "(0.66,0.16,0.16,0.02) for (Forwards, Right 90, Left 90, Backwards)", as
+/// cumulative thresholds on a 2^32 scale: a uniform `u32` below `FORWARD` is forward,
+/// below `RIGHT` is right, below `LEFT` is left, and the rest (0.02) is back.
+/// Each threshold is the probability times 2^32, rounded down.
+const FORWARD: u32 = 2_834_678_415; // 0.66
+const RIGHT: u32 = FORWARD + 687_194_767; // + 0.16
+const LEFT: u32 = RIGHT + 687_194_767; // + 0.16
+
+impl Action {
+    pub const ALL: [Action; 4] = [Action::Forward, Action::Right, Action::Left, Action::Back];
+
+    /// The thesis's probabilities, in the order of [`Action::ALL`].
+    pub const PROBABILITIES: [f64; 4] = [0.66, 0.16, 0.16, 0.02];
+
+    /// §3.3.2 "motor babble": an action drawn from the §3.3.1 distribution, with one
+    /// `u32` from the generator.
+    #[inline]
+    pub fn babble<R: Rng + ?Sized>(rng: &mut R) -> Action {
+        Action::from_u32(rng.next_u32())
+    }
+
+    #[inline]
+    fn from_u32(u: u32) -> Action {
+        let i = (u >= FORWARD) as usize + (u >= RIGHT) as usize + (u >= LEFT) as usize;
+        Action::ALL[i]
+    }
+}
+
+impl fmt::Display for Action {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Action::Forward => "forward",
+            Action::Right => "right",
+            Action::Left => "left",
+            Action::Back => "back",
+        })
+    }
+}
+
+/// Where a robot is and which way it faces. `cell` is a padded grid index of the testbed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Pose {
+    pub cell: usize,
+    pub heading: Heading,
+}
+
+impl Pose {
+    /// The pose of a robot placed on a start cell.
+    pub fn at_start(testbed: &Testbed, start: Start) -> Pose {
+        Pose {
+            cell: testbed.index(start.x, start.y),
+            heading: start.heading,
+        }
+    }
+
+    /// §3.3.1: the pose after taking `action`. Forward and back move one cell along the
+    /// heading (back keeps the heading); right and left turn on the spot by 90°. A move
+    /// into an obstacle or a cue leaves the robot where it is: the thesis's robot detects
+    /// an obstacle by contact and "will then cease trying to move into" it (§3.3.2), and a
+    /// cue is a robot-sized block. Other robots are no obstacle: they pass through each
+    /// other "like ghosts" (§3.3.1), so the testbed alone decides.
+    #[inline]
+    pub fn after(self, testbed: &Testbed, action: Action) -> Pose {
+        let towards = match action {
+            Action::Forward => self.heading,
+            Action::Back => self.heading.reverse(),
+            Action::Right => {
+                return Pose {
+                    heading: self.heading.right(),
+                    ..self
+                }
+            }
+            Action::Left => {
+                return Pose {
+                    heading: self.heading.left(),
+                    ..self
+                }
+            }
+        };
+        let next = testbed.neighbour(self.cell, towards);
+        if testbed.cell(next).is_free() {
+            Pose { cell: next, ..self }
+        } else {
+            self
+        }
+    }
+
+    /// §3.3.2: the robot "can only see objects directly in front of it": the cell ahead,
+    /// free, obstacle or a cue.
+    #[inline]
+    pub fn sense(self, testbed: &Testbed) -> Cell {
+        testbed.cell(testbed.neighbour(self.cell, self.heading))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testbed::CueId;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    const ROOM: &str = "\
+map:
+#####
+#...#
+#.>A#
+#...#
+#####
+colours:
+.....
+.....
+...r.
+.....
+.....
+";
+
+    fn room() -> Testbed {
+        Testbed::parse("room.txt", ROOM).unwrap()
+    }
+
+    #[test]
+    fn thresholds_are_the_thesis_probabilities() {
+        let scale = 2f64.powi(32);
+        let widths = [FORWARD, RIGHT - FORWARD, LEFT - RIGHT];
+        for (w, p) in widths.iter().zip(Action::PROBABILITIES) {
+            assert!((*w as f64 / scale - p).abs() < 1e-9, "{w} vs {p}");
+        }
+        let back = scale - LEFT as f64;
+        assert!((back / scale - 0.02).abs() < 1e-9);
+        assert_eq!(Action::from_u32(0), Action::Forward);
+        assert_eq!(Action::from_u32(FORWARD - 1), Action::Forward);
+        assert_eq!(Action::from_u32(FORWARD), Action::Right);
+        assert_eq!(Action::from_u32(RIGHT), Action::Left);
+        assert_eq!(Action::from_u32(LEFT), Action::Back);
+        assert_eq!(Action::from_u32(u32::MAX), Action::Back);
+    }
+
+    /// The drawn frequencies match (0.66, 0.16, 0.16, 0.02) within 5 standard errors.
+    #[test]
+    fn babble_frequencies() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let n = 200_000;
+        let mut counts = [0usize; 4];
+        for _ in 0..n {
+            counts[Action::babble(&mut rng) as usize] += 1;
+        }
+        for (c, p) in counts.iter().zip(Action::PROBABILITIES) {
+            let se = (p * (1.0 - p) / n as f64).sqrt();
+            let f = *c as f64 / n as f64;
+            assert!((f - p).abs() < 5.0 * se, "frequency {f} vs {p}");
+        }
+    }
+
+    #[test]
+    fn forward_and_back_move_turns_turn() {
+        let t = room();
+        let p = Pose {
+            cell: t.index(1, 1),
+            heading: Heading::East,
+        };
+        let f = p.after(&t, Action::Forward);
+        assert_eq!((f.cell, f.heading), (t.index(2, 1), Heading::East));
+        let b = f.after(&t, Action::Back);
+        assert_eq!((b.cell, b.heading), (t.index(1, 1), Heading::East));
+        assert_eq!(p.after(&t, Action::Right).heading, Heading::South);
+        assert_eq!(p.after(&t, Action::Left).heading, Heading::North);
+        assert_eq!(p.after(&t, Action::Right).cell, p.cell);
+    }
+
+    #[test]
+    fn obstacles_and_cues_block() {
+        let t = room();
+        // Facing the west wall.
+        let p = Pose {
+            cell: t.index(1, 1),
+            heading: Heading::West,
+        };
+        assert_eq!(p.after(&t, Action::Forward), p);
+        // Back into the wall behind (facing east, wall to the west).
+        let q = Pose {
+            heading: Heading::East,
+            ..p
+        };
+        assert_eq!(q.after(&t, Action::Back), q);
+        // Facing the cue: forward leaves the robot in place, still facing it.
+        let s = Pose::at_start(&t, t.starts()[0]);
+        assert_eq!(s.sense(&t), Cell::cue(CueId(0)));
+        assert_eq!(s.after(&t, Action::Forward), s);
+    }
+
+    #[test]
+    fn senses_only_the_cell_in_front() {
+        let t = room();
+        let p = Pose {
+            cell: t.index(2, 2),
+            heading: Heading::North,
+        };
+        assert_eq!(p.sense(&t), Cell::FREE);
+        let p = Pose {
+            cell: t.index(2, 1),
+            heading: Heading::North,
+        };
+        assert_eq!(p.sense(&t), Cell::OBSTACLE);
+        let p = Pose {
+            cell: t.index(2, 2),
+            heading: Heading::East,
+        };
+        assert_eq!(p.sense(&t), Cell::cue(CueId(0)));
+    }
+}
