@@ -1,0 +1,1141 @@
+//! One mission (§3.3, §4.1): a team on a testbed, where every step each robot with goals takes one action, until all goals are achieved or the step limit is reached.
+
+use std::fmt;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::bus::{Bus, Message, MessageCounts};
+use crate::goals::{Goal, GoalList};
+use crate::memory::{ChunkId, Memory, Recorded};
+use crate::policy::{PeerCounters, Policy, K};
+use crate::robot::{Action, Pose};
+use crate::testbed::{Colour, Cue, CueId, Testbed};
+
+/// The default chunk limit M. The reason for the value is in docs/MODEL.md, "Chunk limit M".
+pub const DEFAULT_CHUNK_LIMIT: usize = 150;
+/// The default step limit, after which a mission is reported as censored.
+pub const DEFAULT_MAX_STEPS: u64 = 2_000_000;
+
+/// The random generator of a mission: ChaCha with 8 rounds, portable and reproducible on
+/// every platform, seeded with `seed_from_u64`.
+pub type MissionRng = ChaCha8Rng;
+
+/// What a mission is: the team, its goals, how it shares, and its limits. The defaults
+/// are the thesis's Experiment 2 (§4.2.1): 15 robots, 56 goals, k = ∞.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MissionConfig {
+    pub robots: usize,
+    pub goals: usize,
+    pub policy: Policy,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+}
+
+impl Default for MissionConfig {
+    fn default() -> MissionConfig {
+        MissionConfig {
+            robots: 15,
+            goals: 56,
+            policy: Policy::Local { k: K::Infinite },
+            chunk_limit: DEFAULT_CHUNK_LIMIT,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+/// A mission that cannot be set up on the given testbed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConfigError {
+    NoRobots,
+    TooManyRobots {
+        robots: usize,
+        starts: usize,
+        testbed: String,
+    },
+    NoGoals,
+    MissingGoal {
+        goals: usize,
+        index: usize,
+        cue: Cue,
+        testbed: String,
+    },
+    ChunkLimit(usize),
+    NoSteps,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigError::NoRobots => f.write_str("robots must be at least 1"),
+            ConfigError::TooManyRobots {
+                robots,
+                starts,
+                testbed,
+            } => write!(
+                f,
+                "{robots} robots but testbed '{testbed}' has only {starts} start cells"
+            ),
+            ConfigError::NoGoals => f.write_str("goals must be at least 1"),
+            ConfigError::MissingGoal {
+                goals,
+                index,
+                cue,
+                testbed,
+            } => write!(
+                f,
+                "{goals} goals need cue {cue} (goal {} of {goals}: the first goals are A in red, \
+                 green, yellow, blue, then B, ...), but testbed '{testbed}' has no such cue",
+                index + 1
+            ),
+            ConfigError::ChunkLimit(m) => write!(
+                f,
+                "chunk limit must be at least 2 (a head and one move), not {m}"
+            ),
+            ConfigError::NoSteps => f.write_str("max steps must be at least 1"),
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl ConfigError {
+    /// The parameter at fault, as a command-line flag or spec key names it.
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            ConfigError::NoRobots | ConfigError::TooManyRobots { .. } => "robots",
+            ConfigError::NoGoals | ConfigError::MissingGoal { .. } => "goals",
+            ConfigError::ChunkLimit(_) => "chunk-limit",
+            ConfigError::NoSteps => "max-steps",
+        }
+    }
+}
+
+/// §4.2.3: "Each robot's n goals were the first n letters of the alphabet in red, green,
+/// yellow and blue", i.e. the first n/4 letters in each colour, the same for every
+/// robot. They are listed letter by letter, colours in that order: [A,red], [A,green],
+/// [A,yellow], [A,blue], [B,red], ... so any n takes the first n of this sequence.
+pub fn mission_goals(testbed: &Testbed, n: usize) -> Result<Vec<CueId>, ConfigError> {
+    if n == 0 {
+        return Err(ConfigError::NoGoals);
+    }
+    let mut goals = Vec::with_capacity(n);
+    for index in 0..n {
+        let letter = (b'A' + (index / 4).min(25) as u8) as char;
+        let colour = Colour::GOAL_ORDER[index % 4];
+        let cue = Cue { letter, colour };
+        match testbed.cue_id(cue) {
+            Some(id) if index / 4 < 26 => goals.push(id),
+            _ => {
+                return Err(ConfigError::MissingGoal {
+                    goals: n,
+                    index,
+                    cue,
+                    testbed: testbed.name().to_string(),
+                })
+            }
+        }
+    }
+    Ok(goals)
+}
+
+/// Counts kept for each robot over a mission: what `run --json` reports per robot.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Tally {
+    /// §4.1: "the number of goal-ending routes the robot has learned by its own
+    /// experience": routes it learned itself whose tail was, when learned, one of its
+    /// auto-rooted goals, i.e. the routes by which it found its own goals
+    /// (docs/MODEL.md, "Map contribution").
+    pub map_contribution: u64,
+    /// The broader reading: routes learned by experience whose tail is any of the
+    /// mission's goal cues, achieved or not.
+    pub routes_to_mission_goals: u64,
+    /// Every route (cue to a different cue) the robot learned by its own experience.
+    pub routes_by_experience: u64,
+    /// Routes received from other robots as an SAS.
+    pub routes_received: u64,
+    /// Routes learned by experience whose tail was then one of its subgoals.
+    pub subgoal_routes_by_experience: u64,
+    /// Mission goals achieved.
+    pub goals_achieved: u64,
+    /// Subgoals reached.
+    pub subgoals_achieved: u64,
+    /// Cues the robot came to face (arrivals, §3.3.4.1 "whenever it finds any
+    /// discriminable salient point").
+    pub cues_found: u64,
+    /// Actions taken.
+    pub steps: u64,
+    /// RGCs from peers this robot answered with at least one rRGC.
+    pub rgc_answered: u64,
+    /// RGCs from peers this robot ignored under the co-operation rule.
+    pub rgc_ignored: u64,
+    /// Replayed SAPs whose sense did not match (§3.3.2 novelty).
+    pub mismatches: u64,
+}
+
+/// One robot of the team: its body, its memory, its goals and its counts.
+#[derive(Clone, Debug)]
+pub struct Member {
+    pose: Pose,
+    memory: Memory,
+    goals: GoalList,
+    tally: Tally,
+    finished_at: Option<u64>,
+}
+
+impl Member {
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    pub fn memory(&self) -> &Memory {
+        &self.memory
+    }
+
+    pub fn goals(&self) -> &GoalList {
+        &self.goals
+    }
+
+    pub fn tally(&self) -> &Tally {
+        &self.tally
+    }
+
+    /// The step at which the robot achieved its last goal.
+    pub fn finished_at(&self) -> Option<u64> {
+        self.finished_at
+    }
+}
+
+/// An rRGC as the requester sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Offer {
+    from: usize,
+    head: CueId,
+    len: usize,
+}
+
+/// A mission in progress: a plain value to build, step and inspect.
+#[derive(Clone, Debug)]
+pub struct Mission<'t> {
+    testbed: &'t Testbed,
+    config: MissionConfig,
+    /// By cue: whether it is one of the mission goals every robot was given.
+    is_mission_goal: Vec<bool>,
+    team: Vec<Member>,
+    counters: PeerCounters,
+    bus: Bus,
+    rng: MissionRng,
+    time: u64,
+    /// Robots that still have goals.
+    active: usize,
+    /// Scratch buffers for one exchange, kept to avoid allocating in the loop.
+    offers: Vec<Offer>,
+    heads: Vec<(CueId, usize)>,
+}
+
+impl<'t> Mission<'t> {
+    /// Places the team on the testbed's first start cells (in reading order) and gives
+    /// every robot the mission goals. All randomness comes from `seed`.
+    pub fn new(
+        testbed: &'t Testbed,
+        config: MissionConfig,
+        seed: u64,
+    ) -> Result<Mission<'t>, ConfigError> {
+        if config.robots == 0 {
+            return Err(ConfigError::NoRobots);
+        }
+        if config.robots > testbed.starts().len() {
+            return Err(ConfigError::TooManyRobots {
+                robots: config.robots,
+                starts: testbed.starts().len(),
+                testbed: testbed.name().to_string(),
+            });
+        }
+        if config.chunk_limit < 2 {
+            return Err(ConfigError::ChunkLimit(config.chunk_limit));
+        }
+        if config.max_steps == 0 {
+            return Err(ConfigError::NoSteps);
+        }
+        let goals = mission_goals(testbed, config.goals)?;
+        let cues = testbed.cues().len();
+        let mut is_mission_goal = vec![false; cues];
+        for g in &goals {
+            is_mission_goal[g.index()] = true;
+        }
+        let team = testbed.starts()[..config.robots]
+            .iter()
+            .map(|&start| {
+                let memory = Memory::new(cues, config.chunk_limit);
+                let mut list = GoalList::new(cues);
+                list.add_and_generate(goals.iter().map(|&g| Goal::auto_rooted(g)), &memory);
+                Member {
+                    pose: Pose::at_start(testbed, start),
+                    memory,
+                    goals: list,
+                    tally: Tally::default(),
+                    finished_at: None,
+                }
+            })
+            .collect();
+        Ok(Mission {
+            testbed,
+            config,
+            is_mission_goal,
+            team,
+            counters: PeerCounters::new(config.robots),
+            bus: Bus::new(config.robots),
+            rng: MissionRng::seed_from_u64(seed),
+            time: 0,
+            active: config.robots,
+            offers: Vec::new(),
+            heads: Vec::new(),
+        })
+    }
+
+    pub fn config(&self) -> &MissionConfig {
+        &self.config
+    }
+
+    pub fn testbed(&self) -> &Testbed {
+        self.testbed
+    }
+
+    /// Steps taken so far.
+    pub fn time(&self) -> u64 {
+        self.time
+    }
+
+    pub fn team(&self) -> &[Member] {
+        &self.team
+    }
+
+    pub fn counters(&self) -> &PeerCounters {
+        &self.counters
+    }
+
+    pub fn bus(&self) -> &Bus {
+        &self.bus
+    }
+
+    /// Keeps every message sent from now on, readable with `bus().trace()`.
+    pub fn trace_messages(&mut self) {
+        self.bus.record_trace();
+    }
+
+    /// Whether every robot has achieved all its goals.
+    pub fn is_complete(&self) -> bool {
+        self.active == 0
+    }
+
+    /// Whether the mission has ended: complete, or out of steps (censored).
+    pub fn is_over(&self) -> bool {
+        self.is_complete() || self.time >= self.config.max_steps
+    }
+
+    /// One time step: each robot that has goals, in index order, takes one action, and
+    /// any exchange it starts completes within its turn (docs/MODEL.md, "Order within a
+    /// step"). §3.3.1: "If the robot achieves all its goals ... it stops searching and
+    /// remains still".
+    pub fn step(&mut self) {
+        self.time += 1;
+        for r in 0..self.team.len() {
+            if !self.team[r].goals.is_empty() {
+                self.act(r);
+                if self.team[r].goals.is_empty() {
+                    self.team[r].finished_at = Some(self.time);
+                    self.active -= 1;
+                }
+            }
+        }
+    }
+
+    /// Steps until the mission is over, and reports it.
+    pub fn run(mut self) -> MissionResult {
+        while !self.is_over() {
+            self.step();
+        }
+        self.result()
+    }
+
+    /// §3.3.2: recall the next SAP, babbling on a null action, and take the action.
+    fn act(&mut self, r: usize) {
+        let action = match self.team[r].memory.recalled_action() {
+            Some(a) => a,
+            None => Action::babble(&mut self.rng),
+        };
+        self.take(r, action);
+    }
+
+    /// Robot `r` takes `action`, senses the cell in front and records the SAP; on coming
+    /// to face a cue it tallies any route this completed and handles the arrival.
+    fn take(&mut self, r: usize, action: Action) {
+        let m = &mut self.team[r];
+        let before = m.pose;
+        m.pose = before.after(self.testbed, action);
+        m.tally.steps += 1;
+        let sense = m.pose.sense(self.testbed);
+        if let Recorded::AtCue { cue, learned, .. } = m.memory.record(action, sense) {
+            if let Some(id) = learned {
+                self.tally_route(r, id);
+            }
+            // A robot that bumps into the cue it already faces has not found it anew
+            // (docs/MODEL.md, "Arriving at a cue").
+            if self.team[r].pose != before {
+                self.arrive(r, cue);
+            }
+        }
+    }
+
+    /// Classifies a route robot `r` has just learned by experience.
+    fn tally_route(&mut self, r: usize, id: ChunkId) {
+        let m = &mut self.team[r];
+        let tail = m.memory.chunk(id).tail().expect("a route has a tail");
+        m.tally.routes_by_experience += 1;
+        if self.is_mission_goal[tail.index()] {
+            m.tally.routes_to_mission_goals += 1;
+        }
+        if let Some(goal) = m.goals.get(tail) {
+            if goal.is_auto_rooted() {
+                m.tally.map_contribution += 1;
+            } else {
+                m.tally.subgoal_routes_by_experience += 1;
+            }
+        }
+    }
+
+    /// Robot `r` has come to face cue `here`. In the thesis's order:
+    /// 1. §3.3.3: if `here` is a goal it is achieved and removed (with the goals that
+    ///    depended on it); a subgoal sends the robot on towards its root, by its own
+    ///    route or, for a goal another robot offered, by a CM to that robot;
+    /// 2. §3.3.3: otherwise it tries its goals in order for a route of its own from here;
+    /// 3. §3.3.4.1: failing that it broadcasts an RGC for its first goal;
+    /// 4. failing all, it goes on babbling into the chunk now headed `here`.
+    fn arrive(&mut self, r: usize, here: CueId) {
+        self.team[r].tally.cues_found += 1;
+        if let Some(goal) = self.team[r].goals.achieve(here) {
+            if goal.is_auto_rooted() {
+                self.team[r].tally.goals_achieved += 1;
+            } else {
+                self.team[r].tally.subgoals_achieved += 1;
+                if self.head_for_root(r, goal) {
+                    return;
+                }
+            }
+        }
+        let m = &mut self.team[r];
+        if m.goals.is_empty() {
+            return;
+        }
+        let goals = &m.goals;
+        if let Some(id) = m.memory.route_to_first_goal(here, |c| goals.rank(c)) {
+            m.memory.follow(id);
+            return;
+        }
+        if self.config.policy.shares() {
+            self.request(r, here);
+        }
+    }
+
+    /// §3.3.3 and §3.3.4.1: robot `r` has reached subgoal `goal.cue`; "before it removes
+    /// goal Z, it notes that Z has root D" and follows a route from here to the root: its
+    /// own shortest, or, if it has none and the goal came in an rRGC, the one it asks
+    /// the offering robot for with a CM. Returns whether it now follows a route.
+    fn head_for_root(&mut self, r: usize, goal: Goal) -> bool {
+        if let Some(id) = self.team[r].memory.best_route(goal.cue, goal.root) {
+            self.team[r].memory.follow(id);
+            return true;
+        }
+        match goal.offered_by {
+            Some(from) => self.cue_match(r, from, goal.cue, goal.root),
+            None => false,
+        }
+    }
+
+    /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
+    /// always answers with its shortest route from `head` to `goal` ("my word is my
+    /// bond") if it still has one; `r` stores the route and follows it.
+    fn cue_match(&mut self, r: usize, from: usize, head: CueId, goal: CueId) -> bool {
+        self.bus.send(Message::Cm {
+            from: r,
+            to: from,
+            goal,
+            head,
+        });
+        let Some(id) = self.team[from].memory.best_route(head, goal) else {
+            return false;
+        };
+        let route = self.team[from].memory.chunk(id).received();
+        self.bus.send(Message::Sas {
+            from,
+            to: r,
+            goal,
+            head,
+            len: route.len(),
+        });
+        let m = &mut self.team[r];
+        let id = m.memory.store(route);
+        m.memory.follow(id);
+        m.tally.routes_received += 1;
+        true
+    }
+
+    /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
+    /// RGC(r, Q) for its first goal Q. Each peer that the co-operation policy lets answer
+    /// replies with an rRGC per route it has ending in Q, and `r` credits each peer that
+    /// replied (§3.3.5). If an offered route starts here, `r` takes the shortest (ties at
+    /// random) by CM; otherwise every offered head becomes a goal rooted at Q, followed
+    /// by goal generation on it.
+    fn request(&mut self, r: usize, here: CueId) {
+        let goal = self.team[r].goals.first().expect("r has goals").cue;
+        self.bus.send(Message::Rgc { from: r, goal });
+        self.offers.clear();
+        for other in 0..self.team.len() {
+            if other == r {
+                continue;
+            }
+            if !self.config.policy.answers(&self.counters, other, r) {
+                self.team[other].tally.rgc_ignored += 1;
+                continue;
+            }
+            self.team[other].memory.offers(goal, &mut self.heads);
+            if self.heads.is_empty() {
+                continue;
+            }
+            self.counters.credit(r, other);
+            self.team[other].tally.rgc_answered += 1;
+            for &(head, len) in &self.heads {
+                self.bus.send(Message::RRgc {
+                    from: other,
+                    to: r,
+                    goal,
+                    head,
+                    len,
+                });
+                self.offers.push(Offer {
+                    from: other,
+                    head,
+                    len,
+                });
+            }
+        }
+        if let Some(offer) = self.shortest_offer(|o| o.head == here) {
+            self.cue_match(r, offer.from, here, goal);
+            return;
+        }
+        let mut new_goals = Vec::new();
+        for i in 0..self.offers.len() {
+            let head = self.offers[i].head;
+            if self.team[r].goals.contains(head) || new_goals.iter().any(|g: &Goal| g.cue == head) {
+                continue;
+            }
+            let offer = self.shortest_offer(|o| o.head == head).unwrap();
+            new_goals.push(Goal {
+                cue: head,
+                root: goal,
+                offered_by: Some(offer.from),
+            });
+        }
+        let m = &mut self.team[r];
+        m.goals.add_and_generate(new_goals, &m.memory);
+    }
+
+    /// The shortest of the offers matching `pred`, ties broken uniformly at random
+    /// (§3.3.4.1: "randomly selecting from the shortest ones").
+    fn shortest_offer(&mut self, pred: impl Fn(&Offer) -> bool) -> Option<Offer> {
+        let best = self
+            .offers
+            .iter()
+            .filter(|o| pred(o))
+            .map(|o| o.len)
+            .min()?;
+        let ties = self
+            .offers
+            .iter()
+            .filter(|o| pred(o) && o.len == best)
+            .count() as u32;
+        let pick = if ties > 1 {
+            self.rng.random_range(0..ties) as usize
+        } else {
+            0
+        };
+        self.offers
+            .iter()
+            .filter(|o| pred(o) && o.len == best)
+            .nth(pick)
+            .copied()
+    }
+
+    /// The mission's outcome so far.
+    pub fn result(&self) -> MissionResult {
+        let robots: Vec<RobotResult> = self
+            .team
+            .iter()
+            .enumerate()
+            .map(|(i, m)| RobotResult {
+                robot: i,
+                finished_at: m.finished_at,
+                goals_left: m.goals.len(),
+                routes_stored: m.memory.routes().count(),
+                tally: Tally {
+                    mismatches: m.memory.mismatches(),
+                    ..m.tally
+                },
+                messages_sent: self.bus.sent_by(i),
+            })
+            .collect();
+        let n = robots.len() as f64;
+        let sum = |f: fn(&Tally) -> u64| robots.iter().map(|x| f(&x.tally)).sum::<u64>();
+        let contribution = sum(|t| t.map_contribution);
+        let by_experience = sum(|t| t.routes_by_experience);
+        let complete = self.is_complete();
+        MissionResult {
+            mission_time: complete.then_some(self.time),
+            censored: !complete,
+            steps_run: self.time,
+            robot_steps: sum(|t| t.steps),
+            mean_map_contribution: contribution as f64 / n,
+            mean_routes_by_experience: by_experience as f64 / n,
+            map_contribution_percent: (by_experience > 0)
+                .then(|| 100.0 * contribution as f64 / by_experience as f64),
+            mean_routes_received: sum(|t| t.routes_received) as f64 / n,
+            messages: self.bus.total(),
+            robots,
+        }
+    }
+}
+
+/// A robot's part of a mission's outcome.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotResult {
+    pub robot: usize,
+    pub finished_at: Option<u64>,
+    pub goals_left: usize,
+    pub routes_stored: usize,
+    #[serde(flatten)]
+    pub tally: Tally,
+    pub messages_sent: MessageCounts,
+}
+
+/// How a mission went: what `cooplearn run --json` prints, after the configuration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MissionResult {
+    /// The step at which the last robot achieved its last goal; `None` when censored.
+    pub mission_time: Option<u64>,
+    /// The mission hit the step limit with goals left: not a normal result.
+    pub censored: bool,
+    /// Steps simulated (the mission time, or the step limit when censored).
+    pub steps_run: u64,
+    /// Actions taken by all robots together.
+    pub robot_steps: u64,
+    /// Figure 1.1's measure: the team's mean map contribution per robot.
+    pub mean_map_contribution: f64,
+    /// The mean number of routes each robot learned by experience.
+    pub mean_routes_by_experience: f64,
+    /// Figure 1.2's measure: map contribution as a percentage of all routes learned by
+    /// experience (team totals); `None` if no route was learned.
+    pub map_contribution_percent: Option<f64>,
+    pub mean_routes_received: f64,
+    pub messages: MessageCounts,
+    pub robots: Vec<RobotResult>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::memory::{Chunk, Origin, Sap};
+    use crate::testbed::{Cell, Heading};
+
+    /// A corridor with three red cues, each with one approach cell: A at the west end
+    /// (faced westwards from (2,3)), B at the east end (faced eastwards from (6,3)) and C
+    /// in the top wall (faced northwards from (4,1)). Three start cells face east.
+    const CORRIDOR: &str = "\
+map:
+####C####
+#>..>..>#
+##.....##
+#A.....B#
+#########
+colours:
+....r....
+.........
+.........
+.r.....r.
+.........
+";
+
+    fn corridor() -> Testbed {
+        Testbed::parse("corridor.txt", CORRIDOR).unwrap()
+    }
+
+    fn red(t: &Testbed, letter: char) -> CueId {
+        t.cue_id(Cue {
+            letter,
+            colour: Colour::Red,
+        })
+        .unwrap()
+    }
+
+    fn config(robots: usize, goals: usize, policy: Policy) -> MissionConfig {
+        MissionConfig {
+            robots,
+            goals,
+            policy,
+            chunk_limit: 50,
+            max_steps: 100_000,
+        }
+    }
+
+    #[test]
+    fn mission_goals_follow_the_thesis_order() {
+        let t = Testbed::kirke1998();
+        let goals = mission_goals(&t, 8).unwrap();
+        let names: Vec<String> = goals.iter().map(|&g| t.cue(g).to_string()).collect();
+        assert_eq!(
+            names,
+            [
+                "[A,red]",
+                "[A,green]",
+                "[A,yellow]",
+                "[A,blue]",
+                "[B,red]",
+                "[B,green]",
+                "[B,yellow]",
+                "[B,blue]"
+            ]
+        );
+        assert_eq!(mission_goals(&t, 60).unwrap().len(), 60);
+        let e = mission_goals(&t, 64).unwrap_err();
+        assert!(e.to_string().contains("need cue [P,red]"), "{e}");
+        assert_eq!(mission_goals(&t, 0).unwrap_err(), ConfigError::NoGoals);
+    }
+
+    #[test]
+    fn bad_configurations_are_errors() {
+        let t = Testbed::kirke1998();
+        let e = |c: MissionConfig| Mission::new(&t, c, 1).unwrap_err().to_string();
+        let base = MissionConfig::default();
+        assert!(e(MissionConfig { robots: 0, ..base }).contains("at least 1"));
+        assert!(e(MissionConfig { robots: 16, ..base }).contains("only 15 start cells"));
+        assert!(e(MissionConfig {
+            chunk_limit: 0,
+            ..base
+        })
+        .contains("at least 2"));
+        assert!(e(MissionConfig {
+            chunk_limit: 1,
+            ..base
+        })
+        .contains("at least 2"));
+        assert!(e(MissionConfig { goals: 0, ..base }).contains("goals must be"));
+        assert!(e(MissionConfig {
+            max_steps: 0,
+            ..base
+        })
+        .contains("max steps"));
+    }
+
+    /// A robot with no goals stands still; robots act until their goals are done.
+    #[test]
+    fn robots_without_goals_stand_still() {
+        let t = corridor();
+        let mut m = Mission::new(&t, config(2, 1, Policy::NoSharing), 3).unwrap();
+        // Goal 1 is [A,red]. Run until robot 0 finishes, then check it stays put.
+        while m.team()[0].finished_at().is_none() {
+            m.step();
+        }
+        let pose = m.team()[0].pose();
+        let steps = m.team()[0].tally().steps;
+        for _ in 0..50 {
+            if m.is_over() {
+                break;
+            }
+            m.step();
+        }
+        assert_eq!(m.team()[0].pose(), pose);
+        assert_eq!(m.team()[0].tally().steps, steps);
+        // A robot achieves a goal by facing it.
+        let t0 = &m.team()[0];
+        assert_eq!(t0.tally().goals_achieved, 1);
+    }
+
+    /// §3.3.1: the robot has achieved its goal when it faces the cue.
+    #[test]
+    fn goal_is_achieved_on_facing_the_cue() {
+        let t = corridor();
+        let mut m = Mission::new(&t, config(1, 1, Policy::NoSharing), 11).unwrap();
+        while !m.is_over() {
+            m.step();
+            let r = &m.team()[0];
+            if r.goals().is_empty() {
+                let sense = r.pose().sense(&t);
+                assert_eq!(
+                    sense.as_cue(),
+                    t.cue_id(Cue {
+                        letter: 'A',
+                        colour: Colour::Red
+                    })
+                );
+            }
+        }
+        assert!(m.is_complete());
+        let res = m.result();
+        assert_eq!(res.mission_time, Some(res.steps_run));
+        assert!(!res.censored);
+        assert_eq!(res.robot_steps, m.team()[0].tally().steps);
+    }
+
+    /// A mission that runs out of steps is censored and has no mission time.
+    #[test]
+    fn step_limit_censors() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            max_steps: 10,
+            ..MissionConfig::default()
+        };
+        let res = Mission::new(&t, c, 1).unwrap().run();
+        assert!(res.censored);
+        assert_eq!(res.mission_time, None);
+        assert_eq!(res.steps_run, 10);
+        assert_eq!(res.robot_steps, 150);
+    }
+
+    #[test]
+    fn same_seed_same_mission() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 8,
+            ..MissionConfig::default()
+        };
+        let a = Mission::new(&t, c, 42).unwrap().run();
+        let b = Mission::new(&t, c, 42).unwrap().run();
+        assert_eq!(a, b);
+        let d = Mission::new(&t, c, 43).unwrap().run();
+        assert_ne!(a.robot_steps, d.robot_steps);
+    }
+
+    /// The route B→A on the corridor: from facing B, turn round and walk west to face A.
+    fn route_b_to_a(t: &Testbed) -> Chunk {
+        Chunk::route(
+            red(t, 'B'),
+            &[
+                (Action::Right, Cell::OBSTACLE),
+                (Action::Right, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::cue(red(t, 'A'))),
+            ],
+            Origin::Experience,
+        )
+    }
+
+    /// Two robots with the one goal [A,red]; robot 1 already knows B→A, and robot 0 is
+    /// put facing `at`.
+    fn scripted<'t>(t: &'t Testbed, policy: Policy, at: (usize, usize, Heading)) -> Mission<'t> {
+        let mut m = Mission::new(t, config(2, 1, policy), 5).unwrap();
+        m.trace_messages();
+        m.team[1].memory.store(route_b_to_a(t));
+        m.team[0].pose = Pose {
+            cell: t.index(at.0, at.1),
+            heading: at.2,
+        };
+        m
+    }
+
+    const FACING_B: (usize, usize, Heading) = (6, 3, Heading::East);
+    const FACING_C: (usize, usize, Heading) = (4, 1, Heading::North);
+
+    /// §3.3.4.1: RGC, rRGC with the route's length, CM from where the robot stands, the
+    /// SAS; the requester credits the responder (§3.3.5), stores the route as received
+    /// and replays it to the goal.
+    #[test]
+    fn scripted_exchange_takes_the_route_from_here() {
+        let t = corridor();
+        let (a, b) = (red(&t, 'A'), red(&t, 'B'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.arrive(0, b);
+        assert_eq!(
+            m.bus().trace(),
+            &[
+                Message::Rgc { from: 0, goal: a },
+                Message::RRgc {
+                    from: 1,
+                    to: 0,
+                    goal: a,
+                    head: b,
+                    len: 6
+                },
+                Message::Cm {
+                    from: 0,
+                    to: 1,
+                    goal: a,
+                    head: b
+                },
+                Message::Sas {
+                    from: 1,
+                    to: 0,
+                    goal: a,
+                    head: b,
+                    len: 6
+                },
+            ]
+        );
+        assert_eq!(m.counters().get(0, 1), 1, "robot 0 credits robot 1");
+        assert_eq!(m.counters().get(1, 0), 0);
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
+        assert_eq!(m.team()[0].tally().routes_received, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+        for _ in 0..6 {
+            m.act(0);
+        }
+        assert!(
+            m.team()[0].goals().is_empty(),
+            "the received route reached A"
+        );
+        assert_eq!(m.team()[0].tally().goals_achieved, 1);
+        assert_eq!(m.team()[0].tally().routes_by_experience, 0);
+        assert_eq!(m.team()[0].tally().map_contribution, 0);
+        assert_eq!(m.team()[0].memory().mismatches(), 0);
+    }
+
+    /// §3.3.5: an ignored RGC draws no rRGC and earns the responder no credit.
+    #[test]
+    fn ignored_rgc_gets_no_offer_and_no_credit() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Finite(0.5) }, FACING_B);
+        // With one peer, robot 1's mean is c[1][0] itself: 0.5 · 1 < 1 ignores robot 0.
+        m.counters.set(1, 0, 1);
+        m.arrive(0, red(&t, 'B'));
+        assert_eq!(m.bus().trace().len(), 1, "only the RGC");
+        assert_eq!(m.team()[1].tally().rgc_ignored, 1);
+        assert_eq!(m.counters().get(0, 1), 0);
+        assert!(m.team()[0].memory().replaying().is_none());
+    }
+
+    /// §3.3.4.1: an offered head that is not where the robot stands becomes a goal
+    /// rooted at Q, remembering who offered it; reaching it later sends the CM to that
+    /// robot, which answers, and the robot follows the route to Q.
+    #[test]
+    fn offered_heads_become_goals_and_reaching_one_sends_a_cm() {
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
+        m.arrive(0, c);
+        let g = m.team()[0].goals().get(b).copied().unwrap();
+        assert_eq!((g.cue, g.root, g.offered_by), (b, a, Some(1)));
+        assert_eq!(m.bus().trace().len(), 2, "RGC and rRGC, no CM yet");
+        m.team[0].pose = Pose {
+            cell: t.index(FACING_B.0, FACING_B.1),
+            heading: FACING_B.2,
+        };
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace.len(),
+            4,
+            "no second RGC: the subgoal leads on to its root"
+        );
+        assert_eq!(
+            trace[2],
+            Message::Cm {
+                from: 0,
+                to: 1,
+                goal: a,
+                head: b
+            }
+        );
+        assert_eq!(
+            trace[3],
+            Message::Sas {
+                from: 1,
+                to: 0,
+                goal: a,
+                head: b,
+                len: 6
+            }
+        );
+        assert!(!m.team()[0].goals().contains(b));
+        assert_eq!(m.team()[0].tally().subgoals_achieved, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// §3.3.1: robots pass through each other "like ghosts": another robot neither
+    /// blocks a move nor is sensed.
+    #[test]
+    fn robots_pass_through_each_other() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, (2, 1, Heading::East));
+        m.team[1].pose = Pose {
+            cell: t.index(3, 1),
+            heading: Heading::West,
+        };
+        assert_eq!(m.team()[0].pose().sense(&t), Cell::FREE);
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().cell, m.team()[1].pose().cell);
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().cell, t.index(4, 1));
+    }
+
+    /// §3.3.5, "my word is my bond": a robot always answers a CM, even from a robot whose
+    /// RGC it would now ignore.
+    #[test]
+    fn cm_is_answered_even_when_an_rgc_would_be_ignored() {
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Finite(0.5) }, FACING_C);
+        m.arrive(0, c); // counters all 0: robot 1 answers and B_A becomes a goal
+        assert!(m.team()[0].goals().contains(b));
+        m.counters.set(1, 0, 1); // from now on robot 1 ignores robot 0's RGCs
+        assert!(!m.config.policy.answers(&m.counters, 1, 0));
+        m.team[0].pose = Pose {
+            cell: t.index(FACING_B.0, FACING_B.1),
+            heading: FACING_B.2,
+        };
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace[trace.len() - 1],
+            Message::Sas {
+                from: 1,
+                to: 0,
+                goal: a,
+                head: b,
+                len: 6
+            }
+        );
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// §3.3.4.1: "a robot will always check if it has the relevant chunks itself before
+    /// it bothers broadcasting".
+    #[test]
+    fn own_route_is_used_before_asking() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.team[0].memory.store(route_b_to_a(&t));
+        m.arrive(0, red(&t, 'B'));
+        assert!(m.bus().trace().is_empty());
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// With no sharing nobody broadcasts.
+    #[test]
+    fn no_sharing_sends_nothing() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, FACING_B);
+        m.arrive(0, red(&t, 'B'));
+        assert!(m.bus().trace().is_empty());
+        let res = Mission::new(&t, config(2, 1, Policy::NoSharing), 9)
+            .unwrap()
+            .run();
+        assert_eq!(res.messages.total(), 0);
+        assert!(!res.censored);
+    }
+
+    /// Ties between equally short offers from where the robot stands are broken at
+    /// random, and both sides come up.
+    #[test]
+    fn ties_between_offers_are_random() {
+        let t = corridor();
+        let mut seen = [false; 2];
+        for seed in 0..40 {
+            let mut m =
+                Mission::new(&t, config(3, 1, Policy::Local { k: K::Infinite }), seed).unwrap();
+            m.trace_messages();
+            m.team[1].memory.store(route_b_to_a(&t));
+            m.team[2].memory.store(route_b_to_a(&t));
+            m.team[0].pose = Pose {
+                cell: t.index(FACING_B.0, FACING_B.1),
+                heading: FACING_B.2,
+            };
+            m.arrive(0, red(&t, 'B'));
+            let cm = m.bus().trace().iter().find_map(|x| match x {
+                Message::Cm { to, .. } => Some(*to),
+                _ => None,
+            });
+            seen[cm.unwrap() - 1] = true;
+        }
+        assert_eq!(seen, [true, true]);
+    }
+
+    /// A bump into the cue a robot already faces is not a new arrival, so it sends no
+    /// RGC; turning away and back is one.
+    #[test]
+    fn bumping_into_a_faced_cue_is_not_an_arrival() {
+        let t = corridor();
+        let c = red(&t, 'C');
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
+        m.team[0].memory.record(Action::Forward, Cell::cue(c)); // a chunk headed C
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().heading, Heading::North);
+        assert_eq!(m.team()[0].tally().cues_found, 0);
+        assert!(m.bus().trace().is_empty());
+        assert_eq!(
+            m.team()[0].memory().working().unwrap().saps(),
+            &[Sap::head(c)]
+        );
+        m.take(0, Action::Right);
+        m.take(0, Action::Left);
+        assert_eq!(m.team()[0].tally().cues_found, 1);
+        assert_eq!(
+            m.bus().trace()[0],
+            Message::Rgc {
+                from: 0,
+                goal: red(&t, 'A')
+            }
+        );
+    }
+
+    /// §4.1: map contribution counts the routes a robot learns by its own experience
+    /// that end in one of its auto-rooted goals; a route to an ordinary cue is a route
+    /// by experience but no contribution.
+    #[test]
+    fn map_contribution_counts_own_routes_to_own_goals() {
+        use Action::*;
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, FACING_C);
+        // Turn away from C and back: an arrival at C heads the chunk.
+        m.take(0, Right);
+        m.take(0, Left);
+        assert_eq!(m.team()[0].tally().cues_found, 1);
+        // Walk from C to face B, which is not a goal.
+        for a in [Right, Forward, Forward, Right, Forward, Forward, Left] {
+            m.take(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(tally.cues_found, 2);
+        assert_eq!(
+            (
+                tally.routes_by_experience,
+                tally.map_contribution,
+                tally.routes_to_mission_goals
+            ),
+            (1, 0, 0)
+        );
+        // From B to A, the goal: a contribution.
+        for a in [Right, Right, Forward, Forward, Forward, Forward] {
+            m.take(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(
+            (
+                tally.routes_by_experience,
+                tally.map_contribution,
+                tally.routes_to_mission_goals
+            ),
+            (2, 1, 1)
+        );
+        assert_eq!(tally.goals_achieved, 1);
+        assert!(m.team()[0].goals().is_empty());
+        let b_to_a = m.team()[0]
+            .memory()
+            .best_route(red(&t, 'B'), red(&t, 'A'))
+            .unwrap();
+        assert_eq!(
+            m.team()[0].memory().chunk(b_to_a).saps(),
+            route_b_to_a(&t).saps()
+        );
+    }
+}
