@@ -19,6 +19,7 @@
 //! ```
 
 pub mod bus;
+pub mod cli;
 pub mod goals;
 pub mod memory;
 pub mod mission;

@@ -1,0 +1,278 @@
+//! The command line: argument definitions and the commands they run, printing to standard output.
+
+use std::fmt;
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use serde::Serialize;
+
+use crate::mission::{
+    ConfigError, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+};
+use crate::policy::{Policy, K};
+use crate::testbed::{Testbed, TestbedError};
+
+/// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
+#[derive(Debug, Parser)]
+#[command(name = "cooplearn", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one mission and print what happened.
+    Run(RunArgs),
+    /// Check or draw a testbed file.
+    #[command(subcommand)]
+    Testbed(TestbedCommand),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum TestbedCommand {
+    /// Validate a testbed and summarise it: size, cues, start cells, and cues robots
+    /// cannot reach or can face from more than one cell.
+    Check {
+        /// The testbed file.
+        file: PathBuf,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Draw a testbed in the terminal, cues in their colours (the default testbed if no
+    /// file is given).
+    Show {
+        file: Option<PathBuf>,
+        /// When to colour the cues.
+        #[arg(long, value_enum, default_value_t = ColourChoice::Auto)]
+        color: ColourChoice,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ColourChoice {
+    Auto,
+    Always,
+    Never,
+}
+
+/// The parameters of one mission. Defaults are the thesis's Experiment 2.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Testbed file (default: the thesis's 93x33 testbed, built in).
+    #[arg(long, value_name = "FILE")]
+    pub testbed: Option<PathBuf>,
+    /// Number of robots; they take the testbed's first start cells in reading order.
+    #[arg(long, default_value_t = 15, value_name = "N")]
+    pub robots: usize,
+    /// Number of goals: the first N of [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
+    #[arg(long, default_value_t = 56, value_name = "N")]
+    pub goals: usize,
+    /// The co-operation factor k: any number, or 'inf' to always share (§3.3.5).
+    #[arg(
+        long,
+        default_value = "inf",
+        value_name = "K|inf",
+        allow_hyphen_values = true
+    )]
+    pub k: K,
+    /// Turn all route exchange off (Experiment 1's baseline).
+    #[arg(long, conflicts_with = "k")]
+    pub no_sharing: bool,
+    /// Seed of the mission's random generator (ChaCha8).
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// M, the most sensory-action pairs a chunk holds, head included (§3.3.2.1).
+    #[arg(long, default_value_t = DEFAULT_CHUNK_LIMIT, value_name = "M")]
+    pub chunk_limit: usize,
+    /// Stop after this many steps and report the mission as censored.
+    #[arg(long, default_value_t = DEFAULT_MAX_STEPS, value_name = "N")]
+    pub max_steps: u64,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Everything that can stop a command, each saying what and where.
+#[derive(Debug)]
+pub enum CliError {
+    Testbed(TestbedError),
+    Config(ConfigError),
+    Read { path: PathBuf, source: io::Error },
+    Write(io::Error),
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Testbed(e) => e.fmt(f),
+            CliError::Config(e) => write!(f, "--{}: {e}", e.parameter()),
+            CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
+            CliError::Write(e) => write!(f, "writing output: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
+
+impl From<TestbedError> for CliError {
+    fn from(e: TestbedError) -> CliError {
+        CliError::Testbed(e)
+    }
+}
+
+impl From<ConfigError> for CliError {
+    fn from(e: ConfigError) -> CliError {
+        CliError::Config(e)
+    }
+}
+
+impl From<io::Error> for CliError {
+    fn from(e: io::Error) -> CliError {
+        CliError::Write(e)
+    }
+}
+
+/// Reads a testbed file, or the built-in one when `path` is `None`.
+pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
+    match path {
+        None => Ok(Testbed::kirke1998()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|source| CliError::Read {
+                path: p.to_path_buf(),
+                source,
+            })?;
+            Ok(Testbed::parse(&p.display().to_string(), &text)?)
+        }
+    }
+}
+
+/// Runs a parsed command line, writing to `out`.
+pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run(args) => run_mission(&args, out),
+        Command::Testbed(TestbedCommand::Check { file, json }) => {
+            let summary = load_testbed(Some(&file))?.summary();
+            if json {
+                serde_json::to_writer_pretty(&mut *out, &summary).map_err(io::Error::from)?;
+                writeln!(out)?;
+            } else {
+                write!(out, "{summary}")?;
+            }
+            Ok(())
+        }
+        Command::Testbed(TestbedCommand::Show { file, color }) => {
+            let testbed = load_testbed(file.as_deref())?;
+            let colour = match color {
+                ColourChoice::Always => true,
+                ColourChoice::Never => false,
+                ColourChoice::Auto => io::stdout().is_terminal(),
+            };
+            write!(out, "{}", testbed.render(colour))?;
+            Ok(())
+        }
+    }
+}
+
+/// The configuration and outcome of one `run`, as `--json` prints it.
+#[derive(Debug, Serialize)]
+pub struct RunRecord<'a> {
+    pub testbed: &'a str,
+    /// FNV-1a 64 of the testbed file, in hex.
+    pub testbed_hash: String,
+    pub robots: usize,
+    pub goals: usize,
+    pub sharing: bool,
+    pub k: Option<K>,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+    pub seed: u64,
+    #[serde(flatten)]
+    pub result: &'a MissionResult,
+}
+
+fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let testbed = load_testbed(args.testbed.as_deref())?;
+    let policy = if args.no_sharing {
+        Policy::NoSharing
+    } else {
+        Policy::Local { k: args.k }
+    };
+    let config = MissionConfig {
+        robots: args.robots,
+        goals: args.goals,
+        policy,
+        chunk_limit: args.chunk_limit,
+        max_steps: args.max_steps,
+    };
+    let result = Mission::new(&testbed, config, args.seed)?.run();
+    let record = RunRecord {
+        testbed: testbed.name(),
+        testbed_hash: format!("{:016x}", testbed.content_hash()),
+        robots: config.robots,
+        goals: config.goals,
+        sharing: policy.shares(),
+        k: policy.k(),
+        chunk_limit: config.chunk_limit,
+        max_steps: config.max_steps,
+        seed: args.seed,
+        result: &result,
+    };
+    if args.json {
+        serde_json::to_writer(&mut *out, &record).map_err(io::Error::from)?;
+        writeln!(out)?;
+    } else {
+        print_run(&record, out)?;
+    }
+    Ok(())
+}
+
+fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
+    let sharing = match r.k {
+        Some(k) => format!("k = {k}"),
+        None => "no sharing".to_string(),
+    };
+    writeln!(
+        out,
+        "{} robots, {} goals, {}, chunk limit {}, seed {}, testbed {}",
+        r.robots, r.goals, sharing, r.chunk_limit, r.seed, r.testbed
+    )?;
+    let res = r.result;
+    match res.mission_time {
+        Some(t) => writeln!(out, "mission time:          {t} steps")?,
+        None => writeln!(
+            out,
+            "mission time:          CENSORED: goals left after the {}-step limit",
+            res.steps_run
+        )?,
+    }
+    writeln!(out, "robot steps:           {}", res.robot_steps)?;
+    let percent = res
+        .map_contribution_percent
+        .map_or("no routes learned".to_string(), |p| {
+            format!("{p:.1}% of routes learned by experience")
+        });
+    writeln!(
+        out,
+        "map contribution:      {:.2} routes per robot ({percent})",
+        res.mean_map_contribution
+    )?;
+    writeln!(
+        out,
+        "routes by experience:  {:.2} per robot",
+        res.mean_routes_by_experience
+    )?;
+    writeln!(
+        out,
+        "routes received:       {:.2} per robot",
+        res.mean_routes_received
+    )?;
+    let m = res.messages;
+    writeln!(
+        out,
+        "messages:              {} RGC, {} rRGC, {} CM, {} SAS",
+        m.rgc, m.rrgc, m.cm, m.sas
+    )
+}

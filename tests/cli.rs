@@ -1,0 +1,285 @@
+//! Drives the `cooplearn` binary as a user would: missions, determinism, the golden
+//! fixed-seed result, and every kind of bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn cooplearn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["run", "--json"];
+    all.extend_from_slice(args);
+    let o = cooplearn(&all);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The issue's "done when": a 15-robot, 56-goal mission on the default testbed completes
+/// for k = inf, k = 0.5 and no sharing.
+#[test]
+fn full_missions_complete_on_the_default_testbed() {
+    for args in [&["--k", "inf"][..], &["--k", "0.5"], &["--no-sharing"]] {
+        let v = run_json(args);
+        assert_eq!(v["censored"], false, "{args:?}");
+        assert!(v["mission_time"].as_u64().unwrap() > 0);
+        assert_eq!(v["robots"].as_array().unwrap().len(), 15);
+        assert_eq!(v["goals"], 56);
+        for r in v["robots"].as_array().unwrap() {
+            assert_eq!(r["goals_left"], 0);
+            assert_eq!(r["goals_achieved"], 56);
+            for key in [
+                "map_contribution",
+                "routes_by_experience",
+                "routes_received",
+                "subgoal_routes_by_experience",
+            ] {
+                assert!(r[key].is_u64(), "{key}");
+            }
+            assert!(r["messages_sent"]["rgc"].is_u64());
+        }
+        let robot_steps: u64 = v["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["steps"].as_u64().unwrap())
+            .sum();
+        assert_eq!(v["robot_steps"].as_u64().unwrap(), robot_steps);
+    }
+    let none = run_json(&["--no-sharing"]);
+    assert_eq!(none["messages"]["rgc"], 0);
+    assert_eq!(none["sharing"], false);
+    assert_eq!(none["k"], serde_json::Value::Null);
+    let inf = run_json(&["--k", "inf"]);
+    assert_eq!(inf["k"], "inf");
+    assert!(inf["messages"]["rgc"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn same_seed_gives_identical_output() {
+    let args = [
+        "run", "--json", "--goals", "24", "--k", "0.5", "--seed", "99",
+    ];
+    let a = cooplearn(&args);
+    let b = cooplearn(&args);
+    assert!(a.status.success());
+    assert_eq!(a.stdout, b.stdout);
+    let c = cooplearn(&[
+        "run", "--json", "--goals", "24", "--k", "0.5", "--seed", "100",
+    ]);
+    assert_ne!(a.stdout, c.stdout);
+    // The human-readable summary is deterministic too.
+    let h1 = cooplearn(&["run", "--goals", "8", "--seed", "3"]);
+    let h2 = cooplearn(&["run", "--goals", "8", "--seed", "3"]);
+    assert_eq!(h1.stdout, h2.stdout);
+    assert!(stdout(&h1).contains("mission time:"));
+}
+
+/// Compares `actual` with the golden file, or rewrites it when COOPLEARN_BLESS is set
+/// (a deliberate model change updates the golden file in the same commit, saying why).
+fn check_golden(name: &str, actual: &str) {
+    let path = manifest_dir().join("tests/golden").join(name);
+    if std::env::var_os("COOPLEARN_BLESS").is_some() {
+        std::fs::write(&path, actual).unwrap();
+        return;
+    }
+    let expected = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (run with COOPLEARN_BLESS=1 to create)",
+            path.display()
+        )
+    });
+    assert!(
+        expected == actual,
+        "output differs from {}; if the model changed on purpose, rerun with COOPLEARN_BLESS=1 \
+         and say why in the commit\n--- expected\n{expected}\n--- actual\n{actual}",
+        path.display()
+    );
+}
+
+/// The regression guard on the model: fixed seeds, byte-for-byte.
+#[test]
+fn golden_fixed_seed_missions() {
+    for (name, args) in [
+        (
+            "run-k-inf-goals16-seed7.json",
+            &["--goals", "16", "--seed", "7"][..],
+        ),
+        (
+            "run-k-0.5-goals16-seed7.json",
+            &["--goals", "16", "--k", "0.5", "--seed", "7"],
+        ),
+        (
+            "run-no-sharing-robots6-seed7.json",
+            &[
+                "--robots",
+                "6",
+                "--goals",
+                "16",
+                "--no-sharing",
+                "--seed",
+                "7",
+            ],
+        ),
+    ] {
+        let mut all = vec!["run", "--json"];
+        all.extend_from_slice(args);
+        let o = cooplearn(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        check_golden(name, &stdout(&o));
+    }
+}
+
+fn fixtures() -> Vec<PathBuf> {
+    let dir = manifest_dir().join("tests/fixtures/bad-testbeds");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "txt"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10, "the fixtures are there");
+    files
+}
+
+/// Each malformed testbed fixture states its expected error on its first line
+/// (`; expect: LINE:COL: message`); checking it, and running a mission on it, must print
+/// exactly that after the file name, exit non-zero and never panic.
+#[test]
+fn malformed_testbeds_give_one_clear_error() {
+    for path in fixtures() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("; expect: "))
+            .unwrap_or_else(|| panic!("{}: no '; expect:' line", path.display()));
+        let shown = path.display().to_string();
+        let want = if expect.starts_with(|c: char| c.is_ascii_digit()) {
+            format!("error: {shown}:{expect}\n")
+        } else {
+            format!("error: {shown}: {expect}\n")
+        };
+        for args in [
+            vec!["testbed", "check", shown.as_str()],
+            vec!["testbed", "show", shown.as_str()],
+            vec!["run", "--testbed", shown.as_str()],
+        ] {
+            let o = cooplearn(&args);
+            assert_eq!(o.status.code(), Some(1), "{args:?}");
+            assert_eq!(stderr(&o), want, "{args:?}");
+            assert!(o.stdout.is_empty(), "{args:?}: no partial output");
+        }
+    }
+}
+
+#[test]
+fn bad_flags_are_clear_errors() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--robots", "0"],
+            "error: --robots: robots must be at least 1\n",
+        ),
+        (
+            &["--robots", "16"],
+            "error: --robots: 16 robots but testbed 'kirke1998' has only 15 start cells\n",
+        ),
+        (&["--goals", "64"], "need cue [P,red]"),
+        (
+            &["--goals", "0"],
+            "error: --goals: goals must be at least 1\n",
+        ),
+        (
+            &["--chunk-limit", "0"],
+            "error: --chunk-limit: chunk limit must be at least 2 (a head and one move), not 0\n",
+        ),
+        (&["--k", "abc"], "'abc' is not a valid k"),
+        (&["--k", "nan"], "'nan' is not a valid k"),
+        (&["--robots", "x"], "invalid value 'x' for '--robots <N>'"),
+        (&["--no-sharing", "--k", "2"], "cannot be used with"),
+        (
+            &["--max-steps", "0"],
+            "error: --max-steps: max steps must be at least 1\n",
+        ),
+        (
+            &["--testbed", "no/such/file.txt"],
+            "error: no/such/file.txt: ",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut all = vec!["run"];
+        all.extend_from_slice(args);
+        let o = cooplearn(&all);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(o.stdout.is_empty());
+    }
+}
+
+#[test]
+fn testbed_check_summarises_the_default_testbed() {
+    let path = manifest_dir().join("testbeds/kirke1998.txt");
+    let o = cooplearn(&["testbed", "check", path.to_str().unwrap()]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    for line in [
+        "size:         93 x 33 (3069 cells)",
+        "cues:         60 (2.0% of the cells)",
+        "start cells:  15",
+        "cues unreachable from every start cell: none",
+        "cues with more than one approach cell: none",
+    ] {
+        assert!(out.contains(line), "{line}\n{out}");
+    }
+    let o = cooplearn(&["testbed", "check", "--json", path.to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["cues"], 60);
+}
+
+#[test]
+fn testbed_show_draws_the_default_without_a_path() {
+    let o = cooplearn(&["testbed", "show", "--color", "never"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    assert_eq!(out.lines().count(), 33);
+    assert!(out.lines().all(|l| l.chars().count() == 93));
+    let file = std::fs::read_to_string(manifest_dir().join("testbeds/kirke1998.txt")).unwrap();
+    let map: Vec<&str> = file
+        .lines()
+        .skip_while(|l| *l != "map:")
+        .skip(1)
+        .take(33)
+        .collect();
+    assert_eq!(
+        out.lines().collect::<Vec<_>>(),
+        map,
+        "drawn as the file draws it"
+    );
+    let coloured = cooplearn(&["testbed", "show", "--color", "always"]);
+    assert!(stdout(&coloured).contains("\x1b[1;31m"));
+}
+
+#[test]
+fn help_works() {
+    let o = cooplearn(&["--help"]);
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("run"));
+}
