@@ -25,4 +25,5 @@ pub mod memory;
 pub mod mission;
 pub mod policy;
 pub mod robot;
+pub mod stats;
 pub mod testbed;

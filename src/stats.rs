@@ -1,0 +1,709 @@
+//! Descriptive statistics and Student's t confidence intervals for experiment tables (the thesis averages 10 trials per point and gives t-test intervals, §4.1).
+//!
+//! Every public function returns only finite numbers for finite inputs: a quantity that
+//! cannot be computed, or that overflows `f64` (possible only for data far beyond any
+//! step or route count), is `None` rather than NaN or infinity.
+//!
+//! ```
+//! use cooplearn::stats::{compare, summarise, TTest};
+//!
+//! let s = summarise(&[3.0, 4.0, 5.0], 0.95);
+//! assert_eq!(s.mean, Some(4.0));
+//! assert!(s.interval.unwrap().contains(4.0));
+//!
+//! let c = compare(&[3.0, 4.0, 5.0], &[6.0, 7.0, 8.0], 0.95, TTest::Welch);
+//! assert_eq!(c.difference, Some(3.0));
+//! assert_eq!(c.significant(), Some(true));
+//! ```
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// A closed interval [low, high].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Interval {
+    pub low: f64,
+    pub high: f64,
+}
+
+impl Interval {
+    /// Whether `low <= x <= high` (both ends included; false for NaN).
+    pub fn contains(&self, x: f64) -> bool {
+        self.low <= x && x <= self.high
+    }
+}
+
+/// Which two-sample t-test.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TTest {
+    /// Welch's unequal-variance test, with Welch–Satterthwaite degrees of freedom (the default).
+    #[default]
+    Welch,
+    /// Student's pooled-variance test, with `n1 + n2 - 2` degrees of freedom.
+    Pooled,
+}
+
+impl fmt::Display for TTest {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            TTest::Welch => "welch",
+            TTest::Pooled => "pooled",
+        })
+    }
+}
+
+/// Mean, spread and one-sample interval of one sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Sample size.
+    pub n: usize,
+    /// The mean; `None` when `n == 0`.
+    pub mean: Option<f64>,
+    /// Sample standard deviation (`n - 1` denominator); `None` when `n < 2` (or when it
+    /// would overflow, see [`sample_sd`]).
+    pub sd: Option<f64>,
+    /// Two-sided t interval for the mean at `confidence`; `None` when `n < 2` (or when an
+    /// end would overflow).
+    pub interval: Option<Interval>,
+    /// The confidence level the interval was computed at, in (0, 1).
+    pub confidence: f64,
+}
+
+/// The arithmetic mean; `None` for an empty slice (or on overflow).
+///
+/// Rounding can put a sum's quotient just outside the sample's range (ten copies of 0.1
+/// sum to 0.9999999999999999), so the mean is clamped to `[min, max]`: a constant sample
+/// then has exactly its value as mean and exactly zero spread.
+pub fn mean(xs: &[f64]) -> Option<f64> {
+    let (first, rest) = xs.split_first()?;
+    let (lo, hi) = rest
+        .iter()
+        .fold((*first, *first), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    finite(xs.iter().sum::<f64>() / xs.len() as f64).map(|m| m.clamp(lo, hi))
+}
+
+/// The sample standard deviation, with the `n - 1` denominator; `None` when `n < 2` (or
+/// on overflow).
+pub fn sample_sd(xs: &[f64]) -> Option<f64> {
+    if xs.len() < 2 {
+        return None;
+    }
+    let m = mean(xs)?;
+    let ss: f64 = xs.iter().map(|x| (x - m).powi(2)).sum();
+    finite((ss / (xs.len() - 1) as f64).sqrt())
+}
+
+/// Mean, standard deviation and two-sided Student's t interval for the mean.
+///
+/// The interval is `mean ± t_{1-(1-c)/2, n-1} · sd/√n`. With `n == 0` everything is
+/// `None`; with `n == 1` only the mean is given (no interval, never NaN); a constant sample
+/// (`n ≥ 2`) has `sd == 0` and the interval `[mean, mean]`.
+///
+/// # Panics
+///
+/// If `confidence` is not strictly between 0 and 1 (callers validate user input first).
+pub fn summarise(xs: &[f64], confidence: f64) -> Summary {
+    assert_confidence(confidence);
+    let n = xs.len();
+    let mean = mean(xs);
+    let sd = sample_sd(xs);
+    let interval = match (mean, sd) {
+        (Some(m), Some(s)) => {
+            let se = s / (n as f64).sqrt();
+            interval_around(m, se, (n - 1) as f64, confidence)
+        }
+        _ => None,
+    };
+    Summary {
+        n,
+        mean,
+        sd,
+        interval,
+        confidence,
+    }
+}
+
+/// A two-sample comparison: treatment minus baseline.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    /// The test used.
+    pub test: TTest,
+    /// The confidence level of `interval`, and `1 - confidence` the significance level.
+    pub confidence: f64,
+    pub n_baseline: usize,
+    pub n_treatment: usize,
+    /// `None` when the baseline is empty.
+    pub baseline_mean: Option<f64>,
+    /// `None` when the treatment is empty.
+    pub treatment_mean: Option<f64>,
+    /// `treatment_mean - baseline_mean`; `None` if either sample is empty.
+    pub difference: Option<f64>,
+    /// Degrees of freedom used; `None` when either sample has fewer than 2 values.
+    pub df: Option<f64>,
+    /// Two-sided interval for the difference; `None` when it cannot be computed.
+    pub interval: Option<Interval>,
+    /// Two-sided p-value for "the means are equal"; `None` when it cannot be computed.
+    pub p_value: Option<f64>,
+}
+
+impl Comparison {
+    /// Whether `p_value < 1 - confidence`; `None` when there is no p-value.
+    ///
+    /// Up to rounding at the boundary, this is true exactly when `interval` excludes 0.
+    pub fn significant(&self) -> Option<bool> {
+        self.p_value.map(|p| p < 1.0 - self.confidence)
+    }
+}
+
+/// Two-sample t-test and interval for `mean(treatment) - mean(baseline)`.
+///
+/// With sample standard deviations `s1`, `s2` and sizes `n1`, `n2`:
+/// - [`TTest::Welch`]: `se = √(s1²/n1 + s2²/n2)`, Welch–Satterthwaite degrees of freedom.
+///   If one variance is zero this reduces to `n - 1` of the other sample.
+/// - [`TTest::Pooled`]: `sp² = ((n1-1)s1² + (n2-1)s2²)/(n1+n2-2)`,
+///   `se = sp·√(1/n1 + 1/n2)`, `df = n1 + n2 - 2`.
+///
+/// The interval is `d ± t_{1-(1-c)/2, df} · se` and the p-value is `2·P(T_df > |d/se|)`.
+///
+/// Edge cases:
+/// - Both samples need `n ≥ 2` for `df`, `interval` and `p_value` (for either test, even
+///   though the pooled test could in principle get by with one sample of 1); otherwise those
+///   are `None`, while the means and difference are still given where the samples are
+///   non-empty.
+/// - Both variances zero (`se = 0`): `interval = [d, d]`, `p_value` is 1 if `d == 0` and 0
+///   otherwise, and `df = n1 + n2 - 2` for both tests (Welch's formula would be 0/0).
+///
+/// # Panics
+///
+/// If `confidence` is not strictly between 0 and 1 (callers validate user input first).
+pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest) -> Comparison {
+    assert_confidence(confidence);
+    let (n1, n2) = (baseline.len(), treatment.len());
+    let baseline_mean = mean(baseline);
+    let treatment_mean = mean(treatment);
+    let mut cmp = Comparison {
+        test,
+        confidence,
+        n_baseline: n1,
+        n_treatment: n2,
+        baseline_mean,
+        treatment_mean,
+        difference: None,
+        df: None,
+        interval: None,
+        p_value: None,
+    };
+    let (Some(m1), Some(m2)) = (baseline_mean, treatment_mean) else {
+        return cmp;
+    };
+    let d = m2 - m1;
+    cmp.difference = finite(d);
+    let (Some(s1), Some(s2)) = (sample_sd(baseline), sample_sd(treatment)) else {
+        return cmp;
+    };
+    let Some(d) = finite(d) else {
+        return cmp;
+    };
+    let (n1, n2) = (n1 as f64, n2 as f64);
+    if s1 == 0.0 && s2 == 0.0 {
+        cmp.df = Some(n1 + n2 - 2.0);
+        cmp.interval = Some(Interval { low: d, high: d });
+        cmp.p_value = Some(if d == 0.0 { 1.0 } else { 0.0 });
+        return cmp;
+    }
+    let (v1, v2) = (s1 * s1 / n1, s2 * s2 / n2);
+    let (df, se) = match test {
+        TTest::Welch => {
+            let df = (v1 + v2).powi(2) / (v1 * v1 / (n1 - 1.0) + v2 * v2 / (n2 - 1.0));
+            (df, (v1 + v2).sqrt())
+        }
+        TTest::Pooled => {
+            let df = n1 + n2 - 2.0;
+            let sp2 = ((n1 - 1.0) * s1 * s1 + (n2 - 1.0) * s2 * s2) / df;
+            (df, (sp2 * (1.0 / n1 + 1.0 / n2)).sqrt())
+        }
+    };
+    let (Some(df), Some(se)) = (finite(df), finite(se)) else {
+        return cmp;
+    };
+    cmp.df = Some(df);
+    cmp.p_value = Some((2.0 * t_dist(df).sf((d / se).abs())).clamp(0.0, 1.0));
+    cmp.interval = interval_around(d, se, df, confidence);
+    cmp
+}
+
+/// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
+fn t_dist(df: f64) -> StudentsT {
+    StudentsT::new(0.0, 1.0, df).expect("degrees of freedom are positive and finite")
+}
+
+/// The two-sided critical value `t_{1-(1-c)/2, df}`.
+fn t_quantile(df: f64, confidence: f64) -> f64 {
+    // Ask for the lower tail directly: 1 - (1-c)/2 would round once more.
+    -t_dist(df).inverse_cdf((1.0 - confidence) / 2.0)
+}
+
+/// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
+fn interval_around(centre: f64, se: f64, df: f64, confidence: f64) -> Option<Interval> {
+    let half = t_quantile(df, confidence) * se;
+    let (low, high) = (finite(centre - half)?, finite(centre + half)?);
+    Some(Interval { low, high })
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn assert_confidence(confidence: f64) {
+    assert!(
+        confidence > 0.0 && confidence < 1.0,
+        "confidence must be in (0, 1), got {confidence}"
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `|actual - expected| <= tol · max(1, |expected|)`.
+    fn close(actual: f64, expected: f64, tol: f64) {
+        assert!(
+            (actual - expected).abs() <= tol * expected.abs().max(1.0),
+            "{actual} != {expected} (tolerance {tol})"
+        );
+    }
+
+    fn close_interval(actual: Option<Interval>, low: f64, high: f64, tol: f64) {
+        let i = actual.expect("an interval");
+        close(i.low, low, tol);
+        close(i.high, high, tol);
+    }
+
+    /// Tolerance for means and standard deviations.
+    const EXACT: f64 = 1e-9;
+    /// Tolerance for t quantiles, intervals and p-values.
+    const TAIL: f64 = 1e-6;
+
+    /// Ten trials (the thesis's count per point).
+    const A: [f64; 10] = [12.1, 14.3, 11.8, 15.2, 13.7, 12.9, 16.4, 13.1, 14.8, 12.5];
+    /// Seven trials with a much larger spread.
+    const B: [f64; 7] = [18.2, 11.4, 21.7, 15.9, 9.8, 19.3, 16.6];
+
+    // Reference values: scipy 1.17.1 (numpy 2.4.6), Python 3.11:
+    //   numpy.mean(A), numpy.std(A, ddof=1)
+    //   scipy.stats.t.ppf(0.95, 9), scipy.stats.t.ppf(0.995, 9)
+    //   scipy.stats.t.interval(c, 9, loc=numpy.mean(A), scale=scipy.stats.sem(A)), c = 0.90, 0.99
+    #[test]
+    fn summary_of_ten_values_at_90_and_99_percent() {
+        let s = summarise(&A, 0.90);
+        assert_eq!(s.n, 10);
+        assert_eq!(s.confidence, 0.90);
+        close(s.mean.unwrap(), 13.680000000000001, EXACT);
+        close(s.sd.unwrap(), 1.4800900873482887, EXACT);
+        close(t_quantile(9.0, 0.90), 1.833112932656237, TAIL);
+        close_interval(s.interval, 12.822019590882485, 14.537980409117518, TAIL);
+
+        let s = summarise(&A, 0.99);
+        close(t_quantile(9.0, 0.99), 3.249835541592126, TAIL);
+        close_interval(s.interval, 12.158928833097299, 15.201071166902704, TAIL);
+    }
+
+    // Reference values: scipy 1.17.1: scipy.stats.t.ppf(p, df) for p = 0.975, 0.9995.
+    #[test]
+    fn t_quantiles_for_whole_and_fractional_df() {
+        let cases = [
+            (1.0, 12.706204736174694, 636.6192487687897),
+            (2.5, 3.5746548420036817, 18.277893528131457),
+            (7.345, 2.3422939484277725, 5.265729209273106),
+            (30.0, 2.0422724563012378, 3.6459586350420627),
+            (1000.0, 1.9623390808264083, 3.300282648423944),
+        ];
+        for (df, q95, q999) in cases {
+            close(t_quantile(df, 0.95), q95, TAIL);
+            close(t_quantile(df, 0.999), q999, TAIL);
+        }
+    }
+
+    // Reference values: scipy 1.17.1:
+    //   r = scipy.stats.ttest_ind(B, A, equal_var=False)   # treatment B, baseline A
+    //   r.pvalue, r.df, r.confidence_interval(0.95), r.confidence_interval(0.99)
+    //   numpy.mean(B), numpy.std(B, ddof=1)
+    #[test]
+    fn welch_with_unequal_sizes_and_variances() {
+        let c = compare(&A, &B, 0.95, TTest::Welch);
+        assert_eq!((c.n_baseline, c.n_treatment), (10, 7));
+        assert_eq!(c.test, TTest::Welch);
+        close(c.baseline_mean.unwrap(), 13.680000000000001, EXACT);
+        close(c.treatment_mean.unwrap(), 16.12857142857143, EXACT);
+        close(sample_sd(&B).unwrap(), 4.244099545531531, EXACT);
+        close(
+            c.difference.unwrap(),
+            16.12857142857143 - 13.680000000000001,
+            EXACT,
+        );
+        close(c.df.unwrap(), 7.031121779626898, TAIL);
+        close(c.p_value.unwrap(), 0.18606817913767532, TAIL);
+        close_interval(c.interval, -1.4991892348887674, 6.396332092031624, TAIL);
+
+        let c = compare(&A, &B, 0.99, TTest::Welch);
+        close_interval(c.interval, -3.390282215988698, 8.287425073131555, TAIL);
+    }
+
+    // Reference values: scipy 1.17.1:
+    //   r = scipy.stats.ttest_ind(B, A, equal_var=True)
+    //   r.pvalue, r.df, r.confidence_interval(0.95), r.confidence_interval(0.99)
+    #[test]
+    fn pooled_on_the_same_data() {
+        let c = compare(&A, &B, 0.95, TTest::Pooled);
+        assert_eq!(c.test, TTest::Pooled);
+        assert_eq!(c.df, Some(15.0));
+        close(c.p_value.unwrap(), 0.10932767700406812, TAIL);
+        close_interval(c.interval, -0.6172989430733464, 5.514441800216203, TAIL);
+
+        let c = compare(&A, &B, 0.99, TTest::Pooled);
+        close_interval(c.interval, -1.7899711829629394, 6.687114040105796, TAIL);
+    }
+
+    // Reference values: scipy 1.17.1, with Z = [14.0] * 5:
+    //   r = scipy.stats.ttest_ind(B, Z, equal_var=False); r.pvalue, r.df, r.confidence_interval(0.95)
+    //   r = scipy.stats.ttest_ind(B, Z, equal_var=True);  r.pvalue, r.df, r.confidence_interval(0.95)
+    #[test]
+    fn zero_variance_on_one_side() {
+        let z = [14.0; 5];
+        let c = compare(&z, &B, 0.95, TTest::Welch);
+        close(c.df.unwrap(), 6.0, TAIL);
+        close(c.p_value.unwrap(), 0.23278988708428283, TAIL);
+        close_interval(c.interval, -1.7965659915519514, 6.053708848694811, TAIL);
+
+        // The same with the samples swapped: the difference and interval flip sign.
+        let c = compare(&B, &z, 0.95, TTest::Welch);
+        close(c.df.unwrap(), 6.0, TAIL);
+        close(c.p_value.unwrap(), 0.23278988708428283, TAIL);
+        close_interval(c.interval, -6.053708848694811, 1.7965659915519514, TAIL);
+
+        let c = compare(&z, &B, 0.95, TTest::Pooled);
+        assert_eq!(c.df, Some(10.0));
+        close(c.p_value.unwrap(), 0.29471258237089215, TAIL);
+        close_interval(c.interval, -2.1604680058829144, 6.417610863025774, TAIL);
+    }
+
+    // Reference value: scipy 1.17.1, with A5 = [x + 5.0 for x in A]:
+    //   scipy.stats.ttest_ind(A5, A, equal_var=False).pvalue   (df = 18.0)
+    // Checked to 1e-6 relative, since an absolute 1e-6 would say nothing about p ~ 5e-7.
+    #[test]
+    fn small_p_value_is_accurate_in_the_tail() {
+        let shifted: Vec<f64> = A.iter().map(|x| x + 5.0).collect();
+        let c = compare(&A, &shifted, 0.95, TTest::Welch);
+        close(c.df.unwrap(), 18.0, TAIL);
+        let p = c.p_value.unwrap();
+        let expected = 5.494800043141873e-07;
+        assert!((p - expected).abs() <= TAIL * expected, "{p} != {expected}");
+    }
+
+    #[test]
+    fn zero_variance_on_both_sides() {
+        for test in [TTest::Welch, TTest::Pooled] {
+            let c = compare(&[2.0; 4], &[3.5; 3], 0.95, test);
+            assert_eq!(c.difference, Some(1.5));
+            assert_eq!(c.df, Some(5.0));
+            assert_eq!(
+                c.interval,
+                Some(Interval {
+                    low: 1.5,
+                    high: 1.5
+                })
+            );
+            assert_eq!(c.p_value, Some(0.0));
+            assert_eq!(c.significant(), Some(true));
+
+            let c = compare(&[0.1; 4], &[0.1; 3], 0.95, test);
+            assert_eq!(c.difference, Some(0.0));
+            assert_eq!(c.df, Some(5.0));
+            assert_eq!(
+                c.interval,
+                Some(Interval {
+                    low: 0.0,
+                    high: 0.0
+                })
+            );
+            assert_eq!(c.p_value, Some(1.0));
+            assert_eq!(c.significant(), Some(false));
+        }
+    }
+
+    #[test]
+    fn constant_sample_has_zero_sd_and_a_point_interval() {
+        // 0.1 summed ten times is not exactly 1.0; the mean must still be exactly 0.1.
+        let s = summarise(&[0.1; 10], 0.95);
+        assert_eq!(s.mean, Some(0.1));
+        assert_eq!(s.sd, Some(0.0));
+        assert_eq!(
+            s.interval,
+            Some(Interval {
+                low: 0.1,
+                high: 0.1
+            })
+        );
+    }
+
+    #[test]
+    fn identical_samples_give_p_one_and_zero_difference() {
+        for test in [TTest::Welch, TTest::Pooled] {
+            let c = compare(&A, &A, 0.95, test);
+            assert_eq!(c.difference, Some(0.0));
+            assert_eq!(c.p_value, Some(1.0));
+            assert_eq!(c.significant(), Some(false));
+            let i = c.interval.unwrap();
+            assert_eq!(i.low, -i.high);
+            assert!(i.contains(0.0));
+        }
+    }
+
+    #[test]
+    fn one_value_has_a_mean_but_no_interval() {
+        let s = summarise(&[4.2], 0.95);
+        assert_eq!(s.n, 1);
+        assert_eq!(s.mean, Some(4.2));
+        assert_eq!(s.sd, None);
+        assert_eq!(s.interval, None);
+        assert_eq!(sample_sd(&[4.2]), None);
+
+        for test in [TTest::Welch, TTest::Pooled] {
+            for c in [
+                compare(&[4.2], &A, 0.95, test),
+                compare(&A, &[4.2], 0.95, test),
+            ] {
+                assert!(c.baseline_mean.is_some() && c.treatment_mean.is_some());
+                assert!(c.difference.is_some());
+                assert_eq!((c.df, c.interval, c.p_value), (None, None, None));
+                assert_eq!(c.significant(), None);
+            }
+        }
+    }
+
+    #[test]
+    fn empty_samples_give_nothing() {
+        let s = summarise(&[], 0.95);
+        assert_eq!(
+            s,
+            Summary {
+                n: 0,
+                mean: None,
+                sd: None,
+                interval: None,
+                confidence: 0.95
+            }
+        );
+        assert_eq!(mean(&[]), None);
+        assert_eq!(sample_sd(&[]), None);
+
+        let c = compare(&[], &A, 0.95, TTest::Welch);
+        assert_eq!(c.baseline_mean, None);
+        assert!(c.treatment_mean.is_some());
+        assert_eq!(
+            (c.difference, c.df, c.interval, c.p_value),
+            (None, None, None, None)
+        );
+        let c = compare(&A, &[], 0.95, TTest::Pooled);
+        assert!(c.baseline_mean.is_some());
+        assert_eq!((c.treatment_mean, c.difference), (None, None));
+        let c = compare(&[], &[], 0.95, TTest::Welch);
+        assert_eq!(
+            (c.baseline_mean, c.treatment_mean, c.difference),
+            (None, None, None)
+        );
+    }
+
+    #[test]
+    fn significant_both_ways() {
+        let shifted: Vec<f64> = A.iter().map(|x| x + 5.0).collect();
+        let c = compare(&A, &shifted, 0.95, TTest::Welch);
+        assert!(c.p_value.unwrap() < 0.05);
+        assert_eq!(c.significant(), Some(true));
+        assert!(!c.interval.unwrap().contains(0.0));
+
+        // p = 0.186 (Welch) and 0.109 (pooled) for A vs B: not significant at 95% or 90%.
+        for test in [TTest::Welch, TTest::Pooled] {
+            assert_eq!(compare(&A, &B, 0.95, test).significant(), Some(false));
+            assert_eq!(compare(&A, &B, 0.90, test).significant(), Some(false));
+        }
+        // At 85% (alpha = 0.15) the two tests disagree: pooled p = 0.109 is significant,
+        // Welch p = 0.186 is not; at 80% (alpha = 0.2) both are.
+        assert_eq!(
+            compare(&A, &B, 0.85, TTest::Pooled).significant(),
+            Some(true)
+        );
+        assert_eq!(
+            compare(&A, &B, 0.85, TTest::Welch).significant(),
+            Some(false)
+        );
+        assert_eq!(
+            compare(&A, &B, 0.80, TTest::Welch).significant(),
+            Some(true)
+        );
+    }
+
+    #[test]
+    fn interval_contains_zero_exactly_when_not_significant() {
+        // A small deterministic generator so the samples are varied but reproducible.
+        let mut state: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seen = [0usize; 2];
+        for round in 0..200 {
+            let n1 = 2 + round % 9;
+            let n2 = 2 + (round * 7) % 11;
+            let shift = (round % 13) as f64 * 0.15;
+            let spread = 1.0 + (round % 5) as f64;
+            let base: Vec<f64> = (0..n1).map(|_| next()).collect();
+            let treat: Vec<f64> = (0..n2).map(|_| shift + spread * next()).collect();
+            for test in [TTest::Welch, TTest::Pooled] {
+                for confidence in [0.8, 0.9, 0.95, 0.99] {
+                    let c = compare(&base, &treat, confidence, test);
+                    let p = c.p_value.unwrap();
+                    let contains = c.interval.unwrap().contains(0.0);
+                    assert_eq!(contains, p >= 1.0 - confidence, "{c:?}");
+                    assert_eq!(c.significant(), Some(!contains));
+                    seen[usize::from(contains)] += 1;
+                }
+            }
+        }
+        // Both outcomes occur, so the check is not vacuous.
+        assert!(seen[0] > 100 && seen[1] > 100, "{seen:?}");
+    }
+
+    fn assert_all_finite_summary(s: &Summary) {
+        let values = [
+            s.mean,
+            s.sd,
+            s.interval.map(|i| i.low),
+            s.interval.map(|i| i.high),
+        ];
+        assert!(values.iter().flatten().all(|v| v.is_finite()), "{s:?}");
+    }
+
+    fn assert_all_finite_comparison(c: &Comparison) {
+        let values = [
+            c.baseline_mean,
+            c.treatment_mean,
+            c.difference,
+            c.df,
+            c.interval.map(|i| i.low),
+            c.interval.map(|i| i.high),
+            c.p_value,
+        ];
+        assert!(values.iter().flatten().all(|v| v.is_finite()), "{c:?}");
+        if let Some(p) = c.p_value {
+            assert!((0.0..=1.0).contains(&p), "{c:?}");
+        }
+    }
+
+    #[test]
+    fn no_nan_or_infinity_for_finite_inputs() {
+        let max = f64::MAX;
+        let tiny = f64::MIN_POSITIVE * f64::EPSILON; // the smallest subnormal
+        let samples: Vec<Vec<f64>> = vec![
+            vec![],
+            vec![1.0],
+            vec![max],
+            vec![max, max],
+            vec![max, -max],
+            vec![max, max, -max],
+            vec![max, max * 0.5],
+            vec![-max, -max * 0.99, -max * 0.98],
+            vec![tiny, 0.0],
+            vec![tiny, tiny, 0.0],
+            vec![1e-300, 2e-300, 3e-300],
+            vec![1e300, 2e300, 3e300],
+            vec![1.0, 1.0 + f64::EPSILON],
+            vec![0.0; 3],
+            A.to_vec(),
+            B.to_vec(),
+        ];
+        for confidence in [1e-12, 0.5, 0.95, 1.0 - 1e-12] {
+            for xs in &samples {
+                let s = summarise(xs, confidence);
+                assert_all_finite_summary(&s);
+                if xs.len() >= 2 && xs.iter().all(|x| x.abs() <= 1e300) {
+                    assert!(s.interval.is_some(), "{s:?}");
+                }
+                for ys in &samples {
+                    for test in [TTest::Welch, TTest::Pooled] {
+                        let c = compare(xs, ys, confidence, test);
+                        assert_all_finite_comparison(&c);
+                        if sample_sd(xs).is_some() && sample_sd(ys).is_some() {
+                            assert!(c.p_value.is_some() && c.df.is_some(), "{c:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn overflow_gives_none_not_infinity() {
+        let max = f64::MAX;
+        assert_eq!(mean(&[max, max]), None, "the sum overflows");
+        assert_eq!(mean(&[max]), Some(max));
+        // sd of [MAX, -MAX] is MAX·√2, which does not fit in an f64.
+        assert_eq!(sample_sd(&[max, -max]), None);
+        let c = compare(&[max, -max], &[1.0, 2.0], 0.9, TTest::Welch);
+        assert_eq!((c.interval, c.p_value, c.df), (None, None, None));
+    }
+
+    #[test]
+    #[should_panic(expected = "confidence must be in (0, 1)")]
+    fn summarise_rejects_confidence_of_one() {
+        summarise(&A, 1.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "confidence must be in (0, 1)")]
+    fn compare_rejects_confidence_of_zero() {
+        compare(&A, &B, 0.0, TTest::Welch);
+    }
+
+    #[test]
+    #[should_panic(expected = "confidence must be in (0, 1)")]
+    fn compare_rejects_nan_confidence() {
+        compare(&A, &B, f64::NAN, TTest::Pooled);
+    }
+
+    #[test]
+    fn interval_contains_its_ends() {
+        let i = Interval {
+            low: -1.0,
+            high: 2.0,
+        };
+        assert!(i.contains(-1.0) && i.contains(0.0) && i.contains(2.0));
+        assert!(!i.contains(-1.5) && !i.contains(2.5) && !i.contains(f64::NAN));
+    }
+
+    #[test]
+    fn ttest_default_display_and_serde() {
+        assert_eq!(TTest::default(), TTest::Welch);
+        assert_eq!(TTest::Welch.to_string(), "welch");
+        assert_eq!(TTest::Pooled.to_string(), "pooled");
+        assert_eq!(serde_json::to_string(&TTest::Pooled).unwrap(), "\"pooled\"");
+        let t: TTest = serde_json::from_str("\"welch\"").unwrap();
+        assert_eq!(t, TTest::Welch);
+        assert!(serde_json::from_str::<TTest>("\"Welch\"").is_err());
+    }
+
+    #[test]
+    fn results_serialise() {
+        let json = serde_json::to_value(summarise(&[1.0], 0.9)).unwrap();
+        assert_eq!(json["mean"], 1.0);
+        assert!(json["interval"].is_null());
+        let json = serde_json::to_value(compare(&A, &B, 0.95, TTest::Pooled)).unwrap();
+        assert_eq!(json["test"], "pooled");
+        assert_eq!(json["df"], 15.0);
+    }
+}
