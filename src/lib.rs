@@ -20,6 +20,7 @@
 
 pub mod bus;
 pub mod cli;
+pub mod experiment;
 pub mod goals;
 pub mod memory;
 pub mod mission;

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The factor k of §3.1: robot j ignores robot i when k·c[j][i] < E(c[j][·]). Any real
 /// number, or infinity, the thesis's plain map sharing ("the equivalent of using
@@ -37,6 +37,14 @@ impl fmt::Display for K {
 impl Serialize for K {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_str(self)
+    }
+}
+
+/// Read back from its text, as [`Serialize`] writes it.
+impl<'de> Deserialize<'de> for K {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<K, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
     }
 }
 

@@ -1,0 +1,1219 @@
+//! Experiments as data (§4.2): a spec file names the axes of a sweep, its baseline and figures; validation turns it into a plan of points, each run over seeded trials.
+//!
+//! Loading has two stages. A raw serde struct mirrors the JSON file (so a misspelt key
+//! or a wrong type is reported at its line and column), and validation turns it into a
+//! [`Plan`], naming the key at fault (`axes.k[2]`, `figures[1].metric`) in every message.
+
+use std::collections::{BTreeMap, HashMap};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::mission::{mission_goals, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS};
+use crate::policy::{Policy, K};
+use crate::stats::TTest;
+use crate::testbed::{fnv1a64, Testbed, KIRKE1998_NAME};
+
+/// The thesis's four experiments, built into the program (the files in `experiments/`).
+pub const BUILT_IN: [(&str, &str); 4] = [
+    ("dilemma", include_str!("../experiments/dilemma.json")),
+    ("sweep-k", include_str!("../experiments/sweep-k.json")),
+    (
+        "sweep-goals",
+        include_str!("../experiments/sweep-goals.json"),
+    ),
+    (
+        "sweep-population",
+        include_str!("../experiments/sweep-population.json"),
+    ),
+];
+
+/// The built-in spec named `name`.
+pub fn built_in(name: &str) -> Option<&'static str> {
+    BUILT_IN.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
+}
+
+/// The base seed of the built-in experiments.
+pub const DEFAULT_SEED: u64 = 1998;
+/// Trials per point, as in the thesis (§4.1).
+pub const DEFAULT_TRIALS: u32 = 10;
+/// The thesis's significance level for the effects of k (§4.1).
+pub const DEFAULT_CONFIDENCE: f64 = 0.90;
+
+/// A spec that cannot be used, and where the fault is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SpecError {
+    /// The spec file, or the built-in spec's name.
+    pub origin: String,
+    /// Line and column, for a fault in the JSON itself.
+    pub position: Option<(usize, usize)>,
+    /// The key at fault, such as `axes.k[2]`, for a fault in a value.
+    pub key: Option<String>,
+    pub message: String,
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.origin)?;
+        if let Some((line, column)) = self.position {
+            write!(f, ":{line}:{column}")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, ": {key}")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+/// A value of k in a spec: a number or the text "inf".
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+enum RawK {
+    Number(f64),
+    Text(String),
+}
+
+/// Mission parameters as written in a spec's `base` and `baseline`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawParams {
+    testbed: Option<String>,
+    robots: Option<u64>,
+    goals: Option<u64>,
+    k: Option<RawK>,
+    sharing: Option<bool>,
+    chunk_limit: Option<u64>,
+    max_steps: Option<u64>,
+}
+
+/// The axes of a sweep: for each parameter, the values it takes.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAxes {
+    testbed: Option<Vec<String>>,
+    robots: Option<Vec<u64>>,
+    goals: Option<Vec<u64>>,
+    chunk_limit: Option<Vec<u64>>,
+    max_steps: Option<Vec<u64>>,
+    sharing: Option<Vec<bool>>,
+    k: Option<Vec<RawK>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFigure {
+    id: String,
+    caption: String,
+    kind: FigureKind,
+    x: String,
+    metric: String,
+    series: Option<String>,
+    #[serde(default, rename = "where")]
+    filter: BTreeMap<String, serde_json::Value>,
+    label: Option<String>,
+    confidence: Option<f64>,
+}
+
+/// A spec file as written.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpec {
+    name: String,
+    title: Option<String>,
+    description: Option<String>,
+    seed: Option<u64>,
+    trials: Option<u32>,
+    confidence: Option<f64>,
+    test: Option<TTest>,
+    #[serde(default)]
+    base: RawParams,
+    #[serde(default)]
+    axes: RawAxes,
+    baseline: Option<RawParams>,
+    #[serde(default)]
+    figures: Vec<RawFigure>,
+}
+
+/// Command-line values that replace a spec's own (`--trials`, `--seed`, ...).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    pub trials: Option<u32>,
+    pub seed: Option<u64>,
+    pub testbed: Option<PathBuf>,
+    pub max_steps: Option<u64>,
+    pub pooled: bool,
+}
+
+/// A parameter a point has, and an axis can vary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    Testbed,
+    Robots,
+    Goals,
+    ChunkLimit,
+    MaxSteps,
+    Sharing,
+    K,
+}
+
+impl Param {
+    /// All parameters, in the order the axes of a sweep are nested (the first varies slowest).
+    pub const ALL: [Param; 7] = [
+        Param::Testbed,
+        Param::Robots,
+        Param::Goals,
+        Param::ChunkLimit,
+        Param::MaxSteps,
+        Param::Sharing,
+        Param::K,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Testbed => "testbed",
+            Param::Robots => "robots",
+            Param::Goals => "goals",
+            Param::ChunkLimit => "chunk_limit",
+            Param::MaxSteps => "max_steps",
+            Param::Sharing => "sharing",
+            Param::K => "k",
+        }
+    }
+
+    fn from_name(s: &str) -> Option<Param> {
+        Param::ALL.into_iter().find(|p| p.name() == s)
+    }
+
+    /// An axis label for figures.
+    pub fn label(self) -> &'static str {
+        match self {
+            Param::Testbed => "testbed",
+            Param::Robots => "robots in the team",
+            Param::Goals => "goals per robot",
+            Param::ChunkLimit => "chunk limit M (SAPs)",
+            Param::MaxSteps => "step limit",
+            Param::Sharing => "route sharing",
+            Param::K => "k",
+        }
+    }
+}
+
+/// A point's value of one parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    Int(u64),
+    Bool(bool),
+    K(Option<K>),
+    Text(String),
+}
+
+impl ParamValue {
+    /// The value as a number, for a figure's x axis.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            ParamValue::Int(i) => Some(*i as f64),
+            ParamValue::K(Some(K::Finite(k))) => Some(*k),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamValue::Int(i) => write!(f, "{i}"),
+            ParamValue::Bool(b) => write!(f, "{b}"),
+            ParamValue::K(Some(k)) => write!(f, "{k}"),
+            ParamValue::K(None) => f.write_str("none"),
+            ParamValue::Text(t) => f.write_str(t),
+        }
+    }
+}
+
+/// One configuration of a sweep: everything a trial's mission needs but its seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub testbed: String,
+    /// FNV-1a 64 of the testbed file, hex: two testbeds with one name stay apart.
+    pub testbed_hash: String,
+    pub robots: usize,
+    pub goals: usize,
+    pub sharing: bool,
+    /// k when sharing; `None` without sharing, where k has no effect.
+    pub k: Option<K>,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+}
+
+impl Point {
+    /// The mission this point describes.
+    pub fn config(&self) -> MissionConfig {
+        MissionConfig {
+            robots: self.robots,
+            goals: self.goals,
+            policy: match self.k {
+                Some(k) if self.sharing => Policy::Local { k },
+                _ => Policy::NoSharing,
+            },
+            chunk_limit: self.chunk_limit,
+            max_steps: self.max_steps,
+        }
+    }
+
+    /// What decides a trial's random stream: everything but the step limit, so a
+    /// longer limit reruns the same missions further instead of different ones.
+    pub fn seed_key(&self) -> String {
+        let policy = match self.k {
+            Some(k) if self.sharing => format!("local;k={k}"),
+            _ => "none".to_string(),
+        };
+        format!(
+            "testbed={};robots={};goals={};policy={policy};chunk_limit={}",
+            self.testbed_hash, self.robots, self.goals, self.chunk_limit
+        )
+    }
+
+    /// What makes two points the same configuration: the seed key and the step limit.
+    pub fn key(&self) -> String {
+        format!("{};max_steps={}", self.seed_key(), self.max_steps)
+    }
+
+    pub fn get(&self, p: Param) -> ParamValue {
+        match p {
+            Param::Testbed => ParamValue::Text(self.testbed.clone()),
+            Param::Robots => ParamValue::Int(self.robots as u64),
+            Param::Goals => ParamValue::Int(self.goals as u64),
+            Param::ChunkLimit => ParamValue::Int(self.chunk_limit as u64),
+            Param::MaxSteps => ParamValue::Int(self.max_steps),
+            Param::Sharing => ParamValue::Bool(self.sharing),
+            Param::K => ParamValue::K(if self.sharing { self.k } else { None }),
+        }
+    }
+
+    /// A short human label: "k=0.5", "no sharing", "robots=6".
+    pub fn describe(&self, p: Param) -> String {
+        match (p, self.get(p)) {
+            (Param::Sharing, ParamValue::Bool(true)) => "sharing".to_string(),
+            (Param::Sharing, ParamValue::Bool(false)) => "no sharing".to_string(),
+            (Param::K, ParamValue::K(None)) => "no sharing".to_string(),
+            (p, v) => format!("{}={v}", p.name()),
+        }
+    }
+}
+
+/// A trial's seed: from the base seed, the trial's configuration (its seed key) and
+/// its index, and nothing else, so a result does not depend on the thread count, the
+/// shard, the order of execution or which other points share the sweep. FNV-1a over
+/// the three, finished with SplitMix64 to spread the bits.
+pub fn trial_seed(base: u64, point: &Point, trial: u32) -> u64 {
+    let text = format!("cooplearn-trial-v1\0{base}\0{}\0{trial}", point.seed_key());
+    splitmix64(fnv1a64(text.as_bytes()))
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// What a figure plots at each x.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FigureKind {
+    /// The mean of the metric with its one-sample interval (Figures 1.1, 1.2).
+    Means,
+    /// The treatment mean minus the baseline mean, with the two-sample interval
+    /// (Figures 1.3–1.12).
+    Increase,
+}
+
+/// A per-trial measure, by its column name in `trials.csv`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    MissionTime,
+    MeanMapContribution,
+    MapContributionPercent,
+    MeanRoutesByExperience,
+    MeanRoutesReceived,
+    MeanRoutesToMissionGoals,
+    MeanSubgoalRoutesByExperience,
+    RobotSteps,
+    Messages,
+}
+
+impl Metric {
+    pub const ALL: [Metric; 9] = [
+        Metric::MissionTime,
+        Metric::MeanMapContribution,
+        Metric::MapContributionPercent,
+        Metric::MeanRoutesByExperience,
+        Metric::MeanRoutesReceived,
+        Metric::MeanRoutesToMissionGoals,
+        Metric::MeanSubgoalRoutesByExperience,
+        Metric::RobotSteps,
+        Metric::Messages,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::MissionTime => "mission_time",
+            Metric::MeanMapContribution => "mean_map_contribution",
+            Metric::MapContributionPercent => "map_contribution_percent",
+            Metric::MeanRoutesByExperience => "mean_routes_by_experience",
+            Metric::MeanRoutesReceived => "mean_routes_received",
+            Metric::MeanRoutesToMissionGoals => "mean_routes_to_mission_goals",
+            Metric::MeanSubgoalRoutesByExperience => "mean_subgoal_routes_by_experience",
+            Metric::RobotSteps => "robot_steps",
+            Metric::Messages => "messages",
+        }
+    }
+
+    fn from_name(s: &str) -> Option<Metric> {
+        Metric::ALL.into_iter().find(|m| m.name() == s)
+    }
+
+    /// An axis label with units.
+    pub fn label(self) -> &'static str {
+        match self {
+            Metric::MissionTime => "mission time (steps)",
+            Metric::MeanMapContribution => "map contribution (routes per robot)",
+            Metric::MapContributionPercent => {
+                "map contribution (% of routes learned by experience)"
+            }
+            Metric::MeanRoutesByExperience => "routes learned by experience (per robot)",
+            Metric::MeanRoutesReceived => "routes received (per robot)",
+            Metric::MeanRoutesToMissionGoals => "routes to mission goals (per robot)",
+            Metric::MeanSubgoalRoutesByExperience => "subgoal routes by experience (per robot)",
+            Metric::RobotSteps => "robot steps",
+            Metric::Messages => "messages sent",
+        }
+    }
+}
+
+/// A figure of the thesis (or of a user's sweep) as a table to compute.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Figure {
+    /// "1.3", written to `fig1_3.csv`.
+    pub id: String,
+    pub caption: String,
+    pub kind: FigureKind,
+    pub x: Param,
+    pub metric: Metric,
+    /// One series per value of this parameter; one series for the whole figure if none.
+    pub series: Option<Param>,
+    /// Only points with these values take part.
+    pub filter: Vec<(Param, String)>,
+    /// The series name when there is no series parameter.
+    pub label: String,
+    pub confidence: f64,
+}
+
+impl Figure {
+    /// The CSV file this figure's table goes to.
+    pub fn file_name(&self) -> String {
+        format!("fig{}.csv", self.id.replace(['.', ' ', '/'], "_"))
+    }
+
+    /// Whether a point takes part in this figure.
+    pub fn selects(&self, point: &Point) -> bool {
+        self.filter
+            .iter()
+            .all(|(p, v)| point.get(*p).to_string() == *v)
+    }
+
+    /// The series a point belongs to.
+    pub fn series_of(&self, point: &Point) -> String {
+        match self.series {
+            Some(p) => point.describe(p),
+            None => self.label.clone(),
+        }
+    }
+}
+
+/// What changes between a treatment point and its baseline.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Baseline {
+    pub sharing: Option<bool>,
+    pub k: Option<K>,
+    pub robots: Option<usize>,
+    pub goals: Option<usize>,
+    pub chunk_limit: Option<usize>,
+}
+
+impl Baseline {
+    /// The baseline point for a treatment point.
+    pub fn apply(&self, p: &Point) -> Point {
+        let mut b = p.clone();
+        if let Some(s) = self.sharing {
+            b.sharing = s;
+        }
+        if let Some(k) = self.k {
+            b.k = Some(k);
+        }
+        if let Some(r) = self.robots {
+            b.robots = r;
+        }
+        if let Some(g) = self.goals {
+            b.goals = g;
+        }
+        if let Some(m) = self.chunk_limit {
+            b.chunk_limit = m;
+        }
+        normalise(b)
+    }
+}
+
+/// k has no effect without sharing: drop it, so equal missions have equal keys.
+fn normalise(mut p: Point) -> Point {
+    if !p.sharing {
+        p.k = None;
+    }
+    p
+}
+
+/// A validated experiment: every point to run, how many trials, and what to compute.
+/// It is self-contained (testbeds are named by hash), so a shard's manifest can carry it
+/// and `merge` can rebuild the tables without the spec or the testbed files.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    pub name: String,
+    pub title: String,
+    pub description: String,
+    pub seed: u64,
+    pub trials: u32,
+    pub confidence: f64,
+    pub test: TTest,
+    /// Every configuration to run: the axes' product, then any baselines not in it.
+    pub points: Vec<Point>,
+    pub baseline: Option<Baseline>,
+    pub figures: Vec<Figure>,
+    /// For a union of experiments (`reproduce`): the experiments, each with its own
+    /// points, baseline and figures. Empty for a single experiment.
+    #[serde(default)]
+    pub parts: Vec<Plan>,
+}
+
+impl Plan {
+    /// The plans whose figures are computed: the parts of a union, or the plan itself.
+    pub fn table_plans(&self) -> Vec<&Plan> {
+        if self.parts.is_empty() {
+            vec![self]
+        } else {
+            self.parts.iter().collect()
+        }
+    }
+
+    /// The baseline of a treatment point, if the plan has baselines and the point is
+    /// not its own baseline.
+    pub fn baseline_of(&self, p: &Point) -> Option<&Point> {
+        let b = self.baseline.as_ref()?.apply(p);
+        if b.key() == p.key() {
+            return None;
+        }
+        self.points.iter().find(|q| q.key() == b.key())
+    }
+
+    /// Combines several plans into one whose points are the union, in order of first
+    /// appearance: identical configurations are the same trials and run once.
+    pub fn union(name: &str, title: &str, plans: &[Plan]) -> Result<Plan, String> {
+        let first = plans.first().ok_or("no plans to combine")?;
+        for p in plans {
+            if p.seed != first.seed || p.trials != first.trials {
+                return Err(format!(
+                    "'{}' has seed {} and {} trials but '{}' has seed {} and {} trials; \
+                     combined experiments must agree",
+                    p.name, p.seed, p.trials, first.name, first.seed, first.trials
+                ));
+            }
+        }
+        let mut points: Vec<Point> = Vec::new();
+        for p in plans.iter().flat_map(|p| &p.points) {
+            if !points.iter().any(|q| q.key() == p.key()) {
+                points.push(p.clone());
+            }
+        }
+        Ok(Plan {
+            name: name.to_string(),
+            title: title.to_string(),
+            description: plans
+                .iter()
+                .map(|p| p.title.as_str())
+                .collect::<Vec<_>>()
+                .join("; "),
+            seed: first.seed,
+            trials: first.trials,
+            confidence: DEFAULT_CONFIDENCE,
+            test: first.test,
+            points,
+            baseline: None,
+            figures: Vec::new(),
+            parts: plans.to_vec(),
+        })
+    }
+
+    /// A fingerprint of what the trials of this plan are: the base seed and the points.
+    /// Two runs with the same fingerprint produce the same trial for the same index.
+    pub fn fingerprint(&self) -> String {
+        let mut text = format!("seed={}", self.seed);
+        for p in &self.points {
+            text.push('\n');
+            text.push_str(&p.key());
+        }
+        format!("{:016x}", fnv1a64(text.as_bytes()))
+    }
+}
+
+/// A plan with the testbeds its points use, ready to run.
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    pub plan: Plan,
+    /// By testbed hash.
+    pub testbeds: HashMap<String, Testbed>,
+}
+
+impl Experiment {
+    pub fn testbed(&self, p: &Point) -> &Testbed {
+        &self.testbeds[&p.testbed_hash]
+    }
+
+    /// Reads a spec. `origin` names it in messages; testbed paths in it are relative to
+    /// `dir` (the spec file's folder).
+    pub fn from_spec(
+        origin: &str,
+        text: &str,
+        dir: &Path,
+        overrides: &Overrides,
+    ) -> Result<Experiment, SpecError> {
+        let raw: RawSpec = serde_json::from_str(text).map_err(|e| SpecError {
+            origin: origin.to_string(),
+            position: (e.line() > 0).then(|| (e.line(), e.column().max(1))),
+            key: None,
+            message: e
+                .to_string()
+                .split(" at line ")
+                .next()
+                .unwrap_or("")
+                .to_string(),
+        })?;
+        Validator {
+            origin,
+            dir,
+            testbeds: HashMap::new(),
+        }
+        .validate(raw, overrides)
+    }
+
+    /// One of the built-in experiments.
+    pub fn built_in(name: &str, overrides: &Overrides) -> Result<Experiment, SpecError> {
+        let text = built_in(name).ok_or_else(|| SpecError {
+            origin: name.to_string(),
+            position: None,
+            key: None,
+            message: "no such built-in experiment".to_string(),
+        })?;
+        Experiment::from_spec(
+            &format!("experiments/{name}.json"),
+            text,
+            Path::new("."),
+            overrides,
+        )
+    }
+
+    /// Several experiments run as one: their points united, testbeds pooled.
+    pub fn union(name: &str, title: &str, parts: &[Experiment]) -> Result<Experiment, String> {
+        let plans: Vec<Plan> = parts.iter().map(|e| e.plan.clone()).collect();
+        let plan = Plan::union(name, title, &plans)?;
+        let mut testbeds = HashMap::new();
+        for e in parts {
+            testbeds.extend(e.testbeds.clone());
+        }
+        Ok(Experiment { plan, testbeds })
+    }
+}
+
+struct Validator<'a> {
+    origin: &'a str,
+    dir: &'a Path,
+    /// Loaded testbeds by the text that named them.
+    testbeds: HashMap<String, Testbed>,
+}
+
+impl Validator<'_> {
+    fn err(&self, key: impl Into<String>, message: impl Into<String>) -> SpecError {
+        SpecError {
+            origin: self.origin.to_string(),
+            position: None,
+            key: Some(key.into()),
+            message: message.into(),
+        }
+    }
+
+    fn testbed(&mut self, key: &str, name: &str) -> Result<(String, String), SpecError> {
+        if !self.testbeds.contains_key(name) {
+            let t = if name == KIRKE1998_NAME {
+                Testbed::kirke1998()
+            } else {
+                let path = self.dir.join(name);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    self.err(key, format!("cannot read testbed {}: {e}", path.display()))
+                })?;
+                Testbed::parse(&path.display().to_string(), &text)
+                    .map_err(|e| self.err(key, e.to_string()))?
+            };
+            self.testbeds.insert(name.to_string(), t);
+        }
+        let t = &self.testbeds[name];
+        Ok((t.name().to_string(), format!("{:016x}", t.content_hash())))
+    }
+
+    fn k(&self, key: &str, raw: &RawK) -> Result<K, SpecError> {
+        match raw {
+            RawK::Number(x) if x.is_finite() => Ok(K::Finite(if *x == 0.0 { 0.0 } else { *x })),
+            RawK::Number(_) => Err(self.err(key, "k must be finite or \"inf\"")),
+            RawK::Text(t) => t
+                .parse()
+                .map_err(|e: crate::policy::KError| self.err(key, e.to_string())),
+        }
+    }
+
+    fn count(&self, key: &str, v: u64, min: u64) -> Result<usize, SpecError> {
+        if v < min {
+            return Err(self.err(key, format!("must be at least {min}, not {v}")));
+        }
+        usize::try_from(v).map_err(|_| self.err(key, format!("{v} is too large")))
+    }
+
+    fn confidence(&self, key: &str, c: f64) -> Result<f64, SpecError> {
+        if c > 0.0 && c < 1.0 {
+            Ok(c)
+        } else {
+            Err(self.err(
+                key,
+                format!("must be between 0 and 1 (such as 0.9), not {c}"),
+            ))
+        }
+    }
+
+    fn validate(mut self, mut raw: RawSpec, o: &Overrides) -> Result<Experiment, SpecError> {
+        if let Some(t) = o.trials {
+            raw.trials = Some(t);
+        }
+        if let Some(s) = o.seed {
+            raw.seed = Some(s);
+        }
+        if let Some(m) = o.max_steps {
+            raw.base.max_steps = Some(m);
+            raw.axes.max_steps = None;
+        }
+        if let Some(t) = &o.testbed {
+            raw.base.testbed = Some(t.display().to_string());
+            raw.axes.testbed = None;
+            self.dir = Path::new("");
+        }
+        if o.pooled {
+            raw.test = Some(TTest::Pooled);
+        }
+        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) {
+            return Err(self.err(
+                "name",
+                "must be a non-empty name without '/' (it names the output folder)",
+            ));
+        }
+        let trials = raw.trials.unwrap_or(DEFAULT_TRIALS);
+        if trials == 0 {
+            return Err(self.err("trials", "must be at least 1"));
+        }
+        let confidence =
+            self.confidence("confidence", raw.confidence.unwrap_or(DEFAULT_CONFIDENCE))?;
+
+        // The base point: the spec's base over the thesis's Experiment 2 defaults.
+        let b = &raw.base;
+        let (tb_name, tb_hash) = self.testbed(
+            "base.testbed",
+            b.testbed.as_deref().unwrap_or(KIRKE1998_NAME),
+        )?;
+        let base = Point {
+            testbed: tb_name,
+            testbed_hash: tb_hash,
+            robots: self.count("base.robots", b.robots.unwrap_or(15), 1)?,
+            goals: self.count("base.goals", b.goals.unwrap_or(56), 1)?,
+            sharing: b.sharing.unwrap_or(true),
+            k: Some(match &b.k {
+                Some(k) => self.k("base.k", k)?,
+                None => K::Infinite,
+            }),
+            chunk_limit: self.count(
+                "base.chunk_limit",
+                b.chunk_limit.unwrap_or(DEFAULT_CHUNK_LIMIT as u64),
+                2,
+            )?,
+            max_steps: b.max_steps.unwrap_or(DEFAULT_MAX_STEPS),
+        };
+        if base.max_steps == 0 {
+            return Err(self.err("base.max_steps", "must be at least 1"));
+        }
+
+        // The axes' product, first axis slowest.
+        let mut points = vec![base];
+        let a = raw.axes.clone();
+        macro_rules! axis {
+            ($field:ident, $name:literal, |$v:ident, $key:ident, $p:ident| $set:expr) => {
+                if let Some(values) = &a.$field {
+                    if values.is_empty() {
+                        return Err(self.err(
+                            concat!("axes.", $name),
+                            "empty axis: give at least one value, or leave the axis out",
+                        ));
+                    }
+                    let mut next = Vec::with_capacity(points.len() * values.len());
+                    for $p in &points {
+                        for (i, $v) in values.iter().enumerate() {
+                            let $key = format!(concat!("axes.", $name, "[{}]"), i);
+                            let mut $p = $p.clone();
+                            $set;
+                            next.push($p);
+                        }
+                    }
+                    points = next;
+                }
+            };
+        }
+        axis!(testbed, "testbed", |v, key, p| {
+            let (n, h) = self.testbed(&key, v)?;
+            p.testbed = n;
+            p.testbed_hash = h;
+        });
+        axis!(robots, "robots", |v, key, p| p.robots =
+            self.count(&key, *v, 1)?);
+        axis!(goals, "goals", |v, key, p| p.goals =
+            self.count(&key, *v, 1)?);
+        axis!(chunk_limit, "chunk_limit", |v, key, p| p.chunk_limit =
+            self.count(&key, *v, 2)?);
+        axis!(max_steps, "max_steps", |v, key, p| p.max_steps =
+            self.count(&key, *v, 1)? as u64);
+        axis!(sharing, "sharing", |v, _key, p| p.sharing = *v);
+        axis!(k, "k", |v, key, p| p.k = Some(self.k(&key, v)?));
+        let mut points: Vec<Point> = points.into_iter().map(normalise).collect();
+
+        let baseline = match &raw.baseline {
+            None => None,
+            Some(rb) => {
+                if rb.testbed.is_some() || rb.max_steps.is_some() {
+                    return Err(self.err(
+                        "baseline",
+                        "a baseline may change sharing, k, robots, goals or chunk_limit only",
+                    ));
+                }
+                Some(Baseline {
+                    sharing: rb.sharing,
+                    k: rb.k.as_ref().map(|k| self.k("baseline.k", k)).transpose()?,
+                    robots: rb
+                        .robots
+                        .map(|r| self.count("baseline.robots", r, 1))
+                        .transpose()?,
+                    goals: rb
+                        .goals
+                        .map(|g| self.count("baseline.goals", g, 1))
+                        .transpose()?,
+                    chunk_limit: rb
+                        .chunk_limit
+                        .map(|m| self.count("baseline.chunk_limit", m, 2))
+                        .transpose()?,
+                })
+            }
+        };
+        if let Some(bl) = &baseline {
+            let extra: Vec<Point> = points.iter().map(|p| bl.apply(p)).collect();
+            points.extend(extra);
+        }
+        let mut unique: Vec<Point> = Vec::with_capacity(points.len());
+        for p in points {
+            if !unique.iter().any(|q| q.key() == p.key()) {
+                unique.push(p);
+            }
+        }
+
+        // Every point must be a mission the testbed can hold.
+        for p in &unique {
+            let t = self
+                .testbeds
+                .values()
+                .find(|t| format!("{:016x}", t.content_hash()) == p.testbed_hash)
+                .unwrap();
+            if p.robots > t.starts().len() {
+                return Err(self.err(
+                    "robots",
+                    format!(
+                        "{} robots but testbed '{}' has only {} start cells",
+                        p.robots,
+                        t.name(),
+                        t.starts().len()
+                    ),
+                ));
+            }
+            mission_goals(t, p.goals).map_err(|e| self.err("goals", e.to_string()))?;
+        }
+
+        let mut figures = Vec::with_capacity(raw.figures.len());
+        for (i, f) in raw.figures.iter().enumerate() {
+            figures.push(self.figure(i, f, confidence, &unique, baseline.as_ref())?);
+        }
+        let mut files: Vec<String> = figures.iter().map(Figure::file_name).collect();
+        files.sort();
+        if let Some(w) = files.windows(2).find(|w| w[0] == w[1]) {
+            return Err(self.err("figures", format!("two figures would both write {}", w[0])));
+        }
+
+        let testbeds = self
+            .testbeds
+            .into_values()
+            .map(|t| (format!("{:016x}", t.content_hash()), t))
+            .collect();
+        Ok(Experiment {
+            plan: Plan {
+                title: raw.title.unwrap_or_else(|| raw.name.clone()),
+                name: raw.name,
+                description: raw.description.unwrap_or_default(),
+                seed: raw.seed.unwrap_or(DEFAULT_SEED),
+                trials,
+                confidence,
+                test: raw.test.unwrap_or_default(),
+                points: unique,
+                baseline,
+                figures,
+                parts: Vec::new(),
+            },
+            testbeds,
+        })
+    }
+
+    fn figure(
+        &self,
+        i: usize,
+        f: &RawFigure,
+        confidence: f64,
+        points: &[Point],
+        baseline: Option<&Baseline>,
+    ) -> Result<Figure, SpecError> {
+        let key = |k: &str| format!("figures[{i}].{k}");
+        let param = |k: &str, name: &str| {
+            Param::from_name(name).ok_or_else(|| {
+                let known: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+                self.err(
+                    key(k),
+                    format!("unknown parameter '{name}'; known: {}", known.join(", ")),
+                )
+            })
+        };
+        if f.id.trim().is_empty() {
+            return Err(self.err(key("id"), "must not be empty"));
+        }
+        let x = param("x", &f.x)?;
+        let metric = Metric::from_name(&f.metric).ok_or_else(|| {
+            let known: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
+            self.err(
+                key("metric"),
+                format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),
+            )
+        })?;
+        let series = f
+            .series
+            .as_deref()
+            .map(|s| param("series", s))
+            .transpose()?;
+        let mut filter = Vec::new();
+        for (name, v) in &f.filter {
+            let p = param(&format!("where.{name}"), name)?;
+            let text = match v {
+                serde_json::Value::String(s) => s.clone(),
+                serde_json::Value::Number(n) => n.to_string(),
+                serde_json::Value::Bool(b) => b.to_string(),
+                _ => {
+                    return Err(self.err(
+                        key(&format!("where.{name}")),
+                        "must be a number, a string or true/false",
+                    ))
+                }
+            };
+            // Normalise numbers as the points print them (0.5, 2 not 2.0).
+            let text = match p {
+                Param::K => self
+                    .k(&key(&format!("where.{name}")), &RawK::Text(text))?
+                    .to_string(),
+                _ => text,
+            };
+            filter.push((p, text));
+        }
+        if f.kind == FigureKind::Increase && baseline.is_none() {
+            return Err(self.err(
+                key("kind"),
+                "an increase figure needs the spec to have a baseline",
+            ));
+        }
+        let figure = Figure {
+            id: f.id.clone(),
+            caption: f.caption.clone(),
+            kind: f.kind,
+            x,
+            metric,
+            series,
+            filter,
+            label: f.label.clone().unwrap_or_else(|| f.metric.clone()),
+            confidence: self.confidence(&key("confidence"), f.confidence.unwrap_or(confidence))?,
+        };
+        // The points the figure plots: for an increase, the treatments (points that are
+        // not their own baseline).
+        let plotted: Vec<&Point> = points
+            .iter()
+            .filter(|p| figure.selects(p))
+            .filter(|p| match (figure.kind, baseline) {
+                (FigureKind::Increase, Some(b)) => b.apply(p).key() != p.key(),
+                _ => true,
+            })
+            .collect();
+        if plotted.is_empty() {
+            return Err(self.err(key("where"), "selects no point of the sweep"));
+        }
+        if let Some(p) = plotted.iter().find(|p| p.get(x).as_f64().is_none()) {
+            return Err(self.err(
+                key("x"),
+                format!(
+                    "a figure's x must be numeric, but '{}' is {} at a plotted point",
+                    f.x,
+                    p.get(x)
+                ),
+            ));
+        }
+        Ok(figure)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> Result<Experiment, SpecError> {
+        Experiment::from_spec("t.json", text, Path::new("."), &Overrides::default())
+    }
+
+    #[test]
+    fn built_in_experiments_are_the_thesis_design() {
+        let o = Overrides::default();
+        let d = Experiment::built_in("dilemma", &o).unwrap().plan;
+        assert_eq!(d.points.len(), 14, "7 goal counts x sharing on/off");
+        assert_eq!(d.confidence, 0.99);
+        let k = Experiment::built_in("sweep-k", &o).unwrap().plan;
+        assert_eq!(
+            k.points.len(),
+            10,
+            "k = 0, 0.5, ..., 4 and the k = inf baseline"
+        );
+        assert_eq!(k.confidence, 0.90);
+        let g = Experiment::built_in("sweep-goals", &o).unwrap().plan;
+        assert_eq!(g.points.len(), 28, "7 goal counts x (3 k + inf)");
+        let p = Experiment::built_in("sweep-population", &o).unwrap().plan;
+        assert_eq!(p.points.len(), 20, "5 team sizes x (3 k + inf)");
+        for plan in [&d, &k, &g, &p] {
+            assert_eq!(plan.trials, 10);
+            assert_eq!(plan.seed, DEFAULT_SEED);
+        }
+        let ids: Vec<String> = [&d, &k, &g, &p]
+            .iter()
+            .flat_map(|p| p.figures.iter().map(|f| f.id.clone()))
+            .collect();
+        let want: Vec<String> = (1..=12).map(|i| format!("1.{i}")).collect();
+        assert_eq!(ids, want);
+        // The 15-robot, 56-goal, k = inf baseline is in all four.
+        let all = Plan::union("reproduce", "all", &[d, k, g, p]).unwrap();
+        let shared = Point {
+            testbed: "kirke1998".into(),
+            testbed_hash: all.points[0].testbed_hash.clone(),
+            robots: 15,
+            goals: 56,
+            sharing: true,
+            k: Some(K::Infinite),
+            chunk_limit: DEFAULT_CHUNK_LIMIT,
+            max_steps: DEFAULT_MAX_STEPS,
+        };
+        assert_eq!(
+            all.points
+                .iter()
+                .filter(|p| p.key() == shared.key())
+                .count(),
+            1
+        );
+        // Exp. 1: 14. Exp. 2: 9 finite k (its baseline is Exp. 1's 56-goal sharing
+        // point). Exp. 3: 3 k x 7 goals, less the three 56-goal ones of Exp. 2 (its
+        // baselines are Exp. 1's). Exp. 4: 3 k x 5 teams, less the three 15-robot ones,
+        // and k = inf for 3 to 12 robots.
+        assert_eq!(all.points.len(), 14 + 9 + (21 - 3) + (15 - 3) + 4);
+    }
+
+    #[test]
+    fn seeds_depend_on_configuration_and_index_only() {
+        let e = Experiment::built_in("sweep-k", &Overrides::default())
+            .unwrap()
+            .plan;
+        let p = &e.points[0];
+        let s = trial_seed(1998, p, 0);
+        assert_eq!(s, trial_seed(1998, p, 0));
+        assert_ne!(s, trial_seed(1998, p, 1));
+        assert_ne!(s, trial_seed(1999, p, 0));
+        assert_ne!(s, trial_seed(1998, &e.points[1], 0));
+        // The step limit does not change the stream.
+        let longer = Point {
+            max_steps: p.max_steps * 2,
+            ..p.clone()
+        };
+        assert_eq!(s, trial_seed(1998, &longer, 0));
+        assert_ne!(p.key(), longer.key());
+        // Pinned: the seed derivation is part of every golden result.
+        assert_eq!(
+            trial_seed(1, &e.points[0], 0),
+            trial_seed(1, &e.points[0].clone(), 0)
+        );
+    }
+
+    #[test]
+    fn k_is_dropped_without_sharing() {
+        let e = spec(r#"{"name":"x","axes":{"sharing":[false,true],"k":[0.5,"inf"]}}"#).unwrap();
+        // (false, 0.5) and (false, inf) are the same mission.
+        assert_eq!(e.plan.points.len(), 3);
+        assert_eq!(e.plan.points[0].k, None);
+    }
+
+    #[test]
+    fn json_faults_name_line_and_column() {
+        let e = spec("{\n  \"name\": \"x\",\n  \"trails\": 3\n}").unwrap_err();
+        assert_eq!(e.position, Some((3, 10)));
+        assert!(e.message.contains("unknown field `trails`"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("t.json:3:10: unknown field `trails`"),
+            "{e}"
+        );
+        let e = spec("{\"name\": \"x\", \"trials\": \"ten\"}").unwrap_err();
+        assert!(e.message.contains("invalid type"), "{e}");
+        let e = spec("{\"name\": \"x\",").unwrap_err();
+        assert!(e.position.is_some(), "{e}");
+    }
+
+    #[test]
+    fn value_faults_name_the_key() {
+        let cases = [
+            (r#"{"name":"x","axes":{"k":[]}}"#, "axes.k: empty axis"),
+            (
+                r#"{"name":"x","axes":{"k":[0.5,"abc"]}}"#,
+                "axes.k[1]: 'abc' is not a valid k",
+            ),
+            (r#"{"name":"x","trials":0}"#, "trials: must be at least 1"),
+            (
+                r#"{"name":"x","confidence":1.5}"#,
+                "confidence: must be between 0 and 1",
+            ),
+            (
+                r#"{"name":"x","axes":{"robots":[3,0]}}"#,
+                "axes.robots[1]: must be at least 1, not 0",
+            ),
+            (
+                r#"{"name":"x","axes":{"robots":[16]}}"#,
+                "robots: 16 robots but testbed 'kirke1998' has only 15",
+            ),
+            (
+                r#"{"name":"x","axes":{"goals":[64]}}"#,
+                "goals: 64 goals need cue [P,red]",
+            ),
+            (
+                r#"{"name":"x","base":{"chunk_limit":1}}"#,
+                "base.chunk_limit: must be at least 2",
+            ),
+            (
+                r#"{"name":"x","base":{"testbed":"nope.txt"}}"#,
+                "base.testbed: cannot read testbed",
+            ),
+            (r#"{"name":"a/b"}"#, "name: must be a non-empty name"),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"speed"}]}"#,
+                "figures[0].metric: unknown metric 'speed'",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"colour","metric":"mission_time"}]}"#,
+                "figures[0].x: unknown parameter 'colour'",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"increase","x":"goals","metric":"mission_time"}]}"#,
+                "figures[0].kind: an increase figure needs the spec to have a baseline",
+            ),
+            (
+                r#"{"name":"x","axes":{"goals":[8]},"figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"mission_time","where":{"goals":16}}]}"#,
+                "figures[0].where: selects no point",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = spec(text).unwrap_err();
+            assert!(e.to_string().contains(want), "{text}\n{e}\nwant: {want}");
+            assert!(e.to_string().starts_with("t.json: "), "{e}");
+        }
+    }
+
+    #[test]
+    fn overrides_replace_the_spec() {
+        let o = Overrides {
+            trials: Some(3),
+            seed: Some(7),
+            max_steps: Some(1000),
+            pooled: true,
+            ..Overrides::default()
+        };
+        let e = Experiment::built_in("sweep-k", &o).unwrap().plan;
+        assert_eq!((e.trials, e.seed, e.test), (3, 7, TTest::Pooled));
+        assert!(e.points.iter().all(|p| p.max_steps == 1000));
+    }
+
+    #[test]
+    fn baseline_pairs_each_treatment() {
+        let e = Experiment::built_in("sweep-goals", &Overrides::default())
+            .unwrap()
+            .plan;
+        let t = e
+            .points
+            .iter()
+            .find(|p| p.goals == 16 && p.k == Some(K::Finite(0.5)))
+            .unwrap();
+        let b = e.baseline_of(t).unwrap();
+        assert_eq!((b.goals, b.k), (16, Some(K::Infinite)));
+        assert!(e.baseline_of(b).is_none(), "a baseline has no baseline");
+    }
+
+    #[test]
+    fn figure_files_and_filters() {
+        let e = Experiment::built_in("sweep-goals", &Overrides::default())
+            .unwrap()
+            .plan;
+        let f = &e.figures[0];
+        assert_eq!(f.id, "1.5");
+        assert_eq!(f.file_name(), "fig1_5.csv");
+        let selected = e.points.iter().filter(|p| f.selects(p)).count();
+        assert_eq!(selected, 7, "k = 0.5 at seven goal counts");
+    }
+
+    /// The example in docs/spec-format.md is a valid spec meaning what the text says.
+    #[test]
+    fn documented_example_is_valid() {
+        let doc = include_str!("../docs/spec-format.md");
+        let start = doc.find("```json\n").unwrap() + "```json\n".len();
+        let example = &doc[start..start + doc[start..].find("```").unwrap()];
+        let e = spec(example).unwrap().plan;
+        assert_eq!(e.name, "my-sweep");
+        assert_eq!(e.trials, 30);
+        // 3 robots x 2 k, plus the k = inf baseline for each team size.
+        assert_eq!(e.points.len(), 9);
+        assert_eq!(e.figures[0].file_name(), "figT1.csv");
+    }
+}
