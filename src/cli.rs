@@ -7,10 +7,13 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use crate::experiment::{Experiment, Overrides, SpecError};
 use crate::mission::{
     ConfigError, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::policy::{Policy, K};
+use crate::report;
+use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::testbed::{Testbed, TestbedError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
@@ -25,6 +28,39 @@ pub struct Cli {
 pub enum Command {
     /// Run one mission and print what happened.
     Run(RunArgs),
+    /// Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2).
+    Dilemma(SweepArgs),
+    /// Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4).
+    SweepK(SweepArgs),
+    /// Experiment 3 (§4.2.3): 8 to 56 goals for k = 0.5, 2, 3.5 against k = inf (Figures 1.5-1.10).
+    SweepGoals(SweepArgs),
+    /// Experiment 4 (§4.2.4): 3 to 15 robots for k = 0.5, 2, 3.5 against k = inf (Figures 1.11, 1.12).
+    SweepPopulation(SweepArgs),
+    /// All four experiments into one folder; shared configurations run once.
+    Reproduce(SweepArgs),
+    /// Any sweep written as a spec file (see experiments/ for the four of the thesis).
+    Sweep {
+        /// The spec file (JSON).
+        #[arg(long, value_name = "FILE")]
+        spec: PathBuf,
+        #[command(flatten)]
+        args: SweepArgs,
+    },
+    /// Combine the folders of every shard of one sweep into the result a single run gives.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged result.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Replace results already in the output folder.
+        #[arg(long)]
+        force: bool,
+        /// Let censored trials into the means, with the step limit as their mission time.
+        #[arg(long)]
+        include_censored: bool,
+    },
     /// Check or draw a testbed file.
     #[command(subcommand)]
     Testbed(TestbedCommand),
@@ -95,11 +131,81 @@ pub struct RunArgs {
     pub json: bool,
 }
 
+/// The options every sweep command shares.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Trials per point (default: the spec's, 10 for the thesis's experiments).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub trials: Option<u32>,
+    /// Base seed; each trial's seed derives from it, its configuration and its index.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// Output folder (default: results/<experiment>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Continue the trials already in the output folder.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace results already in the output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Run only part I of N of the trials (merge the parts with `cooplearn merge`).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// No progress bar and no summary table.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Student's pooled-variance t-test instead of Welch's.
+    #[arg(long)]
+    pub pooled: bool,
+    /// Run on this testbed instead of the spec's.
+    #[arg(long, value_name = "FILE")]
+    pub testbed: Option<PathBuf>,
+    /// Step limit per mission (default: the spec's, 2,000,000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+    /// Let censored trials into the means, with the step limit as their mission time.
+    #[arg(long)]
+    pub include_censored: bool,
+}
+
+impl SweepArgs {
+    fn overrides(&self) -> Overrides {
+        Overrides {
+            trials: self.trials,
+            seed: self.seed,
+            testbed: self.testbed.clone(),
+            max_steps: self.max_steps,
+            pooled: self.pooled,
+        }
+    }
+
+    fn options(&self, name: &str) -> RunOptions {
+        RunOptions {
+            out: self
+                .out
+                .clone()
+                .unwrap_or_else(|| Path::new("results").join(name)),
+            threads: self.threads.map(|t| t as usize),
+            resume: self.resume,
+            force: self.force,
+            shard: self.shard,
+            progress: !self.quiet,
+            include_censored: self.include_censored,
+        }
+    }
+}
+
 /// Everything that can stop a command, each saying what and where.
 #[derive(Debug)]
 pub enum CliError {
     Testbed(TestbedError),
     Config(ConfigError),
+    Spec(SpecError),
+    Run(RunError),
     Read { path: PathBuf, source: io::Error },
     Write(io::Error),
 }
@@ -109,6 +215,8 @@ impl fmt::Display for CliError {
         match self {
             CliError::Testbed(e) => e.fmt(f),
             CliError::Config(e) => write!(f, "--{}: {e}", e.parameter()),
+            CliError::Spec(e) => e.fmt(f),
+            CliError::Run(e) => e.fmt(f),
             CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
             CliError::Write(e) => write!(f, "writing output: {e}"),
         }
@@ -126,6 +234,18 @@ impl From<TestbedError> for CliError {
 impl From<ConfigError> for CliError {
     fn from(e: ConfigError) -> CliError {
         CliError::Config(e)
+    }
+}
+
+impl From<SpecError> for CliError {
+    fn from(e: SpecError) -> CliError {
+        CliError::Spec(e)
+    }
+}
+
+impl From<RunError> for CliError {
+    fn from(e: RunError) -> CliError {
+        CliError::Run(e)
     }
 }
 
@@ -149,10 +269,52 @@ pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
     }
 }
 
-/// Runs a parsed command line, writing to `out`.
-pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
+/// Runs a parsed command line, writing results to `out` and warnings to `err`.
+pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => run_mission(&args, out),
+        Command::Dilemma(a) => built_in_sweep("dilemma", &a, out, err),
+        Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
+        Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
+        Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
+        Command::Reproduce(a) => {
+            let o = a.overrides();
+            let parts = crate::experiment::BUILT_IN
+                .iter()
+                .map(|(name, _)| Experiment::built_in(name, &o))
+                .collect::<Result<Vec<_>, _>>()?;
+            let exp = Experiment::union(
+                "reproduce",
+                "Kirke (1998), chapter 4: Experiments 1-4",
+                &parts,
+            )
+            .map_err(|message| SpecError {
+                origin: "experiments".to_string(),
+                position: None,
+                key: None,
+                message,
+            })?;
+            sweep(&exp, &a, out, err)
+        }
+        Command::Sweep { spec, args } => {
+            let text = std::fs::read_to_string(&spec).map_err(|source| CliError::Read {
+                path: spec.clone(),
+                source,
+            })?;
+            let dir = spec.parent().unwrap_or(Path::new(""));
+            let exp =
+                Experiment::from_spec(&spec.display().to_string(), &text, dir, &args.overrides())?;
+            sweep(&exp, &args, out, err)
+        }
+        Command::Merge {
+            dirs,
+            out: dir,
+            force,
+            include_censored,
+        } => {
+            let outcome = runner::merge(&dirs, &dir, force, include_censored)?;
+            finish(&outcome, &dir, false, out, err)
+        }
         Command::Testbed(TestbedCommand::Check { file, json }) => {
             let summary = load_testbed(Some(&file))?.summary();
             if json {
@@ -174,6 +336,68 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
             Ok(())
         }
     }
+}
+
+fn built_in_sweep(
+    name: &str,
+    args: &SweepArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let exp = Experiment::built_in(name, &args.overrides())?;
+    sweep(&exp, args, out, err)
+}
+
+fn sweep(
+    exp: &Experiment,
+    args: &SweepArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let opts = args.options(&exp.plan.name);
+    let outcome = runner::run(exp, &opts)?;
+    finish(&outcome, &opts.out, args.quiet, out, err)
+}
+
+/// Prints a finished run: the summary tables (unless quiet), where the files went, and
+/// on standard error a loud warning for any censored trial.
+fn finish(
+    outcome: &Outcome,
+    dir: &Path,
+    quiet: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let m = &outcome.manifest;
+    if !quiet {
+        write!(out, "{}", outcome.summary())?;
+        writeln!(out)?;
+        let what = if outcome.tables.is_empty() {
+            format!(
+                "shard {}: trials.csv and manifest.json (merge the shards for the tables)",
+                m.shard.map_or("-".to_string(), |s| s.to_string())
+            )
+        } else {
+            format!(
+                "{} figure tables, points.csv, trials.csv and manifest.json",
+                outcome.tables.len()
+            )
+        };
+        writeln!(
+            out,
+            "wrote {what} to {}: {} trials ({} run now) in {:.1} s on {} threads",
+            dir.display(),
+            m.trials_done,
+            outcome.ran,
+            m.wall_seconds,
+            m.threads
+        )?;
+    }
+    let samples = report::Samples::new(&outcome.records, m.include_censored);
+    if let Some(w) = report::censored_warning(&m.plan, &samples) {
+        write!(err, "{w}")?;
+    }
+    Ok(())
 }
 
 /// The configuration and outcome of one `run`, as `--json` prints it.

@@ -9,7 +9,8 @@ fn main() -> ExitCode {
     let cli = cooplearn::cli::Cli::parse();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    match cooplearn::cli::run(cli, &mut out) {
+    let mut err = std::io::stderr();
+    match cooplearn::cli::run(cli, &mut out, &mut err) {
         Ok(()) => match out.flush() {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,

@@ -1,0 +1,325 @@
+//! One row per trial: the record of a finished mission as `trials.csv` holds it, appended as trials finish and read back to resume.
+
+use std::fs::{File, OpenOptions};
+use std::io::{self, Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiment::{Metric, Point};
+use crate::mission::{MissionResult, Tally};
+use crate::policy::K;
+
+/// A finished trial: its configuration, seed, and every team-level measure of the
+/// mission (what `cooplearn run --json` reports, with per-robot counts as team means).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    pub testbed: String,
+    pub testbed_hash: String,
+    pub robots: usize,
+    pub goals: usize,
+    pub sharing: bool,
+    pub k: Option<K>,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+    pub trial: u32,
+    pub seed: u64,
+    pub censored: bool,
+    /// Empty when censored.
+    pub mission_time: Option<u64>,
+    pub steps_run: u64,
+    pub robot_steps: u64,
+    pub mean_map_contribution: f64,
+    /// Empty when no route was learned.
+    pub map_contribution_percent: Option<f64>,
+    pub mean_routes_by_experience: f64,
+    pub mean_routes_to_mission_goals: f64,
+    pub mean_subgoal_routes_by_experience: f64,
+    pub mean_routes_received: f64,
+    pub mean_goals_achieved: f64,
+    pub mean_subgoals_achieved: f64,
+    pub mean_cues_found: f64,
+    pub mean_rgc_answered: f64,
+    pub mean_rgc_ignored: f64,
+    pub mismatches: u64,
+    pub rgc: u64,
+    pub rrgc: u64,
+    pub cm: u64,
+    pub sas: u64,
+}
+
+impl TrialRecord {
+    pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
+        let n = r.robots.len() as f64;
+        let mean =
+            |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>() as f64 / n;
+        TrialRecord {
+            testbed: point.testbed.clone(),
+            testbed_hash: point.testbed_hash.clone(),
+            robots: point.robots,
+            goals: point.goals,
+            sharing: point.sharing,
+            k: point.k,
+            chunk_limit: point.chunk_limit,
+            max_steps: point.max_steps,
+            trial,
+            seed,
+            censored: r.censored,
+            mission_time: r.mission_time,
+            steps_run: r.steps_run,
+            robot_steps: r.robot_steps,
+            mean_map_contribution: r.mean_map_contribution,
+            map_contribution_percent: r.map_contribution_percent,
+            mean_routes_by_experience: r.mean_routes_by_experience,
+            mean_routes_to_mission_goals: mean(|t| t.routes_to_mission_goals),
+            mean_subgoal_routes_by_experience: mean(|t| t.subgoal_routes_by_experience),
+            mean_routes_received: r.mean_routes_received,
+            mean_goals_achieved: mean(|t| t.goals_achieved),
+            mean_subgoals_achieved: mean(|t| t.subgoals_achieved),
+            mean_cues_found: mean(|t| t.cues_found),
+            mean_rgc_answered: mean(|t| t.rgc_answered),
+            mean_rgc_ignored: mean(|t| t.rgc_ignored),
+            mismatches: r.robots.iter().map(|x| x.tally.mismatches).sum(),
+            rgc: r.messages.rgc,
+            rrgc: r.messages.rrgc,
+            cm: r.messages.cm,
+            sas: r.messages.sas,
+        }
+    }
+
+    /// The point this trial belongs to.
+    pub fn point(&self) -> Point {
+        Point {
+            testbed: self.testbed.clone(),
+            testbed_hash: self.testbed_hash.clone(),
+            robots: self.robots,
+            goals: self.goals,
+            sharing: self.sharing,
+            k: self.k,
+            chunk_limit: self.chunk_limit,
+            max_steps: self.max_steps,
+        }
+    }
+
+    /// The trial's value of `metric`, if it has one. A censored trial has no mission
+    /// time; with `include_censored` its steps run stand in, a lower bound.
+    pub fn metric(&self, metric: Metric, include_censored: bool) -> Option<f64> {
+        Some(match metric {
+            Metric::MissionTime => match self.mission_time {
+                Some(t) => t as f64,
+                None if include_censored => self.steps_run as f64,
+                None => return None,
+            },
+            Metric::MeanMapContribution => self.mean_map_contribution,
+            Metric::MapContributionPercent => self.map_contribution_percent?,
+            Metric::MeanRoutesByExperience => self.mean_routes_by_experience,
+            Metric::MeanRoutesReceived => self.mean_routes_received,
+            Metric::MeanRoutesToMissionGoals => self.mean_routes_to_mission_goals,
+            Metric::MeanSubgoalRoutesByExperience => self.mean_subgoal_routes_by_experience,
+            Metric::RobotSteps => self.robot_steps as f64,
+            Metric::Messages => (self.rgc + self.rrgc + self.cm + self.sas) as f64,
+        })
+    }
+}
+
+/// A fault in a trials file, with the file and line.
+#[derive(Debug)]
+pub struct TrialsError {
+    pub path: PathBuf,
+    pub line: Option<u64>,
+    pub message: String,
+}
+
+impl std::fmt::Display for TrialsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.path.display(), l, self.message),
+            None => write!(f, "{}: {}", self.path.display(), self.message),
+        }
+    }
+}
+
+impl std::error::Error for TrialsError {}
+
+fn io_error(path: &Path, e: impl std::fmt::Display) -> TrialsError {
+    TrialsError {
+        path: path.to_path_buf(),
+        line: None,
+        message: e.to_string(),
+    }
+}
+
+/// Reads every complete row of a trials file. A last line cut short by a kill (no
+/// final newline) is not a row and is ignored.
+pub fn read(path: &Path) -> Result<Vec<TrialRecord>, TrialsError> {
+    let mut text = String::new();
+    File::open(path)
+        .and_then(|mut f| f.read_to_string(&mut text))
+        .map_err(|e| io_error(path, e))?;
+    let complete = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
+    let mut reader = csv::Reader::from_reader(complete.as_bytes());
+    let mut out = Vec::new();
+    for row in reader.deserialize::<TrialRecord>() {
+        out.push(row.map_err(|e| TrialsError {
+            path: path.to_path_buf(),
+            line: e.position().map(|p| p.line()),
+            message: format!("not a trial row: {e}"),
+        })?);
+    }
+    Ok(out)
+}
+
+/// Writes records to a CSV file through a temporary file and a rename, so a reader
+/// never sees a half-written table.
+pub fn write_atomically<T: Serialize>(path: &Path, rows: &[T]) -> io::Result<()> {
+    let tmp = path.with_extension("csv.tmp");
+    {
+        let mut w = csv::Writer::from_path(&tmp)?;
+        for r in rows {
+            w.serialize(r)?;
+        }
+        w.flush()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+/// `trials.csv` while a sweep runs: each finished trial is appended and flushed at once,
+/// so a kill loses at most the trials still running.
+pub struct TrialLog {
+    writer: csv::Writer<File>,
+}
+
+impl TrialLog {
+    /// Opens the log for appending. A new or empty file gets the header; a file whose
+    /// last row was cut short by a kill is cut back to its last complete row.
+    pub fn open(path: &Path) -> Result<TrialLog, TrialsError> {
+        let mut file = OpenOptions::new()
+            .read(true)
+            .append(true)
+            .create(true)
+            .open(path)
+            .map_err(|e| io_error(path, e))?;
+        let len = file.metadata().map_err(|e| io_error(path, e))?.len();
+        if len > 0 {
+            let mut text = Vec::new();
+            file.seek(SeekFrom::Start(0))
+                .map_err(|e| io_error(path, e))?;
+            file.read_to_end(&mut text).map_err(|e| io_error(path, e))?;
+            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            if keep < text.len() {
+                file.set_len(keep as u64).map_err(|e| io_error(path, e))?;
+            }
+        }
+        let has_header = file.metadata().map_err(|e| io_error(path, e))?.len() > 0;
+        let writer = csv::WriterBuilder::new()
+            .has_headers(!has_header)
+            .from_writer(file);
+        Ok(TrialLog { writer })
+    }
+
+    /// Appends one record and flushes it to the file (csv's flush passes through to
+    /// the file).
+    pub fn append(&mut self, r: &TrialRecord) -> io::Result<()> {
+        self.writer.serialize(r)?;
+        self.writer.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::{Mission, MissionConfig};
+    use crate::testbed::Testbed;
+    use std::io::Write;
+
+    fn record(trial: u32) -> TrialRecord {
+        let t = Testbed::kirke1998();
+        let point = Point {
+            testbed: t.name().to_string(),
+            testbed_hash: format!("{:016x}", t.content_hash()),
+            robots: 3,
+            goals: 4,
+            sharing: true,
+            k: Some(K::Finite(0.5)),
+            chunk_limit: 150,
+            max_steps: 100_000,
+        };
+        let config: MissionConfig = point.config();
+        let r = Mission::new(&t, config, trial as u64).unwrap().run();
+        TrialRecord::new(&point, trial, trial as u64, &r)
+    }
+
+    fn temp(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("cooplearn-trials-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join("trials.csv")
+    }
+
+    #[test]
+    fn rows_round_trip_exactly() {
+        let path = temp("roundtrip");
+        let _ = std::fs::remove_file(&path);
+        let rows = vec![record(0), record(1)];
+        let mut log = TrialLog::open(&path).unwrap();
+        for r in &rows {
+            log.append(r).unwrap();
+        }
+        drop(log);
+        assert_eq!(read(&path).unwrap(), rows);
+        // Reopening appends without a second header.
+        let mut log = TrialLog::open(&path).unwrap();
+        log.append(&record(2)).unwrap();
+        drop(log);
+        assert_eq!(read(&path).unwrap().len(), 3);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.matches("testbed,testbed_hash").count(), 1);
+    }
+
+    #[test]
+    fn a_row_cut_short_by_a_kill_is_dropped() {
+        let path = temp("cut");
+        let _ = std::fs::remove_file(&path);
+        let mut log = TrialLog::open(&path).unwrap();
+        log.append(&record(0)).unwrap();
+        log.append(&record(1)).unwrap();
+        drop(log);
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, &text[..text.len() - 10]).unwrap();
+        assert_eq!(read(&path).unwrap().len(), 1);
+        let mut log = TrialLog::open(&path).unwrap();
+        log.append(&record(1)).unwrap();
+        drop(log);
+        assert_eq!(read(&path).unwrap(), vec![record(0), record(1)]);
+    }
+
+    #[test]
+    fn a_malformed_row_names_its_line() {
+        let path = temp("bad");
+        let _ = std::fs::remove_file(&path);
+        let mut log = TrialLog::open(&path).unwrap();
+        log.append(&record(0)).unwrap();
+        drop(log);
+        let mut f = OpenOptions::new().append(true).open(&path).unwrap();
+        writeln!(f, "kirke1998,nonsense").unwrap();
+        let e = read(&path).unwrap_err();
+        assert_eq!(e.line, Some(3));
+        assert!(e.to_string().contains("not a trial row"), "{e}");
+    }
+
+    #[test]
+    fn censored_trials_have_no_mission_time_unless_asked() {
+        let mut r = record(0);
+        r.censored = true;
+        r.mission_time = None;
+        assert_eq!(r.metric(Metric::MissionTime, false), None);
+        assert_eq!(
+            r.metric(Metric::MissionTime, true),
+            Some(r.steps_run as f64)
+        );
+        assert_eq!(r.point().key(), record(0).point().key());
+    }
+}

@@ -1,0 +1,424 @@
+//! The experiment runner through the binary: golden fixed-seed tables, byte-identical
+//! results for any thread count, shard split or interruption, and bad input.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn cooplearn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn small_spec() -> String {
+    manifest_dir()
+        .join("tests/fixtures/specs/small.json")
+        .display()
+        .to_string()
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cooplearn-sweep-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// The CSV files of a result folder, by name, byte for byte.
+fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().to_string(),
+                fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+fn run_small(out: &Path, extra: &[&str]) -> Output {
+    let spec = small_spec();
+    let out = out.display().to_string();
+    let mut args = vec![
+        "sweep",
+        "--spec",
+        spec.as_str(),
+        "--out",
+        out.as_str(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    cooplearn(&args)
+}
+
+/// The regression guard on fixed seeds: the small sweep's tables, byte for byte.
+/// After a deliberate model change, refresh with COOPLEARN_BLESS=1 and say why.
+#[test]
+fn golden_small_sweep() {
+    let out = scratch("golden");
+    ok(&run_small(&out, &["--threads", "2"]));
+    let golden = manifest_dir().join("tests/golden/small-sweep");
+    let got = tables(&out);
+    assert_eq!(
+        got.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
+        ["figA.csv", "figB.csv", "points.csv", "trials.csv"]
+    );
+    if std::env::var_os("COOPLEARN_BLESS").is_some() {
+        fs::create_dir_all(&golden).unwrap();
+        for (name, bytes) in &got {
+            fs::write(golden.join(name), bytes).unwrap();
+        }
+        return;
+    }
+    for (name, bytes) in &got {
+        let want = fs::read(golden.join(name)).unwrap_or_else(|e| {
+            panic!("{name}: {e} (run with COOPLEARN_BLESS=1 to create the golden files)")
+        });
+        assert!(
+            *bytes == want,
+            "{name} differs from tests/golden/small-sweep/{name}; if the model changed on purpose, \
+             rerun with COOPLEARN_BLESS=1 and say why in the commit\n--- got\n{}",
+            String::from_utf8_lossy(bytes)
+        );
+    }
+    // The manifest describes the run.
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["complete"], true);
+    assert_eq!(m["trials_done"], 12);
+    assert_eq!(m["threads"], 2);
+    assert_eq!(m["plan"]["seed"], 7);
+    assert_eq!(m["testbeds"][0]["name"], "kirke1998");
+    assert!(m["wall_seconds"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn one_thread_equals_two() {
+    let a = scratch("threads1");
+    let b = scratch("threads2");
+    ok(&run_small(&a, &["--threads", "1"]));
+    ok(&run_small(&b, &["--threads", "2"]));
+    assert_eq!(tables(&a), tables(&b));
+}
+
+#[test]
+fn shards_merged_equal_a_single_run() {
+    let whole = scratch("whole");
+    ok(&run_small(&whole, &[]));
+    let mut dirs = Vec::new();
+    for i in 1..=4 {
+        let d = scratch(&format!("shard{i}"));
+        ok(&run_small(&d, &["--shard", &format!("{i}/4")]));
+        // A shard holds only its own trials and no tables.
+        assert_eq!(tables(&d).len(), 1, "only trials.csv");
+        dirs.push(d.display().to_string());
+    }
+    let merged = scratch("merged");
+    let m = merged.display().to_string();
+    // Shards in any order.
+    let mut args = vec![
+        "merge",
+        "--out",
+        m.as_str(),
+        dirs[2].as_str(),
+        dirs[0].as_str(),
+    ];
+    args.extend([dirs[3].as_str(), dirs[1].as_str()]);
+    ok(&cooplearn(&args));
+    assert_eq!(tables(&whole), tables(&merged));
+    // A missing shard is refused, and nothing is written.
+    let incomplete = scratch("incomplete");
+    let i = incomplete.display().to_string();
+    let o = cooplearn(&[
+        "merge",
+        "--out",
+        i.as_str(),
+        dirs[0].as_str(),
+        dirs[1].as_str(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 3/4 is missing"));
+    assert!(fs::read_dir(&incomplete).unwrap().next().is_none());
+}
+
+/// A crash leaves trials.csv with some rows and perhaps half a row; --resume runs only
+/// the missing trials and ends with the same files as an uninterrupted run.
+#[test]
+fn resume_after_a_simulated_crash_matches_an_uninterrupted_run() {
+    let whole = scratch("uninterrupted");
+    ok(&run_small(&whole, &[]));
+    let crashed = scratch("crashed");
+    ok(&run_small(&crashed, &[]));
+    // Keep the header and five rows, then half of the sixth, as a kill mid-write leaves it.
+    let text = fs::read_to_string(crashed.join("trials.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut cut = lines[..6].join("\n");
+    cut.push('\n');
+    cut.push_str(&lines[6][..lines[6].len() / 2]);
+    fs::write(crashed.join("trials.csv"), cut).unwrap();
+    for f in ["figA.csv", "figB.csv", "points.csv"] {
+        fs::remove_file(crashed.join(f)).unwrap();
+    }
+    let o = run_small(&crashed, &["--resume"]);
+    ok(&o);
+    assert_eq!(tables(&whole), tables(&crashed));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(crashed.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["trials_done"], 12);
+}
+
+/// A real kill: start a longer sweep, kill it once some trials are logged, resume it.
+#[test]
+fn resume_after_a_kill_matches_an_uninterrupted_run() {
+    let spec = small_spec();
+    let killed = scratch("killed");
+    let k = killed.display().to_string();
+    // 240 trials on one thread: long enough (about a second) to be killed part-way.
+    let args = [
+        "sweep",
+        "--spec",
+        spec.as_str(),
+        "--out",
+        k.as_str(),
+        "--quiet",
+        "--threads",
+        "1",
+        "--trials",
+        "40",
+    ];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let rows = fs::read_to_string(killed.join("trials.csv"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
+        if rows >= 4 || Instant::now() > deadline || child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the sweep was still running"
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let logged = fs::read_to_string(killed.join("trials.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert!(logged < 240, "killed part-way, after {logged} trials");
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    ok(&cooplearn(&resumed));
+    let whole = scratch("unkilled");
+    ok(&run_small(&whole, &["--trials", "40"]));
+    assert_eq!(tables(&whole), tables(&killed));
+}
+
+#[test]
+fn an_existing_folder_is_never_silently_overwritten() {
+    let out = scratch("existing");
+    ok(&run_small(&out, &[]));
+    let before = tables(&out);
+    // The same run again: refused without --resume or --force.
+    let o = run_small(&out, &[]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("already holds results of this run"));
+    // A different configuration: refused, even with --resume.
+    for extra in [&["--seed", "8"][..], &["--seed", "8", "--resume"]] {
+        let o = run_small(&out, extra);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("holds results of a different configuration"),
+            "{err}"
+        );
+    }
+    assert_eq!(tables(&out), before, "untouched");
+    // --resume of a complete run does nothing new; --force replaces.
+    ok(&run_small(&out, &["--resume"]));
+    assert_eq!(tables(&out), before);
+    ok(&run_small(&out, &["--seed", "8", "--force"]));
+    assert_ne!(tables(&out), before);
+}
+
+/// More trials on resume extend the sweep: the first trials are the same ones.
+#[test]
+fn resume_with_more_trials_extends_the_sweep() {
+    let out = scratch("extend");
+    ok(&run_small(&out, &["--trials", "1"]));
+    ok(&run_small(&out, &["--trials", "2", "--resume"]));
+    let whole = scratch("extend-whole");
+    ok(&run_small(&whole, &["--trials", "2"]));
+    assert_eq!(tables(&out), tables(&whole));
+}
+
+/// Each malformed spec fixture has a `.expect` file with its error; the run must print
+/// exactly that after the file name, exit non-zero and write nothing.
+#[test]
+fn malformed_specs_give_one_clear_error_and_no_output() {
+    let dir = manifest_dir().join("tests/fixtures/bad-specs");
+    let mut n = 0;
+    for entry in fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|x| x != "json") {
+            continue;
+        }
+        n += 1;
+        let expect = fs::read_to_string(path.with_extension("expect"))
+            .unwrap()
+            .trim_end()
+            .replace("{dir}", &dir.display().to_string());
+        let shown = path.display().to_string();
+        let want = if expect.starts_with(':') {
+            format!("error: {shown}{expect}\n")
+        } else {
+            format!("error: {shown}: {expect}\n")
+        };
+        let out = scratch("badspec").join("out");
+        let o = cooplearn(&[
+            "sweep",
+            "--spec",
+            &shown,
+            "--out",
+            &out.display().to_string(),
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{shown}");
+        assert_eq!(String::from_utf8_lossy(&o.stderr), want, "{shown}");
+        assert!(!out.exists(), "{shown}: no output folder");
+    }
+    assert!(n >= 6);
+}
+
+#[test]
+fn bad_flags_are_clear_errors_and_write_nothing() {
+    let out = scratch("badflags").join("out");
+    let o = out.display().to_string();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--trials", "0"], "invalid value '0' for '--trials <N>'"),
+        (&["--threads", "0"], "invalid value '0' for '--threads <N>'"),
+        (&["--shard", "5/4"], "'5/4' is not a shard"),
+        (&["--shard", "x"], "'x' is not a shard"),
+        (
+            &["--max-steps", "0"],
+            "invalid value '0' for '--max-steps <N>'",
+        ),
+        (&["--resume", "--force"], "cannot be used with"),
+        (
+            &["--testbed", "no/such.txt"],
+            "cannot read testbed no/such.txt",
+        ),
+    ];
+    for (extra, want) in cases {
+        let mut args = vec!["sweep-k", "--out", o.as_str()];
+        args.extend_from_slice(extra);
+        let r = cooplearn(&args);
+        assert!(!r.status.success(), "{extra:?}");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(err.contains(want), "{extra:?}: {err}");
+        assert!(!out.exists(), "{extra:?}: no output folder");
+    }
+    // An output folder that cannot be created.
+    let file = scratch("notadir").join("file");
+    fs::write(&file, "x").unwrap();
+    let under = file.join("out");
+    let r = cooplearn(&[
+        "sweep",
+        "--spec",
+        &small_spec(),
+        "--out",
+        &under.display().to_string(),
+    ]);
+    assert!(!r.status.success());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.starts_with(&format!("error: {}", under.display())),
+        "{err}"
+    );
+    assert!(fs::read_to_string(&file).unwrap() == "x");
+    // A spec that does not exist.
+    let r = cooplearn(&["sweep", "--spec", "no/such/spec.json"]);
+    assert!(String::from_utf8_lossy(&r.stderr).contains("error: no/such/spec.json: "));
+}
+
+/// The summary goes to standard output and names each figure.
+#[test]
+fn summary_is_printed() {
+    let out = scratch("summary");
+    let spec = small_spec();
+    let o = out.display().to_string();
+    let r = cooplearn(&["sweep", "--spec", spec.as_str(), "--out", o.as_str()]);
+    ok(&r);
+    let text = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        text.contains("Figure A: Increase in mission time over k = inf"),
+        "{text}"
+    );
+    assert!(text.contains("Figure B: Map contribution"), "{text}");
+    assert!(text.contains("12 trials (12 run now)"), "{text}");
+}
+
+/// `reproduce` writes all twelve figure tables, trials.csv and the manifest (one trial per
+/// point here; the full design is a command, not a test).
+#[test]
+fn reproduce_writes_every_figure() {
+    let out = scratch("reproduce");
+    let o = out.display().to_string();
+    let r = cooplearn(&["reproduce", "--trials", "1", "--out", o.as_str()]);
+    ok(&r);
+    let names: Vec<String> = tables(&out).into_iter().map(|(n, _)| n).collect();
+    for i in 1..=12 {
+        assert!(
+            names.contains(&format!("fig1_{i}.csv")),
+            "fig1_{i}.csv in {names:?}"
+        );
+    }
+    let trials = fs::read_to_string(out.join("trials.csv")).unwrap();
+    assert_eq!(
+        trials.lines().count(),
+        1 + 57,
+        "57 distinct configurations, run once each"
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["plan"]["parts"].as_array().unwrap().len(), 4);
+    let fig = fs::read_to_string(out.join("fig1_4.csv")).unwrap();
+    assert_eq!(fig.lines().count(), 1 + 9, "k = 0, 0.5, ..., 4");
+    assert!(fig
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("1.4,k,0,increase over k=inf,mission_time,"));
+    let text = String::from_utf8_lossy(&r.stdout);
+    assert!(text.contains("Figure 1.12:"), "{text}");
+}
