@@ -55,20 +55,12 @@ pub struct Chunk {
 }
 
 impl Chunk {
-    /// An empty chunk with no head: what a robot babbles into before it meets a cue.
-    fn empty() -> Chunk {
-        Chunk {
-            saps: Vec::new(),
-            origin: Origin::Experience,
-        }
-    }
-
-    /// An empty chunk headed (null, cue).
-    fn headed(cue: CueId) -> Chunk {
-        Chunk {
-            saps: vec![Sap::head(cue)],
-            origin: Origin::Experience,
-        }
+    /// Empties this chunk, keeping its buffer, and heads it (null, cue): a chunk learned
+    /// by experience from `cue` on.
+    fn start_at(&mut self, cue: CueId) {
+        self.saps.clear();
+        self.saps.push(Sap::head(cue));
+        self.origin = Origin::Experience;
     }
 
     /// A route built from its parts (for tests, benchmarks and scripted scenarios).
@@ -132,14 +124,6 @@ impl Chunk {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ChunkId(pub u32);
 
-/// What the robot is following: the chunk it is learning into, or a stored route it is
-/// replaying from SAP `next` on (§3.3.2: "a robot will *always* be following a sequence").
-#[derive(Clone, Debug, PartialEq, Eq)]
-enum Recall {
-    Learning(Chunk),
-    Replaying { id: ChunkId, next: usize },
-}
-
 /// What recording one SAP did to the memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Recorded {
@@ -157,7 +141,8 @@ pub enum Recorded {
 }
 
 /// A robot's sequence memory: its stored routes, indexed by head and tail cue, and the
-/// sequence it is following now.
+/// sequence it is following now (§3.3.2: "a robot will *always* be following a
+/// sequence"): the chunk it is learning into, or, when `replay` is set, a stored route.
 #[derive(Clone, Debug)]
 pub struct Memory {
     /// Stored routes by [`ChunkId`]. A route taken out for relearning leaves an empty
@@ -165,7 +150,12 @@ pub struct Memory {
     chunks: Vec<Chunk>,
     by_head: Vec<Vec<ChunkId>>,
     by_tail: Vec<Vec<ChunkId>>,
-    recall: Recall,
+    /// The chunk being learned into, unless `replay` is set. It keeps its buffer for the
+    /// whole mission (emptied, never dropped), so learning does not allocate: only a
+    /// route that is stored gets a buffer of its own, of its exact length.
+    working: Chunk,
+    /// The stored route being replayed and the index of its SAP to recall next.
+    replay: Option<(ChunkId, usize)>,
     /// M, the most SAPs a chunk may hold, head included (§3.3.2.1).
     limit: usize,
     /// SAPs compared against a recalled sense that did not match (§3.3.2 novelty).
@@ -181,7 +171,11 @@ impl Memory {
             chunks: Vec::new(),
             by_head: vec![Vec::new(); cues],
             by_tail: vec![Vec::new(); cues],
-            recall: Recall::Learning(Chunk::empty()),
+            working: Chunk {
+                saps: Vec::with_capacity(limit.min(256)),
+                origin: Origin::Experience,
+            },
+            replay: None,
             limit,
             mismatches: 0,
         }
@@ -216,18 +210,12 @@ impl Memory {
 
     /// The chunk being learned into, when not replaying.
     pub fn working(&self) -> Option<&Chunk> {
-        match &self.recall {
-            Recall::Learning(c) => Some(c),
-            Recall::Replaying { .. } => None,
-        }
+        self.replay.is_none().then_some(&self.working)
     }
 
     /// The stored route being replayed and the index of the SAP to recall next.
     pub fn replaying(&self) -> Option<(ChunkId, usize)> {
-        match self.recall {
-            Recall::Replaying { id, next } => Some((id, next)),
-            Recall::Learning(_) => None,
-        }
+        self.replay
     }
 
     /// Stores a complete route and indexes it by head and tail.
@@ -310,17 +298,18 @@ impl Memory {
     /// which the robot babbles (draws an action from the §3.3.1 distribution).
     #[inline]
     pub fn recalled_action(&self) -> Option<Action> {
-        match self.recall {
-            Recall::Replaying { id, next } => self.chunks[id.0 as usize].saps[next].action,
-            Recall::Learning(_) => None,
+        match self.replay {
+            Some((id, next)) => self.chunks[id.0 as usize].saps[next].action,
+            None => None,
         }
     }
 
     /// §3.3.3: start following stored route `id` from its second SAP (the robot is
-    /// facing its head). The chunk being learned, which holds only that head, is dropped.
+    /// facing its head). The chunk being learned, which holds only that head, is set
+    /// aside: learning starts afresh where the replay ends.
     pub fn follow(&mut self, id: ChunkId) {
         debug_assert!(!self.chunk(id).is_empty());
-        self.recall = Recall::Replaying { id, next: 1 };
+        self.replay = Some((id, 1));
     }
 
     /// Records the outcome of the action just taken: `sense` is what the robot now
@@ -336,15 +325,16 @@ impl Memory {
     /// - a chunk that holds M SAPs and has not reached a cue is emptied, head and all,
     ///   and learning goes on from where the robot is, storing from the chunk's start.
     pub fn record(&mut self, action: Action, sense: Cell) -> Recorded {
-        if let Recall::Replaying { id, next } = self.recall {
+        if let Some((id, next)) = self.replay {
             let route = &self.chunks[id.0 as usize];
             if route.saps[next].sense == sense {
                 if next + 1 < route.saps.len() {
-                    self.recall = Recall::Replaying { id, next: next + 1 };
+                    self.replay = Some((id, next + 1));
                     return Recorded::Stepped;
                 }
                 let cue = sense.as_cue().expect("a stored route ends in a cue");
-                self.recall = Recall::Learning(Chunk::headed(cue));
+                self.replay = None;
+                self.working.start_at(cue);
                 return Recorded::AtCue {
                     cue,
                     learned: None,
@@ -352,26 +342,28 @@ impl Memory {
                 };
             }
             self.mismatches += 1;
-            let mut chunk = self.take(id);
-            chunk.saps.truncate(next);
-            chunk.origin = Origin::Relearned;
-            self.recall = Recall::Learning(chunk);
+            self.replay = None;
+            let route = self.take(id);
+            self.working.saps.clear();
+            self.working.saps.extend_from_slice(&route.saps[..next]);
+            self.working.origin = Origin::Relearned;
         }
-        let Recall::Learning(working) = &mut self.recall else {
-            unreachable!("replaying returned above or switched to learning")
-        };
+        let working = &mut self.working;
         working.saps.push(Sap {
             action: Some(action),
             sense,
         });
         if let Some(cue) = sense.as_cue() {
-            let head = working.head();
-            let finished = std::mem::replace(working, Chunk::headed(cue));
-            let learned = match head {
-                Some(h) if h != cue => Some(self.store(finished)),
+            let learned = match working.head() {
+                Some(h) if h != cue => {
+                    // A copy of exactly its length goes to store; the buffer stays.
+                    let route = working.clone();
+                    Some(self.store(route))
+                }
                 // Circular (A→A) or headless: reset with the cue at the head.
                 _ => None,
             };
+            self.working.start_at(cue);
             return Recorded::AtCue {
                 cue,
                 learned,
@@ -379,7 +371,8 @@ impl Memory {
             };
         }
         if working.saps.len() >= self.limit {
-            *working = Chunk::empty();
+            working.saps.clear();
+            working.origin = Origin::Experience;
             return Recorded::Reset;
         }
         Recorded::Stepped

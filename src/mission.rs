@@ -342,11 +342,10 @@ impl<'t> Mission<'t> {
         self.time += 1;
         for r in 0..self.team.len() {
             if !self.team[r].goals.is_empty() {
+                // `take` notes when the robot achieves its last goal: goals go only on
+                // an arrival, so only an arrival needs the check.
                 self.act(r);
-                if self.team[r].goals.is_empty() {
-                    self.team[r].finished_at = Some(self.time);
-                    self.active -= 1;
-                }
+                debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
             }
         }
     }
@@ -371,11 +370,14 @@ impl<'t> Mission<'t> {
     /// Robot `r` takes `action`, senses the cell in front and records the SAP; on coming
     /// to face a cue it tallies any route this completed and handles the arrival.
     fn take(&mut self, r: usize, action: Action) {
+        let testbed = self.testbed;
         let m = &mut self.team[r];
         let before = m.pose;
-        m.pose = before.after(self.testbed, action);
+        // Move and sense before storing anything, so the testbed is read once.
+        let after = before.after(testbed, action);
+        let sense = after.sense(testbed);
+        m.pose = after;
         m.tally.steps += 1;
-        let sense = m.pose.sense(self.testbed);
         if let Recorded::AtCue { cue, learned, .. } = m.memory.record(action, sense) {
             if let Some(id) = learned {
                 self.tally_route(r, id);
@@ -383,7 +385,12 @@ impl<'t> Mission<'t> {
             // A robot that bumps into the cue it already faces has not found it anew
             // (docs/MODEL.md, "Arriving at a cue").
             if self.team[r].pose != before {
+                let had_goals = !self.team[r].goals.is_empty();
                 self.arrive(r, cue);
+                if had_goals && self.team[r].goals.is_empty() {
+                    self.team[r].finished_at = Some(self.time);
+                    self.active -= 1;
+                }
             }
         }
     }

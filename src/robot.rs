@@ -5,7 +5,7 @@ use std::fmt;
 use rand::Rng;
 use serde::Serialize;
 
-use crate::testbed::{Cell, Heading, Start, Testbed};
+use crate::testbed::{Cell, Heading, Start, Testbed, STAY};
 
 /// One of the robot's four movements (§3.3.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -25,6 +25,43 @@ const FORWARD: u32 = 2_834_678_415; // 0.66
 const RIGHT: u32 = FORWARD + 687_194_767; // + 0.16
 const LEFT: u32 = RIGHT + 687_194_767; // + 0.16
 
+/// Per action, in the order of [`Action::ALL`] (forward, right, left, back): the
+/// quarter turns clockwise it makes, the quarter turns from the heading of the cell it
+/// moves towards, and whether it moves at all.
+const TURN: [u8; 4] = [0, 1, 3, 0];
+const MOVE_TURN: [u8; 4] = [0, 0, 0, 2];
+const MOVES: [bool; 4] = [true, false, false, true];
+
+/// What an action does from a heading: the direction it moves towards
+/// ([`STAY`] for a turn) and the heading it leaves.
+#[derive(Clone, Copy)]
+struct Motion {
+    towards: u8,
+    heading: Heading,
+}
+
+/// [`Motion`] for every heading and action, at `heading × 4 + action`, from the tables above.
+const MOTION: [Motion; 16] = {
+    let mut table = [Motion {
+        towards: STAY,
+        heading: Heading::North,
+    }; 16];
+    let mut i = 0;
+    while i < 16 {
+        let (h, a) = (Heading::North.turned(i as u8 >> 2), i & 3);
+        table[i] = Motion {
+            towards: if MOVES[a] {
+                h.turned(MOVE_TURN[a]) as u8
+            } else {
+                STAY
+            },
+            heading: h.turned(TURN[a]),
+        };
+        i += 1;
+    }
+    table
+};
+
 impl Action {
     pub const ALL: [Action; 4] = [Action::Forward, Action::Right, Action::Left, Action::Back];
 
@@ -40,8 +77,14 @@ impl Action {
 
     #[inline]
     fn from_u32(u: u32) -> Action {
-        let i = (u >= FORWARD) as usize + (u >= RIGHT) as usize + (u >= LEFT) as usize;
-        Action::ALL[i]
+        // A match rather than an index into `ALL`, which the compiler turns into plain
+        // arithmetic.
+        match (u >= FORWARD) as u8 + (u >= RIGHT) as u8 + (u >= LEFT) as u8 {
+            0 => Action::Forward,
+            1 => Action::Right,
+            2 => Action::Left,
+            _ => Action::Back,
+        }
     }
 }
 
@@ -78,29 +121,21 @@ impl Pose {
     /// an obstacle by contact and "will then cease trying to move into" it (§3.3.2), and a
     /// cue is a robot-sized block. Other robots are no obstacle: they pass through each
     /// other "like ghosts" (§3.3.1), so the testbed alone decides.
+    ///
+    /// The action is random, so a branch on it is mispredicted about a third of the
+    /// time; this is written as table look-ups and a select instead (docs/PERFORMANCE.md).
     #[inline]
     pub fn after(self, testbed: &Testbed, action: Action) -> Pose {
-        let towards = match action {
-            Action::Forward => self.heading,
-            Action::Back => self.heading.reverse(),
-            Action::Right => {
-                return Pose {
-                    heading: self.heading.right(),
-                    ..self
-                }
-            }
-            Action::Left => {
-                return Pose {
-                    heading: self.heading.left(),
-                    ..self
-                }
-            }
-        };
-        let next = testbed.neighbour(self.cell, towards);
-        if testbed.cell(next).is_free() {
-            Pose { cell: next, ..self }
-        } else {
-            self
+        let m = MOTION[(self.heading as usize) << 2 | action as usize];
+        // A turn "moves" to the robot's own cell, which is free.
+        let next = self.cell.wrapping_add(testbed.offset(m.towards));
+        Pose {
+            cell: if testbed.cell(next).is_free() {
+                next
+            } else {
+                self.cell
+            },
+            heading: m.heading,
         }
     }
 
@@ -185,6 +220,56 @@ colours:
         assert_eq!(p.after(&t, Action::Right).heading, Heading::South);
         assert_eq!(p.after(&t, Action::Left).heading, Heading::North);
         assert_eq!(p.after(&t, Action::Right).cell, p.cell);
+    }
+
+    /// The table-driven `Pose::after` agrees with the rule written out case by case, for
+    /// every free cell of the default testbed, every heading and every action.
+    #[test]
+    fn after_follows_the_rule_everywhere() {
+        let t = Testbed::kirke1998();
+        let headings = [Heading::North, Heading::East, Heading::South, Heading::West];
+        for y in 0..t.height() {
+            for x in 0..t.width() {
+                let cell = t.index(x, y);
+                if !t.cell(cell).is_free() {
+                    continue;
+                }
+                let s = t.stride();
+                let around = [cell - s, cell + 1, cell + s, cell - 1];
+                for (h, n) in headings.into_iter().zip(around) {
+                    assert_eq!(t.neighbour(cell, h), n);
+                }
+                for heading in headings {
+                    let p = Pose { cell, heading };
+                    for a in Action::ALL {
+                        let expected = match a {
+                            Action::Right => Pose {
+                                heading: heading.right(),
+                                ..p
+                            },
+                            Action::Left => Pose {
+                                heading: heading.left(),
+                                ..p
+                            },
+                            Action::Forward | Action::Back => {
+                                let towards = if a == Action::Forward {
+                                    heading
+                                } else {
+                                    heading.reverse()
+                                };
+                                let next = t.neighbour(cell, towards);
+                                if t.cell(next).is_free() {
+                                    Pose { cell: next, ..p }
+                                } else {
+                                    p
+                                }
+                            }
+                        };
+                        assert_eq!(p.after(&t, a), expected, "{p:?} {a:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

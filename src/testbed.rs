@@ -85,6 +85,9 @@ impl fmt::Display for Cue {
     }
 }
 
+/// The direction of no move for [`Testbed::offset`], after the four headings.
+pub(crate) const STAY: u8 = 4;
+
 /// Index of a cue in [`Testbed::cues`]. At most 26 letters × 4 colours exist, so a byte holds it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct CueId(pub u8);
@@ -124,6 +127,19 @@ impl Heading {
             Heading::East => '>',
             Heading::South => 'v',
             Heading::West => '<',
+        }
+    }
+
+    /// The heading `quarters` quarter turns clockwise from this one, without a branch.
+    #[inline]
+    pub(crate) const fn turned(self, quarters: u8) -> Heading {
+        // A match rather than an index into `ALL`: the compiler turns this one into
+        // plain arithmetic, where the index is a load.
+        match (self as u8).wrapping_add(quarters) & 3 {
+            0 => Heading::North,
+            1 => Heading::East,
+            2 => Heading::South,
+            _ => Heading::West,
         }
     }
 
@@ -219,6 +235,11 @@ pub struct Testbed {
     height: usize,
     /// `(width + 2) × (height + 2)` cells, row-major, border included.
     cells: Vec<Cell>,
+    /// The grid offset of one cell towards each [`Heading`] (north, east, south, west),
+    /// as a wrapping `usize` (north and west are negative), then 0 for [`STAY`] and
+    /// padding to 8, so that a neighbour is one table look-up and an add, with no branch
+    /// on the heading.
+    offsets: [usize; 8],
     cues: Vec<Cue>,
     /// Padded grid index of each cue, by [`CueId`].
     cue_cells: Vec<usize>,
@@ -299,12 +320,14 @@ impl Testbed {
     /// The padded grid index one cell from `index` towards `heading`.
     #[inline]
     pub fn neighbour(&self, index: usize, heading: Heading) -> usize {
-        match heading {
-            Heading::North => index - self.stride(),
-            Heading::East => index + 1,
-            Heading::South => index + self.stride(),
-            Heading::West => index - 1,
-        }
+        index.wrapping_add(self.offset(heading as u8))
+    }
+
+    /// The grid offset towards `direction`: a [`Heading`] as its number (0 north to 3
+    /// west), or [`STAY`] for none.
+    #[inline]
+    pub(crate) fn offset(&self, direction: u8) -> usize {
+        self.offsets[(direction & 7) as usize]
     }
 
     /// The cells from which a robot can face the cue: its free 4-neighbours, each with
@@ -787,11 +810,14 @@ impl<'a> Parser<'a> {
             ));
         }
 
+        // North and west as wrapping offsets: adding one subtracts.
+        let (north, west) = (stride.wrapping_neg(), 1usize.wrapping_neg());
         Ok(Testbed {
             name: name.unwrap_or_else(|| default_name(self.origin)),
             width,
             height,
             cells,
+            offsets: [north, 1, stride, west, 0, 0, 0, 0],
             cues,
             cue_cells,
             starts,
