@@ -37,6 +37,10 @@ pub enum Message {
         head: CueId,
         len: usize,
     },
+    /// A count update: under the global rules of §3.1 the team keeps each robot's count
+    /// (c_i or rg_i) by broadcast, and `from` announces its new `value`. Not part of the
+    /// thesis's local model, which needs none.
+    Count { from: usize, value: u32 },
 }
 
 impl Message {
@@ -45,7 +49,8 @@ impl Message {
             Message::Rgc { from, .. }
             | Message::RRgc { from, .. }
             | Message::Cm { from, .. }
-            | Message::Sas { from, .. } => from,
+            | Message::Sas { from, .. }
+            | Message::Count { from, .. } => from,
         }
     }
 }
@@ -57,11 +62,13 @@ pub struct MessageCounts {
     pub rrgc: u64,
     pub cm: u64,
     pub sas: u64,
+    /// Count updates of the global rules (none under the thesis's local rule).
+    pub count: u64,
 }
 
 impl MessageCounts {
     pub fn total(&self) -> u64 {
-        self.rgc + self.rrgc + self.cm + self.sas
+        self.rgc + self.rrgc + self.cm + self.sas + self.count
     }
 
     fn count(&mut self, m: &Message) {
@@ -70,6 +77,7 @@ impl MessageCounts {
             Message::RRgc { .. } => self.rrgc += 1,
             Message::Cm { .. } => self.cm += 1,
             Message::Sas { .. } => self.sas += 1,
+            Message::Count { .. } => self.count += 1,
         }
     }
 }
@@ -80,6 +88,7 @@ impl AddAssign for MessageCounts {
         self.rrgc += o.rrgc;
         self.cm += o.cm;
         self.sas += o.sas;
+        self.count += o.count;
     }
 }
 
@@ -169,34 +178,19 @@ mod tests {
             head: h,
             len: 4,
         });
-        assert_eq!(
-            bus.sent_by(0),
-            MessageCounts {
-                rgc: 1,
-                rrgc: 0,
-                cm: 1,
-                sas: 0
-            }
-        );
-        assert_eq!(
-            bus.sent_by(1),
-            MessageCounts {
-                rgc: 0,
-                rrgc: 1,
-                cm: 0,
-                sas: 1
-            }
-        );
-        assert_eq!(
-            bus.total(),
-            MessageCounts {
-                rgc: 1,
-                rrgc: 2,
-                cm: 1,
-                sas: 1
-            }
-        );
-        assert_eq!(bus.total().total(), 5);
+        bus.send(Message::Count { from: 2, value: 1 });
+        let counts = |rgc, rrgc, cm, sas, count| MessageCounts {
+            rgc,
+            rrgc,
+            cm,
+            sas,
+            count,
+        };
+        assert_eq!(bus.sent_by(0), counts(1, 0, 1, 0, 0));
+        assert_eq!(bus.sent_by(1), counts(0, 1, 0, 1, 0));
+        assert_eq!(bus.sent_by(2), counts(0, 1, 0, 0, 1));
+        assert_eq!(bus.total(), counts(1, 2, 1, 1, 1));
+        assert_eq!(bus.total().total(), 6);
         assert!(bus.trace().is_empty(), "no trace unless asked for");
     }
 

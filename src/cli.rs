@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::experiment::{Experiment, Overrides, SpecError};
+use crate::experiment::{Experiment, Overrides, PolicyKind, SpecError};
 use crate::mission::{
-    ConfigError, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+    ConfigError, GoalOrder, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT,
+    DEFAULT_MAX_STEPS,
 };
-use crate::policy::{Policy, K};
+use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
 use crate::report;
 use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::testbed::{Testbed, TestbedError};
@@ -114,9 +115,23 @@ pub struct RunArgs {
         allow_hyphen_values = true
     )]
     pub k: K,
-    /// Turn all route exchange off (Experiment 1's baseline).
-    #[arg(long, conflicts_with = "k")]
+    /// Turn all route exchange off (Experiment 1's baseline); the same as --policy none.
+    #[arg(long, conflicts_with_all = ["k", "policy", "credit", "tau"])]
     pub no_sharing: bool,
+    /// The co-operation policy: local (the thesis's, §3.3.5), global-c or global-rg
+    /// (§3.1's global rules), probabilistic (§5.2), or none.
+    #[arg(long, default_value = "local", value_name = "NAME")]
+    pub policy: PolicyKind,
+    /// Who credits a robot that answers an RGC: own (the requester only) or overheard
+    /// (every robot that hears the rRGC).
+    #[arg(long, default_value = "own", value_name = "READING")]
+    pub credit: Credit,
+    /// τ of the probabilistic policy, in routes: how sharply its help rises with k·c.
+    #[arg(long, default_value_t = DEFAULT_TAU, value_name = "T")]
+    pub tau: f64,
+    /// Each robot's goal order: same (every robot alike) or shuffled (each its own).
+    #[arg(long, default_value = "same", value_name = "ORDER")]
+    pub goal_order: GoalOrder,
     /// Seed of the mission's random generator (ChaCha8).
     #[arg(long, default_value_t = 1, value_name = "S")]
     pub seed: u64,
@@ -206,7 +221,15 @@ pub enum CliError {
     Config(ConfigError),
     Spec(SpecError),
     Run(RunError),
-    Read { path: PathBuf, source: io::Error },
+    /// A flag whose value is wrong in a way its parser cannot see.
+    Flag {
+        flag: &'static str,
+        message: String,
+    },
+    Read {
+        path: PathBuf,
+        source: io::Error,
+    },
     Write(io::Error),
 }
 
@@ -216,6 +239,7 @@ impl fmt::Display for CliError {
             CliError::Testbed(e) => e.fmt(f),
             CliError::Config(e) => write!(f, "--{}: {e}", e.parameter()),
             CliError::Spec(e) => e.fmt(f),
+            CliError::Flag { flag, message } => write!(f, "--{flag}: {message}"),
             CliError::Run(e) => e.fmt(f),
             CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
             CliError::Write(e) => write!(f, "writing output: {e}"),
@@ -409,7 +433,11 @@ pub struct RunRecord<'a> {
     pub robots: usize,
     pub goals: usize,
     pub sharing: bool,
+    pub policy: &'static str,
     pub k: Option<K>,
+    pub tau: Option<f64>,
+    pub credit: Option<Credit>,
+    pub goal_order: GoalOrder,
     pub chunk_limit: usize,
     pub max_steps: u64,
     pub seed: u64,
@@ -419,15 +447,22 @@ pub struct RunRecord<'a> {
 
 fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
-    let policy = if args.no_sharing {
-        Policy::NoSharing
+    let kind = if args.no_sharing {
+        PolicyKind::None
     } else {
-        Policy::Local { k: args.k }
+        args.policy
     };
+    let policy =
+        Policy::from_name(kind.name(), args.k, args.tau).map_err(|message| CliError::Flag {
+            flag: "tau",
+            message,
+        })?;
     let config = MissionConfig {
         robots: args.robots,
         goals: args.goals,
         policy,
+        credit: args.credit,
+        goal_order: args.goal_order,
         chunk_limit: args.chunk_limit,
         max_steps: args.max_steps,
     };
@@ -438,7 +473,14 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         robots: config.robots,
         goals: config.goals,
         sharing: policy.shares(),
+        policy: policy.name(),
         k: policy.k(),
+        tau: match policy {
+            Policy::Probabilistic { tau, .. } => Some(tau),
+            _ => None,
+        },
+        credit: policy.uses_peer_counters().then_some(config.credit),
+        goal_order: config.goal_order,
         chunk_limit: config.chunk_limit,
         max_steps: config.max_steps,
         seed: args.seed,
@@ -454,10 +496,19 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
-    let sharing = match r.k {
-        Some(k) => format!("k = {k}"),
+    let mut sharing = match r.k {
+        Some(k) => format!("{} policy, k = {k}", r.policy),
         None => "no sharing".to_string(),
     };
+    if let Some(tau) = r.tau {
+        sharing.push_str(&format!(", tau = {tau}"));
+    }
+    if r.credit == Some(Credit::Overheard) {
+        sharing.push_str(", overheard credit");
+    }
+    if r.goal_order == GoalOrder::Shuffled {
+        sharing.push_str(", shuffled goal order");
+    }
     writeln!(
         out,
         "{} robots, {} goals, {}, chunk limit {}, seed {}, testbed {}",

@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::mission::{mission_goals, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS};
-use crate::policy::{Policy, K};
+use crate::mission::{
+    mission_goals, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+};
+use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
 use crate::stats::TTest;
 use crate::testbed::{fnv1a64, Testbed, KIRKE1998_NAME};
 
@@ -29,9 +31,23 @@ pub const BUILT_IN: [(&str, &str); 4] = [
     ),
 ];
 
+/// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
+/// comparison (chapter 5's open questions) and the sensitivity to open choices.
+pub const EXTENSIONS: [(&str, &str); 2] = [
+    ("policies", include_str!("../experiments/policies.json")),
+    (
+        "sensitivity",
+        include_str!("../experiments/sensitivity.json"),
+    ),
+];
+
 /// The built-in spec named `name`.
 pub fn built_in(name: &str) -> Option<&'static str> {
-    BUILT_IN.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
+    BUILT_IN
+        .iter()
+        .chain(EXTENSIONS.iter())
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
 }
 
 /// The base seed of the built-in experiments.
@@ -85,6 +101,10 @@ struct RawParams {
     goals: Option<u64>,
     k: Option<RawK>,
     sharing: Option<bool>,
+    policy: Option<PolicyKind>,
+    credit: Option<Credit>,
+    goal_order: Option<GoalOrder>,
+    tau: Option<f64>,
     chunk_limit: Option<u64>,
     max_steps: Option<u64>,
 }
@@ -98,8 +118,20 @@ struct RawAxes {
     goals: Option<Vec<u64>>,
     chunk_limit: Option<Vec<u64>>,
     max_steps: Option<Vec<u64>>,
+    goal_order: Option<Vec<GoalOrder>>,
     sharing: Option<Vec<bool>>,
+    policy: Option<Vec<PolicyKind>>,
+    credit: Option<Vec<Credit>>,
+    tau: Option<Vec<f64>>,
     k: Option<Vec<RawK>>,
+}
+
+/// A figure's `series`: one parameter, or several whose values together name a series.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+enum RawSeries {
+    One(String),
+    Many(Vec<String>),
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -110,7 +142,7 @@ struct RawFigure {
     kind: FigureKind,
     x: String,
     metric: String,
-    series: Option<String>,
+    series: Option<RawSeries>,
     #[serde(default, rename = "where")]
     filter: BTreeMap<String, serde_json::Value>,
     label: Option<String>,
@@ -156,19 +188,27 @@ pub enum Param {
     Goals,
     ChunkLimit,
     MaxSteps,
+    GoalOrder,
     Sharing,
+    Policy,
+    Credit,
+    Tau,
     K,
 }
 
 impl Param {
     /// All parameters, in the order the axes of a sweep are nested (the first varies slowest).
-    pub const ALL: [Param; 7] = [
+    pub const ALL: [Param; 11] = [
         Param::Testbed,
         Param::Robots,
         Param::Goals,
         Param::ChunkLimit,
         Param::MaxSteps,
+        Param::GoalOrder,
         Param::Sharing,
+        Param::Policy,
+        Param::Credit,
+        Param::Tau,
         Param::K,
     ];
 
@@ -179,7 +219,11 @@ impl Param {
             Param::Goals => "goals",
             Param::ChunkLimit => "chunk_limit",
             Param::MaxSteps => "max_steps",
+            Param::GoalOrder => "goal_order",
             Param::Sharing => "sharing",
+            Param::Policy => "policy",
+            Param::Credit => "credit",
+            Param::Tau => "tau",
             Param::K => "k",
         }
     }
@@ -196,7 +240,11 @@ impl Param {
             Param::Goals => "goals per robot",
             Param::ChunkLimit => "chunk limit M (SAPs)",
             Param::MaxSteps => "step limit",
+            Param::GoalOrder => "goal order",
             Param::Sharing => "route sharing",
+            Param::Policy => "co-operation policy",
+            Param::Credit => "credit reading",
+            Param::Tau => "tau of the probabilistic policy (routes)",
             Param::K => "k",
         }
     }
@@ -206,9 +254,10 @@ impl Param {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamValue {
     Int(u64),
+    Float(Option<f64>),
     Bool(bool),
     K(Option<K>),
-    Text(String),
+    Text(Option<String>),
 }
 
 impl ParamValue {
@@ -216,6 +265,7 @@ impl ParamValue {
     pub fn as_f64(&self) -> Option<f64> {
         match self {
             ParamValue::Int(i) => Some(*i as f64),
+            ParamValue::Float(x) => *x,
             ParamValue::K(Some(K::Finite(k))) => Some(*k),
             _ => None,
         }
@@ -226,15 +276,69 @@ impl fmt::Display for ParamValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ParamValue::Int(i) => write!(f, "{i}"),
+            ParamValue::Float(Some(x)) => write!(f, "{x}"),
             ParamValue::Bool(b) => write!(f, "{b}"),
             ParamValue::K(Some(k)) => write!(f, "{k}"),
-            ParamValue::K(None) => f.write_str("none"),
-            ParamValue::Text(t) => f.write_str(t),
+            ParamValue::Text(Some(t)) => f.write_str(t),
+            ParamValue::K(None) | ParamValue::Float(None) | ParamValue::Text(None) => {
+                f.write_str("none")
+            }
+        }
+    }
+}
+
+/// The co-operation policy of a point, by name (see [`Policy`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PolicyKind {
+    /// No route exchange.
+    None,
+    /// The thesis's rule (§3.3.5).
+    #[default]
+    Local,
+    GlobalC,
+    GlobalRg,
+    Probabilistic,
+}
+
+impl std::str::FromStr for PolicyKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<PolicyKind, String> {
+        [
+            PolicyKind::None,
+            PolicyKind::Local,
+            PolicyKind::GlobalC,
+            PolicyKind::GlobalRg,
+            PolicyKind::Probabilistic,
+        ]
+        .into_iter()
+        .find(|p| p.name() == s)
+        .ok_or_else(|| {
+            format!(
+                "'{s}' is not a policy: expected one of {}",
+                crate::policy::POLICY_NAMES.join(", ")
+            )
+        })
+    }
+}
+
+impl PolicyKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PolicyKind::None => "none",
+            PolicyKind::Local => "local",
+            PolicyKind::GlobalC => "global-c",
+            PolicyKind::GlobalRg => "global-rg",
+            PolicyKind::Probabilistic => "probabilistic",
         }
     }
 }
 
 /// One configuration of a sweep: everything a trial's mission needs but its seed.
+/// Parameters that have no effect are `None` (k without sharing, τ outside the
+/// probabilistic policy, the credit reading under the global rules), so equal missions
+/// have equal keys.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     pub testbed: String,
@@ -243,38 +347,66 @@ pub struct Point {
     pub robots: usize,
     pub goals: usize,
     pub sharing: bool,
-    /// k when sharing; `None` without sharing, where k has no effect.
+    /// The policy when sharing; [`PolicyKind::None`] without.
+    pub policy: PolicyKind,
     pub k: Option<K>,
+    pub tau: Option<f64>,
+    pub credit: Option<Credit>,
+    pub goal_order: GoalOrder,
     pub chunk_limit: usize,
     pub max_steps: u64,
 }
 
 impl Point {
+    /// The co-operation policy of this point.
+    pub fn policy(&self) -> Policy {
+        let k = self.k.unwrap_or(K::Infinite);
+        match self.policy {
+            PolicyKind::None => Policy::NoSharing,
+            PolicyKind::Local => Policy::Local { k },
+            PolicyKind::GlobalC => Policy::GlobalC { k },
+            PolicyKind::GlobalRg => Policy::GlobalRg { k },
+            PolicyKind::Probabilistic => Policy::Probabilistic {
+                k,
+                tau: self.tau.unwrap_or(DEFAULT_TAU),
+            },
+        }
+    }
+
     /// The mission this point describes.
     pub fn config(&self) -> MissionConfig {
         MissionConfig {
             robots: self.robots,
             goals: self.goals,
-            policy: match self.k {
-                Some(k) if self.sharing => Policy::Local { k },
-                _ => Policy::NoSharing,
-            },
+            policy: self.policy(),
+            credit: self.credit.unwrap_or_default(),
+            goal_order: self.goal_order,
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
         }
     }
 
     /// What decides a trial's random stream: everything but the step limit, so a
-    /// longer limit reruns the same missions further instead of different ones.
+    /// longer limit reruns the same missions further instead of different ones. The
+    /// thesis's settings (own credit, the same goal order) add nothing to the key, so
+    /// its trials keep the seeds they had before those options existed.
     pub fn seed_key(&self) -> String {
-        let policy = match self.k {
-            Some(k) if self.sharing => format!("local;k={k}"),
-            _ => "none".to_string(),
-        };
-        format!(
-            "testbed={};robots={};goals={};policy={policy};chunk_limit={}",
-            self.testbed_hash, self.robots, self.goals, self.chunk_limit
-        )
+        let mut key = format!(
+            "testbed={};robots={};goals={};policy={};chunk_limit={}",
+            self.testbed_hash,
+            self.robots,
+            self.goals,
+            self.policy().key(),
+            self.chunk_limit
+        );
+        if self.credit == Some(Credit::Overheard) {
+            key.push_str(";credit=overheard");
+        }
+        if self.goal_order != GoalOrder::Same {
+            key.push_str(";goal_order=");
+            key.push_str(self.goal_order.name());
+        }
+        key
     }
 
     /// What makes two points the same configuration: the seed key and the step limit.
@@ -284,22 +416,28 @@ impl Point {
 
     pub fn get(&self, p: Param) -> ParamValue {
         match p {
-            Param::Testbed => ParamValue::Text(self.testbed.clone()),
+            Param::Testbed => ParamValue::Text(Some(self.testbed.clone())),
             Param::Robots => ParamValue::Int(self.robots as u64),
             Param::Goals => ParamValue::Int(self.goals as u64),
             Param::ChunkLimit => ParamValue::Int(self.chunk_limit as u64),
             Param::MaxSteps => ParamValue::Int(self.max_steps),
+            Param::GoalOrder => ParamValue::Text(Some(self.goal_order.name().to_string())),
             Param::Sharing => ParamValue::Bool(self.sharing),
-            Param::K => ParamValue::K(if self.sharing { self.k } else { None }),
+            Param::Policy => ParamValue::Text(Some(self.policy.name().to_string())),
+            Param::Credit => ParamValue::Text(self.credit.map(|c| c.name().to_string())),
+            Param::Tau => ParamValue::Float(self.tau),
+            Param::K => ParamValue::K(self.k),
         }
     }
 
-    /// A short human label: "k=0.5", "no sharing", "robots=6".
+    /// A short human label: "k=0.5", "no sharing", "robots=6"; empty for a parameter
+    /// that has no effect at this point.
     pub fn describe(&self, p: Param) -> String {
         match (p, self.get(p)) {
             (Param::Sharing, ParamValue::Bool(true)) => "sharing".to_string(),
             (Param::Sharing, ParamValue::Bool(false)) => "no sharing".to_string(),
             (Param::K, ParamValue::K(None)) => "no sharing".to_string(),
+            (_, ParamValue::Text(None) | ParamValue::Float(None)) => String::new(),
             (p, v) => format!("{}={v}", p.name()),
         }
     }
@@ -345,10 +483,19 @@ pub enum Metric {
     MeanSubgoalRoutesByExperience,
     RobotSteps,
     Messages,
+    CountMessages,
+    Refusals,
+    RefusalShareAtZero,
+    RefusalShareWhenFinished,
+    MeanFirstRefusal,
+    RobotsRefusing,
+    RgcSubgoalShare,
+    MeanSubgoalsAdded,
+    Abstentions,
 }
 
 impl Metric {
-    pub const ALL: [Metric; 9] = [
+    pub const ALL: [Metric; 18] = [
         Metric::MissionTime,
         Metric::MeanMapContribution,
         Metric::MapContributionPercent,
@@ -358,6 +505,15 @@ impl Metric {
         Metric::MeanSubgoalRoutesByExperience,
         Metric::RobotSteps,
         Metric::Messages,
+        Metric::CountMessages,
+        Metric::Refusals,
+        Metric::RefusalShareAtZero,
+        Metric::RefusalShareWhenFinished,
+        Metric::MeanFirstRefusal,
+        Metric::RobotsRefusing,
+        Metric::RgcSubgoalShare,
+        Metric::MeanSubgoalsAdded,
+        Metric::Abstentions,
     ];
 
     pub fn name(self) -> &'static str {
@@ -371,6 +527,15 @@ impl Metric {
             Metric::MeanSubgoalRoutesByExperience => "mean_subgoal_routes_by_experience",
             Metric::RobotSteps => "robot_steps",
             Metric::Messages => "messages",
+            Metric::CountMessages => "count_messages",
+            Metric::Refusals => "refusals",
+            Metric::RefusalShareAtZero => "refusal_share_at_zero",
+            Metric::RefusalShareWhenFinished => "refusal_share_when_finished",
+            Metric::MeanFirstRefusal => "mean_first_refusal",
+            Metric::RobotsRefusing => "robots_refusing",
+            Metric::RgcSubgoalShare => "rgc_subgoal_share",
+            Metric::MeanSubgoalsAdded => "mean_subgoals_added",
+            Metric::Abstentions => "abstentions",
         }
     }
 
@@ -392,6 +557,17 @@ impl Metric {
             Metric::MeanSubgoalRoutesByExperience => "subgoal routes by experience (per robot)",
             Metric::RobotSteps => "robot steps",
             Metric::Messages => "messages sent",
+            Metric::CountMessages => "count broadcasts of the global rules",
+            Metric::Refusals => "RGCs refused (team total)",
+            Metric::RefusalShareAtZero => {
+                "share of refusals where the refused robot's counter was 0"
+            }
+            Metric::RefusalShareWhenFinished => "share of refusals by robots that had finished",
+            Metric::MeanFirstRefusal => "step of a robot's first refusal (end of its free period)",
+            Metric::RobotsRefusing => "robots that ever refused",
+            Metric::RgcSubgoalShare => "share of RGCs asking for a subgoal",
+            Metric::MeanSubgoalsAdded => "subgoals added per robot",
+            Metric::Abstentions => "RGCs held back under a global rule (team total)",
         }
     }
 }
@@ -405,8 +581,9 @@ pub struct Figure {
     pub kind: FigureKind,
     pub x: Param,
     pub metric: Metric,
-    /// One series per value of this parameter; one series for the whole figure if none.
-    pub series: Option<Param>,
+    /// One series per combination of these parameters' values; one series for the
+    /// whole figure if none.
+    pub series: Vec<Param>,
     /// Only points with these values take part.
     pub filter: Vec<(Param, String)>,
     /// The series name when there is no series parameter.
@@ -429,10 +606,16 @@ impl Figure {
 
     /// The series a point belongs to.
     pub fn series_of(&self, point: &Point) -> String {
-        match self.series {
-            Some(p) => point.describe(p),
-            None => self.label.clone(),
+        if self.series.is_empty() {
+            return self.label.clone();
         }
+        let parts: Vec<String> = self
+            .series
+            .iter()
+            .map(|&p| point.describe(p))
+            .filter(|d| !d.is_empty())
+            .collect();
+        parts.join(", ")
     }
 }
 
@@ -440,6 +623,8 @@ impl Figure {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Baseline {
     pub sharing: Option<bool>,
+    pub policy: Option<PolicyKind>,
+    pub credit: Option<Credit>,
     pub k: Option<K>,
     pub robots: Option<usize>,
     pub goals: Option<usize>,
@@ -452,6 +637,12 @@ impl Baseline {
         let mut b = p.clone();
         if let Some(s) = self.sharing {
             b.sharing = s;
+        }
+        if let Some(p) = self.policy {
+            b.policy = p;
+        }
+        if let Some(c) = self.credit {
+            b.credit = Some(c);
         }
         if let Some(k) = self.k {
             b.k = Some(k);
@@ -469,10 +660,34 @@ impl Baseline {
     }
 }
 
-/// k has no effect without sharing: drop it, so equal missions have equal keys.
+impl Point {
+    /// The point with what has no effect dropped (see [`normalise`]).
+    pub fn normalised(self) -> Point {
+        normalise(self)
+    }
+}
+
+/// Drops what has no effect at a point, so equal missions have equal keys: without
+/// sharing the policy is none and has no k; τ belongs to the probabilistic policy and
+/// the credit reading to the policies that keep peer counters. A policy of "none" is
+/// the same as no sharing.
 fn normalise(mut p: Point) -> Point {
+    if p.policy == PolicyKind::None {
+        p.sharing = false;
+    }
     if !p.sharing {
+        p.policy = PolicyKind::None;
         p.k = None;
+    }
+    if p.policy == PolicyKind::Probabilistic {
+        p.tau.get_or_insert(DEFAULT_TAU);
+    } else {
+        p.tau = None;
+    }
+    if p.policy().uses_peer_counters() {
+        p.credit.get_or_insert(Credit::Own);
+    } else {
+        p.credit = None;
     }
     p
 }
@@ -682,6 +897,14 @@ impl Validator<'_> {
         }
     }
 
+    fn tau(&self, key: &str, t: f64) -> Result<f64, SpecError> {
+        if t.is_finite() && t > 0.0 {
+            Ok(t)
+        } else {
+            Err(self.err(key, format!("must be a positive number, not {t}")))
+        }
+    }
+
     fn count(&self, key: &str, v: u64, min: u64) -> Result<usize, SpecError> {
         if v < min {
             return Err(self.err(key, format!("must be at least {min}, not {v}")));
@@ -744,10 +967,14 @@ impl Validator<'_> {
             robots: self.count("base.robots", b.robots.unwrap_or(15), 1)?,
             goals: self.count("base.goals", b.goals.unwrap_or(56), 1)?,
             sharing: b.sharing.unwrap_or(true),
+            policy: b.policy.unwrap_or_default(),
             k: Some(match &b.k {
                 Some(k) => self.k("base.k", k)?,
                 None => K::Infinite,
             }),
+            tau: b.tau.map(|t| self.tau("base.tau", t)).transpose()?,
+            credit: b.credit,
+            goal_order: b.goal_order.unwrap_or_default(),
             chunk_limit: self.count(
                 "base.chunk_limit",
                 b.chunk_limit.unwrap_or(DEFAULT_CHUNK_LIMIT as u64),
@@ -797,21 +1024,32 @@ impl Validator<'_> {
             self.count(&key, *v, 2)?);
         axis!(max_steps, "max_steps", |v, key, p| p.max_steps =
             self.count(&key, *v, 1)? as u64);
+        axis!(goal_order, "goal_order", |v, _key, p| p.goal_order = *v);
         axis!(sharing, "sharing", |v, _key, p| p.sharing = *v);
+        axis!(policy, "policy", |v, _key, p| p.policy = *v);
+        axis!(credit, "credit", |v, _key, p| p.credit = Some(*v));
+        axis!(tau, "tau", |v, key, p| p.tau = Some(self.tau(&key, *v)?));
         axis!(k, "k", |v, key, p| p.k = Some(self.k(&key, v)?));
         let mut points: Vec<Point> = points.into_iter().map(normalise).collect();
 
         let baseline = match &raw.baseline {
             None => None,
             Some(rb) => {
-                if rb.testbed.is_some() || rb.max_steps.is_some() {
+                if rb.testbed.is_some()
+                    || rb.max_steps.is_some()
+                    || rb.tau.is_some()
+                    || rb.goal_order.is_some()
+                {
                     return Err(self.err(
                         "baseline",
-                        "a baseline may change sharing, k, robots, goals or chunk_limit only",
+                        "a baseline may change sharing, policy, credit, k, robots, goals or \
+                         chunk_limit only",
                     ));
                 }
                 Some(Baseline {
                     sharing: rb.sharing,
+                    policy: rb.policy,
+                    credit: rb.credit,
                     k: rb.k.as_ref().map(|k| self.k("baseline.k", k)).transpose()?,
                     robots: rb
                         .robots
@@ -922,11 +1160,15 @@ impl Validator<'_> {
                 format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),
             )
         })?;
-        let series = f
-            .series
-            .as_deref()
-            .map(|s| param("series", s))
-            .transpose()?;
+        let series = match &f.series {
+            None => Vec::new(),
+            Some(RawSeries::One(s)) => vec![param("series", s)?],
+            Some(RawSeries::Many(v)) => v
+                .iter()
+                .enumerate()
+                .map(|(j, s)| param(&format!("series[{j}]"), s))
+                .collect::<Result<_, _>>()?,
+        };
         let mut filter = Vec::new();
         for (name, v) in &f.filter {
             let p = param(&format!("where.{name}"), name)?;
@@ -980,15 +1222,19 @@ impl Validator<'_> {
         if plotted.is_empty() {
             return Err(self.err(key("where"), "selects no point of the sweep"));
         }
+        // A point whose x has no place on the axis (k = inf on a k axis) is left out of
+        // the table; a figure none of whose points has one is a mistake.
         if let Some(p) = plotted.iter().find(|p| p.get(x).as_f64().is_none()) {
-            return Err(self.err(
-                key("x"),
-                format!(
-                    "a figure's x must be numeric, but '{}' is {} at a plotted point",
-                    f.x,
-                    p.get(x)
-                ),
-            ));
+            if plotted.iter().all(|p| p.get(x).as_f64().is_none()) {
+                return Err(self.err(
+                    key("x"),
+                    format!(
+                        "a figure's x must be numeric, but '{}' is {} here",
+                        f.x,
+                        p.get(x)
+                    ),
+                ));
+            }
         }
         Ok(figure)
     }
@@ -1037,7 +1283,11 @@ mod tests {
             robots: 15,
             goals: 56,
             sharing: true,
+            policy: PolicyKind::Local,
             k: Some(K::Infinite),
+            tau: None,
+            credit: Some(Credit::Own),
+            goal_order: GoalOrder::Same,
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
         };
@@ -1215,5 +1465,119 @@ mod tests {
         // 3 robots x 2 k, plus the k = inf baseline for each team size.
         assert_eq!(e.points.len(), 9);
         assert_eq!(e.figures[0].file_name(), "figT1.csv");
+    }
+
+    /// Policies, credit and goal order as axes: parameters without effect are dropped,
+    /// so the global rules (which keep no peer counters) run once per k, not per credit.
+    #[test]
+    fn policy_axes_normalise() {
+        let e = spec(
+            r#"{"name":"x","axes":{"policy":["local","global-c","probabilistic"],
+                "credit":["own","overheard"],"k":[0.5]},
+                "baseline":{"policy":"local","credit":"own","k":"inf"}}"#,
+        )
+        .unwrap()
+        .plan;
+        // local x 2 credits, global-c, probabilistic x 2 credits, and the baseline.
+        assert_eq!(e.points.len(), 6);
+        let g = e
+            .points
+            .iter()
+            .find(|p| p.policy == PolicyKind::GlobalC)
+            .unwrap();
+        assert_eq!((g.credit, g.tau), (None, None));
+        let pr = e
+            .points
+            .iter()
+            .find(|p| p.policy == PolicyKind::Probabilistic)
+            .unwrap();
+        assert_eq!(pr.tau, Some(DEFAULT_TAU));
+        let base = e.baseline_of(g).unwrap();
+        assert_eq!(
+            (base.policy, base.credit, base.k),
+            (PolicyKind::Local, Some(Credit::Own), Some(K::Infinite))
+        );
+        // Policy "none" is no sharing.
+        let n = spec(r#"{"name":"x","base":{"policy":"none","k":2}}"#)
+            .unwrap()
+            .plan;
+        assert_eq!((n.points[0].sharing, n.points[0].k), (false, None));
+        // The thesis's default point keeps the key it had before policies existed.
+        let d = spec(r#"{"name":"x","base":{"k":0.5}}"#).unwrap().plan;
+        assert!(d.points[0]
+            .seed_key()
+            .ends_with("policy=local;k=0.5;chunk_limit=150"));
+        let o =
+            spec(r#"{"name":"x","base":{"k":0.5,"credit":"overheard","goal_order":"shuffled"}}"#)
+                .unwrap()
+                .plan;
+        assert!(o.points[0]
+            .seed_key()
+            .ends_with(";credit=overheard;goal_order=shuffled"));
+    }
+
+    #[test]
+    fn policy_faults_name_the_key() {
+        let cases = [
+            (
+                r#"{"name":"x","axes":{"policy":["greedy"]}}"#,
+                "unknown variant `greedy`",
+            ),
+            (
+                r#"{"name":"x","base":{"credit":"all"}}"#,
+                "unknown variant `all`",
+            ),
+            (
+                r#"{"name":"x","base":{"tau":0}}"#,
+                "base.tau: must be a positive number",
+            ),
+            (
+                r#"{"name":"x","axes":{"tau":[1,-2]}}"#,
+                "axes.tau[1]: must be a positive number",
+            ),
+            (
+                r#"{"name":"x","baseline":{"tau":2}}"#,
+                "baseline: a baseline may change",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"k","series":["policy","colour"],"metric":"refusals"}]}"#,
+                "figures[0].series[1]: unknown parameter 'colour'",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = spec(text).unwrap_err();
+            assert!(e.to_string().contains(want), "{text}\n{e}\nwant: {want}");
+        }
+    }
+
+    #[test]
+    fn series_of_several_parameters() {
+        let e = Experiment::from_spec(
+            "experiments/policies.json",
+            include_str!("../experiments/policies.json"),
+            Path::new("."),
+            &Overrides::default(),
+        )
+        .unwrap()
+        .plan;
+        assert_eq!(e.points.len(), 6 * 9 + 1);
+        let f = &e.figures[0];
+        let labels: Vec<String> = e
+            .points
+            .iter()
+            .filter(|p| p.k == Some(K::Finite(1.0)))
+            .map(|p| f.series_of(p))
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "policy=local, credit=own",
+                "policy=local, credit=overheard",
+                "policy=global-c",
+                "policy=global-rg",
+                "policy=probabilistic, credit=own",
+                "policy=probabilistic, credit=overheard"
+            ]
+        );
     }
 }

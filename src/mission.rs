@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::bus::{Bus, Message, MessageCounts};
 use crate::goals::{Goal, GoalList};
 use crate::memory::{ChunkId, Memory, Recorded};
-use crate::policy::{PeerCounters, Policy, K};
+use crate::policy::{Credit, PeerCounters, Policy, TeamCounts, K};
 use crate::robot::{Action, Pose};
 use crate::testbed::{Colour, Cue, CueId, Testbed};
 
@@ -29,6 +29,9 @@ pub struct MissionConfig {
     pub robots: usize,
     pub goals: usize,
     pub policy: Policy,
+    /// Who credits a robot that answers an RGC (for the policies that use peer counters).
+    pub credit: Credit,
+    pub goal_order: GoalOrder,
     pub chunk_limit: usize,
     pub max_steps: u64,
 }
@@ -39,8 +42,44 @@ impl Default for MissionConfig {
             robots: 15,
             goals: 56,
             policy: Policy::Local { k: K::Infinite },
+            credit: Credit::Own,
+            goal_order: GoalOrder::Same,
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+/// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GoalOrder {
+    /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
+    #[default]
+    Same,
+    /// Each robot lists them in its own random order, drawn at the start of the mission.
+    Shuffled,
+}
+
+impl GoalOrder {
+    pub fn name(self) -> &'static str {
+        match self {
+            GoalOrder::Same => "same",
+            GoalOrder::Shuffled => "shuffled",
+        }
+    }
+}
+
+impl std::str::FromStr for GoalOrder {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<GoalOrder, String> {
+        match s {
+            "same" => Ok(GoalOrder::Same),
+            "shuffled" => Ok(GoalOrder::Shuffled),
+            _ => Err(format!(
+                "'{s}' is not a goal order: expected 'same' or 'shuffled'"
+            )),
         }
     }
 }
@@ -172,6 +211,24 @@ pub struct Tally {
     pub rgc_ignored: u64,
     /// Replayed SAPs whose sense did not match (§3.3.2 novelty).
     pub mismatches: u64,
+    /// RGCs this robot ignored where its counter of the requester was 0: the "initial 0
+    /// threshold" and deterministic lock-out of §4.2.1 and §2.7.9.
+    pub refusals_at_zero: u64,
+    /// RGCs this robot ignored where its counter of the requester was positive.
+    pub refusals_above_zero: u64,
+    /// RGCs this robot ignored after it had finished its own goals ("I'm alright Jack",
+    /// §4.2.1).
+    pub refusals_when_finished: u64,
+    /// The step of this robot's first refusal of anyone: the end of its "for free"
+    /// period (§4.2.1). `None` if it never refused.
+    pub first_refusal: Option<u64>,
+    /// RGCs sent for an auto-rooted goal and for a subgoal (§5.2's ratio).
+    pub rgc_auto_rooted: u64,
+    pub rgc_subgoal: u64,
+    /// Subgoals added to the goal list (generated or offered).
+    pub subgoals_added: u64,
+    /// Times a global rule (§3.1) made this robot hold back its RGC.
+    pub abstentions: u64,
 }
 
 /// One robot of the team: its body, its memory, its goals and its counts.
@@ -224,6 +281,9 @@ pub struct Mission<'t> {
     is_mission_goal: Vec<bool>,
     team: Vec<Member>,
     counters: PeerCounters,
+    /// The team-wide counts the global rules assume (kept under every policy; broadcast,
+    /// and so counted as messages, only under the rule that uses them).
+    team_counts: TeamCounts,
     bus: Bus,
     rng: MissionRng,
     time: u64,
@@ -264,12 +324,17 @@ impl<'t> Mission<'t> {
         for g in &goals {
             is_mission_goal[g.index()] = true;
         }
+        let mut rng = MissionRng::seed_from_u64(seed);
         let team = testbed.starts()[..config.robots]
             .iter()
             .map(|&start| {
                 let memory = Memory::new(cues, config.chunk_limit);
+                let mut order = goals.clone();
+                if config.goal_order == GoalOrder::Shuffled {
+                    shuffle(&mut order, &mut rng);
+                }
                 let mut list = GoalList::new(cues);
-                list.add_and_generate(goals.iter().map(|&g| Goal::auto_rooted(g)), &memory);
+                list.add_and_generate(order.iter().map(|&g| Goal::auto_rooted(g)), &memory);
                 Member {
                     pose: Pose::at_start(testbed, start),
                     memory,
@@ -285,8 +350,9 @@ impl<'t> Mission<'t> {
             is_mission_goal,
             team,
             counters: PeerCounters::new(config.robots),
+            team_counts: TeamCounts::new(config.robots),
             bus: Bus::new(config.robots),
-            rng: MissionRng::seed_from_u64(seed),
+            rng,
             time: 0,
             active: config.robots,
             offers: Vec::new(),
@@ -406,6 +472,11 @@ impl<'t> Mission<'t> {
         if let Some(goal) = m.goals.get(tail) {
             if goal.is_auto_rooted() {
                 m.tally.map_contribution += 1;
+                self.team_counts.contributed[r] += 1;
+                if let Policy::GlobalRg { .. } = self.config.policy {
+                    let value = self.team_counts.contributed[r];
+                    self.bus.send(Message::Count { from: r, value });
+                }
             } else {
                 m.tally.subgoal_routes_by_experience += 1;
             }
@@ -438,6 +509,10 @@ impl<'t> Mission<'t> {
         let goals = &m.goals;
         if let Some(id) = m.memory.route_to_first_goal(here, |c| goals.rank(c)) {
             m.memory.follow(id);
+            return;
+        }
+        if self.config.policy.abstains(&self.team_counts, r) {
+            self.team[r].tally.abstentions += 1;
             return;
         }
         if self.config.policy.shares() {
@@ -490,27 +565,38 @@ impl<'t> Mission<'t> {
 
     /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
     /// RGC(r, Q) for its first goal Q. Each peer that the co-operation policy lets answer
-    /// replies with an rRGC per route it has ending in Q, and `r` credits each peer that
-    /// replied (§3.3.5). If an offered route starts here, `r` takes the shortest (ties at
-    /// random) by CM; otherwise every offered head becomes a goal rooted at Q, followed
-    /// by goal generation on it.
+    /// replies with an rRGC per route it has ending in Q, and is credited for it (§3.3.5;
+    /// by `r` alone, or by every robot that hears it, as the credit reading says). If an
+    /// offered route starts here, `r` takes the shortest (ties at random) by CM;
+    /// otherwise every offered head becomes a goal rooted at Q, followed by goal
+    /// generation on it.
     fn request(&mut self, r: usize, here: CueId) {
-        let goal = self.team[r].goals.first().expect("r has goals").cue;
+        let first = *self.team[r].goals.first().expect("r has goals");
+        let goal = first.cue;
         self.bus.send(Message::Rgc { from: r, goal });
+        if first.is_auto_rooted() {
+            self.team[r].tally.rgc_auto_rooted += 1;
+        } else {
+            self.team[r].tally.rgc_subgoal += 1;
+        }
         self.offers.clear();
         for other in 0..self.team.len() {
             if other == r {
                 continue;
             }
-            if !self.config.policy.answers(&self.counters, other, r) {
-                self.team[other].tally.rgc_ignored += 1;
+            if !self
+                .config
+                .policy
+                .answers(&self.counters, other, r, &mut self.rng)
+            {
+                self.tally_refusal(other, r);
                 continue;
             }
             self.team[other].memory.offers(goal, &mut self.heads);
             if self.heads.is_empty() {
                 continue;
             }
-            self.counters.credit(r, other);
+            self.credit(r, other);
             self.team[other].tally.rgc_answered += 1;
             for &(head, len) in &self.heads {
                 self.bus.send(Message::RRgc {
@@ -545,7 +631,48 @@ impl<'t> Mission<'t> {
             });
         }
         let m = &mut self.team[r];
-        m.goals.add_and_generate(new_goals, &m.memory);
+        m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
+    }
+
+    /// Robot `responder` has ignored an RGC from `requester`: the measures of the
+    /// thesis's explanations (§4.2.1) are counted here.
+    fn tally_refusal(&mut self, responder: usize, requester: usize) {
+        let zero = self.counters.get(responder, requester) == 0;
+        let time = self.time;
+        let m = &mut self.team[responder];
+        m.tally.rgc_ignored += 1;
+        if zero {
+            m.tally.refusals_at_zero += 1;
+        } else {
+            m.tally.refusals_above_zero += 1;
+        }
+        if m.goals.is_empty() {
+            m.tally.refusals_when_finished += 1;
+        }
+        m.tally.first_refusal.get_or_insert(time);
+    }
+
+    /// §3.3.5: robot `responder` has answered `requester`'s RGC positively. Under the
+    /// thesis's reading only the requester credits it; under the "overheard" reading
+    /// every robot that hears the broadcast rRGC does. The team count c_i of §3.1 goes
+    /// up too, announced by broadcast under the global-c rule.
+    fn credit(&mut self, requester: usize, responder: usize) {
+        match self.config.credit {
+            Credit::Own => self.counters.credit(requester, responder),
+            Credit::Overheard => {
+                for j in (0..self.team.len()).filter(|&j| j != responder) {
+                    self.counters.credit(j, responder);
+                }
+            }
+        }
+        self.team_counts.answered[responder] += 1;
+        if let Policy::GlobalC { .. } = self.config.policy {
+            let value = self.team_counts.answered[responder];
+            self.bus.send(Message::Count {
+                from: responder,
+                value,
+            });
+        }
     }
 
     /// The shortest of the offers matching `pred`, ties broken uniformly at random
@@ -610,6 +737,14 @@ impl<'t> Mission<'t> {
             messages: self.bus.total(),
             robots,
         }
+    }
+}
+
+/// Fisher–Yates, drawing `u32` bounds so 32- and 64-bit platforms agree.
+fn shuffle<T>(xs: &mut [T], rng: &mut MissionRng) {
+    for i in (1..xs.len()).rev() {
+        let j = rng.random_range(0..=i as u32) as usize;
+        xs.swap(i, j);
     }
 }
 
@@ -691,6 +826,7 @@ colours:
             policy,
             chunk_limit: 50,
             max_steps: 100_000,
+            ..MissionConfig::default()
         }
     }
 
@@ -995,7 +1131,10 @@ colours:
         m.arrive(0, c); // counters all 0: robot 1 answers and B_A becomes a goal
         assert!(m.team()[0].goals().contains(b));
         m.counters.set(1, 0, 1); // from now on robot 1 ignores robot 0's RGCs
-        assert!(!m.config.policy.answers(&m.counters, 1, 0));
+        assert!(!m
+            .config
+            .policy
+            .answers(&m.counters, 1, 0, &mut m.rng.clone()));
         m.team[0].pose = Pose {
             cell: t.index(FACING_B.0, FACING_B.1),
             heading: FACING_B.2,
@@ -1144,5 +1283,201 @@ colours:
             m.team()[0].memory().chunk(b_to_a).saps(),
             route_b_to_a(&t).saps()
         );
+    }
+
+    /// A three-robot corridor mission where robots 1 and 2 know B→A and robot 0 faces B.
+    fn three<'t>(t: &'t Testbed, policy: Policy, credit: Credit) -> Mission<'t> {
+        let c = MissionConfig {
+            credit,
+            ..config(3, 1, policy)
+        };
+        let mut m = Mission::new(t, c, 5).unwrap();
+        m.trace_messages();
+        m.team[1].memory.store(route_b_to_a(t));
+        m.team[0].pose = Pose {
+            cell: t.index(FACING_B.0, FACING_B.1),
+            heading: FACING_B.2,
+        };
+        m
+    }
+
+    /// The credit readings: the requester alone credits its helper, or everyone who
+    /// hears the rRGC does.
+    #[test]
+    fn credit_own_and_overheard() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut own = three(&t, Policy::Local { k: K::Infinite }, Credit::Own);
+        own.arrive(0, b);
+        assert_eq!((own.counters().get(0, 1), own.counters().get(2, 1)), (1, 0));
+        let mut heard = three(&t, Policy::Local { k: K::Infinite }, Credit::Overheard);
+        heard.arrive(0, b);
+        assert_eq!(
+            (heard.counters().get(0, 1), heard.counters().get(2, 1)),
+            (1, 1)
+        );
+        assert_eq!(heard.counters().get(1, 1), 0, "no robot credits itself");
+        // Robot 2 had nothing to offer: nobody credits it.
+        assert_eq!(heard.counters().get(0, 2) + heard.counters().get(1, 2), 0);
+    }
+
+    /// §3.1 global-c: each answer raises the helper's team count, announced by one
+    /// broadcast; a robot below k times the team mean holds back its RGC.
+    #[test]
+    fn global_c_counts_answers_and_abstains() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut m = three(&t, Policy::GlobalC { k: K::Finite(1.0) }, Credit::Own);
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace[0],
+            Message::Rgc {
+                from: 0,
+                goal: red(&t, 'A')
+            }
+        );
+        assert!(trace.contains(&Message::Count { from: 1, value: 1 }));
+        assert_eq!(m.bus().total().count, 1);
+        assert_eq!(m.team_counts.answered, vec![0, 1, 0]);
+        // Robot 0 has answered nothing while the team mean is 1/3: it abstains now.
+        let mut m = three(&t, Policy::GlobalC { k: K::Finite(1.0) }, Credit::Own);
+        m.team_counts.answered = vec![0, 1, 0];
+        m.arrive(0, b);
+        assert!(m.bus().trace().is_empty(), "no RGC sent");
+        assert_eq!(m.team()[0].tally().abstentions, 1);
+        // k = inf never abstains.
+        let mut m = three(&t, Policy::GlobalC { k: K::Infinite }, Credit::Own);
+        m.team_counts.answered = vec![0, 9, 9];
+        m.arrive(0, b);
+        assert_eq!(m.bus().total().rgc, 1);
+    }
+
+    /// §3.1 global-rg: a route by which a robot finds its own goal is map contribution,
+    /// announced by broadcast; other policies keep the count but send nothing.
+    #[test]
+    fn global_rg_announces_map_contribution() {
+        use Action::*;
+        let t = corridor();
+        for (policy, broadcasts) in [
+            (Policy::GlobalRg { k: K::Finite(1.0) }, 1),
+            (Policy::Local { k: K::Finite(1.0) }, 0),
+        ] {
+            let mut m = scripted(&t, policy, FACING_B);
+            m.team[1].memory = Memory::new(t.cues().len(), 50); // nobody to ask
+            m.take(0, Left);
+            m.take(0, Right); // an arrival at B heads the chunk
+            let before = m.bus().total().count;
+            for a in [Right, Right, Forward, Forward, Forward, Forward] {
+                m.take(0, a);
+            }
+            assert_eq!(m.team()[0].tally().map_contribution, 1);
+            assert_eq!(m.team_counts.contributed[0], 1);
+            assert_eq!(m.bus().total().count - before, broadcasts, "{policy:?}");
+        }
+    }
+
+    /// Refusals are split by the refused robot's counter, counted when the refuser had
+    /// finished, and the first one dates the end of the refuser's "for free" period.
+    #[test]
+    fn refusal_measures() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut m = three(&t, Policy::Local { k: K::Finite(1.0) }, Credit::Own);
+        m.time = 42;
+        // Robot 1: mean 1 over its two peers, c[1][0] = 0: refuses robot 0 at zero.
+        // Robot 2: c[2][0] = 1, c[2][1] = 5, mean 3: refuses robot 0 above zero, and
+        // has finished its goals.
+        m.counters.set(1, 2, 2);
+        m.counters.set(2, 0, 1);
+        m.counters.set(2, 1, 5);
+        let a = red(&t, 'A');
+        m.team[2].goals.achieve(a);
+        m.arrive(0, b);
+        let (t1, t2) = (*m.team()[1].tally(), *m.team()[2].tally());
+        assert_eq!((t1.refusals_at_zero, t1.refusals_above_zero), (1, 0));
+        assert_eq!((t2.refusals_at_zero, t2.refusals_above_zero), (0, 1));
+        assert_eq!(
+            (t1.refusals_when_finished, t2.refusals_when_finished),
+            (0, 1)
+        );
+        assert_eq!((t1.first_refusal, t2.first_refusal), (Some(42), Some(42)));
+        assert_eq!(t1.rgc_ignored + t2.rgc_ignored, 2);
+        assert_eq!(m.team()[0].tally().rgc_auto_rooted, 1);
+        assert_eq!(m.team()[0].tally().rgc_subgoal, 0);
+        // A later refusal does not move the first.
+        m.time = 50;
+        m.team[0].memory = Memory::new(t.cues().len(), 50);
+        m.arrive(0, b);
+        assert_eq!(m.team()[1].tally().first_refusal, Some(42));
+    }
+
+    /// With a shuffled goal order each robot lists the same goals in its own order,
+    /// drawn from the mission's seed.
+    #[test]
+    fn shuffled_goal_order() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 16,
+            goal_order: GoalOrder::Shuffled,
+            ..MissionConfig::default()
+        };
+        let m = Mission::new(&t, c, 3).unwrap();
+        let lists: Vec<Vec<CueId>> = m
+            .team()
+            .iter()
+            .map(|r| r.goals().iter().map(|g| g.cue).collect())
+            .collect();
+        let mut want = mission_goals(&t, 16).unwrap();
+        want.sort();
+        for l in &lists {
+            let mut sorted = l.clone();
+            sorted.sort();
+            assert_eq!(sorted, want, "a permutation of the mission goals");
+        }
+        assert!(
+            lists.iter().any(|l| l != &lists[0]),
+            "orders differ between robots"
+        );
+        let again = Mission::new(&t, c, 3).unwrap();
+        let first: Vec<CueId> = again.team()[0].goals().iter().map(|g| g.cue).collect();
+        assert_eq!(first, lists[0], "same seed, same order");
+        let same = Mission::new(
+            &t,
+            MissionConfig {
+                goal_order: GoalOrder::Same,
+                ..c
+            },
+            3,
+        )
+        .unwrap();
+        let ordered: Vec<CueId> = same.team()[0].goals().iter().map(|g| g.cue).collect();
+        assert_eq!(ordered, mission_goals(&t, 16).unwrap());
+    }
+
+    /// Every policy runs a whole mission to the end, deterministically.
+    #[test]
+    fn every_policy_completes_a_mission() {
+        let t = Testbed::kirke1998();
+        for policy in [
+            Policy::GlobalC { k: K::Finite(0.5) },
+            Policy::GlobalRg { k: K::Finite(0.5) },
+            Policy::Probabilistic {
+                k: K::Finite(0.5),
+                tau: 1.0,
+            },
+        ] {
+            for credit in [Credit::Own, Credit::Overheard] {
+                let c = MissionConfig {
+                    goals: 16,
+                    policy,
+                    credit,
+                    ..MissionConfig::default()
+                };
+                let a = Mission::new(&t, c, 9).unwrap().run();
+                assert!(!a.censored, "{policy:?}");
+                assert_eq!(a, Mission::new(&t, c, 9).unwrap().run());
+            }
+        }
     }
 }

@@ -3,6 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use rand::Rng;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The factor k of §3.1: robot j ignores robot i when k·c[j][i] < E(c[j][·]). Any real
@@ -87,6 +88,9 @@ impl FromStr for K {
 pub struct PeerCounters {
     robots: usize,
     c: Vec<u32>,
+    /// Σ_i c[j][i] for each j, kept as the counters change, so the mean a responder
+    /// compares with costs O(1) rather than O(P) per RGC.
+    sums: Vec<u64>,
 }
 
 impl PeerCounters {
@@ -94,6 +98,7 @@ impl PeerCounters {
         PeerCounters {
             robots,
             c: vec![0; robots * robots],
+            sums: vec![0; robots],
         }
     }
 
@@ -112,19 +117,19 @@ impl PeerCounters {
     pub fn credit(&mut self, j: usize, i: usize) {
         debug_assert_ne!(j, i);
         self.c[j * self.robots + i] += 1;
+        self.sums[j] += 1;
     }
 
     /// Sets c[j][i] directly, for tests and scripted scenarios.
     pub fn set(&mut self, j: usize, i: usize, value: u32) {
-        self.c[j * self.robots + i] = value;
+        let cell = &mut self.c[j * self.robots + i];
+        self.sums[j] = self.sums[j] - u64::from(*cell) + u64::from(value);
+        *cell = value;
     }
 
     /// Σ_i c[j][i] over the other robots.
     pub fn sum(&self, j: usize) -> u64 {
-        self.c[j * self.robots..(j + 1) * self.robots]
-            .iter()
-            .map(|&x| x as u64)
-            .sum()
+        self.sums[j]
     }
 
     /// E(c[j][·]): the mean of j's counters over the other P−1 robots (§3.3.5; the
@@ -137,8 +142,46 @@ impl PeerCounters {
     }
 }
 
+/// Who credits a robot for answering an RGC (§3.3.5 leaves this open).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Credit {
+    /// Only the requester credits the robot that answered its RGC, the parenthesis of
+    /// §3.3.5 ("whenever robot 1 has a chunk that robot 2 has requested").
+    #[default]
+    Own,
+    /// Every robot that hears the broadcast rRGC credits its sender (rRGCs are broadcast,
+    /// §3.3.4.1, so every robot learns who answers).
+    Overheard,
+}
+
+impl Credit {
+    pub fn name(self) -> &'static str {
+        match self {
+            Credit::Own => "own",
+            Credit::Overheard => "overheard",
+        }
+    }
+}
+
+impl FromStr for Credit {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Credit, String> {
+        match s {
+            "own" => Ok(Credit::Own),
+            "overheard" => Ok(Credit::Overheard),
+            _ => Err(format!(
+                "'{s}' is not a credit reading: expected 'own' or 'overheard'"
+            )),
+        }
+    }
+}
+
 /// How a team shares routes: the co-operation policy. The thesis's model is
-/// [`Policy::Local`]; [`Policy::NoSharing`] is Experiment 1's baseline.
+/// [`Policy::Local`]; [`Policy::NoSharing`] is Experiment 1's baseline; the others are
+/// the global rules of §3.1 and the probabilistic decision of §5.2, never tried in the
+/// thesis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Policy {
     /// No route exchange at all: no robot sends an RGC (Experiment 1, "no sharing").
@@ -146,9 +189,57 @@ pub enum Policy {
     /// §3.3.5, co-operative learning with the local approximation: every robot asks,
     /// and a responder ignores requesters whose counter, times k, is below its average.
     Local { k: K },
+    /// §3.1's global rule on contributions: robot i abstains from asking when
+    /// k·c_i < E(c), with c_i the number of times i has answered a request with a route
+    /// and E(c) the team mean, as if the team kept these counts by broadcast.
+    GlobalC { k: K },
+    /// §3.1's original rule: the same on rg_i, robot i's map contribution (goal-ending
+    /// routes it learned by its own experience).
+    GlobalRg { k: K },
+    /// §5.2's proposal after Sen (1996): a responder helps with a probability that rises
+    /// with k·c[j][i] relative to its mean (see [`help_probability`]).
+    Probabilistic { k: K, tau: f64 },
 }
 
+/// The policy names used on the command line and in specs.
+pub const POLICY_NAMES: [&str; 5] = ["none", "local", "global-c", "global-rg", "probabilistic"];
+
+/// The default τ of the probabilistic policy: one route.
+pub const DEFAULT_TAU: f64 = 1.0;
+
 impl Policy {
+    /// The policy called `name` with factor `k` (and `tau`, for the probabilistic one).
+    pub fn from_name(name: &str, k: K, tau: f64) -> Result<Policy, String> {
+        Ok(match name {
+            "none" => Policy::NoSharing,
+            "local" => Policy::Local { k },
+            "global-c" => Policy::GlobalC { k },
+            "global-rg" => Policy::GlobalRg { k },
+            "probabilistic" => {
+                if !(tau.is_finite() && tau > 0.0) {
+                    return Err(format!("tau must be a positive number, not {tau}"));
+                }
+                Policy::Probabilistic { k, tau }
+            }
+            _ => {
+                return Err(format!(
+                    "'{name}' is not a policy: expected one of {}",
+                    POLICY_NAMES.join(", ")
+                ))
+            }
+        })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Policy::NoSharing => "none",
+            Policy::Local { .. } => "local",
+            Policy::GlobalC { .. } => "global-c",
+            Policy::GlobalRg { .. } => "global-rg",
+            Policy::Probabilistic { .. } => "probabilistic",
+        }
+    }
+
     /// Whether robots exchange routes at all.
     pub fn shares(&self) -> bool {
         !matches!(self, Policy::NoSharing)
@@ -158,15 +249,106 @@ impl Policy {
     pub fn k(&self) -> Option<K> {
         match *self {
             Policy::NoSharing => None,
-            Policy::Local { k } => Some(k),
+            Policy::Local { k }
+            | Policy::GlobalC { k }
+            | Policy::GlobalRg { k }
+            | Policy::Probabilistic { k, .. } => Some(k),
         }
     }
 
-    /// Whether `responder` tries to answer an RGC from `requester`.
-    pub fn answers(&self, counters: &PeerCounters, responder: usize, requester: usize) -> bool {
+    /// Whether the policy uses the peer counters c[j][i], and so the credit reading.
+    pub fn uses_peer_counters(&self) -> bool {
+        matches!(self, Policy::Local { .. } | Policy::Probabilistic { .. })
+    }
+
+    /// Whether `responder` tries to answer an RGC from `requester`. Only the
+    /// probabilistic policy draws from `rng`, and only for finite k.
+    pub fn answers<R: Rng + ?Sized>(
+        &self,
+        counters: &PeerCounters,
+        responder: usize,
+        requester: usize,
+        rng: &mut R,
+    ) -> bool {
         match *self {
             Policy::NoSharing => false,
             Policy::Local { k } => !ignores(k, counters, responder, requester),
+            // Under the global rules the requester holds back; a request made is answered.
+            Policy::GlobalC { .. } | Policy::GlobalRg { .. } => true,
+            Policy::Probabilistic { k: K::Infinite, .. } => true,
+            Policy::Probabilistic {
+                k: K::Finite(k),
+                tau,
+            } => {
+                let p = help_probability(
+                    k * f64::from(counters.get(responder, requester)),
+                    counters.mean(responder),
+                    tau,
+                );
+                // p scaled to 2^32, so one u32 decides, exactly on every platform.
+                (rng.next_u32() as f64) < p * 4_294_967_296.0
+            }
+        }
+    }
+
+    /// §3.1: under a global rule, whether robot `i` holds back its RGC.
+    pub fn abstains(&self, team: &TeamCounts, i: usize) -> bool {
+        match *self {
+            Policy::GlobalC { k: K::Finite(k) } => {
+                k * f64::from(team.answered[i]) < mean(&team.answered)
+            }
+            Policy::GlobalRg { k: K::Finite(k) } => {
+                k * f64::from(team.contributed[i]) < mean(&team.contributed)
+            }
+            _ => false,
+        }
+    }
+
+    /// The text that names this policy in a trial's seed key. The thesis's rule keeps
+    /// the key it had before other policies existed, so its trials keep their seeds.
+    pub fn key(&self) -> String {
+        match *self {
+            Policy::NoSharing => "none".to_string(),
+            Policy::Local { k } => format!("local;k={k}"),
+            Policy::GlobalC { k } | Policy::GlobalRg { k } => format!("{};k={k}", self.name()),
+            Policy::Probabilistic { k, tau } => format!("probabilistic;k={k};tau={tau}"),
+        }
+    }
+}
+
+/// §5.2: the probability that a responder helps, from `kc` = k·c[j][i] and its mean
+/// E(c[j][·]): ½ + ½·x/(1 + |x|) with x = (kc − mean)/τ. It rises with k·c relative
+/// to the mean, is ½ where the deterministic rule flips (so equal counts, and a fresh
+/// team's all-zero counters, still help half the time: no robot is locked out for
+/// ever), and tends to 1 and 0 far above and below. τ, in routes, sets how sharp the
+/// rise is. Sen (1996) uses a logistic; this algebraic sigmoid has the same shape and
+/// needs no `exp`, so decisions are identical on every platform.
+pub fn help_probability(kc: f64, mean: f64, tau: f64) -> f64 {
+    let x = (kc - mean) / tau;
+    0.5 + 0.5 * x / (1.0 + x.abs())
+}
+
+fn mean(xs: &[u32]) -> f64 {
+    if xs.is_empty() {
+        return 0.0;
+    }
+    xs.iter().map(|&x| f64::from(x)).sum::<f64>() / xs.len() as f64
+}
+
+/// The team-wide counts the global rules of §3.1 assume every robot knows: c_i, the
+/// times robot i answered a request with a route, and rg_i, its map contribution. Each
+/// change is one broadcast (counted by the bus as a count message).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TeamCounts {
+    pub answered: Vec<u32>,
+    pub contributed: Vec<u32>,
+}
+
+impl TeamCounts {
+    pub fn new(robots: usize) -> TeamCounts {
+        TeamCounts {
+            answered: vec![0; robots],
+            contributed: vec![0; robots],
         }
     }
 }
@@ -187,6 +369,13 @@ pub fn ignores(k: K, counters: &PeerCounters, j: usize, i: usize) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// The deterministic rules never draw; the generator is there for the signature.
+    fn answers(p: Policy, c: &PeerCounters, j: usize, i: usize) -> bool {
+        p.answers(c, j, i, &mut ChaCha8Rng::seed_from_u64(0))
+    }
 
     fn k(s: &str) -> K {
         s.parse().unwrap()
@@ -221,19 +410,19 @@ mod tests {
         assert!((c.mean(0) - 0.57).abs() < 0.005);
         let local = Policy::Local { k: K::Finite(0.5) };
         for i in 1..=8 {
-            assert!(!local.answers(&c, 0, i), "robot {i} priced itself out");
+            assert!(!answers(local, &c, 0, i), "robot {i} priced itself out");
         }
         // Those who gave nothing are refused too; k = 1 would answer the givers.
-        assert!(!local.answers(&c, 0, 9));
+        assert!(!answers(local, &c, 0, 9));
         let one = Policy::Local { k: K::Finite(1.0) };
-        assert!(one.answers(&c, 0, 1));
-        assert!(!one.answers(&c, 0, 9));
+        assert!(answers(one, &c, 0, 1));
+        assert!(!answers(one, &c, 0, 9));
         // The largest number of free routes that avoids the effect is k·(P−1) = 7.
         let mut c7 = PeerCounters::new(15);
         for i in 1..=7 {
             c7.credit(0, i);
         }
-        assert!(local.answers(&c7, 0, 1));
+        assert!(answers(local, &c7, 0, 1));
     }
 
     #[test]
@@ -241,8 +430,8 @@ mod tests {
         let mut c = PeerCounters::new(3);
         c.set(0, 1, 100);
         let inf = Policy::Local { k: K::Infinite };
-        assert!(inf.answers(&c, 0, 2), "counter 0 against mean 50");
-        assert!(inf.answers(&PeerCounters::new(3), 0, 1));
+        assert!(answers(inf, &c, 0, 2), "counter 0 against mean 50");
+        assert!(answers(inf, &PeerCounters::new(3), 0, 1));
     }
 
     #[test]
@@ -252,15 +441,15 @@ mod tests {
         let fresh = PeerCounters::new(4);
         // All counters 0: 0 < 0 is false, so even k = 0 and negative k answer: the
         // "for free" period of §4.2.1.
-        assert!(zero.answers(&fresh, 0, 1));
-        assert!(neg.answers(&fresh, 0, 1));
+        assert!(answers(zero, &fresh, 0, 1));
+        assert!(answers(neg, &fresh, 0, 1));
         let mut c = PeerCounters::new(4);
         c.credit(0, 1);
-        assert!(!zero.answers(&c, 0, 1));
-        assert!(!zero.answers(&c, 0, 2));
-        assert!(!neg.answers(&c, 0, 1));
+        assert!(!answers(zero, &c, 0, 1));
+        assert!(!answers(zero, &c, 0, 2));
+        assert!(!answers(neg, &c, 0, 1));
         // Robot 2 has received nothing, so it still answers everyone.
-        assert!(zero.answers(&c, 2, 0));
+        assert!(answers(zero, &c, 2, 0));
     }
 
     #[test]
@@ -270,16 +459,32 @@ mod tests {
             c.set(0, i, 2);
         }
         let one = Policy::Local { k: K::Finite(1.0) };
-        assert!(one.answers(&c, 0, 1), "k·c = mean is not below it");
+        assert!(answers(one, &c, 0, 1), "k·c = mean is not below it");
         let less = Policy::Local { k: K::Finite(0.99) };
-        assert!(!less.answers(&c, 0, 1));
+        assert!(!answers(less, &c, 0, 1));
     }
 
     #[test]
     fn no_sharing_never_answers() {
         assert!(!Policy::NoSharing.shares());
-        assert!(!Policy::NoSharing.answers(&PeerCounters::new(2), 0, 1));
+        assert!(!answers(Policy::NoSharing, &PeerCounters::new(2), 0, 1));
         assert_eq!(Policy::NoSharing.k(), None);
+    }
+
+    /// The running sums agree with the counters after any mix of credits and sets.
+    #[test]
+    fn sums_follow_the_counters() {
+        let mut c = PeerCounters::new(4);
+        c.credit(0, 1);
+        c.credit(0, 2);
+        c.set(0, 3, 7);
+        c.set(0, 1, 0);
+        c.credit(2, 0);
+        for j in 0..4 {
+            let direct: u64 = (0..4).map(|i| u64::from(c.get(j, i))).sum();
+            assert_eq!(c.sum(j), direct, "robot {j}");
+        }
+        assert_eq!(c.sum(0), 8);
     }
 
     #[test]
@@ -291,5 +496,131 @@ mod tests {
         assert_eq!(c.get(2, 1), 0);
         assert_eq!(c.sum(1), 2);
         assert_eq!(c.mean(1), 1.0);
+    }
+
+    #[test]
+    fn help_probability_rises_with_the_counter() {
+        assert_eq!(
+            help_probability(0.0, 0.0, 1.0),
+            0.5,
+            "a fresh team: half the time"
+        );
+        assert_eq!(help_probability(3.0, 3.0, 1.0), 0.5, "equal to the mean");
+        assert_eq!(help_probability(2.0, 1.0, 1.0), 0.75);
+        assert_eq!(help_probability(0.0, 1.0, 1.0), 0.25);
+        let ps: Vec<f64> = (0..20)
+            .map(|c| help_probability(c as f64, 10.0, 2.0))
+            .collect();
+        assert!(ps.windows(2).all(|w| w[0] < w[1]));
+        assert!(ps.iter().all(|&p| p > 0.0 && p < 1.0), "never locked out");
+        // A larger tau flattens the rise.
+        assert!(help_probability(12.0, 10.0, 4.0) < help_probability(12.0, 10.0, 1.0));
+    }
+
+    /// The probabilistic rule helps with the stated probability: the frequency over many
+    /// decisions (fixed seed) is within 5 standard errors.
+    #[test]
+    fn probabilistic_frequency_matches_its_probability() {
+        let mut c = PeerCounters::new(4);
+        c.set(0, 1, 1);
+        c.set(0, 2, 4);
+        c.set(0, 3, 7); // mean 4
+        let policy = Policy::Probabilistic {
+            k: K::Finite(2.0),
+            tau: 2.0,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let n = 40_000;
+        for (requester, kc) in [(1usize, 2.0), (2, 8.0), (3, 14.0)] {
+            let p = help_probability(kc, 4.0, 2.0);
+            let helped = (0..n)
+                .filter(|_| policy.answers(&c, 0, requester, &mut rng))
+                .count();
+            let f = helped as f64 / n as f64;
+            let se = (p * (1.0 - p) / n as f64).sqrt();
+            assert!(
+                (f - p).abs() < 5.0 * se,
+                "requester {requester}: {f} vs {p}"
+            );
+        }
+    }
+
+    #[test]
+    fn probabilistic_edge_cases() {
+        let fresh = PeerCounters::new(3);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        // k = inf always helps and draws nothing, so it is plain sharing.
+        let inf = Policy::Probabilistic {
+            k: K::Infinite,
+            tau: 1.0,
+        };
+        let mut untouched = rng.clone();
+        assert!((0..100).all(|_| inf.answers(&fresh, 0, 1, &mut rng)));
+        assert_eq!(rng.next_u32(), untouched.next_u32());
+        // All-zero counters: about half, for any k, negative included.
+        for k in [0.0, -1.0, 0.5] {
+            let p = Policy::Probabilistic {
+                k: K::Finite(k),
+                tau: 1.0,
+            };
+            let helped = (0..10_000)
+                .filter(|_| p.answers(&fresh, 0, 1, &mut rng))
+                .count();
+            assert!((4_700..5_300).contains(&helped), "k = {k}: {helped}");
+        }
+        assert!(Policy::from_name("probabilistic", K::Finite(1.0), 0.0).is_err());
+        assert!(Policy::from_name("probabilistic", K::Finite(1.0), f64::NAN).is_err());
+    }
+
+    #[test]
+    fn global_rules_abstain_below_k_times_the_team_mean() {
+        let mut team = TeamCounts::new(4);
+        // No counts yet: nobody abstains, whatever k.
+        for k in [-1.0, 0.0, 0.5, 4.0] {
+            for p in [
+                Policy::GlobalC { k: K::Finite(k) },
+                Policy::GlobalRg { k: K::Finite(k) },
+            ] {
+                assert!(!p.abstains(&team, 0), "{p:?}");
+            }
+        }
+        team.answered = vec![0, 2, 4, 6]; // mean 3
+        team.contributed = vec![5, 0, 0, 3]; // mean 2
+        let c = |k: f64| Policy::GlobalC { k: K::Finite(k) };
+        assert!(c(1.0).abstains(&team, 0) && c(1.0).abstains(&team, 1));
+        assert!(!c(1.0).abstains(&team, 2), "4 is above the mean of 3");
+        assert!(!c(1.5).abstains(&team, 1), "1.5 x 2 = 3 is not below 3");
+        assert!(
+            c(0.0).abstains(&team, 3),
+            "k = 0: everyone, once the mean is positive"
+        );
+        assert!(c(-1.0).abstains(&team, 3));
+        assert!(!Policy::GlobalC { k: K::Infinite }.abstains(&team, 0));
+        let rg = |k: f64| Policy::GlobalRg { k: K::Finite(k) };
+        assert!(rg(1.0).abstains(&team, 1) && !rg(1.0).abstains(&team, 0));
+        assert!(!Policy::GlobalRg { k: K::Infinite }.abstains(&team, 1));
+        // Under the global rules a request made is always answered.
+        assert!(answers(c(0.5), &PeerCounters::new(4), 0, 1));
+        // The local rules never abstain.
+        assert!(!Policy::Local { k: K::Finite(0.0) }.abstains(&team, 1));
+    }
+
+    #[test]
+    fn policies_by_name() {
+        let k = K::Finite(0.5);
+        for name in POLICY_NAMES {
+            let p = Policy::from_name(name, k, 1.0).unwrap();
+            assert_eq!(p.name(), name);
+        }
+        let e = Policy::from_name("greedy", k, 1.0).unwrap_err();
+        assert!(e.contains("'greedy' is not a policy"), "{e}");
+        assert_eq!(
+            Policy::Local { k }.key(),
+            "local;k=0.5",
+            "the thesis's key is unchanged"
+        );
+        assert_eq!(Policy::GlobalRg { k }.key(), "global-rg;k=0.5");
+        assert_eq!("overheard".parse::<Credit>(), Ok(Credit::Overheard));
+        assert!("all".parse::<Credit>().is_err());
     }
 }

@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::experiment::{Figure, FigureKind, Metric, Plan, Point};
 use crate::stats::{self, TTest};
@@ -13,7 +13,7 @@ use crate::trials::TrialRecord;
 /// `mean` and the interval are the metric's; for an "increase" figure they are the
 /// treatment mean minus the baseline mean and the two-sample interval of that
 /// difference, and the baseline columns are filled in.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FigureRow {
     pub figure: String,
     pub x_name: String,
@@ -48,7 +48,11 @@ pub struct PointRow {
     pub robots: usize,
     pub goals: usize,
     pub sharing: bool,
+    pub policy: String,
     pub k: String,
+    pub tau: Option<f64>,
+    pub credit: String,
+    pub goal_order: String,
     pub chunk_limit: usize,
     pub max_steps: u64,
     pub metric: String,
@@ -220,7 +224,11 @@ pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
                 robots: p.robots,
                 goals: p.goals,
                 sharing: p.sharing,
+                policy: p.policy.name().to_string(),
                 k: p.k.map_or(String::new(), |k| k.to_string()),
+                tau: p.tau,
+                credit: p.credit.map_or(String::new(), |c| c.name().to_string()),
+                goal_order: p.goal_order.name().to_string(),
                 chunk_limit: p.chunk_limit,
                 max_steps: p.max_steps,
                 metric: metric.name().to_string(),
@@ -272,6 +280,12 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
         trials
     );
     for (figure, rows) in tables {
+        let w = rows
+            .iter()
+            .map(|r| r.series.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(6);
         let _ = writeln!(out);
         let level = format!("{:.0}%", figure.confidence * 100.0);
         match figure.kind {
@@ -285,7 +299,7 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
                 );
                 let _ = writeln!(
                     out,
-                    "  {:>8}  {:<22} {:>10}  {:>23}  {:>5}",
+                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>5}",
                     figure.x.name(),
                     "series",
                     "mean",
@@ -295,7 +309,7 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
                 for r in rows {
                     let _ = writeln!(
                         out,
-                        "  {:>8}  {:<22} {:>10}  [{:>10}, {:>10}]  {:>5}",
+                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>5}",
                         r.x,
                         r.series,
                         num(r.mean, false),
@@ -319,7 +333,7 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
                 );
                 let _ = writeln!(
                     out,
-                    "  {:>8}  {:<22} {:>10}  {:>23}  {:>8}  {:>4}  {:>7}",
+                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>8}  {:>4}  {:>7}",
                     figure.x.name(),
                     "series",
                     "increase",
@@ -337,7 +351,7 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
                     let p = r.p_value.map_or("-".to_string(), |p| format!("{p:.4}"));
                     let _ = writeln!(
                         out,
-                        "  {:>8}  {:<22} {:>10}  [{:>10}, {:>10}]  {:>8}  {:>4}  {:>3}/{:<3}",
+                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>8}  {:>4}  {:>3}/{:<3}",
                         r.x,
                         r.series,
                         num(r.mean, true),
@@ -394,36 +408,12 @@ mod tests {
     /// A synthetic record at a point with a chosen map contribution and mission time.
     fn rec(p: &Point, trial: u32, mc: f64, time: Option<u64>) -> TrialRecord {
         TrialRecord {
-            testbed: p.testbed.clone(),
-            testbed_hash: p.testbed_hash.clone(),
-            robots: p.robots,
-            goals: p.goals,
-            sharing: p.sharing,
-            k: p.k,
-            chunk_limit: p.chunk_limit,
-            max_steps: p.max_steps,
-            trial,
-            seed: trial as u64,
             censored: time.is_none(),
             mission_time: time,
             steps_run: time.unwrap_or(p.max_steps),
-            robot_steps: 0,
             mean_map_contribution: mc,
             map_contribution_percent: Some(mc),
-            mean_routes_by_experience: 0.0,
-            mean_routes_to_mission_goals: 0.0,
-            mean_subgoal_routes_by_experience: 0.0,
-            mean_routes_received: 0.0,
-            mean_goals_achieved: 0.0,
-            mean_subgoals_achieved: 0.0,
-            mean_cues_found: 0.0,
-            mean_rgc_answered: 0.0,
-            mean_rgc_ignored: 0.0,
-            mismatches: 0,
-            rgc: 0,
-            rrgc: 0,
-            cm: 0,
-            sas: 0,
+            ..TrialRecord::blank(p, trial, trial as u64)
         }
     }
 

@@ -6,20 +6,24 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{Metric, Point};
-use crate::mission::{MissionResult, Tally};
-use crate::policy::K;
+use crate::experiment::{Metric, Point, PolicyKind};
+use crate::mission::{GoalOrder, MissionResult, Tally};
+use crate::policy::{Credit, K};
 
 /// A finished trial: its configuration, seed, and every team-level measure of the
 /// mission (what `cooplearn run --json` reports, with per-robot counts as team means).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     pub testbed: String,
     pub testbed_hash: String,
     pub robots: usize,
     pub goals: usize,
     pub sharing: bool,
+    pub policy: PolicyKind,
     pub k: Option<K>,
+    pub tau: Option<f64>,
+    pub credit: Option<Credit>,
+    pub goal_order: GoalOrder,
     pub chunk_limit: usize,
     pub max_steps: u64,
     pub trial: u32,
@@ -46,24 +50,55 @@ pub struct TrialRecord {
     pub rrgc: u64,
     pub cm: u64,
     pub sas: u64,
+    /// Count broadcasts of the global rules.
+    pub count_messages: u64,
+    /// Refusals (team totals) where the refused robot's counter was 0, was positive, and
+    /// by robots that had finished their goals.
+    pub refusals_at_zero: u64,
+    pub refusals_above_zero: u64,
+    pub refusals_when_finished: u64,
+    /// Robots that refused anyone at least once, and the mean step of their first
+    /// refusal (the end of the "for free" period); empty if none refused.
+    pub robots_refusing: usize,
+    pub mean_first_refusal: Option<f64>,
+    pub rgc_auto_rooted: u64,
+    pub rgc_subgoal: u64,
+    pub mean_subgoals_added: f64,
+    pub abstentions: u64,
 }
 
 impl TrialRecord {
-    pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
-        let n = r.robots.len() as f64;
-        let mean =
-            |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>() as f64 / n;
+    /// A record of trial `trial` at `point` with every measure still zero.
+    pub fn blank(point: &Point, trial: u32, seed: u64) -> TrialRecord {
         TrialRecord {
             testbed: point.testbed.clone(),
             testbed_hash: point.testbed_hash.clone(),
             robots: point.robots,
             goals: point.goals,
             sharing: point.sharing,
+            policy: point.policy,
             k: point.k,
+            tau: point.tau,
+            credit: point.credit,
+            goal_order: point.goal_order,
             chunk_limit: point.chunk_limit,
             max_steps: point.max_steps,
             trial,
             seed,
+            ..TrialRecord::default()
+        }
+    }
+
+    pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
+        let n = r.robots.len() as f64;
+        let total = |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>();
+        let mean = |f: fn(&Tally) -> u64| total(f) as f64 / n;
+        let firsts: Vec<u64> = r
+            .robots
+            .iter()
+            .filter_map(|x| x.tally.first_refusal)
+            .collect();
+        TrialRecord {
             censored: r.censored,
             mission_time: r.mission_time,
             steps_run: r.steps_run,
@@ -84,6 +119,18 @@ impl TrialRecord {
             rrgc: r.messages.rrgc,
             cm: r.messages.cm,
             sas: r.messages.sas,
+            count_messages: r.messages.count,
+            refusals_at_zero: total(|t| t.refusals_at_zero),
+            refusals_above_zero: total(|t| t.refusals_above_zero),
+            refusals_when_finished: total(|t| t.refusals_when_finished),
+            robots_refusing: firsts.len(),
+            mean_first_refusal: (!firsts.is_empty())
+                .then(|| firsts.iter().sum::<u64>() as f64 / firsts.len() as f64),
+            rgc_auto_rooted: total(|t| t.rgc_auto_rooted),
+            rgc_subgoal: total(|t| t.rgc_subgoal),
+            mean_subgoals_added: mean(|t| t.subgoals_added),
+            abstentions: total(|t| t.abstentions),
+            ..TrialRecord::blank(point, trial, seed)
         }
     }
 
@@ -95,7 +142,11 @@ impl TrialRecord {
             robots: self.robots,
             goals: self.goals,
             sharing: self.sharing,
+            policy: self.policy,
             k: self.k,
+            tau: self.tau,
+            credit: self.credit,
+            goal_order: self.goal_order,
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
         }
@@ -117,9 +168,32 @@ impl TrialRecord {
             Metric::MeanRoutesToMissionGoals => self.mean_routes_to_mission_goals,
             Metric::MeanSubgoalRoutesByExperience => self.mean_subgoal_routes_by_experience,
             Metric::RobotSteps => self.robot_steps as f64,
-            Metric::Messages => (self.rgc + self.rrgc + self.cm + self.sas) as f64,
+            Metric::Messages => {
+                (self.rgc + self.rrgc + self.cm + self.sas + self.count_messages) as f64
+            }
+            Metric::CountMessages => self.count_messages as f64,
+            Metric::Refusals => self.refusals() as f64,
+            Metric::RefusalShareAtZero => share(self.refusals_at_zero, self.refusals())?,
+            Metric::RefusalShareWhenFinished => {
+                share(self.refusals_when_finished, self.refusals())?
+            }
+            Metric::MeanFirstRefusal => self.mean_first_refusal?,
+            Metric::RobotsRefusing => self.robots_refusing as f64,
+            Metric::RgcSubgoalShare => share(self.rgc_subgoal, self.rgc)?,
+            Metric::MeanSubgoalsAdded => self.mean_subgoals_added,
+            Metric::Abstentions => self.abstentions as f64,
         })
     }
+
+    /// RGCs refused by anyone in the trial.
+    pub fn refusals(&self) -> u64 {
+        self.refusals_at_zero + self.refusals_above_zero
+    }
+}
+
+/// `part / whole`, or `None` when there is no whole.
+fn share(part: u64, whole: u64) -> Option<f64> {
+    (whole > 0).then(|| part as f64 / whole as f64)
 }
 
 /// A fault in a trials file, with the file and line.
@@ -243,7 +317,11 @@ mod tests {
             robots: 3,
             goals: 4,
             sharing: true,
+            policy: PolicyKind::Local,
             k: Some(K::Finite(0.5)),
+            tau: None,
+            credit: Some(Credit::Own),
+            goal_order: GoalOrder::Same,
             chunk_limit: 150,
             max_steps: 100_000,
         };

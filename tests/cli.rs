@@ -2,22 +2,9 @@
 //! fixed-seed result, and every kind of bad input.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn cooplearn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cooplearn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
+mod common;
+use common::{cooplearn, manifest_dir, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["run", "--json"];
@@ -25,10 +12,6 @@ fn run_json(args: &[&str]) -> serde_json::Value {
     let o = cooplearn(&all);
     assert!(o.status.success(), "{}", stderr(&o));
     serde_json::from_slice(&o.stdout).unwrap()
-}
-
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// The "done when": a 15-robot, 56-goal mission on the default testbed completes
@@ -282,4 +265,64 @@ fn help_works() {
     let o = cooplearn(&["--help"]);
     assert!(o.status.success());
     assert!(stdout(&o).contains("run"));
+}
+
+/// The co-operation policies, credit readings and goal orders are flags of `run`, and the
+/// JSON names them.
+#[test]
+fn policy_flags() {
+    for (policy, credit_in_json) in [
+        ("local", true),
+        ("global-c", false),
+        ("global-rg", false),
+        ("probabilistic", true),
+    ] {
+        let v = run_json(&[
+            "--policy",
+            policy,
+            "--k",
+            "0.5",
+            "--goals",
+            "8",
+            "--credit",
+            "overheard",
+        ]);
+        assert_eq!(v["policy"], policy);
+        assert_eq!(v["censored"], false);
+        assert_eq!(v["credit"] == "overheard", credit_in_json, "{policy}");
+        assert_eq!(v["tau"].is_number(), policy == "probabilistic");
+        let counts = v["messages"]["count"].as_u64().unwrap();
+        assert_eq!(
+            counts > 0,
+            policy.starts_with("global"),
+            "{policy}: {counts}"
+        );
+    }
+    let v = run_json(&["--goals", "8", "--goal-order", "shuffled"]);
+    assert_eq!(v["goal_order"], "shuffled");
+    let v = run_json(&["--policy", "none", "--goals", "8"]);
+    assert_eq!(
+        (v["sharing"].as_bool(), v["policy"].as_str()),
+        (Some(false), Some("none"))
+    );
+    let cases: &[(&[&str], &str)] = &[
+        (&["--policy", "greedy"], "'greedy' is not a policy"),
+        (&["--credit", "all"], "'all' is not a credit reading"),
+        (&["--goal-order", "random"], "'random' is not a goal order"),
+        (
+            &["--policy", "probabilistic", "--tau", "0"],
+            "error: --tau: tau must be a positive number, not 0\n",
+        ),
+        (
+            &["--no-sharing", "--policy", "local"],
+            "cannot be used with",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut all = vec!["run"];
+        all.extend_from_slice(args);
+        let o = cooplearn(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+    }
 }

@@ -2,45 +2,12 @@
 //! results for any thread count, shard split or interruption, and bad input.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn cooplearn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cooplearn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn small_spec() -> String {
-    manifest_dir()
-        .join("tests/fixtures/specs/small.json")
-        .display()
-        .to_string()
-}
-
-/// A fresh scratch folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cooplearn-sweep-{}-{name}", std::process::id()));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
+mod common;
+use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec};
 
 /// The CSV files of a result folder, by name, byte for byte.
 fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -57,21 +24,6 @@ fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .collect();
     files.sort();
     files
-}
-
-fn run_small(out: &Path, extra: &[&str]) -> Output {
-    let spec = small_spec();
-    let out = out.display().to_string();
-    let mut args = vec![
-        "sweep",
-        "--spec",
-        spec.as_str(),
-        "--out",
-        out.as_str(),
-        "--quiet",
-    ];
-    args.extend_from_slice(extra);
-    cooplearn(&args)
 }
 
 /// The regression guard on fixed seeds: the small sweep's tables, byte for byte.
@@ -421,4 +373,67 @@ fn reproduce_writes_every_figure() {
         .starts_with("1.4,k,0,increase over k=inf,mission_time,"));
     let text = String::from_utf8_lossy(&r.stdout);
     assert!(text.contains("Figure 1.12:"), "{text}");
+}
+
+/// The policy comparison of experiments/policies.json runs, and every trial row carries
+/// the measures of the thesis's explanations.
+#[test]
+fn policies_spec_runs_and_records_the_measures() {
+    let out = scratch("policies");
+    let o = out.display().to_string();
+    let spec = manifest_dir()
+        .join("experiments/policies.json")
+        .display()
+        .to_string();
+    let r = cooplearn(&[
+        "sweep",
+        "--spec",
+        spec.as_str(),
+        "--trials",
+        "1",
+        "--out",
+        o.as_str(),
+        "--quiet",
+    ]);
+    ok(&r);
+    let names: Vec<String> = tables(&out).into_iter().map(|(n, _)| n).collect();
+    for i in 1..=10 {
+        assert!(
+            names.contains(&format!("figP{i}.csv")),
+            "figP{i}.csv in {names:?}"
+        );
+    }
+    let text = fs::read_to_string(out.join("trials.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for col in [
+        "policy",
+        "credit",
+        "tau",
+        "goal_order",
+        "refusals_at_zero",
+        "refusals_above_zero",
+        "refusals_when_finished",
+        "mean_first_refusal",
+        "rgc_auto_rooted",
+        "rgc_subgoal",
+        "abstentions",
+        "count_messages",
+    ] {
+        assert!(header.contains(&col), "{col} in {header:?}");
+    }
+    assert_eq!(text.lines().count(), 1 + 55);
+    // Count broadcasts appear only under the global rules.
+    let mut rows = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let idx = |h: &csv::StringRecord, name: &str| h.iter().position(|x| x == name).unwrap();
+    let h = rows.headers().unwrap().clone();
+    for row in rows.records() {
+        let row = row.unwrap();
+        let policy = &row[idx(&h, "policy")];
+        let counts: u64 = row[idx(&h, "count_messages")].parse().unwrap();
+        assert_eq!(
+            counts > 0,
+            policy.starts_with("global"),
+            "{policy}: {counts}"
+        );
+    }
 }

@@ -1,0 +1,70 @@
+//! Helpers the integration tests share: running the binary, scratch folders, the small
+//! fixed-seed sweep.
+#![allow(dead_code)] // each test file uses its own subset
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Runs the `cooplearn` binary with `args`.
+pub fn cooplearn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// Asserts the run succeeded, showing its output if not.
+pub fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+pub fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh, empty scratch folder for one test, unique to this process.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cooplearn-test-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The small fixed-seed sweep of `tests/fixtures/specs/small.json`.
+pub fn small_spec() -> String {
+    manifest_dir()
+        .join("tests/fixtures/specs/small.json")
+        .display()
+        .to_string()
+}
+
+/// Runs the small sweep into `out`, quietly, with `extra` flags.
+pub fn run_small(out: &Path, extra: &[&str]) -> Output {
+    let spec = small_spec();
+    let out = out.display().to_string();
+    let mut args = vec![
+        "sweep",
+        "--spec",
+        spec.as_str(),
+        "--out",
+        out.as_str(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    cooplearn(&args)
+}
