@@ -12,8 +12,10 @@ use crate::mission::{
     ConfigError, GoalOrder, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT,
     DEFAULT_MAX_STEPS,
 };
+use crate::plot::{self, PlotError};
 use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
 use crate::report;
+use crate::reproduction;
 use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::testbed::{Testbed, TestbedError};
 
@@ -37,8 +39,16 @@ pub enum Command {
     SweepGoals(SweepArgs),
     /// Experiment 4 (§4.2.4): 3 to 15 robots for k = 0.5, 2, 3.5 against k = inf (Figures 1.11, 1.12).
     SweepPopulation(SweepArgs),
-    /// All four experiments into one folder; shared configurations run once.
-    Reproduce(SweepArgs),
+    /// All four experiments into one folder (shared configurations run once), then a
+    /// recheck with more trials, the policy comparison and the sensitivity sweep in its
+    /// subfolders, and REPORT.md holding each claim of the thesis against the results.
+    Reproduce(ReproduceArgs),
+    /// Rewrite REPORT.md from a reproduce folder (and its subfolders).
+    Report {
+        /// The folder `reproduce` wrote.
+        #[arg(default_value = "results/reproduce", value_name = "DIR")]
+        dir: PathBuf,
+    },
     /// Any sweep written as a spec file (see experiments/ for the four of the thesis).
     Sweep {
         /// The spec file (JSON).
@@ -62,6 +72,13 @@ pub enum Command {
         #[arg(long)]
         include_censored: bool,
     },
+    /// Draw every figure table (fig*.csv) in a result folder as figX.svg and figX.png,
+    /// captions and axes from its manifest.json.
+    Plot {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
     /// Check or draw a testbed file.
     #[command(subcommand)]
     Testbed(TestbedCommand),
@@ -79,12 +96,18 @@ pub enum TestbedCommand {
         json: bool,
     },
     /// Draw a testbed in the terminal, cues in their colours (the default testbed if no
-    /// file is given).
+    /// file is given), or as a picture with --png or --svg.
     Show {
         file: Option<PathBuf>,
         /// When to colour the cues.
         #[arg(long, value_enum, default_value_t = ColourChoice::Auto)]
         color: ColourChoice,
+        /// Write a PNG picture of the testbed here instead of drawing text.
+        #[arg(long, value_name = "OUT.png")]
+        png: Option<PathBuf>,
+        /// Write an SVG picture of the testbed here instead of drawing text.
+        #[arg(long, value_name = "OUT.svg")]
+        svg: Option<PathBuf>,
     },
 }
 
@@ -214,6 +237,31 @@ impl SweepArgs {
     }
 }
 
+/// The options of `reproduce`: a sweep's, and how far beyond the thesis's design to go.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Trials per point of the recheck of the thesis's design (its first trials are the
+    /// very ones of the main run); 0 to skip.
+    #[arg(long, default_value_t = 50, value_name = "N")]
+    pub recheck_trials: u32,
+    /// Trials per point of the policy comparison (experiments/policies.json); 0 to skip.
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub policy_trials: u32,
+    /// Trials per point of the sensitivity sweep (experiments/sensitivity.json); 0 to skip.
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub sensitivity_trials: u32,
+    /// The thesis's design only: no recheck, policy comparison or sensitivity sweep.
+    #[arg(long)]
+    pub thesis_only: bool,
+}
+
+/// The subfolders of a reproduce folder.
+pub const RECHECK: &str = "recheck";
+pub const POLICIES: &str = "policies";
+pub const SENSITIVITY: &str = "sensitivity";
+
 /// Everything that can stop a command, each saying what and where.
 #[derive(Debug)]
 pub enum CliError {
@@ -231,6 +279,8 @@ pub enum CliError {
         source: io::Error,
     },
     Write(io::Error),
+    /// A figure or testbed picture that could not be drawn or written.
+    Plot(PlotError),
 }
 
 impl fmt::Display for CliError {
@@ -243,6 +293,7 @@ impl fmt::Display for CliError {
             CliError::Run(e) => e.fmt(f),
             CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
             CliError::Write(e) => write!(f, "writing output: {e}"),
+            CliError::Plot(e) => e.fmt(f),
         }
     }
 }
@@ -279,6 +330,12 @@ impl From<io::Error> for CliError {
     }
 }
 
+impl From<PlotError> for CliError {
+    fn from(e: PlotError) -> CliError {
+        CliError::Plot(e)
+    }
+}
+
 /// Reads a testbed file, or the built-in one when `path` is `None`.
 pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
     match path {
@@ -301,24 +358,11 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
         Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
-        Command::Reproduce(a) => {
-            let o = a.overrides();
-            let parts = crate::experiment::BUILT_IN
-                .iter()
-                .map(|(name, _)| Experiment::built_in(name, &o))
-                .collect::<Result<Vec<_>, _>>()?;
-            let exp = Experiment::union(
-                "reproduce",
-                "Kirke (1998), chapter 4: Experiments 1-4",
-                &parts,
-            )
-            .map_err(|message| SpecError {
-                origin: "experiments".to_string(),
-                position: None,
-                key: None,
-                message,
-            })?;
-            sweep(&exp, &a, out, err)
+        Command::Reproduce(a) => reproduce(&a, out, err),
+        Command::Report { dir } => {
+            let path = write_report(&dir)?;
+            writeln!(out, "wrote {}", path.display())?;
+            Ok(())
         }
         Command::Sweep { spec, args } => {
             let text = std::fs::read_to_string(&spec).map_err(|source| CliError::Read {
@@ -337,7 +381,12 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             include_censored,
         } => {
             let outcome = runner::merge(&dirs, &dir, force, include_censored)?;
-            finish(&outcome, &dir, false, out, err)
+            finish(&outcome, &dir, Print::Full, out, err)
+        }
+        Command::Plot { dir } => {
+            let n = plot::plot_dir(&dir)?;
+            writeln!(out, "{}", drew(n, &dir))?;
+            Ok(())
         }
         Command::Testbed(TestbedCommand::Check { file, json }) => {
             let summary = load_testbed(Some(&file))?.summary();
@@ -349,8 +398,28 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             }
             Ok(())
         }
-        Command::Testbed(TestbedCommand::Show { file, color }) => {
+        Command::Testbed(TestbedCommand::Show {
+            file,
+            color,
+            png,
+            svg,
+        }) => {
             let testbed = load_testbed(file.as_deref())?;
+            if png.is_some() || svg.is_some() {
+                plot::write_testbed(&testbed, svg.as_deref(), png.as_deref())?;
+                let names: Vec<String> = [&svg, &png]
+                    .into_iter()
+                    .flatten()
+                    .map(|p| p.display().to_string())
+                    .collect();
+                writeln!(
+                    out,
+                    "drew testbed {} to {}",
+                    testbed.name(),
+                    names.join(" and ")
+                )?;
+                return Ok(());
+            }
             let colour = match color {
                 ColourChoice::Always => true,
                 ColourChoice::Never => false,
@@ -360,6 +429,185 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             Ok(())
         }
     }
+}
+
+/// The thesis's four experiments as one plan, with `o` applied.
+fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
+    let parts = crate::experiment::BUILT_IN
+        .iter()
+        .map(|(name, _)| Experiment::built_in(name, o))
+        .collect::<Result<Vec<_>, _>>()?;
+    Experiment::union(
+        "reproduce",
+        "Kirke (1998), chapter 4: Experiments 1-4",
+        &parts,
+    )
+    .map_err(|message| {
+        CliError::Spec(SpecError {
+            origin: "experiments".to_string(),
+            position: None,
+            key: None,
+            message,
+        })
+    })
+}
+
+fn reproduce(a: &ReproduceArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
+    let o = a.sweep.overrides();
+    let exp = thesis_design(&o)?;
+    sweep(&exp, &a.sweep, out, err)?;
+    let main = a.sweep.options(&exp.plan.name);
+    let dir = main.out.clone();
+    // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
+    if let Some(testbed) = exp.testbeds.values().next() {
+        plot::write_testbed(
+            testbed,
+            Some(&dir.join("testbed.svg")),
+            Some(&dir.join("testbed.png")),
+        )?;
+        if !a.sweep.quiet {
+            writeln!(
+                out,
+                "drew testbed {} as testbed.svg and testbed.png in {}",
+                testbed.name(),
+                dir.display()
+            )?;
+        }
+    }
+    if !a.thesis_only {
+        if a.recheck_trials > exp.plan.trials {
+            let recheck = thesis_design(&Overrides {
+                trials: Some(a.recheck_trials),
+                ..o.clone()
+            })?;
+            let opts = RunOptions {
+                out: dir.join(RECHECK),
+                ..main.clone()
+            };
+            // The recheck starts from the main run's trials: seeds depend on the trial
+            // index, so its first trials are these, and only the rest need running.
+            if opts.force || !opts.out.join(runner::MANIFEST).exists() {
+                runner::seed_from(&dir, &opts.out)?;
+            }
+            let opts = RunOptions {
+                resume: true,
+                force: false,
+                ..opts
+            };
+            let outcome = runner::run(&recheck, &opts)?;
+            finish(&outcome, &opts.out, brief(a, "recheck"), out, err)?;
+        }
+        for (name, folder, trials) in [
+            ("policies", POLICIES, a.policy_trials),
+            ("sensitivity", SENSITIVITY, a.sensitivity_trials),
+        ] {
+            if trials == 0 {
+                continue;
+            }
+            let exp = Experiment::built_in(
+                name,
+                &Overrides {
+                    trials: Some(trials),
+                    ..o.clone()
+                },
+            )?;
+            let opts = RunOptions {
+                out: dir.join(folder),
+                ..main.clone()
+            };
+            let outcome = runner::run(&exp, &opts)?;
+            finish(&outcome, &opts.out, brief(a, name), out, err)?;
+        }
+    }
+    let path = write_report(&dir)?;
+    if !a.sweep.quiet {
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    Ok(())
+}
+
+/// How a run inside `reproduce` is printed.
+fn brief(a: &ReproduceArgs, what: &'static str) -> Print {
+    if a.sweep.quiet {
+        Print::Quiet
+    } else {
+        Print::Brief(what)
+    }
+}
+
+/// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever
+/// subfolders (recheck, policies, sensitivity) hold a complete run.
+pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
+    let load = |d: &Path| -> Result<
+        Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>,
+        CliError,
+    > {
+        let Some(m) = runner::read_manifest(&d.join(runner::MANIFEST))? else {
+            return Ok(None);
+        };
+        if !m.complete {
+            return Ok(None);
+        }
+        let records = crate::trials::read(&d.join(runner::TRIALS)).map_err(RunError::from)?;
+        Ok(Some((m, records)))
+    };
+    let main = load(dir)?.ok_or_else(|| {
+        CliError::Run(RunError::Folder {
+            path: dir.to_path_buf(),
+            message: "holds no finished run to report on (run `cooplearn reproduce` first)"
+                .to_string(),
+        })
+    })?;
+    let recheck = load(&dir.join(RECHECK))?;
+    let policies = load(&dir.join(POLICIES))?;
+    let sensitivity = load(&dir.join(SENSITIVITY))?;
+    let mut pictures: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|source| CliError::Read {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    pictures.sort();
+    fn data<'a>(
+        x: &'a Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>,
+        folder: &'static str,
+    ) -> Option<reproduction::RunData<'a>> {
+        x.as_ref().map(|(m, r)| reproduction::RunData {
+            manifest: m,
+            records: r,
+            folder,
+        })
+    }
+    let input = reproduction::ReportInput {
+        thesis: reproduction::RunData {
+            manifest: &main.0,
+            records: &main.1,
+            folder: ".",
+        },
+        recheck: data(&recheck, RECHECK),
+        policies: data(&policies, POLICIES),
+        sensitivity: data(&sensitivity, SENSITIVITY),
+        pictures,
+    };
+    let text = reproduction::markdown(&input);
+    let path = dir.join("REPORT.md");
+    let tmp = dir.join("REPORT.md.tmp");
+    std::fs::write(&tmp, text).map_err(|e| {
+        CliError::Run(RunError::Io {
+            path: tmp.clone(),
+            source: e,
+        })
+    })?;
+    std::fs::rename(&tmp, &path).map_err(|e| {
+        CliError::Run(RunError::Io {
+            path: path.clone(),
+            source: e,
+        })
+    })?;
+    Ok(path)
 }
 
 fn built_in_sweep(
@@ -380,20 +628,43 @@ fn sweep(
 ) -> Result<(), CliError> {
     let opts = args.options(&exp.plan.name);
     let outcome = runner::run(exp, &opts)?;
-    finish(&outcome, &opts.out, args.quiet, out, err)
+    let print = if args.quiet {
+        Print::Quiet
+    } else {
+        Print::Full
+    };
+    finish(&outcome, &opts.out, print, out, err)
 }
 
-/// Prints a finished run: the summary tables (unless quiet), where the files went, and
-/// on standard error a loud warning for any censored trial.
+/// The line that says what `plot` and a finished sweep drew.
+fn drew(n: usize, dir: &Path) -> String {
+    let figures = if n == 1 { "figure" } else { "figures" };
+    format!("drew {n} {figures} (SVG and PNG) in {}", dir.display())
+}
+
+/// How much [`finish`] prints of a finished run.
+#[derive(Clone, Copy)]
+enum Print {
+    /// Nothing but warnings.
+    Quiet,
+    /// One line, for a run inside `reproduce`, named.
+    Brief(&'static str),
+    /// The summary tables and where the files went.
+    Full,
+}
+
+/// Finishes a run: prints what `print` asks, draws its figures (a shard has no tables
+/// yet; its figures are drawn when the shards are merged), and warns loudly on standard
+/// error of any censored trial.
 fn finish(
     outcome: &Outcome,
     dir: &Path,
-    quiet: bool,
+    print: Print,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
     let m = &outcome.manifest;
-    if !quiet {
+    if let Print::Full = print {
         write!(out, "{}", outcome.summary())?;
         writeln!(out)?;
         let what = if outcome.tables.is_empty() {
@@ -417,8 +688,29 @@ fn finish(
             m.threads
         )?;
     }
+    let drawn = if outcome.tables.is_empty() {
+        0
+    } else {
+        plot::plot_dir(dir)?
+    };
+    match print {
+        Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
+        Print::Brief(what) => writeln!(
+            out,
+            "{what}: {} trials ({} run now) in {:.1} s on {} threads; {}",
+            m.trials_done,
+            outcome.ran,
+            m.wall_seconds,
+            m.threads,
+            drew(drawn, dir)
+        )?,
+        _ => {}
+    }
     let samples = report::Samples::new(&outcome.records, m.include_censored);
     if let Some(w) = report::censored_warning(&m.plan, &samples) {
+        if let Print::Brief(what) = print {
+            write!(err, "{what}: ")?;
+        }
         write!(err, "{w}")?;
     }
     Ok(())

@@ -203,7 +203,8 @@ fn order(plan: &Plan) -> HashMap<(String, u32), usize> {
     map
 }
 
-fn read_manifest(path: &Path) -> Result<Option<Manifest>, RunError> {
+/// Reads a result folder's manifest, `None` if it has none.
+pub fn read_manifest(path: &Path) -> Result<Option<Manifest>, RunError> {
     match std::fs::read_to_string(path) {
         Ok(text) => serde_json::from_str(&text)
             .map(Some)
@@ -226,14 +227,15 @@ fn write_json_atomically<T: Serialize>(path: &Path, value: &T) -> Result<(), Run
     std::fs::rename(&tmp, path).map_err(io_at(path))
 }
 
-/// The files of a previous run, removed on `--force`. Other files in the folder are
-/// left alone.
+/// The files of a previous run, removed on `--force`: its tables and the figures drawn
+/// from them. Other files in the folder are left alone.
 fn result_files(out: &Path) -> Vec<PathBuf> {
     let mut files = vec![out.join(MANIFEST), out.join(TRIALS), out.join(POINTS)];
     if let Ok(entries) = std::fs::read_dir(out) {
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().to_string();
-            if name.starts_with("fig") && name.ends_with(".csv") {
+            let figure = [".csv", ".svg", ".png"].iter().any(|x| name.ends_with(x));
+            if name.starts_with("fig") && figure {
                 files.push(e.path());
             }
         }
@@ -506,6 +508,25 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         tables,
         ran,
     })
+}
+
+/// Starts `dst` from the trials of the finished run in `src`: its results are replaced
+/// by `src`'s manifest and `trials.csv`, so that running a plan with the same points and
+/// more trials there with `resume` runs only the new trials.
+pub fn seed_from(src: &Path, dst: &Path) -> Result<(), RunError> {
+    std::fs::create_dir_all(dst).map_err(io_at(dst))?;
+    for f in result_files(dst) {
+        match std::fs::remove_file(&f) {
+            Ok(()) => {}
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io_at(&f)(e)),
+        }
+    }
+    for name in [MANIFEST, TRIALS] {
+        let to = dst.join(name);
+        std::fs::copy(src.join(name), &to).map_err(io_at(&to))?;
+    }
+    Ok(())
 }
 
 /// Combines the folders of every shard of one sweep into `out`: the same `trials.csv`

@@ -235,6 +235,77 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
     cmp
 }
 
+/// An estimate of a linear contrast of sample means, with its Welch interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Contrast {
+    pub estimate: Option<f64>,
+    pub df: Option<f64>,
+    pub interval: Option<Interval>,
+    pub p_value: Option<f64>,
+    pub confidence: f64,
+}
+
+impl Contrast {
+    /// Whether `p_value < 1 - confidence`; `None` when there is no p-value.
+    pub fn significant(&self) -> Option<bool> {
+        self.p_value.map(|p| p < 1.0 - self.confidence)
+    }
+}
+
+/// The Welch interval and two-sided p-value of `Σ cᵢ · mean(xᵢ)` over independent
+/// samples, with Welch–Satterthwaite degrees of freedom. This compares two increases,
+/// as "the rise grows from 8 to 32 goals" asks: (T₃₂ − B₃₂) − (T₈ − B₈) is the
+/// contrast with coefficients (1, −1, −1, 1). Every sample needs n ≥ 2 for an interval;
+/// with all variances zero the interval is the point and p is 0 or 1, as in [`compare`].
+///
+/// # Panics
+///
+/// If `confidence` is not strictly between 0 and 1.
+pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
+    assert_confidence(confidence);
+    let mut c = Contrast {
+        estimate: None,
+        df: None,
+        interval: None,
+        p_value: None,
+        confidence,
+    };
+    let mut estimate = 0.0;
+    for (coef, xs) in terms {
+        let Some(m) = mean(xs) else { return c };
+        estimate += coef * m;
+    }
+    let Some(estimate) = finite(estimate) else {
+        return c;
+    };
+    c.estimate = Some(estimate);
+    let mut var = 0.0;
+    let mut denom = 0.0;
+    for (coef, xs) in terms {
+        let Some(sd) = sample_sd(xs) else { return c };
+        let n = xs.len() as f64;
+        let v = coef * coef * sd * sd / n;
+        var += v;
+        denom += v * v / (n - 1.0);
+    }
+    if var == 0.0 {
+        c.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
+        c.interval = Some(Interval {
+            low: estimate,
+            high: estimate,
+        });
+        c.p_value = Some(if estimate == 0.0 { 1.0 } else { 0.0 });
+        return c;
+    }
+    let (Some(df), Some(se)) = (finite(var * var / denom), finite(var.sqrt())) else {
+        return c;
+    };
+    c.df = Some(df);
+    c.p_value = Some((2.0 * t_dist(df).sf((estimate / se).abs())).clamp(0.0, 1.0));
+    c.interval = interval_around(estimate, se, df, confidence);
+    c
+}
+
 /// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
 fn t_dist(df: f64) -> StudentsT {
     StudentsT::new(0.0, 1.0, df).expect("degrees of freedom are positive and finite")
@@ -705,5 +776,52 @@ mod tests {
         let json = serde_json::to_value(compare(&A, &B, 0.95, TTest::Pooled)).unwrap();
         assert_eq!(json["test"], "pooled");
         assert_eq!(json["df"], 15.0);
+    }
+
+    /// A two-term contrast (1, −1) is Welch's two-sample comparison.
+    #[test]
+    fn contrast_of_two_is_welch() {
+        let c = contrast(&[(1.0, &B[..]), (-1.0, &A[..])], 0.9);
+        let w = compare(&A, &B, 0.9, TTest::Welch);
+        close(c.estimate.unwrap(), w.difference.unwrap(), EXACT);
+        close(c.df.unwrap(), w.df.unwrap(), EXACT);
+        close(c.p_value.unwrap(), w.p_value.unwrap(), EXACT);
+        close(c.interval.unwrap().low, w.interval.unwrap().low, EXACT);
+        assert_eq!(c.significant(), w.significant());
+    }
+
+    // Reference: the difference of two increases, (D - C) - (B - A), by hand:
+    //   estimate = (mean(D) - mean(C)) - (mean(B) - mean(A)),
+    //   se² = Σ s²/n, df = (Σ s²/n)² / Σ ((s²/n)² / (n - 1)),
+    //   p = 2 * scipy.stats.t.sf(|estimate| / se, df).
+    #[test]
+    fn contrast_of_four_samples() {
+        let a = [1.0, 2.0, 3.0];
+        let b = [2.0, 4.0, 6.0, 8.0];
+        let c = [0.0, 1.0];
+        let d = [10.0, 12.0, 14.0];
+        let k = contrast(
+            &[(1.0, &d[..]), (-1.0, &c[..]), (-1.0, &b[..]), (1.0, &a[..])],
+            0.95,
+        );
+        let est = (12.0 - 0.5) - (5.0 - 2.0);
+        close(k.estimate.unwrap(), est, EXACT);
+        let v = [4.0 / 3.0, 0.5 / 2.0, (20.0 / 3.0) / 4.0, 1.0 / 3.0];
+        let var: f64 = v.iter().sum();
+        let dfs = [2.0, 1.0, 3.0, 2.0];
+        let df = var * var / v.iter().zip(dfs).map(|(x, n)| x * x / n).sum::<f64>();
+        close(k.df.unwrap(), df, EXACT);
+        let half = t_quantile(df, 0.95) * var.sqrt();
+        close_interval(k.interval, est - half, est + half, EXACT);
+        assert!(k.significant().unwrap());
+        // A sample of one: an estimate but no interval.
+        let one = contrast(&[(1.0, &[3.0][..]), (-1.0, &a[..])], 0.9);
+        assert_eq!(
+            (one.estimate, one.interval, one.p_value),
+            (Some(1.0), None, None)
+        );
+        // All variances zero.
+        let z = contrast(&[(1.0, &[2.0, 2.0][..]), (-1.0, &[2.0, 2.0][..])], 0.9);
+        assert_eq!((z.estimate, z.p_value), (Some(0.0), Some(1.0)));
     }
 }

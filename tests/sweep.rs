@@ -340,13 +340,26 @@ fn summary_is_printed() {
     assert!(text.contains("12 trials (12 run now)"), "{text}");
 }
 
-/// `reproduce` writes all twelve figure tables, trials.csv and the manifest (one trial per
-/// point here; the full design is a command, not a test).
+/// `reproduce` writes all twelve figure tables, trials.csv, the manifest, the recheck,
+/// policy and sensitivity subfolders and REPORT.md (one or two trials per point here; the
+/// full design is a command, not a test).
 #[test]
-fn reproduce_writes_every_figure() {
+fn reproduce_writes_every_figure_and_the_report() {
     let out = scratch("reproduce");
     let o = out.display().to_string();
-    let r = cooplearn(&["reproduce", "--trials", "1", "--out", o.as_str()]);
+    let r = cooplearn(&[
+        "reproduce",
+        "--trials",
+        "2",
+        "--recheck-trials",
+        "3",
+        "--policy-trials",
+        "1",
+        "--sensitivity-trials",
+        "1",
+        "--out",
+        o.as_str(),
+    ]);
     ok(&r);
     let names: Vec<String> = tables(&out).into_iter().map(|(n, _)| n).collect();
     for i in 1..=12 {
@@ -358,7 +371,7 @@ fn reproduce_writes_every_figure() {
     let trials = fs::read_to_string(out.join("trials.csv")).unwrap();
     assert_eq!(
         trials.lines().count(),
-        1 + 57,
+        1 + 2 * 57,
         "57 distinct configurations, run once each"
     );
     let m: serde_json::Value =
@@ -373,6 +386,72 @@ fn reproduce_writes_every_figure() {
         .starts_with("1.4,k,0,increase over k=inf,mission_time,"));
     let text = String::from_utf8_lossy(&r.stdout);
     assert!(text.contains("Figure 1.12:"), "{text}");
+    // The recheck holds the main run's trials as its first: per point, trials 0 and 1
+    // of the recheck are the main run's trials 0 and 1.
+    let recheck = fs::read_to_string(out.join("recheck/trials.csv")).unwrap();
+    assert_eq!(recheck.lines().count(), 1 + 3 * 57);
+    let main: Vec<&str> = trials.lines().skip(1).collect();
+    let again: Vec<&str> = recheck
+        .lines()
+        .skip(1)
+        .enumerate()
+        .filter(|(i, _)| i % 3 != 2)
+        .map(|(_, l)| l)
+        .collect();
+    assert_eq!(
+        main, again,
+        "the first trials of each point are the same trials"
+    );
+    for sub in ["policies", "sensitivity"] {
+        assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
+    }
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    for part in [
+        "# Does cooplearn reproduce Kirke (1998)?",
+        "## Verdicts",
+        "### Claim 14:",
+        "## The thesis's explanations, measured",
+        "## Co-operation policies",
+        "## Sensitivity to the chunk limit and the goal order",
+        "![Figure 1.1: ",
+        "(fig1_1.png)",
+        "(testbed.png)",
+        "policies/figP1.png",
+    ] {
+        assert!(report.contains(part), "{part} in REPORT.md");
+    }
+    // Every picture the report links to exists.
+    for link in report.split("](").skip(1) {
+        let target = &link[..link.find(')').unwrap()];
+        assert!(out.join(target).exists(), "{target}");
+    }
+    // The report's numbers are those of the tables: claim 3's check at k = 0 shows
+    // Figure 1.3's mean and interval for k = 0.
+    let mut rows = csv::Reader::from_path(out.join("fig1_3.csv")).unwrap();
+    let h = rows.headers().unwrap().clone();
+    let col = |r: &csv::StringRecord, name: &str| -> f64 {
+        r[h.iter().position(|x| x == name).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    let row = rows.records().next().unwrap().unwrap();
+    let sign = |x: f64| {
+        if x < 0.0 {
+            format!("−{:.2}", -x)
+        } else {
+            format!("+{x:.2}")
+        }
+    };
+    let cell = format!(
+        "| k=0 | mean_map_contribution | rise | {} [{}, {}] |",
+        sign(col(&row, "mean")),
+        sign(col(&row, "ci_low")),
+        sign(col(&row, "ci_high"))
+    );
+    assert!(report.contains(&cell), "{cell} in REPORT.md");
+    // `report` rewrites it identically from the folder.
+    ok(&cooplearn(&["report", o.as_str()]));
+    assert_eq!(fs::read_to_string(out.join("REPORT.md")).unwrap(), report);
 }
 
 /// The policy comparison of experiments/policies.json runs, and every trial row carries
