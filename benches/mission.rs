@@ -1,31 +1,30 @@
 //! Benchmarks of the simulator (docs/PERFORMANCE.md): whole missions, the hot inner
-//! step, goal generation, route lookup and the RGC exchange.
+//! step, the walk, goal generation and route lookup (the RGC exchange is in
+//! `benches/exchange.rs`).
 //!
 //! Run them with `cargo bench --bench mission`; one group with
 //! `cargo bench --bench mission -- mission`. Throughputs are in robot-steps (items) per
 //! second, the unit of `../shared/bench/walk-limit`.
 
 use std::hint::black_box;
-use std::sync::LazyLock;
 
-use cooplearn::bus::{Bus, Message};
 use cooplearn::goals::{Goal, GoalList};
-use cooplearn::memory::{Chunk, Memory, Origin};
-use cooplearn::mission::{mission_goals, Mission, MissionConfig, DEFAULT_CHUNK_LIMIT};
-use cooplearn::policy::{ignores, PeerCounters, Policy, K};
+use cooplearn::memory::Memory;
+use cooplearn::mission::{Mission, MissionConfig, DEFAULT_CHUNK_LIMIT};
+use cooplearn::policy::{Policy, K};
 use cooplearn::robot::{Action, Pose};
-use cooplearn::testbed::{Cell, CueId, Testbed};
+use cooplearn::testbed::CueId;
 use divan::counter::ItemsCount;
 use divan::Bencher;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+mod common;
+use common::{big_memory, goal_cues, KIRKE, ROUTES};
 
 fn main() {
     divan::main();
 }
-
-/// The default testbed, parsed once: missions borrow it.
-static KIRKE: LazyLock<Testbed> = LazyLock::new(Testbed::kirke1998);
 
 /// The three settings of the throughput target.
 const SETTINGS: [&str; 3] = ["k=inf", "k=0.5", "no-sharing"];
@@ -130,31 +129,6 @@ fn walk(bencher: Bencher) {
         });
 }
 
-/// A memory of `routes` random routes between the default testbed's cues, each of 1 to
-/// 149 moves, as a robot that has learned and received many would hold.
-fn big_memory(routes: usize, seed: u64) -> Memory {
-    let cues = KIRKE.cues().len();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut m = Memory::new(cues, DEFAULT_CHUNK_LIMIT);
-    for _ in 0..routes {
-        let head = rng.random_range(0..cues as u32);
-        let tail = (head + rng.random_range(1..cues as u32)) % cues as u32;
-        let len = rng.random_range(1..DEFAULT_CHUNK_LIMIT as u32) as usize;
-        let mut steps: Vec<(Action, Cell)> = (0..len)
-            .map(|_| (Action::ALL[rng.random_range(0..4u32) as usize], Cell::FREE))
-            .collect();
-        steps[len - 1].1 = Cell::cue(CueId(tail as u8));
-        m.store(Chunk::route(CueId(head as u8), &steps, Origin::Experience));
-    }
-    m
-}
-
-const ROUTES: [usize; 2] = [200, 2_000];
-
-fn goal_cues() -> Vec<CueId> {
-    mission_goals(&KIRKE, 56).unwrap()
-}
-
 /// §3.3.3 goal generation: the 56 mission goals given to a robot whose memory holds
 /// `routes` routes, all subgoals in one go.
 #[divan::bench(args = ROUTES)]
@@ -204,72 +178,5 @@ fn offers(bencher: Bencher, routes: usize) {
                 memory.offers(goal, &mut out);
                 black_box(&out);
             }
-        });
-}
-
-/// One RGC of robot 0 answered by the 14 others of a 15-robot team, each holding
-/// `routes` routes, built from the public parts `Mission::request` uses: the
-/// co-operation rule, `Memory::offers`, the credit, the rRGCs on the bus, and goal
-/// generation on the offered heads (here never the requester's own cue, so no CM). It
-/// mirrors `Mission::request`, which is private (docs/PERFORMANCE.md proposes a hook).
-#[divan::bench(args = ROUTES)]
-fn exchange(bencher: Bencher, routes: usize) {
-    const TEAM: usize = 15;
-    let cues = KIRKE.cues().len();
-    let memories: Vec<Memory> = (0..TEAM)
-        .map(|i| big_memory(routes, 100 + i as u64))
-        .collect();
-    let goals = goal_cues();
-    let mut list = GoalList::new(cues);
-    list.add_and_generate(goals.iter().map(|&g| Goal::auto_rooted(g)), &memories[0]);
-    let goal = list.first().unwrap().cue;
-    // k = 0.5 with every counter at 0: the rule is evaluated and everyone answers.
-    let k = K::Finite(0.5);
-    let counters = PeerCounters::new(TEAM);
-    bencher
-        .with_inputs(|| (list.clone(), counters.clone(), Bus::new(TEAM)))
-        .bench_local_values(|(mut list, mut counters, mut bus)| {
-            let r = 0;
-            bus.send(Message::Rgc { from: r, goal });
-            let mut offers: Vec<(usize, CueId, usize)> = Vec::new();
-            let mut heads = Vec::new();
-            for (other, memory) in memories.iter().enumerate() {
-                if other == r || ignores(k, &counters, other, r) {
-                    continue;
-                }
-                memory.offers(goal, &mut heads);
-                if heads.is_empty() {
-                    continue;
-                }
-                counters.credit(r, other);
-                for &(head, len) in &heads {
-                    bus.send(Message::RRgc {
-                        from: other,
-                        to: r,
-                        goal,
-                        head,
-                        len,
-                    });
-                    offers.push((other, head, len));
-                }
-            }
-            let mut new_goals: Vec<Goal> = Vec::new();
-            for &(_, head, _) in &offers {
-                if list.contains(head) || new_goals.iter().any(|g| g.cue == head) {
-                    continue;
-                }
-                let best = offers
-                    .iter()
-                    .filter(|o| o.1 == head)
-                    .min_by_key(|o| o.2)
-                    .unwrap();
-                new_goals.push(Goal {
-                    cue: head,
-                    root: goal,
-                    offered_by: Some(best.0),
-                });
-            }
-            list.add_and_generate(new_goals, &memories[r]);
-            (list, counters, bus)
         });
 }

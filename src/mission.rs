@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::bus::{Bus, Message, MessageCounts};
 use crate::goals::{Goal, GoalList};
-use crate::memory::{ChunkId, Memory, Recorded};
+use crate::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::policy::{Credit, PeerCounters, Policy, TeamCounts, K};
 use crate::robot::{Action, Pose};
 use crate::testbed::{Colour, Cue, CueId, Testbed};
@@ -388,6 +388,24 @@ impl<'t> Mission<'t> {
     /// Keeps every message sent from now on, readable with `bus().trace()`.
     pub fn trace_messages(&mut self) {
         self.bus.record_trace();
+    }
+
+    /// Puts robot `r` at `pose`, for a scripted scenario. What it learns goes on from
+    /// there as if it had walked there: arriving at a cue from the new pose heads a chunk.
+    pub fn place(&mut self, r: usize, pose: Pose) {
+        self.team[r].pose = pose;
+    }
+
+    /// Robot `r` takes `action` now, for a scripted scenario: as if it had recalled or
+    /// babbled it, with everything that follows (learning, arrival, exchange).
+    pub fn act_as(&mut self, r: usize, action: Action) {
+        self.take(r, action);
+    }
+
+    /// Stores `route` in robot `r`'s memory, for a scripted scenario: as if the robot had
+    /// learned it (or received it, by the route's origin).
+    pub fn learn(&mut self, r: usize, route: Chunk) -> ChunkId {
+        self.team[r].memory.store(route)
     }
 
     /// Whether every robot has achieved all its goals.
@@ -786,7 +804,7 @@ pub struct MissionResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::memory::{Chunk, Origin, Sap};
+    use crate::memory::{Origin, Sap};
     use crate::testbed::{Cell, Heading};
 
     /// A corridor with three red cues, each with one approach cell: A at the west end
@@ -979,11 +997,14 @@ colours:
     fn scripted<'t>(t: &'t Testbed, policy: Policy, at: (usize, usize, Heading)) -> Mission<'t> {
         let mut m = Mission::new(t, config(2, 1, policy), 5).unwrap();
         m.trace_messages();
-        m.team[1].memory.store(route_b_to_a(t));
-        m.team[0].pose = Pose {
-            cell: t.index(at.0, at.1),
-            heading: at.2,
-        };
+        m.learn(1, route_b_to_a(t));
+        m.place(
+            0,
+            Pose {
+                cell: t.index(at.0, at.1),
+                heading: at.2,
+            },
+        );
         m
     }
 
@@ -1069,10 +1090,13 @@ colours:
         let g = m.team()[0].goals().get(b).copied().unwrap();
         assert_eq!((g.cue, g.root, g.offered_by), (b, a, Some(1)));
         assert_eq!(m.bus().trace().len(), 2, "RGC and rRGC, no CM yet");
-        m.team[0].pose = Pose {
-            cell: t.index(FACING_B.0, FACING_B.1),
-            heading: FACING_B.2,
-        };
+        m.place(
+            0,
+            Pose {
+                cell: t.index(FACING_B.0, FACING_B.1),
+                heading: FACING_B.2,
+            },
+        );
         m.arrive(0, b);
         let trace = m.bus().trace();
         assert_eq!(
@@ -1110,10 +1134,13 @@ colours:
     fn robots_pass_through_each_other() {
         let t = corridor();
         let mut m = scripted(&t, Policy::NoSharing, (2, 1, Heading::East));
-        m.team[1].pose = Pose {
-            cell: t.index(3, 1),
-            heading: Heading::West,
-        };
+        m.place(
+            1,
+            Pose {
+                cell: t.index(3, 1),
+                heading: Heading::West,
+            },
+        );
         assert_eq!(m.team()[0].pose().sense(&t), Cell::FREE);
         m.take(0, Action::Forward);
         assert_eq!(m.team()[0].pose().cell, m.team()[1].pose().cell);
@@ -1135,10 +1162,13 @@ colours:
             .config
             .policy
             .answers(&m.counters, 1, 0, &mut m.rng.clone()));
-        m.team[0].pose = Pose {
-            cell: t.index(FACING_B.0, FACING_B.1),
-            heading: FACING_B.2,
-        };
+        m.place(
+            0,
+            Pose {
+                cell: t.index(FACING_B.0, FACING_B.1),
+                heading: FACING_B.2,
+            },
+        );
         m.arrive(0, b);
         let trace = m.bus().trace();
         assert_eq!(
@@ -1160,7 +1190,7 @@ colours:
     fn own_route_is_used_before_asking() {
         let t = corridor();
         let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
-        m.team[0].memory.store(route_b_to_a(&t));
+        m.learn(0, route_b_to_a(&t));
         m.arrive(0, red(&t, 'B'));
         assert!(m.bus().trace().is_empty());
         assert!(m.team()[0].memory().replaying().is_some());
@@ -1190,12 +1220,15 @@ colours:
             let mut m =
                 Mission::new(&t, config(3, 1, Policy::Local { k: K::Infinite }), seed).unwrap();
             m.trace_messages();
-            m.team[1].memory.store(route_b_to_a(&t));
-            m.team[2].memory.store(route_b_to_a(&t));
-            m.team[0].pose = Pose {
-                cell: t.index(FACING_B.0, FACING_B.1),
-                heading: FACING_B.2,
-            };
+            m.learn(1, route_b_to_a(&t));
+            m.learn(2, route_b_to_a(&t));
+            m.place(
+                0,
+                Pose {
+                    cell: t.index(FACING_B.0, FACING_B.1),
+                    heading: FACING_B.2,
+                },
+            );
             m.arrive(0, red(&t, 'B'));
             let cm = m.bus().trace().iter().find_map(|x| match x {
                 Message::Cm { to, .. } => Some(*to),
@@ -1293,11 +1326,14 @@ colours:
         };
         let mut m = Mission::new(t, c, 5).unwrap();
         m.trace_messages();
-        m.team[1].memory.store(route_b_to_a(t));
-        m.team[0].pose = Pose {
-            cell: t.index(FACING_B.0, FACING_B.1),
-            heading: FACING_B.2,
-        };
+        m.learn(1, route_b_to_a(t));
+        m.place(
+            0,
+            Pose {
+                cell: t.index(FACING_B.0, FACING_B.1),
+                heading: FACING_B.2,
+            },
+        );
         m
     }
 
