@@ -7,10 +7,9 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::experiment::{Experiment, Overrides, PolicyKind, SpecError};
+use crate::experiment::{Experiment, Overrides, Point, PolicyKind, SpecError};
 use crate::mission::{
-    ConfigError, GoalOrder, Mission, MissionConfig, MissionResult, DEFAULT_CHUNK_LIMIT,
-    DEFAULT_MAX_STEPS,
+    ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::plot::{self, PlotError};
 use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
@@ -252,6 +251,10 @@ pub struct ReproduceArgs {
     /// Trials per point of the sensitivity sweep (experiments/sensitivity.json); 0 to skip.
     #[arg(long, default_value_t = 30, value_name = "N")]
     pub sensitivity_trials: u32,
+    /// Trials per point of the larger teams on a larger testbed
+    /// (experiments/large-teams.json); 0 to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub large_team_trials: u32,
     /// The thesis's design only: no recheck, policy comparison or sensitivity sweep.
     #[arg(long)]
     pub thesis_only: bool,
@@ -261,6 +264,7 @@ pub struct ReproduceArgs {
 pub const RECHECK: &str = "recheck";
 pub const POLICIES: &str = "policies";
 pub const SENSITIVITY: &str = "sensitivity";
+pub const LARGE_TEAMS: &str = "large-teams";
 
 /// Everything that can stop a command, each saying what and where.
 #[derive(Debug)]
@@ -336,10 +340,14 @@ impl From<PlotError> for CliError {
     }
 }
 
-/// Reads a testbed file, or the built-in one when `path` is `None`.
+/// Reads a testbed file, or the built-in one when `path` is `None` or names a built-in
+/// testbed (`kirke1998`, `kirke1998-x4`) rather than an existing file.
 pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
     match path {
         None => Ok(Testbed::kirke1998()),
+        Some(p) if !p.exists() && Testbed::built_in(&p.to_string_lossy()).is_some() => {
+            Ok(Testbed::built_in(&p.to_string_lossy()).expect("checked"))
+        }
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|source| CliError::Read {
                 path: p.to_path_buf(),
@@ -500,6 +508,7 @@ fn reproduce(a: &ReproduceArgs, out: &mut dyn Write, err: &mut dyn Write) -> Res
         for (name, folder, trials) in [
             ("policies", POLICIES, a.policy_trials),
             ("sensitivity", SENSITIVITY, a.sensitivity_trials),
+            ("large-teams", LARGE_TEAMS, a.large_team_trials),
         ] {
             if trials == 0 {
                 continue;
@@ -561,6 +570,7 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
     let recheck = load(&dir.join(RECHECK))?;
     let policies = load(&dir.join(POLICIES))?;
     let sensitivity = load(&dir.join(SENSITIVITY))?;
+    let large_teams = load(&dir.join(LARGE_TEAMS))?;
     let mut pictures: Vec<String> = std::fs::read_dir(dir)
         .map_err(|source| CliError::Read {
             path: dir.to_path_buf(),
@@ -590,6 +600,7 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
         recheck: data(&recheck, RECHECK),
         policies: data(&policies, POLICIES),
         sensitivity: data(&sensitivity, SENSITIVITY),
+        large_teams: data(&large_teams, LARGE_TEAMS),
         pictures,
     };
     let text = reproduction::markdown(&input);
@@ -716,22 +727,11 @@ fn finish(
     Ok(())
 }
 
-/// The configuration and outcome of one `run`, as `--json` prints it.
+/// The configuration and outcome of one `run`, as `--json` prints it: the mission as a
+/// sweep's point (the same fields as a row of `trials.csv`), its seed, then the outcome.
 #[derive(Debug, Serialize)]
 pub struct RunRecord<'a> {
-    pub testbed: &'a str,
-    /// FNV-1a 64 of the testbed file, in hex.
-    pub testbed_hash: String,
-    pub robots: usize,
-    pub goals: usize,
-    pub sharing: bool,
-    pub policy: &'static str,
-    pub k: Option<K>,
-    pub tau: Option<f64>,
-    pub credit: Option<Credit>,
-    pub goal_order: GoalOrder,
-    pub chunk_limit: usize,
-    pub max_steps: u64,
+    pub config: &'a Point,
     pub seed: u64,
     #[serde(flatten)]
     pub result: &'a MissionResult,
@@ -739,42 +739,33 @@ pub struct RunRecord<'a> {
 
 fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
-    let kind = if args.no_sharing {
-        PolicyKind::None
-    } else {
-        args.policy
-    };
-    let policy =
-        Policy::from_name(kind.name(), args.k, args.tau).map_err(|message| CliError::Flag {
-            flag: "tau",
-            message,
-        })?;
-    let config = MissionConfig {
+    let point = Point {
+        testbed: testbed.name().to_string(),
+        testbed_hash: format!("{:016x}", testbed.content_hash()),
         robots: args.robots,
         goals: args.goals,
-        policy,
-        credit: args.credit,
+        sharing: !args.no_sharing,
+        policy: if args.no_sharing {
+            PolicyKind::None
+        } else {
+            args.policy
+        },
+        k: Some(args.k),
+        tau: Some(args.tau),
+        credit: Some(args.credit),
         goal_order: args.goal_order,
         chunk_limit: args.chunk_limit,
         max_steps: args.max_steps,
-    };
-    let result = Mission::new(&testbed, config, args.seed)?.run();
+    }
+    .normalised();
+    // The policy's own check (τ must be positive), which its flag parser cannot make.
+    Policy::from_name(point.policy.name(), args.k, args.tau).map_err(|message| CliError::Flag {
+        flag: "tau",
+        message,
+    })?;
+    let result = Mission::new(&testbed, point.config(), args.seed)?.run();
     let record = RunRecord {
-        testbed: testbed.name(),
-        testbed_hash: format!("{:016x}", testbed.content_hash()),
-        robots: config.robots,
-        goals: config.goals,
-        sharing: policy.shares(),
-        policy: policy.name(),
-        k: policy.k(),
-        tau: match policy {
-            Policy::Probabilistic { tau, .. } => Some(tau),
-            _ => None,
-        },
-        credit: policy.uses_peer_counters().then_some(config.credit),
-        goal_order: config.goal_order,
-        chunk_limit: config.chunk_limit,
-        max_steps: config.max_steps,
+        config: &point,
         seed: args.seed,
         result: &result,
     };
@@ -788,23 +779,24 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
-    let mut sharing = match r.k {
-        Some(k) => format!("{} policy, k = {k}", r.policy),
-        None => "no sharing".to_string(),
+    let c = r.config;
+    let mut sharing = match c.k {
+        Some(k) if c.sharing => format!("{} policy, k = {k}", c.policy.name()),
+        _ => "no sharing".to_string(),
     };
-    if let Some(tau) = r.tau {
+    if let Some(tau) = c.tau {
         sharing.push_str(&format!(", tau = {tau}"));
     }
-    if r.credit == Some(Credit::Overheard) {
+    if c.credit == Some(Credit::Overheard) {
         sharing.push_str(", overheard credit");
     }
-    if r.goal_order == GoalOrder::Shuffled {
+    if c.goal_order == GoalOrder::Shuffled {
         sharing.push_str(", shuffled goal order");
     }
     writeln!(
         out,
         "{} robots, {} goals, {}, chunk limit {}, seed {}, testbed {}",
-        r.robots, r.goals, sharing, r.chunk_limit, r.seed, r.testbed
+        c.robots, c.goals, sharing, c.chunk_limit, r.seed, c.testbed
     )?;
     let res = r.result;
     match res.mission_time {

@@ -32,12 +32,17 @@ pub const BUILT_IN: [(&str, &str); 4] = [
 ];
 
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
-/// comparison (chapter 5's open questions) and the sensitivity to open choices.
-pub const EXTENSIONS: [(&str, &str); 2] = [
+/// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
+/// teams on a larger testbed.
+pub const EXTENSIONS: [(&str, &str); 3] = [
     ("policies", include_str!("../experiments/policies.json")),
     (
         "sensitivity",
         include_str!("../experiments/sensitivity.json"),
+    ),
+    (
+        "large-teams",
+        include_str!("../experiments/large-teams.json"),
     ),
 ];
 
@@ -871,8 +876,8 @@ impl Validator<'_> {
 
     fn testbed(&mut self, key: &str, name: &str) -> Result<(String, String), SpecError> {
         if !self.testbeds.contains_key(name) {
-            let t = if name == KIRKE1998_NAME {
-                Testbed::kirke1998()
+            let t = if let Some(t) = Testbed::built_in(name) {
+                t
             } else {
                 let path = self.dir.join(name);
                 let text = std::fs::read_to_string(&path).map_err(|e| {

@@ -567,6 +567,7 @@ pub struct ReportInput<'a> {
     pub recheck: Option<RunData<'a>>,
     pub policies: Option<RunData<'a>>,
     pub sensitivity: Option<RunData<'a>>,
+    pub large_teams: Option<RunData<'a>>,
     /// Figure pictures that exist, as paths relative to the report.
     pub pictures: Vec<String>,
 }
@@ -1020,6 +1021,9 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
     if let Some(sr) = &input.sensitivity {
         sensitivity_section(w, sr);
     }
+    if let Some(lr) = &input.large_teams {
+        large_teams_section(w, lr);
+    }
 
     let _ = writeln!(w, "## Choices that could move the results\n");
     let _ = writeln!(
@@ -1048,9 +1052,10 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
          cargo run --release -- report results/reproduce # rewrite this report from the folder\n\
          ```\n\n\
          The subfolders are `recheck/` (the thesis's design with more trials, the first {} of \
-         each point being the very trials above), `policies/` (`experiments/policies.json`) \
-         and `sensitivity/` (`experiments/sensitivity.json`). Each is an ordinary result \
-         folder with its own tables, figures and manifest.\n",
+         each point being the very trials above), `policies/` (`experiments/policies.json`), \
+         `sensitivity/` (`experiments/sensitivity.json`) and `large-teams/` \
+         (`experiments/large-teams.json`). Each is an ordinary result folder with its own \
+         tables, figures and manifest.\n",
         m.plan.trials
     );
     out
@@ -1118,6 +1123,58 @@ fn sensitivity_section(w: &mut String, sr: &RunData<'_>) {
             f.id,
             f.caption,
             sr.folder,
+            picture(f)
+        );
+    }
+}
+
+/// Experiment 4's question at team sizes the thesis could not run.
+fn large_teams_section(w: &mut String, lr: &RunData<'_>) {
+    let samples = Samples::new(lr.records, lr.manifest.include_censored);
+    let plan = &lr.manifest.plan;
+    let Some(base) = plan
+        .points
+        .iter()
+        .find(|p| p.sharing && p.k == Some(K::Infinite))
+    else {
+        return;
+    };
+    let mut robots: Vec<usize> = plan.points.iter().map(|p| p.robots).collect();
+    robots.sort_unstable();
+    robots.dedup();
+    let testbed = lr.manifest.testbeds.first().map_or(String::new(), |t| {
+        format!("{} ({} x {})", t.name, t.width, t.height)
+    });
+    let _ = writeln!(w, "## Larger teams on a larger testbed\n");
+    let _ = writeln!(
+        w,
+        "`experiments/large-teams.json` ({} trials per point, folder `{}`) asks \
+         Experiment 4's question at team sizes the thesis could not run, on testbed {}. The \
+         increase over k = ∞ with its 90% interval:\n",
+        plan.trials, lr.folder, testbed
+    );
+    let _ = writeln!(w, "| robots | map contribution, k = 0.5 | map contribution, k = 2 | mission time, k = 0.5 | mission time, k = 2 |");
+    let _ = writeln!(w, "|---|---|---|---|---|");
+    let cx = Context::new(&samples, base.clone(), plan.test);
+    for r in robots {
+        let cell = |k: f64, metric| fmt_check(&cx.increase(r, base.goals, k, metric, Expect::Rise));
+        let _ = writeln!(
+            w,
+            "| {r} | {} | {} | {} | {} |",
+            cell(0.5, MC),
+            cell(2.0, MC),
+            cell(0.5, TIME),
+            cell(2.0, TIME)
+        );
+    }
+    let _ = writeln!(w);
+    for f in &plan.figures {
+        let _ = writeln!(
+            w,
+            "![Figure {}: {}]({}/{})\n",
+            f.id,
+            f.caption,
+            lr.folder,
             picture(f)
         );
     }

@@ -15,6 +15,13 @@ pub const KIRKE1998: &str = include_str!("../testbeds/kirke1998.txt");
 /// The name under which [`KIRKE1998`] is known in outputs and error messages.
 pub const KIRKE1998_NAME: &str = "kirke1998";
 
+/// The testbeds built into the program, by name: the thesis's, and one of four times its
+/// area (186×66, 104 cues, 62 start cells) for larger teams.
+pub const BUILT_IN: [(&str, &str); 2] = [
+    (KIRKE1998_NAME, KIRKE1998),
+    ("kirke1998-x4", include_str!("../testbeds/kirke1998-x4.txt")),
+];
+
 /// The largest width or height accepted, far above the thesis's 93×33.
 pub const MAX_SIDE: usize = 4096;
 
@@ -253,6 +260,14 @@ impl Testbed {
     /// The thesis's testbed, embedded in the program.
     pub fn kirke1998() -> Testbed {
         Testbed::parse(KIRKE1998_NAME, KIRKE1998).expect("the embedded testbed is valid")
+    }
+
+    /// A testbed built into the program, by name (see [`BUILT_IN`]).
+    pub fn built_in(name: &str) -> Option<Testbed> {
+        BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, text)| Testbed::parse(n, text).expect("the embedded testbeds are valid"))
     }
 
     /// Reads a testbed file. `origin` names it in error messages.

@@ -23,7 +23,7 @@ fn full_missions_complete_on_the_default_testbed() {
         assert_eq!(v["censored"], false, "{args:?}");
         assert!(v["mission_time"].as_u64().unwrap() > 0);
         assert_eq!(v["robots"].as_array().unwrap().len(), 15);
-        assert_eq!(v["goals"], 56);
+        assert_eq!(v["config"]["goals"], 56);
         for r in v["robots"].as_array().unwrap() {
             assert_eq!(r["goals_left"], 0);
             assert_eq!(r["goals_achieved"], 56);
@@ -47,10 +47,10 @@ fn full_missions_complete_on_the_default_testbed() {
     }
     let none = run_json(&["--no-sharing"]);
     assert_eq!(none["messages"]["rgc"], 0);
-    assert_eq!(none["sharing"], false);
-    assert_eq!(none["k"], serde_json::Value::Null);
+    assert_eq!(none["config"]["sharing"], false);
+    assert_eq!(none["config"]["k"], serde_json::Value::Null);
     let inf = run_json(&["--k", "inf"]);
-    assert_eq!(inf["k"], "inf");
+    assert_eq!(inf["config"]["k"], "inf");
     assert!(inf["messages"]["rgc"].as_u64().unwrap() > 0);
 }
 
@@ -287,10 +287,14 @@ fn policy_flags() {
             "--credit",
             "overheard",
         ]);
-        assert_eq!(v["policy"], policy);
+        assert_eq!(v["config"]["policy"], policy);
         assert_eq!(v["censored"], false);
-        assert_eq!(v["credit"] == "overheard", credit_in_json, "{policy}");
-        assert_eq!(v["tau"].is_number(), policy == "probabilistic");
+        assert_eq!(
+            v["config"]["credit"] == "overheard",
+            credit_in_json,
+            "{policy}"
+        );
+        assert_eq!(v["config"]["tau"].is_number(), policy == "probabilistic");
         let counts = v["messages"]["count"].as_u64().unwrap();
         assert_eq!(
             counts > 0,
@@ -299,10 +303,13 @@ fn policy_flags() {
         );
     }
     let v = run_json(&["--goals", "8", "--goal-order", "shuffled"]);
-    assert_eq!(v["goal_order"], "shuffled");
+    assert_eq!(v["config"]["goal_order"], "shuffled");
     let v = run_json(&["--policy", "none", "--goals", "8"]);
     assert_eq!(
-        (v["sharing"].as_bool(), v["policy"].as_str()),
+        (
+            v["config"]["sharing"].as_bool(),
+            v["config"]["policy"].as_str()
+        ),
         (Some(false), Some("none"))
     );
     let cases: &[(&[&str], &str)] = &[
@@ -325,4 +332,34 @@ fn policy_flags() {
         assert!(!o.status.success(), "{args:?}");
         assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
     }
+}
+
+/// The larger testbed is built in: a team of 60 runs on it by name, from any folder.
+#[test]
+fn larger_testbed_by_name() {
+    let v = run_json(&[
+        "--testbed",
+        "kirke1998-x4",
+        "--robots",
+        "60",
+        "--goals",
+        "8",
+    ]);
+    assert_eq!(v["config"]["testbed"], "kirke1998-x4");
+    assert_eq!(v["config"]["robots"], 60);
+    assert_eq!(
+        v["robots"].as_array().map(Vec::len),
+        Some(60),
+        "one entry per robot"
+    );
+    assert_eq!(v["censored"], false);
+    let o = cooplearn(&["testbed", "check", "kirke1998-x4"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    assert!(out.contains("size:         186 x 66"), "{out}");
+    assert!(out.contains("start cells:  62"), "{out}");
+    assert!(
+        out.contains("cues with more than one approach cell: none"),
+        "{out}"
+    );
 }

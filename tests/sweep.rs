@@ -357,6 +357,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--sensitivity-trials",
         "1",
+        "--large-team-trials",
+        "1",
         "--out",
         o.as_str(),
     ]);
@@ -402,7 +404,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         main, again,
         "the first trials of each point are the same trials"
     );
-    for sub in ["policies", "sensitivity"] {
+    for sub in ["policies", "sensitivity", "large-teams"] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
     let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
@@ -413,6 +415,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "## The thesis's explanations, measured",
         "## Co-operation policies",
         "## Sensitivity to the chunk limit and the goal order",
+        "## Larger teams on a larger testbed",
         "![Figure 1.1: ",
         "(fig1_1.png)",
         "(testbed.png)",
