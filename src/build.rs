@@ -25,5 +25,8 @@ fn main() {
         }
         println!("cargo:rerun-if-changed={dir}/index");
     }
-    println!("cargo:rerun-if-changed=src/build.rs");
+    // And when the sources do, so that a build from edited files says "-dirty".
+    for dir in ["src", "experiments", "testbeds", "Cargo.toml"] {
+        println!("cargo:rerun-if-changed={dir}");
+    }
 }

@@ -7,15 +7,15 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::experiment::{Experiment, Overrides, Point, PolicyKind, SpecError};
+use crate::experiment::{Experiment, Overrides, Point, PolicyKind, SpecError, MAX_TRIALS};
 use crate::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::plot::{self, PlotError};
 use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
 use crate::report;
-use crate::reproduction;
 use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
+use crate::tables;
 use crate::testbed::{Testbed, TestbedError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
@@ -172,7 +172,7 @@ pub struct RunArgs {
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Trials per point (default: the spec's, 10 for the thesis's experiments).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
     pub trials: Option<u32>,
     /// Base seed; each trial's seed derives from it, its configuration and its index.
     #[arg(long, value_name = "S")]
@@ -461,13 +461,22 @@ fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
 }
 
 fn reproduce(a: &ReproduceArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
+    if a.sweep.shard.is_some() {
+        return Err(CliError::Flag {
+            flag: "shard",
+            message: "reproduce runs several sweeps and reports on them all, so it cannot be \
+                      sharded; shard one sweep instead (cooplearn sweep --spec FILE --shard I/N, \
+                      or sweep-k ... --shard I/N) and merge the shards"
+                .to_string(),
+        });
+    }
     let o = a.sweep.overrides();
     let exp = thesis_design(&o)?;
     sweep(&exp, &a.sweep, out, err)?;
     let main = a.sweep.options(&exp.plan.name);
     let dir = main.out.clone();
     // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
-    if let Some(testbed) = exp.testbeds.values().next() {
+    if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
         plot::write_testbed(
             testbed,
             Some(&dir.join("testbed.svg")),
@@ -554,7 +563,8 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
         let Some(m) = runner::read_manifest(&d.join(runner::MANIFEST))? else {
             return Ok(None);
         };
-        if !m.complete {
+        // A shard holds part of a sweep; only `merge` makes it whole.
+        if !m.complete || m.shard.is_some() {
             return Ok(None);
         }
         let records = crate::trials::read(&d.join(runner::TRIALS)).map_err(RunError::from)?;
@@ -567,10 +577,44 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
                 .to_string(),
         })
     })?;
-    let recheck = load(&dir.join(RECHECK))?;
-    let policies = load(&dir.join(POLICIES))?;
-    let sensitivity = load(&dir.join(SENSITIVITY))?;
-    let large_teams = load(&dir.join(LARGE_TEAMS))?;
+    // A subfolder is reported only if it belongs to this run: the same program, build
+    // and base seed, and for the recheck the same points with more trials. Anything else
+    // (left from an earlier run with other flags) is named in the report and left out.
+    let mut left_out = Vec::new();
+    let mut belongs =
+        |folder: &str, sub: Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>| {
+            let (m, r) = sub?;
+            let main_m = &main.0;
+            let why = if m.version != main_m.version || m.git_commit != main_m.git_commit {
+                Some(format!(
+                    "was written by another build ({} {})",
+                    m.version,
+                    m.git_commit.as_deref().unwrap_or("unknown commit")
+                ))
+            } else if m.plan.seed != main_m.plan.seed {
+                Some(format!(
+                    "has base seed {}, this run {}",
+                    m.plan.seed, main_m.plan.seed
+                ))
+            } else if folder == RECHECK
+                && (m.fingerprint != main_m.fingerprint || m.plan.trials <= main_m.plan.trials)
+            {
+                Some("does not extend this run's trials".to_string())
+            } else {
+                None
+            };
+            match why {
+                Some(why) => {
+                    left_out.push(format!("`{folder}/` {why}"));
+                    None
+                }
+                None => Some((m, r)),
+            }
+        };
+    let recheck = belongs(RECHECK, load(&dir.join(RECHECK))?);
+    let policies = belongs(POLICIES, load(&dir.join(POLICIES))?);
+    let sensitivity = belongs(SENSITIVITY, load(&dir.join(SENSITIVITY))?);
+    let large_teams = belongs(LARGE_TEAMS, load(&dir.join(LARGE_TEAMS))?);
     let mut pictures: Vec<String> = std::fs::read_dir(dir)
         .map_err(|source| CliError::Read {
             path: dir.to_path_buf(),
@@ -584,15 +628,15 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
     fn data<'a>(
         x: &'a Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>,
         folder: &'static str,
-    ) -> Option<reproduction::RunData<'a>> {
-        x.as_ref().map(|(m, r)| reproduction::RunData {
+    ) -> Option<report::RunData<'a>> {
+        x.as_ref().map(|(m, r)| report::RunData {
             manifest: m,
             records: r,
             folder,
         })
     }
-    let input = reproduction::ReportInput {
-        thesis: reproduction::RunData {
+    let input = report::ReportInput {
+        thesis: report::RunData {
             manifest: &main.0,
             records: &main.1,
             folder: ".",
@@ -602,8 +646,9 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
         sensitivity: data(&sensitivity, SENSITIVITY),
         large_teams: data(&large_teams, LARGE_TEAMS),
         pictures,
+        left_out,
     };
-    let text = reproduction::markdown(&input);
+    let text = report::markdown(&input);
     let path = dir.join("REPORT.md");
     let tmp = dir.join("REPORT.md.tmp");
     std::fs::write(&tmp, text).map_err(|e| {
@@ -717,8 +762,8 @@ fn finish(
         )?,
         _ => {}
     }
-    let samples = report::Samples::new(&outcome.records, m.include_censored);
-    if let Some(w) = report::censored_warning(&m.plan, &samples) {
+    let samples = tables::Samples::new(&outcome.records, m.include_censored);
+    if let Some(w) = tables::censored_warning(&m.plan, &samples) {
         if let Print::Brief(what) = print {
             write!(err, "{what}: ")?;
         }
@@ -739,6 +784,16 @@ pub struct RunRecord<'a> {
 
 fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
+    // The policy's own check (τ must be positive), which its flag parser cannot make;
+    // made on the flags as given, before k = ∞ turns any policy into plain sharing.
+    if !args.no_sharing {
+        Policy::from_name(args.policy.name(), args.k, args.tau).map_err(|message| {
+            CliError::Flag {
+                flag: "tau",
+                message,
+            }
+        })?;
+    }
     let point = Point {
         testbed: testbed.name().to_string(),
         testbed_hash: format!("{:016x}", testbed.content_hash()),
@@ -758,11 +813,6 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         max_steps: args.max_steps,
     }
     .normalised();
-    // The policy's own check (τ must be positive), which its flag parser cannot make.
-    Policy::from_name(point.policy.name(), args.k, args.tau).map_err(|message| CliError::Flag {
-        flag: "tau",
-        message,
-    })?;
     let result = Mission::new(&testbed, point.config(), args.seed)?.run();
     let record = RunRecord {
         config: &point,

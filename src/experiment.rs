@@ -59,6 +59,9 @@ pub fn built_in(name: &str) -> Option<&'static str> {
 pub const DEFAULT_SEED: u64 = 1998;
 /// Trials per point, as in the thesis (§4.1).
 pub const DEFAULT_TRIALS: u32 = 10;
+/// The most trials per point a sweep may plan: far beyond any interval's need, and small
+/// enough that the plan of every (point, trial) pair fits in memory.
+pub const MAX_TRIALS: u32 = 100_000;
 /// The thesis's significance level for the effects of k (§4.1).
 pub const DEFAULT_CONFIDENCE: f64 = 0.90;
 
@@ -250,7 +253,7 @@ impl Param {
             Param::Policy => "co-operation policy",
             Param::Credit => "credit reading",
             Param::Tau => "tau of the probabilistic policy (routes)",
-            Param::K => "k",
+            Param::K => "k (co-operation factor)",
         }
     }
 }
@@ -673,9 +676,10 @@ impl Point {
 }
 
 /// Drops what has no effect at a point, so equal missions have equal keys: without
-/// sharing the policy is none and has no k; τ belongs to the probabilistic policy and
-/// the credit reading to the policies that keep peer counters. A policy of "none" is
-/// the same as no sharing.
+/// sharing the policy is none and has no k; at k = ∞ every policy is plain sharing (the
+/// local rule, own credit); τ belongs to the probabilistic policy and the credit reading
+/// to the policies that keep peer counters. A policy of "none" is the same as no
+/// sharing.
 fn normalise(mut p: Point) -> Point {
     if p.policy == PolicyKind::None {
         p.sharing = false;
@@ -683,6 +687,12 @@ fn normalise(mut p: Point) -> Point {
     if !p.sharing {
         p.policy = PolicyKind::None;
         p.k = None;
+    }
+    // At k = ∞ every policy always answers and never abstains: plain map sharing, the
+    // thesis's k = ∞, whichever policy and credit reading are named.
+    if p.sharing && p.k == Some(K::Infinite) {
+        p.policy = PolicyKind::Local;
+        p.credit = Some(Credit::Own);
     }
     if p.policy == PolicyKind::Probabilistic {
         p.tau.get_or_insert(DEFAULT_TAU);
@@ -947,13 +957,20 @@ impl Validator<'_> {
         if o.pooled {
             raw.test = Some(TTest::Pooled);
         }
-        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) {
+        let name = raw.name.trim();
+        if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
             return Err(self.err(
                 "name",
-                "must be a non-empty name without '/' (it names the output folder)",
+                "must be a plain name, not '.', '..' or one with '/' (it names the output folder)",
             ));
         }
         let trials = raw.trials.unwrap_or(DEFAULT_TRIALS);
+        if trials > MAX_TRIALS {
+            return Err(self.err(
+                "trials",
+                format!("must be at most {MAX_TRIALS} per point, not {trials}"),
+            ));
+        }
         if trials == 0 {
             return Err(self.err("trials", "must be at least 1"));
         }
@@ -1189,10 +1206,13 @@ impl Validator<'_> {
                 }
             };
             // Normalise numbers as the points print them (0.5, 2 not 2.0).
+            let where_key = key(&format!("where.{name}"));
             let text = match p {
-                Param::K => self
-                    .k(&key(&format!("where.{name}")), &RawK::Text(text))?
-                    .to_string(),
+                Param::K => self.k(&where_key, &RawK::Text(text))?.to_string(),
+                Param::Tau => match text.parse::<f64>() {
+                    Ok(t) => t.to_string(),
+                    Err(_) => return Err(self.err(where_key, "must be a number")),
+                },
                 _ => text,
             };
             filter.push((p, text));
@@ -1392,7 +1412,7 @@ mod tests {
                 r#"{"name":"x","base":{"testbed":"nope.txt"}}"#,
                 "base.testbed: cannot read testbed",
             ),
-            (r#"{"name":"a/b"}"#, "name: must be a non-empty name"),
+            (r#"{"name":"a/b"}"#, "name: must be a plain name"),
             (
                 r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"speed"}]}"#,
                 "figures[0].metric: unknown metric 'speed'",
@@ -1584,5 +1604,53 @@ mod tests {
                 "policy=probabilistic, credit=overheard"
             ]
         );
+    }
+
+    /// At k = ∞ every policy is plain sharing: one point, the thesis's.
+    #[test]
+    fn every_policy_at_infinity_is_plain_sharing() {
+        let e = spec(
+            r#"{"name":"x","axes":{"policy":["local","global-c","global-rg","probabilistic"],
+                "credit":["own","overheard"],"k":["inf"]}}"#,
+        )
+        .unwrap()
+        .plan;
+        assert_eq!(e.points.len(), 1);
+        let p = &e.points[0];
+        assert_eq!(
+            (p.policy, p.credit, p.tau),
+            (PolicyKind::Local, Some(Credit::Own), None)
+        );
+    }
+
+    #[test]
+    fn names_trials_and_numbers_are_checked() {
+        for name in [".", "..", " ", "a/b"] {
+            let e = spec(&format!(r#"{{"name":"{name}"}}"#)).unwrap_err();
+            assert!(
+                e.to_string().contains("name: must be a plain name"),
+                "{name}: {e}"
+            );
+        }
+        let e = spec(r#"{"name":"x","trials":100001}"#).unwrap_err();
+        assert!(
+            e.to_string().contains("trials: must be at most 100000"),
+            "{e}"
+        );
+        // -0 and 0 are one point.
+        let e = spec(r#"{"name":"x","axes":{"k":[0,"-0",-0.0]}}"#)
+            .unwrap()
+            .plan;
+        assert_eq!(e.points.len(), 1);
+        // A float filter matches the points as they print (1.0 is "1").
+        let e = spec(
+            r#"{"name":"x","base":{"policy":"probabilistic"},"axes":{"tau":[1.0,2.5],"k":[0.5]},
+                "baseline":{"k":"inf"},
+                "figures":[{"id":"T","caption":"c","kind":"increase","x":"k","metric":"mission_time","where":{"tau":1.0}}]}"#,
+        )
+        .unwrap()
+        .plan;
+        let f = &e.figures[0];
+        assert_eq!(e.points.iter().filter(|p| f.selects(p)).count(), 1);
     }
 }

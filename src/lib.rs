@@ -8,6 +8,12 @@
 //! [`bus`] (messages, §3.3.4) → [`policy`] (co-operative learning, §3.1, §3.3.5) →
 //! [`mission`] (one mission, §4.1).
 //!
+//! The experiments of chapter 4 build on it: [`experiment`] (sweeps as spec files) →
+//! [`runner`] (seeded trials in parallel) → [`trials`] (one row per trial) → [`stats`]
+//! (t intervals) → [`tables`] (the figures as tidy tables) → [`claims`] (the thesis's
+//! claims as tests) → [`report`] (REPORT.md) and [`plot`] (the figures drawn), with
+//! [`cli`] the command line.
+//!
 //! ```
 //! use cooplearn::mission::{Mission, MissionConfig};
 //! use cooplearn::testbed::Testbed;
@@ -19,6 +25,7 @@
 //! ```
 
 pub mod bus;
+pub mod claims;
 pub mod cli;
 pub mod experiment;
 pub mod goals;
@@ -27,9 +34,9 @@ pub mod mission;
 pub mod plot;
 pub mod policy;
 pub mod report;
-pub mod reproduction;
 pub mod robot;
 pub mod runner;
 pub mod stats;
+pub mod tables;
 pub mod testbed;
 pub mod trials;

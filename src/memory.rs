@@ -262,7 +262,7 @@ impl Memory {
     }
 
     /// The route to follow from `from` to `to`: the shortest stored one, the earliest
-    /// stored on ties (docs/MODEL.md, "Choosing among own routes").
+    /// stored on ties (docs/MODEL.md, "Which route a robot follows").
     pub fn best_route(&self, from: CueId, to: CueId) -> Option<ChunkId> {
         self.shortest(self.starting_at(from), |c| {
             (c.tail() == Some(to)).then_some(())

@@ -13,7 +13,7 @@ use crate::policy::{Credit, PeerCounters, Policy, TeamCounts, K};
 use crate::robot::{Action, Pose};
 use crate::testbed::{Colour, Cue, CueId, Testbed};
 
-/// The default chunk limit M. The reason for the value is in docs/MODEL.md, "Chunk limit M".
+/// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
 /// The default step limit, after which a mission is reported as censored.
 pub const DEFAULT_MAX_STEPS: u64 = 2_000_000;
@@ -207,14 +207,13 @@ pub struct Tally {
     pub steps: u64,
     /// RGCs from peers this robot answered with at least one rRGC.
     pub rgc_answered: u64,
-    /// RGCs from peers this robot ignored under the co-operation rule.
-    pub rgc_ignored: u64,
     /// Replayed SAPs whose sense did not match (§3.3.2 novelty).
     pub mismatches: u64,
-    /// RGCs this robot ignored where its counter of the requester was 0: the "initial 0
-    /// threshold" and deterministic lock-out of §4.2.1 and §2.7.9.
+    /// RGCs this robot ignored (§3.3.5) while holding a route it could have offered,
+    /// where its counter of the requester was 0: the "initial 0 threshold" and
+    /// deterministic lock-out of §4.2.1 and §2.7.9.
     pub refusals_at_zero: u64,
-    /// RGCs this robot ignored where its counter of the requester was positive.
+    /// The same where its counter of the requester was positive.
     pub refusals_above_zero: u64,
     /// RGCs this robot ignored after it had finished its own goals ("I'm alright Jack",
     /// §4.2.1).
@@ -602,16 +601,18 @@ impl<'t> Mission<'t> {
             if other == r {
                 continue;
             }
+            // A peer with no route ending in Q has nothing to give or to withhold: the
+            // rule decides only for the others, and only their refusals are counted.
+            self.team[other].memory.offers(goal, &mut self.heads);
+            if self.heads.is_empty() {
+                continue;
+            }
             if !self
                 .config
                 .policy
                 .answers(&self.counters, other, r, &mut self.rng)
             {
                 self.tally_refusal(other, r);
-                continue;
-            }
-            self.team[other].memory.offers(goal, &mut self.heads);
-            if self.heads.is_empty() {
                 continue;
             }
             self.credit(r, other);
@@ -658,7 +659,6 @@ impl<'t> Mission<'t> {
         let zero = self.counters.get(responder, requester) == 0;
         let time = self.time;
         let m = &mut self.team[responder];
-        m.tally.rgc_ignored += 1;
         if zero {
             m.tally.refusals_at_zero += 1;
         } else {
@@ -1073,7 +1073,7 @@ colours:
         m.counters.set(1, 0, 1);
         m.arrive(0, red(&t, 'B'));
         assert_eq!(m.bus().trace().len(), 1, "only the RGC");
-        assert_eq!(m.team()[1].tally().rgc_ignored, 1);
+        assert_eq!(m.team()[1].tally().refusals_above_zero, 1);
         assert_eq!(m.counters().get(0, 1), 0);
         assert!(m.team()[0].memory().replaying().is_none());
     }
@@ -1424,6 +1424,7 @@ colours:
         // Robot 1: mean 1 over its two peers, c[1][0] = 0: refuses robot 0 at zero.
         // Robot 2: c[2][0] = 1, c[2][1] = 5, mean 3: refuses robot 0 above zero, and
         // has finished its goals.
+        m.learn(2, route_b_to_a(&t)); // so robot 2 has something to withhold
         m.counters.set(1, 2, 2);
         m.counters.set(2, 0, 1);
         m.counters.set(2, 1, 5);
@@ -1438,7 +1439,7 @@ colours:
             (0, 1)
         );
         assert_eq!((t1.first_refusal, t2.first_refusal), (Some(42), Some(42)));
-        assert_eq!(t1.rgc_ignored + t2.rgc_ignored, 2);
+        assert_eq!(t1.refusals_at_zero + t2.refusals_above_zero, 2);
         assert_eq!(m.team()[0].tally().rgc_auto_rooted, 1);
         assert_eq!(m.team()[0].tally().rgc_subgoal, 0);
         // A later refusal does not move the first.
@@ -1446,6 +1447,24 @@ colours:
         m.team[0].memory = Memory::new(t.cues().len(), 50);
         m.arrive(0, b);
         assert_eq!(m.team()[1].tally().first_refusal, Some(42));
+    }
+
+    /// A peer with no route ending in the goal asked about has nothing to give or to
+    /// withhold: whatever the rule would say, it neither answers nor counts as refusing.
+    #[test]
+    fn a_peer_with_nothing_to_offer_does_not_refuse() {
+        let t = corridor();
+        let mut m = three(&t, Policy::Local { k: K::Finite(0.5) }, Credit::Own);
+        m.counters.set(2, 1, 4); // robot 2 would ignore robot 0 (k·0 < mean)
+        m.arrive(0, red(&t, 'B'));
+        let t2 = *m.team()[2].tally();
+        assert_eq!(
+            (t2.refusals_at_zero, t2.refusals_above_zero, t2.rgc_answered),
+            (0, 0, 0)
+        );
+        assert_eq!(t2.first_refusal, None);
+        // Robot 1, with the route and all counters 0, answers.
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
     }
 
     /// With a shuffled goal order each robot lists the same goals in its own order,
@@ -1515,5 +1534,164 @@ colours:
                 assert_eq!(a, Mission::new(&t, c, 9).unwrap().run());
             }
         }
+    }
+
+    /// The route C→A on the corridor: from facing C, west along the top row, down the
+    /// second column, and turn to face A.
+    fn route_c_to_a(t: &Testbed) -> Chunk {
+        use Action::*;
+        Chunk::route(
+            red(t, 'C'),
+            &[
+                (Left, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Left, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Forward, Cell::OBSTACLE),
+                (Right, Cell::cue(red(t, 'A'))),
+            ],
+            Origin::Experience,
+        )
+    }
+
+    fn pose(t: &Testbed, at: (usize, usize, Heading)) -> Pose {
+        Pose {
+            cell: t.index(at.0, at.1),
+            heading: at.2,
+        }
+    }
+
+    /// §3.3.5: a responder with several routes ending in Q sends an rRGC for each head,
+    /// but is credited once for the answer; and when one offer starts where the requester
+    /// stands, it takes that route and drops the other offers (§3.3.4.1 "if robot r is
+    /// not at a q_i then it just adds the goals q_i").
+    #[test]
+    fn one_credit_per_answer_and_other_offers_dropped() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.learn(1, route_c_to_a(&t)); // robot 1 now offers heads B and C
+        m.arrive(0, red(&t, 'B'));
+        let rrgcs = m
+            .bus()
+            .trace()
+            .iter()
+            .filter(|x| matches!(x, Message::RRgc { .. }))
+            .count();
+        assert_eq!(rrgcs, 2);
+        assert_eq!(m.counters().get(0, 1), 1, "one credit for one answer");
+        assert!(
+            m.team()[0].memory().replaying().is_some(),
+            "took the route from B"
+        );
+        assert!(!m.team()[0].goals().contains(red(&t, 'C')), "C was dropped");
+    }
+
+    /// §3.3.4.1: an offered head becomes a goal that remembers the robot offering the
+    /// shortest route from it.
+    #[test]
+    fn an_offered_subgoal_remembers_the_shortest_offer() {
+        let t = corridor();
+        let c = MissionConfig {
+            credit: Credit::Own,
+            ..config(3, 1, Policy::Local { k: K::Infinite })
+        };
+        let mut m = Mission::new(&t, c, 5).unwrap();
+        let short = route_c_to_a(&t);
+        let mut long_steps: Vec<(Action, Cell)> = vec![(Action::Right, Cell::FREE); 12];
+        long_steps.push((Action::Right, Cell::cue(red(&t, 'A'))));
+        m.learn(
+            1,
+            Chunk::route(red(&t, 'C'), &long_steps, Origin::Experience),
+        );
+        m.learn(2, short);
+        m.place(0, pose(&t, FACING_B));
+        m.arrive(0, red(&t, 'B'));
+        let g = m.team()[0].goals().get(red(&t, 'C')).copied().unwrap();
+        assert_eq!((g.root, g.offered_by), (red(&t, 'A'), Some(2)));
+    }
+
+    /// §3.3.1, §4.2.1: a robot that has finished its goals stands still but still hears
+    /// and answers RGCs (the stationary team of the "I'm alright Jack" discussion).
+    #[test]
+    fn finished_robots_still_answer() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.team[1].goals.achieve(red(&t, 'A'));
+        assert!(m.team()[1].goals().is_empty());
+        m.arrive(0, red(&t, 'B'));
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// A robot that starts facing a cue has not arrived there: no goal is achieved before
+    /// its first action, and its first chunk has no head.
+    #[test]
+    fn starting_in_front_of_a_cue_is_no_arrival() {
+        let text = "map:\n#####\n#>A.#\n#####\ncolours:\n.....\n..r..\n.....\n";
+        let t = Testbed::parse("facing.txt", text).unwrap();
+        let m = Mission::new(&t, config(1, 1, Policy::NoSharing), 1).unwrap();
+        assert_eq!(m.team()[0].pose().sense(&t), Cell::cue(red(&t, 'A')));
+        assert!(m.team()[0].goals().contains(red(&t, 'A')));
+        assert_eq!(m.team()[0].tally().cues_found, 0);
+        assert_eq!(m.team()[0].memory().working().unwrap().head(), None);
+    }
+
+    /// §4.1: a route to a goal the robot has already achieved is a route to an ordinary
+    /// cue for it now, so it is no map contribution, though it ends at a mission goal.
+    #[test]
+    fn a_route_to_an_achieved_goal_is_no_contribution() {
+        use Action::*;
+        let text = "map:\n####C####\n#>..>..>#\n##.....##\n#A.....A#\n#########\n\
+                    colours:\n....r....\n.........\n.........\n.r.....g.\n.........\n";
+        let t = Testbed::parse("two-goals.txt", text).unwrap();
+        let mut m = Mission::new(&t, config(1, 2, Policy::NoSharing), 1).unwrap();
+        m.place(
+            0,
+            Pose {
+                cell: t.index(4, 1),
+                heading: Heading::East,
+            },
+        );
+        let to_c = [Right, Forward, Forward, Right, Forward, Forward, Left];
+        let to_a = [Left, Forward, Forward, Left, Forward, Forward, Right];
+        m.act_as(0, Left); // faces C: the chunk is headed C
+        for a in to_a {
+            m.act_as(0, a);
+        }
+        let first = *m.team()[0].tally();
+        assert_eq!((first.routes_by_experience, first.map_contribution), (1, 1));
+        assert_eq!(first.goals_achieved, 1, "[A,red] achieved; [A,green] left");
+        for a in to_c.iter().chain(&to_a) {
+            m.act_as(0, *a);
+        }
+        let again = *m.team()[0].tally();
+        assert_eq!(again.routes_by_experience, 3, "A→C and C→A again");
+        assert_eq!(again.map_contribution, 1, "A is no longer a goal");
+        assert_eq!(again.routes_to_mission_goals, 2, "but still a mission goal");
+    }
+
+    /// A route learned by experience that ends in one of the robot's subgoals is counted
+    /// as such (and is no map contribution).
+    #[test]
+    fn routes_to_subgoals_are_classified() {
+        use Action::*;
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, (6, 3, Heading::North));
+        m.team[1].memory = Memory::new(t.cues().len(), 50);
+        m.learn(1, route_c_to_a(&t));
+        m.act_as(0, Right); // faces B: RGC, robot 1 offers C, which becomes a subgoal
+        assert!(m.team()[0].goals().contains(red(&t, 'C')));
+        for a in [Left, Forward, Forward, Left, Forward, Forward, Right] {
+            m.act_as(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(tally.routes_by_experience, 1, "B→C");
+        assert_eq!(tally.subgoal_routes_by_experience, 1);
+        assert_eq!(tally.map_contribution, 0);
+        assert_eq!(
+            tally.subgoals_achieved, 1,
+            "and C, reached, led on to A by CM"
+        );
     }
 }

@@ -20,8 +20,8 @@ use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 use serde::{Deserialize, Serialize};
 
 use crate::experiment::{Figure, FigureKind, Metric, Param};
-use crate::report::FigureRow;
 use crate::runner::{Manifest, MANIFEST};
+use crate::tables::FigureRow;
 use crate::testbed::{Colour, Heading, Testbed};
 
 /// A figure's size in SVG pixels. The PNG is [`PNG_SCALE`] times larger, so lines and

@@ -75,7 +75,8 @@ impl FromStr for K {
             _ => {}
         }
         match t.parse::<f64>() {
-            Ok(k) if k.is_finite() => Ok(K::Finite(k)),
+            // −0 and 0 are the same k; one spelling keeps them one point with one seed.
+            Ok(k) if k.is_finite() => Ok(K::Finite(if k == 0.0 { 0.0 } else { k })),
             Ok(k) if k == f64::INFINITY => Ok(K::Infinite),
             _ => Err(KError(s.to_string())),
         }
@@ -358,7 +359,7 @@ impl TeamCounts {
 ///
 /// With k = ∞ a robot always answers, even a peer whose counter is 0 (∞·0 would be NaN
 /// in floating point, so infinity is its own case). With all counters 0 no k refuses,
-/// negative k included: 0 < 0 is false (docs/MODEL.md, "Negative k").
+/// negative k included: 0 < 0 is false (docs/MODEL.md, "k = ∞ and negative k").
 pub fn ignores(k: K, counters: &PeerCounters, j: usize, i: usize) -> bool {
     match k {
         K::Infinite => false,

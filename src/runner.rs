@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::experiment::{trial_seed, Experiment, Figure, Plan, Point};
 use crate::mission::{ConfigError, Mission};
-use crate::report::{self, FigureRow, Samples};
+use crate::tables::{self, FigureRow, Samples};
 use crate::trials::{self, TrialLog, TrialRecord, TrialsError};
 
 /// The files a run writes into its output folder.
@@ -169,7 +169,7 @@ impl Outcome {
     /// The summary to print: the figures' tables and any warning about censoring.
     pub fn summary(&self) -> String {
         let samples = Samples::new(&self.records, self.manifest.include_censored);
-        report::summary(&self.manifest.plan, &self.tables, &samples)
+        tables::summary(&self.manifest.plan, &self.tables, &samples)
     }
 }
 
@@ -245,10 +245,13 @@ fn result_files(out: &Path) -> Vec<PathBuf> {
 
 /// Checks what the output folder already holds against this run, before anything is
 /// written. Returns the trials to keep.
+/// `order` is [`order`] of `plan`; `resumable` whether the command offers `--resume`.
 fn prepare(
     plan: &Plan,
+    order: &HashMap<(String, u32), usize>,
     shard: Option<Shard>,
     opts: &RunOptions,
+    resumable: bool,
 ) -> Result<Vec<TrialRecord>, RunError> {
     let out = &opts.out;
     if out.exists() && !out.is_dir() {
@@ -290,29 +293,55 @@ fn prepare(
             "holds {} trials per point but this run asks for {}; use --force to replace them",
             m.plan.trials, plan.trials
         ))),
-        (Some(_), false) => Err(folder(
+        (Some(_), false) if resumable => Err(folder(
             "already holds results of this run; use --resume to continue them or --force to replace them"
                 .to_string(),
         )),
+        (Some(_), false) => Err(folder(
+            "already holds results; use --force to replace them".to_string(),
+        )),
+        (Some(m), true)
+            if m.version != env!("CARGO_PKG_VERSION")
+                || m.git_commit.as_deref() != GIT_COMMIT =>
+        {
+            Err(folder(format!(
+                "was written by cooplearn {} ({}), and this is cooplearn {} ({}): resuming \
+                 would mix the trials of two programs; use --force to start over",
+                m.version,
+                m.git_commit.as_deref().unwrap_or("unknown commit"),
+                env!("CARGO_PKG_VERSION"),
+                GIT_COMMIT.unwrap_or("unknown commit")
+            )))
+        }
         (Some(_), true) if !has_trials => Ok(Vec::new()),
         (Some(_), true) => {
             let records = trials::read(&trials_path)?;
-            let order = order(plan);
             let wanted: HashSet<usize> = units(plan, shard)
                 .iter()
                 .map(|u| u.point * plan.trials as usize + u.trial as usize)
                 .collect();
             for r in &records {
-                match order.get(&(r.point().key(), r.trial)) {
+                let point = r.point();
+                match order.get(&(point.key(), r.trial)) {
                     Some(i) if wanted.contains(i) => {}
                     _ => {
                         return Err(folder(format!(
                             "{TRIALS} has a trial (trial {} at {}) that this run does not plan; \
                              use --force to replace it",
                             r.trial,
-                            r.point().key()
+                            point.key()
                         )))
                     }
+                }
+                let seed = trial_seed(plan.seed, &point, r.trial);
+                if r.seed != seed {
+                    return Err(folder(format!(
+                        "{TRIALS} has trial {} at {} with seed {}, but its seed is {seed}; use \
+                         --force to replace the folder's results",
+                        r.trial,
+                        point.key(),
+                        r.seed
+                    )));
                 }
             }
             Ok(records)
@@ -359,8 +388,10 @@ impl Manifest {
 }
 
 /// Sorts records into plan order and drops any repeat of a (point, trial).
-fn sorted(plan: &Plan, mut records: Vec<TrialRecord>) -> Vec<TrialRecord> {
-    let order = order(plan);
+fn sorted(
+    order: &HashMap<(String, u32), usize>,
+    mut records: Vec<TrialRecord>,
+) -> Vec<TrialRecord> {
     let pos = |r: &TrialRecord| {
         order
             .get(&(r.point().key(), r.trial))
@@ -383,14 +414,14 @@ fn write_tables(
     let mut tables = Vec::new();
     for part in plan.table_plans() {
         for f in &part.figures {
-            let rows = report::figure_rows(part, f, &samples);
+            let rows = tables::figure_rows(part, f, &samples);
             let path = out.join(f.file_name());
             trials::write_atomically(&path, &rows).map_err(io_at(&path))?;
             tables.push((f.clone(), rows));
         }
     }
     let path = out.join(POINTS);
-    trials::write_atomically(&path, &report::point_rows(plan, &samples)).map_err(io_at(&path))?;
+    trials::write_atomically(&path, &tables::point_rows(plan, &samples)).map_err(io_at(&path))?;
     Ok(tables)
 }
 
@@ -398,7 +429,8 @@ fn write_tables(
 pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     let start = Instant::now();
     let plan = &exp.plan;
-    let kept = prepare(plan, opts.shard, opts)?;
+    let order = order(plan);
+    let kept = prepare(plan, &order, opts.shard, opts, true)?;
     let threads = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -408,7 +440,6 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         .map_err(|e| RunError::Threads(e.to_string()))?;
 
     let all = units(plan, opts.shard);
-    let order = order(plan);
     let done: HashSet<usize> = kept
         .iter()
         .filter_map(|r| order.get(&(r.point().key(), r.trial)).copied())
@@ -492,7 +523,7 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     let ran = todo.len();
     let mut records = kept;
     records.extend(new.into_inner().unwrap());
-    let records = sorted(plan, records);
+    let records = sorted(&order, records);
     trials::write_atomically(&trials_path, &records).map_err(io_at(&trials_path))?;
     let complete_sweep = opts.shard.is_none() && records.len() == all.len();
     let tables = if complete_sweep {
@@ -565,6 +596,19 @@ pub fn merge(
         .count;
     let mut seen = vec![None; count as usize];
     for (d, m) in &parts {
+        if m.version != first.version || m.git_commit != first.git_commit {
+            return Err(folder(
+                d,
+                format!(
+                    "was written by another build than {} (cooplearn {} {} against {} {})",
+                    first_dir.display(),
+                    m.version,
+                    m.git_commit.as_deref().unwrap_or("unknown commit"),
+                    first.version,
+                    first.git_commit.as_deref().unwrap_or("unknown commit")
+                ),
+            ));
+        }
         if m.fingerprint != first.fingerprint || m.plan != first.plan {
             return Err(folder(
                 d,
@@ -603,12 +647,13 @@ pub fn merge(
         include_censored,
         ..RunOptions::default()
     };
-    prepare(&plan, None, &opts)?;
+    let order = order(&plan);
+    prepare(&plan, &order, None, &opts, false)?;
     let mut records = Vec::new();
     for (d, _) in &parts {
         records.extend(trials::read(&d.join(TRIALS))?);
     }
-    let records = sorted(&plan, records);
+    let records = sorted(&order, records);
     let planned = units(&plan, None).len();
     if records.len() != planned {
         return Err(folder(

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Output;
 
 use cooplearn::plot::{self, DataPoint, DATA_ID, FIGURE_SIZE, PNG_SCALE};
-use cooplearn::report::FigureRow;
+use cooplearn::tables::FigureRow;
 use cooplearn::testbed::Testbed;
 
 mod common;

@@ -519,3 +519,93 @@ fn policies_spec_runs_and_records_the_measures() {
         );
     }
 }
+
+/// Resuming checks what it resumes: rows whose seeds are not this run's, and folders
+/// written by another build, are refused.
+#[test]
+fn resume_checks_seeds_and_builds() {
+    let out = scratch("resume-checks");
+    ok(&run_small(&out, &[]));
+    let trials = out.join("trials.csv");
+    let text = fs::read_to_string(&trials).unwrap();
+    // Change one row's seed (the tenth column).
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    let seed = manifest_seed_column(&lines[0]);
+    cells[seed] = "12345".to_string();
+    lines[1] = cells.join(",");
+    fs::write(&trials, lines.join("\n") + "\n").unwrap();
+    let o = run_small(&out, &["--resume"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("with seed 12345, but its seed is"));
+    fs::write(&trials, &text).unwrap();
+    // Another build's manifest.
+    let manifest = out.join("manifest.json");
+    let m = fs::read_to_string(&manifest).unwrap();
+    fs::write(
+        &manifest,
+        m.replace("\"version\": \"", "\"version\": \"0.0.0-other-"),
+    )
+    .unwrap();
+    let o = run_small(&out, &["--resume"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("resuming would mix the trials of two programs"),
+        "{err}"
+    );
+}
+
+fn manifest_seed_column(header: &str) -> usize {
+    header.split(',').position(|c| c == "seed").unwrap()
+}
+
+/// `reproduce` cannot be sharded, and its report leaves out subfolders of another run.
+#[test]
+fn reproduce_refuses_shards_and_reports_only_its_own_subfolders() {
+    let out = scratch("reproduce-own");
+    let o = out.display().to_string();
+    let r = cooplearn(&["reproduce", "--shard", "1/2", "--out", o.as_str()]);
+    assert!(!r.status.success());
+    assert!(String::from_utf8_lossy(&r.stderr).contains("--shard: reproduce runs several sweeps"));
+    let small = [
+        "--trials",
+        "1",
+        "--recheck-trials",
+        "2",
+        "--policy-trials",
+        "1",
+        "--sensitivity-trials",
+        "1",
+        "--large-team-trials",
+        "1",
+        "--quiet",
+    ];
+    let mut first = vec!["reproduce", "--out", o.as_str()];
+    first.extend_from_slice(&small);
+    ok(&cooplearn(&first));
+    // The thesis's design again with another seed: the old subfolders are not its own.
+    ok(&cooplearn(&[
+        "reproduce",
+        "--thesis-only",
+        "--force",
+        "--seed",
+        "5",
+        "--trials",
+        "1",
+        "--quiet",
+        "--out",
+        o.as_str(),
+    ]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(report.contains("**Left out of this report**"), "{report}");
+    assert!(
+        report.contains("`recheck/` has base seed 1998, this run 5"),
+        "{report}"
+    );
+    assert!(!report.contains("## Co-operation policies"));
+    assert!(
+        !report.contains("as in the thesis"),
+        "1 trial per point is not the thesis's design"
+    );
+}

@@ -1,0 +1,550 @@
+//! Tables from trials: each figure of the thesis as a tidy CSV (one row per plotted point), a per-point summary of every measure, and the summary printed after a sweep.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiment::{Figure, FigureKind, Metric, Plan, Point};
+use crate::stats::{self, TTest};
+use crate::trials::TrialRecord;
+
+/// One plotted point of a figure, as a row of `fig1_N.csv`. For a "means" figure
+/// `mean` and the interval are the metric's; for an "increase" figure they are the
+/// treatment mean minus the baseline mean and the two-sample interval of that
+/// difference, and the baseline columns are filled in.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FigureRow {
+    pub figure: String,
+    pub x_name: String,
+    /// The x value as the parameter prints it (`8`, `0.5`).
+    pub x: String,
+    pub series: String,
+    pub metric: String,
+    pub mean: Option<f64>,
+    pub ci_low: Option<f64>,
+    pub ci_high: Option<f64>,
+    pub confidence: f64,
+    /// Trials that entered the mean (of the treatment, for an increase).
+    pub n: usize,
+    /// Trials left out because they were censored (or had no value of the metric).
+    pub n_excluded: usize,
+    pub sd: Option<f64>,
+    pub baseline_mean: Option<f64>,
+    pub treatment_mean: Option<f64>,
+    pub n_baseline: Option<usize>,
+    pub p_value: Option<f64>,
+    pub significant: Option<bool>,
+    /// "welch" or "pooled" for an increase.
+    pub test: Option<String>,
+    /// Why a cell is empty, or what was left out.
+    pub note: String,
+}
+
+/// The measures of one point, as a row of `points.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointRow {
+    pub testbed: String,
+    pub robots: usize,
+    pub goals: usize,
+    pub sharing: bool,
+    pub policy: String,
+    pub k: String,
+    pub tau: Option<f64>,
+    pub credit: String,
+    pub goal_order: String,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+    pub metric: String,
+    pub n: usize,
+    pub n_excluded: usize,
+    pub n_censored: usize,
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+    pub ci_low: Option<f64>,
+    pub ci_high: Option<f64>,
+    pub confidence: f64,
+}
+
+/// The trials of each point, by point key, in trial order.
+pub struct Samples<'a> {
+    by_key: HashMap<String, Vec<&'a TrialRecord>>,
+    include_censored: bool,
+}
+
+impl<'a> Samples<'a> {
+    pub fn new(records: &'a [TrialRecord], include_censored: bool) -> Samples<'a> {
+        let mut by_key: HashMap<String, Vec<&TrialRecord>> = HashMap::new();
+        for r in records {
+            by_key.entry(r.point().key()).or_default().push(r);
+        }
+        for v in by_key.values_mut() {
+            v.sort_by_key(|r| r.trial);
+        }
+        Samples {
+            by_key,
+            include_censored,
+        }
+    }
+
+    /// The trials of a point.
+    pub fn trials(&self, p: &Point) -> &[&'a TrialRecord] {
+        self.by_key.get(&p.key()).map_or(&[], |v| v.as_slice())
+    }
+
+    /// The values of `metric` at a point, and how many trials gave none.
+    pub fn values(&self, p: &Point, metric: Metric) -> (Vec<f64>, usize) {
+        let trials = self.trials(p);
+        let values: Vec<f64> = trials
+            .iter()
+            .filter(|r| self.include_censored || !r.censored)
+            .filter_map(|r| r.metric(metric, self.include_censored))
+            .collect();
+        let excluded = trials.len() - values.len();
+        (values, excluded)
+    }
+
+    pub fn censored(&self, p: &Point) -> usize {
+        self.trials(p).iter().filter(|r| r.censored).count()
+    }
+}
+
+/// A derived statistic as the tables write it: rounded to 12 significant digits. The
+/// trials themselves are exact, but t quantiles and p-values go through the platform's
+/// `ln`/`exp`, which may differ in the last bit between platforms; 12 digits keep the
+/// tables byte-identical everywhere and lose nothing a 10-trial mean can carry.
+fn sig(x: Option<f64>) -> Option<f64> {
+    x.map(|v| {
+        format!("{v:.11e}")
+            .parse()
+            .expect("a formatted float parses")
+    })
+}
+
+fn note(n: usize, excluded: usize, n_baseline: Option<usize>) -> String {
+    let mut parts = Vec::new();
+    if excluded > 0 {
+        parts.push(format!(
+            "{excluded} trial(s) excluded (censored or no value)"
+        ));
+    }
+    if n < 2 || n_baseline.is_some_and(|b| b < 2) {
+        parts.push("no interval: fewer than 2 trials".to_string());
+    }
+    parts.join("; ")
+}
+
+/// The rows of one figure: one per plotted point, by series (in order of first
+/// appearance) and then by x.
+pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<FigureRow> {
+    let mut rows: Vec<(usize, f64, FigureRow)> = Vec::new();
+    let mut series_order: Vec<String> = Vec::new();
+    for p in plan.points.iter().filter(|p| figure.selects(p)) {
+        let baseline = match figure.kind {
+            FigureKind::Means => None,
+            FigureKind::Increase => match plan.baseline_of(p) {
+                Some(b) => Some(b),
+                None => continue,
+            },
+        };
+        let value = p.get(figure.x);
+        let Some(x) = value.as_f64() else {
+            continue;
+        };
+        let series = figure.series_of(p);
+        let order = match series_order.iter().position(|s| *s == series) {
+            Some(i) => i,
+            None => {
+                series_order.push(series.clone());
+                series_order.len() - 1
+            }
+        };
+        let (values, excluded) = samples.values(p, figure.metric);
+        let mut row = FigureRow {
+            figure: figure.id.clone(),
+            x_name: figure.x.name().to_string(),
+            x: value.to_string(),
+            series,
+            metric: figure.metric.name().to_string(),
+            mean: None,
+            ci_low: None,
+            ci_high: None,
+            confidence: figure.confidence,
+            n: values.len(),
+            n_excluded: excluded,
+            sd: None,
+            baseline_mean: None,
+            treatment_mean: None,
+            n_baseline: None,
+            p_value: None,
+            significant: None,
+            test: None,
+            note: String::new(),
+        };
+        match baseline {
+            None => {
+                let s = stats::summarise(&values, figure.confidence);
+                row.mean = sig(s.mean);
+                row.sd = sig(s.sd);
+                row.ci_low = sig(s.interval.map(|i| i.low));
+                row.ci_high = sig(s.interval.map(|i| i.high));
+            }
+            Some(b) => {
+                let (base, base_excluded) = samples.values(b, figure.metric);
+                let c = stats::compare(&base, &values, figure.confidence, plan.test);
+                row.mean = sig(c.difference);
+                row.sd = sig(stats::sample_sd(&values));
+                row.ci_low = sig(c.interval.map(|i| i.low));
+                row.ci_high = sig(c.interval.map(|i| i.high));
+                row.baseline_mean = sig(c.baseline_mean);
+                row.treatment_mean = sig(c.treatment_mean);
+                row.n_baseline = Some(base.len());
+                row.p_value = sig(c.p_value);
+                row.significant = c.significant();
+                row.test = Some(plan.test.to_string());
+                row.n_excluded += base_excluded;
+            }
+        }
+        row.note = note(row.n, row.n_excluded, row.n_baseline);
+        rows.push((order, x, row));
+    }
+    rows.sort_by(|(a, xa, _), (b, xb, _)| a.cmp(b).then(xa.total_cmp(xb)));
+    rows.into_iter().map(|(_, _, r)| r).collect()
+}
+
+/// Every measure at every point, at the plan's confidence.
+pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
+    let mut rows = Vec::new();
+    for p in &plan.points {
+        for metric in Metric::ALL {
+            let (values, excluded) = samples.values(p, metric);
+            let s = stats::summarise(&values, plan.confidence);
+            rows.push(PointRow {
+                testbed: p.testbed.clone(),
+                robots: p.robots,
+                goals: p.goals,
+                sharing: p.sharing,
+                policy: p.policy.name().to_string(),
+                k: p.k.map_or(String::new(), |k| k.to_string()),
+                tau: p.tau,
+                credit: p.credit.map_or(String::new(), |c| c.name().to_string()),
+                goal_order: p.goal_order.name().to_string(),
+                chunk_limit: p.chunk_limit,
+                max_steps: p.max_steps,
+                metric: metric.name().to_string(),
+                n: values.len(),
+                n_excluded: excluded,
+                n_censored: samples.censored(p),
+                mean: sig(s.mean),
+                sd: sig(s.sd),
+                ci_low: sig(s.interval.map(|i| i.low)),
+                ci_high: sig(s.interval.map(|i| i.high)),
+                confidence: plan.confidence,
+            });
+        }
+    }
+    rows
+}
+
+fn num(x: Option<f64>, signed: bool) -> String {
+    match x {
+        None => "-".to_string(),
+        Some(v) if v.abs() >= 1000.0 => {
+            if signed {
+                format!("{v:+.0}")
+            } else {
+                format!("{v:.0}")
+            }
+        }
+        Some(v) => {
+            if signed {
+                format!("{v:+.2}")
+            } else {
+                format!("{v:.2}")
+            }
+        }
+    }
+}
+
+/// The summary printed after a sweep: each figure as a table, and a loud warning for
+/// any censored trial.
+pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Samples<'_>) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{}", plan.title);
+    let trials: usize = plan.points.iter().map(|p| samples.trials(p).len()).sum();
+    let _ = writeln!(
+        out,
+        "{} points x {} trials = {} trials",
+        plan.points.len(),
+        plan.trials,
+        trials
+    );
+    for (figure, rows) in tables {
+        let w = rows
+            .iter()
+            .map(|r| r.series.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(6);
+        let _ = writeln!(out);
+        let level = format!("{:.0}%", figure.confidence * 100.0);
+        match figure.kind {
+            FigureKind::Means => {
+                let _ = writeln!(
+                    out,
+                    "Figure {}: {} ({}, mean and {level} t interval)",
+                    figure.id,
+                    figure.caption,
+                    figure.metric.name()
+                );
+                let _ = writeln!(
+                    out,
+                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>5}",
+                    figure.x.name(),
+                    "series",
+                    "mean",
+                    "interval",
+                    "n"
+                );
+                for r in rows {
+                    let _ = writeln!(
+                        out,
+                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>5}",
+                        r.x,
+                        r.series,
+                        num(r.mean, false),
+                        num(r.ci_low, false),
+                        num(r.ci_high, false),
+                        r.n
+                    );
+                }
+            }
+            FigureKind::Increase => {
+                let test = match plan.test {
+                    TTest::Welch => "Welch",
+                    TTest::Pooled => "pooled",
+                };
+                let _ = writeln!(
+                    out,
+                    "Figure {}: {} ({}, treatment - baseline, {level} {test} interval)",
+                    figure.id,
+                    figure.caption,
+                    figure.metric.name()
+                );
+                let _ = writeln!(
+                    out,
+                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>8}  {:>4}  {:>7}",
+                    figure.x.name(),
+                    "series",
+                    "increase",
+                    "interval",
+                    "p",
+                    "sig",
+                    "n"
+                );
+                for r in rows {
+                    let sig = match r.significant {
+                        Some(true) => "yes",
+                        Some(false) => "no",
+                        None => "-",
+                    };
+                    let p = r.p_value.map_or("-".to_string(), |p| format!("{p:.4}"));
+                    let _ = writeln!(
+                        out,
+                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>8}  {:>4}  {:>3}/{:<3}",
+                        r.x,
+                        r.series,
+                        num(r.mean, true),
+                        num(r.ci_low, true),
+                        num(r.ci_high, true),
+                        p,
+                        sig,
+                        r.n,
+                        r.n_baseline.unwrap_or(0)
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A loud warning naming every point with censored trials, or `None` if there are none.
+pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
+    let censored: Vec<(&Point, usize)> = plan
+        .points
+        .iter()
+        .map(|p| (p, samples.censored(p)))
+        .filter(|(_, c)| *c > 0)
+        .collect();
+    if censored.is_empty() {
+        return None;
+    }
+    let total: usize = censored.iter().map(|(_, c)| c).sum();
+    let mut out = format!(
+        "WARNING: {total} censored trial(s) reached max_steps with goals left. They are excluded \
+         from the means (unless --include-censored), which biases mission times downwards. \
+         Raise --max-steps to finish them. Censored trials per point:\n"
+    );
+    for (p, c) in censored {
+        let _ = writeln!(
+            out,
+            "  {} robots, {} goals, {}: {c} of {}",
+            p.robots,
+            p.goals,
+            p.describe(crate::experiment::Param::K),
+            samples.trials(p).len()
+        );
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::{Experiment, Overrides};
+    use crate::policy::K;
+
+    /// A synthetic record at a point with a chosen map contribution and mission time.
+    fn rec(p: &Point, trial: u32, mc: f64, time: Option<u64>) -> TrialRecord {
+        TrialRecord {
+            censored: time.is_none(),
+            mission_time: time,
+            steps_run: time.unwrap_or(p.max_steps),
+            mean_map_contribution: mc,
+            map_contribution_percent: Some(mc),
+            ..TrialRecord::blank(p, trial, trial as u64)
+        }
+    }
+
+    fn sweep_k() -> Plan {
+        let o = Overrides {
+            trials: Some(3),
+            ..Overrides::default()
+        };
+        Experiment::built_in("sweep-k", &o).unwrap().plan
+    }
+
+    #[test]
+    fn increase_rows_carry_the_comparison() {
+        let plan = sweep_k();
+        let inf = plan
+            .points
+            .iter()
+            .find(|p| p.k == Some(K::Infinite))
+            .unwrap()
+            .clone();
+        let half = plan
+            .points
+            .iter()
+            .find(|p| p.k == Some(K::Finite(0.5)))
+            .unwrap()
+            .clone();
+        let mut records = Vec::new();
+        for (i, mc) in [10.0, 12.0, 14.0].into_iter().enumerate() {
+            records.push(rec(&inf, i as u32, mc, Some(1000 + i as u64)));
+        }
+        for (i, mc) in [20.0, 21.0, 25.0].into_iter().enumerate() {
+            records.push(rec(&half, i as u32, mc, Some(5000)));
+        }
+        let samples = Samples::new(&records, false);
+        let fig = &plan.figures[0];
+        let rows = figure_rows(&plan, fig, &samples);
+        // Every finite k is a row, in axis order; only k = 0.5 has data here.
+        assert_eq!(rows.len(), 9);
+        let xs: Vec<&str> = rows.iter().map(|r| r.x.as_str()).collect();
+        assert_eq!(xs, ["0", "0.5", "1", "1.5", "2", "2.5", "3", "3.5", "4"]);
+        let r = rows.iter().find(|r| r.x == "0.5").unwrap();
+        assert_eq!(r.figure, "1.3");
+        assert_eq!(r.baseline_mean, Some(12.0));
+        assert_eq!(r.treatment_mean, Some(22.0));
+        assert_eq!(r.mean, Some(10.0));
+        assert_eq!((r.n, r.n_baseline), (3, Some(3)));
+        let c = stats::compare(&[10.0, 12.0, 14.0], &[20.0, 21.0, 25.0], 0.9, TTest::Welch);
+        assert_eq!(r.ci_low, sig(c.interval.map(|i| i.low)));
+        assert_eq!(r.p_value, sig(c.p_value));
+        let (got, exact) = (r.ci_low.unwrap(), c.interval.unwrap().low);
+        assert!((got - exact).abs() <= 1e-11 * exact.abs());
+        assert_eq!(r.significant, Some(true));
+        assert_eq!(r.test.as_deref(), Some("welch"));
+        // A k with no trials: no mean, and the note says why there is no interval.
+        let empty = rows.iter().find(|r| r.x == "0").unwrap();
+        assert_eq!((empty.mean, empty.n), (None, 0));
+        assert!(empty.note.contains("no interval"));
+    }
+
+    #[test]
+    fn censored_trials_are_excluded_and_counted() {
+        let plan = sweep_k();
+        let inf = plan
+            .points
+            .iter()
+            .find(|p| p.k == Some(K::Infinite))
+            .unwrap()
+            .clone();
+        let half = plan
+            .points
+            .iter()
+            .find(|p| p.k == Some(K::Finite(0.5)))
+            .unwrap()
+            .clone();
+        let records = vec![
+            rec(&inf, 0, 1.0, Some(100)),
+            rec(&inf, 1, 1.0, Some(200)),
+            rec(&half, 0, 1.0, Some(300)),
+            rec(&half, 1, 1.0, None),
+            rec(&half, 2, 1.0, Some(500)),
+        ];
+        let samples = Samples::new(&records, false);
+        let time = &plan.figures[1];
+        let rows = figure_rows(&plan, time, &samples);
+        let r = rows.iter().find(|r| r.x == "0.5").unwrap();
+        assert_eq!((r.n, r.n_excluded), (2, 1));
+        assert_eq!(r.treatment_mean, Some(400.0));
+        assert!(r.note.contains("1 trial(s) excluded"));
+        let text = censored_warning(&plan, &samples).unwrap();
+        assert!(text.contains("WARNING: 1 censored trial(s)"), "{text}");
+        assert!(
+            text.contains("15 robots, 56 goals, k=0.5: 1 of 3"),
+            "{text}"
+        );
+        // Included on request, at the step limit.
+        let with = Samples::new(&records, true);
+        let rows = figure_rows(&plan, time, &with);
+        let r = rows.iter().find(|r| r.x == "0.5").unwrap();
+        assert_eq!(r.n, 3);
+    }
+
+    #[test]
+    fn means_rows_have_one_sample_intervals() {
+        let plan = Experiment::built_in("dilemma", &Overrides::default())
+            .unwrap()
+            .plan;
+        let p = plan
+            .points
+            .iter()
+            .find(|p| p.goals == 8 && !p.sharing)
+            .unwrap()
+            .clone();
+        let records = vec![rec(&p, 0, 3.0, Some(1)), rec(&p, 1, 5.0, Some(1))];
+        let samples = Samples::new(&records, false);
+        let rows = figure_rows(&plan, &plan.figures[0], &samples);
+        assert_eq!(rows.len(), 14);
+        let r = &rows[0];
+        assert_eq!((r.series.as_str(), r.x.as_str()), ("no sharing", "8"));
+        assert_eq!(r.mean, Some(4.0));
+        let s = stats::summarise(&[3.0, 5.0], 0.99);
+        assert_eq!(r.ci_low, sig(s.interval.map(|i| i.low)));
+        assert_eq!(r.confidence, 0.99);
+        assert_eq!(r.baseline_mean, None);
+        // The series keep their order: all "no sharing" rows before "sharing".
+        assert!(rows[..7].iter().all(|r| r.series == "no sharing"));
+        assert!(rows[7..].iter().all(|r| r.series == "sharing"));
+        // n = 1 gives a mean but no interval.
+        let one = vec![rec(&p, 0, 3.0, Some(1))];
+        let samples = Samples::new(&one, false);
+        let r = &figure_rows(&plan, &plan.figures[0], &samples)[0];
+        assert_eq!((r.mean, r.ci_low, r.sd), (Some(3.0), None, None));
+        assert!(r.note.contains("no interval"));
+    }
+}
