@@ -26,8 +26,8 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::experiment::{Metric, Plan, Point, PolicyKind};
-use crate::policy::{Credit, K};
+use crate::experiment::{Metric, Plan, Point};
+use crate::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 use crate::tables::Samples;
 

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::experiment::{Experiment, Overrides, Point, PolicyKind, SpecError, MAX_TRIALS};
+use crate::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::plot::{self, PlotError};
-use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
+use crate::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
 use crate::report;
 use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::tables;
@@ -786,12 +786,10 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
     // The policy's own check (τ must be positive), which its flag parser cannot make;
     // made on the flags as given, before k = ∞ turns any policy into plain sharing.
-    if !args.no_sharing {
-        Policy::from_name(args.policy.name(), args.k, args.tau).map_err(|message| {
-            CliError::Flag {
-                flag: "tau",
-                message,
-            }
+    if !args.no_sharing && args.policy == PolicyKind::Probabilistic {
+        check_tau(args.tau).map_err(|message| CliError::Flag {
+            flag: "tau",
+            message,
         })?;
     }
     let point = Point {

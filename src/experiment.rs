@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::mission::{
     mission_goals, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
-use crate::policy::{Credit, Policy, DEFAULT_TAU, K};
+use crate::policy::{check_tau, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
 use crate::stats::TTest;
 use crate::testbed::{fnv1a64, Testbed, KIRKE1998_NAME};
 
@@ -295,54 +295,6 @@ impl fmt::Display for ParamValue {
     }
 }
 
-/// The co-operation policy of a point, by name (see [`Policy`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PolicyKind {
-    /// No route exchange.
-    None,
-    /// The thesis's rule (§3.3.5).
-    #[default]
-    Local,
-    GlobalC,
-    GlobalRg,
-    Probabilistic,
-}
-
-impl std::str::FromStr for PolicyKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<PolicyKind, String> {
-        [
-            PolicyKind::None,
-            PolicyKind::Local,
-            PolicyKind::GlobalC,
-            PolicyKind::GlobalRg,
-            PolicyKind::Probabilistic,
-        ]
-        .into_iter()
-        .find(|p| p.name() == s)
-        .ok_or_else(|| {
-            format!(
-                "'{s}' is not a policy: expected one of {}",
-                crate::policy::POLICY_NAMES.join(", ")
-            )
-        })
-    }
-}
-
-impl PolicyKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            PolicyKind::None => "none",
-            PolicyKind::Local => "local",
-            PolicyKind::GlobalC => "global-c",
-            PolicyKind::GlobalRg => "global-rg",
-            PolicyKind::Probabilistic => "probabilistic",
-        }
-    }
-}
-
 /// One configuration of a sweep: everything a trial's mission needs but its seed.
 /// Parameters that have no effect are `None` (k without sharing, τ outside the
 /// probabilistic policy, the credit reading under the global rules), so equal missions
@@ -368,17 +320,11 @@ pub struct Point {
 impl Point {
     /// The co-operation policy of this point.
     pub fn policy(&self) -> Policy {
-        let k = self.k.unwrap_or(K::Infinite);
-        match self.policy {
-            PolicyKind::None => Policy::NoSharing,
-            PolicyKind::Local => Policy::Local { k },
-            PolicyKind::GlobalC => Policy::GlobalC { k },
-            PolicyKind::GlobalRg => Policy::GlobalRg { k },
-            PolicyKind::Probabilistic => Policy::Probabilistic {
-                k,
-                tau: self.tau.unwrap_or(DEFAULT_TAU),
-            },
-        }
+        Policy::new(
+            self.policy,
+            self.k.unwrap_or(K::Infinite),
+            self.tau.unwrap_or(DEFAULT_TAU),
+        )
     }
 
     /// The mission this point describes.
@@ -913,11 +859,7 @@ impl Validator<'_> {
     }
 
     fn tau(&self, key: &str, t: f64) -> Result<f64, SpecError> {
-        if t.is_finite() && t > 0.0 {
-            Ok(t)
-        } else {
-            Err(self.err(key, format!("must be a positive number, not {t}")))
-        }
+        check_tau(t).map_err(|message| self.err(key, message))
     }
 
     fn count(&self, key: &str, v: u64, min: u64) -> Result<usize, SpecError> {

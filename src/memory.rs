@@ -40,12 +40,6 @@ pub enum Origin {
     Relearned,
 }
 
-impl Origin {
-    pub fn is_experience(self) -> bool {
-        !matches!(self, Origin::Received)
-    }
-}
-
 /// §3.3.2.1: a chunk, a sequence of SAPs. A stored chunk is a route: its head is
 /// (null, cue) and its last SAP (the "tail") senses another cue.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -15,16 +15,6 @@ pub enum K {
     Infinite,
 }
 
-impl K {
-    /// `k` as a float; `inf` for [`K::Infinite`].
-    pub fn value(self) -> f64 {
-        match self {
-            K::Finite(k) => k,
-            K::Infinite => f64::INFINITY,
-        }
-    }
-}
-
 impl fmt::Display for K {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -101,10 +91,6 @@ impl PeerCounters {
             c: vec![0; robots * robots],
             sums: vec![0; robots],
         }
-    }
-
-    pub fn robots(&self) -> usize {
-        self.robots
     }
 
     /// c[j][i]: how many of j's RGCs robot i has answered.
@@ -202,43 +188,95 @@ pub enum Policy {
     Probabilistic { k: K, tau: f64 },
 }
 
-/// The policy names used on the command line and in specs.
-pub const POLICY_NAMES: [&str; 5] = ["none", "local", "global-c", "global-rg", "probabilistic"];
+/// The co-operation policy by name, without its parameters: what the command line, specs
+/// and trial files say (see [`Policy`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PolicyKind {
+    /// No route exchange.
+    None,
+    /// The thesis's rule (§3.3.5).
+    #[default]
+    Local,
+    GlobalC,
+    GlobalRg,
+    Probabilistic,
+}
+
+impl PolicyKind {
+    pub const ALL: [PolicyKind; 5] = [
+        PolicyKind::None,
+        PolicyKind::Local,
+        PolicyKind::GlobalC,
+        PolicyKind::GlobalRg,
+        PolicyKind::Probabilistic,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PolicyKind::None => "none",
+            PolicyKind::Local => "local",
+            PolicyKind::GlobalC => "global-c",
+            PolicyKind::GlobalRg => "global-rg",
+            PolicyKind::Probabilistic => "probabilistic",
+        }
+    }
+}
+
+impl FromStr for PolicyKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<PolicyKind, String> {
+        PolicyKind::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = PolicyKind::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "'{s}' is not a policy: expected one of {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
 
 /// The default τ of the probabilistic policy: one route.
 pub const DEFAULT_TAU: f64 = 1.0;
 
+/// τ as the probabilistic policy needs it: a positive number (it divides).
+pub fn check_tau(tau: f64) -> Result<f64, String> {
+    if tau.is_finite() && tau > 0.0 {
+        Ok(tau)
+    } else {
+        Err(format!("must be a positive number, not {tau}"))
+    }
+}
+
 impl Policy {
-    /// The policy called `name` with factor `k` (and `tau`, for the probabilistic one).
-    pub fn from_name(name: &str, k: K, tau: f64) -> Result<Policy, String> {
-        Ok(match name {
-            "none" => Policy::NoSharing,
-            "local" => Policy::Local { k },
-            "global-c" => Policy::GlobalC { k },
-            "global-rg" => Policy::GlobalRg { k },
-            "probabilistic" => {
-                if !(tau.is_finite() && tau > 0.0) {
-                    return Err(format!("tau must be a positive number, not {tau}"));
-                }
-                Policy::Probabilistic { k, tau }
-            }
-            _ => {
-                return Err(format!(
-                    "'{name}' is not a policy: expected one of {}",
-                    POLICY_NAMES.join(", ")
-                ))
-            }
-        })
+    /// The policy of `kind` with factor `k`; `tau` is used by the probabilistic policy
+    /// only, and must have passed [`check_tau`].
+    pub fn new(kind: PolicyKind, k: K, tau: f64) -> Policy {
+        match kind {
+            PolicyKind::None => Policy::NoSharing,
+            PolicyKind::Local => Policy::Local { k },
+            PolicyKind::GlobalC => Policy::GlobalC { k },
+            PolicyKind::GlobalRg => Policy::GlobalRg { k },
+            PolicyKind::Probabilistic => Policy::Probabilistic { k, tau },
+        }
+    }
+
+    pub fn kind(&self) -> PolicyKind {
+        match self {
+            Policy::NoSharing => PolicyKind::None,
+            Policy::Local { .. } => PolicyKind::Local,
+            Policy::GlobalC { .. } => PolicyKind::GlobalC,
+            Policy::GlobalRg { .. } => PolicyKind::GlobalRg,
+            Policy::Probabilistic { .. } => PolicyKind::Probabilistic,
+        }
     }
 
     pub fn name(&self) -> &'static str {
-        match self {
-            Policy::NoSharing => "none",
-            Policy::Local { .. } => "local",
-            Policy::GlobalC { .. } => "global-c",
-            Policy::GlobalRg { .. } => "global-rg",
-            Policy::Probabilistic { .. } => "probabilistic",
-        }
+        self.kind().name()
     }
 
     /// Whether robots exchange routes at all.
@@ -569,8 +607,10 @@ mod tests {
                 .count();
             assert!((4_700..5_300).contains(&helped), "k = {k}: {helped}");
         }
-        assert!(Policy::from_name("probabilistic", K::Finite(1.0), 0.0).is_err());
-        assert!(Policy::from_name("probabilistic", K::Finite(1.0), f64::NAN).is_err());
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(check_tau(bad).is_err(), "tau = {bad}");
+        }
+        assert_eq!(check_tau(0.25), Ok(0.25));
     }
 
     #[test]
@@ -609,11 +649,12 @@ mod tests {
     #[test]
     fn policies_by_name() {
         let k = K::Finite(0.5);
-        for name in POLICY_NAMES {
-            let p = Policy::from_name(name, k, 1.0).unwrap();
-            assert_eq!(p.name(), name);
+        for kind in PolicyKind::ALL {
+            let p = Policy::new(kind.name().parse().unwrap(), k, 1.0);
+            assert_eq!((p.kind(), p.name()), (kind, kind.name()));
+            assert_eq!(p.k(), p.shares().then_some(k));
         }
-        let e = Policy::from_name("greedy", k, 1.0).unwrap_err();
+        let e = "greedy".parse::<PolicyKind>().unwrap_err();
         assert!(e.contains("'greedy' is not a policy"), "{e}");
         assert_eq!(
             Policy::Local { k }.key(),

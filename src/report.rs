@@ -9,9 +9,9 @@ use crate::claims::{
     assess_all, base_point, k_claims, kf, Assessment, Check, Claim, Context, Expect, Verdict,
     CLAIMS, K_CONFIDENCE, MC, TIME,
 };
-use crate::experiment::{Figure, Metric, Point, PolicyKind};
+use crate::experiment::{Figure, Metric, Point};
 use crate::mission::GoalOrder;
-use crate::policy::{Credit, K};
+use crate::policy::{Credit, PolicyKind, K};
 use crate::runner::Manifest;
 use crate::stats;
 use crate::tables::Samples;

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{trial_seed, Experiment, Figure, Plan, Point};
+use crate::experiment::{trial_seed, Experiment, Figure, Plan};
 use crate::mission::{ConfigError, Mission};
 use crate::tables::{self, FigureRow, Samples};
 use crate::trials::{self, TrialLog, TrialRecord, TrialsError};
@@ -692,11 +692,6 @@ pub fn merge(
         tables,
         ran: 0,
     })
-}
-
-/// A run's point in the plan, for tests and tools.
-pub fn point_of<'a>(plan: &'a Plan, r: &TrialRecord) -> Option<&'a Point> {
-    plan.points.iter().find(|p| p.key() == r.point().key())
 }
 
 #[cfg(test)]

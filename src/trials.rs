@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{Metric, Point, PolicyKind};
+use crate::experiment::{Metric, Point};
 use crate::mission::{GoalOrder, MissionResult, Tally};
-use crate::policy::{Credit, K};
+use crate::policy::{Credit, PolicyKind, K};
 
 /// A finished trial: its configuration, seed, and every team-level measure of the
 /// mission (what `cooplearn run --json` reports, with per-robot counts as team means).

@@ -318,7 +318,7 @@ fn policy_flags() {
         (&["--goal-order", "random"], "'random' is not a goal order"),
         (
             &["--policy", "probabilistic", "--tau", "0"],
-            "error: --tau: tau must be a positive number, not 0\n",
+            "error: --tau: must be a positive number, not 0\n",
         ),
         (
             &["--no-sharing", "--policy", "local"],
