@@ -40,7 +40,7 @@ pub enum Message {
     /// A count update: under the global rules of §3.1 the team keeps each robot's count
     /// (c_i or rg_i) by broadcast, and `from` announces its new `value`. Not part of the
     /// thesis's local model, which needs none.
-    Count { from: usize, value: u32 },
+    Count { from: usize, value: u64 },
 }
 
 impl Message {

@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::bus::{Bus, Message, MessageCounts};
 use crate::goals::{Goal, GoalList};
 use crate::memory::{Chunk, ChunkId, Memory, Recorded};
-use crate::policy::{Credit, PeerCounters, Policy, TeamCounts, K};
+use crate::policy::{Credit, PeerCounters, Policy, K};
 use crate::robot::{Action, Pose};
 use crate::testbed::{Colour, Cue, CueId, Testbed};
 
@@ -282,7 +282,6 @@ pub struct Mission<'t> {
     counters: PeerCounters,
     /// The team-wide counts the global rules assume (kept under every policy; broadcast,
     /// and so counted as messages, only under the rule that uses them).
-    team_counts: TeamCounts,
     bus: Bus,
     rng: MissionRng,
     time: u64,
@@ -349,7 +348,6 @@ impl<'t> Mission<'t> {
             is_mission_goal,
             team,
             counters: PeerCounters::new(config.robots),
-            team_counts: TeamCounts::new(config.robots),
             bus: Bus::new(config.robots),
             rng,
             time: 0,
@@ -489,9 +487,8 @@ impl<'t> Mission<'t> {
         if let Some(goal) = m.goals.get(tail) {
             if goal.is_auto_rooted() {
                 m.tally.map_contribution += 1;
-                self.team_counts.contributed[r] += 1;
                 if let Policy::GlobalRg { .. } = self.config.policy {
-                    let value = self.team_counts.contributed[r];
+                    let value = m.tally.map_contribution;
                     self.bus.send(Message::Count { from: r, value });
                 }
             } else {
@@ -528,7 +525,9 @@ impl<'t> Mission<'t> {
             m.memory.follow(id);
             return;
         }
-        if self.config.policy.abstains(&self.team_counts, r) {
+        let team = &self.team;
+        let counts = |j: usize| (team[j].tally.rgc_answered, team[j].tally.map_contribution);
+        if self.config.policy.abstains(r, team.len(), counts) {
             self.team[r].tally.abstentions += 1;
             return;
         }
@@ -616,7 +615,6 @@ impl<'t> Mission<'t> {
                 continue;
             }
             self.credit(r, other);
-            self.team[other].tally.rgc_answered += 1;
             for &(head, len) in &self.heads {
                 self.bus.send(Message::RRgc {
                     from: other,
@@ -672,8 +670,9 @@ impl<'t> Mission<'t> {
 
     /// §3.3.5: robot `responder` has answered `requester`'s RGC positively. Under the
     /// thesis's reading only the requester credits it; under the "overheard" reading
-    /// every robot that hears the broadcast rRGC does. The team count c_i of §3.1 goes
-    /// up too, announced by broadcast under the global-c rule.
+    /// every robot that hears the broadcast rRGC does. The team count c_i of §3.1 (the
+    /// responder's `rgc_answered`) goes up too, announced by broadcast under the
+    /// global-c rule.
     fn credit(&mut self, requester: usize, responder: usize) {
         match self.config.credit {
             Credit::Own => self.counters.credit(requester, responder),
@@ -683,9 +682,10 @@ impl<'t> Mission<'t> {
                 }
             }
         }
-        self.team_counts.answered[responder] += 1;
+        let answered = &mut self.team[responder].tally.rgc_answered;
+        *answered += 1;
         if let Policy::GlobalC { .. } = self.config.policy {
-            let value = self.team_counts.answered[responder];
+            let value = *answered;
             self.bus.send(Message::Count {
                 from: responder,
                 value,
@@ -1375,16 +1375,18 @@ colours:
         );
         assert!(trace.contains(&Message::Count { from: 1, value: 1 }));
         assert_eq!(m.bus().total().count, 1);
-        assert_eq!(m.team_counts.answered, vec![0, 1, 0]);
+        let answered: Vec<u64> = m.team().iter().map(|r| r.tally().rgc_answered).collect();
+        assert_eq!(answered, [0, 1, 0]);
         // Robot 0 has answered nothing while the team mean is 1/3: it abstains now.
         let mut m = three(&t, Policy::GlobalC { k: K::Finite(1.0) }, Credit::Own);
-        m.team_counts.answered = vec![0, 1, 0];
+        m.team[1].tally.rgc_answered = 1;
         m.arrive(0, b);
         assert!(m.bus().trace().is_empty(), "no RGC sent");
         assert_eq!(m.team()[0].tally().abstentions, 1);
         // k = inf never abstains.
         let mut m = three(&t, Policy::GlobalC { k: K::Infinite }, Credit::Own);
-        m.team_counts.answered = vec![0, 9, 9];
+        m.team[1].tally.rgc_answered = 9;
+        m.team[2].tally.rgc_answered = 9;
         m.arrive(0, b);
         assert_eq!(m.bus().total().rgc, 1);
     }
@@ -1408,7 +1410,6 @@ colours:
                 m.take(0, a);
             }
             assert_eq!(m.team()[0].tally().map_contribution, 1);
-            assert_eq!(m.team_counts.contributed[0], 1);
             assert_eq!(m.bus().total().count - before, broadcasts, "{policy:?}");
         }
     }

@@ -330,17 +330,21 @@ impl Policy {
         }
     }
 
-    /// §3.1: under a global rule, whether robot `i` holds back its RGC.
-    pub fn abstains(&self, team: &TeamCounts, i: usize) -> bool {
-        match *self {
-            Policy::GlobalC { k: K::Finite(k) } => {
-                k * f64::from(team.answered[i]) < mean(&team.answered)
-            }
-            Policy::GlobalRg { k: K::Finite(k) } => {
-                k * f64::from(team.contributed[i]) < mean(&team.contributed)
-            }
-            _ => false,
-        }
+    /// §3.1: under a global rule, whether robot `i` of a team of `n` holds back its RGC:
+    /// k·x_i < E(x), with x_j robot j's c_j (global-c) or rg_j (global-rg) and
+    /// `counts(j)` = (c_j, rg_j), the counts every robot knows by broadcast.
+    pub fn abstains(&self, i: usize, n: usize, counts: impl Fn(usize) -> (u64, u64)) -> bool {
+        let (k, on_c) = match *self {
+            Policy::GlobalC { k: K::Finite(k) } => (k, true),
+            Policy::GlobalRg { k: K::Finite(k) } => (k, false),
+            _ => return false,
+        };
+        let x = |j| {
+            let (c, rg) = counts(j);
+            (if on_c { c } else { rg }) as f64
+        };
+        let mean = (0..n).map(x).sum::<f64>() / n as f64;
+        k * x(i) < mean
     }
 
     /// The text that names this policy in a trial's seed key. The thesis's rule keeps
@@ -365,31 +369,6 @@ impl Policy {
 pub fn help_probability(kc: f64, mean: f64, tau: f64) -> f64 {
     let x = (kc - mean) / tau;
     0.5 + 0.5 * x / (1.0 + x.abs())
-}
-
-fn mean(xs: &[u32]) -> f64 {
-    if xs.is_empty() {
-        return 0.0;
-    }
-    xs.iter().map(|&x| f64::from(x)).sum::<f64>() / xs.len() as f64
-}
-
-/// The team-wide counts the global rules of §3.1 assume every robot knows: c_i, the
-/// times robot i answered a request with a route, and rg_i, its map contribution. Each
-/// change is one broadcast (counted by the bus as a count message).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TeamCounts {
-    pub answered: Vec<u32>,
-    pub contributed: Vec<u32>,
-}
-
-impl TeamCounts {
-    pub fn new(robots: usize) -> TeamCounts {
-        TeamCounts {
-            answered: vec![0; robots],
-            contributed: vec![0; robots],
-        }
-    }
 }
 
 /// §3.3.5: "If k·c_{2,1} < E(c_{2i}) then robot 2 ignores the RGC, otherwise it tries
@@ -615,35 +594,36 @@ mod tests {
 
     #[test]
     fn global_rules_abstain_below_k_times_the_team_mean() {
-        let mut team = TeamCounts::new(4);
+        // (c_j, rg_j) of a team of four.
+        let mut team = [(0, 0); 4];
+        let abstains = |p: Policy, team: &[(u64, u64)], i| p.abstains(i, team.len(), |j| team[j]);
         // No counts yet: nobody abstains, whatever k.
         for k in [-1.0, 0.0, 0.5, 4.0] {
             for p in [
                 Policy::GlobalC { k: K::Finite(k) },
                 Policy::GlobalRg { k: K::Finite(k) },
             ] {
-                assert!(!p.abstains(&team, 0), "{p:?}");
+                assert!(!abstains(p, &team, 0), "{p:?}");
             }
         }
-        team.answered = vec![0, 2, 4, 6]; // mean 3
-        team.contributed = vec![5, 0, 0, 3]; // mean 2
+        team = [(0, 5), (2, 0), (4, 0), (6, 3)]; // mean c 3, mean rg 2
         let c = |k: f64| Policy::GlobalC { k: K::Finite(k) };
-        assert!(c(1.0).abstains(&team, 0) && c(1.0).abstains(&team, 1));
-        assert!(!c(1.0).abstains(&team, 2), "4 is above the mean of 3");
-        assert!(!c(1.5).abstains(&team, 1), "1.5 x 2 = 3 is not below 3");
+        assert!(abstains(c(1.0), &team, 0) && abstains(c(1.0), &team, 1));
+        assert!(!abstains(c(1.0), &team, 2), "4 is above the mean of 3");
+        assert!(!abstains(c(1.5), &team, 1), "1.5 x 2 = 3 is not below 3");
         assert!(
-            c(0.0).abstains(&team, 3),
+            abstains(c(0.0), &team, 3),
             "k = 0: everyone, once the mean is positive"
         );
-        assert!(c(-1.0).abstains(&team, 3));
-        assert!(!Policy::GlobalC { k: K::Infinite }.abstains(&team, 0));
+        assert!(abstains(c(-1.0), &team, 3));
+        assert!(!abstains(Policy::GlobalC { k: K::Infinite }, &team, 0));
         let rg = |k: f64| Policy::GlobalRg { k: K::Finite(k) };
-        assert!(rg(1.0).abstains(&team, 1) && !rg(1.0).abstains(&team, 0));
-        assert!(!Policy::GlobalRg { k: K::Infinite }.abstains(&team, 1));
+        assert!(abstains(rg(1.0), &team, 1) && !abstains(rg(1.0), &team, 0));
+        assert!(!abstains(Policy::GlobalRg { k: K::Infinite }, &team, 1));
         // Under the global rules a request made is always answered.
         assert!(answers(c(0.5), &PeerCounters::new(4), 0, 1));
         // The local rules never abstain.
-        assert!(!Policy::Local { k: K::Finite(0.0) }.abstains(&team, 1));
+        assert!(!abstains(Policy::Local { k: K::Finite(0.0) }, &team, 1));
     }
 
     #[test]
