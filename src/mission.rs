@@ -207,8 +207,6 @@ pub struct Tally {
     pub steps: u64,
     /// RGCs from peers this robot answered with at least one rRGC.
     pub rgc_answered: u64,
-    /// Replayed SAPs whose sense did not match (§3.3.2 novelty).
-    pub mismatches: u64,
     /// RGCs this robot ignored (§3.3.5) while holding a route it could have offered,
     /// where its counter of the requester was 0: the "initial 0 threshold" and
     /// deterministic lock-out of §4.2.1 and §2.7.9.
@@ -730,10 +728,8 @@ impl<'t> Mission<'t> {
                 finished_at: m.finished_at,
                 goals_left: m.goals.len(),
                 routes_stored: m.memory.routes().count(),
-                tally: Tally {
-                    mismatches: m.memory.mismatches(),
-                    ..m.tally
-                },
+                mismatches: m.memory.mismatches(),
+                tally: m.tally,
                 messages_sent: self.bus.sent_by(i),
             })
             .collect();
@@ -773,6 +769,9 @@ pub struct RobotResult {
     pub finished_at: Option<u64>,
     pub goals_left: usize,
     pub routes_stored: usize,
+    /// Replayed SAPs whose sense did not match (§3.3.2 novelty), as the robot's memory
+    /// counts them.
+    pub mismatches: u64,
     #[serde(flatten)]
     pub tally: Tally,
     pub messages_sent: MessageCounts,

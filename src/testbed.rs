@@ -152,16 +152,16 @@ impl Heading {
 
     /// Turned 90° clockwise.
     pub fn right(self) -> Heading {
-        Heading::ALL[(self as usize + 1) % 4]
+        self.turned(1)
     }
 
     /// Turned 90° anticlockwise.
     pub fn left(self) -> Heading {
-        Heading::ALL[(self as usize + 3) % 4]
+        self.turned(3)
     }
 
     pub fn reverse(self) -> Heading {
-        Heading::ALL[(self as usize + 2) % 4]
+        self.turned(2)
     }
 }
 
@@ -949,6 +949,12 @@ colours:
         assert_eq!(Heading::North.left(), Heading::West);
         assert_eq!(Heading::West.right(), Heading::North);
         assert_eq!(Heading::South.reverse(), Heading::North);
+        assert_eq!(Heading::East.left(), Heading::North);
+        for h in Heading::ALL {
+            assert_eq!(h.right().left(), h);
+            assert_eq!(h.right().right(), h.reverse());
+            assert_eq!(h.turned(4), h);
+        }
     }
 
     #[test]

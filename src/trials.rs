@@ -112,7 +112,7 @@ impl TrialRecord {
             mean_subgoals_achieved: mean(|t| t.subgoals_achieved),
             mean_cues_found: mean(|t| t.cues_found),
             mean_rgc_answered: mean(|t| t.rgc_answered),
-            mismatches: r.robots.iter().map(|x| x.tally.mismatches).sum(),
+            mismatches: r.robots.iter().map(|x| x.mismatches).sum(),
             rgc: r.messages.rgc,
             rrgc: r.messages.rrgc,
             cm: r.messages.cm,
