@@ -39,8 +39,9 @@ pub enum Command {
     /// Experiment 4 (§4.2.4): 3 to 15 robots for k = 0.5, 2, 3.5 against k = inf (Figures 1.11, 1.12).
     SweepPopulation(SweepArgs),
     /// All four experiments into one folder (shared configurations run once), then a
-    /// recheck with more trials, the policy comparison and the sensitivity sweep in its
-    /// subfolders, and REPORT.md holding each claim of the thesis against the results.
+    /// recheck with more trials, the policy comparison, the sensitivity sweep and larger
+    /// teams in its subfolders, and REPORT.md holding each claim of the thesis against the
+    /// results.
     Reproduce(ReproduceArgs),
     /// Rewrite REPORT.md from a reproduce folder (and its subfolders).
     Report {
@@ -255,7 +256,8 @@ pub struct ReproduceArgs {
     /// (experiments/large-teams.json); 0 to skip.
     #[arg(long, default_value_t = 10, value_name = "N")]
     pub large_team_trials: u32,
-    /// The thesis's design only: no recheck, policy comparison or sensitivity sweep.
+    /// The thesis's design only: no recheck, policy comparison, sensitivity sweep or
+    /// larger teams.
     #[arg(long)]
     pub thesis_only: bool,
 }
