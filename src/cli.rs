@@ -764,8 +764,7 @@ fn finish(
         )?,
         _ => {}
     }
-    let samples = tables::Samples::new(&outcome.records, m.include_censored);
-    if let Some(w) = tables::censored_warning(&m.plan, &samples) {
+    if let Some(w) = tables::censored_warning(&m.plan, &outcome.samples()) {
         if let Print::Brief(what) = print {
             write!(err, "{what}: ")?;
         }

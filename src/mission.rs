@@ -991,19 +991,21 @@ colours:
         )
     }
 
+    /// The pose at (x, y) with heading h.
+    fn pose(t: &Testbed, at: (usize, usize, Heading)) -> Pose {
+        Pose {
+            cell: t.index(at.0, at.1),
+            heading: at.2,
+        }
+    }
+
     /// Two robots with the one goal [A,red]; robot 1 already knows B→A, and robot 0 is
     /// put facing `at`.
     fn scripted<'t>(t: &'t Testbed, policy: Policy, at: (usize, usize, Heading)) -> Mission<'t> {
         let mut m = Mission::new(t, config(2, 1, policy), 5).unwrap();
         m.trace_messages();
         m.learn(1, route_b_to_a(t));
-        m.place(
-            0,
-            Pose {
-                cell: t.index(at.0, at.1),
-                heading: at.2,
-            },
-        );
+        m.place(0, pose(t, at));
         m
     }
 
@@ -1089,13 +1091,7 @@ colours:
         let g = m.team()[0].goals().get(b).copied().unwrap();
         assert_eq!((g.cue, g.root, g.offered_by), (b, a, Some(1)));
         assert_eq!(m.bus().trace().len(), 2, "RGC and rRGC, no CM yet");
-        m.place(
-            0,
-            Pose {
-                cell: t.index(FACING_B.0, FACING_B.1),
-                heading: FACING_B.2,
-            },
-        );
+        m.place(0, pose(&t, FACING_B));
         m.arrive(0, b);
         let trace = m.bus().trace();
         assert_eq!(
@@ -1161,13 +1157,7 @@ colours:
             .config
             .policy
             .answers(&m.counters, 1, 0, &mut m.rng.clone()));
-        m.place(
-            0,
-            Pose {
-                cell: t.index(FACING_B.0, FACING_B.1),
-                heading: FACING_B.2,
-            },
-        );
+        m.place(0, pose(&t, FACING_B));
         m.arrive(0, b);
         let trace = m.bus().trace();
         assert_eq!(
@@ -1221,13 +1211,7 @@ colours:
             m.trace_messages();
             m.learn(1, route_b_to_a(&t));
             m.learn(2, route_b_to_a(&t));
-            m.place(
-                0,
-                Pose {
-                    cell: t.index(FACING_B.0, FACING_B.1),
-                    heading: FACING_B.2,
-                },
-            );
+            m.place(0, pose(&t, FACING_B));
             m.arrive(0, red(&t, 'B'));
             let cm = m.bus().trace().iter().find_map(|x| match x {
                 Message::Cm { to, .. } => Some(*to),
@@ -1317,7 +1301,7 @@ colours:
         );
     }
 
-    /// A three-robot corridor mission where robots 1 and 2 know B→A and robot 0 faces B.
+    /// A three-robot corridor mission where robot 1 knows B→A and robot 0 faces B.
     fn three<'t>(t: &'t Testbed, policy: Policy, credit: Credit) -> Mission<'t> {
         let c = MissionConfig {
             credit,
@@ -1326,13 +1310,7 @@ colours:
         let mut m = Mission::new(t, c, 5).unwrap();
         m.trace_messages();
         m.learn(1, route_b_to_a(t));
-        m.place(
-            0,
-            Pose {
-                cell: t.index(FACING_B.0, FACING_B.1),
-                heading: FACING_B.2,
-            },
-        );
+        m.place(0, pose(t, FACING_B));
         m
     }
 
@@ -1553,13 +1531,6 @@ colours:
             ],
             Origin::Experience,
         )
-    }
-
-    fn pose(t: &Testbed, at: (usize, usize, Heading)) -> Pose {
-        Pose {
-            cell: t.index(at.0, at.1),
-            heading: at.2,
-        }
     }
 
     /// §3.3.5: a responder with several routes ending in Q sends an rRGC for each head,

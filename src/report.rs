@@ -26,6 +26,21 @@ pub struct RunData<'a> {
     pub folder: &'a str,
 }
 
+impl<'a> RunData<'a> {
+    /// The run's trials by point, censored ones let in as its manifest says.
+    fn samples(&self) -> Samples<'a> {
+        Samples::new(self.records, self.manifest.include_censored)
+    }
+
+    /// The run's plain-sharing (k = ∞) point, the baseline of its comparisons.
+    fn plain_sharing(&self) -> Option<&'a Point> {
+        let points = &self.manifest.plan.points;
+        points
+            .iter()
+            .find(|p| p.sharing && p.k == Some(K::Infinite))
+    }
+}
+
 /// Everything `REPORT.md` is written from: the thesis's design, and the runs beyond it
 /// that belong to the same run of `reproduce`.
 pub struct ReportInput<'a> {
@@ -270,7 +285,7 @@ fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<
 pub fn markdown(input: &ReportInput<'_>) -> String {
     let mut w = String::new();
     let run = &input.thesis;
-    let samples = Samples::new(run.records, run.manifest.include_censored);
+    let samples = run.samples();
     header(&mut w, input);
     let Some(cx) = thesis_context(run, &samples) else {
         let _ = writeln!(
@@ -281,10 +296,7 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
         return w;
     };
     let assessments = assess_all(&cx);
-    let recheck_samples = input
-        .recheck
-        .as_ref()
-        .map(|r| Samples::new(r.records, r.manifest.include_censored));
+    let recheck_samples = input.recheck.as_ref().map(|r| r.samples());
     let recheck: Option<(u32, Vec<Assessment>)> = match (&input.recheck, &recheck_samples) {
         (Some(r), Some(s)) => {
             thesis_context(r, s).map(|c| (r.manifest.plan.trials, assess_all(&c)))
@@ -691,7 +703,7 @@ fn links(w: &mut String, run: &RunData<'_>) {
 }
 
 fn policies(w: &mut String, pr: &RunData<'_>) {
-    let samples = Samples::new(pr.records, pr.manifest.include_censored);
+    let samples = pr.samples();
     let plan = &pr.manifest.plan;
     let Some(base) = base_point(plan) else {
         return;
@@ -770,13 +782,9 @@ fn increases_row(cx: &Context<'_>, p: &Point) -> String {
 }
 
 fn sensitivity(w: &mut String, sr: &RunData<'_>) {
-    let samples = Samples::new(sr.records, sr.manifest.include_censored);
+    let samples = sr.samples();
     let plan = &sr.manifest.plan;
-    let Some(base) = plan
-        .points
-        .iter()
-        .find(|p| p.sharing && p.k == Some(K::Infinite))
-    else {
+    let Some(base) = sr.plain_sharing() else {
         return;
     };
     let mut seen: Vec<(usize, GoalOrder)> = Vec::new();
@@ -813,13 +821,9 @@ fn sensitivity(w: &mut String, sr: &RunData<'_>) {
 }
 
 fn large_teams(w: &mut String, lr: &RunData<'_>) {
-    let samples = Samples::new(lr.records, lr.manifest.include_censored);
+    let samples = lr.samples();
     let plan = &lr.manifest.plan;
-    let Some(base) = plan
-        .points
-        .iter()
-        .find(|p| p.sharing && p.k == Some(K::Infinite))
-    else {
+    let Some(base) = lr.plain_sharing() else {
         return;
     };
     let mut robots: Vec<usize> = plan.points.iter().map(|p| p.robots).collect();

@@ -166,10 +166,14 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// The trials by point, censored ones let in as the manifest says.
+    pub fn samples(&self) -> Samples<'_> {
+        Samples::new(&self.records, self.manifest.include_censored)
+    }
+
     /// The summary to print: the figures' tables and any warning about censoring.
     pub fn summary(&self) -> String {
-        let samples = Samples::new(&self.records, self.manifest.include_censored);
-        tables::summary(&self.manifest.plan, &self.tables, &samples)
+        tables::summary(&self.manifest.plan, &self.tables, &self.samples())
     }
 }
 

@@ -425,21 +425,14 @@ mod tests {
         Experiment::built_in("sweep-k", &o).unwrap().plan
     }
 
+    fn at_k(plan: &Plan, k: K) -> Point {
+        plan.points.iter().find(|p| p.k == Some(k)).unwrap().clone()
+    }
+
     #[test]
     fn increase_rows_carry_the_comparison() {
         let plan = sweep_k();
-        let inf = plan
-            .points
-            .iter()
-            .find(|p| p.k == Some(K::Infinite))
-            .unwrap()
-            .clone();
-        let half = plan
-            .points
-            .iter()
-            .find(|p| p.k == Some(K::Finite(0.5)))
-            .unwrap()
-            .clone();
+        let (inf, half) = (at_k(&plan, K::Infinite), at_k(&plan, K::Finite(0.5)));
         let mut records = Vec::new();
         for (i, mc) in [10.0, 12.0, 14.0].into_iter().enumerate() {
             records.push(rec(&inf, i as u32, mc, Some(1000 + i as u64)));
@@ -476,18 +469,7 @@ mod tests {
     #[test]
     fn censored_trials_are_excluded_and_counted() {
         let plan = sweep_k();
-        let inf = plan
-            .points
-            .iter()
-            .find(|p| p.k == Some(K::Infinite))
-            .unwrap()
-            .clone();
-        let half = plan
-            .points
-            .iter()
-            .find(|p| p.k == Some(K::Finite(0.5)))
-            .unwrap()
-            .clone();
+        let (inf, half) = (at_k(&plan, K::Infinite), at_k(&plan, K::Finite(0.5)));
         let records = vec![
             rec(&inf, 0, 1.0, Some(100)),
             rec(&inf, 1, 1.0, Some(200)),

@@ -26,6 +26,15 @@ fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files
 }
 
+/// `dir` holds the tables `{prefix}1.csv` to `{prefix}{count}.csv`.
+fn has_figure_tables(dir: &Path, prefix: &str, count: usize) {
+    let names: Vec<String> = tables(dir).into_iter().map(|(n, _)| n).collect();
+    for i in 1..=count {
+        let name = format!("{prefix}{i}.csv");
+        assert!(names.contains(&name), "{name} in {names:?}");
+    }
+}
+
 /// The regression guard on fixed seeds: the small sweep's tables, byte for byte.
 /// After a deliberate model change, refresh with COOPLEARN_BLESS=1 and say why.
 #[test]
@@ -363,13 +372,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         o.as_str(),
     ]);
     ok(&r);
-    let names: Vec<String> = tables(&out).into_iter().map(|(n, _)| n).collect();
-    for i in 1..=12 {
-        assert!(
-            names.contains(&format!("fig1_{i}.csv")),
-            "fig1_{i}.csv in {names:?}"
-        );
-    }
+    has_figure_tables(&out, "fig1_", 12);
     let trials = fs::read_to_string(out.join("trials.csv")).unwrap();
     assert_eq!(
         trials.lines().count(),
@@ -478,13 +481,7 @@ fn policies_spec_runs_and_records_the_measures() {
         "--quiet",
     ]);
     ok(&r);
-    let names: Vec<String> = tables(&out).into_iter().map(|(n, _)| n).collect();
-    for i in 1..=10 {
-        assert!(
-            names.contains(&format!("figP{i}.csv")),
-            "figP{i}.csv in {names:?}"
-        );
-    }
+    has_figure_tables(&out, "figP", 10);
     let text = fs::read_to_string(out.join("trials.csv")).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     for col in [
