@@ -4,10 +4,10 @@
 //!
 //! Run it with `cargo bench --bench exchange`.
 
-use cooplearn::mission::{Mission, MissionConfig};
-use cooplearn::policy::{Policy, K};
-use cooplearn::robot::{Action, Pose};
-use cooplearn::testbed::CueId;
+use cooplearn::model::mission::{Mission, MissionConfig};
+use cooplearn::model::policy::{Policy, K};
+use cooplearn::model::robot::{Action, Pose};
+use cooplearn::model::testbed::CueId;
 use divan::Bencher;
 
 mod common;

@@ -8,12 +8,12 @@
 
 use std::hint::black_box;
 
-use cooplearn::goals::{Goal, GoalList};
-use cooplearn::memory::Memory;
-use cooplearn::mission::{Mission, MissionConfig, DEFAULT_CHUNK_LIMIT};
-use cooplearn::policy::{Policy, K};
-use cooplearn::robot::{Action, Pose};
-use cooplearn::testbed::CueId;
+use cooplearn::model::goals::{Goal, GoalList};
+use cooplearn::model::memory::Memory;
+use cooplearn::model::mission::{Mission, MissionConfig, DEFAULT_CHUNK_LIMIT};
+use cooplearn::model::policy::{Policy, K};
+use cooplearn::model::robot::{Action, Pose};
+use cooplearn::model::testbed::CueId;
 use divan::counter::ItemsCount;
 use divan::Bencher;
 use rand::SeedableRng;

@@ -7,16 +7,16 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
-use crate::mission::{
+use crate::analysis::report;
+use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
+use crate::experiments::runner::{self, Outcome, RunError, RunOptions, Shard};
+use crate::experiments::tables;
+use crate::model::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
-use crate::plot::{self, PlotError};
-use crate::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
-use crate::report;
-use crate::runner::{self, Outcome, RunError, RunOptions, Shard};
-use crate::tables;
-use crate::testbed::{Testbed, TestbedError};
+use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
+use crate::model::testbed::{Testbed, TestbedError};
+use crate::pictures::plot::{self, PlotError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -443,7 +443,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
 
 /// The thesis's four experiments as one plan, with `o` applied.
 fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
-    let parts = crate::experiment::BUILT_IN
+    let parts = crate::experiments::experiment::BUILT_IN
         .iter()
         .map(|(name, _)| Experiment::built_in(name, o))
         .collect::<Result<Vec<_>, _>>()?;
@@ -559,7 +559,10 @@ fn brief(a: &ReproduceArgs, what: &'static str) -> Print {
 /// subfolders (recheck, policies, sensitivity) hold a complete run.
 pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
     let load = |d: &Path| -> Result<
-        Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>,
+        Option<(
+            runner::Manifest,
+            Vec<crate::experiments::trials::TrialRecord>,
+        )>,
         CliError,
     > {
         let Some(m) = runner::read_manifest(&d.join(runner::MANIFEST))? else {
@@ -569,7 +572,8 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
         if !m.complete || m.shard.is_some() {
             return Ok(None);
         }
-        let records = crate::trials::read(&d.join(runner::TRIALS)).map_err(RunError::from)?;
+        let records =
+            crate::experiments::trials::read(&d.join(runner::TRIALS)).map_err(RunError::from)?;
         Ok(Some((m, records)))
     };
     let main = load(dir)?.ok_or_else(|| {
@@ -583,36 +587,39 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
     // and base seed, and for the recheck the same points with more trials. Anything else
     // (left from an earlier run with other flags) is named in the report and left out.
     let mut left_out = Vec::new();
-    let mut belongs =
-        |folder: &str, sub: Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>| {
-            let (m, r) = sub?;
-            let main_m = &main.0;
-            let why = if m.version != main_m.version || m.git_commit != main_m.git_commit {
-                Some(format!(
-                    "was written by another build ({} {})",
-                    m.version,
-                    m.git_commit.as_deref().unwrap_or("unknown commit")
-                ))
-            } else if m.plan.seed != main_m.plan.seed {
-                Some(format!(
-                    "has base seed {}, this run {}",
-                    m.plan.seed, main_m.plan.seed
-                ))
-            } else if folder == RECHECK
-                && (m.fingerprint != main_m.fingerprint || m.plan.trials <= main_m.plan.trials)
-            {
-                Some("does not extend this run's trials".to_string())
-            } else {
-                None
-            };
-            match why {
-                Some(why) => {
-                    left_out.push(format!("`{folder}/` {why}"));
-                    None
-                }
-                None => Some((m, r)),
-            }
+    let mut belongs = |folder: &str,
+                       sub: Option<(
+        runner::Manifest,
+        Vec<crate::experiments::trials::TrialRecord>,
+    )>| {
+        let (m, r) = sub?;
+        let main_m = &main.0;
+        let why = if m.version != main_m.version || m.git_commit != main_m.git_commit {
+            Some(format!(
+                "was written by another build ({} {})",
+                m.version,
+                m.git_commit.as_deref().unwrap_or("unknown commit")
+            ))
+        } else if m.plan.seed != main_m.plan.seed {
+            Some(format!(
+                "has base seed {}, this run {}",
+                m.plan.seed, main_m.plan.seed
+            ))
+        } else if folder == RECHECK
+            && (m.fingerprint != main_m.fingerprint || m.plan.trials <= main_m.plan.trials)
+        {
+            Some("does not extend this run's trials".to_string())
+        } else {
+            None
         };
+        match why {
+            Some(why) => {
+                left_out.push(format!("`{folder}/` {why}"));
+                None
+            }
+            None => Some((m, r)),
+        }
+    };
     let recheck = belongs(RECHECK, load(&dir.join(RECHECK))?);
     let policies = belongs(POLICIES, load(&dir.join(POLICIES))?);
     let sensitivity = belongs(SENSITIVITY, load(&dir.join(SENSITIVITY))?);
@@ -628,7 +635,10 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
         .collect();
     pictures.sort();
     fn data<'a>(
-        x: &'a Option<(runner::Manifest, Vec<crate::trials::TrialRecord>)>,
+        x: &'a Option<(
+            runner::Manifest,
+            Vec<crate::experiments::trials::TrialRecord>,
+        )>,
         folder: &'static str,
     ) -> Option<report::RunData<'a>> {
         x.as_ref().map(|(m, r)| report::RunData {

@@ -6,9 +6,9 @@ use std::fs;
 use std::path::Path;
 use std::process::Output;
 
-use cooplearn::plot::{self, DataPoint, DATA_ID, FIGURE_SIZE, PNG_SCALE};
-use cooplearn::tables::FigureRow;
-use cooplearn::testbed::Testbed;
+use cooplearn::experiments::tables::FigureRow;
+use cooplearn::model::testbed::Testbed;
+use cooplearn::pictures::plot::{self, DataPoint, DATA_ID, FIGURE_SIZE, PNG_SCALE};
 
 mod common;
 use common::{cooplearn, ok, run_small, scratch};

@@ -3,10 +3,10 @@
 
 use std::sync::LazyLock;
 
-use cooplearn::memory::{Chunk, Memory, Origin};
-use cooplearn::mission::{mission_goals, DEFAULT_CHUNK_LIMIT};
-use cooplearn::robot::Action;
-use cooplearn::testbed::{Cell, CueId, Testbed};
+use cooplearn::model::memory::{Chunk, Memory, Origin};
+use cooplearn::model::mission::{mission_goals, DEFAULT_CHUNK_LIMIT};
+use cooplearn::model::robot::Action;
+use cooplearn::model::testbed::{Cell, CueId, Testbed};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

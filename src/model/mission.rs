@@ -6,12 +6,12 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::bus::{Bus, Message, MessageCounts};
-use crate::goals::{Goal, GoalList};
-use crate::memory::{Chunk, ChunkId, Memory, Recorded};
-use crate::policy::{Credit, PeerCounters, Policy, K};
-use crate::robot::{Action, Pose};
-use crate::testbed::{Colour, Cue, CueId, Testbed};
+use crate::model::bus::{Bus, Message, MessageCounts};
+use crate::model::goals::{Goal, GoalList};
+use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
+use crate::model::policy::{Credit, PeerCounters, Policy, K};
+use crate::model::robot::{Action, Pose};
+use crate::model::testbed::{Colour, Cue, CueId, Testbed};
 
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
@@ -803,8 +803,8 @@ pub struct MissionResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::memory::{Origin, Sap};
-    use crate::testbed::{Cell, Heading};
+    use crate::model::memory::{Origin, Sap};
+    use crate::model::testbed::{Cell, Heading};
 
     /// A corridor with three red cues, each with one approach cell: A at the west end
     /// (faced westwards from (2,3)), B at the east end (faced eastwards from (6,3)) and C

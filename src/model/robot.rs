@@ -5,7 +5,7 @@ use std::fmt;
 use rand::Rng;
 use serde::Serialize;
 
-use crate::testbed::{Cell, Heading, Start, Testbed, STAY};
+use crate::model::testbed::{Cell, Heading, Start, Testbed, STAY};
 
 /// One of the robot's four movements (§3.3.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -150,7 +150,7 @@ impl Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testbed::CueId;
+    use crate::model::testbed::CueId;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 

@@ -1,7 +1,7 @@
 //! The ordered goal list with roots (§3.3.3): goal generation from chunks ending in a goal, and removal of achieved and redundant goals.
 
-use crate::memory::Memory;
-use crate::testbed::CueId;
+use crate::model::memory::Memory;
+use crate::model::testbed::CueId;
 
 /// A goal: a cue to reach, with its root, the goal it exists for (§3.3.3). An
 /// auto-rooted goal is its own root. A goal offered by another robot in an rRGC also
@@ -168,9 +168,9 @@ impl GoalList {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::memory::{Chunk, Origin};
-    use crate::robot::Action;
-    use crate::testbed::Cell;
+    use crate::model::memory::{Chunk, Origin};
+    use crate::model::robot::Action;
+    use crate::model::testbed::Cell;
 
     // Cue ids named as in the thesis's example.
     const A: CueId = CueId(0);

@@ -5,9 +5,9 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{Figure, FigureKind, Metric, Plan, Point};
+use crate::experiments::experiment::{Figure, FigureKind, Metric, Plan, Point};
+use crate::experiments::trials::TrialRecord;
 use crate::stats::{self, TTest};
-use crate::trials::TrialRecord;
 
 /// One plotted point of a figure, as a row of `fig1_N.csv`. For a "means" figure
 /// `mean` and the interval are the metric's; for an "increase" figure they are the
@@ -392,7 +392,7 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
             "  {} robots, {} goals, {}: {c} of {}",
             p.robots,
             p.goals,
-            p.describe(crate::experiment::Param::K),
+            p.describe(crate::experiments::experiment::Param::K),
             samples.trials(p).len()
         );
     }
@@ -402,8 +402,8 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::{Experiment, Overrides};
-    use crate::policy::K;
+    use crate::experiments::experiment::{Experiment, Overrides};
+    use crate::model::policy::K;
 
     /// A synthetic record at a point with a chosen map contribution and mission time.
     fn rec(p: &Point, trial: u32, mc: f64, time: Option<u64>) -> TrialRecord {

@@ -12,10 +12,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{trial_seed, Experiment, Figure, Plan};
-use crate::mission::{ConfigError, Mission};
-use crate::tables::{self, FigureRow, Samples};
-use crate::trials::{self, TrialLog, TrialRecord, TrialsError};
+use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::tables::{self, FigureRow, Samples};
+use crate::experiments::trials::{self, TrialLog, TrialRecord, TrialsError};
+use crate::model::mission::{ConfigError, Mission};
 
 /// The files a run writes into its output folder.
 pub const MANIFEST: &str = "manifest.json";

@@ -10,24 +10,24 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::mission::{
+use crate::model::mission::{
     mission_goals, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
-use crate::policy::{check_tau, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
+use crate::model::policy::{check_tau, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
+use crate::model::testbed::{fnv1a64, Testbed, KIRKE1998_NAME};
 use crate::stats::TTest;
-use crate::testbed::{fnv1a64, Testbed, KIRKE1998_NAME};
 
 /// The thesis's four experiments, built into the program (the files in `experiments/`).
 pub const BUILT_IN: [(&str, &str); 4] = [
-    ("dilemma", include_str!("../experiments/dilemma.json")),
-    ("sweep-k", include_str!("../experiments/sweep-k.json")),
+    ("dilemma", include_str!("../../experiments/dilemma.json")),
+    ("sweep-k", include_str!("../../experiments/sweep-k.json")),
     (
         "sweep-goals",
-        include_str!("../experiments/sweep-goals.json"),
+        include_str!("../../experiments/sweep-goals.json"),
     ),
     (
         "sweep-population",
-        include_str!("../experiments/sweep-population.json"),
+        include_str!("../../experiments/sweep-population.json"),
     ),
 ];
 
@@ -35,14 +35,14 @@ pub const BUILT_IN: [(&str, &str); 4] = [
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
 pub const EXTENSIONS: [(&str, &str); 3] = [
-    ("policies", include_str!("../experiments/policies.json")),
+    ("policies", include_str!("../../experiments/policies.json")),
     (
         "sensitivity",
-        include_str!("../experiments/sensitivity.json"),
+        include_str!("../../experiments/sensitivity.json"),
     ),
     (
         "large-teams",
-        include_str!("../experiments/large-teams.json"),
+        include_str!("../../experiments/large-teams.json"),
     ),
 ];
 
@@ -854,7 +854,7 @@ impl Validator<'_> {
             RawK::Number(_) => Err(self.err(key, "k must be finite or \"inf\"")),
             RawK::Text(t) => t
                 .parse()
-                .map_err(|e: crate::policy::KError| self.err(key, e.to_string())),
+                .map_err(|e: crate::model::policy::KError| self.err(key, e.to_string())),
         }
     }
 
@@ -1423,7 +1423,7 @@ mod tests {
     /// The example in docs/spec-format.md is a valid spec meaning what the text says.
     #[test]
     fn documented_example_is_valid() {
-        let doc = include_str!("../docs/spec-format.md");
+        let doc = include_str!("../../docs/spec-format.md");
         let start = doc.find("```json\n").unwrap() + "```json\n".len();
         let example = &doc[start..start + doc[start..].find("```").unwrap()];
         let e = spec(example).unwrap().plan;
@@ -1521,7 +1521,7 @@ mod tests {
     fn series_of_several_parameters() {
         let e = Experiment::from_spec(
             "experiments/policies.json",
-            include_str!("../experiments/policies.json"),
+            include_str!("../../experiments/policies.json"),
             Path::new("."),
             &Overrides::default(),
         )

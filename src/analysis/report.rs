@@ -5,18 +5,18 @@
 
 use std::fmt::Write as _;
 
-use crate::claims::{
+use crate::analysis::claims::{
     assess_all, base_point, k_claims, kf, Assessment, Check, Claim, Context, Expect, Verdict,
     CLAIMS, K_CONFIDENCE, MC, TIME,
 };
-use crate::experiment::{Figure, Metric, Point};
-use crate::mission::GoalOrder;
-use crate::policy::{Credit, PolicyKind, K};
-use crate::runner::Manifest;
+use crate::experiments::experiment::{Figure, Metric, Point};
+use crate::experiments::runner::Manifest;
+use crate::experiments::tables::Samples;
+use crate::experiments::trials::TrialRecord;
+use crate::model::mission::GoalOrder;
+use crate::model::policy::{Credit, PolicyKind, K};
+use crate::model::testbed::KIRKE1998_NAME;
 use crate::stats;
-use crate::tables::Samples;
-use crate::testbed::KIRKE1998_NAME;
-use crate::trials::TrialRecord;
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).

@@ -4,7 +4,7 @@ use std::ops::AddAssign;
 
 use serde::Serialize;
 
-use crate::testbed::CueId;
+use crate::model::testbed::CueId;
 
 /// A message on the bus, in the thesis's notation: `r` is the requester, `R` a responder,
 /// `Q` the goal asked about and `q_i` the head of a route ending in `Q` (§3.3.4.1).

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{Metric, Point};
-use crate::mission::{GoalOrder, MissionResult, Tally};
-use crate::policy::{Credit, PolicyKind, K};
+use crate::experiments::experiment::{Metric, Point};
+use crate::model::mission::{GoalOrder, MissionResult, Tally};
+use crate::model::policy::{Credit, PolicyKind, K};
 
 /// A finished trial: its configuration, seed, and every team-level measure of the
 /// mission (what `cooplearn run --json` reports, with per-robot counts as team means).
@@ -303,8 +303,8 @@ impl TrialLog {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::{Mission, MissionConfig};
-    use crate::testbed::Testbed;
+    use crate::model::mission::{Mission, MissionConfig};
+    use crate::model::testbed::Testbed;
     use std::io::Write;
 
     fn record(trial: u32) -> TrialRecord {

@@ -11,7 +11,7 @@ use std::fmt;
 use serde::Serialize;
 
 /// The thesis's testbed (§4.1, Figure 1.0), redrawn: 93×33, walled, 60 cues, 15 start cells.
-pub const KIRKE1998: &str = include_str!("../testbeds/kirke1998.txt");
+pub const KIRKE1998: &str = include_str!("../../testbeds/kirke1998.txt");
 /// The name under which [`KIRKE1998`] is known in outputs and error messages.
 pub const KIRKE1998_NAME: &str = "kirke1998";
 
@@ -19,7 +19,10 @@ pub const KIRKE1998_NAME: &str = "kirke1998";
 /// area (186×66, 104 cues, 62 start cells) for larger teams.
 pub const BUILT_IN: [(&str, &str); 2] = [
     (KIRKE1998_NAME, KIRKE1998),
-    ("kirke1998-x4", include_str!("../testbeds/kirke1998-x4.txt")),
+    (
+        "kirke1998-x4",
+        include_str!("../../testbeds/kirke1998-x4.txt"),
+    ),
 ];
 
 /// The largest width or height accepted, far above the thesis's 93×33.
@@ -1149,7 +1152,7 @@ colours:
     /// The example in docs/testbed-format.md parses and means what the text says.
     #[test]
     fn documented_example_parses() {
-        let doc = include_str!("../docs/testbed-format.md");
+        let doc = include_str!("../../docs/testbed-format.md");
         let start = doc.find("```text\n").unwrap() + "```text\n".len();
         let example = &doc[start..start + doc[start..].find("```").unwrap()];
         let t = Testbed::parse("example.txt", example).unwrap();

@@ -2,8 +2,8 @@
 
 use serde::Serialize;
 
-use crate::robot::Action;
-use crate::testbed::{Cell, CueId};
+use crate::model::robot::Action;
+use crate::model::testbed::{Cell, CueId};
 
 /// §3.3.2: a sensory-action pair, "an action taken ... paired with the resulting sensory
 /// input of the space in front of it". A `None` action is the thesis's null action; only a

@@ -19,10 +19,10 @@ use plotters::style::{FontDesc, FontFamily, FontStyle};
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{Figure, FigureKind, Metric, Param};
-use crate::runner::{Manifest, MANIFEST};
-use crate::tables::FigureRow;
-use crate::testbed::{Colour, Heading, Testbed};
+use crate::experiments::experiment::{Figure, FigureKind, Metric, Param};
+use crate::experiments::runner::{Manifest, MANIFEST};
+use crate::experiments::tables::FigureRow;
+use crate::model::testbed::{Colour, Heading, Testbed};
 
 /// A figure's size in SVG pixels. The PNG is [`PNG_SCALE`] times larger, so lines and
 /// text stay smooth when it is printed or shrunk into a page.
@@ -1910,7 +1910,7 @@ mod tests {
     }
 
     fn write_csv(path: &Path, rows: &[FigureRow]) {
-        crate::trials::write_atomically(path, rows).unwrap();
+        crate::experiments::trials::write_atomically(path, rows).unwrap();
     }
 
     #[test]

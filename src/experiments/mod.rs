@@ -1,0 +1,7 @@
+//! The experiments of chapter 4 and any sweep a user writes: specs, seeded trials run in
+//! parallel, and the figures as tidy tables.
+
+pub mod experiment;
+pub mod runner;
+pub mod tables;
+pub mod trials;

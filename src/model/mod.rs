@@ -1,0 +1,14 @@
+//! The robot model of §3.3 on the testbed of §4.1, in the order data flows.
+//!
+//! [`testbed`] (the world, §4.1) → [`robot`] (the body and its walk, §3.3.1) →
+//! [`memory`] (SAPs and chunks, §3.3.2) → [`goals`] (the goal list with roots, §3.3.3) →
+//! [`bus`] (messages, §3.3.4) → [`policy`] (co-operative learning, §3.1, §3.3.5) →
+//! [`mission`] (one mission, §4.1).
+
+pub mod bus;
+pub mod goals;
+pub mod memory;
+pub mod mission;
+pub mod policy;
+pub mod robot;
+pub mod testbed;

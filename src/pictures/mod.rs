@@ -1,0 +1,3 @@
+//! The figures and the testbed, drawn as SVG and PNG.
+
+pub mod plot;
