@@ -9,7 +9,8 @@
 //!   figures;
 //! - [`analysis`]: the thesis's claims against the results, and the report;
 //! - [`pictures`]: the figures and the testbed drawn;
-//! - [`stats`]: t intervals, the dependency-free bottom;
+//! - [`stats`]: t intervals, the dependency-free bottom, and [`files`]: writing files
+//!   whole or not at all;
 //! - [`cli`]: the command line.
 //!
 //! ```
@@ -25,6 +26,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod experiments;
+pub mod files;
 pub mod model;
 pub mod pictures;
 pub mod stats;
