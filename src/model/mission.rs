@@ -1,7 +1,5 @@
 //! One mission (§3.3, §4.1): a team on a testbed, where every step each robot with goals takes one action, until all goals are achieved or the step limit is reached.
 
-use std::fmt;
-
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -84,63 +82,40 @@ impl std::str::FromStr for GoalOrder {
     }
 }
 
-/// A mission that cannot be set up on the given testbed.
-#[derive(Clone, Debug, PartialEq)]
+/// A mission that cannot be set up on the given testbed. Each message names the value
+/// at fault and why; [`ConfigError::parameter`] and [`ConfigError::spec_key`] name where it
+/// was given, so the command line and a spec report the same rule in their own terms.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
+    #[error("robots must be at least 1")]
     NoRobots,
+    #[error("{robots} robots but testbed '{testbed}' has only {starts} start cells")]
     TooManyRobots {
         robots: usize,
         starts: usize,
         testbed: String,
     },
+    #[error("goals must be at least 1")]
     NoGoals,
+    #[error(
+        "{goals} goals need cue {cue} (goal {} of {goals}: the first goals are A in red, \
+         green, yellow, blue, then B, ...), but testbed '{testbed}' has no such cue",
+        index + 1
+    )]
     MissingGoal {
         goals: usize,
         index: usize,
         cue: Cue,
         testbed: String,
     },
+    #[error("chunk limit must be at least 2 (a head and one move), not {0}")]
     ChunkLimit(usize),
+    #[error("max steps must be at least 1")]
     NoSteps,
 }
 
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ConfigError::NoRobots => f.write_str("robots must be at least 1"),
-            ConfigError::TooManyRobots {
-                robots,
-                starts,
-                testbed,
-            } => write!(
-                f,
-                "{robots} robots but testbed '{testbed}' has only {starts} start cells"
-            ),
-            ConfigError::NoGoals => f.write_str("goals must be at least 1"),
-            ConfigError::MissingGoal {
-                goals,
-                index,
-                cue,
-                testbed,
-            } => write!(
-                f,
-                "{goals} goals need cue {cue} (goal {} of {goals}: the first goals are A in red, \
-                 green, yellow, blue, then B, ...), but testbed '{testbed}' has no such cue",
-                index + 1
-            ),
-            ConfigError::ChunkLimit(m) => write!(
-                f,
-                "chunk limit must be at least 2 (a head and one move), not {m}"
-            ),
-            ConfigError::NoSteps => f.write_str("max steps must be at least 1"),
-        }
-    }
-}
-
-impl std::error::Error for ConfigError {}
-
 impl ConfigError {
-    /// The parameter at fault, as a command-line flag or spec key names it.
+    /// The parameter at fault, as a command-line flag names it.
     pub fn parameter(&self) -> &'static str {
         match self {
             ConfigError::NoRobots | ConfigError::TooManyRobots { .. } => "robots",
@@ -148,6 +123,47 @@ impl ConfigError {
             ConfigError::ChunkLimit(_) => "chunk-limit",
             ConfigError::NoSteps => "max-steps",
         }
+    }
+
+    /// The parameter at fault, as a spec's `base`, `axes` and `baseline` keys name it.
+    pub fn spec_key(&self) -> &'static str {
+        match self {
+            ConfigError::ChunkLimit(_) => "chunk_limit",
+            ConfigError::NoSteps => "max_steps",
+            _ => self.parameter(),
+        }
+    }
+}
+
+impl MissionConfig {
+    /// Whether this mission can be set up on `testbed`: at least one robot and no more
+    /// than the testbed has start cells, a chunk limit of at least 2, a step limit of at
+    /// least 1, and goals the testbed has cues for ([`mission_goals`]). The one place
+    /// these rules live: [`Mission::new`] and spec validation both ask it, so a spec
+    /// that validates is a mission that starts.
+    pub fn check(&self, testbed: &Testbed) -> Result<(), ConfigError> {
+        self.checked_goals(testbed).map(drop)
+    }
+
+    /// [`MissionConfig::check`], giving the mission goals when it passes.
+    fn checked_goals(&self, testbed: &Testbed) -> Result<Vec<CueId>, ConfigError> {
+        if self.robots == 0 {
+            return Err(ConfigError::NoRobots);
+        }
+        if self.robots > testbed.starts().len() {
+            return Err(ConfigError::TooManyRobots {
+                robots: self.robots,
+                starts: testbed.starts().len(),
+                testbed: testbed.name().to_string(),
+            });
+        }
+        if self.chunk_limit < 2 {
+            return Err(ConfigError::ChunkLimit(self.chunk_limit));
+        }
+        if self.max_steps == 0 {
+            return Err(ConfigError::NoSteps);
+        }
+        mission_goals(testbed, self.goals)
     }
 }
 
@@ -292,29 +308,14 @@ pub struct Mission<'t> {
 
 impl<'t> Mission<'t> {
     /// Places the team on the testbed's first start cells (in reading order) and gives
-    /// every robot the mission goals. All randomness comes from `seed`.
+    /// every robot the mission goals. All randomness comes from `seed`. Fails where
+    /// [`MissionConfig::check`] does.
     pub fn new(
         testbed: &'t Testbed,
         config: MissionConfig,
         seed: u64,
     ) -> Result<Mission<'t>, ConfigError> {
-        if config.robots == 0 {
-            return Err(ConfigError::NoRobots);
-        }
-        if config.robots > testbed.starts().len() {
-            return Err(ConfigError::TooManyRobots {
-                robots: config.robots,
-                starts: testbed.starts().len(),
-                testbed: testbed.name().to_string(),
-            });
-        }
-        if config.chunk_limit < 2 {
-            return Err(ConfigError::ChunkLimit(config.chunk_limit));
-        }
-        if config.max_steps == 0 {
-            return Err(ConfigError::NoSteps);
-        }
-        let goals = mission_goals(testbed, config.goals)?;
+        let goals = config.checked_goals(testbed)?;
         let cues = testbed.cues().len();
         let mut is_mission_goal = vec![false; cues];
         for g in &goals {
@@ -894,6 +895,41 @@ colours:
             ..base
         })
         .contains("max steps"));
+    }
+
+    /// `check` is the rule `Mission::new` applies: the same verdict, and a key that
+    /// names the spec field at fault.
+    #[test]
+    fn check_is_what_new_applies() {
+        let t = Testbed::kirke1998();
+        let base = MissionConfig::default();
+        let cases = [
+            (MissionConfig { robots: 0, ..base }, "robots"),
+            (MissionConfig { robots: 16, ..base }, "robots"),
+            (MissionConfig { goals: 0, ..base }, "goals"),
+            (MissionConfig { goals: 61, ..base }, "goals"),
+            (
+                MissionConfig {
+                    chunk_limit: 1,
+                    ..base
+                },
+                "chunk_limit",
+            ),
+            (
+                MissionConfig {
+                    max_steps: 0,
+                    ..base
+                },
+                "max_steps",
+            ),
+        ];
+        for (c, key) in cases {
+            let e = c.check(&t).unwrap_err();
+            assert_eq!(Mission::new(&t, c, 1).unwrap_err(), e);
+            assert_eq!(e.spec_key(), key, "{e}");
+        }
+        assert_eq!(base.check(&t), Ok(()));
+        assert!(MissionConfig { goals: 60, ..base }.check(&t).is_ok());
     }
 
     /// A robot with no goals stands still; robots act until their goals are done.

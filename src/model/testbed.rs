@@ -7,6 +7,8 @@
 
 use std::collections::VecDeque;
 use std::fmt;
+use std::io;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -208,9 +210,9 @@ pub struct Position {
     pub column: Option<usize>,
 }
 
-/// A malformed testbed: what is wrong and where.
+/// A testbed text that is not a valid testbed: what is wrong and where.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TestbedError {
+pub struct ParseError {
     /// The file name, or the built-in testbed's name.
     pub origin: String,
     /// Where in the file, when the problem has a place.
@@ -218,7 +220,7 @@ pub struct TestbedError {
     pub message: String,
 }
 
-impl fmt::Display for TestbedError {
+impl fmt::Display for ParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.position {
             Some(Position {
@@ -233,7 +235,44 @@ impl fmt::Display for TestbedError {
     }
 }
 
-impl std::error::Error for TestbedError {}
+impl std::error::Error for ParseError {}
+
+/// A testbed that could not be had: its file unreadable, or its text malformed.
+#[derive(Debug, thiserror::Error)]
+pub enum TestbedError {
+    #[error("{}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    #[error(transparent)]
+    Parse(#[from] ParseError),
+}
+
+/// Finds a testbed by what a user wrote: one rule for every command and spec.
+///
+/// A built-in name ([`BUILT_IN`]: `kirke1998`, `kirke1998-x4`, and any added later)
+/// always means the built-in testbed, even if a file of that name exists; anything else
+/// is a file path. Write `./kirke1998` to load a file of that name.
+pub fn lookup(name_or_path: impl AsRef<Path>) -> Result<Testbed, TestbedError> {
+    lookup_in(Path::new(""), name_or_path)
+}
+
+/// [`lookup`], with file paths relative to `dir` (such as a spec's folder). A path that
+/// is absolute stays as it is.
+pub fn lookup_in(dir: &Path, name_or_path: impl AsRef<Path>) -> Result<Testbed, TestbedError> {
+    let name_or_path = name_or_path.as_ref();
+    if let Some(t) = name_or_path.to_str().and_then(Testbed::built_in) {
+        return Ok(t);
+    }
+    let path = dir.join(name_or_path);
+    let text = std::fs::read_to_string(&path).map_err(|source| TestbedError::Read {
+        path: path.clone(),
+        source,
+    })?;
+    Testbed::parse(&path.display().to_string(), &text)
+}
 
 /// A validated testbed. The grid is stored with a border of obstacles one cell wide
 /// around the world, so a robot at the edge of a wall-less world meets an obstacle and
@@ -300,6 +339,11 @@ impl Testbed {
 
     pub fn content_hash(&self) -> u64 {
         self.content_hash
+    }
+
+    /// [`Testbed::content_hash`] as outputs and specs write it: 16 hex digits.
+    pub fn content_hash_hex(&self) -> String {
+        format!("{:016x}", self.content_hash)
     }
 
     /// The id of a cue, if the testbed has it.
@@ -570,11 +614,11 @@ impl<'a> Parser<'a> {
         column: Option<usize>,
         message: impl Into<String>,
     ) -> TestbedError {
-        TestbedError {
+        TestbedError::Parse(ParseError {
             origin: self.origin.to_string(),
             position: (line > 0).then_some(Position { line, column }),
             message: message.into(),
-        }
+        })
     }
 
     fn parse(&self, text: &str) -> Result<Testbed, TestbedError> {
@@ -869,8 +913,33 @@ colours:
 .....
 ";
 
-    fn parse_err(text: &str) -> TestbedError {
-        Testbed::parse("t.txt", text).unwrap_err()
+    fn parse_err(text: &str) -> ParseError {
+        match Testbed::parse("t.txt", text) {
+            Err(TestbedError::Parse(e)) => e,
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+    }
+
+    /// A built-in name means the built-in even beside a file of that name; a path to
+    /// that file (`./kirke1998`) means the file.
+    #[test]
+    fn lookup_prefers_the_built_in_name() {
+        let dir = std::env::temp_dir().join(format!("cooplearn-lookup-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(KIRKE1998_NAME), SMALL).unwrap();
+        let built_in = lookup_in(&dir, KIRKE1998_NAME).unwrap();
+        assert_eq!(built_in.content_hash(), Testbed::kirke1998().content_hash());
+        let file = lookup_in(&dir, "./kirke1998").unwrap();
+        assert_eq!(file.name(), "small");
+        assert_eq!(lookup("kirke1998-x4").unwrap().starts().len(), 62);
+        let e = lookup_in(&dir, "missing.txt").unwrap_err();
+        assert!(matches!(e, TestbedError::Read { .. }), "{e:?}");
+        assert!(
+            e.to_string()
+                .starts_with(&format!("{}: ", dir.join("missing.txt").display())),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
