@@ -1,0 +1,276 @@
+//! What a mission is (§4.1, §4.2.3): its team, goals, co-operation and limits, and the one check that it fits its testbed.
+
+use serde::Serialize;
+
+use crate::model::policy::{Credit, Policy, K};
+use crate::model::testbed::{Colour, Cue, CueId, Testbed};
+
+/// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
+pub const DEFAULT_CHUNK_LIMIT: usize = 150;
+/// The default step limit, after which a mission is reported as censored.
+pub const DEFAULT_MAX_STEPS: u64 = 2_000_000;
+
+/// What a mission is: the team, its goals, how it shares, and its limits. The defaults
+/// are the thesis's Experiment 2 (§4.2.1): 15 robots, 56 goals, k = ∞.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MissionConfig {
+    pub robots: usize,
+    pub goals: usize,
+    pub policy: Policy,
+    /// Who credits a robot that answers an RGC (for the policies that use peer counters).
+    pub credit: Credit,
+    pub goal_order: GoalOrder,
+    pub chunk_limit: usize,
+    pub max_steps: u64,
+}
+
+impl Default for MissionConfig {
+    fn default() -> MissionConfig {
+        MissionConfig {
+            robots: 15,
+            goals: 56,
+            policy: Policy::Local { k: K::Infinite },
+            credit: Credit::Own,
+            goal_order: GoalOrder::Same,
+            chunk_limit: DEFAULT_CHUNK_LIMIT,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+/// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GoalOrder {
+    /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
+    #[default]
+    Same,
+    /// Each robot lists them in its own random order, drawn at the start of the mission.
+    Shuffled,
+}
+
+impl GoalOrder {
+    pub fn name(self) -> &'static str {
+        match self {
+            GoalOrder::Same => "same",
+            GoalOrder::Shuffled => "shuffled",
+        }
+    }
+}
+
+impl std::str::FromStr for GoalOrder {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<GoalOrder, String> {
+        match s {
+            "same" => Ok(GoalOrder::Same),
+            "shuffled" => Ok(GoalOrder::Shuffled),
+            _ => Err(format!(
+                "'{s}' is not a goal order: expected 'same' or 'shuffled'"
+            )),
+        }
+    }
+}
+
+/// A mission that cannot be set up on the given testbed. Each message names the value
+/// at fault and why; [`ConfigError::parameter`] and [`ConfigError::spec_key`] name where it
+/// was given, so the command line and a spec report the same rule in their own terms.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    #[error("robots must be at least 1")]
+    NoRobots,
+    #[error("{robots} robots but testbed '{testbed}' has only {starts} start cells")]
+    TooManyRobots {
+        robots: usize,
+        starts: usize,
+        testbed: String,
+    },
+    #[error("goals must be at least 1")]
+    NoGoals,
+    #[error(
+        "{goals} goals need cue {cue} (goal {} of {goals}: the first goals are A in red, \
+         green, yellow, blue, then B, ...), but testbed '{testbed}' has no such cue",
+        index + 1
+    )]
+    MissingGoal {
+        goals: usize,
+        index: usize,
+        cue: Cue,
+        testbed: String,
+    },
+    #[error("chunk limit must be at least 2 (a head and one move), not {0}")]
+    ChunkLimit(usize),
+    #[error("max steps must be at least 1")]
+    NoSteps,
+}
+
+impl ConfigError {
+    /// The parameter at fault, as a command-line flag names it.
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            ConfigError::NoRobots | ConfigError::TooManyRobots { .. } => "robots",
+            ConfigError::NoGoals | ConfigError::MissingGoal { .. } => "goals",
+            ConfigError::ChunkLimit(_) => "chunk-limit",
+            ConfigError::NoSteps => "max-steps",
+        }
+    }
+
+    /// The parameter at fault, as a spec's `base`, `axes` and `baseline` keys name it.
+    pub fn spec_key(&self) -> &'static str {
+        match self {
+            ConfigError::ChunkLimit(_) => "chunk_limit",
+            ConfigError::NoSteps => "max_steps",
+            _ => self.parameter(),
+        }
+    }
+}
+
+impl MissionConfig {
+    /// Whether this mission can be set up on `testbed`: at least one robot and no more
+    /// than the testbed has start cells, a chunk limit of at least 2, a step limit of at
+    /// least 1, and goals the testbed has cues for ([`mission_goals`]). The one place
+    /// these rules live: [`Mission::new`] and spec validation both ask it, so a spec
+    /// that validates is a mission that starts.
+    pub fn check(&self, testbed: &Testbed) -> Result<(), ConfigError> {
+        self.checked_goals(testbed).map(drop)
+    }
+
+    /// [`MissionConfig::check`], giving the mission goals when it passes.
+    pub(super) fn checked_goals(&self, testbed: &Testbed) -> Result<Vec<CueId>, ConfigError> {
+        if self.robots == 0 {
+            return Err(ConfigError::NoRobots);
+        }
+        if self.robots > testbed.starts().len() {
+            return Err(ConfigError::TooManyRobots {
+                robots: self.robots,
+                starts: testbed.starts().len(),
+                testbed: testbed.name().to_string(),
+            });
+        }
+        if self.chunk_limit < 2 {
+            return Err(ConfigError::ChunkLimit(self.chunk_limit));
+        }
+        if self.max_steps == 0 {
+            return Err(ConfigError::NoSteps);
+        }
+        mission_goals(testbed, self.goals)
+    }
+}
+
+/// §4.2.3: "Each robot's n goals were the first n letters of the alphabet in red, green,
+/// yellow and blue", i.e. the first n/4 letters in each colour, the same for every
+/// robot. They are listed letter by letter, colours in that order: [A,red], [A,green],
+/// [A,yellow], [A,blue], [B,red], ... so any n takes the first n of this sequence.
+pub fn mission_goals(testbed: &Testbed, n: usize) -> Result<Vec<CueId>, ConfigError> {
+    if n == 0 {
+        return Err(ConfigError::NoGoals);
+    }
+    let mut goals = Vec::with_capacity(n);
+    for index in 0..n {
+        let letter = (b'A' + (index / 4).min(25) as u8) as char;
+        let colour = Colour::GOAL_ORDER[index % 4];
+        let cue = Cue { letter, colour };
+        match testbed.cue_id(cue) {
+            Some(id) if index / 4 < 26 => goals.push(id),
+            _ => {
+                return Err(ConfigError::MissingGoal {
+                    goals: n,
+                    index,
+                    cue,
+                    testbed: testbed.name().to_string(),
+                })
+            }
+        }
+    }
+    Ok(goals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Mission;
+    use super::*;
+
+    #[test]
+    fn mission_goals_follow_the_thesis_order() {
+        let t = Testbed::kirke1998();
+        let goals = mission_goals(&t, 8).unwrap();
+        let names: Vec<String> = goals.iter().map(|&g| t.cue(g).to_string()).collect();
+        assert_eq!(
+            names,
+            [
+                "[A,red]",
+                "[A,green]",
+                "[A,yellow]",
+                "[A,blue]",
+                "[B,red]",
+                "[B,green]",
+                "[B,yellow]",
+                "[B,blue]"
+            ]
+        );
+        assert_eq!(mission_goals(&t, 60).unwrap().len(), 60);
+        let e = mission_goals(&t, 64).unwrap_err();
+        assert!(e.to_string().contains("need cue [P,red]"), "{e}");
+        assert_eq!(mission_goals(&t, 0).unwrap_err(), ConfigError::NoGoals);
+    }
+
+    #[test]
+    fn bad_configurations_are_errors() {
+        let t = Testbed::kirke1998();
+        let e = |c: MissionConfig| Mission::new(&t, c, 1).unwrap_err().to_string();
+        let base = MissionConfig::default();
+        assert!(e(MissionConfig { robots: 0, ..base }).contains("at least 1"));
+        assert!(e(MissionConfig { robots: 16, ..base }).contains("only 15 start cells"));
+        assert!(e(MissionConfig {
+            chunk_limit: 0,
+            ..base
+        })
+        .contains("at least 2"));
+        assert!(e(MissionConfig {
+            chunk_limit: 1,
+            ..base
+        })
+        .contains("at least 2"));
+        assert!(e(MissionConfig { goals: 0, ..base }).contains("goals must be"));
+        assert!(e(MissionConfig {
+            max_steps: 0,
+            ..base
+        })
+        .contains("max steps"));
+    }
+
+    /// `check` is the rule `Mission::new` applies: the same verdict, and a key that
+    /// names the spec field at fault.
+    #[test]
+    fn check_is_what_new_applies() {
+        let t = Testbed::kirke1998();
+        let base = MissionConfig::default();
+        let cases = [
+            (MissionConfig { robots: 0, ..base }, "robots"),
+            (MissionConfig { robots: 16, ..base }, "robots"),
+            (MissionConfig { goals: 0, ..base }, "goals"),
+            (MissionConfig { goals: 61, ..base }, "goals"),
+            (
+                MissionConfig {
+                    chunk_limit: 1,
+                    ..base
+                },
+                "chunk_limit",
+            ),
+            (
+                MissionConfig {
+                    max_steps: 0,
+                    ..base
+                },
+                "max_steps",
+            ),
+        ];
+        for (c, key) in cases {
+            let e = c.check(&t).unwrap_err();
+            assert_eq!(Mission::new(&t, c, 1).unwrap_err(), e);
+            assert_eq!(e.spec_key(), key, "{e}");
+        }
+        assert_eq!(base.check(&t), Ok(()));
+        assert!(MissionConfig { goals: 60, ..base }.check(&t).is_ok());
+    }
+}

@@ -1,0 +1,563 @@
+//! The message exchange of §3.3.4.1 and §3.3.5: an RGC, the rRGCs that answer it (as the co-operation policy lets each peer), the CM and the SAS, and the peer counters each answer credits.
+
+use rand::RngExt;
+
+use crate::model::bus::Message;
+use crate::model::goals::Goal;
+use crate::model::policy::{Credit, Policy};
+use crate::model::testbed::CueId;
+
+use super::Mission;
+
+/// An rRGC as the requester sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Offer {
+    from: usize,
+    head: CueId,
+    len: usize,
+}
+
+impl Mission<'_> {
+    /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
+    /// RGC(r, Q) for its first goal Q. Each peer that the co-operation policy lets answer
+    /// replies with an rRGC per route it has ending in Q, and is credited for it (§3.3.5;
+    /// by `r` alone, or by every robot that hears it, as the credit reading says). If an
+    /// offered route starts here, `r` takes the shortest (ties at random) by CM;
+    /// otherwise every offered head becomes a goal rooted at Q, followed by goal
+    /// generation on it.
+    pub(super) fn request(&mut self, r: usize, here: CueId) {
+        let first = *self.team[r].goals.first().expect("r has goals");
+        let goal = first.cue;
+        self.bus.send(Message::Rgc { from: r, goal });
+        if first.is_auto_rooted() {
+            self.team[r].tally.rgc_auto_rooted += 1;
+        } else {
+            self.team[r].tally.rgc_subgoal += 1;
+        }
+        self.collect_offers(r, goal);
+        if let Some(offer) = self.shortest_offer(|o| o.head == here) {
+            self.cue_match(r, offer.from, here, goal);
+            return;
+        }
+        self.adopt_offered_heads(r, goal);
+    }
+
+    /// §3.3.4.1: "A robot R receiving the broadcast will search its chunks for those
+    /// ending with Q. It will then broadcast a series of replies rRGC(R,r,Q,q_i)", if the
+    /// co-operation policy lets it answer (§3.3.5); each answer is credited once. The
+    /// offers are kept in `self.offers`, in the order sent.
+    fn collect_offers(&mut self, r: usize, goal: CueId) {
+        self.offers.clear();
+        for other in 0..self.team.len() {
+            if other == r {
+                continue;
+            }
+            // A peer with no route ending in Q has nothing to give or to withhold: the
+            // rule decides only for the others, and only their refusals are counted.
+            self.team[other].memory.offers(goal, &mut self.heads);
+            if self.heads.is_empty() {
+                continue;
+            }
+            if !self
+                .config
+                .policy
+                .answers(&self.counters, other, r, &mut self.rng)
+            {
+                self.tally_refusal(other, r);
+                continue;
+            }
+            self.credit(r, other);
+            for &(head, len) in &self.heads {
+                self.bus.send(Message::RRgc {
+                    from: other,
+                    to: r,
+                    goal,
+                    head,
+                    len,
+                });
+                self.offers.push(Offer {
+                    from: other,
+                    head,
+                    len,
+                });
+            }
+        }
+    }
+
+    /// §3.3.4.1: "If robot r is not at a q_i then it just adds the goals q_i (with root
+    /// Q) to its goal list - generating more goals locally afterwards if appropriate",
+    /// each remembering who offered the shortest route from it, for the CM.
+    fn adopt_offered_heads(&mut self, r: usize, goal: CueId) {
+        let mut new_goals = Vec::new();
+        for i in 0..self.offers.len() {
+            let head = self.offers[i].head;
+            if self.team[r].goals.contains(head) || new_goals.iter().any(|g: &Goal| g.cue == head) {
+                continue;
+            }
+            let offer = self.shortest_offer(|o| o.head == head).unwrap();
+            new_goals.push(Goal {
+                cue: head,
+                root: goal,
+                offered_by: Some(offer.from),
+            });
+        }
+        let m = &mut self.team[r];
+        m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
+    }
+
+    /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
+    /// always answers with its shortest route from `head` to `goal` ("my word is my
+    /// bond") if it still has one; `r` stores the route and follows it.
+    pub(super) fn cue_match(&mut self, r: usize, from: usize, head: CueId, goal: CueId) -> bool {
+        self.bus.send(Message::Cm {
+            from: r,
+            to: from,
+            goal,
+            head,
+        });
+        let Some(id) = self.team[from].memory.best_route(head, goal) else {
+            return false;
+        };
+        let route = self.team[from].memory.chunk(id).received();
+        self.bus.send(Message::Sas {
+            from,
+            to: r,
+            goal,
+            head,
+            len: route.len(),
+        });
+        let m = &mut self.team[r];
+        let id = m.memory.store(route);
+        m.memory.follow(id);
+        m.tally.routes_received += 1;
+        true
+    }
+
+    /// §3.3.5: robot `responder` has answered `requester`'s RGC positively. Under the
+    /// thesis's reading only the requester credits it; under the "overheard" reading
+    /// every robot that hears the broadcast rRGC does. The team count c_i of §3.1 (the
+    /// responder's `rgc_answered`) goes up too, announced by broadcast under the
+    /// global-c rule.
+    fn credit(&mut self, requester: usize, responder: usize) {
+        match self.config.credit {
+            Credit::Own => self.counters.credit(requester, responder),
+            Credit::Overheard => {
+                for j in (0..self.team.len()).filter(|&j| j != responder) {
+                    self.counters.credit(j, responder);
+                }
+            }
+        }
+        let answered = &mut self.team[responder].tally.rgc_answered;
+        *answered += 1;
+        if let Policy::GlobalC { .. } = self.config.policy {
+            let value = *answered;
+            self.bus.send(Message::Count {
+                from: responder,
+                value,
+            });
+        }
+    }
+
+    /// Robot `responder` has ignored an RGC from `requester`: the measures of the
+    /// thesis's explanations (§4.2.1) are counted here.
+    fn tally_refusal(&mut self, responder: usize, requester: usize) {
+        let zero = self.counters.get(responder, requester) == 0;
+        let time = self.time;
+        let m = &mut self.team[responder];
+        if zero {
+            m.tally.refusals_at_zero += 1;
+        } else {
+            m.tally.refusals_above_zero += 1;
+        }
+        if m.goals.is_empty() {
+            m.tally.refusals_when_finished += 1;
+        }
+        m.tally.first_refusal.get_or_insert(time);
+    }
+
+    /// The shortest of the offers matching `pred`, ties broken uniformly at random
+    /// (§3.3.4.1: "randomly selecting from the shortest ones").
+    fn shortest_offer(&mut self, pred: impl Fn(&Offer) -> bool) -> Option<Offer> {
+        let best = self
+            .offers
+            .iter()
+            .filter(|o| pred(o))
+            .map(|o| o.len)
+            .min()?;
+        let ties = self
+            .offers
+            .iter()
+            .filter(|o| pred(o) && o.len == best)
+            .count() as u32;
+        let pick = if ties > 1 {
+            self.rng.random_range(0..ties) as usize
+        } else {
+            0
+        };
+        self.offers
+            .iter()
+            .filter(|o| pred(o) && o.len == best)
+            .nth(pick)
+            .copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{
+        config, corridor, pose, red, route_b_to_a, route_c_to_a, scripted, FACING_B, FACING_C,
+    };
+    use super::super::{Mission, MissionConfig};
+    use crate::model::bus::Message;
+    use crate::model::memory::{Chunk, Memory, Origin};
+    use crate::model::policy::{Credit, Policy, K};
+    use crate::model::robot::Action;
+    use crate::model::testbed::{Cell, Testbed};
+
+    /// §3.3.4.1: RGC, rRGC with the route's length, CM from where the robot stands, the
+    /// SAS; the requester credits the responder (§3.3.5), stores the route as received
+    /// and replays it to the goal.
+    #[test]
+    fn scripted_exchange_takes_the_route_from_here() {
+        let t = corridor();
+        let (a, b) = (red(&t, 'A'), red(&t, 'B'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.arrive(0, b);
+        assert_eq!(
+            m.bus().trace(),
+            &[
+                Message::Rgc { from: 0, goal: a },
+                Message::RRgc {
+                    from: 1,
+                    to: 0,
+                    goal: a,
+                    head: b,
+                    len: 6
+                },
+                Message::Cm {
+                    from: 0,
+                    to: 1,
+                    goal: a,
+                    head: b
+                },
+                Message::Sas {
+                    from: 1,
+                    to: 0,
+                    goal: a,
+                    head: b,
+                    len: 6
+                },
+            ]
+        );
+        assert_eq!(m.counters().get(0, 1), 1, "robot 0 credits robot 1");
+        assert_eq!(m.counters().get(1, 0), 0);
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
+        assert_eq!(m.team()[0].tally().routes_received, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+        for _ in 0..6 {
+            m.act(0);
+        }
+        assert!(
+            m.team()[0].goals().is_empty(),
+            "the received route reached A"
+        );
+        assert_eq!(m.team()[0].tally().goals_achieved, 1);
+        assert_eq!(m.team()[0].tally().routes_by_experience, 0);
+        assert_eq!(m.team()[0].tally().map_contribution, 0);
+        assert_eq!(m.team()[0].memory().mismatches(), 0);
+    }
+
+    /// §3.3.5: an ignored RGC draws no rRGC and earns the responder no credit.
+    #[test]
+    fn ignored_rgc_gets_no_offer_and_no_credit() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Finite(0.5) }, FACING_B);
+        // With one peer, robot 1's mean is c[1][0] itself: 0.5 · 1 < 1 ignores robot 0.
+        m.counters.set(1, 0, 1);
+        m.arrive(0, red(&t, 'B'));
+        assert_eq!(m.bus().trace().len(), 1, "only the RGC");
+        assert_eq!(m.team()[1].tally().refusals_above_zero, 1);
+        assert_eq!(m.counters().get(0, 1), 0);
+        assert!(m.team()[0].memory().replaying().is_none());
+    }
+
+    /// §3.3.4.1: an offered head that is not where the robot stands becomes a goal
+    /// rooted at Q, remembering who offered it; reaching it later sends the CM to that
+    /// robot, which answers, and the robot follows the route to Q.
+    #[test]
+    fn offered_heads_become_goals_and_reaching_one_sends_a_cm() {
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
+        m.arrive(0, c);
+        let g = m.team()[0].goals().get(b).copied().unwrap();
+        assert_eq!((g.cue, g.root, g.offered_by), (b, a, Some(1)));
+        assert_eq!(m.bus().trace().len(), 2, "RGC and rRGC, no CM yet");
+        m.place(0, pose(&t, FACING_B));
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace.len(),
+            4,
+            "no second RGC: the subgoal leads on to its root"
+        );
+        assert_eq!(
+            trace[2],
+            Message::Cm {
+                from: 0,
+                to: 1,
+                goal: a,
+                head: b
+            }
+        );
+        assert_eq!(
+            trace[3],
+            Message::Sas {
+                from: 1,
+                to: 0,
+                goal: a,
+                head: b,
+                len: 6
+            }
+        );
+        assert!(!m.team()[0].goals().contains(b));
+        assert_eq!(m.team()[0].tally().subgoals_achieved, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// §3.3.5, "my word is my bond": a robot always answers a CM, even from a robot whose
+    /// RGC it would now ignore.
+    #[test]
+    fn cm_is_answered_even_when_an_rgc_would_be_ignored() {
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Finite(0.5) }, FACING_C);
+        m.arrive(0, c); // counters all 0: robot 1 answers and B_A becomes a goal
+        assert!(m.team()[0].goals().contains(b));
+        m.counters.set(1, 0, 1); // from now on robot 1 ignores robot 0's RGCs
+        assert!(!m
+            .config
+            .policy
+            .answers(&m.counters, 1, 0, &mut m.rng.clone()));
+        m.place(0, pose(&t, FACING_B));
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace[trace.len() - 1],
+            Message::Sas {
+                from: 1,
+                to: 0,
+                goal: a,
+                head: b,
+                len: 6
+            }
+        );
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// Ties between equally short offers from where the robot stands are broken at
+    /// random, and both sides come up.
+    #[test]
+    fn ties_between_offers_are_random() {
+        let t = corridor();
+        let mut seen = [false; 2];
+        for seed in 0..40 {
+            let mut m =
+                Mission::new(&t, config(3, 1, Policy::Local { k: K::Infinite }), seed).unwrap();
+            m.trace_messages();
+            m.learn(1, route_b_to_a(&t));
+            m.learn(2, route_b_to_a(&t));
+            m.place(0, pose(&t, FACING_B));
+            m.arrive(0, red(&t, 'B'));
+            let cm = m.bus().trace().iter().find_map(|x| match x {
+                Message::Cm { to, .. } => Some(*to),
+                _ => None,
+            });
+            seen[cm.unwrap() - 1] = true;
+        }
+        assert_eq!(seen, [true, true]);
+    }
+
+    /// A three-robot corridor mission where robot 1 knows B→A and robot 0 faces B.
+    fn three<'t>(t: &'t Testbed, policy: Policy, credit: Credit) -> Mission<'t> {
+        let c = MissionConfig {
+            credit,
+            ..config(3, 1, policy)
+        };
+        let mut m = Mission::new(t, c, 5).unwrap();
+        m.trace_messages();
+        m.learn(1, route_b_to_a(t));
+        m.place(0, pose(t, FACING_B));
+        m
+    }
+
+    /// The credit readings: the requester alone credits its helper, or everyone who
+    /// hears the rRGC does.
+    #[test]
+    fn credit_own_and_overheard() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut own = three(&t, Policy::Local { k: K::Infinite }, Credit::Own);
+        own.arrive(0, b);
+        assert_eq!((own.counters().get(0, 1), own.counters().get(2, 1)), (1, 0));
+        let mut heard = three(&t, Policy::Local { k: K::Infinite }, Credit::Overheard);
+        heard.arrive(0, b);
+        assert_eq!(
+            (heard.counters().get(0, 1), heard.counters().get(2, 1)),
+            (1, 1)
+        );
+        assert_eq!(heard.counters().get(1, 1), 0, "no robot credits itself");
+        // Robot 2 had nothing to offer: nobody credits it.
+        assert_eq!(heard.counters().get(0, 2) + heard.counters().get(1, 2), 0);
+    }
+
+    /// §3.1 global-c: each answer raises the helper's team count, announced by one
+    /// broadcast; a robot below k times the team mean holds back its RGC.
+    #[test]
+    fn global_c_counts_answers_and_abstains() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut m = three(&t, Policy::GlobalC { k: K::Finite(1.0) }, Credit::Own);
+        m.arrive(0, b);
+        let trace = m.bus().trace();
+        assert_eq!(
+            trace[0],
+            Message::Rgc {
+                from: 0,
+                goal: red(&t, 'A')
+            }
+        );
+        assert!(trace.contains(&Message::Count { from: 1, value: 1 }));
+        assert_eq!(m.bus().total().count, 1);
+        let answered: Vec<u64> = m.team().iter().map(|r| r.tally().rgc_answered).collect();
+        assert_eq!(answered, [0, 1, 0]);
+        // Robot 0 has answered nothing while the team mean is 1/3: it abstains now.
+        let mut m = three(&t, Policy::GlobalC { k: K::Finite(1.0) }, Credit::Own);
+        m.team[1].tally.rgc_answered = 1;
+        m.arrive(0, b);
+        assert!(m.bus().trace().is_empty(), "no RGC sent");
+        assert_eq!(m.team()[0].tally().abstentions, 1);
+        // k = inf never abstains.
+        let mut m = three(&t, Policy::GlobalC { k: K::Infinite }, Credit::Own);
+        m.team[1].tally.rgc_answered = 9;
+        m.team[2].tally.rgc_answered = 9;
+        m.arrive(0, b);
+        assert_eq!(m.bus().total().rgc, 1);
+    }
+
+    /// Refusals are split by the refused robot's counter, counted when the refuser had
+    /// finished, and the first one dates the end of the refuser's "for free" period.
+    #[test]
+    fn refusal_measures() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        let mut m = three(&t, Policy::Local { k: K::Finite(1.0) }, Credit::Own);
+        m.time = 42;
+        // Robot 1: mean 1 over its two peers, c[1][0] = 0: refuses robot 0 at zero.
+        // Robot 2: c[2][0] = 1, c[2][1] = 5, mean 3: refuses robot 0 above zero, and
+        // has finished its goals.
+        m.learn(2, route_b_to_a(&t)); // so robot 2 has something to withhold
+        m.counters.set(1, 2, 2);
+        m.counters.set(2, 0, 1);
+        m.counters.set(2, 1, 5);
+        let a = red(&t, 'A');
+        m.team[2].goals.achieve(a);
+        m.arrive(0, b);
+        let (t1, t2) = (*m.team()[1].tally(), *m.team()[2].tally());
+        assert_eq!((t1.refusals_at_zero, t1.refusals_above_zero), (1, 0));
+        assert_eq!((t2.refusals_at_zero, t2.refusals_above_zero), (0, 1));
+        assert_eq!(
+            (t1.refusals_when_finished, t2.refusals_when_finished),
+            (0, 1)
+        );
+        assert_eq!((t1.first_refusal, t2.first_refusal), (Some(42), Some(42)));
+        assert_eq!(t1.refusals_at_zero + t2.refusals_above_zero, 2);
+        assert_eq!(m.team()[0].tally().rgc_auto_rooted, 1);
+        assert_eq!(m.team()[0].tally().rgc_subgoal, 0);
+        // A later refusal does not move the first.
+        m.time = 50;
+        m.team[0].memory = Memory::new(t.cues().len(), 50);
+        m.arrive(0, b);
+        assert_eq!(m.team()[1].tally().first_refusal, Some(42));
+    }
+
+    /// A peer with no route ending in the goal asked about has nothing to give or to
+    /// withhold: whatever the rule would say, it neither answers nor counts as refusing.
+    #[test]
+    fn a_peer_with_nothing_to_offer_does_not_refuse() {
+        let t = corridor();
+        let mut m = three(&t, Policy::Local { k: K::Finite(0.5) }, Credit::Own);
+        m.counters.set(2, 1, 4); // robot 2 would ignore robot 0 (k·0 < mean)
+        m.arrive(0, red(&t, 'B'));
+        let t2 = *m.team()[2].tally();
+        assert_eq!(
+            (t2.refusals_at_zero, t2.refusals_above_zero, t2.rgc_answered),
+            (0, 0, 0)
+        );
+        assert_eq!(t2.first_refusal, None);
+        // Robot 1, with the route and all counters 0, answers.
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
+    }
+
+    /// §3.3.5: a responder with several routes ending in Q sends an rRGC for each head,
+    /// but is credited once for the answer; and when one offer starts where the requester
+    /// stands, it takes that route and drops the other offers (§3.3.4.1 "if robot r is
+    /// not at a q_i then it just adds the goals q_i").
+    #[test]
+    fn one_credit_per_answer_and_other_offers_dropped() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.learn(1, route_c_to_a(&t)); // robot 1 now offers heads B and C
+        m.arrive(0, red(&t, 'B'));
+        let rrgcs = m
+            .bus()
+            .trace()
+            .iter()
+            .filter(|x| matches!(x, Message::RRgc { .. }))
+            .count();
+        assert_eq!(rrgcs, 2);
+        assert_eq!(m.counters().get(0, 1), 1, "one credit for one answer");
+        assert!(
+            m.team()[0].memory().replaying().is_some(),
+            "took the route from B"
+        );
+        assert!(!m.team()[0].goals().contains(red(&t, 'C')), "C was dropped");
+    }
+
+    /// §3.3.4.1: an offered head becomes a goal that remembers the robot offering the
+    /// shortest route from it.
+    #[test]
+    fn an_offered_subgoal_remembers_the_shortest_offer() {
+        let t = corridor();
+        let c = MissionConfig {
+            credit: Credit::Own,
+            ..config(3, 1, Policy::Local { k: K::Infinite })
+        };
+        let mut m = Mission::new(&t, c, 5).unwrap();
+        let short = route_c_to_a(&t);
+        let mut long_steps: Vec<(Action, Cell)> = vec![(Action::Right, Cell::FREE); 12];
+        long_steps.push((Action::Right, Cell::cue(red(&t, 'A'))));
+        m.learn(
+            1,
+            Chunk::route(red(&t, 'C'), &long_steps, Origin::Experience),
+        );
+        m.learn(2, short);
+        m.place(0, pose(&t, FACING_B));
+        m.arrive(0, red(&t, 'B'));
+        let g = m.team()[0].goals().get(red(&t, 'C')).copied().unwrap();
+        assert_eq!((g.root, g.offered_by), (red(&t, 'A'), Some(2)));
+    }
+
+    /// §3.3.1, §4.2.1: a robot that has finished its goals stands still but still hears
+    /// and answers RGCs (the stationary team of the "I'm alright Jack" discussion).
+    #[test]
+    fn finished_robots_still_answer() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.team[1].goals.achieve(red(&t, 'A'));
+        assert!(m.team()[1].goals().is_empty());
+        m.arrive(0, red(&t, 'B'));
+        assert_eq!(m.team()[1].tally().rgc_answered, 1);
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+}

@@ -1,0 +1,841 @@
+//! One mission (§3.3, §4.1): a team on a testbed, where every step each robot with goals takes one action, until all goals are achieved or the step limit is reached.
+//!
+//! The loop here follows §3.3 in order: [`Mission::step`] gives each robot with goals a
+//! turn; it recalls or babbles an action (§3.3.2), moves (§3.3.1), records what it senses
+//! into its chunk (§3.3.2, §3.3.2.1), and on arriving at a cue achieves a goal or heads
+//! for a root (§3.3.3), takes a route of its own (§3.3.3) or asks the team (§3.3.4.1).
+//! The asking is [`exchange`]; what a mission is and the check that it fits its testbed
+//! is [`config`]; what it reports is [`result`].
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::model::bus::{Bus, Message};
+use crate::model::goals::{Goal, GoalList};
+use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
+use crate::model::policy::{PeerCounters, Policy};
+use crate::model::robot::{Action, Pose};
+use crate::model::testbed::{CueId, Testbed};
+
+mod config;
+mod exchange;
+mod result;
+
+pub use config::{
+    mission_goals, ConfigError, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+};
+pub use result::{MissionResult, RobotResult, Tally};
+
+use exchange::Offer;
+
+/// The random generator of a mission: ChaCha with 8 rounds, portable and reproducible on
+/// every platform, seeded with `seed_from_u64`.
+pub type MissionRng = ChaCha8Rng;
+
+/// One robot of the team: its body, its memory, its goals and its counts.
+#[derive(Clone, Debug)]
+pub struct Member {
+    pose: Pose,
+    memory: Memory,
+    goals: GoalList,
+    tally: Tally,
+    finished_at: Option<u64>,
+}
+
+impl Member {
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    pub fn memory(&self) -> &Memory {
+        &self.memory
+    }
+
+    pub fn goals(&self) -> &GoalList {
+        &self.goals
+    }
+
+    pub fn tally(&self) -> &Tally {
+        &self.tally
+    }
+
+    /// The step at which the robot achieved its last goal.
+    pub fn finished_at(&self) -> Option<u64> {
+        self.finished_at
+    }
+}
+
+/// A mission in progress: a plain value to build, step and inspect.
+#[derive(Clone, Debug)]
+pub struct Mission<'t> {
+    testbed: &'t Testbed,
+    config: MissionConfig,
+    /// By cue: whether it is one of the mission goals every robot was given.
+    is_mission_goal: Vec<bool>,
+    team: Vec<Member>,
+    counters: PeerCounters,
+    /// The team-wide counts the global rules assume (kept under every policy; broadcast,
+    /// and so counted as messages, only under the rule that uses them).
+    bus: Bus,
+    rng: MissionRng,
+    time: u64,
+    /// Robots that still have goals.
+    active: usize,
+    /// Scratch buffers for one exchange, kept to avoid allocating in the loop.
+    offers: Vec<Offer>,
+    heads: Vec<(CueId, usize)>,
+}
+
+impl<'t> Mission<'t> {
+    /// Places the team on the testbed's first start cells (in reading order) and gives
+    /// every robot the mission goals. All randomness comes from `seed`. Fails where
+    /// [`MissionConfig::check`] does.
+    pub fn new(
+        testbed: &'t Testbed,
+        config: MissionConfig,
+        seed: u64,
+    ) -> Result<Mission<'t>, ConfigError> {
+        let goals = config.checked_goals(testbed)?;
+        let cues = testbed.cues().len();
+        let mut is_mission_goal = vec![false; cues];
+        for g in &goals {
+            is_mission_goal[g.index()] = true;
+        }
+        let mut rng = MissionRng::seed_from_u64(seed);
+        let team = testbed.starts()[..config.robots]
+            .iter()
+            .map(|&start| {
+                let memory = Memory::new(cues, config.chunk_limit);
+                let mut order = goals.clone();
+                if config.goal_order == GoalOrder::Shuffled {
+                    shuffle(&mut order, &mut rng);
+                }
+                let mut list = GoalList::new(cues);
+                list.add_and_generate(order.iter().map(|&g| Goal::auto_rooted(g)), &memory);
+                Member {
+                    pose: Pose::at_start(testbed, start),
+                    memory,
+                    goals: list,
+                    tally: Tally::default(),
+                    finished_at: None,
+                }
+            })
+            .collect();
+        Ok(Mission {
+            testbed,
+            config,
+            is_mission_goal,
+            team,
+            counters: PeerCounters::new(config.robots),
+            bus: Bus::new(config.robots),
+            rng,
+            time: 0,
+            active: config.robots,
+            offers: Vec::new(),
+            heads: Vec::new(),
+        })
+    }
+
+    pub fn config(&self) -> &MissionConfig {
+        &self.config
+    }
+
+    pub fn testbed(&self) -> &Testbed {
+        self.testbed
+    }
+
+    /// Steps taken so far.
+    pub fn time(&self) -> u64 {
+        self.time
+    }
+
+    pub fn team(&self) -> &[Member] {
+        &self.team
+    }
+
+    pub fn counters(&self) -> &PeerCounters {
+        &self.counters
+    }
+
+    pub fn bus(&self) -> &Bus {
+        &self.bus
+    }
+
+    /// Keeps every message sent from now on, readable with `bus().trace()`.
+    pub fn trace_messages(&mut self) {
+        self.bus.record_trace();
+    }
+
+    /// Puts robot `r` at `pose`, for a scripted scenario. What it learns goes on from
+    /// there as if it had walked there: arriving at a cue from the new pose heads a chunk.
+    pub fn place(&mut self, r: usize, pose: Pose) {
+        self.team[r].pose = pose;
+    }
+
+    /// Robot `r` takes `action` now, for a scripted scenario: as if it had recalled or
+    /// babbled it, with everything that follows (learning, arrival, exchange).
+    pub fn act_as(&mut self, r: usize, action: Action) {
+        self.take(r, action);
+    }
+
+    /// Stores `route` in robot `r`'s memory, for a scripted scenario: as if the robot had
+    /// learned it (or received it, by the route's origin).
+    pub fn learn(&mut self, r: usize, route: Chunk) -> ChunkId {
+        self.team[r].memory.store(route)
+    }
+
+    /// Whether every robot has achieved all its goals.
+    pub fn is_complete(&self) -> bool {
+        self.active == 0
+    }
+
+    /// Whether the mission has ended: complete, or out of steps (censored).
+    pub fn is_over(&self) -> bool {
+        self.is_complete() || self.time >= self.config.max_steps
+    }
+
+    /// One time step: each robot that has goals, in index order, takes one action, and
+    /// any exchange it starts completes within its turn (docs/MODEL.md, "Order within a
+    /// step"). §3.3.1: "If the robot achieves all its goals ... it stops searching and
+    /// remains still".
+    pub fn step(&mut self) {
+        self.time += 1;
+        for r in 0..self.team.len() {
+            if !self.team[r].goals.is_empty() {
+                // `take` notes when the robot achieves its last goal: goals go only on
+                // an arrival, so only an arrival needs the check.
+                self.act(r);
+                debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
+            }
+        }
+    }
+
+    /// Steps until the mission is over, and reports it.
+    pub fn run(mut self) -> MissionResult {
+        while !self.is_over() {
+            self.step();
+        }
+        self.result()
+    }
+
+    /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
+    /// the action.
+    fn act(&mut self, r: usize) {
+        let action = match self.team[r].memory.recalled_action() {
+            Some(a) => a,
+            None => Action::babble(&mut self.rng),
+        };
+        self.take(r, action);
+    }
+
+    /// §3.3.1, §3.3.2: robot `r` takes `action`, senses the cell in front and records the
+    /// SAP; on coming to face a cue (§3.3.2.1: the chunk ends, or is headed, there) it
+    /// tallies any route this completed and handles the arrival.
+    fn take(&mut self, r: usize, action: Action) {
+        let testbed = self.testbed;
+        let m = &mut self.team[r];
+        let before = m.pose;
+        // Move and sense before storing anything, so the testbed is read once.
+        let after = before.after(testbed, action);
+        let sense = after.sense(testbed);
+        m.pose = after;
+        m.tally.steps += 1;
+        if let Recorded::AtCue { cue, learned, .. } = m.memory.record(action, sense) {
+            if let Some(id) = learned {
+                self.tally_route(r, id);
+            }
+            // A robot that bumps into the cue it already faces has not found it anew
+            // (docs/MODEL.md, "Arriving at a cue").
+            if self.team[r].pose != before {
+                let had_goals = !self.team[r].goals.is_empty();
+                self.arrive(r, cue);
+                if had_goals && self.team[r].goals.is_empty() {
+                    self.team[r].finished_at = Some(self.time);
+                    self.active -= 1;
+                }
+            }
+        }
+    }
+
+    /// Classifies a route robot `r` has just learned by experience (§4.1's map
+    /// contribution, docs/MODEL.md "Map contribution").
+    fn tally_route(&mut self, r: usize, id: ChunkId) {
+        let m = &mut self.team[r];
+        let tail = m.memory.chunk(id).tail().expect("a route has a tail");
+        m.tally.routes_by_experience += 1;
+        if self.is_mission_goal[tail.index()] {
+            m.tally.routes_to_mission_goals += 1;
+        }
+        if let Some(goal) = m.goals.get(tail) {
+            if goal.is_auto_rooted() {
+                m.tally.map_contribution += 1;
+                if let Policy::GlobalRg { .. } = self.config.policy {
+                    let value = m.tally.map_contribution;
+                    self.bus.send(Message::Count { from: r, value });
+                }
+            } else {
+                m.tally.subgoal_routes_by_experience += 1;
+            }
+        }
+    }
+
+    /// Robot `r` has come to face cue `here`. In the thesis's order:
+    /// 1. §3.3.3: if `here` is a goal it is achieved and removed (with the goals that
+    ///    depended on it); a subgoal sends the robot on towards its root;
+    /// 2. §3.3.1: a robot with no goals left stops;
+    /// 3. §3.3.3: otherwise it tries its goals in order for a route of its own from here;
+    /// 4. §3.3.4.1: failing that it broadcasts an RGC for its first goal, unless a global
+    ///    rule (§3.1) holds it back;
+    /// 5. failing all, it goes on babbling into the chunk now headed `here`.
+    fn arrive(&mut self, r: usize, here: CueId) {
+        self.team[r].tally.cues_found += 1;
+        if self.achieve(r, here) || self.team[r].goals.is_empty() {
+            return;
+        }
+        if self.follow_own_route(r, here) || self.holds_back(r) {
+            return;
+        }
+        if self.config.policy.shares() {
+            self.request(r, here);
+        }
+    }
+
+    /// §3.3.3: if `here` is one of robot `r`'s goals it is achieved; a subgoal leads on
+    /// to its root. Returns whether the robot now follows a route to that root.
+    fn achieve(&mut self, r: usize, here: CueId) -> bool {
+        let Some(goal) = self.team[r].goals.achieve(here) else {
+            return false;
+        };
+        if goal.is_auto_rooted() {
+            self.team[r].tally.goals_achieved += 1;
+            false
+        } else {
+            self.team[r].tally.subgoals_achieved += 1;
+            self.head_for_root(r, goal)
+        }
+    }
+
+    /// §3.3.3: "it selects the first goal in the queue ... and searches its chunks to
+    /// find if it has the chunk C->A", then the next goal. Returns whether it found one.
+    fn follow_own_route(&mut self, r: usize, here: CueId) -> bool {
+        let m = &mut self.team[r];
+        let goals = &m.goals;
+        match m.memory.route_to_first_goal(here, |c| goals.rank(c)) {
+            Some(id) => {
+                m.memory.follow(id);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// §3.1: whether a global rule makes robot `r` hold back its RGC, counted if so.
+    fn holds_back(&mut self, r: usize) -> bool {
+        let team = &self.team;
+        let counts = |j: usize| (team[j].tally.rgc_answered, team[j].tally.map_contribution);
+        let abstains = self.config.policy.abstains(r, team.len(), counts);
+        if abstains {
+            self.team[r].tally.abstentions += 1;
+        }
+        abstains
+    }
+
+    /// §3.3.3 and §3.3.4.1: robot `r` has reached subgoal `goal.cue`; "before it removes
+    /// goal Z, it notes that Z has root D" and follows a route from here to the root: its
+    /// own shortest, or, if it has none and the goal came in an rRGC, the one it asks
+    /// the offering robot for with a CM. Returns whether it now follows a route.
+    fn head_for_root(&mut self, r: usize, goal: Goal) -> bool {
+        if let Some(id) = self.team[r].memory.best_route(goal.cue, goal.root) {
+            self.team[r].memory.follow(id);
+            return true;
+        }
+        match goal.offered_by {
+            Some(from) => self.cue_match(r, from, goal.cue, goal.root),
+            None => false,
+        }
+    }
+}
+
+/// Fisher–Yates, drawing `u32` bounds so 32- and 64-bit platforms agree.
+fn shuffle<T>(xs: &mut [T], rng: &mut MissionRng) {
+    for i in (1..xs.len()).rev() {
+        let j = rng.random_range(0..=i as u32) as usize;
+        xs.swap(i, j);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::memory::{Origin, Sap};
+    use crate::model::policy::{Credit, K};
+    use crate::model::testbed::{Cell, Colour, Cue, Heading};
+
+    /// A corridor with three red cues, each with one approach cell: A at the west end
+    /// (faced westwards from (2,3)), B at the east end (faced eastwards from (6,3)) and C
+    /// in the top wall (faced northwards from (4,1)). Three start cells face east.
+    const CORRIDOR: &str = "\
+map:
+####C####
+#>..>..>#
+##.....##
+#A.....B#
+#########
+colours:
+....r....
+.........
+.........
+.r.....r.
+.........
+";
+
+    pub(super) fn corridor() -> Testbed {
+        Testbed::parse("corridor.txt", CORRIDOR).unwrap()
+    }
+
+    pub(super) fn red(t: &Testbed, letter: char) -> CueId {
+        t.cue_id(Cue {
+            letter,
+            colour: Colour::Red,
+        })
+        .unwrap()
+    }
+
+    pub(super) fn config(robots: usize, goals: usize, policy: Policy) -> MissionConfig {
+        MissionConfig {
+            robots,
+            goals,
+            policy,
+            chunk_limit: 50,
+            max_steps: 100_000,
+            ..MissionConfig::default()
+        }
+    }
+
+    /// A robot with no goals stands still; robots act until their goals are done.
+    #[test]
+    fn robots_without_goals_stand_still() {
+        let t = corridor();
+        let mut m = Mission::new(&t, config(2, 1, Policy::NoSharing), 3).unwrap();
+        // Goal 1 is [A,red]. Run until robot 0 finishes, then check it stays put.
+        while m.team()[0].finished_at().is_none() {
+            m.step();
+        }
+        let pose = m.team()[0].pose();
+        let steps = m.team()[0].tally().steps;
+        for _ in 0..50 {
+            if m.is_over() {
+                break;
+            }
+            m.step();
+        }
+        assert_eq!(m.team()[0].pose(), pose);
+        assert_eq!(m.team()[0].tally().steps, steps);
+        // A robot achieves a goal by facing it.
+        let t0 = &m.team()[0];
+        assert_eq!(t0.tally().goals_achieved, 1);
+    }
+
+    /// §3.3.1: the robot has achieved its goal when it faces the cue.
+    #[test]
+    fn goal_is_achieved_on_facing_the_cue() {
+        let t = corridor();
+        let mut m = Mission::new(&t, config(1, 1, Policy::NoSharing), 11).unwrap();
+        while !m.is_over() {
+            m.step();
+            let r = &m.team()[0];
+            if r.goals().is_empty() {
+                let sense = r.pose().sense(&t);
+                assert_eq!(
+                    sense.as_cue(),
+                    t.cue_id(Cue {
+                        letter: 'A',
+                        colour: Colour::Red
+                    })
+                );
+            }
+        }
+        assert!(m.is_complete());
+        let res = m.result();
+        assert_eq!(res.mission_time, Some(res.steps_run));
+        assert!(!res.censored);
+        assert_eq!(res.robot_steps, m.team()[0].tally().steps);
+    }
+
+    /// A mission that runs out of steps is censored and has no mission time.
+    #[test]
+    fn step_limit_censors() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            max_steps: 10,
+            ..MissionConfig::default()
+        };
+        let res = Mission::new(&t, c, 1).unwrap().run();
+        assert!(res.censored);
+        assert_eq!(res.mission_time, None);
+        assert_eq!(res.steps_run, 10);
+        assert_eq!(res.robot_steps, 150);
+    }
+
+    #[test]
+    fn same_seed_same_mission() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 8,
+            ..MissionConfig::default()
+        };
+        let a = Mission::new(&t, c, 42).unwrap().run();
+        let b = Mission::new(&t, c, 42).unwrap().run();
+        assert_eq!(a, b);
+        let d = Mission::new(&t, c, 43).unwrap().run();
+        assert_ne!(a.robot_steps, d.robot_steps);
+    }
+
+    /// The route B→A on the corridor: from facing B, turn round and walk west to face A.
+    pub(super) fn route_b_to_a(t: &Testbed) -> Chunk {
+        Chunk::route(
+            red(t, 'B'),
+            &[
+                (Action::Right, Cell::OBSTACLE),
+                (Action::Right, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::FREE),
+                (Action::Forward, Cell::cue(red(t, 'A'))),
+            ],
+            Origin::Experience,
+        )
+    }
+
+    /// The pose at (x, y) with heading h.
+    pub(super) fn pose(t: &Testbed, at: (usize, usize, Heading)) -> Pose {
+        Pose {
+            cell: t.index(at.0, at.1),
+            heading: at.2,
+        }
+    }
+
+    /// Two robots with the one goal [A,red]; robot 1 already knows B→A, and robot 0 is
+    /// put facing `at`.
+    pub(super) fn scripted<'t>(
+        t: &'t Testbed,
+        policy: Policy,
+        at: (usize, usize, Heading),
+    ) -> Mission<'t> {
+        let mut m = Mission::new(t, config(2, 1, policy), 5).unwrap();
+        m.trace_messages();
+        m.learn(1, route_b_to_a(t));
+        m.place(0, pose(t, at));
+        m
+    }
+
+    pub(super) const FACING_B: (usize, usize, Heading) = (6, 3, Heading::East);
+    pub(super) const FACING_C: (usize, usize, Heading) = (4, 1, Heading::North);
+
+    /// §3.3.1: robots pass through each other "like ghosts": another robot neither
+    /// blocks a move nor is sensed.
+    #[test]
+    fn robots_pass_through_each_other() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, (2, 1, Heading::East));
+        m.place(
+            1,
+            Pose {
+                cell: t.index(3, 1),
+                heading: Heading::West,
+            },
+        );
+        assert_eq!(m.team()[0].pose().sense(&t), Cell::FREE);
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().cell, m.team()[1].pose().cell);
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().cell, t.index(4, 1));
+    }
+
+    /// §3.3.4.1: "a robot will always check if it has the relevant chunks itself before
+    /// it bothers broadcasting".
+    #[test]
+    fn own_route_is_used_before_asking() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.learn(0, route_b_to_a(&t));
+        m.arrive(0, red(&t, 'B'));
+        assert!(m.bus().trace().is_empty());
+        assert!(m.team()[0].memory().replaying().is_some());
+    }
+
+    /// With no sharing nobody broadcasts.
+    #[test]
+    fn no_sharing_sends_nothing() {
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, FACING_B);
+        m.arrive(0, red(&t, 'B'));
+        assert!(m.bus().trace().is_empty());
+        let res = Mission::new(&t, config(2, 1, Policy::NoSharing), 9)
+            .unwrap()
+            .run();
+        assert_eq!(res.messages.total(), 0);
+        assert!(!res.censored);
+    }
+
+    /// A bump into the cue a robot already faces is not a new arrival, so it sends no
+    /// RGC; turning away and back is one.
+    #[test]
+    fn bumping_into_a_faced_cue_is_not_an_arrival() {
+        let t = corridor();
+        let c = red(&t, 'C');
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
+        m.team[0].memory.record(Action::Forward, Cell::cue(c)); // a chunk headed C
+        m.take(0, Action::Forward);
+        assert_eq!(m.team()[0].pose().heading, Heading::North);
+        assert_eq!(m.team()[0].tally().cues_found, 0);
+        assert!(m.bus().trace().is_empty());
+        assert_eq!(
+            m.team()[0].memory().working().unwrap().saps(),
+            &[Sap::head(c)]
+        );
+        m.take(0, Action::Right);
+        m.take(0, Action::Left);
+        assert_eq!(m.team()[0].tally().cues_found, 1);
+        assert_eq!(
+            m.bus().trace()[0],
+            Message::Rgc {
+                from: 0,
+                goal: red(&t, 'A')
+            }
+        );
+    }
+
+    /// §4.1: map contribution counts the routes a robot learns by its own experience
+    /// that end in one of its auto-rooted goals; a route to an ordinary cue is a route
+    /// by experience but no contribution.
+    #[test]
+    fn map_contribution_counts_own_routes_to_own_goals() {
+        use Action::*;
+        let t = corridor();
+        let mut m = scripted(&t, Policy::NoSharing, FACING_C);
+        // Turn away from C and back: an arrival at C heads the chunk.
+        m.take(0, Right);
+        m.take(0, Left);
+        assert_eq!(m.team()[0].tally().cues_found, 1);
+        // Walk from C to face B, which is not a goal.
+        for a in [Right, Forward, Forward, Right, Forward, Forward, Left] {
+            m.take(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(tally.cues_found, 2);
+        assert_eq!(
+            (
+                tally.routes_by_experience,
+                tally.map_contribution,
+                tally.routes_to_mission_goals
+            ),
+            (1, 0, 0)
+        );
+        // From B to A, the goal: a contribution.
+        for a in [Right, Right, Forward, Forward, Forward, Forward] {
+            m.take(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(
+            (
+                tally.routes_by_experience,
+                tally.map_contribution,
+                tally.routes_to_mission_goals
+            ),
+            (2, 1, 1)
+        );
+        assert_eq!(tally.goals_achieved, 1);
+        assert!(m.team()[0].goals().is_empty());
+        let b_to_a = m.team()[0]
+            .memory()
+            .best_route(red(&t, 'B'), red(&t, 'A'))
+            .unwrap();
+        assert_eq!(
+            m.team()[0].memory().chunk(b_to_a).saps(),
+            route_b_to_a(&t).saps()
+        );
+    }
+
+    /// §3.1 global-rg: a route by which a robot finds its own goal is map contribution,
+    /// announced by broadcast; other policies keep the count but send nothing.
+    #[test]
+    fn global_rg_announces_map_contribution() {
+        use Action::*;
+        let t = corridor();
+        for (policy, broadcasts) in [
+            (Policy::GlobalRg { k: K::Finite(1.0) }, 1),
+            (Policy::Local { k: K::Finite(1.0) }, 0),
+        ] {
+            let mut m = scripted(&t, policy, FACING_B);
+            m.team[1].memory = Memory::new(t.cues().len(), 50); // nobody to ask
+            m.take(0, Left);
+            m.take(0, Right); // an arrival at B heads the chunk
+            let before = m.bus().total().count;
+            for a in [Right, Right, Forward, Forward, Forward, Forward] {
+                m.take(0, a);
+            }
+            assert_eq!(m.team()[0].tally().map_contribution, 1);
+            assert_eq!(m.bus().total().count - before, broadcasts, "{policy:?}");
+        }
+    }
+
+    /// With a shuffled goal order each robot lists the same goals in its own order,
+    /// drawn from the mission's seed.
+    #[test]
+    fn shuffled_goal_order() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 16,
+            goal_order: GoalOrder::Shuffled,
+            ..MissionConfig::default()
+        };
+        let m = Mission::new(&t, c, 3).unwrap();
+        let lists: Vec<Vec<CueId>> = m
+            .team()
+            .iter()
+            .map(|r| r.goals().iter().map(|g| g.cue).collect())
+            .collect();
+        let mut want = mission_goals(&t, 16).unwrap();
+        want.sort();
+        for l in &lists {
+            let mut sorted = l.clone();
+            sorted.sort();
+            assert_eq!(sorted, want, "a permutation of the mission goals");
+        }
+        assert!(
+            lists.iter().any(|l| l != &lists[0]),
+            "orders differ between robots"
+        );
+        let again = Mission::new(&t, c, 3).unwrap();
+        let first: Vec<CueId> = again.team()[0].goals().iter().map(|g| g.cue).collect();
+        assert_eq!(first, lists[0], "same seed, same order");
+        let same = Mission::new(
+            &t,
+            MissionConfig {
+                goal_order: GoalOrder::Same,
+                ..c
+            },
+            3,
+        )
+        .unwrap();
+        let ordered: Vec<CueId> = same.team()[0].goals().iter().map(|g| g.cue).collect();
+        assert_eq!(ordered, mission_goals(&t, 16).unwrap());
+    }
+
+    /// Every policy runs a whole mission to the end, deterministically.
+    #[test]
+    fn every_policy_completes_a_mission() {
+        let t = Testbed::kirke1998();
+        for policy in [
+            Policy::GlobalC { k: K::Finite(0.5) },
+            Policy::GlobalRg { k: K::Finite(0.5) },
+            Policy::Probabilistic {
+                k: K::Finite(0.5),
+                tau: 1.0,
+            },
+        ] {
+            for credit in [Credit::Own, Credit::Overheard] {
+                let c = MissionConfig {
+                    goals: 16,
+                    policy,
+                    credit,
+                    ..MissionConfig::default()
+                };
+                let a = Mission::new(&t, c, 9).unwrap().run();
+                assert!(!a.censored, "{policy:?}");
+                assert_eq!(a, Mission::new(&t, c, 9).unwrap().run());
+            }
+        }
+    }
+
+    /// The route C→A on the corridor: from facing C, west along the top row, down the
+    /// second column, and turn to face A.
+    pub(super) fn route_c_to_a(t: &Testbed) -> Chunk {
+        use Action::*;
+        Chunk::route(
+            red(t, 'C'),
+            &[
+                (Left, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Left, Cell::FREE),
+                (Forward, Cell::FREE),
+                (Forward, Cell::OBSTACLE),
+                (Right, Cell::cue(red(t, 'A'))),
+            ],
+            Origin::Experience,
+        )
+    }
+
+    /// A robot that starts facing a cue has not arrived there: no goal is achieved before
+    /// its first action, and its first chunk has no head.
+    #[test]
+    fn starting_in_front_of_a_cue_is_no_arrival() {
+        let text = "map:\n#####\n#>A.#\n#####\ncolours:\n.....\n..r..\n.....\n";
+        let t = Testbed::parse("facing.txt", text).unwrap();
+        let m = Mission::new(&t, config(1, 1, Policy::NoSharing), 1).unwrap();
+        assert_eq!(m.team()[0].pose().sense(&t), Cell::cue(red(&t, 'A')));
+        assert!(m.team()[0].goals().contains(red(&t, 'A')));
+        assert_eq!(m.team()[0].tally().cues_found, 0);
+        assert_eq!(m.team()[0].memory().working().unwrap().head(), None);
+    }
+
+    /// §4.1: a route to a goal the robot has already achieved is a route to an ordinary
+    /// cue for it now, so it is no map contribution, though it ends at a mission goal.
+    #[test]
+    fn a_route_to_an_achieved_goal_is_no_contribution() {
+        use Action::*;
+        let text = "map:\n####C####\n#>..>..>#\n##.....##\n#A.....A#\n#########\n\
+                    colours:\n....r....\n.........\n.........\n.r.....g.\n.........\n";
+        let t = Testbed::parse("two-goals.txt", text).unwrap();
+        let mut m = Mission::new(&t, config(1, 2, Policy::NoSharing), 1).unwrap();
+        m.place(
+            0,
+            Pose {
+                cell: t.index(4, 1),
+                heading: Heading::East,
+            },
+        );
+        let to_c = [Right, Forward, Forward, Right, Forward, Forward, Left];
+        let to_a = [Left, Forward, Forward, Left, Forward, Forward, Right];
+        m.act_as(0, Left); // faces C: the chunk is headed C
+        for a in to_a {
+            m.act_as(0, a);
+        }
+        let first = *m.team()[0].tally();
+        assert_eq!((first.routes_by_experience, first.map_contribution), (1, 1));
+        assert_eq!(first.goals_achieved, 1, "[A,red] achieved; [A,green] left");
+        for a in to_c.iter().chain(&to_a) {
+            m.act_as(0, *a);
+        }
+        let again = *m.team()[0].tally();
+        assert_eq!(again.routes_by_experience, 3, "A→C and C→A again");
+        assert_eq!(again.map_contribution, 1, "A is no longer a goal");
+        assert_eq!(again.routes_to_mission_goals, 2, "but still a mission goal");
+    }
+
+    /// A route learned by experience that ends in one of the robot's subgoals is counted
+    /// as such (and is no map contribution).
+    #[test]
+    fn routes_to_subgoals_are_classified() {
+        use Action::*;
+        let t = corridor();
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, (6, 3, Heading::North));
+        m.team[1].memory = Memory::new(t.cues().len(), 50);
+        m.learn(1, route_c_to_a(&t));
+        m.act_as(0, Right); // faces B: RGC, robot 1 offers C, which becomes a subgoal
+        assert!(m.team()[0].goals().contains(red(&t, 'C')));
+        for a in [Left, Forward, Forward, Left, Forward, Forward, Right] {
+            m.act_as(0, a);
+        }
+        let tally = *m.team()[0].tally();
+        assert_eq!(tally.routes_by_experience, 1, "B→C");
+        assert_eq!(tally.subgoal_routes_by_experience, 1);
+        assert_eq!(tally.map_contribution, 0);
+        assert_eq!(
+            tally.subgoals_achieved, 1,
+            "and C, reached, led on to A by CM"
+        );
+    }
+}
