@@ -5,6 +5,7 @@ use std::str::FromStr;
 
 use rand::Rng;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use strum::{VariantArray, VariantNames};
 
 /// The factor k of §3.1: robot j ignores robot i when k·c[j][i] < E(c[j][·]). Any real
 /// number, or infinity, the thesis's plain map sharing ("the equivalent of using
@@ -40,20 +41,9 @@ impl<'de> Deserialize<'de> for K {
 }
 
 /// Why a text is not a valid k.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("'{0}' is not a valid k: expected a number such as 0.5 or -1, or 'inf'")]
 pub struct KError(String);
-
-impl fmt::Display for KError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "'{}' is not a valid k: expected a number such as 0.5 or -1, or 'inf'",
-            self.0
-        )
-    }
-}
-
-impl std::error::Error for KError {}
 
 impl FromStr for K {
     type Err = KError;
@@ -130,8 +120,25 @@ impl PeerCounters {
 }
 
 /// Who credits a robot for answering an RGC (§3.3.5 leaves this open).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
 #[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_a_credit
+)]
 pub enum Credit {
     /// Only the requester credits the robot that answered its RGC, the parenthesis of
     /// §3.3.5 ("whenever robot 1 has a chunk that robot 2 has requested").
@@ -143,26 +150,17 @@ pub enum Credit {
 }
 
 impl Credit {
+    /// The name the command line, specs and outputs use (the serde name too).
     pub fn name(self) -> &'static str {
-        match self {
-            Credit::Own => "own",
-            Credit::Overheard => "overheard",
-        }
+        self.into()
     }
 }
 
-impl FromStr for Credit {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Credit, String> {
-        match s {
-            "own" => Ok(Credit::Own),
-            "overheard" => Ok(Credit::Overheard),
-            _ => Err(format!(
-                "'{s}' is not a credit reading: expected 'own' or 'overheard'"
-            )),
-        }
-    }
+fn not_a_credit(s: &str) -> String {
+    format!(
+        "'{s}' is not a credit reading: expected '{}'",
+        Credit::VARIANTS.join("' or '")
+    )
 }
 
 /// How a team shares routes: the co-operation policy. The thesis's model is
@@ -190,8 +188,26 @@ pub enum Policy {
 
 /// The co-operation policy by name, without its parameters: what the command line, specs
 /// and trial files say (see [`Policy`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "kebab-case")]
+#[strum(
+    serialize_all = "kebab-case",
+    parse_err_ty = String,
+    parse_err_fn = not_a_policy
+)]
 pub enum PolicyKind {
     /// No route exchange.
     None,
@@ -204,40 +220,20 @@ pub enum PolicyKind {
 }
 
 impl PolicyKind {
-    pub const ALL: [PolicyKind; 5] = [
-        PolicyKind::None,
-        PolicyKind::Local,
-        PolicyKind::GlobalC,
-        PolicyKind::GlobalRg,
-        PolicyKind::Probabilistic,
-    ];
+    /// Every policy, in declaration order.
+    pub const ALL: &'static [PolicyKind] = <PolicyKind as VariantArray>::VARIANTS;
 
+    /// The name the command line, specs and outputs use (the serde name too).
     pub fn name(self) -> &'static str {
-        match self {
-            PolicyKind::None => "none",
-            PolicyKind::Local => "local",
-            PolicyKind::GlobalC => "global-c",
-            PolicyKind::GlobalRg => "global-rg",
-            PolicyKind::Probabilistic => "probabilistic",
-        }
+        self.into()
     }
 }
 
-impl FromStr for PolicyKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<PolicyKind, String> {
-        PolicyKind::ALL
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = PolicyKind::ALL.iter().map(|p| p.name()).collect();
-                format!(
-                    "'{s}' is not a policy: expected one of {}",
-                    names.join(", ")
-                )
-            })
-    }
+fn not_a_policy(s: &str) -> String {
+    format!(
+        "'{s}' is not a policy: expected one of {}",
+        <PolicyKind as VariantNames>::VARIANTS.join(", ")
+    )
 }
 
 /// The default τ of the probabilistic policy: one route.
@@ -626,10 +622,39 @@ mod tests {
         assert!(!abstains(Policy::Local { k: K::Finite(0.0) }, &team, 1));
     }
 
+    /// The names are what specs, trial files and flags say: they must not drift.
+    #[test]
+    fn names_and_parse_errors_are_exact() {
+        let names: Vec<&str> = PolicyKind::ALL.iter().map(|p| p.name()).collect();
+        assert_eq!(
+            names,
+            ["none", "local", "global-c", "global-rg", "probabilistic"]
+        );
+        for &kind in PolicyKind::ALL {
+            assert_eq!(
+                serde_json::to_string(&kind).unwrap(),
+                format!("\"{}\"", kind.name())
+            );
+        }
+        assert_eq!(
+            "x".parse::<PolicyKind>().unwrap_err(),
+            "'x' is not a policy: expected one of none, local, global-c, global-rg, probabilistic"
+        );
+        assert_eq!(
+            (Credit::Own.name(), Credit::Overheard.name()),
+            ("own", "overheard")
+        );
+        assert_eq!("own".parse::<Credit>(), Ok(Credit::Own));
+        assert_eq!(
+            "all".parse::<Credit>().unwrap_err(),
+            "'all' is not a credit reading: expected 'own' or 'overheard'"
+        );
+    }
+
     #[test]
     fn policies_by_name() {
         let k = K::Finite(0.5);
-        for kind in PolicyKind::ALL {
+        for &kind in PolicyKind::ALL {
             let p = Policy::new(kind.name().parse().unwrap(), k, 1.0);
             assert_eq!((p.kind(), p.name()), (kind, kind.name()));
             assert_eq!(p.k(), p.shares().then_some(k));

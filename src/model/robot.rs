@@ -1,15 +1,14 @@
 //! The robot's body (§3.3.1): its pose, its four actions drawn from the thesis's distribution, motion and sensing of the cell in front.
 
-use std::fmt;
-
 use rand::Rng;
 use serde::Serialize;
 
 use crate::model::testbed::{Cell, Heading, Start, Testbed, STAY};
 
 /// One of the robot's four movements (§3.3.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, strum::Display)]
 #[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
 pub enum Action {
     Forward,
     Right,
@@ -88,17 +87,6 @@ impl Action {
     }
 }
 
-impl fmt::Display for Action {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Action::Forward => "forward",
-            Action::Right => "right",
-            Action::Left => "left",
-            Action::Back => "back",
-        })
-    }
-}
-
 /// Where a robot is and which way it faces. `cell` is a padded grid index of the testbed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Pose {
@@ -153,6 +141,12 @@ mod tests {
     use crate::model::testbed::CueId;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn actions_print_their_names() {
+        let names: Vec<String> = Action::ALL.iter().map(|a| a.to_string()).collect();
+        assert_eq!(names, ["forward", "right", "left", "back"]);
+    }
 
     const ROOM: &str = "\
 map:

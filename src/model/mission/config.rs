@@ -39,8 +39,25 @@ impl Default for MissionConfig {
 }
 
 /// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
 #[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_a_goal_order
+)]
 pub enum GoalOrder {
     /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
     #[default]
@@ -50,26 +67,18 @@ pub enum GoalOrder {
 }
 
 impl GoalOrder {
+    /// The name the command line, specs and outputs use (the serde name too).
     pub fn name(self) -> &'static str {
-        match self {
-            GoalOrder::Same => "same",
-            GoalOrder::Shuffled => "shuffled",
-        }
+        self.into()
     }
 }
 
-impl std::str::FromStr for GoalOrder {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<GoalOrder, String> {
-        match s {
-            "same" => Ok(GoalOrder::Same),
-            "shuffled" => Ok(GoalOrder::Shuffled),
-            _ => Err(format!(
-                "'{s}' is not a goal order: expected 'same' or 'shuffled'"
-            )),
-        }
-    }
+fn not_a_goal_order(s: &str) -> String {
+    use strum::VariantNames;
+    format!(
+        "'{s}' is not a goal order: expected '{}'",
+        GoalOrder::VARIANTS.join("' or '")
+    )
 }
 
 /// A mission that cannot be set up on the given testbed. Each message names the value
@@ -212,6 +221,19 @@ mod tests {
         let e = mission_goals(&t, 64).unwrap_err();
         assert!(e.to_string().contains("need cue [P,red]"), "{e}");
         assert_eq!(mission_goals(&t, 0).unwrap_err(), ConfigError::NoGoals);
+    }
+
+    #[test]
+    fn goal_order_names() {
+        assert_eq!(
+            (GoalOrder::Same.name(), GoalOrder::Shuffled.name()),
+            ("same", "shuffled")
+        );
+        assert_eq!("shuffled".parse::<GoalOrder>(), Ok(GoalOrder::Shuffled));
+        assert_eq!(
+            "random".parse::<GoalOrder>().unwrap_err(),
+            "'random' is not a goal order: expected 'same' or 'shuffled'"
+        );
     }
 
     #[test]
