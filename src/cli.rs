@@ -1,22 +1,21 @@
 //! The command line: argument definitions and the commands they run, printing to standard output.
 
-use std::fmt;
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use crate::analysis::report;
 use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
-use crate::experiments::runner::{self, Outcome, RunError, RunOptions, Shard};
-use crate::experiments::tables;
+use crate::experiments::merge::{self, Shard};
+use crate::experiments::runner::{RunError, RunOptions};
 use crate::model::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
 use crate::model::testbed::{Testbed, TestbedError};
 use crate::pictures::plot::{self, PlotError};
+use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -262,83 +261,67 @@ pub struct ReproduceArgs {
     pub thesis_only: bool,
 }
 
-/// The subfolders of a reproduce folder.
-pub const RECHECK: &str = "recheck";
-pub const POLICIES: &str = "policies";
-pub const SENSITIVITY: &str = "sensitivity";
-pub const LARGE_TEAMS: &str = "large-teams";
+impl ReproduceArgs {
+    /// What `reproduce` is to do, or why these flags cannot ask it.
+    fn reproduce(&self) -> Result<Reproduce, CliError> {
+        if self.sweep.shard.is_some() {
+            return Err(CliError::Flag {
+                flag: "shard",
+                message: "reproduce runs several sweeps and reports on them all, so it cannot \
+                          be sharded; shard one sweep instead (cooplearn sweep --spec FILE \
+                          --shard I/N, or sweep-k ... --shard I/N) and merge the shards"
+                    .to_string(),
+            });
+        }
+        Ok(Reproduce {
+            overrides: self.sweep.overrides(),
+            run: self.sweep.options(reproduce::NAME),
+            quiet: self.sweep.quiet,
+            beyond: (!self.thesis_only).then_some(Beyond {
+                recheck: self.recheck_trials,
+                policies: self.policy_trials,
+                sensitivity: self.sensitivity_trials,
+                large_teams: self.large_team_trials,
+            }),
+        })
+    }
+}
 
 /// Everything that can stop a command, each saying what and where.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    Testbed(TestbedError),
-    Config(ConfigError),
-    Spec(SpecError),
-    Run(RunError),
+    #[error(transparent)]
+    Testbed(#[from] TestbedError),
+    #[error("--{}: {}", .0.parameter(), .0)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Reproduce(#[from] ReproduceError),
     /// A flag whose value is wrong in a way its parser cannot see.
-    Flag {
-        flag: &'static str,
-        message: String,
-    },
-    Read {
-        path: PathBuf,
-        source: io::Error,
-    },
-    Write(io::Error),
+    #[error("--{flag}: {message}")]
+    Flag { flag: &'static str, message: String },
+    #[error("{}: {source}", path.display())]
+    Read { path: PathBuf, source: io::Error },
+    #[error("writing output: {0}")]
+    Write(#[from] io::Error),
     /// A figure or testbed picture that could not be drawn or written.
-    Plot(PlotError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
 }
 
-impl fmt::Display for CliError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl CliError {
+    /// Whether the command stopped only because its reader went away (`cooplearn ... |
+    /// head`), which is no failure.
+    pub fn is_broken_pipe(&self) -> bool {
         match self {
-            CliError::Testbed(e) => e.fmt(f),
-            CliError::Config(e) => write!(f, "--{}: {e}", e.parameter()),
-            CliError::Spec(e) => e.fmt(f),
-            CliError::Flag { flag, message } => write!(f, "--{flag}: {message}"),
-            CliError::Run(e) => e.fmt(f),
-            CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
-            CliError::Write(e) => write!(f, "writing output: {e}"),
-            CliError::Plot(e) => e.fmt(f),
+            CliError::Write(e) | CliError::Reproduce(ReproduceError::Write(e)) => {
+                e.kind() == io::ErrorKind::BrokenPipe
+            }
+            _ => false,
         }
-    }
-}
-
-impl std::error::Error for CliError {}
-
-impl From<TestbedError> for CliError {
-    fn from(e: TestbedError) -> CliError {
-        CliError::Testbed(e)
-    }
-}
-
-impl From<ConfigError> for CliError {
-    fn from(e: ConfigError) -> CliError {
-        CliError::Config(e)
-    }
-}
-
-impl From<SpecError> for CliError {
-    fn from(e: SpecError) -> CliError {
-        CliError::Spec(e)
-    }
-}
-
-impl From<RunError> for CliError {
-    fn from(e: RunError) -> CliError {
-        CliError::Run(e)
-    }
-}
-
-impl From<io::Error> for CliError {
-    fn from(e: io::Error) -> CliError {
-        CliError::Write(e)
-    }
-}
-
-impl From<PlotError> for CliError {
-    fn from(e: PlotError) -> CliError {
-        CliError::Plot(e)
     }
 }
 
@@ -368,9 +351,9 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
         Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
-        Command::Reproduce(a) => reproduce(&a, out, err),
+        Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
         Command::Report { dir } => {
-            let path = write_report(&dir)?;
+            let path = reproduce::write_report(&dir)?;
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
@@ -390,12 +373,12 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             force,
             include_censored,
         } => {
-            let outcome = runner::merge(&dirs, &dir, force, include_censored)?;
-            finish(&outcome, &dir, Print::Full, out, err)
+            let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
+            Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
         }
         Command::Plot { dir } => {
             let n = plot::plot_dir(&dir)?;
-            writeln!(out, "{}", drew(n, &dir))?;
+            writeln!(out, "{}", reproduce::drew(n, &dir))?;
             Ok(())
         }
         Command::Testbed(TestbedCommand::Check { file, json }) => {
@@ -413,269 +396,41 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             color,
             png,
             svg,
-        }) => {
-            let testbed = load_testbed(file.as_deref())?;
-            if png.is_some() || svg.is_some() {
-                plot::write_testbed(&testbed, svg.as_deref(), png.as_deref())?;
-                let names: Vec<String> = [&svg, &png]
-                    .into_iter()
-                    .flatten()
-                    .map(|p| p.display().to_string())
-                    .collect();
-                writeln!(
-                    out,
-                    "drew testbed {} to {}",
-                    testbed.name(),
-                    names.join(" and ")
-                )?;
-                return Ok(());
-            }
-            let colour = match color {
-                ColourChoice::Always => true,
-                ColourChoice::Never => false,
-                ColourChoice::Auto => io::stdout().is_terminal(),
-            };
-            write!(out, "{}", testbed.render(colour))?;
-            Ok(())
-        }
+        }) => show_testbed(file.as_deref(), color, png.as_deref(), svg.as_deref(), out),
     }
 }
 
-/// The thesis's four experiments as one plan, with `o` applied.
-fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
-    let parts = crate::experiments::experiment::BUILT_IN
-        .iter()
-        .map(|(name, _)| Experiment::built_in(name, o))
-        .collect::<Result<Vec<_>, _>>()?;
-    Experiment::union(
-        "reproduce",
-        "Kirke (1998), chapter 4: Experiments 1-4",
-        &parts,
-    )
-    .map_err(|message| {
-        CliError::Spec(SpecError {
-            origin: "experiments".to_string(),
-            position: None,
-            key: None,
-            message,
-        })
-    })
-}
-
-fn reproduce(a: &ReproduceArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
-    if a.sweep.shard.is_some() {
-        return Err(CliError::Flag {
-            flag: "shard",
-            message: "reproduce runs several sweeps and reports on them all, so it cannot be \
-                      sharded; shard one sweep instead (cooplearn sweep --spec FILE --shard I/N, \
-                      or sweep-k ... --shard I/N) and merge the shards"
-                .to_string(),
-        });
-    }
-    let o = a.sweep.overrides();
-    let exp = thesis_design(&o)?;
-    sweep(&exp, &a.sweep, out, err)?;
-    let main = a.sweep.options(&exp.plan.name);
-    let dir = main.out.clone();
-    // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
-    if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
-        plot::write_testbed(
-            testbed,
-            Some(&dir.join("testbed.svg")),
-            Some(&dir.join("testbed.png")),
+/// Draws a testbed as pictures, if asked for any, or as text.
+fn show_testbed(
+    file: Option<&Path>,
+    color: ColourChoice,
+    png: Option<&Path>,
+    svg: Option<&Path>,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let testbed = load_testbed(file)?;
+    if png.is_some() || svg.is_some() {
+        plot::write_testbed(&testbed, svg, png)?;
+        let names: Vec<String> = [svg, png]
+            .into_iter()
+            .flatten()
+            .map(|p| p.display().to_string())
+            .collect();
+        writeln!(
+            out,
+            "drew testbed {} to {}",
+            testbed.name(),
+            names.join(" and ")
         )?;
-        if !a.sweep.quiet {
-            writeln!(
-                out,
-                "drew testbed {} as testbed.svg and testbed.png in {}",
-                testbed.name(),
-                dir.display()
-            )?;
-        }
+        return Ok(());
     }
-    if !a.thesis_only {
-        if a.recheck_trials > exp.plan.trials {
-            let recheck = thesis_design(&Overrides {
-                trials: Some(a.recheck_trials),
-                ..o.clone()
-            })?;
-            let opts = RunOptions {
-                out: dir.join(RECHECK),
-                ..main.clone()
-            };
-            // The recheck starts from the main run's trials: seeds depend on the trial
-            // index, so its first trials are these, and only the rest need running.
-            if opts.force || !opts.out.join(runner::MANIFEST).exists() {
-                runner::seed_from(&dir, &opts.out)?;
-            }
-            let opts = RunOptions {
-                resume: true,
-                force: false,
-                ..opts
-            };
-            let outcome = runner::run(&recheck, &opts)?;
-            finish(&outcome, &opts.out, brief(a, "recheck"), out, err)?;
-        }
-        for (name, folder, trials) in [
-            ("policies", POLICIES, a.policy_trials),
-            ("sensitivity", SENSITIVITY, a.sensitivity_trials),
-            ("large-teams", LARGE_TEAMS, a.large_team_trials),
-        ] {
-            if trials == 0 {
-                continue;
-            }
-            let exp = Experiment::built_in(
-                name,
-                &Overrides {
-                    trials: Some(trials),
-                    ..o.clone()
-                },
-            )?;
-            let opts = RunOptions {
-                out: dir.join(folder),
-                ..main.clone()
-            };
-            let outcome = runner::run(&exp, &opts)?;
-            finish(&outcome, &opts.out, brief(a, name), out, err)?;
-        }
-    }
-    let path = write_report(&dir)?;
-    if !a.sweep.quiet {
-        writeln!(out, "wrote {}", path.display())?;
-    }
+    let colour = match color {
+        ColourChoice::Always => true,
+        ColourChoice::Never => false,
+        ColourChoice::Auto => io::stdout().is_terminal(),
+    };
+    write!(out, "{}", testbed.render(colour))?;
     Ok(())
-}
-
-/// How a run inside `reproduce` is printed.
-fn brief(a: &ReproduceArgs, what: &'static str) -> Print {
-    if a.sweep.quiet {
-        Print::Quiet
-    } else {
-        Print::Brief(what)
-    }
-}
-
-/// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever
-/// subfolders (recheck, policies, sensitivity) hold a complete run.
-pub fn write_report(dir: &Path) -> Result<PathBuf, CliError> {
-    let load = |d: &Path| -> Result<
-        Option<(
-            runner::Manifest,
-            Vec<crate::experiments::trials::TrialRecord>,
-        )>,
-        CliError,
-    > {
-        let Some(m) = runner::read_manifest(&d.join(runner::MANIFEST))? else {
-            return Ok(None);
-        };
-        // A shard holds part of a sweep; only `merge` makes it whole.
-        if !m.complete || m.shard.is_some() {
-            return Ok(None);
-        }
-        let records =
-            crate::experiments::trials::read(&d.join(runner::TRIALS)).map_err(RunError::from)?;
-        Ok(Some((m, records)))
-    };
-    let main = load(dir)?.ok_or_else(|| {
-        CliError::Run(RunError::Folder {
-            path: dir.to_path_buf(),
-            message: "holds no finished run to report on (run `cooplearn reproduce` first)"
-                .to_string(),
-        })
-    })?;
-    // A subfolder is reported only if it belongs to this run: the same program, build
-    // and base seed, and for the recheck the same points with more trials. Anything else
-    // (left from an earlier run with other flags) is named in the report and left out.
-    let mut left_out = Vec::new();
-    let mut belongs = |folder: &str,
-                       sub: Option<(
-        runner::Manifest,
-        Vec<crate::experiments::trials::TrialRecord>,
-    )>| {
-        let (m, r) = sub?;
-        let main_m = &main.0;
-        let why = if m.version != main_m.version || m.git_commit != main_m.git_commit {
-            Some(format!(
-                "was written by another build ({} {})",
-                m.version,
-                m.git_commit.as_deref().unwrap_or("unknown commit")
-            ))
-        } else if m.plan.seed != main_m.plan.seed {
-            Some(format!(
-                "has base seed {}, this run {}",
-                m.plan.seed, main_m.plan.seed
-            ))
-        } else if folder == RECHECK
-            && (m.fingerprint != main_m.fingerprint || m.plan.trials <= main_m.plan.trials)
-        {
-            Some("does not extend this run's trials".to_string())
-        } else {
-            None
-        };
-        match why {
-            Some(why) => {
-                left_out.push(format!("`{folder}/` {why}"));
-                None
-            }
-            None => Some((m, r)),
-        }
-    };
-    let recheck = belongs(RECHECK, load(&dir.join(RECHECK))?);
-    let policies = belongs(POLICIES, load(&dir.join(POLICIES))?);
-    let sensitivity = belongs(SENSITIVITY, load(&dir.join(SENSITIVITY))?);
-    let large_teams = belongs(LARGE_TEAMS, load(&dir.join(LARGE_TEAMS))?);
-    let mut pictures: Vec<String> = std::fs::read_dir(dir)
-        .map_err(|source| CliError::Read {
-            path: dir.to_path_buf(),
-            source,
-        })?
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().to_string())
-        .filter(|n| n.ends_with(".png"))
-        .collect();
-    pictures.sort();
-    fn data<'a>(
-        x: &'a Option<(
-            runner::Manifest,
-            Vec<crate::experiments::trials::TrialRecord>,
-        )>,
-        folder: &'static str,
-    ) -> Option<report::RunData<'a>> {
-        x.as_ref().map(|(m, r)| report::RunData {
-            manifest: m,
-            records: r,
-            folder,
-        })
-    }
-    let input = report::ReportInput {
-        thesis: report::RunData {
-            manifest: &main.0,
-            records: &main.1,
-            folder: ".",
-        },
-        recheck: data(&recheck, RECHECK),
-        policies: data(&policies, POLICIES),
-        sensitivity: data(&sensitivity, SENSITIVITY),
-        large_teams: data(&large_teams, LARGE_TEAMS),
-        pictures,
-        left_out,
-    };
-    let text = report::markdown(&input);
-    let path = dir.join("REPORT.md");
-    let tmp = dir.join("REPORT.md.tmp");
-    std::fs::write(&tmp, text).map_err(|e| {
-        CliError::Run(RunError::Io {
-            path: tmp.clone(),
-            source: e,
-        })
-    })?;
-    std::fs::rename(&tmp, &path).map_err(|e| {
-        CliError::Run(RunError::Io {
-            path: path.clone(),
-            source: e,
-        })
-    })?;
-    Ok(path)
 }
 
 fn built_in_sweep(
@@ -694,93 +449,13 @@ fn sweep(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let opts = args.options(&exp.plan.name);
-    let outcome = runner::run(exp, &opts)?;
     let print = if args.quiet {
         Print::Quiet
     } else {
         Print::Full
     };
-    finish(&outcome, &opts.out, print, out, err)
-}
-
-/// The line that says what `plot` and a finished sweep drew.
-fn drew(n: usize, dir: &Path) -> String {
-    let figures = if n == 1 { "figure" } else { "figures" };
-    format!("drew {n} {figures} (SVG and PNG) in {}", dir.display())
-}
-
-/// How much [`finish`] prints of a finished run.
-#[derive(Clone, Copy)]
-enum Print {
-    /// Nothing but warnings.
-    Quiet,
-    /// One line, for a run inside `reproduce`, named.
-    Brief(&'static str),
-    /// The summary tables and where the files went.
-    Full,
-}
-
-/// Finishes a run: prints what `print` asks, draws its figures (a shard has no tables
-/// yet; its figures are drawn when the shards are merged), and warns loudly on standard
-/// error of any censored trial.
-fn finish(
-    outcome: &Outcome,
-    dir: &Path,
-    print: Print,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> Result<(), CliError> {
-    let m = &outcome.manifest;
-    if let Print::Full = print {
-        write!(out, "{}", outcome.summary())?;
-        writeln!(out)?;
-        let what = if outcome.tables.is_empty() {
-            format!(
-                "shard {}: trials.csv and manifest.json (merge the shards for the tables)",
-                m.shard.map_or("-".to_string(), |s| s.to_string())
-            )
-        } else {
-            format!(
-                "{} figure tables, points.csv, trials.csv and manifest.json",
-                outcome.tables.len()
-            )
-        };
-        writeln!(
-            out,
-            "wrote {what} to {}: {} trials ({} run now) in {:.1} s on {} threads",
-            dir.display(),
-            m.trials_done,
-            outcome.ran,
-            m.wall_seconds,
-            m.threads
-        )?;
-    }
-    let drawn = if outcome.tables.is_empty() {
-        0
-    } else {
-        plot::plot_dir(dir)?
-    };
-    match print {
-        Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
-        Print::Brief(what) => writeln!(
-            out,
-            "{what}: {} trials ({} run now) in {:.1} s on {} threads; {}",
-            m.trials_done,
-            outcome.ran,
-            m.wall_seconds,
-            m.threads,
-            drew(drawn, dir)
-        )?,
-        _ => {}
-    }
-    if let Some(w) = tables::censored_warning(&m.plan, &outcome.samples()) {
-        if let Print::Brief(what) = print {
-            write!(err, "{what}: ")?;
-        }
-        write!(err, "{w}")?;
-    }
-    Ok(())
+    let opts = args.options(&exp.plan.name);
+    Ok(reproduce::sweep(exp, &opts, print, out, err)?)
 }
 
 /// The configuration and outcome of one `run`, as `--json` prints it: the mission as a

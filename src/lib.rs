@@ -29,4 +29,5 @@ pub mod experiments;
 pub mod files;
 pub mod model;
 pub mod pictures;
+pub mod reproduce;
 pub mod stats;

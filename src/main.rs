@@ -19,9 +19,7 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        Err(cooplearn::cli::CliError::Write(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-            ExitCode::SUCCESS
-        }
+        Err(e) if e.is_broken_pipe() => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE

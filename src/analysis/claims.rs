@@ -22,8 +22,6 @@
 //! 10,000 steps for mission time (rises "of at least 35,000"), and 2 percentage points for
 //! Figure 1.2's percentage.
 
-use std::fmt;
-
 use serde::Serialize;
 
 use crate::experiments::experiment::{Metric, Plan, Point};
@@ -32,25 +30,18 @@ use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
 /// How a claim came out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, strum::Display)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
+    #[strum(to_string = "reproduced")]
     Reproduced,
+    #[strum(to_string = "not reproduced")]
     NotReproduced,
+    #[strum(to_string = "inconclusive")]
     Inconclusive,
     /// The trials the claim needs are not in this run.
+    #[strum(to_string = "no data")]
     NoData,
-}
-
-impl fmt::Display for Verdict {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Verdict::Reproduced => "reproduced",
-            Verdict::NotReproduced => "not reproduced",
-            Verdict::Inconclusive => "inconclusive",
-            Verdict::NoData => "no data",
-        })
-    }
 }
 
 impl Verdict {
@@ -69,25 +60,18 @@ impl Verdict {
 }
 
 /// What a check expects of an estimate.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, strum::Display)]
 pub enum Expect {
+    #[strum(to_string = "rise")]
     Rise,
+    #[strum(to_string = "fall")]
     Fall,
+    #[strum(to_string = "no change")]
     NoChange,
+    #[strum(to_string = "no rise")]
     NoRise,
+    #[strum(to_string = "rise of at least {0}")]
     AtLeast(f64),
-}
-
-impl fmt::Display for Expect {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Expect::Rise => f.write_str("rise"),
-            Expect::Fall => f.write_str("fall"),
-            Expect::NoChange => f.write_str("no change"),
-            Expect::NoRise => f.write_str("no rise"),
-            Expect::AtLeast(v) => write!(f, "rise of at least {v}"),
-        }
-    }
 }
 
 /// The verdict of one estimate and its interval, by the rules at the top of this module.

@@ -3,20 +3,25 @@
 //! Every sentence that states a result is built from the trials it reports on; what is
 //! fixed prose only defines terms or names the files.
 
-use std::fmt::Write as _;
+use std::fmt::{self, Write as _};
 
 use crate::analysis::claims::{
-    assess_all, base_point, k_claims, kf, Assessment, Check, Claim, Context, Expect, Verdict,
-    CLAIMS, K_CONFIDENCE, MC, TIME,
+    assess_all, base_point, kf, Assessment, Check, Claim, Context, Expect, Verdict, CLAIMS,
+    K_CONFIDENCE, MC, TIME,
 };
 use crate::experiments::experiment::{Figure, Metric, Point};
-use crate::experiments::runner::Manifest;
+use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
-use crate::model::mission::GoalOrder;
-use crate::model::policy::{Credit, PolicyKind, K};
+use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 use crate::stats;
+
+mod beyond;
+mod numbers;
+
+use beyond::{large_teams, policies, sensitivity};
+use numbers::{count, fmt_check, fmt_p, pct, thousands, two};
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).
@@ -69,72 +74,34 @@ impl ReportInput<'_> {
     }
 }
 
+/// Why a run beside the thesis's (`sub`) belongs to another run of `reproduce` than
+/// `thesis`, and is left out of its report; `None` if it belongs. It belongs when the same
+/// build wrote it with the same base seed, and, for the recheck (`extends`), when it holds
+/// the same points with more trials.
+pub fn foreign(thesis: &Manifest, sub: &Manifest, extends: bool) -> Option<String> {
+    if sub.version != thesis.version || sub.git_commit != thesis.git_commit {
+        Some(format!(
+            "was written by another build ({} {})",
+            sub.version,
+            sub.git_commit.as_deref().unwrap_or("unknown commit")
+        ))
+    } else if sub.plan.seed != thesis.plan.seed {
+        Some(format!(
+            "has base seed {}, this run {}",
+            sub.plan.seed, thesis.plan.seed
+        ))
+    } else if extends
+        && (sub.fingerprint != thesis.fingerprint || sub.plan.trials <= thesis.plan.trials)
+    {
+        Some("does not extend this run's trials".to_string())
+    } else {
+        None
+    }
+}
+
 /// The PNG a figure is drawn to, beside its table.
 pub fn picture(f: &Figure) -> String {
     f.file_name().replace(".csv", ".png")
-}
-
-/// A whole number with thousands separated by commas, and a true minus sign.
-fn thousands(x: f64) -> String {
-    let r = x.round() as i64;
-    let digits = r.unsigned_abs().to_string();
-    let mut out = String::new();
-    for (i, ch) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(ch);
-    }
-    format!("{}{out}", if r < 0 { "−" } else { "" })
-}
-
-/// A value of `metric` as the report prints it: steps whole, routes to two places.
-fn fmt_num(x: f64, metric: Metric) -> String {
-    match metric {
-        Metric::MissionTime | Metric::RobotSteps | Metric::Messages => thousands(x),
-        _ => format!("{}{:.2}", if x < 0.0 { "−" } else { "" }, x.abs()),
-    }
-}
-
-fn fmt_signed(x: f64, metric: Metric) -> String {
-    if x >= 0.0 {
-        format!("+{}", fmt_num(x, metric))
-    } else {
-        fmt_num(x, metric)
-    }
-}
-
-fn fmt_check(c: &Check) -> String {
-    match (c.estimate, c.interval) {
-        (Some(e), Some(i)) => format!(
-            "{} [{}, {}]",
-            fmt_signed(e, c.metric),
-            fmt_signed(i.low, c.metric),
-            fmt_signed(i.high, c.metric)
-        ),
-        (Some(e), None) => format!("{} (no interval)", fmt_signed(e, c.metric)),
-        _ => "no trials".to_string(),
-    }
-}
-
-fn fmt_p(p: Option<f64>) -> String {
-    match p {
-        None => "–".to_string(),
-        Some(p) if p < 0.0001 => "< 0.0001".to_string(),
-        Some(p) => format!("{p:.4}"),
-    }
-}
-
-fn pct(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), |v| format!("{:.0}%", 100.0 * v))
-}
-
-fn count(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), thousands)
-}
-
-fn two(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), |v| format!("{v:.2}"))
 }
 
 /// One line for a claim's verdict: how many checks held, and the one that decided it.
@@ -284,16 +251,22 @@ fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<
 /// `REPORT.md` for `input`.
 pub fn markdown(input: &ReportInput<'_>) -> String {
     let mut w = String::new();
+    sections(&mut w, input).expect("a String takes any text");
+    w
+}
+
+/// Every section of the report, in order.
+fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let run = &input.thesis;
     let samples = run.samples();
-    header(&mut w, input);
+    header(w, input)?;
     let Some(cx) = thesis_context(run, &samples) else {
-        let _ = writeln!(
+        writeln!(
             w,
             "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
              k = ∞), so the claims cannot be tested."
-        );
-        return w;
+        )?;
+        return Ok(());
     };
     let assessments = assess_all(&cx);
     let recheck_samples = input.recheck.as_ref().map(|r| r.samples());
@@ -303,29 +276,28 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
         }
         _ => None,
     };
-    verdicts(&mut w, input, &cx, &assessments, recheck.as_ref());
-    rules(&mut w);
-    figures(&mut w, input);
-    claim_by_claim(&mut w, &cx, &assessments, recheck.as_ref());
-    explained(&mut w, &cx);
+    verdicts(w, input, &cx, &assessments, recheck.as_ref())?;
+    rules(w)?;
+    figures(w, input)?;
+    claim_by_claim(w, &cx, &assessments, recheck.as_ref())?;
+    explained(w, &cx)?;
     if let Some(pr) = &input.policies {
-        policies(&mut w, pr);
+        policies(w, pr)?;
     }
     if let Some(sr) = &input.sensitivity {
-        sensitivity(&mut w, sr);
+        sensitivity(w, sr)?;
     }
     if let Some(lr) = &input.large_teams {
-        large_teams(&mut w, lr);
+        large_teams(w, lr)?;
     }
-    choices(&mut w);
-    reproduce(&mut w, input);
-    w
+    choices(w)?;
+    reproduce(w, input)
 }
 
-fn header(w: &mut String, input: &ReportInput<'_>) {
+fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let m = input.thesis.manifest;
-    let _ = writeln!(w, "# Does cooplearn reproduce Kirke (1998)?\n");
-    let _ = writeln!(
+    writeln!(w, "# Does cooplearn reproduce Kirke (1998)?\n")?;
+    writeln!(
         w,
         "This report holds each claim of chapter 4 of A. J. Kirke, *Learning and Co-operation \
          in Mobile Multi-Robot Systems* (University of Plymouth, 1998), against what \
@@ -336,7 +308,7 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
         } else {
             ""
         }
-    );
+    )?;
     let testbeds: Vec<String> = m
         .testbeds
         .iter()
@@ -357,7 +329,7 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
             .extensions()
             .map(|r| r.manifest.wall_seconds)
             .sum::<f64>();
-    let _ = writeln!(
+    writeln!(
         w,
         "**Run:** {} trials ({} configurations × {} trials per point{as_thesis}), base seed \
          {}, {} threads, {:.1} s; with the runs beyond the thesis below, {} trials in {:.1} s. \
@@ -390,14 +362,32 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
         } else {
             " No trial was censored.".to_string()
         }
-    );
+    )?;
     if !input.left_out.is_empty() {
-        let _ = writeln!(
+        writeln!(
             w,
             "**Left out of this report**, as they belong to another run: {}.\n",
             input.left_out.join("; ")
-        );
+        )?;
     }
+    Ok(())
+}
+
+/// How many claims came out each way: "9 reproduced, 3 not reproduced, 2 inconclusive".
+fn tally(a: &[Assessment]) -> String {
+    let n = |v| a.iter().filter(|x| x.verdict == v).count();
+    let no_data = n(Verdict::NoData);
+    format!(
+        "{} reproduced, {} not reproduced, {} inconclusive{}",
+        n(Verdict::Reproduced),
+        n(Verdict::NotReproduced),
+        n(Verdict::Inconclusive),
+        if no_data > 0 {
+            format!(", {no_data} without the trials they need")
+        } else {
+            String::new()
+        }
+    )
 }
 
 fn verdicts(
@@ -406,22 +396,7 @@ fn verdicts(
     cx: &Context<'_>,
     assessments: &[Assessment],
     recheck: Option<&(u32, Vec<Assessment>)>,
-) {
-    let tally = |a: &[Assessment]| {
-        let n = |v| a.iter().filter(|x| x.verdict == v).count();
-        let no_data = n(Verdict::NoData);
-        format!(
-            "{} reproduced, {} not reproduced, {} inconclusive{}",
-            n(Verdict::Reproduced),
-            n(Verdict::NotReproduced),
-            n(Verdict::Inconclusive),
-            if no_data > 0 {
-                format!(", {no_data} without the trials they need")
-            } else {
-                String::new()
-            }
-        )
-    };
+) -> fmt::Result {
     let ids = |v: Verdict| -> String {
         let list: Vec<String> = assessments
             .iter()
@@ -435,16 +410,17 @@ fn verdicts(
         }
     };
     let trials = input.thesis.manifest.plan.trials;
-    let _ = writeln!(w, "## Verdicts\n");
-    let _ = writeln!(
+    writeln!(w, "## Verdicts\n")?;
+    writeln!(
         w,
-        "Of the 14 claims, with {trials} trials per point: **{}**.{}\n",
+        "Of the {} claims, with {trials} trials per point: **{}**.{}\n",
+        assessments.len(),
         tally(assessments),
         recheck.map_or(String::new(), |(n, a)| format!(
             " With {n} trials per point: {}.",
             tally(a)
         ))
-    );
+    )?;
     let changed = recheck.map(|(n, a)| {
         let moved: Vec<String> = assessments
             .iter()
@@ -458,7 +434,7 @@ fn verdicts(
             format!(" With {n} trials per point {}.", moved.join(", "))
         }
     });
-    let _ = writeln!(
+    writeln!(
         w,
         "In short: reproduced, claims {}; not reproduced, claims {}; inconclusive, claims \
          {}.{}\n",
@@ -466,10 +442,10 @@ fn verdicts(
         ids(Verdict::NotReproduced),
         ids(Verdict::Inconclusive),
         changed.unwrap_or_default()
-    );
+    )?;
     let at2 = explanations(cx.samples(), &cx.point(15, 56, Some(kf(2.0))));
     if at2.at_zero.is_some() {
-        let _ = writeln!(
+        writeln!(
             w,
             "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
              still 0.{}\n",
@@ -479,23 +455,33 @@ fn verdicts(
             } else {
                 ""
             }
-        );
+        )?;
     }
-    let _ = write!(
+    verdict_table(w, input, assessments, recheck)
+}
+
+/// The table of every claim's verdict, with the check that decided it.
+fn verdict_table(
+    w: &mut String,
+    input: &ReportInput<'_>,
+    assessments: &[Assessment],
+    recheck: Option<&(u32, Vec<Assessment>)>,
+) -> fmt::Result {
+    write!(
         w,
         "| # | Claim | Figure | Measured (treatment − baseline, interval) | Verdict |"
-    );
+    )?;
     if let Some((n, _)) = recheck {
-        let _ = write!(w, " {n} trials |");
+        write!(w, " {n} trials |")?;
     }
-    let _ = write!(w, "\n|---|---|---|---|---|");
+    write!(w, "\n|---|---|---|---|---|")?;
     if recheck.is_some() {
-        let _ = write!(w, "---|");
+        write!(w, "---|")?;
     }
-    let _ = writeln!(w);
+    writeln!(w)?;
     for (i, a) in assessments.iter().enumerate() {
         let c = &CLAIMS[i];
-        let _ = write!(
+        write!(
             w,
             "| {} | {} | {} | {} | **{}** |",
             c.id,
@@ -503,13 +489,13 @@ fn verdicts(
             c.figures.join(", "),
             measured(a),
             a.verdict
-        );
+        )?;
         if let Some((_, r)) = recheck {
-            let _ = write!(w, " {} |", r[i].verdict);
+            write!(w, " {} |", r[i].verdict)?;
         }
-        let _ = writeln!(w);
+        writeln!(w)?;
     }
-    let _ = writeln!(
+    writeln!(
         w,
         "\nClaims 1 and 2 compare sharing with no sharing at 99%; the others compare with \
          k = ∞ at {:.0}%, with {} two-sample t intervals.\n",
@@ -518,12 +504,13 @@ fn verdicts(
             crate::stats::TTest::Welch => "Welch's",
             crate::stats::TTest::Pooled => "Student's pooled-variance",
         }
-    );
+    )?;
+    Ok(())
 }
 
-fn rules(w: &mut String) {
-    let _ = writeln!(w, "## How the verdicts are reached\n");
-    let _ = writeln!(
+fn rules(w: &mut String) -> fmt::Result {
+    writeln!(w, "## How the verdicts are reached\n")?;
+    writeln!(
         w,
         "Each claim is tested on the raw trials at the thesis's confidence level.\n\n\
          - A claimed **rise** (or fall) is *reproduced* when the interval excludes 0 on the \
@@ -545,15 +532,16 @@ fn rules(w: &mut String) {
          itself reports: 1 route per robot for map contribution (it reports rises \"by at \
          least 3\"), 10,000 steps for mission time (rises \"of at least 35,000\"), and 2 \
          percentage points for Figure 1.2's percentage.\n"
-    );
+    )?;
+    Ok(())
 }
 
-fn figures(w: &mut String, input: &ReportInput<'_>) {
+fn figures(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     if input.pictures.is_empty() {
-        return;
+        return Ok(());
     }
     let m = input.thesis.manifest;
-    let _ = writeln!(w, "## Figures\n");
+    writeln!(w, "## Figures\n")?;
     if input.pictures.iter().any(|p| p == "testbed.png") {
         for t in &m.testbeds {
             let redrawn = if t.name == KIRKE1998_NAME {
@@ -561,32 +549,33 @@ fn figures(w: &mut String, input: &ReportInput<'_>) {
             } else {
                 ""
             };
-            let _ = writeln!(
+            writeln!(
                 w,
                 "The testbed {}: {} × {} cells, {} cues, {} start cells.{redrawn}\n",
                 t.name, t.width, t.height, t.cues, t.start_cells
-            );
+            )?;
         }
-        let _ = writeln!(w, "![The testbed](testbed.png)\n");
+        writeln!(w, "![The testbed](testbed.png)\n")?;
     }
     for part in m.plan.table_plans() {
         for f in &part.figures {
             let png = picture(f);
             if input.pictures.contains(&png) {
-                let _ = writeln!(w, "![Figure {}: {}]({png})\n", f.id, f.caption);
+                writeln!(w, "![Figure {}: {}]({png})\n", f.id, f.caption)?;
             }
         }
     }
+    Ok(())
 }
 
-fn check_table(w: &mut String, checks: &[Check]) {
-    let _ = writeln!(
+fn check_table(w: &mut String, checks: &[Check]) -> fmt::Result {
+    writeln!(
         w,
         "| where | measure | expected | estimate [interval] | p | n | verdict |\n\
          |---|---|---|---|---|---|---|"
-    );
+    )?;
     for ch in checks {
-        let _ = writeln!(
+        writeln!(
             w,
             "| {} | {} | {} | {} | {} | {}/{} | {} |",
             ch.label,
@@ -597,9 +586,10 @@ fn check_table(w: &mut String, checks: &[Check]) {
             ch.n.0,
             ch.n.1,
             ch.verdict
-        );
+        )?;
     }
-    let _ = writeln!(w);
+    writeln!(w)?;
+    Ok(())
 }
 
 fn claim_by_claim(
@@ -607,48 +597,49 @@ fn claim_by_claim(
     cx: &Context<'_>,
     assessments: &[Assessment],
     recheck: Option<&(u32, Vec<Assessment>)>,
-) {
-    let _ = writeln!(w, "## Claim by claim\n");
+) -> fmt::Result {
+    writeln!(w, "## Claim by claim\n")?;
     for (i, a) in assessments.iter().enumerate() {
         let c = &CLAIMS[i];
-        let _ = writeln!(w, "### Claim {}: {}\n", c.id, c.text);
-        let _ = writeln!(w, "> {}\n", c.thesis);
-        check_table(w, &a.checks);
-        let _ = write!(w, "**Verdict: {}.**", a.verdict);
+        writeln!(w, "### Claim {}: {}\n", c.id, c.text)?;
+        writeln!(w, "> {}\n", c.thesis)?;
+        check_table(w, &a.checks)?;
+        write!(w, "**Verdict: {}.**", a.verdict)?;
         if let Some((n, r)) = recheck {
-            let _ = write!(w, " With {n} trials per point: {}.", r[i].verdict);
+            write!(w, " With {n} trials per point: {}.", r[i].verdict)?;
         }
-        let _ = writeln!(w);
+        writeln!(w)?;
         if let Some(alt) = &c.alternative {
             let b = alt.assess(cx);
-            let _ = writeln!(w, "\n*Another reading:* {}\n", alt.reading);
-            check_table(w, &b.checks);
-            let _ = writeln!(w, "Under that reading: {}.", b.verdict);
+            writeln!(w, "\n*Another reading:* {}\n", alt.reading)?;
+            check_table(w, &b.checks)?;
+            writeln!(w, "Under that reading: {}.", b.verdict)?;
         }
         if a.verdict != Verdict::Reproduced {
-            let _ = writeln!(w, "\n*Why it may differ:* {}", reason(c, a, cx));
+            writeln!(w, "\n*Why it may differ:* {}", reason(c, a, cx))?;
         }
-        let _ = writeln!(w, "\n*Model choices that could move it:* {}\n", c.moved_by);
+        writeln!(w, "\n*Model choices that could move it:* {}\n", c.moved_by)?;
     }
+    Ok(())
 }
 
-fn explained(w: &mut String, cx: &Context<'_>) {
-    let _ = writeln!(w, "## The thesis's explanations, measured\n");
-    let _ = writeln!(
+fn explained(w: &mut String, cx: &Context<'_>) -> fmt::Result {
+    writeln!(w, "## The thesis's explanations, measured\n")?;
+    writeln!(
         w,
         "The thesis explains the effects of k with hypotheses it calls untested (§4.2.1, \
          §5.2). Every trial records what they turn on. At 15 robots and 56 goals (Experiment \
          2, means over its trials):\n"
-    );
-    let _ = writeln!(
+    )?;
+    writeln!(
         w,
         "| k | refusals per mission | of peers with counter 0 | by robots that had finished | \
          first refusal (step) | RGCs for subgoals | subgoals added per robot |\n\
          |---|---|---|---|---|---|---|"
-    );
+    )?;
     for k in [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0] {
         let e = explanations(cx.samples(), &cx.point(15, 56, Some(kf(k))));
-        let _ = writeln!(
+        writeln!(
             w,
             "| {k} | {} | {} | {} | {} | {} | {} |",
             count(e.refusals),
@@ -657,9 +648,9 @@ fn explained(w: &mut String, cx: &Context<'_>) {
             count(e.first_refusal),
             pct(e.subgoal_rgc),
             two(e.subgoals_added)
-        );
+        )?;
     }
-    let _ = writeln!(
+    writeln!(
         w,
         "\nA refusal is an RGC a peer ignored while it held a route it could have offered.\n\n\
          - **The initial 0 threshold and lock-out** (§4.2.1, §2.7.9): the share of refusals \
@@ -675,191 +666,13 @@ fn explained(w: &mut String, cx: &Context<'_>) {
          (docs/MODEL.md, \"What an RGC asks for\"), so RGCs for subgoals are 0 by \
          construction: routes from subgoals are asked for by CM instead. The literal model \
          cannot test this hypothesis as the thesis states it.\n"
-    );
+    )?;
+    Ok(())
 }
 
-/// The distinct (policy, credit) variants of a plan's points with finite k.
-fn variants(points: &[Point]) -> Vec<(PolicyKind, Option<Credit>)> {
-    let mut out = Vec::new();
-    for p in points {
-        if p.sharing && p.k != Some(K::Infinite) && !out.contains(&(p.policy, p.credit)) {
-            out.push((p.policy, p.credit));
-        }
-    }
-    out
-}
-
-fn links(w: &mut String, run: &RunData<'_>) {
-    for f in &run.manifest.plan.figures {
-        let _ = writeln!(
-            w,
-            "![Figure {}: {}]({}/{})\n",
-            f.id,
-            f.caption,
-            run.folder,
-            picture(f)
-        );
-    }
-}
-
-fn policies(w: &mut String, pr: &RunData<'_>) {
-    let samples = pr.samples();
-    let plan = &pr.manifest.plan;
-    let Some(base) = base_point(plan) else {
-        return;
-    };
-    let variants = variants(&plan.points);
-    let _ = writeln!(w, "## Co-operation policies\n");
-    let _ = writeln!(
-        w,
-        "Chapter 5 asks how the local approximation compares with the global rules it \
-         approximates (§3.1), and proposes a probabilistic decision (§5.2). Neither was tried \
-         in the thesis. `experiments/policies.json` runs Experiment 2's k sweep under each \
-         ({} trials per point, folder `{}`), against plain sharing. The Experiment 2 claims \
-         under each policy and credit reading:\n",
-        plan.trials, pr.folder
-    );
-    let _ = write!(w, "| policy | credit |");
-    for c in k_claims() {
-        let _ = write!(w, " claim {} |", c.id);
-    }
-    let _ = write!(w, "\n|---|---|");
-    for _ in k_claims() {
-        let _ = write!(w, "---|");
-    }
-    let _ = writeln!(w);
-    for &(policy, credit) in &variants {
-        let cx = Context::new(&samples, base.clone(), plan.test).under(policy, credit);
-        let thesis = policy == PolicyKind::Local && credit == Some(Credit::Own);
-        let _ = write!(
-            w,
-            "| {}{} | {} |",
-            policy.name(),
-            if thesis { " (the thesis's)" } else { "" },
-            credit.map_or("–", |c| c.name())
-        );
-        for c in k_claims() {
-            let _ = write!(w, " {} |", c.assess(&cx).verdict);
-        }
-        let _ = writeln!(w);
-    }
-    let _ = writeln!(
-        w,
-        "\nThe measures of the thesis's explanations at k = 0.5 and k = 2 under each:\n\n\
-         | policy | credit | k | refusals per mission | of peers with counter 0 | by finished \
-         robots | first refusal (step) |\n|---|---|---|---|---|---|---|"
-    );
-    for &(policy, credit) in &variants {
-        let cx = Context::new(&samples, base.clone(), plan.test).under(policy, credit);
-        for k in [0.5, 2.0] {
-            let e = explanations(&samples, &cx.point(15, 56, Some(kf(k))));
-            let _ = writeln!(
-                w,
-                "| {} | {} | {k} | {} | {} | {} | {} |",
-                policy.name(),
-                credit.map_or("–", |c| c.name()),
-                count(e.refusals),
-                pct(e.at_zero),
-                pct(e.when_finished),
-                count(e.first_refusal)
-            );
-        }
-    }
-    let _ = writeln!(w);
-    links(w, pr);
-}
-
-/// The increase over k = ∞ at k = 0.5 and k = 2, in both measures, for one base point.
-fn increases_row(cx: &Context<'_>, p: &Point) -> String {
-    let cell = |k: f64, metric| fmt_check(&cx.increase(p.robots, p.goals, k, metric, Expect::Rise));
-    format!(
-        "{} | {} | {} | {}",
-        cell(0.5, MC),
-        cell(2.0, MC),
-        cell(0.5, TIME),
-        cell(2.0, TIME)
-    )
-}
-
-fn sensitivity(w: &mut String, sr: &RunData<'_>) {
-    let samples = sr.samples();
-    let plan = &sr.manifest.plan;
-    let Some(base) = sr.plain_sharing() else {
-        return;
-    };
-    let mut seen: Vec<(usize, GoalOrder)> = Vec::new();
-    for p in &plan.points {
-        if !seen.contains(&(p.chunk_limit, p.goal_order)) {
-            seen.push((p.chunk_limit, p.goal_order));
-        }
-    }
-    let _ = writeln!(w, "## Sensitivity to the chunk limit and the goal order\n");
-    let _ = writeln!(
-        w,
-        "`experiments/sensitivity.json` ({} trials per point, folder `{}`) repeats \
-         Experiment 2's comparison at k = 0.5 and k = 2 for other values of two choices the \
-         thesis leaves open: the chunk limit M, and whether every robot lists its goals in \
-         the same order. The increase over k = ∞ at each, with its 90% interval:\n\n\
-         | M | goal order | map contribution, k = 0.5 | map contribution, k = 2 | mission \
-         time, k = 0.5 | mission time, k = 2 |\n|---|---|---|---|---|---|",
-        plan.trials, sr.folder
-    );
-    for (m, order) in seen {
-        let mut b = base.clone();
-        b.chunk_limit = m;
-        b.goal_order = order;
-        let cx = Context::new(&samples, b.clone(), plan.test);
-        let _ = writeln!(w, "| {m} | {} | {} |", order.name(), increases_row(&cx, &b));
-    }
-    let _ = writeln!(
-        w,
-        "\nWhere k = 2 raises both measures about as much as k = 0.5, the zero-counter \
-         lock-out, not k, sets the effect. Where k = 2's increases vanish, the thesis's graded \
-         effect of k appears.\n"
-    );
-    links(w, sr);
-}
-
-fn large_teams(w: &mut String, lr: &RunData<'_>) {
-    let samples = lr.samples();
-    let plan = &lr.manifest.plan;
-    let Some(base) = lr.plain_sharing() else {
-        return;
-    };
-    let mut robots: Vec<usize> = plan.points.iter().map(|p| p.robots).collect();
-    robots.sort_unstable();
-    robots.dedup();
-    let testbed = lr.manifest.testbeds.first().map_or(String::new(), |t| {
-        format!(
-            "{} ({} × {} cells, {} cues)",
-            t.name, t.width, t.height, t.cues
-        )
-    });
-    let _ = writeln!(w, "## Larger teams on a larger testbed\n");
-    let _ = writeln!(
-        w,
-        "`experiments/large-teams.json` ({} trials per point, folder `{}`) asks \
-         Experiment 4's question at team sizes the thesis could not run, on testbed {}. The \
-         increase over k = ∞ with its 90% interval:\n\n\
-         | robots | map contribution, k = 0.5 | map contribution, k = 2 | mission time, \
-         k = 0.5 | mission time, k = 2 |\n|---|---|---|---|---|",
-        plan.trials, lr.folder, testbed
-    );
-    let cx = Context::new(&samples, base.clone(), plan.test);
-    for r in robots {
-        let p = Point {
-            robots: r,
-            ..base.clone()
-        };
-        let _ = writeln!(w, "| {r} | {} |", increases_row(&cx, &p));
-    }
-    let _ = writeln!(w);
-    links(w, lr);
-}
-
-fn choices(w: &mut String) {
-    let _ = writeln!(w, "## Choices that could move the results\n");
-    let _ = writeln!(
+fn choices(w: &mut String) -> fmt::Result {
+    writeln!(w, "## Choices that could move the results\n")?;
+    writeln!(
         w,
         "Every decision the thesis leaves open is in `docs/MODEL.md` with its reason. These \
          are the ones the results above turn on:\n\n\
@@ -875,19 +688,20 @@ fn choices(w: &mut String) {
          - **The chunk limit M** and **the testbed** (\"The chunk limit M\", \
          `docs/testbed-format.md`): they set how many walks become routes and how long \
          missions take.\n"
-    );
+    )?;
+    Ok(())
 }
 
-fn reproduce(w: &mut String, input: &ReportInput<'_>) {
-    let _ = writeln!(w, "## Reproduce this report\n");
-    let _ = writeln!(
+fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
+    writeln!(w, "## Reproduce this report\n")?;
+    writeln!(
         w,
         "```sh\n\
          cargo run --release -- reproduce                # the thesis's design, the runs beyond it, this report\n\
          cargo run --release -- reproduce --thesis-only  # the thesis's design alone\n\
          cargo run --release -- report results/reproduce # rewrite this report from its folder\n\
          ```\n"
-    );
+    )?;
     let described: Vec<String> = [
         (&input.recheck, "the thesis's design with more trials; each point's first trials are the very trials above, since a trial's seed depends on its index"),
         (&input.policies, "`experiments/policies.json`"),
@@ -898,11 +712,12 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) {
     .filter_map(|(run, what)| run.as_ref().map(|r| format!("`{}/` ({what})", r.folder)))
     .collect();
     if !described.is_empty() {
-        let _ = writeln!(
+        writeln!(
             w,
             "The subfolders reported on are {}. Each is an ordinary result folder with its own \
              tables, figures and manifest.\n",
             described.join(", ")
-        );
+        )?;
     }
+    Ok(())
 }

@@ -1,7 +1,9 @@
 //! The experiments of chapter 4 and any sweep a user writes: specs, seeded trials run in
-//! parallel, and the figures as tidy tables.
+//! parallel into a results folder, shards merged, and the figures as tidy tables.
 
 pub mod experiment;
+pub mod folder;
+pub mod merge;
 pub mod runner;
 pub mod tables;
 pub mod trials;

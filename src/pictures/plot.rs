@@ -20,7 +20,7 @@ use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::experiment::{Figure, FigureKind, Metric, Param};
-use crate::experiments::runner::{Manifest, MANIFEST};
+use crate::experiments::folder::{Manifest, MANIFEST};
 use crate::experiments::tables::FigureRow;
 use crate::model::testbed::{Colour, Heading, Testbed};
 

@@ -1,0 +1,67 @@
+//! Numbers as the report prints them: thousands separated, true minus signs, estimates with their intervals.
+
+use crate::analysis::claims::Check;
+use crate::experiments::experiment::Metric;
+
+/// A whole number with thousands separated by commas, and a true minus sign.
+pub(super) fn thousands(x: f64) -> String {
+    let r = x.round() as i64;
+    let digits = r.unsigned_abs().to_string();
+    let mut out = String::new();
+    for (i, ch) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    format!("{}{out}", if r < 0 { "−" } else { "" })
+}
+
+/// A value of `metric` as the report prints it: steps whole, routes to two places.
+fn fmt_num(x: f64, metric: Metric) -> String {
+    match metric {
+        Metric::MissionTime | Metric::RobotSteps | Metric::Messages => thousands(x),
+        _ => format!("{}{:.2}", if x < 0.0 { "−" } else { "" }, x.abs()),
+    }
+}
+
+fn fmt_signed(x: f64, metric: Metric) -> String {
+    if x >= 0.0 {
+        format!("+{}", fmt_num(x, metric))
+    } else {
+        fmt_num(x, metric)
+    }
+}
+
+pub(super) fn fmt_check(c: &Check) -> String {
+    match (c.estimate, c.interval) {
+        (Some(e), Some(i)) => format!(
+            "{} [{}, {}]",
+            fmt_signed(e, c.metric),
+            fmt_signed(i.low, c.metric),
+            fmt_signed(i.high, c.metric)
+        ),
+        (Some(e), None) => format!("{} (no interval)", fmt_signed(e, c.metric)),
+        _ => "no trials".to_string(),
+    }
+}
+
+pub(super) fn fmt_p(p: Option<f64>) -> String {
+    match p {
+        None => "–".to_string(),
+        Some(p) if p < 0.0001 => "< 0.0001".to_string(),
+        Some(p) => format!("{p:.4}"),
+    }
+}
+
+pub(super) fn pct(x: Option<f64>) -> String {
+    x.map_or("–".to_string(), |v| format!("{:.0}%", 100.0 * v))
+}
+
+pub(super) fn count(x: Option<f64>) -> String {
+    x.map_or("–".to_string(), thousands)
+}
+
+pub(super) fn two(x: Option<f64>) -> String {
+    x.map_or("–".to_string(), |v| format!("{v:.2}"))
+}

@@ -1,0 +1,345 @@
+//! The results folder: its file names and manifest, reading and writing them, and what `--force` and `--resume` find there.
+
+use std::collections::HashSet;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::merge::Shard;
+use crate::experiments::runner::{units, Order, RunError, RunOptions};
+use crate::experiments::tables::{self, FigureRow, Samples};
+use crate::experiments::trials::{self, TrialRecord};
+use crate::files;
+
+/// The files a run writes into its output folder.
+pub const MANIFEST: &str = "manifest.json";
+pub const TRIALS: &str = "trials.csv";
+pub const POINTS: &str = "points.csv";
+
+/// The commit this program was built from, when the build could tell.
+pub const GIT_COMMIT: Option<&str> = option_env!("COOPLEARN_GIT_COMMIT");
+
+/// What a run's folder records about it, beside the trials.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub program: String,
+    pub version: String,
+    pub git_commit: Option<String>,
+    /// Identifies the trials: the base seed and the points. Same fingerprint, same trials.
+    pub fingerprint: String,
+    pub plan: Plan,
+    pub testbeds: Vec<TestbedInfo>,
+    pub shard: Option<Shard>,
+    /// Shard folders this result was merged from.
+    pub merged_from: Vec<String>,
+    /// Trials this folder is to hold, and holds.
+    pub trials_planned: usize,
+    pub trials_done: usize,
+    pub complete: bool,
+    pub censored: usize,
+    pub include_censored: bool,
+    pub threads: usize,
+    pub wall_seconds: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestbedInfo {
+    pub name: String,
+    pub hash: String,
+    pub width: usize,
+    pub height: usize,
+    pub cues: usize,
+    pub start_cells: usize,
+}
+
+impl TestbedInfo {
+    /// The testbeds of an experiment, in hash order.
+    pub fn of(exp: &Experiment) -> Vec<TestbedInfo> {
+        let mut testbeds: Vec<TestbedInfo> = exp
+            .testbeds
+            .iter()
+            .map(|(hash, t)| TestbedInfo {
+                name: t.name().to_string(),
+                hash: hash.clone(),
+                width: t.width(),
+                height: t.height(),
+                cues: t.cues().len(),
+                start_cells: t.starts().len(),
+            })
+            .collect();
+        testbeds.sort_by(|a, b| a.hash.cmp(&b.hash));
+        testbeds
+    }
+}
+
+impl Manifest {
+    /// The manifest of a run that has done nothing yet.
+    pub fn new(
+        plan: &Plan,
+        testbeds: Vec<TestbedInfo>,
+        shard: Option<Shard>,
+        planned: usize,
+        include_censored: bool,
+        threads: usize,
+    ) -> Manifest {
+        Manifest {
+            program: "cooplearn".to_string(),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: GIT_COMMIT.map(str::to_string),
+            fingerprint: plan.fingerprint(),
+            plan: plan.clone(),
+            testbeds,
+            shard,
+            merged_from: Vec::new(),
+            trials_planned: planned,
+            trials_done: 0,
+            complete: false,
+            censored: 0,
+            include_censored,
+            threads,
+            wall_seconds: 0.0,
+        }
+    }
+
+    /// Records the trials the folder now holds and the time taken.
+    pub fn update(&mut self, records: &[TrialRecord], wall_seconds: f64) {
+        self.trials_done = records.len();
+        self.complete = records.len() == self.trials_planned;
+        self.censored = records.iter().filter(|r| r.censored).count();
+        self.wall_seconds = wall_seconds;
+    }
+
+    /// Writes the manifest into `dir` whole.
+    pub fn write(&self, dir: &Path) -> Result<(), RunError> {
+        let path = dir.join(MANIFEST);
+        let mut text = serde_json::to_string_pretty(self).expect("manifests serialise");
+        text.push('\n');
+        files::write_atomically(&path, text.as_bytes()).map_err(io_at(&path))
+    }
+}
+
+/// The error of an I/O failure at `path`.
+pub(crate) fn io_at(path: &Path) -> impl FnOnce(io::Error) -> RunError + '_ {
+    move |source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Reads a result folder's manifest, `None` if it has none.
+pub fn read_manifest(path: &Path) -> Result<Option<Manifest>, RunError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| RunError::Folder {
+                path: path.to_path_buf(),
+                message: format!(
+                    "not a cooplearn manifest ({e}); use --force to replace the folder's results"
+                ),
+            }),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(io_at(path)(e)),
+    }
+}
+
+/// A whole run as a folder holds it: its manifest and its trials.
+pub struct FinishedRun {
+    pub manifest: Manifest,
+    pub records: Vec<TrialRecord>,
+}
+
+/// The finished run in `dir`, `None` if it holds none: no manifest, an unfinished run,
+/// or a shard (which holds part of a sweep; only `merge` makes it whole).
+pub fn read_finished(dir: &Path) -> Result<Option<FinishedRun>, RunError> {
+    let Some(manifest) = read_manifest(&dir.join(MANIFEST))? else {
+        return Ok(None);
+    };
+    if !manifest.complete || manifest.shard.is_some() {
+        return Ok(None);
+    }
+    let records = trials::read(&dir.join(TRIALS))?;
+    Ok(Some(FinishedRun { manifest, records }))
+}
+
+/// The files of a previous run, removed on `--force`: its tables and the figures drawn
+/// from them. Other files in the folder are left alone.
+fn result_files(out: &Path) -> Vec<PathBuf> {
+    let mut files = vec![out.join(MANIFEST), out.join(TRIALS), out.join(POINTS)];
+    if let Ok(entries) = std::fs::read_dir(out) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            let figure = [".csv", ".svg", ".png"].iter().any(|x| name.ends_with(x));
+            if name.starts_with("fig") && figure {
+                files.push(e.path());
+            }
+        }
+    }
+    files
+}
+
+/// Removes the files of a previous run from `out` (see [`result_files`]).
+pub fn clear(out: &Path) -> Result<(), RunError> {
+    for f in result_files(out) {
+        match std::fs::remove_file(&f) {
+            Ok(()) => {}
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io_at(&f)(e)),
+        }
+    }
+    Ok(())
+}
+
+/// Starts `dst` from the trials of the finished run in `src`: its results are replaced
+/// by `src`'s manifest and `trials.csv`, so that running a plan with the same points and
+/// more trials there with `resume` runs only the new trials.
+pub fn seed_from(src: &Path, dst: &Path) -> Result<(), RunError> {
+    std::fs::create_dir_all(dst).map_err(io_at(dst))?;
+    clear(dst)?;
+    for name in [MANIFEST, TRIALS] {
+        let to = dst.join(name);
+        std::fs::copy(src.join(name), &to).map_err(io_at(&to))?;
+    }
+    Ok(())
+}
+
+/// Checks what the output folder already holds against this run, before anything is
+/// written. Returns the trials to keep. `resumable` is whether the command offers
+/// `--resume`.
+pub fn prepare(
+    plan: &Plan,
+    order: &Order,
+    shard: Option<Shard>,
+    opts: &RunOptions,
+    resumable: bool,
+) -> Result<Vec<TrialRecord>, RunError> {
+    let out = &opts.out;
+    if out.exists() && !out.is_dir() {
+        return Err(RunError::Folder {
+            path: out.clone(),
+            message: "exists and is not a folder".to_string(),
+        });
+    }
+    let manifest = if opts.force {
+        None
+    } else {
+        read_manifest(&out.join(MANIFEST))?
+    };
+    let trials_path = out.join(TRIALS);
+    let has_trials = !opts.force && trials_path.exists();
+    let folder = |message: String| RunError::Folder {
+        path: out.clone(),
+        message,
+    };
+    match (&manifest, opts.resume) {
+        (None, _) if has_trials => Err(folder(format!(
+            "holds a {TRIALS} without a {MANIFEST}; use --force to replace it"
+        ))),
+        (None, _) => Ok(Vec::new()),
+        (Some(m), _) if m.fingerprint != plan.fingerprint() => Err(folder(format!(
+            "holds results of a different configuration (experiment '{}', fingerprint {}; this \
+             run is '{}', fingerprint {}); choose another --out or use --force to replace them",
+            m.plan.name,
+            m.fingerprint,
+            plan.name,
+            plan.fingerprint()
+        ))),
+        (Some(m), _) if m.shard != shard => Err(folder(format!(
+            "holds shard {} but this run is {}; use --force to replace it",
+            m.shard.map_or("none".to_string(), |s| s.to_string()),
+            shard.map_or("not a shard".to_string(), |s| format!("shard {s}"))
+        ))),
+        (Some(m), _) if m.plan.trials > plan.trials => Err(folder(format!(
+            "holds {} trials per point but this run asks for {}; use --force to replace them",
+            m.plan.trials, plan.trials
+        ))),
+        (Some(_), false) if resumable => Err(folder(
+            "already holds results of this run; use --resume to continue them or --force to replace them"
+                .to_string(),
+        )),
+        (Some(_), false) => Err(folder(
+            "already holds results; use --force to replace them".to_string(),
+        )),
+        (Some(m), true)
+            if m.version != env!("CARGO_PKG_VERSION")
+                || m.git_commit.as_deref() != GIT_COMMIT =>
+        {
+            Err(folder(format!(
+                "was written by cooplearn {} ({}), and this is cooplearn {} ({}): resuming \
+                 would mix the trials of two programs; use --force to start over",
+                m.version,
+                m.git_commit.as_deref().unwrap_or("unknown commit"),
+                env!("CARGO_PKG_VERSION"),
+                GIT_COMMIT.unwrap_or("unknown commit")
+            )))
+        }
+        (Some(_), true) if !has_trials => Ok(Vec::new()),
+        (Some(_), true) => {
+            let records = trials::read(&trials_path)?;
+            check_resumed(plan, order, shard, &records).map_err(folder)?;
+            Ok(records)
+        }
+    }
+}
+
+/// Checks that every trial a folder holds is one this run plans, with the seed it
+/// derives; the message says which is not.
+fn check_resumed(
+    plan: &Plan,
+    order: &Order,
+    shard: Option<Shard>,
+    records: &[TrialRecord],
+) -> Result<(), String> {
+    let wanted: HashSet<usize> = units(plan, shard).iter().map(|u| u.index(plan)).collect();
+    for r in records {
+        let point = r.point();
+        if !order.position(r).is_some_and(|i| wanted.contains(&i)) {
+            return Err(format!(
+                "{TRIALS} has a trial (trial {} at {}) that this run does not plan; use --force \
+                 to replace it",
+                r.trial,
+                point.key()
+            ));
+        }
+        let seed = trial_seed(plan.seed, &point, r.trial);
+        if r.seed != seed {
+            return Err(format!(
+                "{TRIALS} has trial {} at {} with seed {}, but its seed is {seed}; use --force \
+                 to replace the folder's results",
+                r.trial,
+                point.key(),
+                r.seed
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Writes a run's `trials.csv` whole, in the order given.
+pub fn write_trials(out: &Path, records: &[TrialRecord]) -> Result<(), RunError> {
+    let path = out.join(TRIALS);
+    trials::write_atomically(&path, records).map_err(io_at(&path))
+}
+
+/// Computes and writes the figure tables and `points.csv` of a complete set of trials.
+pub fn write_tables(
+    plan: &Plan,
+    records: &[TrialRecord],
+    out: &Path,
+    include_censored: bool,
+) -> Result<Vec<(Figure, Vec<FigureRow>)>, RunError> {
+    let samples = Samples::new(records, include_censored);
+    let mut tables = Vec::new();
+    for part in plan.table_plans() {
+        for f in &part.figures {
+            let rows = tables::figure_rows(part, f, &samples);
+            let path = out.join(f.file_name());
+            trials::write_atomically(&path, &rows).map_err(io_at(&path))?;
+            tables.push((f.clone(), rows));
+        }
+    }
+    let path = out.join(POINTS);
+    trials::write_atomically(&path, &tables::point_rows(plan, &samples)).map_err(io_at(&path))?;
+    Ok(tables)
+}

@@ -1,0 +1,196 @@
+//! Shards: a sweep's trials split across machines, and the shards' folders merged back into the result one run gives.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiments::folder::{self, Manifest, MANIFEST, TRIALS};
+use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
+use crate::experiments::trials;
+
+/// One part of a sweep split across machines: `--shard 2/4` runs the second quarter.
+/// Unit i (in plan order) belongs to shard `i mod count`, so shards get even shares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based.
+    pub index: u32,
+    pub count: u32,
+}
+
+impl Shard {
+    /// Whether the unit at `unit` in plan order is this shard's.
+    pub fn holds(&self, unit: usize) -> bool {
+        unit % self.count as usize == (self.index - 1) as usize
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("'{s}' is not a shard: expected I/N with 1 <= I <= N, such as 1/4");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: u32 = i.trim().parse().map_err(|_| bad())?;
+        let count: u32 = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+fn folder_error(path: &Path, message: String) -> RunError {
+    RunError::Folder {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+/// Reads the manifest of every shard folder and checks they are all the shards of one
+/// sweep, each once, each finished, from one build.
+fn check_shards<'a>(
+    dirs: &'a [PathBuf],
+    out: &Path,
+) -> Result<Vec<(&'a Path, Manifest)>, RunError> {
+    let mut parts = Vec::new();
+    for d in dirs {
+        let m = folder::read_manifest(&d.join(MANIFEST))?.ok_or_else(|| {
+            folder_error(
+                d,
+                format!("has no {MANIFEST}: not a cooplearn result folder"),
+            )
+        })?;
+        parts.push((d.as_path(), m));
+    }
+    let (first_dir, first) = parts
+        .first()
+        .ok_or_else(|| folder_error(out, "nothing to merge".to_string()))?;
+    let count = first
+        .shard
+        .ok_or_else(|| {
+            folder_error(
+                first_dir,
+                "is not a shard (run with --shard I/N)".to_string(),
+            )
+        })?
+        .count;
+    let mut seen = vec![None; count as usize];
+    for (d, m) in &parts {
+        if m.version != first.version || m.git_commit != first.git_commit {
+            return Err(folder_error(
+                d,
+                format!(
+                    "was written by another build than {} (cooplearn {} {} against {} {})",
+                    first_dir.display(),
+                    m.version,
+                    m.git_commit.as_deref().unwrap_or("unknown commit"),
+                    first.version,
+                    first.git_commit.as_deref().unwrap_or("unknown commit")
+                ),
+            ));
+        }
+        if m.fingerprint != first.fingerprint || m.plan != first.plan {
+            return Err(folder_error(
+                d,
+                format!("is from a different sweep than {}", first_dir.display()),
+            ));
+        }
+        let s = m
+            .shard
+            .ok_or_else(|| folder_error(d, "is not a shard".to_string()))?;
+        if s.count != count {
+            return Err(folder_error(
+                d,
+                format!("is shard {s} but {} is of {count}", first_dir.display()),
+            ));
+        }
+        if let Some(other) = seen[(s.index - 1) as usize].replace(d.display().to_string()) {
+            return Err(folder_error(d, format!("is shard {s}, as is {other}")));
+        }
+        if !m.complete {
+            return Err(folder_error(
+                d,
+                format!(
+                    "shard {s} is unfinished ({} of {} trials); resume it first",
+                    m.trials_done, m.trials_planned
+                ),
+            ));
+        }
+    }
+    if let Some(i) = seen.iter().position(Option::is_none) {
+        return Err(folder_error(
+            out,
+            format!("shard {}/{count} is missing", i + 1),
+        ));
+    }
+    Ok(parts)
+}
+
+/// Combines the folders of every shard of one sweep into `out`: the same `trials.csv`
+/// and tables a single run would have written.
+pub fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    force: bool,
+    include_censored: bool,
+) -> Result<Outcome, RunError> {
+    let parts = check_shards(dirs, out)?;
+    let first = &parts[0].1;
+    let plan = first.plan.clone();
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        force,
+        include_censored,
+        ..RunOptions::default()
+    };
+    let order = Order::of(&plan);
+    folder::prepare(&plan, &order, None, &opts, false)?;
+    let mut records = Vec::new();
+    for (d, _) in &parts {
+        records.extend(trials::read(&d.join(TRIALS))?);
+    }
+    let records = order.sorted(records);
+    let planned = units(&plan, None).len();
+    if records.len() != planned {
+        return Err(folder_error(
+            out,
+            format!(
+                "the shards hold {} of the sweep's {planned} trials",
+                records.len()
+            ),
+        ));
+    }
+    std::fs::create_dir_all(out).map_err(folder::io_at(out))?;
+    if force {
+        folder::clear(out)?;
+    }
+    folder::write_trials(out, &records)?;
+    let tables = folder::write_tables(&plan, &records, out, include_censored)?;
+    let threads = parts.iter().map(|(_, p)| p.threads).max().unwrap_or(0);
+    let mut m = Manifest::new(
+        &plan,
+        first.testbeds.clone(),
+        None,
+        planned,
+        include_censored,
+        threads,
+    );
+    // The shards' own wall times add up to the work done; merging itself is quick.
+    m.update(&records, parts.iter().map(|(_, p)| p.wall_seconds).sum());
+    m.merged_from = parts.iter().map(|(d, _)| d.display().to_string()).collect();
+    m.write(out)?;
+    Ok(Outcome {
+        manifest: m,
+        records,
+        tables,
+        ran: 0,
+    })
+}

@@ -1,0 +1,368 @@
+//! The pipeline above the layers: a run finished (figures drawn, summary printed), `reproduce` from the thesis's design to REPORT.md, and the report rewritten from a folder.
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use crate::analysis::report::{self, ReportInput, RunData};
+use crate::experiments::experiment::{Experiment, Overrides, SpecError, BUILT_IN};
+use crate::experiments::folder::{self, FinishedRun, MANIFEST};
+use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
+use crate::experiments::tables;
+use crate::files;
+use crate::pictures::plot::{self, PlotError};
+
+/// The name of the thesis's four experiments run as one plan, and of its folder.
+pub const NAME: &str = "reproduce";
+
+/// The subfolders of a reproduce folder.
+pub const RECHECK: &str = "recheck";
+pub const POLICIES: &str = "policies";
+pub const SENSITIVITY: &str = "sensitivity";
+pub const LARGE_TEAMS: &str = "large-teams";
+
+/// The report `reproduce` writes into its folder.
+pub const REPORT: &str = "REPORT.md";
+
+/// Why the pipeline stopped, saying what and where.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    #[error("{}: holds no finished run to report on (run `cooplearn reproduce` first)", .0.display())]
+    NothingToReport(PathBuf),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: io::Error },
+    /// Standard output or error could not be written.
+    #[error("writing output: {0}")]
+    Write(#[from] io::Error),
+}
+
+/// How much [`finish`] prints of a finished run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Print {
+    /// Nothing but warnings.
+    Quiet,
+    /// One line, for a run inside `reproduce`, named.
+    Brief(&'static str),
+    /// The summary tables and where the files went.
+    Full,
+}
+
+/// The line that says what `plot` and a finished sweep drew.
+pub fn drew(n: usize, dir: &Path) -> String {
+    let figures = if n == 1 { "figure" } else { "figures" };
+    format!("drew {n} {figures} (SVG and PNG) in {}", dir.display())
+}
+
+/// Runs `exp` into `opts.out` and finishes it as `print` asks.
+pub fn sweep(
+    exp: &Experiment,
+    opts: &RunOptions,
+    print: Print,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let outcome = runner::run(exp, opts)?;
+    finish(&outcome, &opts.out, print, out, err)
+}
+
+/// Finishes a run: prints what `print` asks, draws its figures (a shard has no tables
+/// yet; its figures are drawn when the shards are merged), and warns loudly on standard
+/// error of any censored trial.
+pub fn finish(
+    outcome: &Outcome,
+    dir: &Path,
+    print: Print,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let m = &outcome.manifest;
+    if let Print::Full = print {
+        write!(out, "{}", outcome.summary())?;
+        writeln!(out)?;
+        let what = if outcome.tables.is_empty() {
+            format!(
+                "shard {}: trials.csv and manifest.json (merge the shards for the tables)",
+                m.shard.map_or("-".to_string(), |s| s.to_string())
+            )
+        } else {
+            format!(
+                "{} figure tables, points.csv, trials.csv and manifest.json",
+                outcome.tables.len()
+            )
+        };
+        writeln!(
+            out,
+            "wrote {what} to {}: {} trials ({} run now) in {:.1} s on {} threads",
+            dir.display(),
+            m.trials_done,
+            outcome.ran,
+            m.wall_seconds,
+            m.threads
+        )?;
+    }
+    let drawn = if outcome.tables.is_empty() {
+        0
+    } else {
+        plot::plot_dir(dir)?
+    };
+    match print {
+        Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
+        Print::Brief(what) => writeln!(
+            out,
+            "{what}: {} trials ({} run now) in {:.1} s on {} threads; {}",
+            m.trials_done,
+            outcome.ran,
+            m.wall_seconds,
+            m.threads,
+            drew(drawn, dir)
+        )?,
+        _ => {}
+    }
+    if let Some(w) = tables::censored_warning(&m.plan, &outcome.samples()) {
+        if let Print::Brief(what) = print {
+            write!(err, "{what}: ")?;
+        }
+        write!(err, "{w}")?;
+    }
+    Ok(())
+}
+
+/// The thesis's four experiments as one plan, with `o` applied.
+pub fn thesis_design(o: &Overrides) -> Result<Experiment, SpecError> {
+    let parts = BUILT_IN
+        .iter()
+        .map(|(name, _)| Experiment::built_in(name, o))
+        .collect::<Result<Vec<_>, _>>()?;
+    Experiment::union(NAME, "Kirke (1998), chapter 4: Experiments 1-4", &parts).map_err(|message| {
+        SpecError {
+            origin: "experiments".to_string(),
+            position: None,
+            key: None,
+            message,
+        }
+    })
+}
+
+/// Trials per point of each run beyond the thesis's design; 0 skips a run, and the
+/// recheck runs only with more trials than the main run.
+#[derive(Clone, Copy, Debug)]
+pub struct Beyond {
+    pub recheck: u32,
+    pub policies: u32,
+    pub sensitivity: u32,
+    pub large_teams: u32,
+}
+
+/// What `reproduce` is asked to do.
+#[derive(Clone, Debug)]
+pub struct Reproduce {
+    /// Applied to every plan.
+    pub overrides: Overrides,
+    /// The main run's options; its folder holds the others as subfolders.
+    pub run: RunOptions,
+    /// Print nothing but warnings.
+    pub quiet: bool,
+    /// The runs beyond the thesis's design; `None` for the design alone.
+    pub beyond: Option<Beyond>,
+}
+
+impl Reproduce {
+    /// How a run inside `reproduce` is printed.
+    fn brief(&self, what: &'static str) -> Print {
+        if self.quiet {
+            Print::Quiet
+        } else {
+            Print::Brief(what)
+        }
+    }
+}
+
+/// All four experiments into one folder (shared configurations run once), the testbed
+/// drawn, the runs beyond the thesis in its subfolders, and REPORT.md.
+pub fn reproduce(
+    r: &Reproduce,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let exp = thesis_design(&r.overrides)?;
+    let print = if r.quiet { Print::Quiet } else { Print::Full };
+    sweep(&exp, &r.run, print, out, err)?;
+    let dir = &r.run.out;
+    // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
+    if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
+        plot::write_testbed(
+            testbed,
+            Some(&dir.join("testbed.svg")),
+            Some(&dir.join("testbed.png")),
+        )?;
+        if !r.quiet {
+            writeln!(
+                out,
+                "drew testbed {} as testbed.svg and testbed.png in {}",
+                testbed.name(),
+                dir.display()
+            )?;
+        }
+    }
+    if let Some(beyond) = r.beyond {
+        run_beyond(r, beyond, exp.plan.trials, out, err)?;
+    }
+    let path = write_report(dir)?;
+    if !r.quiet {
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    Ok(())
+}
+
+/// The runs beyond the thesis's design, each in its subfolder of the main run's.
+fn run_beyond(
+    r: &Reproduce,
+    beyond: Beyond,
+    main_trials: u32,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let dir = &r.run.out;
+    if beyond.recheck > main_trials {
+        let recheck = thesis_design(&Overrides {
+            trials: Some(beyond.recheck),
+            ..r.overrides.clone()
+        })?;
+        let opts = RunOptions {
+            out: dir.join(RECHECK),
+            ..r.run.clone()
+        };
+        // The recheck starts from the main run's trials: seeds depend on the trial
+        // index, so its first trials are these, and only the rest need running.
+        if opts.force || !opts.out.join(MANIFEST).exists() {
+            folder::seed_from(dir, &opts.out)?;
+        }
+        let opts = RunOptions {
+            resume: true,
+            force: false,
+            ..opts
+        };
+        sweep(&recheck, &opts, r.brief("recheck"), out, err)?;
+    }
+    for (name, trials) in [
+        (POLICIES, beyond.policies),
+        (SENSITIVITY, beyond.sensitivity),
+        (LARGE_TEAMS, beyond.large_teams),
+    ] {
+        if trials == 0 {
+            continue;
+        }
+        let exp = Experiment::built_in(
+            name,
+            &Overrides {
+                trials: Some(trials),
+                ..r.overrides.clone()
+            },
+        )?;
+        let opts = RunOptions {
+            out: dir.join(name),
+            ..r.run.clone()
+        };
+        sweep(&exp, &opts, r.brief(name), out, err)?;
+    }
+    Ok(())
+}
+
+/// The runs of a reproduce folder that its report draws on.
+struct Runs {
+    thesis: FinishedRun,
+    recheck: Option<FinishedRun>,
+    policies: Option<FinishedRun>,
+    sensitivity: Option<FinishedRun>,
+    large_teams: Option<FinishedRun>,
+    pictures: Vec<String>,
+    left_out: Vec<String>,
+}
+
+impl Runs {
+    /// Reads the finished runs of `dir` and of whichever of its subfolders hold a
+    /// finished run of the same `reproduce`; the others are named in `left_out`.
+    fn load(dir: &Path) -> Result<Runs, ReproduceError> {
+        let thesis = folder::read_finished(dir)?
+            .ok_or_else(|| ReproduceError::NothingToReport(dir.to_path_buf()))?;
+        let mut left_out = Vec::new();
+        let mut sub = |name: &str| -> Result<Option<FinishedRun>, ReproduceError> {
+            let Some(run) = folder::read_finished(&dir.join(name))? else {
+                return Ok(None);
+            };
+            let why = report::foreign(&thesis.manifest, &run.manifest, name == RECHECK);
+            Ok(match why {
+                Some(why) => {
+                    left_out.push(format!("`{name}/` {why}"));
+                    None
+                }
+                None => Some(run),
+            })
+        };
+        let recheck = sub(RECHECK)?;
+        let policies = sub(POLICIES)?;
+        let sensitivity = sub(SENSITIVITY)?;
+        let large_teams = sub(LARGE_TEAMS)?;
+        let io = |source| ReproduceError::Io {
+            path: dir.to_path_buf(),
+            source,
+        };
+        let mut pictures: Vec<String> = std::fs::read_dir(dir)
+            .map_err(io)?
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().to_string())
+            .filter(|n| n.ends_with(".png"))
+            .collect();
+        pictures.sort();
+        Ok(Runs {
+            thesis,
+            recheck,
+            policies,
+            sensitivity,
+            large_teams,
+            pictures,
+            left_out,
+        })
+    }
+
+    fn input(&self) -> ReportInput<'_> {
+        fn data<'a>(run: &'a Option<FinishedRun>, folder: &'a str) -> Option<RunData<'a>> {
+            run.as_ref().map(|r| RunData {
+                manifest: &r.manifest,
+                records: &r.records,
+                folder,
+            })
+        }
+        ReportInput {
+            thesis: RunData {
+                manifest: &self.thesis.manifest,
+                records: &self.thesis.records,
+                folder: ".",
+            },
+            recheck: data(&self.recheck, RECHECK),
+            policies: data(&self.policies, POLICIES),
+            sensitivity: data(&self.sensitivity, SENSITIVITY),
+            large_teams: data(&self.large_teams, LARGE_TEAMS),
+            pictures: self.pictures.clone(),
+            left_out: self.left_out.clone(),
+        }
+    }
+}
+
+/// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever
+/// subfolders (recheck, policies, sensitivity, large teams) hold a finished run of it.
+pub fn write_report(dir: &Path) -> Result<PathBuf, ReproduceError> {
+    let runs = Runs::load(dir)?;
+    let text = report::markdown(&runs.input());
+    let path = dir.join(REPORT);
+    files::write_atomically(&path, text.as_bytes()).map_err(|source| ReproduceError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
