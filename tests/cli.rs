@@ -260,11 +260,46 @@ fn testbed_show_draws_the_default_without_a_path() {
     assert!(stdout(&coloured).contains("\x1b[1;31m"));
 }
 
+/// The names under "Commands:" in a help text.
+fn commands(help: &str) -> Vec<&str> {
+    help.lines()
+        .skip_while(|l| *l != "Commands:")
+        .skip(1)
+        .take_while(|l| !l.is_empty())
+        // A long description wraps onto lines indented past the names.
+        .filter_map(|l| l.strip_prefix("  ").filter(|rest| !rest.starts_with(' ')))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect()
+}
+
+/// The subcommands `--help` lists, exactly: a command added, dropped or renamed shows here.
 #[test]
-fn help_works() {
+fn help_lists_every_subcommand() {
     let o = cooplearn(&["--help"]);
     assert!(o.status.success());
-    assert!(stdout(&o).contains("run"));
+    let text = stdout(&o);
+    let top = commands(&text);
+    assert_eq!(
+        top,
+        [
+            "run",
+            "dilemma",
+            "sweep-k",
+            "sweep-goals",
+            "sweep-population",
+            "reproduce",
+            "report",
+            "sweep",
+            "merge",
+            "plot",
+            "testbed",
+            "help"
+        ],
+        "{text}"
+    );
+    let testbed = stdout(&cooplearn(&["testbed", "--help"]));
+    let sub = commands(&testbed);
+    assert_eq!(sub, ["check", "show", "help"], "{testbed}");
 }
 
 /// The co-operation policies, credit readings and goal orders are flags of `run`, and the

@@ -606,3 +606,23 @@ fn reproduce_refuses_shards_and_reports_only_its_own_subfolders() {
         "1 trial per point is not the thesis's design"
     );
 }
+
+/// `report` on a folder without a finished run says so, and writes nothing.
+#[test]
+fn report_needs_a_finished_run() {
+    let out = scratch("report-empty");
+    let o = out.display().to_string();
+    let r = cooplearn(&["report", o.as_str()]);
+    assert!(!r.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&r.stderr),
+        format!(
+            "error: {o}: holds no finished run to report on (run `cooplearn reproduce` first)\n"
+        )
+    );
+    // A shard is part of a sweep, not a run to report on.
+    ok(&run_small(&out, &["--shard", "1/2"]));
+    let r = cooplearn(&["report", o.as_str()]);
+    assert!(!r.status.success());
+    assert!(!out.join("REPORT.md").exists());
+}

@@ -6,22 +6,22 @@
 use std::fmt::{self, Write as _};
 
 use crate::analysis::claims::{
-    assess_all, base_point, kf, Assessment, Check, Claim, Context, Expect, Verdict, CLAIMS,
-    K_CONFIDENCE, MC, TIME,
+    assess_all, base_point, kf, Assessment, Check, Context, Verdict, CLAIMS, K_CONFIDENCE,
 };
-use crate::experiments::experiment::{Figure, Metric, Point};
+use crate::experiments::experiment::{Figure, Point};
 use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
 use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
-use crate::stats;
 
 mod beyond;
+mod explained;
 mod numbers;
 
 use beyond::{large_teams, policies, sensitivity};
-use numbers::{count, fmt_check, fmt_p, pct, thousands, two};
+use explained::{explained, explanations, reason};
+use numbers::{fmt_check, fmt_p, pct, thousands};
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).
@@ -127,120 +127,6 @@ fn measured(a: &Assessment) -> String {
             fmt_check(c)
         ),
     }
-}
-
-/// The measures of the thesis's explanations at one point.
-struct Explanations {
-    refusals: Option<f64>,
-    at_zero: Option<f64>,
-    when_finished: Option<f64>,
-    first_refusal: Option<f64>,
-    subgoal_rgc: Option<f64>,
-    subgoals_added: Option<f64>,
-}
-
-fn explanations(samples: &Samples<'_>, p: &Point) -> Explanations {
-    let m = |metric| stats::mean(&samples.values(p, metric).0);
-    Explanations {
-        refusals: m(Metric::Refusals),
-        at_zero: m(Metric::RefusalShareAtZero),
-        when_finished: m(Metric::RefusalShareWhenFinished),
-        first_refusal: m(Metric::MeanFirstRefusal),
-        subgoal_rgc: m(Metric::RgcSubgoalShare),
-        subgoals_added: m(Metric::MeanSubgoalsAdded),
-    }
-}
-
-/// The lock-out explanation of a claim about k that did not come out, stated only when
-/// the trials bear it out: k = 2 still raises `metric` significantly, and most of its
-/// refusals are of peers whose counter is still 0.
-fn lock_out(cx: &Context<'_>, metric: Metric) -> Option<String> {
-    let base = cx.point(15, 56, Some(K::Infinite));
-    let at2 = cx.increase(base.robots, base.goals, 2.0, metric, Expect::Rise);
-    let at05 = cx.increase(base.robots, base.goals, 0.5, metric, Expect::Rise);
-    let share = explanations(
-        cx.samples(),
-        &cx.point(base.robots, base.goals, Some(kf(2.0))),
-    )
-    .at_zero?;
-    let rises = at2.interval.is_some_and(|i| i.low > 0.0);
-    (rises && share >= 0.5).then(|| {
-        format!(
-            "At k = 2 the increase in {} is {}, against {} at k = 0.5, and {} of the \
-             refusals that withheld a route at k = 2 were of peers whose counter was still 0. \
-             Under the literal rule (§3.3.5) such a peer is ignored by every finite k as soon \
-             as the responder has itself been helped (k · 0 < E(c)). So k = 2 withholds routes \
-             from most peers, much as k = 0.5 does.",
-            metric.label(),
-            fmt_check(&at2),
-            fmt_check(&at05),
-            pct(Some(share))
-        )
-    })
-}
-
-/// Why a claim that did not come out may differ: what failed, in numbers, and what the
-/// trials say about the likeliest cause.
-fn reason(claim: &Claim, a: &Assessment, cx: &Context<'_>) -> String {
-    let failing: Vec<String> = a
-        .checks
-        .iter()
-        .filter(|c| c.verdict != Verdict::Reproduced)
-        .take(3)
-        .map(|c| format!("{} {} ({})", c.label, fmt_check(c), c.verdict))
-        .collect();
-    let mut why = format!(
-        "{} of {} checks do not hold, e.g. {}.",
-        a.checks
-            .iter()
-            .filter(|c| c.verdict != Verdict::Reproduced)
-            .count(),
-        a.checks.len(),
-        failing.join("; ")
-    );
-    let samples = cx.samples();
-    let extra = match claim.id {
-        2 => {
-            let none = cx.point(15, 56, None);
-            let shared = cx.point(15, 56, Some(K::Infinite));
-            let m = |p: &Point, metric| stats::mean(&samples.values(p, metric).0);
-            let (mc_n, mc_s) = (m(&none, MC), m(&shared, MC));
-            let (r_n, r_s) = (
-                m(&none, Metric::MeanRoutesByExperience),
-                m(&shared, Metric::MeanRoutesByExperience),
-            );
-            let relative = mc_n.zip(mc_s).map(|(n, s)| (s - n) / n);
-            Some(format!(
-                "At 56 goals sharing cuts the routes each robot learns by experience from {} to \
-                 {}, more than it cuts the routes by which robots find their goals ({} to {}), \
-                 so the share of goal-ending routes rises. Read instead as the relative change \
-                 in map contribution, sharing lowers it by {} at 56 goals. Which of the two the \
-                 thesis's Figure 1.2 plotted, its text does not say.",
-                two(r_n),
-                two(r_s),
-                two(mc_n),
-                two(mc_s),
-                relative.map_or("–".to_string(), |x| format!("{:.0}%", -100.0 * x))
-            ))
-        }
-        4 | 9 | 12 | 13 => lock_out(cx, MC),
-        6 | 7 | 11 => lock_out(cx, TIME),
-        10 => {
-            let b = stats::mean(&samples.values(&cx.point(15, 8, Some(K::Infinite)), TIME).0);
-            Some(format!(
-                "The claim turns on absolute steps, which depend on the testbed's layout and on \
-                 the chunk limit M, neither of which the thesis gives (our testbed is redrawn). \
-                 The k = ∞ missions here take {} steps at 8 goals.",
-                count(b)
-            ))
-        }
-        _ => None,
-    };
-    if let Some(extra) = extra {
-        why.push(' ');
-        why.push_str(&extra);
-    }
-    why
 }
 
 fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<Context<'a>> {
@@ -623,53 +509,6 @@ fn claim_by_claim(
     Ok(())
 }
 
-fn explained(w: &mut String, cx: &Context<'_>) -> fmt::Result {
-    writeln!(w, "## The thesis's explanations, measured\n")?;
-    writeln!(
-        w,
-        "The thesis explains the effects of k with hypotheses it calls untested (§4.2.1, \
-         §5.2). Every trial records what they turn on. At 15 robots and 56 goals (Experiment \
-         2, means over its trials):\n"
-    )?;
-    writeln!(
-        w,
-        "| k | refusals per mission | of peers with counter 0 | by robots that had finished | \
-         first refusal (step) | RGCs for subgoals | subgoals added per robot |\n\
-         |---|---|---|---|---|---|---|"
-    )?;
-    for k in [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0] {
-        let e = explanations(cx.samples(), &cx.point(15, 56, Some(kf(k))));
-        writeln!(
-            w,
-            "| {k} | {} | {} | {} | {} | {} | {} |",
-            count(e.refusals),
-            pct(e.at_zero),
-            pct(e.when_finished),
-            count(e.first_refusal),
-            pct(e.subgoal_rgc),
-            two(e.subgoals_added)
-        )?;
-    }
-    writeln!(
-        w,
-        "\nA refusal is an RGC a peer ignored while it held a route it could have offered.\n\n\
-         - **The initial 0 threshold and lock-out** (§4.2.1, §2.7.9): the share of refusals \
-         aimed at peers whose counter was 0 measures how much of the refusing is the zero \
-         threshold rather than k.\n\
-         - **The \"for free\" period** (§4.2.1) ends at a robot's first refusal; the step it \
-         comes at is the length of the free period.\n\
-         - **\"I'm alright Jack\"** (§4.2.1): refusals by robots that had finished their own \
-         goals.\n\
-         - **Requests for subgoals** (§5.2): the thesis explains the [1.5, 2] asymmetry by \
-         \"robots spending the majority of the mission time requesting subgoals\". Under the \
-         literal rule an RGC asks for the robot's first goal, which is always auto-rooted \
-         (docs/MODEL.md, \"What an RGC asks for\"), so RGCs for subgoals are 0 by \
-         construction: routes from subgoals are asked for by CM instead. The literal model \
-         cannot test this hypothesis as the thesis states it.\n"
-    )?;
-    Ok(())
-}
-
 fn choices(w: &mut String) -> fmt::Result {
     writeln!(w, "## Choices that could move the results\n")?;
     writeln!(
@@ -720,4 +559,212 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::MC;
+    use crate::experiments::experiment::{Experiment, Overrides, Plan, BUILT_IN};
+    use crate::stats::{Interval, TTest};
+
+    /// The thesis's four experiments as one plan, as `reproduce` runs them.
+    fn thesis_plan() -> Plan {
+        let parts: Vec<Experiment> = BUILT_IN
+            .iter()
+            .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
+            .collect();
+        Experiment::union("reproduce", "t", &parts).unwrap().plan
+    }
+
+    /// A manifest of `plan` from a known build, none of its trials run.
+    fn manifest(plan: &Plan) -> Manifest {
+        let mut m = Manifest::new(plan, Vec::new(), None, 0, false, 2);
+        m.version = "0.1.0".to_string();
+        m.git_commit = Some("abc".to_string());
+        m
+    }
+
+    fn input<'a>(m: &'a Manifest, left_out: Vec<String>) -> ReportInput<'a> {
+        ReportInput {
+            thesis: RunData {
+                manifest: m,
+                records: &[],
+                folder: ".",
+            },
+            recheck: None,
+            policies: None,
+            sensitivity: None,
+            large_teams: None,
+            pictures: Vec::new(),
+            left_out,
+        }
+    }
+
+    fn check(label: &str, estimate: f64, low: f64, high: f64, verdict: Verdict) -> Check {
+        Check {
+            label: label.to_string(),
+            metric: MC,
+            expect: "rise".to_string(),
+            estimate: Some(estimate),
+            interval: Some(Interval { low, high }),
+            p_value: None,
+            n: (10, 10),
+            verdict,
+        }
+    }
+
+    fn assessment(claim: u8, verdict: Verdict) -> Assessment {
+        Assessment {
+            claim,
+            verdict,
+            checks: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_subfolder_of_another_run_is_named_with_the_reason() {
+        let plan = thesis_plan();
+        let thesis = manifest(&plan);
+        assert_eq!(foreign(&thesis, &thesis.clone(), false), None);
+        let mut seed = thesis.clone();
+        seed.plan.seed = 3;
+        assert_eq!(
+            foreign(&thesis, &seed, false).as_deref(),
+            Some("has base seed 3, this run 1998")
+        );
+        let mut build = thesis.clone();
+        build.git_commit = None;
+        assert_eq!(
+            foreign(&thesis, &build, false).as_deref(),
+            Some("was written by another build (0.1.0 unknown commit)")
+        );
+        // A recheck must have more trials of the same points; another subfolder need not.
+        assert_eq!(
+            foreign(&thesis, &thesis.clone(), true).as_deref(),
+            Some("does not extend this run's trials")
+        );
+        let mut more = thesis.clone();
+        more.plan.trials = 50;
+        assert_eq!(foreign(&thesis, &more, true), None);
+    }
+
+    #[test]
+    fn a_claims_line_counts_the_checks_that_hold_and_names_the_decisive_one() {
+        let held = check("k=0.5", 3.0, 1.0, 5.0, Verdict::Reproduced);
+        let failed = check("k=2", -0.5, -0.9, 0.2, Verdict::NotReproduced);
+        let two = Assessment {
+            claim: 4,
+            verdict: Verdict::NotReproduced,
+            checks: vec![held.clone(), failed],
+        };
+        assert_eq!(
+            measured(&two),
+            "1 of 2 checks hold; k=2: −0.50 [−0.90, +0.20]"
+        );
+        let one = Assessment {
+            claim: 3,
+            verdict: Verdict::Reproduced,
+            checks: vec![held],
+        };
+        assert_eq!(measured(&one), "k=0.5: +3.00 [+1.00, +5.00]");
+        assert_eq!(measured(&assessment(5, Verdict::NoData)), "–");
+    }
+
+    #[test]
+    fn the_verdicts_section_counts_and_lists_the_claims() {
+        let plan = thesis_plan();
+        let m = manifest(&plan);
+        let input = input(&m, Vec::new());
+        let samples = Samples::new(&[], false);
+        let cx = Context::new(&samples, base_point(&plan).unwrap(), TTest::Welch);
+        let assessments = [
+            assessment(1, Verdict::Reproduced),
+            assessment(2, Verdict::NotReproduced),
+            assessment(3, Verdict::Inconclusive),
+            assessment(4, Verdict::NoData),
+        ];
+        let recheck = (
+            50,
+            vec![
+                assessment(1, Verdict::Reproduced),
+                assessment(2, Verdict::Reproduced),
+                assessment(3, Verdict::Inconclusive),
+                assessment(4, Verdict::NoData),
+            ],
+        );
+        let mut w = String::new();
+        verdicts(&mut w, &input, &cx, &assessments, Some(&recheck)).unwrap();
+        assert!(
+            w.contains(
+                "Of the 4 claims, with 10 trials per point: **1 reproduced, 1 not reproduced, \
+                 1 inconclusive, 1 without the trials they need**. With 50 trials per point: \
+                 2 reproduced, 0 not reproduced, 1 inconclusive, 1 without the trials they \
+                 need.\n"
+            ),
+            "{w}"
+        );
+        assert!(
+            w.contains(
+                "In short: reproduced, claims 1; not reproduced, claims 2; inconclusive, claims \
+                 3. With 50 trials per point claim 2 becomes reproduced.\n"
+            ),
+            "{w}"
+        );
+        assert!(w.contains("| 2 | "), "{w}");
+        assert!(w.contains(" | **not reproduced** | reproduced |\n"), "{w}");
+    }
+
+    #[test]
+    fn the_header_states_the_run_and_what_was_left_out() {
+        let plan = thesis_plan();
+        let mut m = manifest(&plan);
+        m.censored = 2;
+        let left = vec!["`recheck/` has base seed 3, this run 1998".to_string()];
+        let text = markdown(&input(&m, left));
+        assert!(
+            text.contains(
+                "**Left out of this report**, as they belong to another run: `recheck/` has \
+                 base seed 3, this run 1998.\n\n"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "**Run:** 0 trials (57 configurations × 10 trials per point, as in the thesis), \
+                 base seed 1998, 2 threads, 0.0 s; with the runs beyond the thesis below, 0 \
+                 trials in 0.0 s. cooplearn 0.1.0 (commit abc). Testbed . **2 trials were \
+                 censored** (hit the step limit) and are excluded from every mean.\n"
+            ),
+            "{text}"
+        );
+        // With no trials, every claim lacks the trials it needs.
+        assert!(
+            text.contains(
+                "**0 reproduced, 0 not reproduced, 0 inconclusive, 14 without the trials they \
+                 need**"
+            ),
+            "{text}"
+        );
+        assert!(!markdown(&input(&m, Vec::new())).contains("Left out"));
+    }
+
+    #[test]
+    fn a_run_without_the_base_configuration_says_so() {
+        let mut plan = thesis_plan();
+        plan.points.retain(|p| p.goals != 56);
+        let m = manifest(&plan);
+        let text = markdown(&input(&m, Vec::new()));
+        assert!(text.ends_with(
+            "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
+             k = ∞), so the claims cannot be tested.\n"
+        ));
+    }
+
+    #[test]
+    fn numbers_are_printed_with_thousands_and_true_minus_signs() {
+        assert_eq!(thousands(1_234_567.4), "1,234,567");
+        assert_eq!(thousands(-999.6), "−1,000");
+        assert_eq!(thousands(12.0), "12");
+    }
 }

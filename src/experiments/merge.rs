@@ -194,3 +194,100 @@ pub fn merge(
         ran: 0,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::runner::run;
+    use crate::experiments::runner::tests::{options, scratch, small};
+
+    #[test]
+    fn shards_parse_and_split_evenly() {
+        let s: Shard = "2/4".parse().unwrap();
+        assert_eq!(s, Shard { index: 2, count: 4 });
+        for bad in ["0/4", "5/4", "1/0", "a/b", "3", "1/2/3", ""] {
+            let e = bad.parse::<Shard>().unwrap_err();
+            assert!(e.contains("is not a shard"), "{e}");
+        }
+        let held: Vec<usize> = (0..10).filter(|&i| s.holds(i)).collect();
+        assert_eq!(held, vec![1, 5, 9]);
+        // Every unit is in exactly one shard.
+        for i in 0..100 {
+            let n = (1..=4)
+                .filter(|&k| Shard { index: k, count: 4 }.holds(i))
+                .count();
+            assert_eq!(n, 1);
+        }
+    }
+
+    /// Runs shard `index` of `count` of the small sweep with base seed `seed` into `dir`.
+    fn shard(seed: u64, index: u32, count: u32, dir: &Path) -> Outcome {
+        let opts = RunOptions {
+            shard: Some(Shard { index, count }),
+            ..options(dir)
+        };
+        run(&small(seed), &opts).unwrap()
+    }
+
+    #[test]
+    fn merged_shards_are_the_union_in_plan_order_and_equal_one_run() {
+        let dir = scratch("merge");
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        let one = shard(7, 1, 2, &a);
+        let two = shard(7, 2, 2, &b);
+        assert_eq!((one.records.len(), two.records.len()), (6, 6));
+        assert!(
+            one.tables.is_empty(),
+            "a shard waits for merge for its tables"
+        );
+        assert!(one.records.iter().all(|r| !two.records.contains(r)));
+
+        // Given in either order, the shards merge to the same trials.
+        let merged = merge(&[b.clone(), a.clone()], &dir.join("m"), false, false).unwrap();
+        let order = Order::of(&merged.manifest.plan);
+        let mut union: Vec<_> = one.records.iter().chain(&two.records).cloned().collect();
+        union.sort_by_key(|r| order.position(r));
+        assert_eq!(merged.records, union);
+        assert!(merged.manifest.complete && merged.manifest.shard.is_none());
+
+        let single = run(&small(7), &options(&dir.join("single"))).unwrap();
+        assert_eq!(merged.records, single.records);
+        assert_eq!(merged.tables, single.tables);
+        for name in [TRIALS, folder::POINTS] {
+            assert_eq!(
+                std::fs::read(dir.join("m").join(name)).unwrap(),
+                std::fs::read(dir.join("single").join(name)).unwrap(),
+                "{name}"
+            );
+        }
+    }
+
+    #[test]
+    fn merge_refuses_shards_of_different_plans_and_missing_shards() {
+        let dir = scratch("merge-refuse");
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        shard(7, 1, 2, &a);
+        shard(8, 2, 2, &b);
+        let e = merge(&[a.clone(), b.clone()], &dir.join("m"), false, false)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: is from a different sweep than {}",
+                b.display(),
+                a.display()
+            )
+        );
+        let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            format!("{}: shard 2/2 is missing", dir.join("m").display())
+        );
+        assert!(!dir.join("m").exists(), "nothing written");
+    }
+}

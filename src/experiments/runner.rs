@@ -232,3 +232,131 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         ran: todo.len(),
     })
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use std::path::{Path, PathBuf};
+
+    use super::*;
+    use crate::experiments::experiment::Overrides;
+    use crate::experiments::trials;
+
+    /// The small fixed-seed sweep of the integration tests (6 points, 2 trials each),
+    /// with `seed` as its base seed.
+    pub(crate) fn small(seed: u64) -> Experiment {
+        let text = include_str!("../../tests/fixtures/specs/small.json");
+        let o = Overrides {
+            seed: Some(seed),
+            ..Overrides::default()
+        };
+        Experiment::from_spec("small.json", text, Path::new(""), &o).unwrap()
+    }
+
+    /// A fresh, empty folder for one test.
+    pub(crate) fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("cooplearn-lib-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    pub(crate) fn options(out: &Path) -> RunOptions {
+        RunOptions {
+            out: out.to_path_buf(),
+            threads: Some(2),
+            ..RunOptions::default()
+        }
+    }
+
+    #[test]
+    fn resume_keeps_the_valid_rows_and_runs_only_the_missing_trials() {
+        let dir = scratch("resume");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir.join("whole"))).unwrap();
+        assert_eq!(whole.ran, 12);
+        let full_csv = std::fs::read_to_string(dir.join("whole").join(TRIALS)).unwrap();
+
+        // A run killed after five trials, half-way through writing a sixth.
+        let cut = dir.join("cut");
+        std::fs::create_dir_all(&cut).unwrap();
+        std::fs::copy(
+            dir.join("whole").join(folder::MANIFEST),
+            cut.join(folder::MANIFEST),
+        )
+        .unwrap();
+        let lines: Vec<&str> = full_csv.lines().collect();
+        let mut partial = lines[..6].join("\n");
+        partial.push('\n');
+        partial.push_str(&lines[6][..20]);
+        std::fs::write(cut.join(TRIALS), partial).unwrap();
+
+        let resumed = run(
+            &exp,
+            &RunOptions {
+                resume: true,
+                ..options(&cut)
+            },
+        )
+        .unwrap();
+        assert_eq!(resumed.ran, 7, "only the trials not in the folder run");
+        assert_eq!(resumed.records, whole.records);
+        assert_eq!(std::fs::read_to_string(cut.join(TRIALS)).unwrap(), full_csv);
+        assert!(resumed.manifest.complete);
+        assert_eq!(resumed.tables, whole.tables);
+    }
+
+    #[test]
+    fn resume_refuses_a_trial_with_another_seed_and_a_folder_needs_a_flag() {
+        let dir = scratch("seed");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir)).unwrap();
+        let again = run(&exp, &options(&dir)).err().unwrap().to_string();
+        assert!(
+            again.ends_with(
+                "already holds results of this run; use --resume to continue them or --force \
+                 to replace them"
+            ),
+            "{again}"
+        );
+        let mut records = whole.records.clone();
+        records[3].seed += 1;
+        trials::write_atomically(&dir.join(TRIALS), &records).unwrap();
+        let resume = RunOptions {
+            resume: true,
+            ..options(&dir)
+        };
+        let e = run(&exp, &resume).err().unwrap().to_string();
+        assert!(
+            e.contains(&format!(
+                "has trial {} at {} with seed {}, but its seed is {}",
+                records[3].trial,
+                records[3].point().key(),
+                records[3].seed,
+                whole.records[3].seed
+            )),
+            "{e}"
+        );
+        // --force starts over, and comes to the same trials.
+        let forced = RunOptions {
+            force: true,
+            ..options(&dir)
+        };
+        assert_eq!(run(&exp, &forced).unwrap().records, whole.records);
+    }
+
+    #[test]
+    fn records_sort_into_plan_order_once_each() {
+        let exp = small(7);
+        let order = Order::of(&exp.plan);
+        let records: Vec<TrialRecord> = units(&exp.plan, None)
+            .iter()
+            .map(|u| TrialRecord::blank(&exp.plan.points[u.point], u.trial, 0))
+            .collect();
+        let mut shuffled: Vec<TrialRecord> = records.iter().rev().cloned().collect();
+        shuffled.push(records[4].clone());
+        assert_eq!(order.sorted(shuffled), records);
+        for (i, r) in records.iter().enumerate() {
+            assert_eq!(order.position(r), Some(i));
+        }
+    }
+}

@@ -2,8 +2,9 @@
 
 use std::fmt::{self, Write as _};
 
+use super::explained::explanations;
 use super::numbers::{count, fmt_check, pct};
-use super::{explanations, picture, RunData};
+use super::{picture, RunData};
 use crate::analysis::claims::{base_point, k_claims, kf, Context, Expect, MC, TIME};
 use crate::experiments::experiment::Point;
 use crate::model::mission::GoalOrder;
