@@ -5,13 +5,15 @@
 //! The crate is built in layers, data flowing down them:
 //! - [`model`]: the thesis's robot model (§3.3) on its testbed (§4.1), one mission at a
 //!   time;
-//! - [`experiments`]: sweeps as spec files, seeded trials in parallel, tables of the
-//!   figures;
+//! - [`experiments`]: sweeps as spec files, seeded trials run in parallel into a results
+//!   folder (resumable, shardable, mergeable), tables of the figures;
 //! - [`analysis`]: the thesis's claims against the results, and the report;
 //! - [`pictures`]: the figures and the testbed drawn;
+//! - [`reproduce`]: the pipeline above them: a run finished with its figures, the whole
+//!   `reproduce` from the thesis's design to `REPORT.md`, and the report rewritten;
+//! - [`cli`]: the command line: arguments, dispatch and printing;
 //! - [`stats`]: t intervals, the dependency-free bottom, and [`files`]: writing files
-//!   whole or not at all;
-//! - [`cli`]: the command line.
+//!   whole or not at all.
 //!
 //! ```
 //! use cooplearn::model::mission::{Mission, MissionConfig};

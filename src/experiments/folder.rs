@@ -179,7 +179,8 @@ fn result_files(out: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Removes the files of a previous run from `out` (see [`result_files`]).
+/// Removes the files of a previous run from `out`: its manifest, trials and tables, and
+/// the figures drawn from them.
 pub fn clear(out: &Path) -> Result<(), RunError> {
     for f in result_files(out) {
         match std::fs::remove_file(&f) {
