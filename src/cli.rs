@@ -16,7 +16,7 @@ use crate::model::mission::{
 };
 use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
 use crate::model::testbed::{Testbed, TestbedError};
-use crate::pictures::plot::{self, PlotError};
+use crate::pictures::{self as plot, PlotError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]

@@ -8,7 +8,7 @@ use std::process::Output;
 
 use cooplearn::experiments::tables::FigureRow;
 use cooplearn::model::testbed::Testbed;
-use cooplearn::pictures::plot::{self, DataPoint, DATA_ID, FIGURE_SIZE, PNG_SCALE};
+use cooplearn::pictures::{testbed_size, DataPoint, DATA_ID, FIGURE_SIZE, PNG_SCALE};
 
 mod common;
 use common::{cooplearn, ok, run_small, scratch};
@@ -22,13 +22,34 @@ fn fails_naming(o: &Output, what: &str) {
     assert!(err.contains(what), "{err}\nshould name {what}");
 }
 
-fn desc_points(svg: &str) -> Vec<DataPoint> {
+/// The text of a picture's data `<desc>`, found by parsing the SVG as XML.
+fn desc_text(svg: &str) -> String {
     let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
     let desc = doc
         .descendants()
         .find(|n| n.has_tag_name("desc") && n.attribute("id") == Some(DATA_ID))
         .expect("the SVG has the data desc");
-    serde_json::from_str(desc.text().unwrap_or("")).expect("the desc is JSON")
+    desc.text().unwrap_or("").to_string()
+}
+
+/// A figure's numbers as its `<desc>` records them.
+fn desc_points(svg: &str) -> Vec<DataPoint> {
+    serde_json::from_str(&desc_text(svg)).expect("the desc is JSON")
+}
+
+/// The figure `fig` in `dir` carries exactly the rows of its table, in their order.
+fn carries_its_table(dir: &Path, fig: &str) {
+    let svg = fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
+    let rows = csv_rows(&dir.join(format!("{fig}.csv")));
+    let points = desc_points(&svg);
+    assert_eq!(points.len(), rows.len(), "{fig}");
+    for (p, r) in points.iter().zip(&rows) {
+        assert_eq!(p.series, r.series, "{fig}");
+        assert_eq!(p.x, r.x.parse::<f64>().unwrap(), "{fig}");
+        assert_eq!(p.mean, r.mean, "{fig}");
+        assert_eq!(p.ci_low, r.ci_low, "{fig}");
+        assert_eq!(p.ci_high, r.ci_high, "{fig}");
+    }
 }
 
 fn svg_title(svg: &str) -> String {
@@ -76,17 +97,7 @@ fn a_sweep_draws_its_figures_and_plot_redraws_them_identically() {
         assert!(dir.join(f).is_file(), "{f} was not drawn");
     }
     for fig in ["figA", "figB"] {
-        let svg = fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
-        let rows = csv_rows(&dir.join(format!("{fig}.csv")));
-        let points = desc_points(&svg);
-        assert_eq!(points.len(), rows.len(), "{fig}");
-        for (p, r) in points.iter().zip(&rows) {
-            assert_eq!(p.series, r.series, "{fig}");
-            assert_eq!(p.x, r.x.parse::<f64>().unwrap(), "{fig}");
-            assert_eq!(p.mean, r.mean, "{fig}");
-            assert_eq!(p.ci_low, r.ci_low, "{fig}");
-            assert_eq!(p.ci_high, r.ci_high, "{fig}");
-        }
+        carries_its_table(&dir, fig);
         assert_eq!(
             png_size(&dir.join(format!("{fig}.png"))),
             (FIGURE_SIZE.0 * PNG_SCALE, FIGURE_SIZE.1 * PNG_SCALE)
@@ -120,6 +131,43 @@ fn a_sweep_draws_its_figures_and_plot_redraws_them_identically() {
         desc_points(&z),
         desc_points(&fs::read_to_string(dir.join("figB.svg")).unwrap())
     );
+    let _ = fs::remove_dir_all(&dir);
+}
+
+/// The header the runner writes on a figure table.
+const HEADER: &str = "figure,x_name,x,series,metric,mean,ci_low,ci_high,confidence,n,\
+                      n_excluded,sd,baseline_mean,treatment_mean,n_baseline,p_value,significant,test,note";
+
+#[test]
+fn points_without_a_mean_or_an_interval_are_recorded_as_such() {
+    let dir = scratch("gaps");
+    // Two series, a point with a mean but no interval, and one with no mean at all: an
+    // increase (with its baseline columns) and the same numbers as plain means.
+    let points = [
+        "k=0.5,8,-1500.5,-4000,999.25",
+        "k=0.5,16,250,,",
+        "k=0.5,24,,,",
+        "k=2,8,0.1,-0.2,0.4",
+        "k=2,16,3000,2000,4000",
+        "k=3.5,8,12,11,13",
+    ];
+    let table = |figure: &str, baseline: &str| {
+        let lines = points.iter().map(|p| {
+            let (series, values) = p.split_once(',').unwrap();
+            let (x, ci) = values.split_once(',').unwrap();
+            format!("{figure},goals,{x},{series},mission_time,{ci},0.9,3,0,,{baseline}\n")
+        });
+        format!("{HEADER}\n{}", lines.collect::<String>())
+    };
+    fs::write(dir.join("figI.csv"), table("I", "100,,3,,,welch,")).unwrap();
+    fs::write(dir.join("figM.csv"), table("M", ",,,,,,")).unwrap();
+    ok(&cooplearn(&["plot", dir.to_str().unwrap()]));
+    for fig in ["figI", "figM"] {
+        carries_its_table(&dir, fig);
+        let points = desc_points(&fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap());
+        assert_eq!(points[2].mean, None, "{fig}: the point without a mean");
+        assert_eq!((points[1].ci_low, points[1].ci_high), (None, None), "{fig}");
+    }
     let _ = fs::remove_dir_all(&dir);
 }
 
@@ -162,14 +210,19 @@ fn testbed_show_draws_a_picture_of_the_expected_size() {
         !String::from_utf8_lossy(&o.stdout).contains("#####"),
         "no text drawing"
     );
-    let (w, h) = plot::testbed_size(&Testbed::kirke1998());
+    let (w, h) = testbed_size(&Testbed::kirke1998());
     assert_eq!(png_size(&png), (w * PNG_SCALE, h * PNG_SCALE));
     let text = fs::read_to_string(&svg).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     assert_eq!(
-        doc.root_element().attribute("height"),
-        Some(h.to_string().as_str())
+        (
+            doc.root_element().attribute("width"),
+            doc.root_element().attribute("height")
+        ),
+        (Some(w.to_string().as_str()), Some(h.to_string().as_str()))
     );
+    // The desc holds the map as text, the same drawing `testbed show` prints.
+    assert_eq!(desc_text(&text), Testbed::kirke1998().render(false));
 
     let missing = dir.join("no-such-folder").join("t.png");
     let o = cooplearn(&["testbed", "show", "--png", missing.to_str().unwrap()]);

@@ -1,0 +1,175 @@
+//! Drawing a result folder: every figure table in it, captioned from its manifest.
+
+use std::collections::HashMap;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use super::figure::{figure_png, figure_svg, FigureInfo};
+use super::{write_pictures, PlotError};
+use crate::experiments::experiment::Figure;
+use crate::experiments::runner::{Manifest, MANIFEST};
+use crate::experiments::tables::FigureRow;
+
+/// Reads a figure table.
+pub fn read_rows(path: &Path) -> Result<Vec<FigureRow>, PlotError> {
+    let mut reader = csv::Reader::from_path(path).map_err(|e| csv_error(path, e))?;
+    let headers = reader.headers().map_err(|e| csv_error(path, e))?.clone();
+    for column in ["figure", "x", "series", "mean", "ci_low", "ci_high"] {
+        if !headers.iter().any(|h| h == column) {
+            return Err(PlotError::NotATable {
+                path: path.to_path_buf(),
+                column,
+            });
+        }
+    }
+    reader
+        .deserialize()
+        .collect::<Result<Vec<FigureRow>, _>>()
+        .map_err(|e| csv_error(path, e))
+}
+
+/// A CSV fault as one line: the table line and column where the reader names them.
+fn csv_error(path: &Path, e: csv::Error) -> PlotError {
+    let path = path.to_path_buf();
+    let position = e.position().map(|p| format!("line {}: ", p.line()));
+    let text = match e.into_kind() {
+        csv::ErrorKind::Io(source) => return PlotError::Read { path, source },
+        csv::ErrorKind::Deserialize { err, .. } => match err.field() {
+            Some(f) => format!("column {}: {}", f + 1, err.kind()),
+            None => err.kind().to_string(),
+        },
+        other => format!("{other:?}"),
+    };
+    PlotError::Table {
+        path,
+        message: format!("{}{text}", position.unwrap_or_default()),
+    }
+}
+
+/// The figures a result folder's manifest describes, by table file name. A folder
+/// without a manifest has none; a manifest that does not parse is an error, since
+/// drawing without it would silently lose every caption.
+fn manifest_figures(dir: &Path) -> Result<HashMap<String, Figure>, PlotError> {
+    let path = dir.join(MANIFEST);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(HashMap::new()),
+        Err(source) => return Err(PlotError::Read { path, source }),
+    };
+    let m: Manifest = match serde_json::from_str(&text) {
+        Ok(m) => m,
+        Err(source) => return Err(PlotError::Manifest { path, source }),
+    };
+    let mut figures = HashMap::new();
+    for plan in m.plan.table_plans() {
+        for f in &plan.figures {
+            figures.insert(f.file_name(), f.clone());
+        }
+    }
+    Ok(figures)
+}
+
+/// The figure tables in a folder (`fig*.csv`), by name.
+fn figure_tables(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let unreadable = |source| PlotError::ReadFolder {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let mut tables: Vec<PathBuf> = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(unreadable)? {
+        let e = e.map_err(unreadable)?;
+        let name = e.file_name().to_string_lossy().to_string();
+        if name.starts_with("fig") && name.ends_with(".csv") && e.path().is_file() {
+            tables.push(e.path());
+        }
+    }
+    tables.sort();
+    Ok(tables)
+}
+
+/// Draws every figure table in `dir` as `figX.svg` and `figX.png` beside `figX.csv`,
+/// with captions and axes from `dir/manifest.json` when it describes the figure.
+/// Returns how many figures were drawn. Nothing is written unless all can be.
+pub fn plot_dir(dir: &Path) -> Result<usize, PlotError> {
+    let tables = figure_tables(dir)?;
+    if tables.is_empty() {
+        return Err(PlotError::NoTables {
+            path: dir.to_path_buf(),
+        });
+    }
+    let figures = manifest_figures(dir)?;
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    for table in &tables {
+        let rows = read_rows(table)?;
+        let name = table.file_name().unwrap_or_default().to_string_lossy();
+        let stem = name.trim_end_matches(".csv").to_string();
+        let info = match figures.get(name.as_ref()) {
+            Some(f) => FigureInfo::from_figure(f),
+            None => FigureInfo::from_rows(&rows, stem.trim_start_matches("fig")),
+        };
+        let svg = figure_svg(&info, &rows).map_err(|m| PlotError::draw(table, m))?;
+        let png = figure_png(&info, &rows).map_err(|m| PlotError::draw(table, m))?;
+        files.push((table.with_extension("svg"), svg.into_bytes()));
+        files.push((table.with_extension("png"), png));
+    }
+    write_pictures(&files)?;
+    Ok(tables.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pictures::figure::tests::rows;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("cooplearn-plot-unit-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn write_csv(path: &Path, rows: &[FigureRow]) {
+        crate::experiments::trials::write_atomically(path, rows).unwrap();
+    }
+
+    #[test]
+    fn a_folder_is_drawn_whole_or_not_at_all() {
+        let dir = scratch("whole");
+        let e = plot_dir(&dir).unwrap_err();
+        assert_eq!(e.path(), dir);
+        assert!(e.to_string().contains("no figure tables"), "{e}");
+
+        write_csv(&dir.join("figA.csv"), &rows("A", true));
+        std::fs::write(dir.join("figB.csv"), "figure,x\n1,2,3\n").unwrap();
+        let e = plot_dir(&dir).unwrap_err();
+        assert_eq!(e.path(), dir.join("figB.csv"));
+        assert!(!e.to_string().contains('\n'), "{e}");
+        assert!(!dir.join("figA.svg").exists(), "nothing is written");
+
+        write_csv(&dir.join("figB.csv"), &rows("B", false));
+        std::fs::write(dir.join("figC.csv"), "").unwrap();
+        let e = plot_dir(&dir).unwrap_err();
+        assert_eq!(e.path(), dir.join("figC.csv"));
+        std::fs::remove_file(dir.join("figC.csv")).unwrap();
+
+        // A folder where a picture goes: named, and nothing else is written either.
+        std::fs::create_dir(dir.join("figB.png")).unwrap();
+        let e = plot_dir(&dir).unwrap_err();
+        assert_eq!(e.path(), dir.join("figB.png"));
+        assert!(!dir.join("figA.svg").exists());
+        std::fs::remove_dir(dir.join("figB.png")).unwrap();
+
+        assert_eq!(plot_dir(&dir).unwrap(), 2);
+        for f in ["figA.svg", "figA.png", "figB.svg", "figB.png"] {
+            assert!(dir.join(f).is_file(), "{f}");
+        }
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
