@@ -9,7 +9,7 @@ use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::files;
-use crate::pictures::plot::{self, PlotError};
+use crate::pictures::{self, PlotError};
 
 /// The name of the thesis's four experiments run as one plan, and of its folder.
 pub const NAME: &str = "reproduce";
@@ -108,7 +108,7 @@ pub fn finish(
     let drawn = if outcome.tables.is_empty() {
         0
     } else {
-        plot::plot_dir(dir)?
+        pictures::plot_dir(dir)?
     };
     match print {
         Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
@@ -195,7 +195,7 @@ pub fn reproduce(
     let dir = &r.run.out;
     // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
     if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
-        plot::write_testbed(
+        pictures::write_testbed(
             testbed,
             Some(&dir.join("testbed.svg")),
             Some(&dir.join("testbed.png")),
