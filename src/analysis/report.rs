@@ -3,20 +3,25 @@
 //! Every sentence that states a result is built from the trials it reports on; what is
 //! fixed prose only defines terms or names the files.
 
-use std::fmt::Write as _;
+use std::fmt::{self, Write as _};
 
 use crate::analysis::claims::{
-    assess_all, base_point, k_claims, kf, Assessment, Check, Claim, Context, Expect, Verdict,
-    CLAIMS, K_CONFIDENCE, MC, TIME,
+    assess_all, base_point, kf, Assessment, Check, Context, Verdict, CLAIMS, K_CONFIDENCE,
 };
-use crate::experiments::experiment::{Figure, Metric, Point};
-use crate::experiments::runner::Manifest;
+use crate::experiments::experiment::{Figure, Point};
+use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
-use crate::model::mission::GoalOrder;
-use crate::model::policy::{Credit, PolicyKind, K};
+use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
-use crate::stats;
+
+mod beyond;
+mod explained;
+mod numbers;
+
+use beyond::{large_teams, policies, sensitivity};
+use explained::{explained, explanations, reason};
+use numbers::{fmt_check, fmt_p, pct, thousands};
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).
@@ -69,72 +74,34 @@ impl ReportInput<'_> {
     }
 }
 
+/// Why a run beside the thesis's (`sub`) belongs to another run of `reproduce` than
+/// `thesis`, and is left out of its report; `None` if it belongs. It belongs when the same
+/// build wrote it with the same base seed, and, for the recheck (`extends`), when it holds
+/// the same points with more trials.
+pub fn foreign(thesis: &Manifest, sub: &Manifest, extends: bool) -> Option<String> {
+    if sub.version != thesis.version || sub.git_commit != thesis.git_commit {
+        Some(format!(
+            "was written by another build ({} {})",
+            sub.version,
+            sub.git_commit.as_deref().unwrap_or("unknown commit")
+        ))
+    } else if sub.plan.seed != thesis.plan.seed {
+        Some(format!(
+            "has base seed {}, this run {}",
+            sub.plan.seed, thesis.plan.seed
+        ))
+    } else if extends
+        && (sub.fingerprint != thesis.fingerprint || sub.plan.trials <= thesis.plan.trials)
+    {
+        Some("does not extend this run's trials".to_string())
+    } else {
+        None
+    }
+}
+
 /// The PNG a figure is drawn to, beside its table.
 pub fn picture(f: &Figure) -> String {
     f.file_name().replace(".csv", ".png")
-}
-
-/// A whole number with thousands separated by commas, and a true minus sign.
-fn thousands(x: f64) -> String {
-    let r = x.round() as i64;
-    let digits = r.unsigned_abs().to_string();
-    let mut out = String::new();
-    for (i, ch) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(ch);
-    }
-    format!("{}{out}", if r < 0 { "−" } else { "" })
-}
-
-/// A value of `metric` as the report prints it: steps whole, routes to two places.
-fn fmt_num(x: f64, metric: Metric) -> String {
-    match metric {
-        Metric::MissionTime | Metric::RobotSteps | Metric::Messages => thousands(x),
-        _ => format!("{}{:.2}", if x < 0.0 { "−" } else { "" }, x.abs()),
-    }
-}
-
-fn fmt_signed(x: f64, metric: Metric) -> String {
-    if x >= 0.0 {
-        format!("+{}", fmt_num(x, metric))
-    } else {
-        fmt_num(x, metric)
-    }
-}
-
-fn fmt_check(c: &Check) -> String {
-    match (c.estimate, c.interval) {
-        (Some(e), Some(i)) => format!(
-            "{} [{}, {}]",
-            fmt_signed(e, c.metric),
-            fmt_signed(i.low, c.metric),
-            fmt_signed(i.high, c.metric)
-        ),
-        (Some(e), None) => format!("{} (no interval)", fmt_signed(e, c.metric)),
-        _ => "no trials".to_string(),
-    }
-}
-
-fn fmt_p(p: Option<f64>) -> String {
-    match p {
-        None => "–".to_string(),
-        Some(p) if p < 0.0001 => "< 0.0001".to_string(),
-        Some(p) => format!("{p:.4}"),
-    }
-}
-
-fn pct(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), |v| format!("{:.0}%", 100.0 * v))
-}
-
-fn count(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), thousands)
-}
-
-fn two(x: Option<f64>) -> String {
-    x.map_or("–".to_string(), |v| format!("{v:.2}"))
 }
 
 /// One line for a claim's verdict: how many checks held, and the one that decided it.
@@ -162,120 +129,6 @@ fn measured(a: &Assessment) -> String {
     }
 }
 
-/// The measures of the thesis's explanations at one point.
-struct Explanations {
-    refusals: Option<f64>,
-    at_zero: Option<f64>,
-    when_finished: Option<f64>,
-    first_refusal: Option<f64>,
-    subgoal_rgc: Option<f64>,
-    subgoals_added: Option<f64>,
-}
-
-fn explanations(samples: &Samples<'_>, p: &Point) -> Explanations {
-    let m = |metric| stats::mean(&samples.values(p, metric).0);
-    Explanations {
-        refusals: m(Metric::Refusals),
-        at_zero: m(Metric::RefusalShareAtZero),
-        when_finished: m(Metric::RefusalShareWhenFinished),
-        first_refusal: m(Metric::MeanFirstRefusal),
-        subgoal_rgc: m(Metric::RgcSubgoalShare),
-        subgoals_added: m(Metric::MeanSubgoalsAdded),
-    }
-}
-
-/// The lock-out explanation of a claim about k that did not come out, stated only when
-/// the trials bear it out: k = 2 still raises `metric` significantly, and most of its
-/// refusals are of peers whose counter is still 0.
-fn lock_out(cx: &Context<'_>, metric: Metric) -> Option<String> {
-    let base = cx.point(15, 56, Some(K::Infinite));
-    let at2 = cx.increase(base.robots, base.goals, 2.0, metric, Expect::Rise);
-    let at05 = cx.increase(base.robots, base.goals, 0.5, metric, Expect::Rise);
-    let share = explanations(
-        cx.samples(),
-        &cx.point(base.robots, base.goals, Some(kf(2.0))),
-    )
-    .at_zero?;
-    let rises = at2.interval.is_some_and(|i| i.low > 0.0);
-    (rises && share >= 0.5).then(|| {
-        format!(
-            "At k = 2 the increase in {} is {}, against {} at k = 0.5, and {} of the \
-             refusals that withheld a route at k = 2 were of peers whose counter was still 0. \
-             Under the literal rule (§3.3.5) such a peer is ignored by every finite k as soon \
-             as the responder has itself been helped (k · 0 < E(c)). So k = 2 withholds routes \
-             from most peers, much as k = 0.5 does.",
-            metric.label(),
-            fmt_check(&at2),
-            fmt_check(&at05),
-            pct(Some(share))
-        )
-    })
-}
-
-/// Why a claim that did not come out may differ: what failed, in numbers, and what the
-/// trials say about the likeliest cause.
-fn reason(claim: &Claim, a: &Assessment, cx: &Context<'_>) -> String {
-    let failing: Vec<String> = a
-        .checks
-        .iter()
-        .filter(|c| c.verdict != Verdict::Reproduced)
-        .take(3)
-        .map(|c| format!("{} {} ({})", c.label, fmt_check(c), c.verdict))
-        .collect();
-    let mut why = format!(
-        "{} of {} checks do not hold, e.g. {}.",
-        a.checks
-            .iter()
-            .filter(|c| c.verdict != Verdict::Reproduced)
-            .count(),
-        a.checks.len(),
-        failing.join("; ")
-    );
-    let samples = cx.samples();
-    let extra = match claim.id {
-        2 => {
-            let none = cx.point(15, 56, None);
-            let shared = cx.point(15, 56, Some(K::Infinite));
-            let m = |p: &Point, metric| stats::mean(&samples.values(p, metric).0);
-            let (mc_n, mc_s) = (m(&none, MC), m(&shared, MC));
-            let (r_n, r_s) = (
-                m(&none, Metric::MeanRoutesByExperience),
-                m(&shared, Metric::MeanRoutesByExperience),
-            );
-            let relative = mc_n.zip(mc_s).map(|(n, s)| (s - n) / n);
-            Some(format!(
-                "At 56 goals sharing cuts the routes each robot learns by experience from {} to \
-                 {}, more than it cuts the routes by which robots find their goals ({} to {}), \
-                 so the share of goal-ending routes rises. Read instead as the relative change \
-                 in map contribution, sharing lowers it by {} at 56 goals. Which of the two the \
-                 thesis's Figure 1.2 plotted, its text does not say.",
-                two(r_n),
-                two(r_s),
-                two(mc_n),
-                two(mc_s),
-                relative.map_or("–".to_string(), |x| format!("{:.0}%", -100.0 * x))
-            ))
-        }
-        4 | 9 | 12 | 13 => lock_out(cx, MC),
-        6 | 7 | 11 => lock_out(cx, TIME),
-        10 => {
-            let b = stats::mean(&samples.values(&cx.point(15, 8, Some(K::Infinite)), TIME).0);
-            Some(format!(
-                "The claim turns on absolute steps, which depend on the testbed's layout and on \
-                 the chunk limit M, neither of which the thesis gives (our testbed is redrawn). \
-                 The k = ∞ missions here take {} steps at 8 goals.",
-                count(b)
-            ))
-        }
-        _ => None,
-    };
-    if let Some(extra) = extra {
-        why.push(' ');
-        why.push_str(&extra);
-    }
-    why
-}
-
 fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<Context<'a>> {
     let plan = &run.manifest.plan;
     Some(Context::new(samples, base_point(plan)?, plan.test))
@@ -284,16 +137,22 @@ fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<
 /// `REPORT.md` for `input`.
 pub fn markdown(input: &ReportInput<'_>) -> String {
     let mut w = String::new();
+    sections(&mut w, input).expect("a String takes any text");
+    w
+}
+
+/// Every section of the report, in order.
+fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let run = &input.thesis;
     let samples = run.samples();
-    header(&mut w, input);
+    header(w, input)?;
     let Some(cx) = thesis_context(run, &samples) else {
-        let _ = writeln!(
+        writeln!(
             w,
             "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
              k = ∞), so the claims cannot be tested."
-        );
-        return w;
+        )?;
+        return Ok(());
     };
     let assessments = assess_all(&cx);
     let recheck_samples = input.recheck.as_ref().map(|r| r.samples());
@@ -303,29 +162,28 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
         }
         _ => None,
     };
-    verdicts(&mut w, input, &cx, &assessments, recheck.as_ref());
-    rules(&mut w);
-    figures(&mut w, input);
-    claim_by_claim(&mut w, &cx, &assessments, recheck.as_ref());
-    explained(&mut w, &cx);
+    verdicts(w, input, &cx, &assessments, recheck.as_ref())?;
+    rules(w)?;
+    figures(w, input)?;
+    claim_by_claim(w, &cx, &assessments, recheck.as_ref())?;
+    explained(w, &cx)?;
     if let Some(pr) = &input.policies {
-        policies(&mut w, pr);
+        policies(w, pr)?;
     }
     if let Some(sr) = &input.sensitivity {
-        sensitivity(&mut w, sr);
+        sensitivity(w, sr)?;
     }
     if let Some(lr) = &input.large_teams {
-        large_teams(&mut w, lr);
+        large_teams(w, lr)?;
     }
-    choices(&mut w);
-    reproduce(&mut w, input);
-    w
+    choices(w)?;
+    reproduce(w, input)
 }
 
-fn header(w: &mut String, input: &ReportInput<'_>) {
+fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let m = input.thesis.manifest;
-    let _ = writeln!(w, "# Does cooplearn reproduce Kirke (1998)?\n");
-    let _ = writeln!(
+    writeln!(w, "# Does cooplearn reproduce Kirke (1998)?\n")?;
+    writeln!(
         w,
         "This report holds each claim of chapter 4 of A. J. Kirke, *Learning and Co-operation \
          in Mobile Multi-Robot Systems* (University of Plymouth, 1998), against what \
@@ -336,7 +194,7 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
         } else {
             ""
         }
-    );
+    )?;
     let testbeds: Vec<String> = m
         .testbeds
         .iter()
@@ -357,7 +215,7 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
             .extensions()
             .map(|r| r.manifest.wall_seconds)
             .sum::<f64>();
-    let _ = writeln!(
+    writeln!(
         w,
         "**Run:** {} trials ({} configurations × {} trials per point{as_thesis}), base seed \
          {}, {} threads, {:.1} s; with the runs beyond the thesis below, {} trials in {:.1} s. \
@@ -390,14 +248,32 @@ fn header(w: &mut String, input: &ReportInput<'_>) {
         } else {
             " No trial was censored.".to_string()
         }
-    );
+    )?;
     if !input.left_out.is_empty() {
-        let _ = writeln!(
+        writeln!(
             w,
             "**Left out of this report**, as they belong to another run: {}.\n",
             input.left_out.join("; ")
-        );
+        )?;
     }
+    Ok(())
+}
+
+/// How many claims came out each way: "9 reproduced, 3 not reproduced, 2 inconclusive".
+fn tally(a: &[Assessment]) -> String {
+    let n = |v| a.iter().filter(|x| x.verdict == v).count();
+    let no_data = n(Verdict::NoData);
+    format!(
+        "{} reproduced, {} not reproduced, {} inconclusive{}",
+        n(Verdict::Reproduced),
+        n(Verdict::NotReproduced),
+        n(Verdict::Inconclusive),
+        if no_data > 0 {
+            format!(", {no_data} without the trials they need")
+        } else {
+            String::new()
+        }
+    )
 }
 
 fn verdicts(
@@ -406,22 +282,7 @@ fn verdicts(
     cx: &Context<'_>,
     assessments: &[Assessment],
     recheck: Option<&(u32, Vec<Assessment>)>,
-) {
-    let tally = |a: &[Assessment]| {
-        let n = |v| a.iter().filter(|x| x.verdict == v).count();
-        let no_data = n(Verdict::NoData);
-        format!(
-            "{} reproduced, {} not reproduced, {} inconclusive{}",
-            n(Verdict::Reproduced),
-            n(Verdict::NotReproduced),
-            n(Verdict::Inconclusive),
-            if no_data > 0 {
-                format!(", {no_data} without the trials they need")
-            } else {
-                String::new()
-            }
-        )
-    };
+) -> fmt::Result {
     let ids = |v: Verdict| -> String {
         let list: Vec<String> = assessments
             .iter()
@@ -435,16 +296,17 @@ fn verdicts(
         }
     };
     let trials = input.thesis.manifest.plan.trials;
-    let _ = writeln!(w, "## Verdicts\n");
-    let _ = writeln!(
+    writeln!(w, "## Verdicts\n")?;
+    writeln!(
         w,
-        "Of the 14 claims, with {trials} trials per point: **{}**.{}\n",
+        "Of the {} claims, with {trials} trials per point: **{}**.{}\n",
+        assessments.len(),
         tally(assessments),
         recheck.map_or(String::new(), |(n, a)| format!(
             " With {n} trials per point: {}.",
             tally(a)
         ))
-    );
+    )?;
     let changed = recheck.map(|(n, a)| {
         let moved: Vec<String> = assessments
             .iter()
@@ -458,7 +320,7 @@ fn verdicts(
             format!(" With {n} trials per point {}.", moved.join(", "))
         }
     });
-    let _ = writeln!(
+    writeln!(
         w,
         "In short: reproduced, claims {}; not reproduced, claims {}; inconclusive, claims \
          {}.{}\n",
@@ -466,10 +328,10 @@ fn verdicts(
         ids(Verdict::NotReproduced),
         ids(Verdict::Inconclusive),
         changed.unwrap_or_default()
-    );
+    )?;
     let at2 = explanations(cx.samples(), &cx.point(15, 56, Some(kf(2.0))));
     if at2.at_zero.is_some() {
-        let _ = writeln!(
+        writeln!(
             w,
             "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
              still 0.{}\n",
@@ -479,23 +341,33 @@ fn verdicts(
             } else {
                 ""
             }
-        );
+        )?;
     }
-    let _ = write!(
+    verdict_table(w, input, assessments, recheck)
+}
+
+/// The table of every claim's verdict, with the check that decided it.
+fn verdict_table(
+    w: &mut String,
+    input: &ReportInput<'_>,
+    assessments: &[Assessment],
+    recheck: Option<&(u32, Vec<Assessment>)>,
+) -> fmt::Result {
+    write!(
         w,
         "| # | Claim | Figure | Measured (treatment − baseline, interval) | Verdict |"
-    );
+    )?;
     if let Some((n, _)) = recheck {
-        let _ = write!(w, " {n} trials |");
+        write!(w, " {n} trials |")?;
     }
-    let _ = write!(w, "\n|---|---|---|---|---|");
+    write!(w, "\n|---|---|---|---|---|")?;
     if recheck.is_some() {
-        let _ = write!(w, "---|");
+        write!(w, "---|")?;
     }
-    let _ = writeln!(w);
+    writeln!(w)?;
     for (i, a) in assessments.iter().enumerate() {
         let c = &CLAIMS[i];
-        let _ = write!(
+        write!(
             w,
             "| {} | {} | {} | {} | **{}** |",
             c.id,
@@ -503,13 +375,13 @@ fn verdicts(
             c.figures.join(", "),
             measured(a),
             a.verdict
-        );
+        )?;
         if let Some((_, r)) = recheck {
-            let _ = write!(w, " {} |", r[i].verdict);
+            write!(w, " {} |", r[i].verdict)?;
         }
-        let _ = writeln!(w);
+        writeln!(w)?;
     }
-    let _ = writeln!(
+    writeln!(
         w,
         "\nClaims 1 and 2 compare sharing with no sharing at 99%; the others compare with \
          k = ∞ at {:.0}%, with {} two-sample t intervals.\n",
@@ -518,12 +390,13 @@ fn verdicts(
             crate::stats::TTest::Welch => "Welch's",
             crate::stats::TTest::Pooled => "Student's pooled-variance",
         }
-    );
+    )?;
+    Ok(())
 }
 
-fn rules(w: &mut String) {
-    let _ = writeln!(w, "## How the verdicts are reached\n");
-    let _ = writeln!(
+fn rules(w: &mut String) -> fmt::Result {
+    writeln!(w, "## How the verdicts are reached\n")?;
+    writeln!(
         w,
         "Each claim is tested on the raw trials at the thesis's confidence level.\n\n\
          - A claimed **rise** (or fall) is *reproduced* when the interval excludes 0 on the \
@@ -545,15 +418,16 @@ fn rules(w: &mut String) {
          itself reports: 1 route per robot for map contribution (it reports rises \"by at \
          least 3\"), 10,000 steps for mission time (rises \"of at least 35,000\"), and 2 \
          percentage points for Figure 1.2's percentage.\n"
-    );
+    )?;
+    Ok(())
 }
 
-fn figures(w: &mut String, input: &ReportInput<'_>) {
+fn figures(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     if input.pictures.is_empty() {
-        return;
+        return Ok(());
     }
     let m = input.thesis.manifest;
-    let _ = writeln!(w, "## Figures\n");
+    writeln!(w, "## Figures\n")?;
     if input.pictures.iter().any(|p| p == "testbed.png") {
         for t in &m.testbeds {
             let redrawn = if t.name == KIRKE1998_NAME {
@@ -561,32 +435,33 @@ fn figures(w: &mut String, input: &ReportInput<'_>) {
             } else {
                 ""
             };
-            let _ = writeln!(
+            writeln!(
                 w,
                 "The testbed {}: {} × {} cells, {} cues, {} start cells.{redrawn}\n",
                 t.name, t.width, t.height, t.cues, t.start_cells
-            );
+            )?;
         }
-        let _ = writeln!(w, "![The testbed](testbed.png)\n");
+        writeln!(w, "![The testbed](testbed.png)\n")?;
     }
     for part in m.plan.table_plans() {
         for f in &part.figures {
             let png = picture(f);
             if input.pictures.contains(&png) {
-                let _ = writeln!(w, "![Figure {}: {}]({png})\n", f.id, f.caption);
+                writeln!(w, "![Figure {}: {}]({png})\n", f.id, f.caption)?;
             }
         }
     }
+    Ok(())
 }
 
-fn check_table(w: &mut String, checks: &[Check]) {
-    let _ = writeln!(
+fn check_table(w: &mut String, checks: &[Check]) -> fmt::Result {
+    writeln!(
         w,
         "| where | measure | expected | estimate [interval] | p | n | verdict |\n\
          |---|---|---|---|---|---|---|"
-    );
+    )?;
     for ch in checks {
-        let _ = writeln!(
+        writeln!(
             w,
             "| {} | {} | {} | {} | {} | {}/{} | {} |",
             ch.label,
@@ -597,9 +472,10 @@ fn check_table(w: &mut String, checks: &[Check]) {
             ch.n.0,
             ch.n.1,
             ch.verdict
-        );
+        )?;
     }
-    let _ = writeln!(w);
+    writeln!(w)?;
+    Ok(())
 }
 
 fn claim_by_claim(
@@ -607,259 +483,35 @@ fn claim_by_claim(
     cx: &Context<'_>,
     assessments: &[Assessment],
     recheck: Option<&(u32, Vec<Assessment>)>,
-) {
-    let _ = writeln!(w, "## Claim by claim\n");
+) -> fmt::Result {
+    writeln!(w, "## Claim by claim\n")?;
     for (i, a) in assessments.iter().enumerate() {
         let c = &CLAIMS[i];
-        let _ = writeln!(w, "### Claim {}: {}\n", c.id, c.text);
-        let _ = writeln!(w, "> {}\n", c.thesis);
-        check_table(w, &a.checks);
-        let _ = write!(w, "**Verdict: {}.**", a.verdict);
+        writeln!(w, "### Claim {}: {}\n", c.id, c.text)?;
+        writeln!(w, "> {}\n", c.thesis)?;
+        check_table(w, &a.checks)?;
+        write!(w, "**Verdict: {}.**", a.verdict)?;
         if let Some((n, r)) = recheck {
-            let _ = write!(w, " With {n} trials per point: {}.", r[i].verdict);
+            write!(w, " With {n} trials per point: {}.", r[i].verdict)?;
         }
-        let _ = writeln!(w);
+        writeln!(w)?;
         if let Some(alt) = &c.alternative {
             let b = alt.assess(cx);
-            let _ = writeln!(w, "\n*Another reading:* {}\n", alt.reading);
-            check_table(w, &b.checks);
-            let _ = writeln!(w, "Under that reading: {}.", b.verdict);
+            writeln!(w, "\n*Another reading:* {}\n", alt.reading)?;
+            check_table(w, &b.checks)?;
+            writeln!(w, "Under that reading: {}.", b.verdict)?;
         }
         if a.verdict != Verdict::Reproduced {
-            let _ = writeln!(w, "\n*Why it may differ:* {}", reason(c, a, cx));
+            writeln!(w, "\n*Why it may differ:* {}", reason(c, a, cx))?;
         }
-        let _ = writeln!(w, "\n*Model choices that could move it:* {}\n", c.moved_by);
+        writeln!(w, "\n*Model choices that could move it:* {}\n", c.moved_by)?;
     }
+    Ok(())
 }
 
-fn explained(w: &mut String, cx: &Context<'_>) {
-    let _ = writeln!(w, "## The thesis's explanations, measured\n");
-    let _ = writeln!(
-        w,
-        "The thesis explains the effects of k with hypotheses it calls untested (§4.2.1, \
-         §5.2). Every trial records what they turn on. At 15 robots and 56 goals (Experiment \
-         2, means over its trials):\n"
-    );
-    let _ = writeln!(
-        w,
-        "| k | refusals per mission | of peers with counter 0 | by robots that had finished | \
-         first refusal (step) | RGCs for subgoals | subgoals added per robot |\n\
-         |---|---|---|---|---|---|---|"
-    );
-    for k in [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0] {
-        let e = explanations(cx.samples(), &cx.point(15, 56, Some(kf(k))));
-        let _ = writeln!(
-            w,
-            "| {k} | {} | {} | {} | {} | {} | {} |",
-            count(e.refusals),
-            pct(e.at_zero),
-            pct(e.when_finished),
-            count(e.first_refusal),
-            pct(e.subgoal_rgc),
-            two(e.subgoals_added)
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nA refusal is an RGC a peer ignored while it held a route it could have offered.\n\n\
-         - **The initial 0 threshold and lock-out** (§4.2.1, §2.7.9): the share of refusals \
-         aimed at peers whose counter was 0 measures how much of the refusing is the zero \
-         threshold rather than k.\n\
-         - **The \"for free\" period** (§4.2.1) ends at a robot's first refusal; the step it \
-         comes at is the length of the free period.\n\
-         - **\"I'm alright Jack\"** (§4.2.1): refusals by robots that had finished their own \
-         goals.\n\
-         - **Requests for subgoals** (§5.2): the thesis explains the [1.5, 2] asymmetry by \
-         \"robots spending the majority of the mission time requesting subgoals\". Under the \
-         literal rule an RGC asks for the robot's first goal, which is always auto-rooted \
-         (docs/MODEL.md, \"What an RGC asks for\"), so RGCs for subgoals are 0 by \
-         construction: routes from subgoals are asked for by CM instead. The literal model \
-         cannot test this hypothesis as the thesis states it.\n"
-    );
-}
-
-/// The distinct (policy, credit) variants of a plan's points with finite k.
-fn variants(points: &[Point]) -> Vec<(PolicyKind, Option<Credit>)> {
-    let mut out = Vec::new();
-    for p in points {
-        if p.sharing && p.k != Some(K::Infinite) && !out.contains(&(p.policy, p.credit)) {
-            out.push((p.policy, p.credit));
-        }
-    }
-    out
-}
-
-fn links(w: &mut String, run: &RunData<'_>) {
-    for f in &run.manifest.plan.figures {
-        let _ = writeln!(
-            w,
-            "![Figure {}: {}]({}/{})\n",
-            f.id,
-            f.caption,
-            run.folder,
-            picture(f)
-        );
-    }
-}
-
-fn policies(w: &mut String, pr: &RunData<'_>) {
-    let samples = pr.samples();
-    let plan = &pr.manifest.plan;
-    let Some(base) = base_point(plan) else {
-        return;
-    };
-    let variants = variants(&plan.points);
-    let _ = writeln!(w, "## Co-operation policies\n");
-    let _ = writeln!(
-        w,
-        "Chapter 5 asks how the local approximation compares with the global rules it \
-         approximates (§3.1), and proposes a probabilistic decision (§5.2). Neither was tried \
-         in the thesis. `experiments/policies.json` runs Experiment 2's k sweep under each \
-         ({} trials per point, folder `{}`), against plain sharing. The Experiment 2 claims \
-         under each policy and credit reading:\n",
-        plan.trials, pr.folder
-    );
-    let _ = write!(w, "| policy | credit |");
-    for c in k_claims() {
-        let _ = write!(w, " claim {} |", c.id);
-    }
-    let _ = write!(w, "\n|---|---|");
-    for _ in k_claims() {
-        let _ = write!(w, "---|");
-    }
-    let _ = writeln!(w);
-    for &(policy, credit) in &variants {
-        let cx = Context::new(&samples, base.clone(), plan.test).under(policy, credit);
-        let thesis = policy == PolicyKind::Local && credit == Some(Credit::Own);
-        let _ = write!(
-            w,
-            "| {}{} | {} |",
-            policy.name(),
-            if thesis { " (the thesis's)" } else { "" },
-            credit.map_or("–", |c| c.name())
-        );
-        for c in k_claims() {
-            let _ = write!(w, " {} |", c.assess(&cx).verdict);
-        }
-        let _ = writeln!(w);
-    }
-    let _ = writeln!(
-        w,
-        "\nThe measures of the thesis's explanations at k = 0.5 and k = 2 under each:\n\n\
-         | policy | credit | k | refusals per mission | of peers with counter 0 | by finished \
-         robots | first refusal (step) |\n|---|---|---|---|---|---|---|"
-    );
-    for &(policy, credit) in &variants {
-        let cx = Context::new(&samples, base.clone(), plan.test).under(policy, credit);
-        for k in [0.5, 2.0] {
-            let e = explanations(&samples, &cx.point(15, 56, Some(kf(k))));
-            let _ = writeln!(
-                w,
-                "| {} | {} | {k} | {} | {} | {} | {} |",
-                policy.name(),
-                credit.map_or("–", |c| c.name()),
-                count(e.refusals),
-                pct(e.at_zero),
-                pct(e.when_finished),
-                count(e.first_refusal)
-            );
-        }
-    }
-    let _ = writeln!(w);
-    links(w, pr);
-}
-
-/// The increase over k = ∞ at k = 0.5 and k = 2, in both measures, for one base point.
-fn increases_row(cx: &Context<'_>, p: &Point) -> String {
-    let cell = |k: f64, metric| fmt_check(&cx.increase(p.robots, p.goals, k, metric, Expect::Rise));
-    format!(
-        "{} | {} | {} | {}",
-        cell(0.5, MC),
-        cell(2.0, MC),
-        cell(0.5, TIME),
-        cell(2.0, TIME)
-    )
-}
-
-fn sensitivity(w: &mut String, sr: &RunData<'_>) {
-    let samples = sr.samples();
-    let plan = &sr.manifest.plan;
-    let Some(base) = sr.plain_sharing() else {
-        return;
-    };
-    let mut seen: Vec<(usize, GoalOrder)> = Vec::new();
-    for p in &plan.points {
-        if !seen.contains(&(p.chunk_limit, p.goal_order)) {
-            seen.push((p.chunk_limit, p.goal_order));
-        }
-    }
-    let _ = writeln!(w, "## Sensitivity to the chunk limit and the goal order\n");
-    let _ = writeln!(
-        w,
-        "`experiments/sensitivity.json` ({} trials per point, folder `{}`) repeats \
-         Experiment 2's comparison at k = 0.5 and k = 2 for other values of two choices the \
-         thesis leaves open: the chunk limit M, and whether every robot lists its goals in \
-         the same order. The increase over k = ∞ at each, with its 90% interval:\n\n\
-         | M | goal order | map contribution, k = 0.5 | map contribution, k = 2 | mission \
-         time, k = 0.5 | mission time, k = 2 |\n|---|---|---|---|---|---|",
-        plan.trials, sr.folder
-    );
-    for (m, order) in seen {
-        let mut b = base.clone();
-        b.chunk_limit = m;
-        b.goal_order = order;
-        let cx = Context::new(&samples, b.clone(), plan.test);
-        let _ = writeln!(w, "| {m} | {} | {} |", order.name(), increases_row(&cx, &b));
-    }
-    let _ = writeln!(
-        w,
-        "\nWhere k = 2 raises both measures about as much as k = 0.5, the zero-counter \
-         lock-out, not k, sets the effect. Where k = 2's increases vanish, the thesis's graded \
-         effect of k appears.\n"
-    );
-    links(w, sr);
-}
-
-fn large_teams(w: &mut String, lr: &RunData<'_>) {
-    let samples = lr.samples();
-    let plan = &lr.manifest.plan;
-    let Some(base) = lr.plain_sharing() else {
-        return;
-    };
-    let mut robots: Vec<usize> = plan.points.iter().map(|p| p.robots).collect();
-    robots.sort_unstable();
-    robots.dedup();
-    let testbed = lr.manifest.testbeds.first().map_or(String::new(), |t| {
-        format!(
-            "{} ({} × {} cells, {} cues)",
-            t.name, t.width, t.height, t.cues
-        )
-    });
-    let _ = writeln!(w, "## Larger teams on a larger testbed\n");
-    let _ = writeln!(
-        w,
-        "`experiments/large-teams.json` ({} trials per point, folder `{}`) asks \
-         Experiment 4's question at team sizes the thesis could not run, on testbed {}. The \
-         increase over k = ∞ with its 90% interval:\n\n\
-         | robots | map contribution, k = 0.5 | map contribution, k = 2 | mission time, \
-         k = 0.5 | mission time, k = 2 |\n|---|---|---|---|---|",
-        plan.trials, lr.folder, testbed
-    );
-    let cx = Context::new(&samples, base.clone(), plan.test);
-    for r in robots {
-        let p = Point {
-            robots: r,
-            ..base.clone()
-        };
-        let _ = writeln!(w, "| {r} | {} |", increases_row(&cx, &p));
-    }
-    let _ = writeln!(w);
-    links(w, lr);
-}
-
-fn choices(w: &mut String) {
-    let _ = writeln!(w, "## Choices that could move the results\n");
-    let _ = writeln!(
+fn choices(w: &mut String) -> fmt::Result {
+    writeln!(w, "## Choices that could move the results\n")?;
+    writeln!(
         w,
         "Every decision the thesis leaves open is in `docs/MODEL.md` with its reason. These \
          are the ones the results above turn on:\n\n\
@@ -875,19 +527,20 @@ fn choices(w: &mut String) {
          - **The chunk limit M** and **the testbed** (\"The chunk limit M\", \
          `docs/testbed-format.md`): they set how many walks become routes and how long \
          missions take.\n"
-    );
+    )?;
+    Ok(())
 }
 
-fn reproduce(w: &mut String, input: &ReportInput<'_>) {
-    let _ = writeln!(w, "## Reproduce this report\n");
-    let _ = writeln!(
+fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
+    writeln!(w, "## Reproduce this report\n")?;
+    writeln!(
         w,
         "```sh\n\
          cargo run --release -- reproduce                # the thesis's design, the runs beyond it, this report\n\
          cargo run --release -- reproduce --thesis-only  # the thesis's design alone\n\
          cargo run --release -- report results/reproduce # rewrite this report from its folder\n\
          ```\n"
-    );
+    )?;
     let described: Vec<String> = [
         (&input.recheck, "the thesis's design with more trials; each point's first trials are the very trials above, since a trial's seed depends on its index"),
         (&input.policies, "`experiments/policies.json`"),
@@ -898,11 +551,220 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) {
     .filter_map(|(run, what)| run.as_ref().map(|r| format!("`{}/` ({what})", r.folder)))
     .collect();
     if !described.is_empty() {
-        let _ = writeln!(
+        writeln!(
             w,
             "The subfolders reported on are {}. Each is an ordinary result folder with its own \
              tables, figures and manifest.\n",
             described.join(", ")
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::MC;
+    use crate::experiments::experiment::{Experiment, Overrides, Plan, BUILT_IN};
+    use crate::stats::{Interval, TTest};
+
+    /// The thesis's four experiments as one plan, as `reproduce` runs them.
+    fn thesis_plan() -> Plan {
+        let parts: Vec<Experiment> = BUILT_IN
+            .iter()
+            .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
+            .collect();
+        Experiment::union("reproduce", "t", &parts).unwrap().plan
+    }
+
+    /// A manifest of `plan` from a known build, none of its trials run.
+    fn manifest(plan: &Plan) -> Manifest {
+        let mut m = Manifest::new(plan, Vec::new(), None, 0, false, 2);
+        m.version = "0.1.0".to_string();
+        m.git_commit = Some("abc".to_string());
+        m
+    }
+
+    fn input<'a>(m: &'a Manifest, left_out: Vec<String>) -> ReportInput<'a> {
+        ReportInput {
+            thesis: RunData {
+                manifest: m,
+                records: &[],
+                folder: ".",
+            },
+            recheck: None,
+            policies: None,
+            sensitivity: None,
+            large_teams: None,
+            pictures: Vec::new(),
+            left_out,
+        }
+    }
+
+    fn check(label: &str, estimate: f64, low: f64, high: f64, verdict: Verdict) -> Check {
+        Check {
+            label: label.to_string(),
+            metric: MC,
+            expect: "rise".to_string(),
+            estimate: Some(estimate),
+            interval: Some(Interval { low, high }),
+            p_value: None,
+            n: (10, 10),
+            verdict,
+        }
+    }
+
+    fn assessment(claim: u8, verdict: Verdict) -> Assessment {
+        Assessment {
+            claim,
+            verdict,
+            checks: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_subfolder_of_another_run_is_named_with_the_reason() {
+        let plan = thesis_plan();
+        let thesis = manifest(&plan);
+        assert_eq!(foreign(&thesis, &thesis.clone(), false), None);
+        let mut seed = thesis.clone();
+        seed.plan.seed = 3;
+        assert_eq!(
+            foreign(&thesis, &seed, false).as_deref(),
+            Some("has base seed 3, this run 1998")
         );
+        let mut build = thesis.clone();
+        build.git_commit = None;
+        assert_eq!(
+            foreign(&thesis, &build, false).as_deref(),
+            Some("was written by another build (0.1.0 unknown commit)")
+        );
+        // A recheck must have more trials of the same points; another subfolder need not.
+        assert_eq!(
+            foreign(&thesis, &thesis.clone(), true).as_deref(),
+            Some("does not extend this run's trials")
+        );
+        let mut more = thesis.clone();
+        more.plan.trials = 50;
+        assert_eq!(foreign(&thesis, &more, true), None);
+    }
+
+    #[test]
+    fn a_claims_line_counts_the_checks_that_hold_and_names_the_decisive_one() {
+        let held = check("k=0.5", 3.0, 1.0, 5.0, Verdict::Reproduced);
+        let failed = check("k=2", -0.5, -0.9, 0.2, Verdict::NotReproduced);
+        let two = Assessment {
+            claim: 4,
+            verdict: Verdict::NotReproduced,
+            checks: vec![held.clone(), failed],
+        };
+        assert_eq!(
+            measured(&two),
+            "1 of 2 checks hold; k=2: −0.50 [−0.90, +0.20]"
+        );
+        let one = Assessment {
+            claim: 3,
+            verdict: Verdict::Reproduced,
+            checks: vec![held],
+        };
+        assert_eq!(measured(&one), "k=0.5: +3.00 [+1.00, +5.00]");
+        assert_eq!(measured(&assessment(5, Verdict::NoData)), "–");
+    }
+
+    #[test]
+    fn the_verdicts_section_counts_and_lists_the_claims() {
+        let plan = thesis_plan();
+        let m = manifest(&plan);
+        let input = input(&m, Vec::new());
+        let samples = Samples::new(&[], false);
+        let cx = Context::new(&samples, base_point(&plan).unwrap(), TTest::Welch);
+        let assessments = [
+            assessment(1, Verdict::Reproduced),
+            assessment(2, Verdict::NotReproduced),
+            assessment(3, Verdict::Inconclusive),
+            assessment(4, Verdict::NoData),
+        ];
+        let recheck = (
+            50,
+            vec![
+                assessment(1, Verdict::Reproduced),
+                assessment(2, Verdict::Reproduced),
+                assessment(3, Verdict::Inconclusive),
+                assessment(4, Verdict::NoData),
+            ],
+        );
+        let mut w = String::new();
+        verdicts(&mut w, &input, &cx, &assessments, Some(&recheck)).unwrap();
+        assert!(
+            w.contains(
+                "Of the 4 claims, with 10 trials per point: **1 reproduced, 1 not reproduced, \
+                 1 inconclusive, 1 without the trials they need**. With 50 trials per point: \
+                 2 reproduced, 0 not reproduced, 1 inconclusive, 1 without the trials they \
+                 need.\n"
+            ),
+            "{w}"
+        );
+        assert!(
+            w.contains(
+                "In short: reproduced, claims 1; not reproduced, claims 2; inconclusive, claims \
+                 3. With 50 trials per point claim 2 becomes reproduced.\n"
+            ),
+            "{w}"
+        );
+        assert!(w.contains("| 2 | "), "{w}");
+        assert!(w.contains(" | **not reproduced** | reproduced |\n"), "{w}");
+    }
+
+    #[test]
+    fn the_header_states_the_run_and_what_was_left_out() {
+        let plan = thesis_plan();
+        let mut m = manifest(&plan);
+        m.censored = 2;
+        let left = vec!["`recheck/` has base seed 3, this run 1998".to_string()];
+        let text = markdown(&input(&m, left));
+        assert!(
+            text.contains(
+                "**Left out of this report**, as they belong to another run: `recheck/` has \
+                 base seed 3, this run 1998.\n\n"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "**Run:** 0 trials (57 configurations × 10 trials per point, as in the thesis), \
+                 base seed 1998, 2 threads, 0.0 s; with the runs beyond the thesis below, 0 \
+                 trials in 0.0 s. cooplearn 0.1.0 (commit abc). Testbed . **2 trials were \
+                 censored** (hit the step limit) and are excluded from every mean.\n"
+            ),
+            "{text}"
+        );
+        // With no trials, every claim lacks the trials it needs.
+        assert!(
+            text.contains(
+                "**0 reproduced, 0 not reproduced, 0 inconclusive, 14 without the trials they \
+                 need**"
+            ),
+            "{text}"
+        );
+        assert!(!markdown(&input(&m, Vec::new())).contains("Left out"));
+    }
+
+    #[test]
+    fn a_run_without_the_base_configuration_says_so() {
+        let mut plan = thesis_plan();
+        plan.points.retain(|p| p.goals != 56);
+        let m = manifest(&plan);
+        let text = markdown(&input(&m, Vec::new()));
+        assert!(text.ends_with(
+            "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
+             k = ∞), so the claims cannot be tested.\n"
+        ));
+    }
+
+    #[test]
+    fn numbers_are_printed_with_thousands_and_true_minus_signs() {
+        assert_eq!(thousands(1_234_567.4), "1,234,567");
+        assert_eq!(thousands(-999.6), "−1,000");
+        assert_eq!(thousands(12.0), "12");
     }
 }
