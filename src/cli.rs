@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::experiments::merge::{self, Shard};
-use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::runner::{self, RunError, RunOptions};
 use crate::model::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
@@ -177,7 +177,8 @@ pub struct SweepArgs {
     /// Base seed; each trial's seed derives from it, its configuration and its index.
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 4 × the cores, and never more than
+    /// there are trials to run).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub threads: Option<u64>,
     /// Output folder (default: results/<experiment>/).
@@ -220,19 +221,27 @@ impl SweepArgs {
         }
     }
 
-    fn options(&self, name: &str) -> RunOptions {
-        RunOptions {
+    fn options(&self, name: &str) -> Result<RunOptions, CliError> {
+        let threads = self
+            .threads
+            .map(|t| runner::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
+            .transpose()
+            .map_err(|message| CliError::Flag {
+                flag: "threads",
+                message,
+            })?;
+        Ok(RunOptions {
             out: self
                 .out
                 .clone()
                 .unwrap_or_else(|| Path::new("results").join(name)),
-            threads: self.threads.map(|t| t as usize),
+            threads,
             resume: self.resume,
             force: self.force,
             shard: self.shard,
             progress: !self.quiet,
             include_censored: self.include_censored,
-        }
+        })
     }
 }
 
@@ -275,7 +284,7 @@ impl ReproduceArgs {
         }
         Ok(Reproduce {
             overrides: self.sweep.overrides(),
-            run: self.sweep.options(reproduce::NAME),
+            run: self.sweep.options(reproduce::NAME)?,
             quiet: self.sweep.quiet,
             beyond: (!self.thesis_only).then_some(Beyond {
                 recheck: self.recheck_trials,
@@ -353,7 +362,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
         Command::Report { dir } => {
-            let path = reproduce::write_report(&dir)?;
+            let path = reproduce::report(&dir)?;
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
@@ -454,7 +463,7 @@ fn sweep(
     } else {
         Print::Full
     };
-    let opts = args.options(&exp.plan.name);
+    let opts = args.options(&exp.plan.name)?;
     Ok(reproduce::sweep(exp, &opts, print, out, err)?)
 }
 

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::experiment::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
+use crate::experiments::lock::FolderLock;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::files;
@@ -70,6 +71,39 @@ pub fn sweep(
     finish(&outcome, &opts.out, print, out, err)
 }
 
+/// `opts` for running `exp` inside `reproduce`: a folder that already holds every trial
+/// of `exp` is resumed, which runs nothing and rewrites what is drawn from the trials, so
+/// reproducing again over a finished folder reports it complete. The second value says
+/// whether it was.
+fn again(exp: &Experiment, opts: &RunOptions) -> Result<(RunOptions, bool), ReproduceError> {
+    let complete = !opts.force && !opts.resume && folder::holds_complete(&opts.out, &exp.plan)?;
+    let opts = RunOptions {
+        resume: opts.resume || complete,
+        ..opts.clone()
+    };
+    Ok((opts, complete))
+}
+
+/// The line that says a folder already held every trial of its run.
+fn complete_line(dir: &Path, outcome: &Outcome) -> String {
+    format!(
+        "{} already holds all {} trials of this run: nothing to run; its tables and figures \
+         are rewritten from them",
+        dir.display(),
+        outcome.manifest.trials_done
+    )
+}
+
+/// "12.3 s", or "12.3 s (0.4 s now)" when earlier invocations ran some of the trials.
+fn seconds(outcome: &Outcome) -> String {
+    let total = outcome.manifest.wall_seconds;
+    if total - outcome.seconds_now >= 0.05 {
+        format!("{total:.1} s ({:.1} s now)", outcome.seconds_now)
+    } else {
+        format!("{total:.1} s")
+    }
+}
+
 /// Finishes a run: prints what `print` asks, draws its figures (a shard has no tables
 /// yet; its figures are drawn when the shards are merged), and warns loudly on standard
 /// error of any censored trial.
@@ -81,6 +115,9 @@ pub fn finish(
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
     let m = &outcome.manifest;
+    for note in &outcome.notes {
+        writeln!(err, "{note}")?;
+    }
     if let Print::Full = print {
         write!(out, "{}", outcome.summary())?;
         writeln!(out)?;
@@ -97,11 +134,11 @@ pub fn finish(
         };
         writeln!(
             out,
-            "wrote {what} to {}: {} trials ({} run now) in {:.1} s on {} threads",
+            "wrote {what} to {}: {} trials ({} run now) in {} on {} threads",
             dir.display(),
             m.trials_done,
             outcome.ran,
-            m.wall_seconds,
+            seconds(outcome),
             m.threads
         )?;
     }
@@ -114,10 +151,10 @@ pub fn finish(
         Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
         Print::Brief(what) => writeln!(
             out,
-            "{what}: {} trials ({} run now) in {:.1} s on {} threads; {}",
+            "{what}: {} trials ({} run now) in {} on {} threads; {}",
             m.trials_done,
             outcome.ran,
-            m.wall_seconds,
+            seconds(outcome),
             m.threads,
             drew(drawn, dir)
         )?,
@@ -191,8 +228,16 @@ pub fn reproduce(
 ) -> Result<(), ReproduceError> {
     let exp = thesis_design(&r.overrides)?;
     let print = if r.quiet { Print::Quiet } else { Print::Full };
-    sweep(&exp, &r.run, print, out, err)?;
+    let threads = runner::threads(&r.run)?;
     let dir = &r.run.out;
+    // Held to the end: the subfolders and the report are this run's too.
+    let lock = FolderLock::take(dir)?;
+    let (opts, complete) = again(&exp, &r.run)?;
+    let outcome = runner::run_locked(&exp, &opts, threads, &lock)?;
+    if complete && !r.quiet {
+        writeln!(out, "{}", complete_line(dir, &outcome))?;
+    }
+    finish(&outcome, dir, print, out, err)?;
     // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
     if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
         pictures::write_testbed(
@@ -268,6 +313,10 @@ fn run_beyond(
             out: dir.join(name),
             ..r.run.clone()
         };
+        let (opts, complete) = again(&exp, &opts)?;
+        if complete && !r.quiet {
+            writeln!(out, "{name}: already complete")?;
+        }
         sweep(&exp, &opts, r.brief(name), out, err)?;
     }
     Ok(())
@@ -352,6 +401,16 @@ impl Runs {
             left_out: self.left_out.clone(),
         }
     }
+}
+
+/// `cooplearn report`: rewrites `REPORT.md` in a reproduce folder, holding its lock so
+/// that no run is writing the trials it reads.
+pub fn report(dir: &Path) -> Result<PathBuf, ReproduceError> {
+    if !dir.is_dir() {
+        return Err(ReproduceError::NothingToReport(dir.to_path_buf()));
+    }
+    let _lock = FolderLock::take(dir)?;
+    write_report(dir)
 }
 
 /// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever

@@ -121,7 +121,14 @@ fn shards_merged_equal_a_single_run() {
         dirs[1].as_str(),
     ]);
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 3/4 is missing"));
+    // The missing shards are named, against the shards given, not the --out folder.
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "error: shards 3/4, 4/4 of the sweep in {} are missing: give every shard's folder\n",
+            dirs[0]
+        )
+    );
     assert!(fs::read_dir(&incomplete).unwrap().next().is_none());
 }
 

@@ -3,10 +3,12 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::folder::{self, Manifest, MANIFEST, TRIALS};
+use crate::experiments::lock::FolderLock;
 use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
 use crate::experiments::trials;
 
@@ -62,6 +64,9 @@ fn check_shards<'a>(
 ) -> Result<Vec<(&'a Path, Manifest)>, RunError> {
     let mut parts = Vec::new();
     for d in dirs {
+        if !d.is_dir() {
+            return Err(folder_error(d, "no such folder".to_string()));
+        }
         let m = folder::read_manifest(&d.join(MANIFEST))?.ok_or_else(|| {
             folder_error(
                 d,
@@ -116,20 +121,35 @@ fn check_shards<'a>(
             return Err(folder_error(d, format!("is shard {s}, as is {other}")));
         }
         if !m.complete {
+            // The manifest counts the trials at its last write; a killed run logged more
+            // since, and its trials.csv says how many.
+            let logged = trials::read(&d.join(TRIALS))
+                .map(|r| r.len())
+                .unwrap_or(m.trials_done);
             return Err(folder_error(
                 d,
                 format!(
-                    "shard {s} is unfinished ({} of {} trials); resume it first",
-                    m.trials_done, m.trials_planned
+                    "shard {s} is unfinished ({logged} of {} trials); resume it first",
+                    m.trials_planned
                 ),
             ));
         }
     }
-    if let Some(i) = seen.iter().position(Option::is_none) {
-        return Err(folder_error(
-            out,
-            format!("shard {}/{count} is missing", i + 1),
-        ));
+    let missing: Vec<String> = (0..count)
+        .filter(|&i| seen[i as usize].is_none())
+        .map(|i| format!("{}/{count}", i + 1))
+        .collect();
+    if !missing.is_empty() {
+        let (shards, are) = if missing.len() == 1 {
+            ("shard", "is")
+        } else {
+            ("shards", "are")
+        };
+        return Err(RunError::MissingShards(format!(
+            "{shards} {} of the sweep in {} {are} missing: give every shard's folder",
+            missing.join(", "),
+            first_dir.display()
+        )));
     }
     Ok(parts)
 }
@@ -142,17 +162,11 @@ pub fn merge(
     force: bool,
     include_censored: bool,
 ) -> Result<Outcome, RunError> {
+    let started = Instant::now();
     let parts = check_shards(dirs, out)?;
     let first = &parts[0].1;
     let plan = first.plan.clone();
-    let opts = RunOptions {
-        out: out.to_path_buf(),
-        force,
-        include_censored,
-        ..RunOptions::default()
-    };
     let order = Order::of(&plan);
-    folder::prepare(&plan, &order, None, &opts, false)?;
     let mut records = Vec::new();
     for (d, _) in &parts {
         records.extend(trials::read(&d.join(TRIALS))?);
@@ -168,7 +182,14 @@ pub fn merge(
             ),
         ));
     }
-    std::fs::create_dir_all(out).map_err(folder::io_at(out))?;
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        force,
+        include_censored,
+        ..RunOptions::default()
+    };
+    let _lock = FolderLock::take(out)?;
+    folder::prepare(&plan, &order, None, &opts, false)?;
     if force {
         folder::clear(out)?;
     }
@@ -192,6 +213,8 @@ pub fn merge(
         records,
         tables,
         ran: 0,
+        seconds_now: started.elapsed().as_secs_f64(),
+        notes: Vec::new(),
     })
 }
 
@@ -286,7 +309,10 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            format!("{}: shard 2/2 is missing", dir.join("m").display())
+            format!(
+                "shard 2/2 of the sweep in {} is missing: give every shard's folder",
+                a.display()
+            )
         );
         assert!(!dir.join("m").exists(), "nothing written");
     }

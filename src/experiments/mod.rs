@@ -3,6 +3,7 @@
 
 pub mod experiment;
 pub mod folder;
+pub mod lock;
 pub mod merge;
 pub mod runner;
 pub mod tables;

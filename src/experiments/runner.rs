@@ -2,7 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 use std::io::{self, IsTerminal};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -10,7 +10,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
-use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
+use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, MANIFEST, TRIALS};
+use crate::experiments::lock::FolderLock;
 use crate::experiments::merge::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
@@ -20,7 +21,7 @@ use crate::model::mission::{ConfigError, Mission};
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     pub out: PathBuf,
-    /// Worker threads; all cores when `None`.
+    /// Worker threads; all cores when `None`, at most [`max_threads`].
     pub threads: Option<usize>,
     /// Continue the trials already in the folder.
     pub resume: bool,
@@ -47,6 +48,42 @@ pub enum RunError {
     Config(ConfigError),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
+    /// Shards of a sweep that `merge` was not given, named.
+    #[error("{0}")]
+    MissingShards(String),
+    /// Another run holds the folder's lock.
+    #[error(
+        "{} is in use by {}; wait for that run to end, or choose another folder",
+        dir.display(),
+        pid.map_or("another process".to_string(), |p| format!("process {p}"))
+    )]
+    Busy { dir: PathBuf, pid: Option<u32> },
+}
+
+/// How many worker threads per core a run may ask for: more only adds threads that wait.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The cores this process may use (its CPU affinity and quota, as the OS reports them).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The most worker threads a run may ask for: [`THREADS_PER_CORE`] × the cores.
+pub fn max_threads() -> usize {
+    THREADS_PER_CORE * cores()
+}
+
+/// Checks a number of worker threads asked for against [`max_threads`].
+pub fn check_threads(asked: usize) -> Result<usize, String> {
+    if asked > max_threads() {
+        return Err(format!(
+            "{asked} is more than {}, the most this machine allows ({THREADS_PER_CORE} × its {} \
+             cores); more threads than cores only wait",
+            max_threads(),
+            cores()
+        ));
+    }
+    Ok(asked)
 }
 
 /// What a finished run produced.
@@ -57,6 +94,12 @@ pub struct Outcome {
     pub tables: Vec<(Figure, Vec<FigureRow>)>,
     /// Trials run now (not already in the folder).
     pub ran: usize,
+    /// Seconds this invocation took (the manifest's `wall_seconds` adds up every
+    /// invocation that ran the folder's trials).
+    pub seconds_now: f64,
+    /// What the run found and did about it, to tell the user (a manifest rebuilt, a
+    /// folder already complete).
+    pub notes: Vec<String>,
 }
 
 impl Outcome {
@@ -179,15 +222,44 @@ fn run_units(
     Ok(new.into_inner().unwrap())
 }
 
-/// Runs an experiment into `opts.out`.
+/// Runs an experiment into `opts.out`, holding the folder's lock throughout.
 pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
+    let threads = threads(opts)?;
+    let lock = FolderLock::take(&opts.out)?;
+    run_locked(exp, opts, threads, &lock)
+}
+
+/// The worker threads `opts` ask for, all cores if they do not say, checked against
+/// [`max_threads`].
+pub fn threads(opts: &RunOptions) -> Result<usize, RunError> {
+    check_threads(opts.threads.unwrap_or_else(cores)).map_err(RunError::Threads)
+}
+
+/// Runs an experiment into `opts.out`, whose lock the caller holds, on at most `threads`
+/// workers (never more than there are trials to run).
+pub fn run_locked(
+    exp: &Experiment,
+    opts: &RunOptions,
+    threads: usize,
+    lock: &FolderLock,
+) -> Result<Outcome, RunError> {
+    debug_assert_eq!(lock.dir(), opts.out);
     let start = Instant::now();
     let plan = &exp.plan;
     let order = Order::of(plan);
-    let kept = folder::prepare(plan, &order, opts.shard, opts, true)?;
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let found = folder::prepare(plan, &order, opts.shard, opts, true)?;
+    let mut notes = Vec::new();
+    if found.rebuilt && !found.records.is_empty() {
+        check_recomputed(exp, &found.records[0], &opts.out)?;
+        notes.push(format!(
+            "{}: no {MANIFEST} beside {TRIALS}; rebuilt it from the spec, keeping the {} \
+             trials there (each a trial this run plans, with its seed; the first recomputed \
+             the same)",
+            opts.out.display(),
+            found.records.len()
+        ));
+    }
+    let kept = found.records;
 
     let all = units(plan, opts.shard);
     let done: HashSet<usize> = kept.iter().filter_map(|r| order.position(r)).collect();
@@ -196,8 +268,9 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         .copied()
         .filter(|u| !done.contains(&u.index(plan)))
         .collect();
+    let workers = threads.min(todo.len()).max(1);
+    let before = found.previous.as_ref();
 
-    std::fs::create_dir_all(&opts.out).map_err(io_at(&opts.out))?;
     if opts.force {
         folder::clear(&opts.out)?;
     }
@@ -207,12 +280,16 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         opts.shard,
         all.len(),
         opts.include_censored,
-        threads,
+        match before {
+            Some(b) if todo.is_empty() => b.threads,
+            _ => workers,
+        },
     );
-    m.update(&kept, 0.0);
+    let earlier = before.map_or(0.0, |b| b.wall_seconds);
+    m.update(&kept, earlier);
     m.write(&opts.out)?;
 
-    let new = run_units(exp, &todo, threads, opts)?;
+    let new = run_units(exp, &todo, workers, opts)?;
     let mut records = kept;
     records.extend(new);
     let records = order.sorted(records);
@@ -223,14 +300,42 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     } else {
         Vec::new()
     };
-    m.update(&records, start.elapsed().as_secs_f64());
+    let seconds_now = start.elapsed().as_secs_f64();
+    m.update(&records, earlier + seconds_now);
     m.write(&opts.out)?;
     Ok(Outcome {
         manifest: m,
         records,
         tables,
         ran: todo.len(),
+        seconds_now,
+        notes,
     })
+}
+
+/// Runs the trial of `kept` again and checks this build computes the same row: with no
+/// manifest to say which program wrote a folder's trials, one recomputed trial is the
+/// check that they are this program's.
+fn check_recomputed(exp: &Experiment, kept: &TrialRecord, out: &Path) -> Result<(), RunError> {
+    let point = kept.point();
+    let index = exp.plan.points.iter().position(|p| p.key() == point.key());
+    let point = &exp.plan.points[index.expect("checked against the plan")];
+    let result = Mission::new(exp.testbed(point), point.config(), kept.seed)
+        .map_err(RunError::Config)?
+        .run();
+    if TrialRecord::new(point, kept.trial, kept.seed, &result) != *kept {
+        return Err(RunError::Folder {
+            path: out.to_path_buf(),
+            message: format!(
+                "has no {MANIFEST}, and trial {} at {} of its {TRIALS} is not what this build \
+                 computes for it: its trials are of another program or were changed; use \
+                 --force to replace them",
+                kept.trial,
+                point.key()
+            ),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
