@@ -94,10 +94,11 @@ fn complete_line(dir: &Path, outcome: &Outcome) -> String {
     )
 }
 
-/// "12.3 s", or "12.3 s (0.4 s now)" when earlier invocations ran some of the trials.
+/// "12.3 s", or "12.3 s (0.4 s now)" when earlier invocations ran some of the trials
+/// and this one ran the rest.
 fn seconds(outcome: &Outcome) -> String {
     let total = outcome.manifest.wall_seconds;
-    if total - outcome.seconds_now >= 0.05 {
+    if outcome.ran > 0 && total - outcome.seconds_now >= 0.05 {
         format!("{total:.1} s ({:.1} s now)", outcome.seconds_now)
     } else {
         format!("{total:.1} s")
@@ -149,6 +150,13 @@ pub fn finish(
     };
     match print {
         Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
+        Print::Brief(what) if outcome.ran == 0 && m.complete => writeln!(
+            out,
+            "{what}: complete, all {} trials already there (run in {}), nothing run; {}",
+            m.trials_done,
+            seconds(outcome),
+            drew(drawn, dir)
+        )?,
         Print::Brief(what) => writeln!(
             out,
             "{what}: {} trials ({} run now) in {} on {} threads; {}",
@@ -313,10 +321,7 @@ fn run_beyond(
             out: dir.join(name),
             ..r.run.clone()
         };
-        let (opts, complete) = again(&exp, &opts)?;
-        if complete && !r.quiet {
-            writeln!(out, "{name}: already complete")?;
-        }
+        let (opts, _) = again(&exp, &opts)?;
         sweep(&exp, &opts, r.brief(name), out, err)?;
     }
     Ok(())

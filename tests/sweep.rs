@@ -197,6 +197,21 @@ fn resume_after_a_kill_matches_an_uninterrupted_run() {
         child.try_wait().unwrap().is_none(),
         "the sweep was still running"
     );
+    // While it runs, a second run into the folder is refused at once, naming the
+    // process that holds it, and takes nothing from it.
+    let mut second = args.to_vec();
+    second.push("--resume");
+    let o = cooplearn(&second);
+    assert!(!o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "error: {k} is in use by process {}; wait for that run to end, or choose another \
+             folder\n",
+            child.id()
+        )
+    );
+    // SIGKILL, as kill -9: the OS lets go of the lock with the process.
     child.kill().unwrap();
     child.wait().unwrap();
     let logged = fs::read_to_string(killed.join("trials.csv"))
@@ -238,6 +253,46 @@ fn an_existing_folder_is_never_silently_overwritten() {
     assert_eq!(tables(&out), before);
     ok(&run_small(&out, &["--seed", "8", "--force"]));
     assert_ne!(tables(&out), before);
+}
+
+/// A deleted manifest.json beside a valid trials.csv: --resume rebuilds it from the spec
+/// and keeps the trials, checked against it; nothing is lost.
+#[test]
+fn resume_rebuilds_a_deleted_manifest_and_keeps_the_trials() {
+    let whole = scratch("manifest-whole");
+    ok(&run_small(&whole, &[]));
+    let out = scratch("manifest-deleted");
+    ok(&run_small(&out, &[]));
+    let text = fs::read_to_string(out.join("trials.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    fs::write(out.join("trials.csv"), lines[..8].join("\n") + "\n").unwrap();
+    for f in ["manifest.json", "figA.csv", "figB.csv", "points.csv"] {
+        fs::remove_file(out.join(f)).unwrap();
+    }
+    let o = run_small(&out, &[]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use --resume to keep its trials"));
+    assert!(!out.join("manifest.json").exists(), "left as it was");
+
+    let o = run_small(&out, &["--resume"]);
+    ok(&o);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "{}: no manifest.json beside trials.csv; rebuilt it from the spec, keeping the 7 \
+             trials there (each a trial this run plans, with its seed; the first recomputed \
+             the same)\n",
+            out.display()
+        )
+    );
+    assert_eq!(tables(&whole), tables(&out));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    let w: serde_json::Value =
+        serde_json::from_slice(&fs::read(whole.join("manifest.json")).unwrap()).unwrap();
+    for key in ["fingerprint", "plan", "testbeds", "trials_done", "complete"] {
+        assert_eq!(m[key], w[key], "{key}");
+    }
 }
 
 /// More trials on resume extend the sweep: the first trials are the same ones.
@@ -292,9 +347,16 @@ fn malformed_specs_give_one_clear_error_and_no_output() {
 fn bad_flags_are_clear_errors_and_write_nothing() {
     let out = scratch("badflags").join("out");
     let o = out.display().to_string();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = format!(
+        "error: --threads: 100000 is more than {}, the most this machine allows (4 × its \
+         {cores} cores); more threads than cores only wait",
+        4 * cores
+    );
     let cases: &[(&[&str], &str)] = &[
         (&["--trials", "0"], "invalid value '0' for '--trials <N>'"),
         (&["--threads", "0"], "invalid value '0' for '--threads <N>'"),
+        (&["--threads", "100000"], &threads),
         (&["--shard", "5/4"], "'5/4' is not a shard"),
         (&["--shard", "x"], "'x' is not a shard"),
         (
@@ -363,7 +425,7 @@ fn summary_is_printed() {
 fn reproduce_writes_every_figure_and_the_report() {
     let out = scratch("reproduce");
     let o = out.display().to_string();
-    let r = cooplearn(&[
+    let args = [
         "reproduce",
         "--trials",
         "2",
@@ -377,7 +439,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--out",
         o.as_str(),
-    ]);
+    ];
+    let r = cooplearn(&args);
     ok(&r);
     has_figure_tables(&out, "fig1_", 12);
     let trials = fs::read_to_string(out.join("trials.csv")).unwrap();
@@ -465,6 +528,30 @@ fn reproduce_writes_every_figure_and_the_report() {
     // `report` rewrites it identically from the folder.
     ok(&cooplearn(&["report", o.as_str()]));
     assert_eq!(fs::read_to_string(out.join("REPORT.md")).unwrap(), report);
+    // The same command again over the complete folder: it says so, runs nothing, and
+    // rewrites the report.
+    let before = tables(&out);
+    fs::remove_file(out.join("REPORT.md")).unwrap();
+    let again = cooplearn(&args);
+    ok(&again);
+    let text = String::from_utf8_lossy(&again.stdout);
+    assert!(
+        text.contains(&format!(
+            "{o} already holds all 114 trials of this run: nothing to run"
+        )),
+        "{text}"
+    );
+    for (sub, n) in [
+        ("recheck", 171),
+        ("policies", 55),
+        ("sensitivity", 18),
+        ("large-teams", 12),
+    ] {
+        let line = format!("{sub}: complete, all {n} trials already there (run in ");
+        assert!(text.contains(&line), "{line} in {text}");
+    }
+    assert_eq!(tables(&out), before);
+    assert!(out.join("REPORT.md").exists());
 }
 
 /// The policy comparison of experiments/policies.json runs, and every trial row carries

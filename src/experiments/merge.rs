@@ -285,6 +285,32 @@ mod tests {
         }
     }
 
+    /// A shard killed part-way: its manifest was last written as it started (no trials
+    /// done), and its trials.csv holds what it logged since.
+    #[test]
+    fn an_unfinished_shard_is_reported_with_the_trials_it_logged() {
+        let dir = scratch("merge-unfinished");
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        shard(7, 1, 2, &a);
+        let two = shard(7, 2, 2, &b);
+        let mut started = two.manifest.clone();
+        started.update(&[], 0.0);
+        started.write(&b).unwrap();
+        trials::write_atomically(&b.join(TRIALS), &two.records[..4]).unwrap();
+        let e = merge(&[a, b.clone()], &dir.join("m"), false, false)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: shard 2/2 is unfinished (4 of 6 trials); resume it first",
+                b.display()
+            )
+        );
+        assert!(!dir.join("m").exists(), "nothing written");
+    }
+
     #[test]
     fn merge_refuses_shards_of_different_plans_and_missing_shards() {
         let dir = scratch("merge-refuse");
@@ -303,6 +329,12 @@ mod tests {
                 a.display()
             )
         );
+        let nowhere = dir.join("no-such-shard");
+        let e = merge(&[a.clone(), nowhere.clone()], &dir.join("m"), false, false)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(e, format!("{}: no such folder", nowhere.display()));
         let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false)
             .err()
             .unwrap()

@@ -94,8 +94,8 @@ pub struct Outcome {
     pub tables: Vec<(Figure, Vec<FigureRow>)>,
     /// Trials run now (not already in the folder).
     pub ran: usize,
-    /// Seconds this invocation took (the manifest's `wall_seconds` adds up every
-    /// invocation that ran the folder's trials).
+    /// Seconds this invocation took (the manifest's `wall_seconds` adds up those of every
+    /// invocation that ran some of the folder's trials).
     pub seconds_now: f64,
     /// What the run found and did about it, to tell the user (a manifest rebuilt, a
     /// folder already complete).
@@ -301,7 +301,12 @@ pub fn run_locked(
         Vec::new()
     };
     let seconds_now = start.elapsed().as_secs_f64();
-    m.update(&records, earlier + seconds_now);
+    // The time it took to run the folder's trials: an invocation that ran none (a
+    // complete folder resumed) adds none.
+    m.update(
+        &records,
+        earlier + if todo.is_empty() { 0.0 } else { seconds_now },
+    );
     m.write(&opts.out)?;
     Ok(Outcome {
         manifest: m,
@@ -447,6 +452,148 @@ pub(crate) mod tests {
             ..options(&dir)
         };
         assert_eq!(run(&exp, &forced).unwrap().records, whole.records);
+    }
+
+    /// The small sweep run whole into `dir/whole`, and `dir/cut` holding its first five
+    /// trials and `manifest` (or none): a run killed part-way.
+    fn whole_and_cut(dir: &Path, manifest: Option<&Manifest>) -> (Outcome, PathBuf) {
+        let whole = run(&small(7), &options(&dir.join("whole"))).unwrap();
+        let cut = dir.join("cut");
+        std::fs::create_dir_all(&cut).unwrap();
+        if let Some(m) = manifest {
+            m.write(&cut).unwrap();
+        }
+        trials::write_atomically(&cut.join(TRIALS), &whole.records[..5]).unwrap();
+        (whole, cut)
+    }
+
+    fn resume(out: &Path) -> RunOptions {
+        RunOptions {
+            resume: true,
+            ..options(out)
+        }
+    }
+
+    #[test]
+    fn wall_time_adds_up_over_resumes() {
+        let dir = scratch("wall");
+        let mut earlier = Manifest::new(
+            &small(7).plan,
+            TestbedInfo::of(&small(7)),
+            None,
+            12,
+            false,
+            2,
+        );
+        earlier.wall_seconds = 100.0;
+        let (_, cut) = whole_and_cut(&dir, Some(&earlier));
+        let resumed = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(resumed.ran, 7);
+        let m = folder::read_manifest(&cut.join(MANIFEST)).unwrap().unwrap();
+        assert_eq!(m.wall_seconds, 100.0 + resumed.seconds_now);
+        assert!(resumed.seconds_now > 0.0 && resumed.seconds_now < 100.0);
+        // Resuming the complete folder runs nothing and adds no time.
+        let again = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(again.ran, 0);
+        assert_eq!(again.manifest.wall_seconds, m.wall_seconds);
+        assert_eq!(again.manifest.threads, m.threads);
+    }
+
+    #[test]
+    fn never_more_workers_than_trials_and_no_more_threads_than_allowed() {
+        let dir = scratch("workers");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir.join("whole"))).unwrap();
+        // One trial left to run on up to two threads: one worker.
+        let cut = dir.join("cut");
+        std::fs::create_dir_all(&cut).unwrap();
+        whole.manifest.write(&cut).unwrap();
+        trials::write_atomically(&cut.join(TRIALS), &whole.records[..11]).unwrap();
+        let resumed = run(&exp, &resume(&cut)).unwrap();
+        assert_eq!((resumed.ran, resumed.manifest.threads), (1, 1));
+        assert_eq!(resumed.records, whole.records);
+
+        let too_many = RunOptions {
+            threads: Some(max_threads() + 1),
+            ..options(&dir.join("many"))
+        };
+        let e = run(&exp, &too_many).err().unwrap().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "cannot start worker threads: {} is more than {}, the most this machine \
+                 allows (4 × its {} cores); more threads than cores only wait",
+                max_threads() + 1,
+                max_threads(),
+                cores()
+            )
+        );
+        assert!(!dir.join("many").exists(), "nothing written");
+        assert!(check_threads(max_threads()).is_ok());
+    }
+
+    #[test]
+    fn a_deleted_manifest_is_rebuilt_on_resume_from_valid_trials() {
+        let dir = scratch("no-manifest");
+        let (whole, cut) = whole_and_cut(&dir, None);
+        // Without --resume the folder is left alone, and the message offers it.
+        let e = run(&small(7), &options(&cut)).err().unwrap().to_string();
+        assert!(e.ends_with("holds a trials.csv without a manifest.json; use --resume to keep its trials (each checked against this run) or --force to replace it"), "{e}");
+        assert!(!cut.join(MANIFEST).exists());
+
+        let resumed = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(resumed.ran, 7, "the five trials kept");
+        assert_eq!(resumed.records, whole.records);
+        assert_eq!(resumed.tables, whole.tables);
+        assert_eq!(resumed.notes.len(), 1);
+        assert!(
+            resumed.notes[0].contains("rebuilt it from the spec, keeping the 5 trials there"),
+            "{:?}",
+            resumed.notes
+        );
+        let rebuilt = folder::read_manifest(&cut.join(MANIFEST)).unwrap().unwrap();
+        let same_but_time = Manifest {
+            wall_seconds: rebuilt.wall_seconds,
+            ..whole.manifest.clone()
+        };
+        assert_eq!(rebuilt, same_but_time);
+    }
+
+    #[test]
+    fn trials_without_a_manifest_are_refused_if_this_build_computes_them_otherwise() {
+        let dir = scratch("no-manifest-changed");
+        let (whole, cut) = whole_and_cut(&dir, None);
+        let mut changed = whole.records[..5].to_vec();
+        changed[0].mean_cues_found += 1.0;
+        trials::write_atomically(&cut.join(TRIALS), &changed).unwrap();
+        let before = std::fs::read(cut.join(TRIALS)).unwrap();
+        let e = run(&small(7), &resume(&cut)).err().unwrap().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: has no manifest.json, and trial 0 at {} of its trials.csv is not what \
+                 this build computes for it: its trials are of another program or were \
+                 changed; use --force to replace them",
+                cut.display(),
+                changed[0].point().key()
+            )
+        );
+        assert_eq!(std::fs::read(cut.join(TRIALS)).unwrap(), before);
+        assert!(!cut.join(MANIFEST).exists());
+    }
+
+    #[test]
+    fn a_folder_in_use_is_refused_and_left_as_it_was() {
+        let dir = scratch("busy");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir)).unwrap();
+        let before = std::fs::read(dir.join(TRIALS)).unwrap();
+        let held = FolderLock::take(&dir).unwrap();
+        let e = run(&exp, &resume(&dir)).err().unwrap();
+        assert!(matches!(e, RunError::Busy { pid: Some(p), .. } if p == std::process::id()));
+        assert_eq!(std::fs::read(dir.join(TRIALS)).unwrap(), before);
+        drop(held);
+        assert_eq!(run(&exp, &resume(&dir)).unwrap().records, whole.records);
     }
 
     #[test]
