@@ -8,13 +8,12 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use crate::analysis::report;
-use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
+use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::experiments::tables;
-use crate::model::mission::{
-    ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
-};
-use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
+use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
+use crate::model::mission::{ConfigError, Mission, MissionResult};
+use crate::model::policy::{check_tau, PolicyKind};
 use crate::model::testbed::{Testbed, TestbedError};
 use crate::pictures::plot::{self, PlotError};
 
@@ -118,55 +117,65 @@ pub enum ColourChoice {
     Never,
 }
 
-/// The parameters of one mission. Defaults are the thesis's Experiment 2.
-#[derive(Debug, Args)]
-pub struct RunArgs {
-    /// Testbed file (default: the thesis's 93x33 testbed, built in).
-    #[arg(long, value_name = "FILE")]
-    pub testbed: Option<PathBuf>,
-    /// Number of robots; they take the testbed's first start cells in reading order.
-    #[arg(long, default_value_t = 15, value_name = "N")]
-    pub robots: usize,
-    /// Number of goals: the first N of [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
-    #[arg(long, default_value_t = 56, value_name = "N")]
-    pub goals: usize,
-    /// The co-operation factor k: any number, or 'inf' to always share (§3.3.5).
-    #[arg(
-        long,
-        default_value = "inf",
-        value_name = "K|inf",
-        allow_hyphen_values = true
-    )]
-    pub k: K,
-    /// Turn all route exchange off (Experiment 1's baseline); the same as --policy none.
-    #[arg(long, conflicts_with_all = ["k", "policy", "credit", "tau"])]
-    pub no_sharing: bool,
-    /// The co-operation policy: local (the thesis's, §3.3.5), global-c or global-rg
-    /// (§3.1's global rules), probabilistic (§5.2), or none.
-    #[arg(long, default_value = "local", value_name = "NAME")]
-    pub policy: PolicyKind,
-    /// Who credits a robot that answers an RGC: own (the requester only) or overheard
-    /// (every robot that hears the rRGC).
-    #[arg(long, default_value = "own", value_name = "READING")]
-    pub credit: Credit,
-    /// τ of the probabilistic policy, in routes: how sharply its help rises with k·c.
-    #[arg(long, default_value_t = DEFAULT_TAU, value_name = "T")]
-    pub tau: f64,
-    /// Each robot's goal order: same (every robot alike) or shuffled (each its own).
-    #[arg(long, default_value = "same", value_name = "ORDER")]
-    pub goal_order: GoalOrder,
-    /// Seed of the mission's random generator (ChaCha8).
-    #[arg(long, default_value_t = 1, value_name = "S")]
-    pub seed: u64,
-    /// M, the most sensory-action pairs a chunk holds, head included (§3.3.2.1).
-    #[arg(long, default_value_t = DEFAULT_CHUNK_LIMIT, value_name = "M")]
-    pub chunk_limit: usize,
-    /// Stop after this many steps and report the mission as censored.
-    #[arg(long, default_value_t = DEFAULT_MAX_STEPS, value_name = "N")]
-    pub max_steps: u64,
-    /// Print the result as one JSON object.
-    #[arg(long)]
-    pub json: bool,
+/// `run`'s view of the parameter table: a flag for each parameter, and the point they
+/// make.
+macro_rules! run_args_view {
+    (() $(
+        $(#[$doc:meta])*
+        $field:ident : $ty:ty $(, $comp:ident : $cty:ty)? {
+            default: $default:expr,
+            param: $P:ident, $label:literal, nest $nest:literal,
+            spec: $raw:ty => $how:ident $(($rule:ident))?, baseline: $bl:ident,
+            seed: $seed:ident $(($noun:literal))?,
+            flag: $(#[$fattr:meta])* $flag:ident : $fty:ty => $fhow:ident $(($frule:ident))?,
+        }
+    )*) => {
+        /// The parameters of one mission. Defaults are the thesis's Experiment 2.
+        #[derive(Debug, Args)]
+        pub struct RunArgs {
+            $( $(#[$fattr])* pub $flag: $fty, )*
+            /// Seed of the mission's random generator (ChaCha8).
+            #[arg(long, default_value_t = 1, value_name = "S")]
+            pub seed: u64,
+            /// Print the result as one JSON object.
+            #[arg(long)]
+            pub json: bool,
+        }
+
+        impl RunArgs {
+            /// The mission the flags describe, on `testbed` (the one `--testbed` names).
+            fn point(&self, testbed: &Testbed) -> Point {
+                let mut p = Point::unset();
+                let flags = (self, testbed);
+                $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
+                p.normalised()
+            }
+        }
+    };
+}
+
+mission_params!(run_args_view);
+
+/// The rules of the flags that are not simply their parameter (see `flag: ... =>
+/// with(rule)` in the parameter table).
+type Flags<'a> = (&'a RunArgs, &'a Testbed);
+
+fn testbed((_, t): Flags<'_>, _: &Option<PathBuf>, p: &mut Point) {
+    p.testbed = t.name().to_string();
+    p.testbed_hash = format!("{:016x}", t.content_hash());
+}
+
+fn sharing(_: Flags<'_>, no_sharing: &bool, p: &mut Point) {
+    p.sharing = !no_sharing;
+}
+
+/// `--no-sharing` is the policy none.
+fn policy((a, _): Flags<'_>, policy: &PolicyKind, p: &mut Point) {
+    p.policy = if a.no_sharing {
+        PolicyKind::None
+    } else {
+        *policy
+    };
 }
 
 /// The options every sweep command shares.
@@ -443,7 +452,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
 
 /// The thesis's four experiments as one plan, with `o` applied.
 fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
-    let parts = crate::experiments::experiment::BUILT_IN
+    let parts = crate::experiments::BUILT_IN
         .iter()
         .map(|(name, _)| Experiment::built_in(name, o))
         .collect::<Result<Vec<_>, _>>()?;
@@ -803,25 +812,7 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             message,
         })?;
     }
-    let point = Point {
-        testbed: testbed.name().to_string(),
-        testbed_hash: format!("{:016x}", testbed.content_hash()),
-        robots: args.robots,
-        goals: args.goals,
-        sharing: !args.no_sharing,
-        policy: if args.no_sharing {
-            PolicyKind::None
-        } else {
-            args.policy
-        },
-        k: Some(args.k),
-        tau: Some(args.tau),
-        credit: Some(args.credit),
-        goal_order: args.goal_order,
-        chunk_limit: args.chunk_limit,
-        max_steps: args.max_steps,
-    }
-    .normalised();
+    let point = args.point(&testbed);
     let result = Mission::new(&testbed, point.config(), args.seed)?.run();
     let record = RunRecord {
         config: &point,
@@ -846,12 +837,7 @@ fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
     if let Some(tau) = c.tau {
         sharing.push_str(&format!(", tau = {tau}"));
     }
-    if c.credit == Some(Credit::Overheard) {
-        sharing.push_str(", overheard credit");
-    }
-    if c.goal_order == GoalOrder::Shuffled {
-        sharing.push_str(", shuffled goal order");
-    }
+    sharing.push_str(&c.describe_options());
     writeln!(
         out,
         "{} robots, {} goals, {}, chunk limit {}, seed {}, testbed {}",

@@ -26,8 +26,8 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::experiments::experiment::{Metric, Plan, Point};
 use crate::experiments::tables::Samples;
+use crate::experiments::{Metric, Plan, Point};
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
@@ -608,8 +608,8 @@ pub fn assess_all(cx: &Context<'_>) -> Vec<Assessment> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::experiment::{Experiment, Overrides};
     use crate::experiments::trials::TrialRecord;
+    use crate::experiments::{Experiment, Overrides};
 
     #[test]
     fn judging_rules() {
@@ -691,7 +691,7 @@ mod tests {
         rise_mc: impl Fn(f64) -> f64,
         rise_time: impl Fn(f64) -> f64,
     ) -> (Plan, Vec<TrialRecord>) {
-        let parts: Vec<Experiment> = crate::experiments::experiment::BUILT_IN
+        let parts: Vec<Experiment> = crate::experiments::BUILT_IN
             .iter()
             .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
             .collect();

@@ -9,10 +9,10 @@ use crate::analysis::claims::{
     assess_all, base_point, k_claims, kf, Assessment, Check, Claim, Context, Expect, Verdict,
     CLAIMS, K_CONFIDENCE, MC, TIME,
 };
-use crate::experiments::experiment::{Figure, Metric, Point};
 use crate::experiments::runner::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
+use crate::experiments::{Figure, Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::model::testbed::KIRKE1998_NAME;

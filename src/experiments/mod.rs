@@ -1,7 +1,20 @@
 //! The experiments of chapter 4 and any sweep a user writes: specs, seeded trials run in
 //! parallel, and the figures as tidy tables.
 
-pub mod experiment;
+pub mod metrics;
+pub mod params;
+pub mod plan;
 pub mod runner;
+pub mod seeds;
+pub mod spec;
 pub mod tables;
 pub mod trials;
+
+pub use metrics::Metric;
+pub use params::{Param, ParamValue, Point, PointId};
+pub use plan::{Baseline, Figure, FigureKind, Plan, DEFAULT_CONFIDENCE};
+pub use seeds::trial_seed;
+pub use spec::{
+    built_in, Experiment, Overrides, SpecError, BUILT_IN, DEFAULT_SEED, DEFAULT_TRIALS, EXTENSIONS,
+    MAX_TRIALS,
+};

@@ -12,9 +12,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialLog, TrialRecord, TrialsError};
+use crate::experiments::{trial_seed, Experiment, Figure, Plan};
 use crate::model::mission::{ConfigError, Mission};
 
 /// The files a run writes into its output folder.

@@ -5,8 +5,9 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::{Figure, FigureKind, Metric, Plan, Point};
+use crate::experiments::params::mission_params;
 use crate::experiments::trials::TrialRecord;
+use crate::experiments::{Figure, FigureKind, Metric, Param, Plan, Point, PointId};
 use crate::stats::{self, TTest};
 
 /// One plotted point of a figure, as a row of `fig1_N.csv`. For a "means" figure
@@ -41,42 +42,67 @@ pub struct FigureRow {
     pub note: String,
 }
 
-/// The measures of one point, as a row of `points.csv`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PointRow {
-    pub testbed: String,
-    pub robots: usize,
-    pub goals: usize,
-    pub sharing: bool,
-    pub policy: String,
-    pub k: String,
-    pub tau: Option<f64>,
-    pub credit: String,
-    pub goal_order: String,
-    pub chunk_limit: usize,
-    pub max_steps: u64,
-    pub metric: String,
-    pub n: usize,
-    pub n_excluded: usize,
-    pub n_censored: usize,
-    pub mean: Option<f64>,
-    pub sd: Option<f64>,
-    pub ci_low: Option<f64>,
-    pub ci_high: Option<f64>,
-    pub confidence: f64,
+/// The `points.csv` row's view of the parameter table: the point's parameters (the
+/// testbed by name only), then the measures of one metric.
+macro_rules! point_row_view {
+    (() $(
+        $(#[$doc:meta])*
+        $field:ident : $ty:ty $(, $comp:ident : $cty:ty)? {
+            default: $default:expr,
+            param: $P:ident, $label:literal, nest $nest:literal,
+            spec: $raw:ty => $how:ident $(($rule:ident))?, baseline: $bl:ident,
+            seed: $seed:ident $(($noun:literal))?,
+            flag: $(#[$fattr:meta])* $flag:ident : $fty:ty => $fhow:ident $(($frule:ident))?,
+        }
+    )*) => {
+        /// The measures of one point, as a row of `points.csv`.
+        #[derive(Clone, Debug, PartialEq, Serialize)]
+        pub struct PointRow {
+            $( $(#[$doc])* pub $field: $ty, )*
+            pub metric: String,
+            pub n: usize,
+            pub n_excluded: usize,
+            pub n_censored: usize,
+            pub mean: Option<f64>,
+            pub sd: Option<f64>,
+            pub ci_low: Option<f64>,
+            pub ci_high: Option<f64>,
+            pub confidence: f64,
+        }
+
+        impl PointRow {
+            /// The row of `metric` at `p`, its measures still empty.
+            fn blank(p: &Point, metric: Metric, confidence: f64) -> PointRow {
+                PointRow {
+                    $( $field: p.$field.clone(), )*
+                    metric: metric.name().to_string(),
+                    n: 0,
+                    n_excluded: 0,
+                    n_censored: 0,
+                    mean: None,
+                    sd: None,
+                    ci_low: None,
+                    ci_high: None,
+                    confidence,
+                }
+            }
+        }
+    };
 }
 
-/// The trials of each point, by point key, in trial order.
+mission_params!(point_row_view);
+
+/// The trials of each point, by point, in trial order.
 pub struct Samples<'a> {
-    by_key: HashMap<String, Vec<&'a TrialRecord>>,
+    by_key: HashMap<PointId, Vec<&'a TrialRecord>>,
     include_censored: bool,
 }
 
 impl<'a> Samples<'a> {
     pub fn new(records: &'a [TrialRecord], include_censored: bool) -> Samples<'a> {
-        let mut by_key: HashMap<String, Vec<&TrialRecord>> = HashMap::new();
+        let mut by_key: HashMap<PointId, Vec<&TrialRecord>> = HashMap::new();
         for r in records {
-            by_key.entry(r.point().key()).or_default().push(r);
+            by_key.entry(r.point().id()).or_default().push(r);
         }
         for v in by_key.values_mut() {
             v.sort_by_key(|r| r.trial);
@@ -89,7 +115,7 @@ impl<'a> Samples<'a> {
 
     /// The trials of a point.
     pub fn trials(&self, p: &Point) -> &[&'a TrialRecord] {
-        self.by_key.get(&p.key()).map_or(&[], |v| v.as_slice())
+        self.by_key.get(&p.id()).map_or(&[], |v| v.as_slice())
     }
 
     /// The values of `metric` at a point, and how many trials gave none.
@@ -220,18 +246,6 @@ pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
             let (values, excluded) = samples.values(p, metric);
             let s = stats::summarise(&values, plan.confidence);
             rows.push(PointRow {
-                testbed: p.testbed.clone(),
-                robots: p.robots,
-                goals: p.goals,
-                sharing: p.sharing,
-                policy: p.policy.name().to_string(),
-                k: p.k.map_or(String::new(), |k| k.to_string()),
-                tau: p.tau,
-                credit: p.credit.map_or(String::new(), |c| c.name().to_string()),
-                goal_order: p.goal_order.name().to_string(),
-                chunk_limit: p.chunk_limit,
-                max_steps: p.max_steps,
-                metric: metric.name().to_string(),
                 n: values.len(),
                 n_excluded: excluded,
                 n_censored: samples.censored(p),
@@ -239,7 +253,7 @@ pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
                 sd: sig(s.sd),
                 ci_low: sig(s.interval.map(|i| i.low)),
                 ci_high: sig(s.interval.map(|i| i.high)),
-                confidence: plan.confidence,
+                ..PointRow::blank(p, metric, plan.confidence)
             });
         }
     }
@@ -392,7 +406,7 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
             "  {} robots, {} goals, {}: {c} of {}",
             p.robots,
             p.goals,
-            p.describe(crate::experiments::experiment::Param::K),
+            p.describe(Param::K),
             samples.trials(p).len()
         );
     }
@@ -402,7 +416,7 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::experiment::{Experiment, Overrides};
+    use crate::experiments::{Experiment, Overrides};
     use crate::model::policy::K;
 
     /// A synthetic record at a point with a chosen map contribution and mission time.

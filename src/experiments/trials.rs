@@ -6,88 +6,92 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::{Metric, Point};
-use crate::model::mission::{GoalOrder, MissionResult, Tally};
-use crate::model::policy::{Credit, PolicyKind, K};
+use crate::experiments::params::mission_params;
+use crate::experiments::{Metric, Point};
+use crate::model::mission::{MissionResult, Tally};
 
-/// A finished trial: its configuration, seed, and every team-level measure of the
-/// mission (what `cooplearn run --json` reports, with per-robot counts as team means).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct TrialRecord {
-    pub testbed: String,
-    pub testbed_hash: String,
-    pub robots: usize,
-    pub goals: usize,
-    pub sharing: bool,
-    pub policy: PolicyKind,
-    pub k: Option<K>,
-    pub tau: Option<f64>,
-    pub credit: Option<Credit>,
-    pub goal_order: GoalOrder,
-    pub chunk_limit: usize,
-    pub max_steps: u64,
-    pub trial: u32,
-    pub seed: u64,
-    pub censored: bool,
-    /// Empty when censored.
-    pub mission_time: Option<u64>,
-    pub steps_run: u64,
-    pub robot_steps: u64,
-    pub mean_map_contribution: f64,
-    /// Empty when no route was learned.
-    pub map_contribution_percent: Option<f64>,
-    pub mean_routes_by_experience: f64,
-    pub mean_routes_to_mission_goals: f64,
-    pub mean_subgoal_routes_by_experience: f64,
-    pub mean_routes_received: f64,
-    pub mean_goals_achieved: f64,
-    pub mean_subgoals_achieved: f64,
-    pub mean_cues_found: f64,
-    pub mean_rgc_answered: f64,
-    pub mismatches: u64,
-    pub rgc: u64,
-    pub rrgc: u64,
-    pub cm: u64,
-    pub sas: u64,
-    /// Count broadcasts of the global rules.
-    pub count_messages: u64,
-    /// Refusals (team totals) where the refused robot's counter was 0, was positive, and
-    /// by robots that had finished their goals.
-    pub refusals_at_zero: u64,
-    pub refusals_above_zero: u64,
-    pub refusals_when_finished: u64,
-    /// Robots that refused anyone at least once, and the mean step of their first
-    /// refusal (the end of the "for free" period); empty if none refused.
-    pub robots_refusing: usize,
-    pub mean_first_refusal: Option<f64>,
-    pub rgc_auto_rooted: u64,
-    pub rgc_subgoal: u64,
-    pub mean_subgoals_added: f64,
-    pub abstentions: u64,
+/// The trial record's view of the parameter table: its point's columns first, in the
+/// table's order, then the trial's own.
+macro_rules! trial_record_view {
+    (() $(
+        $(#[$doc:meta])*
+        $field:ident : $ty:ty $(, $comp:ident : $cty:ty)? {
+            default: $default:expr,
+            param: $P:ident, $label:literal, nest $nest:literal,
+            spec: $raw:ty => $how:ident $(($rule:ident))?, baseline: $bl:ident,
+            seed: $seed:ident $(($noun:literal))?,
+            flag: $(#[$fattr:meta])* $flag:ident : $fty:ty => $fhow:ident $(($frule:ident))?,
+        }
+    )*) => {
+        /// A finished trial: its configuration, seed, and every team-level measure of the
+        /// mission (what `cooplearn run --json` reports, with per-robot counts as team means).
+        #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+        pub struct TrialRecord {
+            $( $(#[$doc])* pub $field: $ty, $( pub $comp: $cty, )? )*
+            pub trial: u32,
+            pub seed: u64,
+            pub censored: bool,
+            /// Empty when censored.
+            pub mission_time: Option<u64>,
+            pub steps_run: u64,
+            pub robot_steps: u64,
+            pub mean_map_contribution: f64,
+            /// Empty when no route was learned.
+            pub map_contribution_percent: Option<f64>,
+            pub mean_routes_by_experience: f64,
+            pub mean_routes_to_mission_goals: f64,
+            pub mean_subgoal_routes_by_experience: f64,
+            pub mean_routes_received: f64,
+            pub mean_goals_achieved: f64,
+            pub mean_subgoals_achieved: f64,
+            pub mean_cues_found: f64,
+            pub mean_rgc_answered: f64,
+            pub mismatches: u64,
+            pub rgc: u64,
+            pub rrgc: u64,
+            pub cm: u64,
+            pub sas: u64,
+            /// Count broadcasts of the global rules.
+            pub count_messages: u64,
+            /// Refusals (team totals) where the refused robot's counter was 0, was positive, and
+            /// by robots that had finished their goals.
+            pub refusals_at_zero: u64,
+            pub refusals_above_zero: u64,
+            pub refusals_when_finished: u64,
+            /// Robots that refused anyone at least once, and the mean step of their first
+            /// refusal (the end of the "for free" period); empty if none refused.
+            pub robots_refusing: usize,
+            pub mean_first_refusal: Option<f64>,
+            pub rgc_auto_rooted: u64,
+            pub rgc_subgoal: u64,
+            pub mean_subgoals_added: f64,
+            pub abstentions: u64,
+        }
+
+        impl TrialRecord {
+            /// A record of trial `trial` at `point` with every measure still zero.
+            pub fn blank(point: &Point, trial: u32, seed: u64) -> TrialRecord {
+                TrialRecord {
+                    $( $field: point.$field.clone(), $( $comp: point.$comp.clone(), )? )*
+                    trial,
+                    seed,
+                    ..TrialRecord::default()
+                }
+            }
+
+            /// The point this trial belongs to.
+            pub fn point(&self) -> Point {
+                Point {
+                    $( $field: self.$field.clone(), $( $comp: self.$comp.clone(), )? )*
+                }
+            }
+        }
+    };
 }
 
-impl TrialRecord {
-    /// A record of trial `trial` at `point` with every measure still zero.
-    pub fn blank(point: &Point, trial: u32, seed: u64) -> TrialRecord {
-        TrialRecord {
-            testbed: point.testbed.clone(),
-            testbed_hash: point.testbed_hash.clone(),
-            robots: point.robots,
-            goals: point.goals,
-            sharing: point.sharing,
-            policy: point.policy,
-            k: point.k,
-            tau: point.tau,
-            credit: point.credit,
-            goal_order: point.goal_order,
-            chunk_limit: point.chunk_limit,
-            max_steps: point.max_steps,
-            trial,
-            seed,
-            ..TrialRecord::default()
-        }
-    }
+mission_params!(trial_record_view);
 
+impl TrialRecord {
     pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
         let n = r.robots.len() as f64;
         let total = |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>();
@@ -129,24 +133,6 @@ impl TrialRecord {
             mean_subgoals_added: mean(|t| t.subgoals_added),
             abstentions: total(|t| t.abstentions),
             ..TrialRecord::blank(point, trial, seed)
-        }
-    }
-
-    /// The point this trial belongs to.
-    pub fn point(&self) -> Point {
-        Point {
-            testbed: self.testbed.clone(),
-            testbed_hash: self.testbed_hash.clone(),
-            robots: self.robots,
-            goals: self.goals,
-            sharing: self.sharing,
-            policy: self.policy,
-            k: self.k,
-            tau: self.tau,
-            credit: self.credit,
-            goal_order: self.goal_order,
-            chunk_limit: self.chunk_limit,
-            max_steps: self.max_steps,
         }
     }
 
@@ -195,23 +181,13 @@ fn share(part: u64, whole: u64) -> Option<f64> {
 }
 
 /// A fault in a trials file, with the file and line.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {message}", .path.display(), .line.map_or(String::new(), |l| format!(":{l}")))]
 pub struct TrialsError {
     pub path: PathBuf,
     pub line: Option<u64>,
     pub message: String,
 }
-
-impl std::fmt::Display for TrialsError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.line {
-            Some(l) => write!(f, "{}:{}: {}", self.path.display(), l, self.message),
-            None => write!(f, "{}: {}", self.path.display(), self.message),
-        }
-    }
-}
-
-impl std::error::Error for TrialsError {}
 
 fn io_error(path: &Path, e: impl std::fmt::Display) -> TrialsError {
     TrialsError {
@@ -303,7 +279,8 @@ impl TrialLog {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mission::{Mission, MissionConfig};
+    use crate::model::mission::{GoalOrder, Mission, MissionConfig};
+    use crate::model::policy::{Credit, PolicyKind, K};
     use crate::model::testbed::Testbed;
     use std::io::Write;
 
@@ -396,6 +373,7 @@ mod tests {
             r.metric(Metric::MissionTime, true),
             Some(r.steps_run as f64)
         );
-        assert_eq!(r.point().key(), record(0).point().key());
+        assert_eq!(r.point().id(), record(0).point().id());
+        assert_eq!(r.point(), record(0).point());
     }
 }

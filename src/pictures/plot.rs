@@ -19,9 +19,9 @@ use plotters::style::{FontDesc, FontFamily, FontStyle};
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::{Figure, FigureKind, Metric, Param};
 use crate::experiments::runner::{Manifest, MANIFEST};
 use crate::experiments::tables::FigureRow;
+use crate::experiments::{Figure, FigureKind, Metric, Param};
 use crate::model::testbed::{Colour, Heading, Testbed};
 
 /// A figure's size in SVG pixels. The PNG is [`PNG_SCALE`] times larger, so lines and

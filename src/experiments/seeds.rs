@@ -1,0 +1,146 @@
+//! Trial seeds: the text that names a configuration's random stream (its seed key) and the seed of each of its trials.
+
+use crate::experiments::params::Point;
+use crate::model::testbed::fnv1a64;
+
+impl Point {
+    /// What decides a trial's random stream: everything but the step limit, so a
+    /// longer limit reruns the same missions further instead of different ones. The
+    /// prefix is frozen (every result ever written depends on it); an option adds
+    /// `;name=value` only when it differs from its default, so the thesis's settings
+    /// (own credit, the same goal order) and any option added later keep every trial's
+    /// seed as it was before the option existed.
+    pub fn seed_key(&self) -> String {
+        let mut key = format!(
+            "testbed={};robots={};goals={};policy={};chunk_limit={}",
+            self.testbed_hash,
+            self.robots,
+            self.goals,
+            self.policy().key(),
+            self.chunk_limit
+        );
+        for p in self.options_set() {
+            key.push_str(&format!(";{}={}", p.name(), self.get(p)));
+        }
+        key
+    }
+}
+
+/// A trial's seed: from the base seed, the trial's configuration (its seed key) and
+/// its index, and nothing else, so a result does not depend on the thread count, the
+/// shard, the order of execution or which other points share the sweep. FNV-1a over
+/// the three, finished with SplitMix64 to spread the bits.
+pub fn trial_seed(base: u64, point: &Point, trial: u32) -> u64 {
+    let text = format!("cooplearn-trial-v1\0{base}\0{}\0{trial}", point.seed_key());
+    splitmix64(fnv1a64(text.as_bytes()))
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mission::GoalOrder;
+    use crate::model::policy::{Credit, PolicyKind, K};
+    use crate::model::testbed::Testbed;
+
+    /// A point of the thesis's testbed, as a spec of these parameters plans it.
+    fn point(robots: usize, goals: usize, policy: PolicyKind, k: Option<K>) -> Point {
+        let mut p = Point::unset();
+        p.testbed = "kirke1998".into();
+        p.testbed_hash = format!("{:016x}", Testbed::kirke1998().content_hash());
+        p.robots = robots;
+        p.goals = goals;
+        p.policy = policy;
+        p.k = k;
+        p.normalised()
+    }
+
+    /// Pinned: these seeds were read from the trials.csv of runs before the parameter
+    /// table existed (sweep-k, dilemma, policies, sensitivity and the small fixture);
+    /// every golden result depends on them.
+    #[test]
+    fn seeds_are_pinned() {
+        let local = |k| point(15, 56, PolicyKind::Local, Some(k));
+        assert_eq!(
+            trial_seed(1998, &local(K::Finite(0.0)), 0),
+            14987237420915850308
+        );
+        assert_eq!(
+            trial_seed(1998, &local(K::Finite(0.0)), 1),
+            3573344792731975263
+        );
+        assert_eq!(
+            trial_seed(1998, &local(K::Infinite), 0),
+            8348995409220903495
+        );
+        let none = point(15, 8, PolicyKind::None, None);
+        assert_eq!(trial_seed(1998, &none, 0), 1606722075415019521);
+        let small = point(3, 8, PolicyKind::Local, Some(K::Finite(0.5)));
+        assert_eq!(trial_seed(7, &small, 0), 13070571823631589597);
+        let mut overheard = local(K::Finite(0.0));
+        overheard.credit = Some(Credit::Overheard);
+        assert_eq!(trial_seed(1998, &overheard, 0), 5841619889313279503);
+        let mut prob = point(15, 56, PolicyKind::Probabilistic, Some(K::Finite(0.0)));
+        prob.credit = Some(Credit::Overheard);
+        assert_eq!(prob.tau, Some(1.0));
+        assert_eq!(trial_seed(1998, &prob, 0), 12602763487278638102);
+        let global = point(15, 56, PolicyKind::GlobalC, Some(K::Finite(0.0)));
+        assert_eq!(trial_seed(1998, &global, 0), 7240999415442172101);
+        let mut shuffled = local(K::Finite(0.5));
+        shuffled.goal_order = GoalOrder::Shuffled;
+        shuffled.chunk_limit = 100;
+        assert_eq!(trial_seed(1998, &shuffled, 0), 10108527498813633422);
+    }
+
+    #[test]
+    fn seeds_depend_on_configuration_and_index_only() {
+        let p = point(15, 56, PolicyKind::Local, Some(K::Finite(0.5)));
+        let s = trial_seed(1998, &p, 0);
+        assert_ne!(s, trial_seed(1998, &p, 1));
+        assert_ne!(s, trial_seed(1999, &p, 0));
+        for q in [
+            point(14, 56, PolicyKind::Local, Some(K::Finite(0.5))),
+            point(15, 55, PolicyKind::Local, Some(K::Finite(0.5))),
+            point(15, 56, PolicyKind::Local, Some(K::Finite(1.0))),
+            point(15, 56, PolicyKind::GlobalRg, Some(K::Finite(0.5))),
+        ] {
+            assert_ne!(s, trial_seed(1998, &q, 0), "{}", q.seed_key());
+        }
+        // The step limit does not change the stream, but it is another configuration.
+        let longer = Point {
+            max_steps: p.max_steps * 2,
+            ..p.clone()
+        };
+        assert_eq!(s, trial_seed(1998, &longer, 0));
+        assert_ne!(p.key(), longer.key());
+        assert_ne!(p.id(), longer.id());
+        // The testbed enters by its hash, not its name.
+        let renamed = Point {
+            testbed: "other".into(),
+            ..p.clone()
+        };
+        assert_eq!(s, trial_seed(1998, &renamed, 0));
+    }
+
+    /// The thesis's default point keeps the key it had before policies and options
+    /// existed; an option away from its default is appended.
+    #[test]
+    fn seed_keys_are_the_frozen_text() {
+        let mut p = point(15, 56, PolicyKind::Local, Some(K::Finite(0.5)));
+        assert_eq!(
+            p.seed_key(),
+            "testbed=eff07ba4e2fff8cf;robots=15;goals=56;policy=local;k=0.5;chunk_limit=150"
+        );
+        p.credit = Some(Credit::Overheard);
+        p.goal_order = GoalOrder::Shuffled;
+        assert!(p
+            .seed_key()
+            .ends_with(";chunk_limit=150;credit=overheard;goal_order=shuffled"));
+    }
+}

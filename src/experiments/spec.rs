@@ -1,0 +1,1067 @@
+//! Spec files (§4.2's experiments as data): the raw serde structs a JSON spec is read into, and the validation that turns one into an [`Experiment`], naming the key at fault.
+//!
+//! Loading has two stages. A raw serde struct mirrors the JSON file (so a misspelt key
+//! or a wrong type is reported at its line and column), and validation turns it into a
+//! [`Plan`], naming the key at fault (`axes.k[2]`, `figures[1].metric`) in every message.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::experiments::metrics::Metric;
+use crate::experiments::params::{mission_params, set_param, Param, Point};
+use crate::experiments::plan::{
+    unique, Baseline, Figure, FigureKind, Plan, PointIndex, DEFAULT_CONFIDENCE,
+};
+use crate::model::mission::mission_goals;
+use crate::model::policy::{check_tau, K};
+use crate::model::testbed::{Testbed, KIRKE1998_NAME};
+use crate::stats::TTest;
+
+/// The thesis's four experiments, built into the program (the files in `experiments/`).
+pub const BUILT_IN: [(&str, &str); 4] = [
+    ("dilemma", include_str!("../../experiments/dilemma.json")),
+    ("sweep-k", include_str!("../../experiments/sweep-k.json")),
+    (
+        "sweep-goals",
+        include_str!("../../experiments/sweep-goals.json"),
+    ),
+    (
+        "sweep-population",
+        include_str!("../../experiments/sweep-population.json"),
+    ),
+];
+
+/// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
+/// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
+/// teams on a larger testbed.
+pub const EXTENSIONS: [(&str, &str); 3] = [
+    ("policies", include_str!("../../experiments/policies.json")),
+    (
+        "sensitivity",
+        include_str!("../../experiments/sensitivity.json"),
+    ),
+    (
+        "large-teams",
+        include_str!("../../experiments/large-teams.json"),
+    ),
+];
+
+/// The built-in spec named `name`.
+pub fn built_in(name: &str) -> Option<&'static str> {
+    BUILT_IN
+        .iter()
+        .chain(EXTENSIONS.iter())
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
+}
+
+/// The base seed of the built-in experiments.
+pub const DEFAULT_SEED: u64 = 1998;
+/// Trials per point, as in the thesis (§4.1).
+pub const DEFAULT_TRIALS: u32 = 10;
+/// The most trials per point a sweep may plan: far beyond any interval's need, and small
+/// enough that the plan of every (point, trial) pair fits in memory.
+pub const MAX_TRIALS: u32 = 100_000;
+
+/// A spec that cannot be used, and where the fault is.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{origin}{}: {message}", place(.position, .key))]
+pub struct SpecError {
+    /// The spec file, or the built-in spec's name.
+    pub origin: String,
+    /// Line and column, for a fault in the JSON itself.
+    pub position: Option<(usize, usize)>,
+    /// The key at fault, such as `axes.k[2]`, for a fault in a value.
+    pub key: Option<String>,
+    pub message: String,
+}
+
+/// `:line:column` and `: key`, as far as they are known.
+fn place(position: &Option<(usize, usize)>, key: &Option<String>) -> String {
+    let mut s = String::new();
+    if let Some((line, column)) = position {
+        s.push_str(&format!(":{line}:{column}"));
+    }
+    if let Some(key) = key {
+        s.push_str(&format!(": {key}"));
+    }
+    s
+}
+
+/// A value of k in a spec: a number or the text "inf".
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum RawK {
+    Number(f64),
+    Text(String),
+}
+
+/// The spec's view of the parameter table: the raw `base`/`baseline` parameters and
+/// axes, and how a spec value becomes a point's.
+macro_rules! spec_view {
+    (() $(
+        $(#[$doc:meta])*
+        $field:ident : $ty:ty $(, $comp:ident : $cty:ty)? {
+            default: $default:expr,
+            param: $P:ident, $label:literal, nest $nest:literal,
+            spec: $raw:ty => $how:ident $(($rule:ident))?, baseline: $bl:ident,
+            seed: $seed:ident $(($noun:literal))?,
+            flag: $(#[$fattr:meta])* $flag:ident : $fty:ty => $fhow:ident $(($frule:ident))?,
+        }
+    )*) => {
+        /// Mission parameters as written in a spec's `base` and `baseline`.
+        #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct RawParams {
+            $( $field: Option<$raw>, )*
+        }
+
+        /// The axes of a sweep: for each parameter, the values it takes.
+        #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct RawAxes {
+            $( $field: Option<Vec<$raw>>, )*
+        }
+
+        impl RawParams {
+            /// The parameters it gives a value.
+            fn given(&self) -> Vec<Param> {
+                let mut given = Vec::new();
+                $( if self.$field.is_some() {
+                    given.push(Param::$P);
+                } )*
+                given
+            }
+        }
+
+        impl Validator<'_> {
+            /// Sets the parameters `raw` gives on `point`, each checked by its rule under
+            /// the key `section.name`.
+            fn set(&mut self, section: &str, raw: &RawParams, point: &mut Point) -> Result<(), SpecError> {
+                $( if let Some(v) = &raw.$field {
+                    let key = format!("{section}.{}", stringify!($field));
+                    set_param!(method self, &key, v, point, $field, $how $(($rule))?);
+                } )*
+                Ok(())
+            }
+
+            /// The points times the values of `param`'s axis, if the spec has one.
+            fn axis(&mut self, param: Param, axes: &RawAxes, points: Vec<Point>) -> Result<Vec<Point>, SpecError> {
+                match param {
+                    $( Param::$P => match &axes.$field {
+                        None => Ok(points),
+                        Some(values) => self.product(stringify!($field), values, points, |v, key, raw, p| {
+                            set_param!(method v, key, raw, p, $field, $how $(($rule))?);
+                            Ok(())
+                        }),
+                    }, )*
+                }
+            }
+
+            /// A baseline's values: for each parameter it gives, what the parameter's
+            /// rule makes of it.
+            fn baseline_values(&mut self, raw: &RawParams, base: &Point) -> Result<Baseline, SpecError> {
+                let mut baseline = Baseline::default();
+                $( if let Some(v) = &raw.$field {
+                    let mut p = base.clone();
+                    let key = concat!("baseline.", stringify!($field));
+                    set_param!(method self, key, v, &mut p, $field, $how $(($rule))?);
+                    baseline.$field = Some(p.$field);
+                } )*
+                Ok(baseline)
+            }
+        }
+    };
+}
+
+mission_params!(spec_view);
+
+/// A figure's `series`: one parameter, or several whose values together name a series.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+enum RawSeries {
+    One(String),
+    Many(Vec<String>),
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFigure {
+    id: String,
+    caption: String,
+    kind: FigureKind,
+    x: String,
+    metric: String,
+    series: Option<RawSeries>,
+    #[serde(default, rename = "where")]
+    filter: BTreeMap<String, serde_json::Value>,
+    label: Option<String>,
+    confidence: Option<f64>,
+}
+
+/// A spec file as written.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpec {
+    name: String,
+    title: Option<String>,
+    description: Option<String>,
+    seed: Option<u64>,
+    trials: Option<u32>,
+    confidence: Option<f64>,
+    test: Option<TTest>,
+    #[serde(default)]
+    base: RawParams,
+    #[serde(default)]
+    axes: RawAxes,
+    baseline: Option<RawParams>,
+    #[serde(default)]
+    figures: Vec<RawFigure>,
+}
+
+/// Command-line values that replace a spec's own (`--trials`, `--seed`, ...).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    pub trials: Option<u32>,
+    pub seed: Option<u64>,
+    pub testbed: Option<PathBuf>,
+    pub max_steps: Option<u64>,
+    pub pooled: bool,
+}
+
+/// A plan with the testbeds its points use, ready to run.
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    pub plan: Plan,
+    /// By testbed hash.
+    pub testbeds: HashMap<String, Testbed>,
+}
+
+impl Experiment {
+    pub fn testbed(&self, p: &Point) -> &Testbed {
+        &self.testbeds[&p.testbed_hash]
+    }
+
+    /// Reads a spec. `origin` names it in messages; testbed paths in it are relative to
+    /// `dir` (the spec file's folder).
+    pub fn from_spec(
+        origin: &str,
+        text: &str,
+        dir: &Path,
+        overrides: &Overrides,
+    ) -> Result<Experiment, SpecError> {
+        let raw: RawSpec = serde_json::from_str(text).map_err(|e| SpecError {
+            origin: origin.to_string(),
+            position: (e.line() > 0).then(|| (e.line(), e.column().max(1))),
+            key: None,
+            message: e
+                .to_string()
+                .split(" at line ")
+                .next()
+                .unwrap_or("")
+                .to_string(),
+        })?;
+        Validator {
+            origin,
+            dir,
+            testbeds: HashMap::new(),
+        }
+        .validate(raw, overrides)
+    }
+
+    /// One of the built-in experiments.
+    pub fn built_in(name: &str, overrides: &Overrides) -> Result<Experiment, SpecError> {
+        let text = built_in(name).ok_or_else(|| SpecError {
+            origin: name.to_string(),
+            position: None,
+            key: None,
+            message: "no such built-in experiment".to_string(),
+        })?;
+        Experiment::from_spec(
+            &format!("experiments/{name}.json"),
+            text,
+            Path::new("."),
+            overrides,
+        )
+    }
+
+    /// Several experiments run as one: their points united, testbeds pooled.
+    pub fn union(name: &str, title: &str, parts: &[Experiment]) -> Result<Experiment, String> {
+        let plans: Vec<Plan> = parts.iter().map(|e| e.plan.clone()).collect();
+        let plan = Plan::union(name, title, &plans)?;
+        let mut testbeds = HashMap::new();
+        for e in parts {
+            testbeds.extend(e.testbeds.clone());
+        }
+        Ok(Experiment { plan, testbeds })
+    }
+}
+
+struct Validator<'a> {
+    origin: &'a str,
+    dir: &'a Path,
+    /// Loaded testbeds by the text that named them.
+    testbeds: HashMap<String, Testbed>,
+}
+
+/// A parameter's rule: checks a spec value under `key` and sets it on a point.
+type Rule<R> = fn(&mut Validator<'_>, &str, &R, &mut Point) -> Result<(), SpecError>;
+
+/// The rules of the parameters whose spec value is not simply the point's (see
+/// `spec: ... => with(rule)` in the parameter table).
+impl Validator<'_> {
+    fn testbed(&mut self, key: &str, name: &String, p: &mut Point) -> Result<(), SpecError> {
+        if !self.testbeds.contains_key(name) {
+            let t = if let Some(t) = Testbed::built_in(name) {
+                t
+            } else {
+                let path = self.dir.join(name);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    self.err(key, format!("cannot read testbed {}: {e}", path.display()))
+                })?;
+                Testbed::parse(&path.display().to_string(), &text)
+                    .map_err(|e| self.err(key, e.to_string()))?
+            };
+            self.testbeds.insert(name.to_string(), t);
+        }
+        let t = &self.testbeds[name];
+        p.testbed = t.name().to_string();
+        p.testbed_hash = hash_of(t);
+        Ok(())
+    }
+
+    fn robots(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
+        p.robots = self.count(key, *v, 1)?;
+        Ok(())
+    }
+
+    fn goals(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
+        p.goals = self.count(key, *v, 1)?;
+        Ok(())
+    }
+
+    /// §3.3.2.1: a chunk holds its head and at least one move.
+    fn chunk_limit(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
+        p.chunk_limit = self.count(key, *v, 2)?;
+        Ok(())
+    }
+
+    fn max_steps(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
+        if *v == 0 {
+            return Err(self.err(key, "must be at least 1, not 0"));
+        }
+        p.max_steps = *v;
+        Ok(())
+    }
+
+    fn k(&mut self, key: &str, raw: &RawK, p: &mut Point) -> Result<(), SpecError> {
+        p.k = Some(self.k_value(key, raw)?);
+        Ok(())
+    }
+
+    fn tau(&mut self, key: &str, t: &f64, p: &mut Point) -> Result<(), SpecError> {
+        p.tau = Some(check_tau(*t).map_err(|message| self.err(key, message))?);
+        Ok(())
+    }
+}
+
+impl Validator<'_> {
+    fn err(&self, key: impl Into<String>, message: impl Into<String>) -> SpecError {
+        SpecError {
+            origin: self.origin.to_string(),
+            position: None,
+            key: Some(key.into()),
+            message: message.into(),
+        }
+    }
+
+    fn k_value(&self, key: &str, raw: &RawK) -> Result<K, SpecError> {
+        match raw {
+            RawK::Number(x) if x.is_finite() => Ok(K::Finite(if *x == 0.0 { 0.0 } else { *x })),
+            RawK::Number(_) => Err(self.err(key, "k must be finite or \"inf\"")),
+            RawK::Text(t) => t
+                .parse()
+                .map_err(|e: crate::model::policy::KError| self.err(key, e.to_string())),
+        }
+    }
+
+    fn count(&self, key: &str, v: u64, min: u64) -> Result<usize, SpecError> {
+        if v < min {
+            return Err(self.err(key, format!("must be at least {min}, not {v}")));
+        }
+        usize::try_from(v).map_err(|_| self.err(key, format!("{v} is too large")))
+    }
+
+    fn confidence(&self, key: &str, c: f64) -> Result<f64, SpecError> {
+        if c > 0.0 && c < 1.0 {
+            Ok(c)
+        } else {
+            Err(self.err(
+                key,
+                format!("must be between 0 and 1 (such as 0.9), not {c}"),
+            ))
+        }
+    }
+
+    /// Each point times each of an axis's values, set by the parameter's rule, first
+    /// point slowest.
+    fn product<R>(
+        &mut self,
+        name: &str,
+        values: &[R],
+        points: Vec<Point>,
+        rule: Rule<R>,
+    ) -> Result<Vec<Point>, SpecError> {
+        if values.is_empty() {
+            return Err(self.err(
+                format!("axes.{name}"),
+                "empty axis: give at least one value, or leave the axis out",
+            ));
+        }
+        let mut next = Vec::with_capacity(points.len() * values.len());
+        for p in &points {
+            for (i, v) in values.iter().enumerate() {
+                let mut p = p.clone();
+                rule(self, &format!("axes.{name}[{i}]"), v, &mut p)?;
+                next.push(p);
+            }
+        }
+        Ok(next)
+    }
+
+    fn validate(mut self, mut raw: RawSpec, o: &Overrides) -> Result<Experiment, SpecError> {
+        self.override_with(&mut raw, o);
+        let name = raw.name.trim();
+        if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
+            return Err(self.err(
+                "name",
+                "must be a plain name, not '.', '..' or one with '/' (it names the output folder)",
+            ));
+        }
+        let trials = raw.trials.unwrap_or(DEFAULT_TRIALS);
+        if trials > MAX_TRIALS {
+            return Err(self.err(
+                "trials",
+                format!("must be at most {MAX_TRIALS} per point, not {trials}"),
+            ));
+        }
+        if trials == 0 {
+            return Err(self.err("trials", "must be at least 1"));
+        }
+        let confidence =
+            self.confidence("confidence", raw.confidence.unwrap_or(DEFAULT_CONFIDENCE))?;
+
+        // The base point: the spec's base over the thesis's Experiment 2 defaults.
+        let mut base = Point::unset();
+        raw.base
+            .testbed
+            .get_or_insert_with(|| KIRKE1998_NAME.to_string());
+        self.set("base", &raw.base, &mut base)?;
+
+        // The axes' product, first axis slowest, then the baselines not in it.
+        let mut points = vec![base.clone()];
+        for param in Param::ALL {
+            points = self.axis(param, &raw.axes, points)?;
+        }
+        let mut points: Vec<Point> = points.into_iter().map(Point::normalised).collect();
+        let baseline = match &raw.baseline {
+            None => None,
+            Some(rb) => Some(self.baseline(rb, &base)?),
+        };
+        if let Some(bl) = &baseline {
+            let extra: Vec<Point> = points.iter().map(|p| bl.apply(p)).collect();
+            points.extend(extra);
+        }
+        let points = unique(points);
+        self.check_missions(&points)?;
+        let figures = self.figures(&raw.figures, confidence, &points, baseline.as_ref())?;
+
+        let testbeds = self
+            .testbeds
+            .into_values()
+            .map(|t| (hash_of(&t), t))
+            .collect();
+        Ok(Experiment {
+            plan: Plan {
+                title: raw.title.unwrap_or_else(|| raw.name.clone()),
+                name: raw.name,
+                description: raw.description.unwrap_or_default(),
+                seed: raw.seed.unwrap_or(DEFAULT_SEED),
+                trials,
+                confidence,
+                test: raw.test.unwrap_or_default(),
+                points,
+                baseline,
+                figures,
+                parts: Vec::new(),
+                index: PointIndex::default(),
+            },
+            testbeds,
+        })
+    }
+
+    /// Puts the command line's values in place of the spec's.
+    fn override_with(&mut self, raw: &mut RawSpec, o: &Overrides) {
+        if let Some(t) = o.trials {
+            raw.trials = Some(t);
+        }
+        if let Some(s) = o.seed {
+            raw.seed = Some(s);
+        }
+        if let Some(m) = o.max_steps {
+            raw.base.max_steps = Some(m);
+            raw.axes.max_steps = None;
+        }
+        if let Some(t) = &o.testbed {
+            raw.base.testbed = Some(t.display().to_string());
+            raw.axes.testbed = None;
+            self.dir = Path::new("");
+        }
+        if o.pooled {
+            raw.test = Some(TTest::Pooled);
+        }
+    }
+
+    fn baseline(&mut self, raw: &RawParams, base: &Point) -> Result<Baseline, SpecError> {
+        if raw.given().into_iter().any(|p| !Baseline::may_change(p)) {
+            let names: Vec<&str> = Param::ALL
+                .into_iter()
+                .filter(|&p| Baseline::may_change(p))
+                .map(Param::name)
+                .collect();
+            let (last, rest) = names.split_last().expect("a baseline may change something");
+            return Err(self.err(
+                "baseline",
+                format!("a baseline may change {} or {last} only", rest.join(", ")),
+            ));
+        }
+        self.baseline_values(raw, base)
+    }
+
+    /// Every point must be a mission its testbed can hold.
+    fn check_missions(&self, points: &[Point]) -> Result<(), SpecError> {
+        let testbeds: HashMap<String, &Testbed> =
+            self.testbeds.values().map(|t| (hash_of(t), t)).collect();
+        let mut checked = HashSet::new();
+        for p in points {
+            if !checked.insert((&p.testbed_hash, p.robots, p.goals)) {
+                continue;
+            }
+            let t = testbeds[&p.testbed_hash];
+            if p.robots > t.starts().len() {
+                return Err(self.err(
+                    "robots",
+                    format!(
+                        "{} robots but testbed '{}' has only {} start cells",
+                        p.robots,
+                        t.name(),
+                        t.starts().len()
+                    ),
+                ));
+            }
+            mission_goals(t, p.goals).map_err(|e| self.err("goals", e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn figures(
+        &self,
+        raw: &[RawFigure],
+        confidence: f64,
+        points: &[Point],
+        baseline: Option<&Baseline>,
+    ) -> Result<Vec<Figure>, SpecError> {
+        let mut figures = Vec::with_capacity(raw.len());
+        for (i, f) in raw.iter().enumerate() {
+            figures.push(self.figure(i, f, confidence, points, baseline)?);
+        }
+        let mut files: Vec<String> = figures.iter().map(Figure::file_name).collect();
+        files.sort();
+        if let Some(w) = files.windows(2).find(|w| w[0] == w[1]) {
+            return Err(self.err("figures", format!("two figures would both write {}", w[0])));
+        }
+        Ok(figures)
+    }
+
+    fn figure(
+        &self,
+        i: usize,
+        f: &RawFigure,
+        confidence: f64,
+        points: &[Point],
+        baseline: Option<&Baseline>,
+    ) -> Result<Figure, SpecError> {
+        let key = |k: &str| format!("figures[{i}].{k}");
+        let param = |k: &str, name: &str| {
+            Param::from_name(name).ok_or_else(|| {
+                let known: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+                self.err(
+                    key(k),
+                    format!("unknown parameter '{name}'; known: {}", known.join(", ")),
+                )
+            })
+        };
+        if f.id.trim().is_empty() {
+            return Err(self.err(key("id"), "must not be empty"));
+        }
+        let x = param("x", &f.x)?;
+        let metric = Metric::from_name(&f.metric).ok_or_else(|| {
+            let known: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
+            self.err(
+                key("metric"),
+                format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),
+            )
+        })?;
+        let series = match &f.series {
+            None => Vec::new(),
+            Some(RawSeries::One(s)) => vec![param("series", s)?],
+            Some(RawSeries::Many(v)) => v
+                .iter()
+                .enumerate()
+                .map(|(j, s)| param(&format!("series[{j}]"), s))
+                .collect::<Result<_, _>>()?,
+        };
+        let mut filter = Vec::new();
+        for (name, v) in &f.filter {
+            let p = param(&format!("where.{name}"), name)?;
+            let text = match v {
+                serde_json::Value::String(s) => s.clone(),
+                serde_json::Value::Number(n) => n.to_string(),
+                serde_json::Value::Bool(b) => b.to_string(),
+                _ => {
+                    return Err(self.err(
+                        key(&format!("where.{name}")),
+                        "must be a number, a string or true/false",
+                    ))
+                }
+            };
+            // Normalise numbers as the points print them (0.5, 2 not 2.0).
+            let where_key = key(&format!("where.{name}"));
+            let text = match p {
+                Param::K => self.k_value(&where_key, &RawK::Text(text))?.to_string(),
+                Param::Tau => match text.parse::<f64>() {
+                    Ok(t) => t.to_string(),
+                    Err(_) => return Err(self.err(where_key, "must be a number")),
+                },
+                _ => text,
+            };
+            filter.push((p, text));
+        }
+        if f.kind == FigureKind::Increase && baseline.is_none() {
+            return Err(self.err(
+                key("kind"),
+                "an increase figure needs the spec to have a baseline",
+            ));
+        }
+        let figure = Figure {
+            id: f.id.clone(),
+            caption: f.caption.clone(),
+            kind: f.kind,
+            x,
+            metric,
+            series,
+            filter,
+            label: f.label.clone().unwrap_or_else(|| f.metric.clone()),
+            confidence: self.confidence(&key("confidence"), f.confidence.unwrap_or(confidence))?,
+        };
+        // The points the figure plots: for an increase, the treatments (points that are
+        // not their own baseline).
+        let plotted: Vec<&Point> = points
+            .iter()
+            .filter(|p| figure.selects(p))
+            .filter(|p| match (figure.kind, baseline) {
+                (FigureKind::Increase, Some(b)) => b.apply(p).id() != p.id(),
+                _ => true,
+            })
+            .collect();
+        if plotted.is_empty() {
+            return Err(self.err(key("where"), "selects no point of the sweep"));
+        }
+        // A point whose x has no place on the axis (k = inf on a k axis) is left out of
+        // the table; a figure none of whose points has one is a mistake.
+        if let Some(p) = plotted.iter().find(|p| p.get(x).as_f64().is_none()) {
+            if plotted.iter().all(|p| p.get(x).as_f64().is_none()) {
+                return Err(self.err(
+                    key("x"),
+                    format!(
+                        "a figure's x must be numeric, but '{}' is {} here",
+                        f.x,
+                        p.get(x)
+                    ),
+                ));
+            }
+        }
+        Ok(figure)
+    }
+}
+
+/// A testbed's hash as points name it.
+fn hash_of(t: &Testbed) -> String {
+    format!("{:016x}", t.content_hash())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mission::{GoalOrder, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS};
+    use crate::model::policy::{Credit, PolicyKind, DEFAULT_TAU};
+
+    fn spec(text: &str) -> Result<Experiment, SpecError> {
+        Experiment::from_spec("t.json", text, Path::new("."), &Overrides::default())
+    }
+
+    #[test]
+    fn built_in_experiments_are_the_thesis_design() {
+        let o = Overrides::default();
+        let d = Experiment::built_in("dilemma", &o).unwrap().plan;
+        assert_eq!(d.points.len(), 14, "7 goal counts x sharing on/off");
+        assert_eq!(d.confidence, 0.99);
+        let k = Experiment::built_in("sweep-k", &o).unwrap().plan;
+        assert_eq!(
+            k.points.len(),
+            10,
+            "k = 0, 0.5, ..., 4 and the k = inf baseline"
+        );
+        assert_eq!(k.confidence, 0.90);
+        let g = Experiment::built_in("sweep-goals", &o).unwrap().plan;
+        assert_eq!(g.points.len(), 28, "7 goal counts x (3 k + inf)");
+        let p = Experiment::built_in("sweep-population", &o).unwrap().plan;
+        assert_eq!(p.points.len(), 20, "5 team sizes x (3 k + inf)");
+        for plan in [&d, &k, &g, &p] {
+            assert_eq!(plan.trials, 10);
+            assert_eq!(plan.seed, DEFAULT_SEED);
+        }
+        let ids: Vec<String> = [&d, &k, &g, &p]
+            .iter()
+            .flat_map(|p| p.figures.iter().map(|f| f.id.clone()))
+            .collect();
+        let want: Vec<String> = (1..=12).map(|i| format!("1.{i}")).collect();
+        assert_eq!(ids, want);
+        // The 15-robot, 56-goal, k = inf baseline is in all four.
+        let all = Plan::union("reproduce", "all", &[d, k, g, p]).unwrap();
+        let shared = Point {
+            testbed: "kirke1998".into(),
+            testbed_hash: all.points[0].testbed_hash.clone(),
+            robots: 15,
+            goals: 56,
+            sharing: true,
+            policy: PolicyKind::Local,
+            k: Some(K::Infinite),
+            tau: None,
+            credit: Some(Credit::Own),
+            goal_order: GoalOrder::Same,
+            chunk_limit: DEFAULT_CHUNK_LIMIT,
+            max_steps: DEFAULT_MAX_STEPS,
+        };
+        assert_eq!(
+            all.points.iter().filter(|p| p.id() == shared.id()).count(),
+            1
+        );
+        // Exp. 1: 14. Exp. 2: 9 finite k (its baseline is Exp. 1's 56-goal sharing
+        // point). Exp. 3: 3 k x 7 goals, less the three 56-goal ones of Exp. 2 (its
+        // baselines are Exp. 1's). Exp. 4: 3 k x 5 teams, less the three 15-robot ones,
+        // and k = inf for 3 to 12 robots.
+        assert_eq!(all.points.len(), 14 + 9 + (21 - 3) + (15 - 3) + 4);
+    }
+
+    #[test]
+    fn k_is_dropped_without_sharing() {
+        let e = spec(r#"{"name":"x","axes":{"sharing":[false,true],"k":[0.5,"inf"]}}"#).unwrap();
+        // (false, 0.5) and (false, inf) are the same mission.
+        assert_eq!(e.plan.points.len(), 3);
+        assert_eq!(e.plan.points[0].k, None);
+    }
+
+    #[test]
+    fn json_faults_name_line_and_column() {
+        let e = spec("{\n  \"name\": \"x\",\n  \"trails\": 3\n}").unwrap_err();
+        assert_eq!(e.position, Some((3, 10)));
+        assert!(e.message.contains("unknown field `trails`"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("t.json:3:10: unknown field `trails`"),
+            "{e}"
+        );
+        let e = spec("{\"name\": \"x\", \"trials\": \"ten\"}").unwrap_err();
+        assert!(e.message.contains("invalid type"), "{e}");
+        let e = spec("{\"name\": \"x\",").unwrap_err();
+        assert!(e.position.is_some(), "{e}");
+    }
+
+    #[test]
+    fn value_faults_name_the_key() {
+        let cases = [
+            (r#"{"name":"x","axes":{"k":[]}}"#, "axes.k: empty axis"),
+            (
+                r#"{"name":"x","axes":{"k":[0.5,"abc"]}}"#,
+                "axes.k[1]: 'abc' is not a valid k",
+            ),
+            (r#"{"name":"x","trials":0}"#, "trials: must be at least 1"),
+            (
+                r#"{"name":"x","confidence":1.5}"#,
+                "confidence: must be between 0 and 1",
+            ),
+            (
+                r#"{"name":"x","axes":{"robots":[3,0]}}"#,
+                "axes.robots[1]: must be at least 1, not 0",
+            ),
+            (
+                r#"{"name":"x","axes":{"robots":[16]}}"#,
+                "robots: 16 robots but testbed 'kirke1998' has only 15",
+            ),
+            (
+                r#"{"name":"x","axes":{"goals":[64]}}"#,
+                "goals: 64 goals need cue [P,red]",
+            ),
+            (
+                r#"{"name":"x","base":{"chunk_limit":1}}"#,
+                "base.chunk_limit: must be at least 2",
+            ),
+            (
+                r#"{"name":"x","base":{"testbed":"nope.txt"}}"#,
+                "base.testbed: cannot read testbed",
+            ),
+            (r#"{"name":"a/b"}"#, "name: must be a plain name"),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"speed"}]}"#,
+                "figures[0].metric: unknown metric 'speed'",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"colour","metric":"mission_time"}]}"#,
+                "figures[0].x: unknown parameter 'colour'",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"increase","x":"goals","metric":"mission_time"}]}"#,
+                "figures[0].kind: an increase figure needs the spec to have a baseline",
+            ),
+            (
+                r#"{"name":"x","axes":{"goals":[8]},"figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"mission_time","where":{"goals":16}}]}"#,
+                "figures[0].where: selects no point",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = spec(text).unwrap_err();
+            assert!(e.to_string().contains(want), "{text}\n{e}\nwant: {want}");
+            assert!(e.to_string().starts_with("t.json: "), "{e}");
+        }
+    }
+
+    #[test]
+    fn overrides_replace_the_spec() {
+        let o = Overrides {
+            trials: Some(3),
+            seed: Some(7),
+            max_steps: Some(1000),
+            pooled: true,
+            ..Overrides::default()
+        };
+        let e = Experiment::built_in("sweep-k", &o).unwrap().plan;
+        assert_eq!((e.trials, e.seed, e.test), (3, 7, TTest::Pooled));
+        assert!(e.points.iter().all(|p| p.max_steps == 1000));
+    }
+
+    #[test]
+    fn baseline_pairs_each_treatment() {
+        let e = Experiment::built_in("sweep-goals", &Overrides::default())
+            .unwrap()
+            .plan;
+        let t = e
+            .points
+            .iter()
+            .find(|p| p.goals == 16 && p.k == Some(K::Finite(0.5)))
+            .unwrap();
+        let b = e.baseline_of(t).unwrap();
+        assert_eq!((b.goals, b.k), (16, Some(K::Infinite)));
+        assert!(e.baseline_of(b).is_none(), "a baseline has no baseline");
+    }
+
+    #[test]
+    fn figure_files_and_filters() {
+        let e = Experiment::built_in("sweep-goals", &Overrides::default())
+            .unwrap()
+            .plan;
+        let f = &e.figures[0];
+        assert_eq!(f.id, "1.5");
+        assert_eq!(f.file_name(), "fig1_5.csv");
+        let selected = e.points.iter().filter(|p| f.selects(p)).count();
+        assert_eq!(selected, 7, "k = 0.5 at seven goal counts");
+    }
+
+    /// The example in docs/spec-format.md is a valid spec meaning what the text says.
+    #[test]
+    fn documented_example_is_valid() {
+        let doc = include_str!("../../docs/spec-format.md");
+        let start = doc.find("```json\n").unwrap() + "```json\n".len();
+        let example = &doc[start..start + doc[start..].find("```").unwrap()];
+        let e = spec(example).unwrap().plan;
+        assert_eq!(e.name, "my-sweep");
+        assert_eq!(e.trials, 30);
+        // 3 robots x 2 k, plus the k = inf baseline for each team size.
+        assert_eq!(e.points.len(), 9);
+        assert_eq!(e.figures[0].file_name(), "figT1.csv");
+    }
+
+    /// Policies, credit and goal order as axes: parameters without effect are dropped,
+    /// so the global rules (which keep no peer counters) run once per k, not per credit.
+    #[test]
+    fn policy_axes_normalise() {
+        let e = spec(
+            r#"{"name":"x","axes":{"policy":["local","global-c","probabilistic"],
+                "credit":["own","overheard"],"k":[0.5]},
+                "baseline":{"policy":"local","credit":"own","k":"inf"}}"#,
+        )
+        .unwrap()
+        .plan;
+        // local x 2 credits, global-c, probabilistic x 2 credits, and the baseline.
+        assert_eq!(e.points.len(), 6);
+        let g = e
+            .points
+            .iter()
+            .find(|p| p.policy == PolicyKind::GlobalC)
+            .unwrap();
+        assert_eq!((g.credit, g.tau), (None, None));
+        let pr = e
+            .points
+            .iter()
+            .find(|p| p.policy == PolicyKind::Probabilistic)
+            .unwrap();
+        assert_eq!(pr.tau, Some(DEFAULT_TAU));
+        let base = e.baseline_of(g).unwrap();
+        assert_eq!(
+            (base.policy, base.credit, base.k),
+            (PolicyKind::Local, Some(Credit::Own), Some(K::Infinite))
+        );
+        // Policy "none" is no sharing.
+        let n = spec(r#"{"name":"x","base":{"policy":"none","k":2}}"#)
+            .unwrap()
+            .plan;
+        assert_eq!((n.points[0].sharing, n.points[0].k), (false, None));
+        // The thesis's default point keeps the key it had before policies existed.
+        let d = spec(r#"{"name":"x","base":{"k":0.5}}"#).unwrap().plan;
+        assert!(d.points[0]
+            .seed_key()
+            .ends_with("policy=local;k=0.5;chunk_limit=150"));
+        let o =
+            spec(r#"{"name":"x","base":{"k":0.5,"credit":"overheard","goal_order":"shuffled"}}"#)
+                .unwrap()
+                .plan;
+        assert!(o.points[0]
+            .seed_key()
+            .ends_with(";credit=overheard;goal_order=shuffled"));
+    }
+
+    #[test]
+    fn policy_faults_name_the_key() {
+        let cases = [
+            (
+                r#"{"name":"x","axes":{"policy":["greedy"]}}"#,
+                "unknown variant `greedy`",
+            ),
+            (
+                r#"{"name":"x","base":{"credit":"all"}}"#,
+                "unknown variant `all`",
+            ),
+            (
+                r#"{"name":"x","base":{"tau":0}}"#,
+                "base.tau: must be a positive number",
+            ),
+            (
+                r#"{"name":"x","axes":{"tau":[1,-2]}}"#,
+                "axes.tau[1]: must be a positive number",
+            ),
+            (
+                r#"{"name":"x","baseline":{"tau":2}}"#,
+                "baseline: a baseline may change",
+            ),
+            (
+                r#"{"name":"x","figures":[{"id":"1","caption":"c","kind":"means","x":"k","series":["policy","colour"],"metric":"refusals"}]}"#,
+                "figures[0].series[1]: unknown parameter 'colour'",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = spec(text).unwrap_err();
+            assert!(e.to_string().contains(want), "{text}\n{e}\nwant: {want}");
+        }
+    }
+
+    #[test]
+    fn series_of_several_parameters() {
+        let e = Experiment::from_spec(
+            "experiments/policies.json",
+            include_str!("../../experiments/policies.json"),
+            Path::new("."),
+            &Overrides::default(),
+        )
+        .unwrap()
+        .plan;
+        assert_eq!(e.points.len(), 6 * 9 + 1);
+        let f = &e.figures[0];
+        let labels: Vec<String> = e
+            .points
+            .iter()
+            .filter(|p| p.k == Some(K::Finite(1.0)))
+            .map(|p| f.series_of(p))
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "policy=local, credit=own",
+                "policy=local, credit=overheard",
+                "policy=global-c",
+                "policy=global-rg",
+                "policy=probabilistic, credit=own",
+                "policy=probabilistic, credit=overheard"
+            ]
+        );
+    }
+
+    /// At k = ∞ every policy is plain sharing: one point, the thesis's.
+    #[test]
+    fn every_policy_at_infinity_is_plain_sharing() {
+        let e = spec(
+            r#"{"name":"x","axes":{"policy":["local","global-c","global-rg","probabilistic"],
+                "credit":["own","overheard"],"k":["inf"]}}"#,
+        )
+        .unwrap()
+        .plan;
+        assert_eq!(e.points.len(), 1);
+        let p = &e.points[0];
+        assert_eq!(
+            (p.policy, p.credit, p.tau),
+            (PolicyKind::Local, Some(Credit::Own), None)
+        );
+    }
+
+    #[test]
+    fn names_trials_and_numbers_are_checked() {
+        for name in [".", "..", " ", "a/b"] {
+            let e = spec(&format!(r#"{{"name":"{name}"}}"#)).unwrap_err();
+            assert!(
+                e.to_string().contains("name: must be a plain name"),
+                "{name}: {e}"
+            );
+        }
+        let e = spec(r#"{"name":"x","trials":100001}"#).unwrap_err();
+        assert!(
+            e.to_string().contains("trials: must be at most 100000"),
+            "{e}"
+        );
+        // -0 and 0 are one point.
+        let e = spec(r#"{"name":"x","axes":{"k":[0,"-0",-0.0]}}"#)
+            .unwrap()
+            .plan;
+        assert_eq!(e.points.len(), 1);
+        // A float filter matches the points as they print (1.0 is "1").
+        let e = spec(
+            r#"{"name":"x","base":{"policy":"probabilistic"},"axes":{"tau":[1.0,2.5],"k":[0.5]},
+                "baseline":{"k":"inf"},
+                "figures":[{"id":"T","caption":"c","kind":"increase","x":"k","metric":"mission_time","where":{"tau":1.0}}]}"#,
+        )
+        .unwrap()
+        .plan;
+        let f = &e.figures[0];
+        assert_eq!(e.points.iter().filter(|p| f.selects(p)).count(), 1);
+    }
+}
