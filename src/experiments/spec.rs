@@ -766,6 +766,50 @@ mod tests {
         assert_eq!(all.points.len(), 14 + 9 + (21 - 3) + (15 - 3) + 4);
     }
 
+    /// The typed identity and the key text agree on every point of every built-in
+    /// sweep and its baselines: equal ids exactly when equal keys.
+    #[test]
+    fn ids_agree_with_key_text() {
+        let mut points = Vec::new();
+        for (name, _) in BUILT_IN.iter().chain(EXTENSIONS.iter()) {
+            let plan = Experiment::built_in(name, &Overrides::default())
+                .unwrap()
+                .plan;
+            for p in &plan.points {
+                points.push(p.clone());
+                if let Some(b) = &plan.baseline {
+                    points.push(b.apply(p));
+                }
+            }
+        }
+        let ids: HashSet<_> = points.iter().map(Point::id).collect();
+        let keys: HashSet<_> = points.iter().map(Point::key).collect();
+        assert_eq!(ids.len(), keys.len());
+        assert!(ids.len() > 100, "{}", ids.len());
+        let plan = Experiment::built_in("sweep-goals", &Overrides::default())
+            .unwrap()
+            .plan;
+        for (i, p) in plan.points.iter().enumerate() {
+            assert_eq!(plan.position(p), Some(i));
+        }
+    }
+
+    /// A baseline is written as manifests always had it: the seven parameters it could
+    /// change, in their order, null when unchanged.
+    #[test]
+    fn baselines_keep_their_manifest_form() {
+        let plan = Experiment::built_in("sweep-k", &Overrides::default())
+            .unwrap()
+            .plan;
+        let json = serde_json::to_string(&plan.baseline).unwrap();
+        assert_eq!(
+            json,
+            r#"{"sharing":null,"policy":null,"credit":null,"k":"inf","robots":null,"goals":null,"chunk_limit":null}"#
+        );
+        let back: Baseline = serde_json::from_str(&json).unwrap();
+        assert_eq!(Some(back), plan.baseline);
+    }
+
     #[test]
     fn k_is_dropped_without_sharing() {
         let e = spec(r#"{"name":"x","axes":{"sharing":[false,true],"k":[0.5,"inf"]}}"#).unwrap();
