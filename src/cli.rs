@@ -14,7 +14,7 @@ use crate::experiments::tables;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::model::mission::{ConfigError, Mission, MissionResult};
 use crate::model::policy::{check_tau, PolicyKind};
-use crate::model::testbed::{Testbed, TestbedError};
+use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::plot::{self, PlotError};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
@@ -351,21 +351,13 @@ impl From<PlotError> for CliError {
     }
 }
 
-/// Reads a testbed file, or the built-in one when `path` is `None` or names a built-in
-/// testbed (`kirke1998`, `kirke1998-x4`) rather than an existing file.
+/// The testbed a `--testbed` names, by the one lookup every command and spec uses (a
+/// built-in name always means the built-in; anything else is a file), or the thesis's
+/// when none is named.
 pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
     match path {
         None => Ok(Testbed::kirke1998()),
-        Some(p) if !p.exists() && Testbed::built_in(&p.to_string_lossy()).is_some() => {
-            Ok(Testbed::built_in(&p.to_string_lossy()).expect("checked"))
-        }
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|source| CliError::Read {
-                path: p.to_path_buf(),
-                source,
-            })?;
-            Ok(Testbed::parse(&p.display().to_string(), &text)?)
-        }
+        Some(p) => Ok(testbed::lookup(p)?),
     }
 }
 

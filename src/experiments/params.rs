@@ -127,7 +127,7 @@ macro_rules! mission_params {
             max_steps: u64 {
                 default: $crate::model::mission::DEFAULT_MAX_STEPS,
                 param: MaxSteps, "step limit", nest 50,
-                spec: u64 => with(max_steps), baseline: no,
+                spec: u64 => into, baseline: no,
                 seed: unseeded,
                 flag: /// Stop after this many steps and report the mission as censored.
                     #[arg(long, default_value_t = $crate::model::mission::DEFAULT_MAX_STEPS, value_name = "N")]

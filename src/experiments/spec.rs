@@ -14,9 +14,8 @@ use crate::experiments::params::{mission_params, set_param, Param, Point};
 use crate::experiments::plan::{
     unique, Baseline, Figure, FigureKind, Plan, PointIndex, DEFAULT_CONFIDENCE,
 };
-use crate::model::mission::mission_goals;
 use crate::model::policy::{check_tau, K};
-use crate::model::testbed::{Testbed, KIRKE1998_NAME};
+use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
 
 /// The thesis's four experiments, built into the program (the files in `experiments/`).
@@ -158,6 +157,33 @@ macro_rules! spec_view {
                         }),
                     }, )*
                 }
+            }
+
+            /// The key a point's value of `param` came from: the baseline's, the value of
+            /// its axis, or the base.
+            fn locate(&mut self, param: Param, spec: &RawSpec, p: &Point) -> String {
+                let name = param.name();
+                let value = p.get(param);
+                match param {
+                    $( Param::$P => {
+                        let made = |v: &mut Self, raw: &$raw| -> Result<bool, SpecError> {
+                            let mut q = p.clone();
+                            set_param!(method v, name, raw, &mut q, $field, $how $(($rule))?);
+                            Ok(q.get(param) == value)
+                        };
+                        if let Some(raw) = spec.baseline.as_ref().and_then(|b| b.$field.as_ref()) {
+                            if made(self, raw) == Ok(true) {
+                                return format!("baseline.{name}");
+                            }
+                        }
+                        for (i, raw) in spec.axes.$field.iter().flatten().enumerate() {
+                            if made(self, raw) == Ok(true) {
+                                return format!("axes.{name}[{i}]");
+                            }
+                        }
+                    } )*
+                }
+                format!("base.{name}")
             }
 
             /// A baseline's values: for each parameter it gives, what the parameter's
@@ -314,16 +340,13 @@ type Rule<R> = fn(&mut Validator<'_>, &str, &R, &mut Point) -> Result<(), SpecEr
 impl Validator<'_> {
     fn testbed(&mut self, key: &str, name: &String, p: &mut Point) -> Result<(), SpecError> {
         if !self.testbeds.contains_key(name) {
-            let t = if let Some(t) = Testbed::built_in(name) {
-                t
-            } else {
-                let path = self.dir.join(name);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    self.err(key, format!("cannot read testbed {}: {e}", path.display()))
-                })?;
-                Testbed::parse(&path.display().to_string(), &text)
-                    .map_err(|e| self.err(key, e.to_string()))?
-            };
+            let t = testbed::lookup_in(self.dir, name).map_err(|e| match e {
+                TestbedError::Read { path, source } => self.err(
+                    key,
+                    format!("cannot read testbed {}: {source}", path.display()),
+                ),
+                e => self.err(key, e.to_string()),
+            })?;
             self.testbeds.insert(name.to_string(), t);
         }
         let t = &self.testbeds[name];
@@ -333,26 +356,17 @@ impl Validator<'_> {
     }
 
     fn robots(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
-        p.robots = self.count(key, *v, 1)?;
+        p.robots = self.size(key, *v)?;
         Ok(())
     }
 
     fn goals(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
-        p.goals = self.count(key, *v, 1)?;
+        p.goals = self.size(key, *v)?;
         Ok(())
     }
 
-    /// §3.3.2.1: a chunk holds its head and at least one move.
     fn chunk_limit(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
-        p.chunk_limit = self.count(key, *v, 2)?;
-        Ok(())
-    }
-
-    fn max_steps(&mut self, key: &str, v: &u64, p: &mut Point) -> Result<(), SpecError> {
-        if *v == 0 {
-            return Err(self.err(key, "must be at least 1, not 0"));
-        }
-        p.max_steps = *v;
+        p.chunk_limit = self.size(key, *v)?;
         Ok(())
     }
 
@@ -387,10 +401,8 @@ impl Validator<'_> {
         }
     }
 
-    fn count(&self, key: &str, v: u64, min: u64) -> Result<usize, SpecError> {
-        if v < min {
-            return Err(self.err(key, format!("must be at least {min}, not {v}")));
-        }
+    /// A count as the mission holds it; whether it is in range is the mission's check.
+    fn size(&self, key: &str, v: u64) -> Result<usize, SpecError> {
         usize::try_from(v).map_err(|_| self.err(key, format!("{v} is too large")))
     }
 
@@ -475,7 +487,7 @@ impl Validator<'_> {
             points.extend(extra);
         }
         let points = unique(points);
-        self.check_missions(&points)?;
+        self.check_missions(&raw, &points)?;
         let figures = self.figures(&raw.figures, confidence, &points, baseline.as_ref())?;
 
         let testbeds = self
@@ -540,30 +552,40 @@ impl Validator<'_> {
         self.baseline_values(raw, base)
     }
 
-    /// Every point must be a mission its testbed can hold.
-    fn check_missions(&self, points: &[Point]) -> Result<(), SpecError> {
-        let testbeds: HashMap<String, &Testbed> =
-            self.testbeds.values().map(|t| (hash_of(t), t)).collect();
-        let mut checked = HashSet::new();
-        for p in points {
-            if !checked.insert((&p.testbed_hash, p.robots, p.goals)) {
-                continue;
+    /// Every point must be a mission its testbed can hold: the mission's own check
+    /// ([`MissionConfig::check`](crate::model::mission::MissionConfig::check)), its
+    /// fault named by the key the value came from.
+    fn check_missions(&mut self, spec: &RawSpec, points: &[Point]) -> Result<(), SpecError> {
+        let failure = {
+            let testbeds: HashMap<String, &Testbed> =
+                self.testbeds.values().map(|t| (hash_of(t), t)).collect();
+            let mut checked = HashSet::new();
+            points.iter().find_map(|p| {
+                let config = p.config();
+                let mission = (
+                    &p.testbed_hash,
+                    config.robots,
+                    config.goals,
+                    config.chunk_limit,
+                    config.max_steps,
+                );
+                if !checked.insert(mission) {
+                    return None;
+                }
+                config
+                    .check(testbeds[&p.testbed_hash])
+                    .err()
+                    .map(|e| (p, e))
+            })
+        };
+        match failure {
+            None => Ok(()),
+            Some((p, e)) => {
+                let param = Param::from_name(e.spec_key()).expect("a mission parameter");
+                let key = self.locate(param, spec, p);
+                Err(self.err(key, e.to_string()))
             }
-            let t = testbeds[&p.testbed_hash];
-            if p.robots > t.starts().len() {
-                return Err(self.err(
-                    "robots",
-                    format!(
-                        "{} robots but testbed '{}' has only {} start cells",
-                        p.robots,
-                        t.name(),
-                        t.starts().len()
-                    ),
-                ));
-            }
-            mission_goals(t, p.goals).map_err(|e| self.err("goals", e.to_string()))?;
         }
-        Ok(())
     }
 
     fn figures(
@@ -849,19 +871,27 @@ mod tests {
             ),
             (
                 r#"{"name":"x","axes":{"robots":[3,0]}}"#,
-                "axes.robots[1]: must be at least 1, not 0",
+                "axes.robots[1]: robots must be at least 1",
             ),
             (
                 r#"{"name":"x","axes":{"robots":[16]}}"#,
-                "robots: 16 robots but testbed 'kirke1998' has only 15",
+                "axes.robots[0]: 16 robots but testbed 'kirke1998' has only 15",
             ),
             (
                 r#"{"name":"x","axes":{"goals":[64]}}"#,
-                "goals: 64 goals need cue [P,red]",
+                "axes.goals[0]: 64 goals need cue [P,red]",
             ),
             (
                 r#"{"name":"x","base":{"chunk_limit":1}}"#,
-                "base.chunk_limit: must be at least 2",
+                "base.chunk_limit: chunk limit must be at least 2",
+            ),
+            (
+                r#"{"name":"x","axes":{"robots":[3]},"baseline":{"robots":16}}"#,
+                "baseline.robots: 16 robots but testbed 'kirke1998' has only 15",
+            ),
+            (
+                r#"{"name":"x","base":{"max_steps":0}}"#,
+                "base.max_steps: max steps must be at least 1",
             ),
             (
                 r#"{"name":"x","base":{"testbed":"nope.txt"}}"#,
