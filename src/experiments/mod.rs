@@ -1,6 +1,7 @@
 //! The experiments of chapter 4 and any sweep a user writes: specs, seeded trials run in
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
+pub mod catalog;
 pub mod folder;
 pub mod merge;
 pub mod metrics;
@@ -12,11 +13,9 @@ pub mod spec;
 pub mod tables;
 pub mod trials;
 
+pub use catalog::{built_in, BUILT_IN, EXTENSIONS};
 pub use metrics::Metric;
 pub use params::{Param, ParamValue, Point, PointId};
 pub use plan::{Baseline, Figure, FigureKind, Plan, DEFAULT_CONFIDENCE};
 pub use seeds::trial_seed;
-pub use spec::{
-    built_in, Experiment, Overrides, SpecError, BUILT_IN, DEFAULT_SEED, DEFAULT_TRIALS, EXTENSIONS,
-    MAX_TRIALS,
-};
+pub use spec::{Experiment, Overrides, SpecError, DEFAULT_SEED, DEFAULT_TRIALS, MAX_TRIALS};

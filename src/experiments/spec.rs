@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::experiments::catalog::built_in;
 use crate::experiments::metrics::Metric;
 use crate::experiments::params::{mission_params, set_param, Param, Point};
 use crate::experiments::plan::{
@@ -17,44 +18,6 @@ use crate::experiments::plan::{
 use crate::model::policy::{check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
-
-/// The thesis's four experiments, built into the program (the files in `experiments/`).
-pub const BUILT_IN: [(&str, &str); 4] = [
-    ("dilemma", include_str!("../../experiments/dilemma.json")),
-    ("sweep-k", include_str!("../../experiments/sweep-k.json")),
-    (
-        "sweep-goals",
-        include_str!("../../experiments/sweep-goals.json"),
-    ),
-    (
-        "sweep-population",
-        include_str!("../../experiments/sweep-population.json"),
-    ),
-];
-
-/// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
-/// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
-/// teams on a larger testbed.
-pub const EXTENSIONS: [(&str, &str); 3] = [
-    ("policies", include_str!("../../experiments/policies.json")),
-    (
-        "sensitivity",
-        include_str!("../../experiments/sensitivity.json"),
-    ),
-    (
-        "large-teams",
-        include_str!("../../experiments/large-teams.json"),
-    ),
-];
-
-/// The built-in spec named `name`.
-pub fn built_in(name: &str) -> Option<&'static str> {
-    BUILT_IN
-        .iter()
-        .chain(EXTENSIONS.iter())
-        .find(|(n, _)| *n == name)
-        .map(|(_, s)| *s)
-}
 
 /// The base seed of the built-in experiments.
 pub const DEFAULT_SEED: u64 = 1998;
@@ -727,6 +690,7 @@ fn hash_of(t: &Testbed) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiments::catalog::{BUILT_IN, EXTENSIONS};
     use crate::model::mission::{GoalOrder, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS};
     use crate::model::policy::{Credit, PolicyKind, DEFAULT_TAU};
 
