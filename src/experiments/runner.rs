@@ -13,7 +13,7 @@ use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
 use crate::experiments::merge::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
-use crate::experiments::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::{trial_seed, Experiment, Figure, Plan, PointId};
 use crate::model::mission::{ConfigError, Mission};
 
 /// How to run: where to write, on how many threads, and what to do with an existing folder.
@@ -98,23 +98,32 @@ pub fn units(plan: &Plan, shard: Option<Shard>) -> Vec<Unit> {
         .collect()
 }
 
-/// The position of each (point key, trial) of a plan in plan order, to sort records by.
-pub struct Order(HashMap<(String, u32), usize>);
+/// The position of each point of a plan in plan order, by its typed key, to sort
+/// records by.
+pub struct Order {
+    points: HashMap<PointId, usize>,
+    trials: u32,
+}
 
 impl Order {
     pub fn of(plan: &Plan) -> Order {
-        let mut map = HashMap::new();
+        let mut points = HashMap::with_capacity(plan.points.len());
         for (i, p) in plan.points.iter().enumerate() {
-            for t in 0..plan.trials {
-                map.insert((p.key(), t), i * plan.trials as usize + t as usize);
-            }
+            points.entry(p.id()).or_insert(i);
         }
-        Order(map)
+        Order {
+            points,
+            trials: plan.trials,
+        }
     }
 
     /// Where a record's trial comes in plan order, `None` if the plan has no such trial.
     pub fn position(&self, r: &TrialRecord) -> Option<usize> {
-        self.0.get(&(r.point().key(), r.trial)).copied()
+        if r.trial >= self.trials {
+            return None;
+        }
+        let i = *self.points.get(&r.point().id())?;
+        Some(i * self.trials as usize + r.trial as usize)
     }
 
     /// Sorts records into plan order and drops any repeat of a (point, trial).
