@@ -10,8 +10,9 @@ use crate::model::bus::{Bus, Message, MessageCounts};
 use crate::model::goals::{Goal, GoalList};
 use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{Credit, PeerCounters, Policy, K};
+use crate::model::record::{Event, NoRecorder, Recorder};
 use crate::model::robot::{Action, Pose};
-use crate::model::testbed::{Colour, Cue, CueId, Testbed};
+use crate::model::testbed::{Colour, Cue, CueId, Heading, Testbed};
 
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
@@ -269,9 +270,10 @@ struct Offer {
     len: usize,
 }
 
-/// A mission in progress: a plain value to build, step and inspect.
+/// A mission in progress: a plain value to build, step and inspect. `R` hears every
+/// action and event ([`crate::model::record`]); by default nothing does.
 #[derive(Clone, Debug)]
-pub struct Mission<'t> {
+pub struct Mission<'t, R: Recorder = NoRecorder> {
     testbed: &'t Testbed,
     config: MissionConfig,
     /// By cue: whether it is one of the mission goals every robot was given.
@@ -288,6 +290,7 @@ pub struct Mission<'t> {
     /// Scratch buffers for one exchange, kept to avoid allocating in the loop.
     offers: Vec<Offer>,
     heads: Vec<(CueId, usize)>,
+    recorder: R,
 }
 
 impl<'t> Mission<'t> {
@@ -298,6 +301,19 @@ impl<'t> Mission<'t> {
         config: MissionConfig,
         seed: u64,
     ) -> Result<Mission<'t>, ConfigError> {
+        Mission::recorded(testbed, config, seed, NoRecorder)
+    }
+}
+
+impl<'t, R: Recorder> Mission<'t, R> {
+    /// [`Mission::new`], telling `recorder` everything from the goals given at step 0
+    /// on. The recorder draws nothing from the generator, so the mission is the same.
+    pub fn recorded(
+        testbed: &'t Testbed,
+        config: MissionConfig,
+        seed: u64,
+        recorder: R,
+    ) -> Result<Mission<'t, R>, ConfigError> {
         if config.robots == 0 {
             return Err(ConfigError::NoRobots);
         }
@@ -340,7 +356,7 @@ impl<'t> Mission<'t> {
                 }
             })
             .collect();
-        Ok(Mission {
+        let mut mission = Mission {
             testbed,
             config,
             is_mission_goal,
@@ -352,7 +368,54 @@ impl<'t> Mission<'t> {
             active: config.robots,
             offers: Vec::new(),
             heads: Vec::new(),
-        })
+            recorder,
+        };
+        for r in 0..mission.team.len() {
+            mission.tell_goals(r, 0);
+        }
+        Ok(mission)
+    }
+
+    /// Tells the recorder of the event `event` builds, if anything records.
+    #[inline(always)]
+    fn tell(&mut self, event: impl FnOnce(&Self) -> Event) {
+        if R::ON {
+            let e = event(self);
+            self.recorder.event(self.time, e);
+        }
+    }
+
+    /// Tells the recorder of robot `r`'s goals from position `from` of its list on.
+    fn tell_goals(&mut self, r: usize, from: usize) {
+        if R::ON {
+            let cue = |id: CueId| self.testbed.cue(id);
+            let added: Vec<Event> = self.team[r]
+                .goals
+                .iter()
+                .skip(from)
+                .map(|g| Event::Goal {
+                    robot: r,
+                    cue: cue(g.cue),
+                    root: cue(g.root),
+                    offered_by: g.offered_by,
+                })
+                .collect();
+            for e in added {
+                self.recorder.event(self.time, e);
+            }
+        }
+    }
+
+    pub fn recorder(&self) -> &R {
+        &self.recorder
+    }
+
+    /// Steps until the mission is over, and reports it with what the recorder kept.
+    pub fn run_recorded(mut self) -> (MissionResult, R) {
+        while !self.is_over() {
+            self.step();
+        }
+        (self.result(), self.recorder)
     }
 
     pub fn config(&self) -> &MissionConfig {
@@ -450,6 +513,7 @@ impl<'t> Mission<'t> {
     /// to face a cue it tallies any route this completed and handles the arrival.
     fn take(&mut self, r: usize, action: Action) {
         let testbed = self.testbed;
+        self.recorder.action(r, action);
         let m = &mut self.team[r];
         let before = m.pose;
         // Move and sense before storing anything, so the testbed is read once.
@@ -469,6 +533,7 @@ impl<'t> Mission<'t> {
                 if had_goals && self.team[r].goals.is_empty() {
                     self.team[r].finished_at = Some(self.time);
                     self.active -= 1;
+                    self.tell(|_| Event::Finish { robot: r });
                 }
             }
         }
@@ -476,6 +541,20 @@ impl<'t> Mission<'t> {
 
     /// Classifies a route robot `r` has just learned by experience.
     fn tally_route(&mut self, r: usize, id: ChunkId) {
+        self.tell(|m| {
+            let route = m.team[r].memory.chunk(id);
+            let tail = route.tail().expect("a route has a tail");
+            let goal = m.team[r].goals.get(tail);
+            Event::Learn {
+                robot: r,
+                head: m.testbed.cue(route.head().expect("a route has a head")),
+                tail: m.testbed.cue(tail),
+                len: route.len(),
+                map_contribution: goal.is_some_and(|g| g.is_auto_rooted()),
+                subgoal: goal.is_some_and(|g| !g.is_auto_rooted()),
+                mission_goal: m.is_mission_goal[tail.index()],
+            }
+        });
         let m = &mut self.team[r];
         let tail = m.memory.chunk(id).tail().expect("a route has a tail");
         m.tally.routes_by_experience += 1;
@@ -488,6 +567,7 @@ impl<'t> Mission<'t> {
                 if let Policy::GlobalRg { .. } = self.config.policy {
                     let value = m.tally.map_contribution;
                     self.bus.send(Message::Count { from: r, value });
+                    self.tell(|_| Event::Count { robot: r, value });
                 }
             } else {
                 m.tally.subgoal_routes_by_experience += 1;
@@ -504,7 +584,17 @@ impl<'t> Mission<'t> {
     /// 4. failing all, it goes on babbling into the chunk now headed `here`.
     fn arrive(&mut self, r: usize, here: CueId) {
         self.team[r].tally.cues_found += 1;
+        self.tell(|m| Event::Arrive {
+            robot: r,
+            cue: m.testbed.cue(here),
+        });
         if let Some(goal) = self.team[r].goals.achieve(here) {
+            self.tell(|m| Event::Achieve {
+                robot: r,
+                cue: m.testbed.cue(goal.cue),
+                root: m.testbed.cue(goal.root),
+                subgoal: !goal.is_auto_rooted(),
+            });
             if goal.is_auto_rooted() {
                 self.team[r].tally.goals_achieved += 1;
             } else {
@@ -527,6 +617,7 @@ impl<'t> Mission<'t> {
         let counts = |j: usize| (team[j].tally.rgc_answered, team[j].tally.map_contribution);
         if self.config.policy.abstains(r, team.len(), counts) {
             self.team[r].tally.abstentions += 1;
+            self.tell(|_| Event::Abstain { robot: r });
             return;
         }
         if self.config.policy.shares() {
@@ -559,6 +650,12 @@ impl<'t> Mission<'t> {
             goal,
             head,
         });
+        self.tell(|m| Event::Cm {
+            robot: r,
+            to: from,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
+        });
         let Some(id) = self.team[from].memory.best_route(head, goal) else {
             return false;
         };
@@ -568,6 +665,13 @@ impl<'t> Mission<'t> {
             to: r,
             goal,
             head,
+            len: route.len(),
+        });
+        self.tell(|m| Event::Sas {
+            robot: from,
+            to: r,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
             len: route.len(),
         });
         let m = &mut self.team[r];
@@ -588,6 +692,11 @@ impl<'t> Mission<'t> {
         let first = *self.team[r].goals.first().expect("r has goals");
         let goal = first.cue;
         self.bus.send(Message::Rgc { from: r, goal });
+        self.tell(|m| Event::Rgc {
+            robot: r,
+            goal: m.testbed.cue(goal),
+            subgoal: !first.is_auto_rooted(),
+        });
         if first.is_auto_rooted() {
             self.team[r].tally.rgc_auto_rooted += 1;
         } else {
@@ -613,12 +722,20 @@ impl<'t> Mission<'t> {
                 continue;
             }
             self.credit(r, other);
-            for &(head, len) in &self.heads {
+            for i in 0..self.heads.len() {
+                let (head, len) = self.heads[i];
                 self.bus.send(Message::RRgc {
                     from: other,
                     to: r,
                     goal,
                     head,
+                    len,
+                });
+                self.tell(|m| Event::RRgc {
+                    robot: other,
+                    to: r,
+                    goal: m.testbed.cue(goal),
+                    head: m.testbed.cue(head),
                     len,
                 });
                 self.offers.push(Offer {
@@ -646,7 +763,9 @@ impl<'t> Mission<'t> {
             });
         }
         let m = &mut self.team[r];
+        let before = m.goals.len();
         m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
+        self.tell_goals(r, before);
     }
 
     /// Robot `responder` has ignored an RGC from `requester`: the measures of the
@@ -664,6 +783,13 @@ impl<'t> Mission<'t> {
             m.tally.refusals_when_finished += 1;
         }
         m.tally.first_refusal.get_or_insert(time);
+        let finished = m.goals.is_empty();
+        self.tell(|_| Event::Refuse {
+            robot: responder,
+            to: requester,
+            at_zero: zero,
+            finished,
+        });
     }
 
     /// §3.3.5: robot `responder` has answered `requester`'s RGC positively. Under the
@@ -686,6 +812,10 @@ impl<'t> Mission<'t> {
             let value = *answered;
             self.bus.send(Message::Count {
                 from: responder,
+                value,
+            });
+            self.tell(|_| Event::Count {
+                robot: responder,
                 value,
             });
         }
@@ -725,6 +855,9 @@ impl<'t> Mission<'t> {
             .enumerate()
             .map(|(i, m)| RobotResult {
                 robot: i,
+                x: self.testbed.coords(m.pose.cell).0,
+                y: self.testbed.coords(m.pose.cell).1,
+                heading: m.pose.heading,
                 finished_at: m.finished_at,
                 goals_left: m.goals.len(),
                 routes_stored: m.memory.routes().count(),
@@ -766,6 +899,10 @@ fn shuffle<T>(xs: &mut [T], rng: &mut MissionRng) {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RobotResult {
     pub robot: usize,
+    /// Where the robot stood at the end, and which way it faced.
+    pub x: usize,
+    pub y: usize,
+    pub heading: Heading,
     pub finished_at: Option<u64>,
     pub goals_left: usize,
     pub routes_stored: usize,

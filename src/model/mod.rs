@@ -10,5 +10,6 @@ pub mod goals;
 pub mod memory;
 pub mod mission;
 pub mod policy;
+pub mod record;
 pub mod robot;
 pub mod testbed;

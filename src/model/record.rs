@@ -1,0 +1,643 @@
+//! Recording a mission as it runs: each robot's action per step and the events of §3.3 (arrivals, goals, routes, messages, refusals), for the watch page, `run --trace` and `run --series`, at no cost when nothing records.
+
+use serde::{Serialize, Serializer};
+use strum::{EnumDiscriminants, EnumIter, IntoStaticStr};
+
+use crate::model::bus::MessageCounts;
+use crate::model::robot::{Action, Pose};
+use crate::model::testbed::{Cue, Testbed};
+
+/// Something that happened in a mission, at one step, told from `robot`'s side: the
+/// robot that acted, or that sent the message. Cues are named as in §3.3.2.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, EnumDiscriminants)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[strum_discriminants(name(EventKind), derive(EnumIter, IntoStaticStr))]
+#[strum_discriminants(strum(serialize_all = "snake_case"))]
+pub enum Event {
+    /// §3.3.4.1: the robot came to face a cue, "any discriminable salient point".
+    Arrive {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        cue: Cue,
+    },
+    /// §3.3.3: the robot reached a goal of its list: a mission goal (auto-rooted), or a
+    /// subgoal, which sends it on towards its root.
+    Achieve {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        cue: Cue,
+        #[serde(serialize_with = "named")]
+        root: Cue,
+        subgoal: bool,
+    },
+    /// The robot achieved its last goal; §3.3.1: it "remains still" from now on.
+    Finish { robot: usize },
+    /// §3.3.3: a goal put on the robot's list (at step 0 its mission goals), with its
+    /// root and the robot that offered it in an rRGC, if one did.
+    Goal {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        cue: Cue,
+        #[serde(serialize_with = "named")]
+        root: Cue,
+        offered_by: Option<usize>,
+    },
+    /// §3.3.2.1: a route learned by experience, `len` sensory-action pairs from `head` to
+    /// `tail`; whether its tail was then one of the robot's auto-rooted goals (map
+    /// contribution, §4.1), one of its subgoals, and one of the mission's goals.
+    Learn {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        head: Cue,
+        #[serde(serialize_with = "named")]
+        tail: Cue,
+        len: usize,
+        map_contribution: bool,
+        subgoal: bool,
+        mission_goal: bool,
+    },
+    /// §3.3.4.1: RGC(r, Q), broadcast for the robot's first goal.
+    Rgc {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+        subgoal: bool,
+    },
+    /// §3.3.4.1: rRGC(R, r, Q, q): the robot offers `to` its route from `head` to `goal`.
+    /// §3.3.5: a robot's first rRGC to an RGC is the one its helper credits it for.
+    #[strum_discriminants(strum(serialize = "rrgc"))]
+    #[serde(rename = "rrgc")]
+    RRgc {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+        #[serde(serialize_with = "named")]
+        head: Cue,
+        len: usize,
+    },
+    /// §3.3.5: the robot ignored `to`'s RGC while holding a route it could have offered;
+    /// whether its counter of `to` was then 0, and whether it had finished its own goals.
+    Refuse {
+        robot: usize,
+        to: usize,
+        at_zero: bool,
+        finished: bool,
+    },
+    /// §3.3.4.1: CM(R, r, Q, q): the robot, at `head`, asks `to` for the route to `goal`.
+    Cm {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+        #[serde(serialize_with = "named")]
+        head: Cue,
+    },
+    /// The SAS: the robot sends `to` its route from `head` to `goal`, `len` pairs.
+    Sas {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+        #[serde(serialize_with = "named")]
+        head: Cue,
+        len: usize,
+    },
+    /// §3.1: a global rule made the robot hold back its RGC.
+    Abstain { robot: usize },
+    /// §3.1: under a global rule the robot broadcasts its new count.
+    Count { robot: usize, value: u64 },
+}
+
+fn named<S: Serializer>(cue: &Cue, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(cue)
+}
+
+impl Event {
+    /// The robot that acted or sent.
+    pub fn robot(&self) -> usize {
+        match *self {
+            Event::Arrive { robot, .. }
+            | Event::Achieve { robot, .. }
+            | Event::Finish { robot }
+            | Event::Goal { robot, .. }
+            | Event::Learn { robot, .. }
+            | Event::Rgc { robot, .. }
+            | Event::RRgc { robot, .. }
+            | Event::Refuse { robot, .. }
+            | Event::Cm { robot, .. }
+            | Event::Sas { robot, .. }
+            | Event::Abstain { robot }
+            | Event::Count { robot, .. } => robot,
+        }
+    }
+
+    pub fn kind(&self) -> EventKind {
+        EventKind::from(self)
+    }
+}
+
+impl EventKind {
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+}
+
+/// What a mission tells as it runs. The mission calls it at every action and event;
+/// [`NoRecorder`] keeps nothing, and as `ON` is false the mission then builds no event
+/// at all, so an unrecorded mission runs the code it ran before recording existed.
+pub trait Recorder {
+    /// Whether the recorder keeps anything.
+    const ON: bool;
+    /// Robot `robot` takes `action` in the current step.
+    fn action(&mut self, robot: usize, action: Action);
+    /// `event` happened at step `step` (0: while the mission was set up).
+    fn event(&mut self, step: u64, event: Event);
+}
+
+/// The recorder of a mission nobody watches.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoRecorder;
+
+impl Recorder for NoRecorder {
+    const ON: bool = false;
+
+    #[inline(always)]
+    fn action(&mut self, _: usize, _: Action) {}
+
+    #[inline(always)]
+    fn event(&mut self, _: u64, _: Event) {}
+}
+
+/// The actions of a mission in the order taken (step by step, robots in index order),
+/// two bits each, four to a byte, lowest bits first.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ActionLog {
+    bytes: Vec<u8>,
+    len: u64,
+}
+
+impl ActionLog {
+    pub fn push(&mut self, action: Action) {
+        let slot = (self.len & 3) as u32;
+        if slot == 0 {
+            self.bytes.push(0);
+        }
+        *self.bytes.last_mut().expect("a byte was pushed") |= (action as u8) << (2 * slot);
+        self.len += 1;
+    }
+
+    /// The `i`th action taken.
+    pub fn get(&self, i: u64) -> Action {
+        let code = self.bytes[(i >> 2) as usize] >> (2 * (i & 3)) & 3;
+        Action::ALL[code as usize]
+    }
+
+    /// Actions taken by the whole team.
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The packed bytes (the last one padded with forwards).
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+}
+
+/// Everything a recorded mission told: its actions (unless left out) and its events, in
+/// order.
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    actions: Option<ActionLog>,
+    events: Vec<(u64, Event)>,
+}
+
+impl Recording {
+    /// A recording of the events and, if `actions`, of every action.
+    pub fn new(actions: bool) -> Recording {
+        Recording {
+            actions: actions.then(ActionLog::default),
+            events: Vec::new(),
+        }
+    }
+
+    pub fn actions(&self) -> Option<&ActionLog> {
+        self.actions.as_ref()
+    }
+
+    /// The events with their steps, oldest first.
+    pub fn events(&self) -> &[(u64, Event)] {
+        &self.events
+    }
+
+    /// The step in which each of `robots` robots achieved its last goal, if it did.
+    pub fn finished_at(&self, robots: usize) -> Vec<Option<u64>> {
+        let mut at = vec![None; robots];
+        for &(step, e) in &self.events {
+            if let Event::Finish { robot } = e {
+                at[robot] = Some(step);
+            }
+        }
+        at
+    }
+
+    /// The team's poses after `steps` steps, replayed from the recorded actions on the
+    /// testbed alone: every robot with goals takes its next action each step (§3.3.1),
+    /// as the mission did. `None` if the actions were not kept or do not fit.
+    pub fn replay_poses(&self, testbed: &Testbed, start: &[Pose], steps: u64) -> Option<Vec<Pose>> {
+        let log = self.actions.as_ref()?;
+        let finished = self.finished_at(start.len());
+        let mut poses = start.to_vec();
+        let mut next = 0;
+        for step in 1..=steps {
+            for (pose, done) in poses.iter_mut().zip(&finished) {
+                if done.is_none_or(|f| step <= f) {
+                    if next == log.len() {
+                        return None;
+                    }
+                    *pose = pose.after(testbed, log.get(next));
+                    next += 1;
+                }
+            }
+        }
+        (next == log.len()).then_some(poses)
+    }
+
+    /// The team's measures over time: a row at step 0, every `every` steps, and at the
+    /// last step, `steps`.
+    pub fn series(&self, steps: u64, every: u64) -> Vec<SeriesRow> {
+        let every = every.max(1);
+        let mut rows = Vec::new();
+        let mut now = SeriesRow::default();
+        let mut events = self.events.iter().peekable();
+        let mut at = 0;
+        loop {
+            while let Some(&&(step, e)) = events.peek() {
+                if step > at {
+                    break;
+                }
+                now.count(e);
+                events.next();
+            }
+            now.step = at;
+            rows.push(now);
+            if at >= steps {
+                return rows;
+            }
+            at = (at + every).min(steps);
+        }
+    }
+}
+
+impl Recorder for Recording {
+    const ON: bool = true;
+
+    fn action(&mut self, _: usize, action: Action) {
+        if let Some(log) = &mut self.actions {
+            log.push(action);
+        }
+    }
+
+    fn event(&mut self, step: u64, event: Event) {
+        self.events.push((step, event));
+    }
+}
+
+/// The team's measures up to a step: a row of `run --series`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct SeriesRow {
+    pub step: u64,
+    /// Mission goals achieved, by all robots together.
+    pub goals_achieved: u64,
+    pub subgoals_achieved: u64,
+    pub robots_finished: u64,
+    pub cues_found: u64,
+    pub routes_by_experience: u64,
+    pub map_contribution: u64,
+    pub routes_received: u64,
+    pub rgc: u64,
+    pub rrgc: u64,
+    pub cm: u64,
+    pub sas: u64,
+    pub count: u64,
+    pub refusals_at_zero: u64,
+    pub refusals_above_zero: u64,
+    pub refusals_when_finished: u64,
+    pub abstentions: u64,
+}
+
+impl SeriesRow {
+    fn count(&mut self, e: Event) {
+        match e {
+            Event::Arrive { .. } => self.cues_found += 1,
+            Event::Achieve { subgoal: false, .. } => self.goals_achieved += 1,
+            Event::Achieve { subgoal: true, .. } => self.subgoals_achieved += 1,
+            Event::Finish { .. } => self.robots_finished += 1,
+            Event::Goal { .. } => {}
+            Event::Learn {
+                map_contribution, ..
+            } => {
+                self.routes_by_experience += 1;
+                self.map_contribution += map_contribution as u64;
+            }
+            Event::Rgc { .. } => self.rgc += 1,
+            Event::RRgc { .. } => self.rrgc += 1,
+            Event::Refuse {
+                at_zero, finished, ..
+            } => {
+                if at_zero {
+                    self.refusals_at_zero += 1;
+                } else {
+                    self.refusals_above_zero += 1;
+                }
+                self.refusals_when_finished += finished as u64;
+            }
+            Event::Cm { .. } => self.cm += 1,
+            Event::Sas { .. } => {
+                self.sas += 1;
+                self.routes_received += 1;
+            }
+            Event::Abstain { .. } => self.abstentions += 1,
+            Event::Count { .. } => self.count += 1,
+        }
+    }
+
+    /// The messages counted so far.
+    pub fn messages(&self) -> MessageCounts {
+        MessageCounts {
+            rgc: self.rgc,
+            rrgc: self.rrgc,
+            cm: self.cm,
+            sas: self.sas,
+            count: self.count,
+        }
+    }
+}
+
+/// One line of `run --trace`: the step, then the event's kind and fields.
+#[derive(Serialize)]
+struct TraceLine<'a> {
+    step: u64,
+    #[serde(flatten)]
+    event: &'a Event,
+}
+
+/// The events as JSON lines, one object per event.
+pub fn trace_lines(events: &[(u64, Event)]) -> String {
+    let mut out = String::new();
+    for (step, event) in events {
+        let line = TraceLine { step: *step, event };
+        out.push_str(&serde_json::to_string(&line).expect("an event serialises"));
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mission::{GoalOrder, Mission, MissionConfig, MissionResult, Tally};
+    use crate::model::policy::{Credit, Policy, K};
+    use strum::IntoEnumIterator;
+
+    /// Each robot's tally and messages sent, rebuilt from the events and the actions.
+    fn tallies(rec: &Recording, robots: usize) -> Vec<(Tally, MessageCounts)> {
+        let mut out = vec![(Tally::default(), MessageCounts::default()); robots];
+        // §3.3.5: a responder is credited once per RGC it answers, at its first rRGC.
+        let mut answered = vec![false; robots];
+        for &(step, e) in rec.events() {
+            let (t, m) = &mut out[e.robot()];
+            match e {
+                Event::Arrive { .. } => t.cues_found += 1,
+                Event::Achieve { subgoal, .. } => {
+                    if subgoal {
+                        t.subgoals_achieved += 1
+                    } else {
+                        t.goals_achieved += 1
+                    }
+                }
+                Event::Finish { .. } => {}
+                Event::Goal { .. } => t.subgoals_added += (step > 0) as u64,
+                Event::Learn {
+                    map_contribution,
+                    subgoal,
+                    mission_goal,
+                    ..
+                } => {
+                    t.routes_by_experience += 1;
+                    t.map_contribution += map_contribution as u64;
+                    t.subgoal_routes_by_experience += subgoal as u64;
+                    t.routes_to_mission_goals += mission_goal as u64;
+                }
+                Event::Rgc { subgoal, .. } => {
+                    m.rgc += 1;
+                    if subgoal {
+                        t.rgc_subgoal += 1
+                    } else {
+                        t.rgc_auto_rooted += 1
+                    }
+                    answered.iter_mut().for_each(|a| *a = false);
+                }
+                Event::RRgc { robot, .. } => {
+                    m.rrgc += 1;
+                    if !answered[robot] {
+                        answered[robot] = true;
+                        t.rgc_answered += 1;
+                    }
+                }
+                Event::Refuse {
+                    at_zero, finished, ..
+                } => {
+                    if at_zero {
+                        t.refusals_at_zero += 1
+                    } else {
+                        t.refusals_above_zero += 1
+                    }
+                    t.refusals_when_finished += finished as u64;
+                    t.first_refusal.get_or_insert(step);
+                }
+                Event::Cm { .. } => m.cm += 1,
+                Event::Sas { to, .. } => {
+                    m.sas += 1;
+                    out[to].0.routes_received += 1;
+                }
+                Event::Abstain { .. } => t.abstentions += 1,
+                Event::Count { .. } => m.count += 1,
+            }
+        }
+        let finished = rec.finished_at(robots);
+        let log = rec.actions().unwrap();
+        let mut next = 0;
+        for step in 1.. {
+            if next == log.len() {
+                break;
+            }
+            for (r, done) in finished.iter().enumerate() {
+                if done.is_none_or(|f| step <= f) {
+                    out[r].0.steps += 1;
+                    next += 1;
+                }
+            }
+        }
+        out
+    }
+
+    fn check(testbed: &Testbed, config: MissionConfig, seed: u64) -> (MissionResult, Recording) {
+        let plain = Mission::new(testbed, config, seed).unwrap().run();
+        let m = Mission::recorded(testbed, config, seed, Recording::new(true)).unwrap();
+        let start: Vec<Pose> = m.team().iter().map(|x| x.pose()).collect();
+        let mut m = m;
+        while !m.is_over() {
+            m.step();
+        }
+        let poses: Vec<Pose> = m.team().iter().map(|x| x.pose()).collect();
+        let (result, rec) = m.run_recorded();
+        assert_eq!(result, plain, "recording changed the mission");
+        let replayed = rec.replay_poses(testbed, &start, result.steps_run).unwrap();
+        assert_eq!(replayed, poses, "the actions replay to the final poses");
+        for (x, (tally, sent)) in result.robots.iter().zip(tallies(&rec, config.robots)) {
+            assert_eq!(x.tally, tally, "robot {}", x.robot);
+            assert_eq!(x.messages_sent, sent, "robot {}", x.robot);
+        }
+        assert_eq!(
+            rec.finished_at(config.robots),
+            result
+                .robots
+                .iter()
+                .map(|x| x.finished_at)
+                .collect::<Vec<_>>()
+        );
+        let last = *rec.series(result.steps_run, 1000).last().unwrap();
+        assert_eq!(last.step, result.steps_run);
+        assert_eq!(last.messages(), result.messages);
+        (result, rec)
+    }
+
+    /// The recorded actions and events give back exactly what the mission reports,
+    /// robot by robot, under the thesis's rule and under rules with refusals, counts and
+    /// abstentions; and recording changes no draw.
+    #[test]
+    fn a_recording_replays_to_the_mission() {
+        let t = Testbed::kirke1998();
+        let base = MissionConfig {
+            goals: 16,
+            ..MissionConfig::default()
+        };
+        let (r, _) = check(&t, base, 3);
+        assert!(r.messages.sas > 0);
+        let (r, _) = check(
+            &t,
+            MissionConfig {
+                policy: Policy::Local { k: K::Finite(2.0) },
+                goal_order: GoalOrder::Shuffled,
+                ..base
+            },
+            4,
+        );
+        assert!(r.robots.iter().any(|x| x.tally.refusals_at_zero > 0));
+        let (r, _) = check(
+            &t,
+            MissionConfig {
+                policy: Policy::new(
+                    crate::model::policy::PolicyKind::GlobalRg,
+                    K::Finite(1.0),
+                    1.0,
+                ),
+                credit: Credit::Overheard,
+                robots: 6,
+                ..base
+            },
+            5,
+        );
+        assert!(r.messages.count > 0);
+        check(
+            &t,
+            MissionConfig {
+                max_steps: 500,
+                ..base
+            },
+            6,
+        );
+    }
+
+    #[test]
+    fn actions_pack_four_to_a_byte() {
+        let mut log = ActionLog::default();
+        let actions = [
+            Action::Back,
+            Action::Forward,
+            Action::Left,
+            Action::Right,
+            Action::Back,
+        ];
+        for a in actions {
+            log.push(a);
+        }
+        assert_eq!(log.len(), 5);
+        assert_eq!(log.bytes(), &[0b01_10_00_11, 0b11]);
+        for (i, a) in actions.iter().enumerate() {
+            assert_eq!(log.get(i as u64), *a);
+        }
+    }
+
+    #[test]
+    fn series_rows_fall_every_n_steps_and_at_the_end() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 4,
+            robots: 3,
+            ..MissionConfig::default()
+        };
+        let (result, rec) = Mission::recorded(&t, c, 2, Recording::new(false))
+            .unwrap()
+            .run_recorded();
+        assert!(rec.actions().is_none());
+        let rows = rec.series(result.steps_run, 1000);
+        let steps: Vec<u64> = rows.iter().map(|r| r.step).collect();
+        let mut expected: Vec<u64> = (0..=result.steps_run).step_by(1000).collect();
+        if *expected.last().unwrap() != result.steps_run {
+            expected.push(result.steps_run);
+        }
+        assert_eq!(steps, expected);
+        assert!(rows
+            .windows(2)
+            .all(|w| w[0].goals_achieved <= w[1].goals_achieved));
+        assert_eq!(rows.last().unwrap().goals_achieved, 12);
+        assert_eq!(rows.last().unwrap().robots_finished, 3);
+        assert_eq!(rows[0].goals_achieved, 0);
+    }
+
+    #[test]
+    fn trace_lines_are_one_json_object_per_event() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 4,
+            robots: 3,
+            ..MissionConfig::default()
+        };
+        let (_, rec) = Mission::recorded(&t, c, 2, Recording::new(false))
+            .unwrap()
+            .run_recorded();
+        let text = trace_lines(rec.events());
+        assert_eq!(text.lines().count(), rec.events().len());
+        let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+        assert_eq!(
+            first,
+            serde_json::json!({"step": 0, "kind": "goal", "robot": 0, "cue": "[A,red]", "root": "[A,red]", "offered_by": null})
+        );
+        let rrgc = text.lines().find(|l| l.contains("\"rrgc\"")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(rrgc).unwrap();
+        for key in ["step", "robot", "to", "goal", "head", "len"] {
+            assert!(v.get(key).is_some(), "{key} in {rrgc}");
+        }
+        let kinds: Vec<&str> = EventKind::iter().map(|k| k.name()).collect();
+        assert!(
+            kinds.contains(&"rrgc") && kinds.contains(&"refuse"),
+            "{kinds:?}"
+        );
+    }
+}
