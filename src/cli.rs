@@ -12,11 +12,14 @@ use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MA
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions, Shard};
 use crate::experiments::tables;
 use crate::model::mission::{
-    ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+    ConfigError, GoalOrder, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
 use crate::model::testbed::{Testbed, TestbedError};
 use crate::pictures::plot::{self, PlotError};
+
+mod watch;
+pub use watch::{RecordArgs, WatchArgs};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -30,6 +33,9 @@ pub struct Cli {
 pub enum Command {
     /// Run one mission and print what happened.
     Run(RunArgs),
+    /// Run one mission and write a page that replays it in a browser: the robots on the
+    /// testbed, their messages, each robot's goals and counters, charts over time.
+    Watch(WatchArgs),
     /// Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2).
     Dilemma(SweepArgs),
     /// Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4).
@@ -167,6 +173,8 @@ pub struct RunArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// The options every sweep command shares.
@@ -363,7 +371,8 @@ pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
 /// Runs a parsed command line, writing results to `out` and warnings to `err`.
 pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
-        Command::Run(args) => run_mission(&args, out),
+        Command::Run(args) => run_mission(&args, None, out, err),
+        Command::Watch(a) => run_mission(&a.run, Some(&a.out), out, err),
         Command::Dilemma(a) => built_in_sweep("dilemma", &a, out, err),
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
@@ -793,7 +802,14 @@ pub struct RunRecord<'a> {
     pub result: &'a MissionResult,
 }
 
-fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+/// Runs one mission and prints it, writing the page to `page` and what `args` asks to
+/// record.
+fn run_mission(
+    args: &RunArgs,
+    page: Option<&Path>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
     // The policy's own check (τ must be positive), which its flag parser cannot make;
     // made on the flags as given, before k = ∞ turns any policy into plain sharing.
@@ -822,7 +838,7 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         max_steps: args.max_steps,
     }
     .normalised();
-    let result = Mission::new(&testbed, point.config(), args.seed)?.run();
+    let (result, written) = watch::run(&testbed, &point, args, page)?;
     let record = RunRecord {
         config: &point,
         seed: args.seed,
@@ -831,8 +847,10 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.json {
         serde_json::to_writer(&mut *out, &record).map_err(io::Error::from)?;
         writeln!(out)?;
+        watch::tell_written(&written, err)?;
     } else {
         print_run(&record, out)?;
+        watch::tell_written(&written, out)?;
     }
     Ok(())
 }

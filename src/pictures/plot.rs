@@ -1328,6 +1328,15 @@ pub fn testbed_size(t: &Testbed) -> (u32, u32) {
     (w, h)
 }
 
+/// Where a testbed picture's grid lies in its SVG: the top-left corner of cell (0, 0)
+/// and the side of a cell, in SVG pixels (the watch page draws its robots there).
+pub fn testbed_grid(t: &Testbed) -> (f64, f64, f64) {
+    let c = cell_side(t);
+    let (width, _) = testbed_size(t);
+    let x0 = (width as i32 - t.width() as i32 * c as i32) / 2;
+    (x0 as f64, (TESTBED_MARGIN + TESTBED_TITLE) as f64, c as f64)
+}
+
 fn cue_colour(c: Colour) -> RGBColor {
     match c {
         Colour::Red => RGBColor(214, 39, 40),

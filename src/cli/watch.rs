@@ -1,0 +1,119 @@
+//! `cooplearn watch` and `run --trace` / `run --series`: one mission run with a recorder, and the page, events and time series written from what it recorded.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use crate::experiments::experiment::Point;
+use crate::experiments::runner::RunError;
+use crate::files;
+use crate::model::mission::{Mission, MissionResult};
+use crate::model::record::{trace_lines, Recording};
+use crate::model::testbed::Testbed;
+use crate::pictures::plot;
+use crate::pictures::watch::{self, MapPicture, Watched};
+
+use super::{CliError, RunArgs};
+
+/// What a run records for analysis, besides its result.
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// Write every event (arrivals, goals, routes learned, RGC, rRGC, CM, SAS, refusals)
+    /// here as JSON lines, one object per event.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+    /// Write the team's measures over time here as CSV, a row every --every steps.
+    #[arg(long, value_name = "FILE")]
+    pub series: Option<PathBuf>,
+    /// Steps between two rows of --series.
+    #[arg(long, default_value_t = 1000, value_name = "N", requires = "series",
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: u64,
+}
+
+/// `cooplearn watch`: the flags of `run`, and where the page goes.
+#[derive(Debug, Args)]
+pub struct WatchArgs {
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// The page to write: one HTML file that opens offline in a browser.
+    #[arg(long, default_value = "mission.html", value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+/// The testbed as its picture draws it, for the page.
+fn map_picture(testbed: &Testbed) -> Result<MapPicture, CliError> {
+    let svg = plot::testbed_svg(testbed).map_err(|message| CliError::Flag {
+        flag: "testbed",
+        message,
+    })?;
+    let (width, height) = plot::testbed_size(testbed);
+    let (x0, y0, cell) = plot::testbed_grid(testbed);
+    Ok(MapPicture {
+        svg,
+        width,
+        height,
+        x0,
+        y0,
+        cell,
+    })
+}
+
+/// Runs the mission of `point`, recording it if anything asks for a record, and writes
+/// the trace, the series and the page (to `page`) all or none.
+pub fn run(
+    testbed: &Testbed,
+    point: &Point,
+    args: &RunArgs,
+    page: Option<&Path>,
+) -> Result<(MissionResult, Vec<PathBuf>), CliError> {
+    let rec = &args.record;
+    let config = point.config();
+    if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
+        return Ok((Mission::new(testbed, config, args.seed)?.run(), Vec::new()));
+    }
+    let recorder = Recording::new(page.is_some());
+    let (result, recording) =
+        Mission::recorded(testbed, config, args.seed, recorder)?.run_recorded();
+    let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    if let Some(path) = &rec.trace {
+        out.push((path.clone(), trace_lines(recording.events()).into_bytes()));
+    }
+    if let Some(path) = &rec.series {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for row in recording.series(result.steps_run, rec.every) {
+            w.serialize(row).map_err(|e| CliError::Write(e.into()))?;
+        }
+        let bytes = w
+            .into_inner()
+            .map_err(|e| CliError::Write(e.into_error()))?;
+        out.push((path.clone(), bytes));
+    }
+    if let Some(path) = page {
+        let watched = Watched {
+            testbed,
+            config: point,
+            seed: args.seed,
+            result: &result,
+            recording: &recording,
+        };
+        let html = watch::page(&watched, &map_picture(testbed)?).map_err(|e| CliError::Flag {
+            flag: "out",
+            message: e.to_string(),
+        })?;
+        out.push((path.to_path_buf(), html.into_bytes()));
+    }
+    files::write_all_atomically(&out)
+        .map_err(|(path, source)| CliError::Run(RunError::Io { path, source }))?;
+    Ok((result, out.into_iter().map(|(p, _)| p).collect()))
+}
+
+/// Says what was written: to `out` after a text summary, or to `err` beside JSON.
+pub fn tell_written(paths: &[PathBuf], to: &mut dyn Write) -> std::io::Result<()> {
+    for p in paths {
+        let size = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+        writeln!(to, "wrote {} ({} kB)", p.display(), size.div_ceil(1000))?;
+    }
+    Ok(())
+}

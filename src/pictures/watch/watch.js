@@ -1,0 +1,876 @@
+// The watch page's replay: robots moved from their recorded actions on the testbed grid,
+// the team's state rebuilt from the recorded events, drawn on the map, the charts and
+// the panels. Everything comes from the JSON in #mission-data; nothing is fetched.
+"use strict";
+
+// Errors are written into the page, so a headless browser's DOM dump shows them.
+const pageErrors = [];
+function reportError(message) {
+  pageErrors.push(String(message));
+  const box = document.getElementById("errors");
+  box.textContent = pageErrors.join("\n");
+  box.hidden = false;
+  document.body.dataset.errors = String(pageErrors.length);
+}
+window.addEventListener("error", (e) => reportError("error: " + e.message + " (line " + e.lineno + ")"));
+window.addEventListener("unhandledrejection", (e) => reportError("unhandled rejection: " + e.reason));
+
+(function () {
+  const D = JSON.parse(document.getElementById("mission-data").textContent);
+  const N = D.robots;
+  const T = D.steps;
+  const W = D.testbed.width;
+  const H = D.testbed.height;
+  const HEADINGS = ["north", "east", "south", "west"];
+  const DX = [0, 1, 0, -1];
+  const DY = [-1, 0, 1, 0];
+  const CUES = D.testbed.cues.map(([letter, colour, x, y]) => ({ letter, colour, x, y }));
+  const KEYFRAME = 256;
+  const TRAIL = 40;
+
+  // ---------------------------------------------------------------- motion (§3.3.1)
+  // The grid: true where a robot may stand. A move into an obstacle, a cue or off the
+  // world leaves the robot where it is; turns never move it.
+  const free = new Uint8Array(W * H);
+  for (let i = 0; i < W * H; i++) free[i] = D.testbed.free.charCodeAt(i) === 46 ? 1 : 0;
+  const isFree = (x, y) => x >= 0 && y >= 0 && x < W && y < H && free[y * W + x] === 1;
+
+  // Actions: forward 0, right 1, left 2, back 3, four to a byte, lowest bits first.
+  const bytes = Uint8Array.from(atob(D.actions), (c) => c.charCodeAt(0));
+  const actionAt = (bit) => (bytes[bit >> 2] >> ((bit & 3) * 2)) & 3;
+
+  function move(pose, r, action) {
+    const h = pose[3 * r + 2];
+    if (action === 1) pose[3 * r + 2] = (h + 1) & 3;
+    else if (action === 2) pose[3 * r + 2] = (h + 3) & 3;
+    else {
+      const d = action === 0 ? h : (h + 2) & 3;
+      const x = pose[3 * r] + DX[d];
+      const y = pose[3 * r + 1] + DY[d];
+      if (isFree(x, y)) {
+        pose[3 * r] = x;
+        pose[3 * r + 1] = y;
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- events
+  const FIELDS = D.fields;
+  // Zigzag LEB128 varints: per event the steps since the last one, the kind, the robot
+  // and the kind's fields. An rRGC answers the RGC just before it, whose requester and
+  // goal it takes.
+  const events = [];
+  {
+    const b = Uint8Array.from(atob(D.events), (c) => c.charCodeAt(0));
+    let at = 0;
+    const next = () => {
+      let z = 0;
+      let scale = 1;
+      for (;;) {
+        const byte = b[at++];
+        z += (byte & 0x7f) * scale;
+        if (byte < 0x80) break;
+        scale *= 128;
+      }
+      return z % 2 ? -(z + 1) / 2 : z / 2;
+    };
+    let step = 0;
+    let rgc = null;
+    while (at < b.length) {
+      step += next();
+      const kind = D.kinds[next()];
+      const e = { step, kind, robot: next(), i: events.length };
+      for (const f of FIELDS[kind]) e[f] = next();
+      if (kind === "rgc") rgc = e;
+      if (kind === "rrgc") {
+        e.to = rgc.robot;
+        e.goal = rgc.goal;
+      }
+      events.push(e);
+    }
+    if (events.length !== D.events_count) reportError("read " + events.length + " events of " + D.events_count);
+  }
+  const eventSteps = Float64Array.from(events, (e) => e.step);
+  // Index of the first event after step t.
+  function eventsUpTo(t) {
+    let lo = 0;
+    let hi = events.length;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (eventSteps[mid] <= t) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+  // A robot acts in every step up to the one in which it achieved its last goal.
+  const finishedAt = new Array(N).fill(Infinity);
+  for (const e of events) if (e.kind === "finish") finishedAt[e.robot] = e.step;
+
+  // Poses at every KEYFRAME-th step, with where the next step's actions start.
+  const keyPoses = [];
+  const keyBits = [];
+  const startPose = new Int32Array(3 * N);
+  D.starts.forEach(([x, y, h], r) => {
+    startPose[3 * r] = x;
+    startPose[3 * r + 1] = y;
+    startPose[3 * r + 2] = h;
+  });
+  const actionsTaken = new Array(N).fill(0);
+  {
+    const pose = startPose.slice();
+    let bit = 0;
+    for (let t = 0; t <= T; t++) {
+      if (t % KEYFRAME === 0) {
+        keyPoses.push(pose.slice());
+        keyBits.push(bit);
+      }
+      if (t === T) break;
+      for (let r = 0; r < N; r++) {
+        if (t + 1 <= finishedAt[r]) {
+          move(pose, r, actionAt(bit++));
+          actionsTaken[r]++;
+        }
+      }
+    }
+    if (bit !== D.actions_count) {
+      reportError("the recorded actions do not fit the schedule: " + bit + " read of " + D.actions_count);
+    }
+  }
+
+  // Poses at step t, and (when asked) each robot's cells over the last `trail` steps.
+  function posesAt(t, trail) {
+    const from = Math.max(0, t - (trail || 0));
+    const k = Math.floor(from / KEYFRAME);
+    const pose = keyPoses[k].slice();
+    let bit = keyBits[k];
+    const trails = trail ? Array.from({ length: N }, () => []) : null;
+    for (let s = k * KEYFRAME; s < t; s++) {
+      if (trails && s >= from) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
+      for (let r = 0; r < N; r++) if (s + 1 <= finishedAt[r]) move(pose, r, actionAt(bit++));
+    }
+    if (trails) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
+    return { pose, trails };
+  }
+
+  // ---------------------------------------------------------------- the team's state
+  // Rebuilt from the events: goal lists (§3.3.3), peer counters (§3.3.5), routes and
+  // counts. Moving forward applies the new events; moving back starts again from 0.
+  function freshState() {
+    return {
+      next: 0,
+      goals: Array.from({ length: N }, () => []),
+      found: Array.from({ length: N }, () => new Set()),
+      achieved: Array.from({ length: N }, () => new Set()),
+      routes: Array.from({ length: N }, () => []),
+      counters: new Uint32Array(N * N),
+      rgcOf: -1,
+      credited: new Set(),
+      robot: Array.from({ length: N }, () => ({
+        goals_achieved: 0, subgoals_achieved: 0, cues_found: 0, routes_by_experience: 0,
+        map_contribution: 0, routes_to_mission_goals: 0, subgoal_routes_by_experience: 0,
+        routes_received: 0, rgc_answered: 0, refusals_at_zero: 0, refusals_above_zero: 0,
+        refusals_when_finished: 0, rgc_auto_rooted: 0, rgc_subgoal: 0, subgoals_added: 0,
+        abstentions: 0, finished_at: null, first_refusal: null,
+        messages_sent: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
+      })),
+      messages: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
+    };
+  }
+  let state = freshState();
+  let initialGoals = 0;
+
+  function apply(s, e) {
+    const me = s.robot[e.robot];
+    switch (e.kind) {
+      case "arrive":
+        me.cues_found++;
+        s.found[e.robot].add(e.cue);
+        break;
+      case "achieve": {
+        // §3.3.3: remove the goal, then every goal whose root is no longer a goal, in
+        // one pass in list order (every root stands before its subgoals).
+        const list = s.goals[e.robot];
+        const inList = new Set(list.map((g) => g.cue));
+        inList.delete(e.cue);
+        s.goals[e.robot] = list.filter((g) => {
+          if (g.cue === e.cue) return false;
+          const keep = g.cue === g.root || inList.has(g.root);
+          if (!keep) inList.delete(g.cue);
+          return keep;
+        });
+        if (e.subgoal) me.subgoals_achieved++;
+        else {
+          me.goals_achieved++;
+          s.achieved[e.robot].add(e.cue);
+        }
+        break;
+      }
+      case "finish":
+        me.finished_at = e.step;
+        break;
+      case "goal":
+        s.goals[e.robot].push({ cue: e.cue, root: e.root, by: e.offered_by });
+        if (e.step > 0) me.subgoals_added++;
+        break;
+      case "learn":
+        me.routes_by_experience++;
+        if (e.flags & 1) me.map_contribution++;
+        if (e.flags & 2) me.subgoal_routes_by_experience++;
+        if (e.flags & 4) me.routes_to_mission_goals++;
+        s.routes[e.robot].push({ step: e.step, head: e.head, tail: e.tail, len: e.len, from: -1 });
+        break;
+      case "rgc":
+        s.messages.rgc++;
+        me.messages_sent.rgc++;
+        if (e.subgoal) me.rgc_subgoal++;
+        else me.rgc_auto_rooted++;
+        s.rgcOf = e.i;
+        s.credited = new Set();
+        break;
+      case "rrgc":
+        s.messages.rrgc++;
+        me.messages_sent.rrgc++;
+        // §3.3.5: a peer that answers is credited once per RGC, by the requester (own)
+        // or by every robot that hears it (overheard).
+        if (!s.credited.has(e.robot)) {
+          s.credited.add(e.robot);
+          me.rgc_answered++;
+          if (D.config.credit === "overheard") {
+            for (let j = 0; j < N; j++) if (j !== e.robot) s.counters[j * N + e.robot]++;
+          } else s.counters[e.to * N + e.robot]++;
+        }
+        break;
+      case "refuse":
+        if (me.first_refusal === null) me.first_refusal = e.step;
+        if (e.flags & 1) me.refusals_at_zero++;
+        else me.refusals_above_zero++;
+        if (e.flags & 2) me.refusals_when_finished++;
+        break;
+      case "cm":
+        s.messages.cm++;
+        me.messages_sent.cm++;
+        break;
+      case "sas":
+        s.messages.sas++;
+        me.messages_sent.sas++;
+        s.robot[e.to].routes_received++;
+        s.routes[e.to].push({ step: e.step, head: e.head, tail: e.goal, len: e.len, from: e.robot });
+        break;
+      case "abstain":
+        me.abstentions++;
+        break;
+      case "count":
+        s.messages.count++;
+        me.messages_sent.count++;
+        break;
+      default:
+        throw new Error("unknown event kind " + e.kind);
+    }
+  }
+
+  function stateAt(t) {
+    const end = eventsUpTo(t);
+    if (end < state.next) state = freshState();
+    while (state.next < end) apply(state, events[state.next++]);
+    return state;
+  }
+  initialGoals = stateAt(0).goals.map((g) => g.length);
+
+  // ---------------------------------------------------------------- drawing helpers
+  const MAP = D.map;
+  const robotColour = (r) => "hsl(" + ((r * 137.508) % 360).toFixed(1) + ", 72%, " + (r % 2 ? 38 : 48) + "%)";
+  const KIND_COLOUR = {
+    rgc: "#0072b2", rrgc: "#009e73", cm: "#cc79a7", sas: "#e69f00", refuse: "#d55e00",
+    achieve: "#1d1d1f", finish: "#1d1d1f", learn: "#6a4c93", arrive: "#8a8a8a",
+    goal: "#8a8a8a", abstain: "#999999", count: "#56b4e9",
+  };
+  const cueName = (c) => "[" + CUES[c].letter + "," + CUES[c].colour + "]";
+  const cueHtml = (c) => '<span class="cue ' + CUES[c].colour + '">' + cueName(c) + "</span>";
+  const fmt = (n) => Number(n).toLocaleString("en-GB");
+  const cx = (x) => MAP.x0 + (x + 0.5) * MAP.cell;
+  const cy = (y) => MAP.y0 + (y + 0.5) * MAP.cell;
+
+  const overlay = document.getElementById("overlay");
+  const ctx = overlay.getContext("2d");
+  function sizeOverlay() {
+    const scale = Math.min(3, Math.max(1, window.devicePixelRatio || 1));
+    overlay.width = Math.round(MAP.width * scale);
+    overlay.height = Math.round(MAP.height * scale);
+    ctx.setTransform(scale, 0, 0, scale, 0, 0);
+  }
+
+  // ---------------------------------------------------------------- player
+  const SPEEDS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000];
+  let t = 0;
+  let playing = false;
+  let speed = SPEEDS.find((s) => s >= T / 120) || SPEEDS[SPEEDS.length - 1];
+  let selected = -1;
+  let carry = 0;
+  let lastFrame = 0;
+
+  const el = (id) => document.getElementById(id);
+  const speedBox = el("speed");
+  for (const s of SPEEDS) speedBox.add(new Option(fmt(s) + " steps/s", String(s)));
+  speedBox.value = String(speed);
+  const timeline = el("timeline");
+  timeline.max = String(T);
+
+  const JUMPS = [
+    ["achieve", "goal achieved", (e) => !e.subgoal],
+    ["finish", "robot finished", () => true],
+    ["rgc", "RGC", () => true],
+    ["rrgc", "rRGC", () => true],
+    ["cm", "CM", () => true],
+    ["sas", "SAS (route sent)", () => true],
+    ["refuse", "refusal", () => true],
+    ["refuse0", "refusal at counter 0", (e) => e.flags & 1],
+    ["learn", "route learned", () => true],
+  ];
+  const jumpBox = el("jump-kind");
+  for (const [key, label] of JUMPS) jumpBox.add(new Option(label, key));
+  jumpBox.value = "sas";
+
+  function matchesJump(e) {
+    const [key, , pred] = JUMPS.find((j) => j[0] === jumpBox.value);
+    const kind = key === "refuse0" ? "refuse" : key;
+    if (e.kind !== kind || !pred(e)) return false;
+    return selected < 0 || e.robot === selected || e.to === selected;
+  }
+  function jump(dir) {
+    if (dir > 0) {
+      for (let i = eventsUpTo(t); i < events.length; i++) if (matchesJump(events[i])) return seek(events[i].step);
+    } else {
+      for (let i = eventsUpTo(t - 1) - 1; i >= 0; i--) if (matchesJump(events[i])) return seek(events[i].step);
+    }
+  }
+
+  function seek(to) {
+    t = Math.max(0, Math.min(T, Math.round(to)));
+    if (t === T) setPlaying(false);
+    render();
+  }
+  function setPlaying(on) {
+    playing = on && t < T;
+    el("play").innerHTML = playing ? "&#x2016; Pause" : "&#x25B6; Play";
+    if (playing) {
+      lastFrame = performance.now();
+      carry = 0;
+      requestAnimationFrame(frame);
+    }
+  }
+  function frame(now) {
+    if (!playing) return;
+    carry += ((now - lastFrame) / 1000) * speed;
+    lastFrame = now;
+    const steps = Math.floor(carry);
+    if (steps > 0) {
+      carry -= steps;
+      seek(t + steps);
+    }
+    if (playing) requestAnimationFrame(frame);
+  }
+  function setSpeed(dir) {
+    const i = SPEEDS.indexOf(speed) + dir;
+    if (i >= 0 && i < SPEEDS.length) speed = SPEEDS[i];
+    speedBox.value = String(speed);
+  }
+
+  el("play").onclick = () => setPlaying(!playing);
+  el("to-start").onclick = () => seek(0);
+  el("to-end").onclick = () => seek(T);
+  el("back").onclick = () => seek(t - 1);
+  el("forward").onclick = () => seek(t + 1);
+  el("prev-event").onclick = () => jump(-1);
+  el("next-event").onclick = () => jump(1);
+  speedBox.onchange = () => (speed = Number(speedBox.value));
+  timeline.oninput = () => seek(Number(timeline.value));
+  document.addEventListener("keydown", (e) => {
+    if (e.target instanceof HTMLSelectElement || e.ctrlKey || e.metaKey || e.altKey) return;
+    const big = e.shiftKey ? 100 : 1;
+    const keys = {
+      " ": () => setPlaying(!playing),
+      ArrowLeft: () => seek(t - big),
+      ArrowRight: () => seek(t + big),
+      PageUp: () => seek(t - 1000),
+      PageDown: () => seek(t + 1000),
+      Home: () => seek(0),
+      End: () => seek(T),
+      "+": () => setSpeed(1),
+      "=": () => setSpeed(1),
+      "-": () => setSpeed(-1),
+      n: () => jump(1),
+      N: () => jump(1),
+      p: () => jump(-1),
+      P: () => jump(-1),
+      "]": () => select((selected + 1) % N),
+      "[": () => select((selected + N - 1) % N),
+      Escape: () => select(-1),
+    };
+    const act = keys[e.key];
+    if (act) {
+      e.preventDefault();
+      act();
+    }
+  });
+  overlay.addEventListener("click", (e) => {
+    const box = overlay.getBoundingClientRect();
+    const x = ((e.clientX - box.left) / box.width) * MAP.width;
+    const y = ((e.clientY - box.top) / box.height) * MAP.height;
+    const { pose } = posesAt(t, 0);
+    let best = -1;
+    let bestD = (1.6 * MAP.cell) ** 2;
+    for (let r = 0; r < N; r++) {
+      const d = (cx(pose[3 * r]) - x) ** 2 + (cy(pose[3 * r + 1]) - y) ** 2;
+      if (d < bestD) {
+        bestD = d;
+        best = r;
+      }
+    }
+    select(best);
+  });
+  function select(r) {
+    selected = r;
+    render();
+  }
+
+  // ---------------------------------------------------------------- the map
+  function line(x1, y1, x2, y2, colour, width, dashed, alpha) {
+    ctx.globalAlpha = alpha;
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = width;
+    ctx.setLineDash(dashed ? [5, 4] : []);
+    ctx.beginPath();
+    ctx.moveTo(x1, y1);
+    ctx.lineTo(x2, y2);
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+  function ring(x, y, radius, colour, width, alpha, dashed) {
+    ctx.globalAlpha = alpha;
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = width;
+    ctx.setLineDash(dashed ? [3, 3] : []);
+    ctx.beginPath();
+    ctx.arc(x, y, radius, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+
+  function drawMap(s, pose, trails) {
+    const c = MAP.cell;
+    ctx.clearRect(0, 0, MAP.width, MAP.height);
+    // The selected robot's cues: found (grey ring), mission goals achieved (black tick),
+    // and its first goal now (dashed ring in its colour).
+    if (selected >= 0) {
+      for (const q of s.found[selected]) ring(cx(CUES[q].x), cy(CUES[q].y), c * 0.85, "#555", 1.5, 0.9);
+      for (const q of s.achieved[selected]) {
+        ctx.globalAlpha = 1;
+        ctx.strokeStyle = "#111";
+        ctx.lineWidth = 2.5;
+        const x = cx(CUES[q].x);
+        const y = cy(CUES[q].y);
+        ctx.beginPath();
+        ctx.moveTo(x - c * 0.55, y + c * 0.05);
+        ctx.lineTo(x - c * 0.15, y + c * 0.5);
+        ctx.lineTo(x + c * 0.65, y - c * 0.6);
+        ctx.stroke();
+      }
+      const first = s.goals[selected][0];
+      if (first) ring(cx(CUES[first.cue].x), cy(CUES[first.cue].y), c * 1.1, robotColour(selected), 2.5, 1, true);
+    }
+    // Trails.
+    for (let r = 0; r < N; r++) {
+      const tr = trails[r];
+      ctx.globalAlpha = selected < 0 || selected === r ? 0.55 : 0.18;
+      ctx.strokeStyle = robotColour(r);
+      ctx.lineWidth = Math.max(1.5, c * 0.22);
+      ctx.beginPath();
+      tr.forEach(([x, y], i) => (i ? ctx.lineTo(cx(x), cy(y)) : ctx.moveTo(cx(x), cy(y))));
+      ctx.stroke();
+    }
+    // Messages of the last moments: a window that grows with the speed.
+    const window = Math.max(1, Math.round(speed * 0.25));
+    const from = eventsUpTo(t - window);
+    const to = eventsUpTo(t);
+    const px = (r) => cx(pose[3 * r]);
+    const py = (r) => cy(pose[3 * r + 1]);
+    let drawn = 0;
+    for (let i = to - 1; i >= from && drawn < 50; i--) {
+      const e = events[i];
+      const age = (t - e.step) / window;
+      const alpha = Math.max(0.15, 1 - age);
+      const a = e.robot;
+      switch (e.kind) {
+        case "rgc":
+          ring(px(a), py(a), c * (1.4 + 1.2 * age), KIND_COLOUR.rgc, 2, alpha);
+          break;
+        case "rrgc":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.rrgc, 1.5, false, alpha * 0.8);
+          break;
+        case "cm":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.cm, 2.5, false, alpha);
+          break;
+        case "sas":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.sas, 4, false, alpha);
+          break;
+        case "refuse":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.refuse, 2, e.flags & 1, alpha);
+          break;
+        case "achieve":
+          if (!e.subgoal) ring(cx(CUES[e.cue].x), cy(CUES[e.cue].y), c * 1.3, "#111", 3, alpha);
+          break;
+        default:
+          continue;
+      }
+      drawn++;
+    }
+    // Robots: a disc with a pointer for the heading, its number beside it; a robot
+    // that has finished its goals is drawn hollow.
+    for (let r = 0; r < N; r++) {
+      const x = px(r);
+      const y = py(r);
+      const h = pose[3 * r + 2];
+      const rad = Math.max(3, c * 0.42);
+      const done = t >= finishedAt[r];
+      ctx.globalAlpha = selected < 0 || selected === r ? 1 : 0.55;
+      ctx.fillStyle = done ? "#ffffff" : robotColour(r);
+      ctx.strokeStyle = done ? "#666" : "#111";
+      ctx.lineWidth = 1.2;
+      ctx.beginPath();
+      ctx.arc(x, y, rad, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+      ctx.fillStyle = done ? "#666" : "#111";
+      ctx.beginPath();
+      ctx.moveTo(x + DX[h] * rad * 1.7, y + DY[h] * rad * 1.7);
+      ctx.lineTo(x + DY[h] * rad * 0.8, y - DX[h] * rad * 0.8);
+      ctx.lineTo(x - DY[h] * rad * 0.8, y + DX[h] * rad * 0.8);
+      ctx.closePath();
+      ctx.fill();
+      if (c >= 10) {
+        ctx.font = "bold " + Math.round(c * 0.62) + "px DejaVu Sans, sans-serif";
+        ctx.fillStyle = "#111";
+        ctx.textBaseline = "bottom";
+        ctx.fillText(String(r), x + rad * 0.7, y - rad * 0.5);
+      }
+      if (r === selected) ring(x, y, rad * 2.1, "#111", 2, 1);
+    }
+    ctx.globalAlpha = 1;
+  }
+
+  // ---------------------------------------------------------------- charts
+  // Running totals in buckets of the mission, from all the events once.
+  const BUCKETS = Math.max(1, Math.min(T, 400));
+  const bucketOf = (step) => Math.min(BUCKETS - 1, Math.floor((step / Math.max(1, T)) * BUCKETS));
+  const series = {
+    goals: Array.from({ length: N }, () => new Float64Array(BUCKETS + 1)),
+    messages: { rgc: new Float64Array(BUCKETS + 1), rrgc: new Float64Array(BUCKETS + 1), cm: new Float64Array(BUCKETS + 1), sas: new Float64Array(BUCKETS + 1), count: new Float64Array(BUCKETS + 1) },
+    refusals: { at_zero: new Float64Array(BUCKETS + 1), above_zero: new Float64Array(BUCKETS + 1) },
+  };
+  for (const e of events) {
+    const b = bucketOf(e.step) + 1;
+    if (e.kind === "achieve" && !e.subgoal) series.goals[e.robot][b]++;
+    else if (e.kind in series.messages) series.messages[e.kind][b]++;
+    else if (e.kind === "refuse") series.refusals[e.flags & 1 ? "at_zero" : "above_zero"][b]++;
+  }
+  const cumulate = (a) => {
+    for (let i = 1; i < a.length; i++) a[i] += a[i - 1];
+  };
+  series.goals.forEach(cumulate);
+  Object.values(series.messages).forEach(cumulate);
+  Object.values(series.refusals).forEach(cumulate);
+  const MESSAGE_LINES = [["rgc", "RGC"], ["rrgc", "rRGC"], ["cm", "CM"], ["sas", "SAS"], ["count", "count"]].filter(
+    ([k]) => k !== "count" || series.messages.count[BUCKETS] > 0,
+  );
+
+  function drawChart(id, lines, yMax) {
+    const canvas = el(id);
+    const g = canvas.getContext("2d");
+    const w = canvas.width;
+    const h = canvas.height;
+    const L = 46;
+    const R = 8;
+    const TOP = 8;
+    const B = 22;
+    g.clearRect(0, 0, w, h);
+    g.font = "11px DejaVu Sans, sans-serif";
+    g.fillStyle = "#5a5a60";
+    g.strokeStyle = "#e4e1da";
+    g.lineWidth = 1;
+    // Round ticks: 1, 2 or 5 times a power of ten, about four of them.
+    const raw = Math.max(1, yMax) / 4;
+    const p10 = Math.pow(10, Math.floor(Math.log10(raw)));
+    const tick = Math.max(1, [1, 2, 5, 10].map((m) => m * p10).find((v) => v >= raw));
+    const max = Math.max(1, Math.ceil(Math.max(1, yMax) / tick) * tick);
+    for (let v = 0; v <= max; v += tick) {
+      const y = TOP + (h - TOP - B) * (1 - v / max);
+      g.beginPath();
+      g.moveTo(L, y);
+      g.lineTo(w - R, y);
+      g.stroke();
+      g.textAlign = "right";
+      g.textBaseline = "middle";
+      g.fillText(fmt(v), L - 4, y);
+    }
+    g.textBaseline = "top";
+    for (let k = 0; k <= 4; k++) {
+      g.textAlign = k === 0 ? "left" : k === 4 ? "right" : "center";
+      g.fillText(fmt(Math.round((T * k) / 4)), L + ((w - L - R) * k) / 4, h - B + 5);
+    }
+    const X = (i) => L + ((w - L - R) * i) / BUCKETS;
+    const Y = (v) => TOP + (h - TOP - B) * (1 - v / max);
+    const xt = L + ((w - L - R) * t) / Math.max(1, T);
+    // What is still to come is drawn faint, what has happened in full.
+    for (const [part, alpha] of [[[xt, w], 0.22], [[0, xt], 1]]) {
+      g.save();
+      g.beginPath();
+      g.rect(part[0], 0, part[1] - part[0], h);
+      g.clip();
+      g.globalAlpha = alpha;
+      for (const [values, colour, width] of lines) {
+        g.strokeStyle = colour;
+        g.lineWidth = width;
+        g.beginPath();
+        for (let i = 0; i <= BUCKETS; i++) (i ? g.lineTo : g.moveTo).call(g, X(i), Y(values[i]));
+        g.stroke();
+      }
+      g.restore();
+    }
+    g.strokeStyle = "#111";
+    g.lineWidth = 1.5;
+    g.beginPath();
+    g.moveTo(xt, TOP);
+    g.lineTo(xt, h - B);
+    g.stroke();
+  }
+  for (const id of ["chart-goals", "chart-messages", "chart-refusals"]) {
+    el(id).addEventListener("click", (e) => {
+      const box = e.target.getBoundingClientRect();
+      const L = (46 / e.target.width) * box.width;
+      const R = (8 / e.target.width) * box.width;
+      seek(((e.clientX - box.left - L) / (box.width - L - R)) * T);
+    });
+  }
+  const keyItem = (colour, text) => '<b style="--c:' + colour + '">&#x25A0;</b> ' + text;
+
+  function drawCharts(s) {
+    const goalLines = series.goals.map((v, r) => [v, robotColour(r), r === selected ? 3 : 1.2]);
+    if (selected >= 0) goalLines.push(goalLines.splice(selected, 1)[0]);
+    drawChart("chart-goals", goalLines, Math.max(1, ...initialGoals, D.config.goals));
+    const done = s.robot.filter((x) => x.finished_at !== null).length;
+    const total = s.robot.reduce((a, x) => a + x.goals_achieved, 0);
+    el("key-goals").innerHTML =
+      fmt(total) + " of " + fmt(N * D.config.goals) + " goals achieved, " + done + " of " + N + " robots finished" +
+      (selected >= 0 ? "; robot " + selected + " in bold: " + s.robot[selected].goals_achieved : "");
+    drawChart(
+      "chart-messages",
+      MESSAGE_LINES.map(([k]) => [series.messages[k], KIND_COLOUR[k === "count" ? "count" : k], 2]),
+      Math.max(...MESSAGE_LINES.map(([k]) => series.messages[k][BUCKETS])),
+    );
+    el("key-messages").innerHTML = MESSAGE_LINES.map(([k, label]) => keyItem(KIND_COLOUR[k], label + " " + fmt(s.messages[k]))).join(" &#xB7; ");
+    const z = s.robot.reduce((a, x) => a + x.refusals_at_zero, 0);
+    const p = s.robot.reduce((a, x) => a + x.refusals_above_zero, 0);
+    drawChart(
+      "chart-refusals",
+      [[series.refusals.at_zero, KIND_COLOUR.refuse, 2], [series.refusals.above_zero, "#7f3c8d", 2]],
+      Math.max(series.refusals.at_zero[BUCKETS], series.refusals.above_zero[BUCKETS]),
+    );
+    el("key-refusals").innerHTML =
+      keyItem(KIND_COLOUR.refuse, "at counter 0: " + fmt(z)) + " &#xB7; " + keyItem("#7f3c8d", "at counter &gt; 0: " + fmt(p));
+  }
+
+  // ---------------------------------------------------------------- panels
+  function describe(e) {
+    const R = (r) => "R" + r;
+    switch (e.kind) {
+      case "arrive": return R(e.robot) + " finds " + cueHtml(e.cue);
+      case "achieve":
+        return e.subgoal
+          ? R(e.robot) + " reaches subgoal " + cueHtml(e.cue) + " (root " + cueHtml(e.root) + ")"
+          : R(e.robot) + " achieves goal " + cueHtml(e.cue);
+      case "finish": return R(e.robot) + " has achieved all its goals and stops";
+      case "goal":
+        return R(e.robot) + " adds goal " + cueHtml(e.cue) + (e.root !== e.cue ? " &#x2190; " + cueHtml(e.root) : "") +
+          (e.offered_by >= 0 ? " (offered by R" + e.offered_by + ")" : "");
+      case "learn":
+        return R(e.robot) + " learns route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.tail) + " (" + e.len + " SAPs" +
+          (e.flags & 1 ? ", map contribution" : "") + ")";
+      case "rgc": return R(e.robot) + " RGC: who has a route to " + cueHtml(e.goal) + "?";
+      case "rrgc": return R(e.robot) + " &#x2192; " + R(e.to) + " rRGC: route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.goal) + ", " + e.len + " SAPs";
+      case "refuse":
+        return R(e.robot) + " refuses " + R(e.to) + (e.flags & 1 ? " (counter 0)" : " (counter &gt; 0)") + (e.flags & 2 ? ", finished itself" : "");
+      case "cm": return R(e.robot) + " &#x2192; " + R(e.to) + " CM: I am at " + cueHtml(e.head) + ", send the route to " + cueHtml(e.goal);
+      case "sas": return R(e.robot) + " &#x2192; " + R(e.to) + " SAS: route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.goal) + " (" + e.len + " SAPs)";
+      case "abstain": return R(e.robot) + " holds back its RGC (global rule)";
+      case "count": return R(e.robot) + " announces its count " + e.value;
+      default: return e.kind;
+    }
+  }
+  const LOG_KINDS = [
+    ["rgc", "RGC", true], ["rrgc", "rRGC", true], ["cm", "CM", true], ["sas", "SAS", true],
+    ["refuse", "refusal", true], ["achieve", "goal", true], ["finish", "finish", true],
+    ["learn", "route learned", false], ["arrive", "cue found", false], ["goal", "goal added", false],
+    ["abstain", "abstention", true], ["count", "count", true],
+  ];
+  const logOn = {};
+  const filter = el("log-filter");
+  for (const [k, label, on] of LOG_KINDS) {
+    logOn[k] = on;
+    const box = document.createElement("label");
+    box.innerHTML = '<input type="checkbox"' + (on ? " checked" : "") + "> " + label;
+    box.style.setProperty("color", KIND_COLOUR[k]);
+    box.firstChild.onchange = (ev) => {
+      logOn[k] = ev.target.checked;
+      render();
+    };
+    filter.appendChild(box);
+  }
+  el("log-only-robot").onchange = () => render();
+  el("log").addEventListener("click", (ev) => {
+    const li = ev.target.closest("li");
+    if (li) seek(Number(li.dataset.step));
+  });
+
+  function drawLog() {
+    const only = el("log-only-robot").checked && selected >= 0;
+    const rows = [];
+    for (let i = eventsUpTo(t) - 1; i >= 0 && rows.length < 150; i--) {
+      const e = events[i];
+      if (!logOn[e.kind] || e.step === 0) continue;
+      if (only && e.robot !== selected && e.to !== selected) continue;
+      rows.push(
+        '<li data-step="' + e.step + '" style="--c:' + KIND_COLOUR[e.kind] + '"><span class="t">' + fmt(e.step) + "</span>" + describe(e) + "</li>",
+      );
+    }
+    el("log").innerHTML = rows.join("") || "<li>nothing yet</li>";
+  }
+
+  function drawRobot(s, pose) {
+    const body = el("robot-body");
+    if (selected < 0) {
+      el("robot-title").textContent = "No robot selected";
+      el("robot-hint").hidden = false;
+      body.hidden = true;
+      return;
+    }
+    const r = selected;
+    const me = s.robot[r];
+    el("robot-hint").hidden = true;
+    body.hidden = false;
+    el("robot-title").innerHTML = '<span style="color:' + robotColour(r) + '">&#x25CF;</span> Robot ' + r;
+    el("robot-status").textContent =
+      "at (" + pose[3 * r] + ", " + pose[3 * r + 1] + ") facing " + HEADINGS[pose[3 * r + 2]] + " · " +
+      me.goals_achieved + " goals achieved, " + s.goals[r].length + " in the list · " +
+      (me.finished_at !== null ? "finished at step " + fmt(me.finished_at) : "searching") + " · " +
+      me.cues_found + " cues found · answered " + me.rgc_answered + " RGCs, refused " +
+      (me.refusals_at_zero + me.refusals_above_zero) + " (" + me.refusals_at_zero + " at counter 0)";
+    el("robot-goals").innerHTML = s.goals[r]
+      .map((g, i) =>
+        "<li" + (i === 0 ? ' class="first"' : "") + ">" + cueHtml(g.cue) +
+        (g.root !== g.cue ? " &#x2190; " + cueHtml(g.root) + (g.by >= 0 ? " <span class=note>offered by R" + g.by + "</span>" : "") : "") +
+        "</li>")
+      .join("") || "<li>none: all achieved</li>";
+    document.querySelector(".me").textContent = String(r);
+    const routes = s.routes[r];
+    const received = routes.filter((x) => x.from >= 0).length;
+    el("routes-count").innerHTML =
+      '<span class="note">' + (routes.length - received) + " learned by experience (" + me.map_contribution +
+      " map contribution), " + received + " received</span>";
+    el("robot-routes").innerHTML = routes
+      .slice(-60)
+      .reverse()
+      .map((x) =>
+        "<li>" + fmt(x.step) + ": " + cueHtml(x.head) + "&#x2192;" + cueHtml(x.tail) + " " + x.len + " SAPs" +
+        (x.from >= 0 ? ' <span class="note">from R' + x.from + "</span>" : "") + "</li>")
+      .join("");
+    drawCounters(s, r);
+  }
+
+  function drawCounters(s, r) {
+    const canvas = el("robot-counters");
+    const g = canvas.getContext("2d");
+    const w = canvas.width;
+    const h = canvas.height;
+    g.clearRect(0, 0, w, h);
+    let max = 1;
+    for (let j = 0; j < N; j++) max = Math.max(max, s.counters[r * N + j]);
+    const slot = (w - 30) / N;
+    g.font = "10px DejaVu Sans, sans-serif";
+    g.textAlign = "center";
+    g.fillStyle = "#5a5a60";
+    g.textAlign = "right";
+    g.fillText(fmt(max), 26, 10);
+    g.fillText("0", 26, h - 16);
+    for (let j = 0; j < N; j++) {
+      const v = s.counters[r * N + j];
+      const bh = ((h - 30) * v) / max;
+      g.fillStyle = j === r ? "#ddd" : robotColour(j);
+      g.fillRect(30 + j * slot + 1, h - 16 - bh, Math.max(1, slot - 2), bh);
+      if (slot >= 9 || j % 5 === 0) {
+        g.fillStyle = "#5a5a60";
+        g.textAlign = "center";
+        g.fillText(String(j), 30 + (j + 0.5) * slot, h - 3);
+      }
+    }
+  }
+
+  // The summary a test reads back: every robot's pose and counts, once at the end.
+  function writeFinal(s, pose) {
+    const robots = s.robot.map((me, r) => ({
+      robot: r,
+      x: pose[3 * r],
+      y: pose[3 * r + 1],
+      heading: HEADINGS[pose[3 * r + 2]],
+      goals_left: s.goals[r].length,
+      steps: actionsTaken[r],
+      // Σ_j c[j][r]: the credit robot r has from its peers (§3.3.5).
+      credit_from_peers: Array.from({ length: N }, (_, j) => s.counters[j * N + r]).reduce((a, b) => a + b, 0),
+      ...me,
+    }));
+    const final = { step: t, steps: T, robots, messages: s.messages, errors: pageErrors.length };
+    el("final").setAttribute("data-final", JSON.stringify(final));
+  }
+
+  // ---------------------------------------------------------------- render
+  function render() {
+    const s = stateAt(t);
+    const { pose, trails } = posesAt(t, TRAIL);
+    timeline.value = String(t);
+    el("clock").textContent = "step " + fmt(t) + " of " + fmt(T);
+    drawMap(s, pose, trails);
+    drawCharts(s);
+    drawLog();
+    drawRobot(s, pose);
+    if (t === T) writeFinal(s, pose);
+  }
+
+  // The legend under the map, in the colours the map uses.
+  el("legend").innerHTML = [
+    ["ring", KIND_COLOUR.rgc, "RGC (request, broadcast)"],
+    ["", KIND_COLOUR.rrgc, "rRGC (offer of a route)"],
+    ["", KIND_COLOUR.cm, "CM (cue match: send it)"],
+    ["", KIND_COLOUR.sas, "SAS (route sent)"],
+    ["dashed", KIND_COLOUR.refuse, "refusal, counter 0"],
+    ["", KIND_COLOUR.refuse, "refusal, counter > 0"],
+    ["ring", "#111", "goal achieved"],
+  ]
+    .map(([cls, c, text]) => '<span class="' + cls + '" style="--c:' + c + '">' + text + "</span>")
+    .join("") + "<span>hollow robot: finished</span>";
+
+  // #t=STEP, #t=mid or #t=end opens the page at that step (paused); #robot=R selects a
+  // robot. Without a step the replay starts playing at once.
+  const params = new URLSearchParams(location.hash.slice(1));
+  const at = params.get("t");
+  if (params.has("robot")) selected = Math.max(-1, Math.min(N - 1, Number(params.get("robot"))));
+  sizeOverlay();
+  window.addEventListener("resize", () => {
+    sizeOverlay();
+    render();
+  });
+  if (at === null) {
+    seek(0);
+    setPlaying(true);
+  } else {
+    seek(at === "end" ? T : at === "mid" ? Math.floor(T / 2) : Number(at) || 0);
+  }
+})();

@@ -1,0 +1,420 @@
+//! `cooplearn watch`, `run --trace` and `run --series` as a user meets them: the page is
+//! self-contained and reproducible, a real browser (headless Chromium, when installed)
+//! replays it to what `run --json` reports, and the trace and series hold the run's counts.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+mod common;
+use common::{cooplearn, ok, scratch, stderr, stdout};
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["run", "--json"];
+    all.extend_from_slice(args);
+    let o = cooplearn(&all);
+    ok(&o);
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// Writes the page of the mission `args` describes to `dir/name`.
+fn watch(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+    let page = dir.join(name);
+    let out = page.display().to_string();
+    let mut all = vec!["watch", "--out", out.as_str()];
+    all.extend_from_slice(args);
+    let o = cooplearn(&all);
+    ok(&o);
+    assert!(stdout(&o).contains("wrote "), "{}", stdout(&o));
+    page
+}
+
+/// The page opens offline and can be mailed: nothing in it names a place to fetch from.
+#[test]
+fn the_page_is_self_contained_reproducible_and_small() {
+    let dir = scratch("watch-page");
+    let a = fs::read_to_string(watch(&dir, "a.html", &["--seed", "3"])).unwrap();
+    let b = fs::read_to_string(watch(&dir, "b.html", &["--seed", "3"])).unwrap();
+    assert!(a == b, "the same seed gives the same page, byte for byte");
+    let c = fs::read_to_string(watch(&dir, "c.html", &["--seed", "4"])).unwrap();
+    assert_ne!(a, c);
+    let lower = a.to_lowercase();
+    for needle in [
+        "http:",
+        "https:",
+        "src=",
+        "<link",
+        "@import",
+        "url(",
+        "fetch(",
+        "xmlhttprequest",
+        "//cdn",
+    ] {
+        assert!(!lower.contains(needle), "the page contains '{needle}'");
+    }
+    assert!(
+        a.len() <= 3_000_000,
+        "a default mission's page is {} bytes",
+        a.len()
+    );
+    assert!(a.contains("<svg") && a.contains("id=\"mission-data\""));
+    // It says how big the mission was.
+    let run = run_json(&["--seed", "3"]);
+    let steps = run["mission_time"].as_u64().unwrap();
+    let with_commas = steps
+        .to_string()
+        .as_bytes()
+        .rchunks(3)
+        .rev()
+        .map(|c| std::str::from_utf8(c).unwrap())
+        .collect::<Vec<_>>()
+        .join(",");
+    assert!(
+        a.contains(&format!("Mission time {with_commas} steps")),
+        "no mission size in the page"
+    );
+    assert!(a.contains("15 robots, 56 goals each"));
+}
+
+#[test]
+fn watch_takes_the_flags_of_run_and_fails_cleanly() {
+    let dir = scratch("watch-flags");
+    let page = dir.join("m.html");
+    let out = page.display().to_string();
+    let o = cooplearn(&["watch", "--robots", "99", "--out", out.as_str()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--robots"), "{}", stderr(&o));
+    assert!(!page.exists(), "no partial output");
+    let o = cooplearn(&[
+        "watch",
+        "--goals",
+        "8",
+        "--robots",
+        "3",
+        "--json",
+        "--out",
+        out.as_str(),
+    ]);
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["config"]["robots"], 3);
+    assert!(
+        stderr(&o).contains("wrote "),
+        "the note goes beside the JSON"
+    );
+    assert!(page.exists());
+}
+
+/// `run --trace`: one JSON object per event, whose counts are the run's; `run --series`:
+/// a tidy CSV ending at the run's totals.
+#[test]
+fn trace_and_series_hold_the_runs_counts() {
+    let dir = scratch("trace-series");
+    let trace = dir.join("events.jsonl").display().to_string();
+    let series = dir.join("series.csv").display().to_string();
+    let args = ["--seed", "5", "--goals", "16", "--k", "2"];
+    let run = run_json(&args);
+    let mut all = vec![
+        "run",
+        "--json",
+        "--trace",
+        trace.as_str(),
+        "--series",
+        series.as_str(),
+        "--every",
+        "500",
+    ];
+    all.extend_from_slice(&args);
+    let o = cooplearn(&all);
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v, run, "recording changes nothing the run reports");
+
+    let text = fs::read_to_string(&trace).unwrap();
+    let mut kinds = std::collections::BTreeMap::<String, u64>::new();
+    let mut last_step = 0;
+    for line in text.lines() {
+        let e: serde_json::Value = serde_json::from_str(line).unwrap();
+        let step = e["step"].as_u64().unwrap();
+        assert!(step >= last_step, "events in order");
+        last_step = step;
+        assert!(e["robot"].is_u64(), "{line}");
+        *kinds
+            .entry(e["kind"].as_str().unwrap().to_string())
+            .or_default() += 1;
+    }
+    for kind in ["rgc", "rrgc", "cm", "sas"] {
+        assert_eq!(
+            kinds.get(kind).copied().unwrap_or(0),
+            run["messages"][kind].as_u64().unwrap(),
+            "{kind}"
+        );
+    }
+    let robots = run["robots"].as_array().unwrap();
+    let total = |key: &str| robots.iter().map(|r| r[key].as_u64().unwrap()).sum::<u64>();
+    assert_eq!(
+        kinds["refuse"],
+        total("refusals_at_zero") + total("refusals_above_zero")
+    );
+    assert!(kinds["refuse"] > 0, "k = 2 refuses");
+    assert_eq!(kinds["learn"], total("routes_by_experience"));
+    assert_eq!(kinds["arrive"], total("cues_found"));
+    assert_eq!(kinds["finish"], 15);
+
+    let mut reader = csv::Reader::from_path(&series).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(header[0], "step");
+    let rows: Vec<Vec<u64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let steps_run = run["steps_run"].as_u64().unwrap();
+    assert_eq!(rows.len() as u64, steps_run.div_ceil(500) + 1);
+    assert_eq!(rows[1][0], 500);
+    let last = rows.last().unwrap();
+    assert_eq!(last[0], steps_run);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(last[col("goals_achieved")], total("goals_achieved"));
+    assert_eq!(last[col("routes_received")], total("routes_received"));
+    assert_eq!(last[col("refusals_at_zero")], total("refusals_at_zero"));
+    assert_eq!(last[col("rrgc")], run["messages"]["rrgc"].as_u64().unwrap());
+    assert!(rows
+        .windows(2)
+        .all(|w| w[0][col("rgc")] <= w[1][col("rgc")]));
+
+    let o = cooplearn(&["run", "--every", "10"]);
+    assert!(!o.status.success(), "--every without --series");
+    let o = cooplearn(&["run", "--series", series.as_str(), "--every", "0"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--every"), "{}", stderr(&o));
+}
+
+// ---------------------------------------------------------------------------------
+// The real browser.
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+
+/// Headless Chromium on `url` with `args`, in a fresh profile, killed after two minutes.
+/// Returns its standard output and its log (console messages included).
+fn chromium(dir: &Path, name: &str, url: &str, args: &[&str]) -> (String, String) {
+    let profile = dir.join(format!("profile-{name}"));
+    fs::create_dir_all(&profile).unwrap();
+    let out_path = dir.join(format!("{name}.out"));
+    let log_path = dir.join(format!("{name}.log"));
+    let mut child = Command::new(CHROMIUM)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--window-size=1500,1250",
+            "--virtual-time-budget=8000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(args)
+        .arg(url)
+        .current_dir(dir)
+        .stdout(Stdio::from(fs::File::create(&out_path).unwrap()))
+        .stderr(Stdio::from(fs::File::create(&log_path).unwrap()))
+        .spawn()
+        .expect("chromium starts");
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(
+                status.success(),
+                "chromium {name}: {status}\n{}",
+                fs::read_to_string(&log_path).unwrap()
+            );
+            break;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("chromium {name} did not finish in two minutes");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    (
+        fs::read_to_string(out_path).unwrap(),
+        fs::read_to_string(log_path).unwrap(),
+    )
+}
+
+/// What the page logged to the console: nothing, as it logs nothing when all is well.
+fn console(log: &str) -> Vec<&str> {
+    log.lines().filter(|l| l.contains(":CONSOLE")).collect()
+}
+
+fn unescape(attr: &str) -> String {
+    attr.replace("&quot;", "\"")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&#39;", "'")
+        .replace("&amp;", "&")
+}
+
+/// The page's `data-final` summary, after it has replayed the mission to its end.
+fn final_summary(dom: &str) -> serde_json::Value {
+    let at = dom
+        .find("data-final=\"")
+        .expect("the page wrote data-final")
+        + "data-final=\"".len();
+    let end = at + dom[at..].find('"').unwrap();
+    serde_json::from_str(&unescape(&dom[at..end])).unwrap()
+}
+
+/// The page's error box is empty (it fills it from window.onerror).
+fn page_errors(dom: &str) -> String {
+    let at = dom.find("id=\"errors\"").expect("the error box");
+    let open = at + dom[at..].find('>').unwrap() + 1;
+    let close = open + dom[open..].find("</pre>").unwrap();
+    dom[open..close].to_string()
+}
+
+/// Replays the page to its end in Chromium and checks every robot against `run`.
+fn check_in_browser(dir: &Path, page: &Path, run: &serde_json::Value) {
+    let url = format!("file://{}#t=end", page.display());
+    let (dom, log) = chromium(dir, "end", &url, &["--dump-dom"]);
+    assert_eq!(
+        console(&log),
+        Vec::<&str>::new(),
+        "the page logged to the console"
+    );
+    assert_eq!(page_errors(&dom), "", "the page reported errors");
+    let f = final_summary(&dom);
+    assert_eq!(f["errors"], 0);
+    assert_eq!(f["step"], run["steps_run"]);
+    assert_eq!(f["messages"], run["messages"]);
+    let robots = run["robots"].as_array().unwrap();
+    assert_eq!(f["robots"].as_array().unwrap().len(), robots.len());
+    for (page, rust) in f["robots"].as_array().unwrap().iter().zip(robots) {
+        let keys = [
+            "robot",
+            "x",
+            "y",
+            "heading",
+            "goals_achieved",
+            "goals_left",
+            "finished_at",
+            "steps",
+            "subgoals_achieved",
+            "cues_found",
+            "routes_by_experience",
+            "map_contribution",
+            "routes_to_mission_goals",
+            "subgoal_routes_by_experience",
+            "routes_received",
+            "rgc_answered",
+            "refusals_at_zero",
+            "refusals_above_zero",
+            "refusals_when_finished",
+            "first_refusal",
+            "rgc_auto_rooted",
+            "rgc_subgoal",
+            "subgoals_added",
+            "abstentions",
+            "messages_sent",
+        ];
+        for key in keys {
+            assert_eq!(page[key], rust[key], "robot {}: {key}", rust["robot"]);
+        }
+        // §3.3.5 under the requester's own credit: the page's counters c[j][r], summed
+        // over j, are the RGCs robot r answered.
+        if run["config"]["credit"] == "own" {
+            assert_eq!(page["credit_from_peers"], rust["rgc_answered"]);
+        }
+    }
+}
+
+/// The luminance variance of a PNG screenshot, and its pixels.
+fn luminance(path: &Path) -> (f64, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let lum: Vec<u8> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .map(|p| ((p[0] as u32 * 3 + p[1] as u32 * 6 + p[2] as u32) / 10) as u8)
+        .collect();
+    let mean = lum.iter().map(|&v| v as f64).sum::<f64>() / lum.len() as f64;
+    let var = lum.iter().map(|&v| (v as f64 - mean).powi(2)).sum::<f64>() / lum.len() as f64;
+    (var, lum)
+}
+
+fn have_chromium() -> bool {
+    if Path::new(CHROMIUM).exists() {
+        return true;
+    }
+    println!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
+    eprintln!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
+    false
+}
+
+/// The issue's "done when": `watch --seed 3` opens in a real browser, plays to the end
+/// to exactly what `run --json` reports, logs no error, and its screenshots at the
+/// start, middle and end show a drawn page that changes as the mission goes on.
+#[test]
+fn a_real_browser_replays_the_mission_to_what_run_reports() {
+    if !have_chromium() {
+        return;
+    }
+    let dir = scratch("browser");
+    let page = watch(&dir, "mission.html", &["--seed", "3"]);
+    let run = run_json(&["--seed", "3"]);
+    check_in_browser(&dir, &page, &run);
+    let mut shots = Vec::new();
+    for at in ["0", "mid", "end"] {
+        let png = dir.join(format!("at-{at}.png"));
+        let url = format!("file://{}#t={at}&robot=4", page.display());
+        let shot = format!("--screenshot={}", png.display());
+        let (_, log) = chromium(&dir, &format!("shot-{at}"), &url, &[shot.as_str()]);
+        assert_eq!(
+            console(&log),
+            Vec::<&str>::new(),
+            "the page logged at t={at}"
+        );
+        let (var, pixels) = luminance(&png);
+        assert!(
+            var > 200.0,
+            "the screenshot at t={at} looks blank (variance {var:.1})"
+        );
+        shots.push(pixels);
+    }
+    assert!(
+        shots[0] != shots[1] && shots[1] != shots[2],
+        "the page does not change over time"
+    );
+}
+
+/// A 60-robot mission on the large testbed still opens and replays exactly.
+#[test]
+fn a_large_team_on_the_large_testbed_still_opens() {
+    if !have_chromium() {
+        return;
+    }
+    let dir = scratch("browser-large");
+    let args = [
+        "--testbed",
+        "kirke1998-x4",
+        "--robots",
+        "60",
+        "--goals",
+        "16",
+        "--seed",
+        "2",
+        "--k",
+        "2",
+    ];
+    let page = watch(&dir, "large.html", &args);
+    let run = run_json(&args);
+    check_in_browser(&dir, &page, &run);
+}
