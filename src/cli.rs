@@ -16,7 +16,7 @@ use crate::model::mission::{
 };
 use crate::model::policy::{check_tau, Credit, PolicyKind, DEFAULT_TAU, K};
 use crate::model::testbed::{Testbed, TestbedError};
-use crate::pictures::plot::{self, PlotError};
+use crate::pictures::{self as plot, PlotError};
 
 mod watch;
 pub use watch::{RecordArgs, WatchArgs};

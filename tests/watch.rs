@@ -279,8 +279,34 @@ fn page_errors(dom: &str) -> String {
     dom[open..close].to_string()
 }
 
-/// Replays the page to its end in Chromium and checks every robot against `run`.
-fn check_in_browser(dir: &Path, page: &Path, run: &serde_json::Value) {
+/// What `run --json` reports for the mission `args` describes, and where its `--trace`
+/// says each robot ended (its `end` events), which `--json` does not print.
+fn reference(dir: &Path, args: &[&str]) -> (serde_json::Value, Vec<serde_json::Value>) {
+    let trace = dir.join("reference.jsonl").display().to_string();
+    let mut all = vec!["--trace", trace.as_str()];
+    all.extend_from_slice(args);
+    let run = run_json(&all);
+    assert_eq!(
+        run,
+        run_json(args),
+        "recording changes nothing the run reports"
+    );
+    let ends = fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|e| e["kind"] == "end")
+        .collect();
+    (run, ends)
+}
+
+/// Replays the page to its end in Chromium and checks every robot against `run` and
+/// the poses the mission ended with.
+fn check_in_browser(
+    dir: &Path,
+    page: &Path,
+    (run, ends): &(serde_json::Value, Vec<serde_json::Value>),
+) {
     let url = format!("file://{}#t=end", page.display());
     let (dom, log) = chromium(dir, "end", &url, &["--dump-dom"]);
     assert_eq!(
@@ -295,12 +321,13 @@ fn check_in_browser(dir: &Path, page: &Path, run: &serde_json::Value) {
     assert_eq!(f["messages"], run["messages"]);
     let robots = run["robots"].as_array().unwrap();
     assert_eq!(f["robots"].as_array().unwrap().len(), robots.len());
-    for (page, rust) in f["robots"].as_array().unwrap().iter().zip(robots) {
+    assert_eq!(ends.len(), robots.len());
+    for ((page, rust), end) in f["robots"].as_array().unwrap().iter().zip(robots).zip(ends) {
+        for key in ["robot", "x", "y", "heading"] {
+            assert_eq!(page[key], end[key], "robot {}: final {key}", end["robot"]);
+        }
         let keys = [
             "robot",
-            "x",
-            "y",
-            "heading",
             "goals_achieved",
             "goals_left",
             "finished_at",
@@ -369,8 +396,7 @@ fn a_real_browser_replays_the_mission_to_what_run_reports() {
     }
     let dir = scratch("browser");
     let page = watch(&dir, "mission.html", &["--seed", "3"]);
-    let run = run_json(&["--seed", "3"]);
-    check_in_browser(&dir, &page, &run);
+    check_in_browser(&dir, &page, &reference(&dir, &["--seed", "3"]));
     let mut shots = Vec::new();
     for at in ["0", "mid", "end"] {
         let png = dir.join(format!("at-{at}.png"));
@@ -415,6 +441,5 @@ fn a_large_team_on_the_large_testbed_still_opens() {
         "2",
     ];
     let page = watch(&dir, "large.html", &args);
-    let run = run_json(&args);
-    check_in_browser(&dir, &page, &run);
+    check_in_browser(&dir, &page, &reference(&dir, &args));
 }

@@ -11,8 +11,8 @@ use crate::files;
 use crate::model::mission::{Mission, MissionResult};
 use crate::model::record::{trace_lines, Recording};
 use crate::model::testbed::Testbed;
-use crate::pictures::plot;
 use crate::pictures::watch::{self, MapPicture, Watched};
+use crate::pictures::{testbed_grid, testbed_size, testbed_svg};
 
 use super::{CliError, RunArgs};
 
@@ -44,12 +44,12 @@ pub struct WatchArgs {
 
 /// The testbed as its picture draws it, for the page.
 fn map_picture(testbed: &Testbed) -> Result<MapPicture, CliError> {
-    let svg = plot::testbed_svg(testbed).map_err(|message| CliError::Flag {
+    let svg = testbed_svg(testbed).map_err(|message| CliError::Flag {
         flag: "testbed",
         message,
     })?;
-    let (width, height) = plot::testbed_size(testbed);
-    let (x0, y0, cell) = plot::testbed_grid(testbed);
+    let (width, height) = testbed_size(testbed);
+    let (x0, y0, cell) = testbed_grid(testbed);
     Ok(MapPicture {
         svg,
         width,

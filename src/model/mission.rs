@@ -12,7 +12,7 @@ use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{Credit, PeerCounters, Policy, K};
 use crate::model::record::{Event, NoRecorder, Recorder};
 use crate::model::robot::{Action, Pose};
-use crate::model::testbed::{Colour, Cue, CueId, Heading, Testbed};
+use crate::model::testbed::{Colour, Cue, CueId, Testbed};
 
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
@@ -410,10 +410,23 @@ impl<'t, R: Recorder> Mission<'t, R> {
         &self.recorder
     }
 
-    /// Steps until the mission is over, and reports it with what the recorder kept.
+    /// Steps until the mission is over, tells the recorder where every robot ended,
+    /// and reports the mission with what the recorder kept.
     pub fn run_recorded(mut self) -> (MissionResult, R) {
         while !self.is_over() {
             self.step();
+        }
+        for r in 0..self.team.len() {
+            self.tell(|m| {
+                let pose = m.team[r].pose;
+                let (x, y) = m.testbed.coords(pose.cell);
+                Event::End {
+                    robot: r,
+                    x,
+                    y,
+                    heading: pose.heading,
+                }
+            });
         }
         (self.result(), self.recorder)
     }
@@ -855,9 +868,6 @@ impl<'t, R: Recorder> Mission<'t, R> {
             .enumerate()
             .map(|(i, m)| RobotResult {
                 robot: i,
-                x: self.testbed.coords(m.pose.cell).0,
-                y: self.testbed.coords(m.pose.cell).1,
-                heading: m.pose.heading,
                 finished_at: m.finished_at,
                 goals_left: m.goals.len(),
                 routes_stored: m.memory.routes().count(),
@@ -899,10 +909,6 @@ fn shuffle<T>(xs: &mut [T], rng: &mut MissionRng) {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RobotResult {
     pub robot: usize,
-    /// Where the robot stood at the end, and which way it faced.
-    pub x: usize,
-    pub y: usize,
-    pub heading: Heading,
     pub finished_at: Option<u64>,
     pub goals_left: usize,
     pub routes_stored: usize,

@@ -5,7 +5,7 @@ use strum::{EnumDiscriminants, EnumIter, IntoStaticStr};
 
 use crate::model::bus::MessageCounts;
 use crate::model::robot::{Action, Pose};
-use crate::model::testbed::{Cue, Testbed};
+use crate::model::testbed::{Cue, Heading, Testbed};
 
 /// Something that happened in a mission, at one step, told from `robot`'s side: the
 /// robot that acted, or that sent the message. Cues are named as in §3.3.2.
@@ -107,6 +107,13 @@ pub enum Event {
     Abstain { robot: usize },
     /// §3.1: under a global rule the robot broadcasts its new count.
     Count { robot: usize, value: u64 },
+    /// The mission is over and the robot stands at (`x`, `y`) facing `heading`.
+    End {
+        robot: usize,
+        x: usize,
+        y: usize,
+        heading: Heading,
+    },
 }
 
 fn named<S: Serializer>(cue: &Cue, s: S) -> Result<S::Ok, S::Error> {
@@ -128,7 +135,8 @@ impl Event {
             | Event::Cm { robot, .. }
             | Event::Sas { robot, .. }
             | Event::Abstain { robot }
-            | Event::Count { robot, .. } => robot,
+            | Event::Count { robot, .. }
+            | Event::End { robot, .. } => robot,
         }
     }
 
@@ -363,6 +371,7 @@ impl SeriesRow {
             }
             Event::Abstain { .. } => self.abstentions += 1,
             Event::Count { .. } => self.count += 1,
+            Event::End { .. } => {}
         }
     }
 
@@ -467,6 +476,7 @@ mod tests {
                 }
                 Event::Abstain { .. } => t.abstentions += 1,
                 Event::Count { .. } => m.count += 1,
+                Event::End { .. } => {}
             }
         }
         let finished = rec.finished_at(robots);
@@ -499,6 +509,24 @@ mod tests {
         assert_eq!(result, plain, "recording changed the mission");
         let replayed = rec.replay_poses(testbed, &start, result.steps_run).unwrap();
         assert_eq!(replayed, poses, "the actions replay to the final poses");
+        let ends: Vec<(usize, usize, Heading)> = rec
+            .events()
+            .iter()
+            .filter_map(|&(step, e)| match e {
+                Event::End { x, y, heading, .. } if step == result.steps_run => {
+                    Some((x, y, heading))
+                }
+                _ => None,
+            })
+            .collect();
+        let at = |p: &Pose| {
+            (
+                testbed.coords(p.cell).0,
+                testbed.coords(p.cell).1,
+                p.heading,
+            )
+        };
+        assert_eq!(ends, poses.iter().map(at).collect::<Vec<_>>());
         for (x, (tally, sent)) in result.robots.iter().zip(tallies(&rec, config.robots)) {
             assert_eq!(x.tally, tally, "robot {}", x.robot);
             assert_eq!(x.messages_sent, sent, "robot {}", x.robot);

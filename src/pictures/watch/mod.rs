@@ -165,6 +165,11 @@ fn encode(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
             vec![("to", to as i64), ("goal", cue(goal)), ("head", cue(head))]
         }
         Event::Count { value, .. } => vec![("value", value as i64)],
+        Event::End { x, y, heading, .. } => vec![
+            ("x", x as i64),
+            ("y", y as i64),
+            ("heading", heading as i64),
+        ],
     }
 }
 

@@ -135,6 +135,14 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     if (bit !== D.actions_count) {
       reportError("the recorded actions do not fit the schedule: " + bit + " read of " + D.actions_count);
     }
+    // The mission recorded where each robot ended: the replay must agree.
+    for (const e of events) {
+      if (e.kind !== "end") continue;
+      const r = e.robot;
+      if (pose[3 * r] !== e.x || pose[3 * r + 1] !== e.y || pose[3 * r + 2] !== e.heading) {
+        reportError("robot " + r + " replays to (" + pose[3 * r] + ", " + pose[3 * r + 1] + ") but the mission ended it at (" + e.x + ", " + e.y + ")");
+      }
+    }
   }
 
   // Poses at step t, and (when asked) each robot's cells over the last `trail` steps.
@@ -262,6 +270,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "count":
         s.messages.count++;
         me.messages_sent.count++;
+        break;
+      case "end":
         break;
       default:
         throw new Error("unknown event kind " + e.kind);
