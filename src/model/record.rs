@@ -612,17 +612,22 @@ mod tests {
         }
     }
 
-    #[test]
-    fn series_rows_fall_every_n_steps_and_at_the_end() {
+    /// A small mission, 3 robots and 4 goals, recorded without its actions.
+    fn small_recorded() -> (MissionResult, Recording) {
         let t = Testbed::kirke1998();
         let c = MissionConfig {
             goals: 4,
             robots: 3,
             ..MissionConfig::default()
         };
-        let (result, rec) = Mission::recorded(&t, c, 2, Recording::new(false))
+        Mission::recorded(&t, c, 2, Recording::new(false))
             .unwrap()
-            .run_recorded();
+            .run_recorded()
+    }
+
+    #[test]
+    fn series_rows_fall_every_n_steps_and_at_the_end() {
+        let (result, rec) = small_recorded();
         assert!(rec.actions().is_none());
         let rows = rec.series(result.steps_run, 1000);
         let steps: Vec<u64> = rows.iter().map(|r| r.step).collect();
@@ -641,15 +646,7 @@ mod tests {
 
     #[test]
     fn trace_lines_are_one_json_object_per_event() {
-        let t = Testbed::kirke1998();
-        let c = MissionConfig {
-            goals: 4,
-            robots: 3,
-            ..MissionConfig::default()
-        };
-        let (_, rec) = Mission::recorded(&t, c, 2, Recording::new(false))
-            .unwrap()
-            .run_recorded();
+        let (_, rec) = small_recorded();
         let text = trace_lines(rec.events());
         assert_eq!(text.lines().count(), rec.events().len());
         let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();

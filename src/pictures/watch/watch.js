@@ -189,6 +189,11 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
 
   function apply(s, e) {
     const me = s.robot[e.robot];
+    // Messages, counted by kind for the team and for their sender.
+    if (e.kind in s.messages) {
+      s.messages[e.kind]++;
+      me.messages_sent[e.kind]++;
+    }
     switch (e.kind) {
       case "arrive":
         me.cues_found++;
@@ -228,16 +233,12 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         s.routes[e.robot].push({ step: e.step, head: e.head, tail: e.tail, len: e.len, from: -1 });
         break;
       case "rgc":
-        s.messages.rgc++;
-        me.messages_sent.rgc++;
         if (e.subgoal) me.rgc_subgoal++;
         else me.rgc_auto_rooted++;
         s.rgcOf = e.i;
         s.credited = new Set();
         break;
       case "rrgc":
-        s.messages.rrgc++;
-        me.messages_sent.rrgc++;
         // §3.3.5: a peer that answers is credited once per RGC, by the requester (own)
         // or by every robot that hears it (overheard).
         if (!s.credited.has(e.robot)) {
@@ -254,23 +255,15 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         else me.refusals_above_zero++;
         if (e.flags & 2) me.refusals_when_finished++;
         break;
-      case "cm":
-        s.messages.cm++;
-        me.messages_sent.cm++;
-        break;
       case "sas":
-        s.messages.sas++;
-        me.messages_sent.sas++;
         s.robot[e.to].routes_received++;
         s.routes[e.to].push({ step: e.step, head: e.head, tail: e.goal, len: e.len, from: e.robot });
         break;
       case "abstain":
         me.abstentions++;
         break;
+      case "cm":
       case "count":
-        s.messages.count++;
-        me.messages_sent.count++;
-        break;
       case "end":
         break;
       default:
@@ -811,6 +804,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     g.textAlign = "right";
     g.fillText(fmt(max), 26, 10);
     g.fillText("0", 26, h - 16);
+    if (s.counters.slice(r * N, r * N + N).every((v) => v === 0)) {
+      g.textAlign = "left";
+      g.fillText("all 0: no peer has helped robot " + r + " yet", 40, h / 2);
+    }
     for (let j = 0; j < N; j++) {
       const v = s.counters[r * N + j];
       const bh = ((h - 30) * v) / max;
@@ -865,7 +862,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["ring", "#111", "goal achieved"],
   ]
     .map(([cls, c, text]) => '<span class="' + cls + '" style="--c:' + c + '">' + text + "</span>")
-    .join("") + "<span>hollow robot: finished</span>";
+    .join("") + "<span>disc: a robot (pointer: its heading; tail: its last " + TRAIL + " steps; hollow: finished)</span>";
 
   // #t=STEP, #t=mid or #t=end opens the page at that step (paused); #robot=R selects a
   // robot. Without a step the replay starts playing at once.
