@@ -355,8 +355,12 @@ fn check_in_browser(
         }
         // §3.3.5 under the requester's own credit: the page's counters c[j][r], summed
         // over j, are the RGCs robot r answered.
-        if run["config"]["credit"] == "own" {
-            assert_eq!(page["credit_from_peers"], rust["rgc_answered"]);
+        // Under the overheard reading each of the n - 1 others credits it instead.
+        let answered = rust["rgc_answered"].as_u64().unwrap();
+        let peers = robots.len() as u64 - 1;
+        match run["config"]["credit"].as_str() {
+            Some("overheard") => assert_eq!(page["credit_from_peers"], answered * peers),
+            _ => assert_eq!(page["credit_from_peers"], answered),
         }
     }
 }
@@ -442,4 +446,35 @@ fn a_large_team_on_the_large_testbed_still_opens() {
     ];
     let page = watch(&dir, "large.html", &args);
     check_in_browser(&dir, &page, &reference(&dir, &args));
+}
+
+/// A mission cut off by its step limit, under a global rule (count messages,
+/// abstentions), the overheard credit and shuffled goals, replays exactly too.
+#[test]
+fn a_censored_mission_under_a_global_rule_replays_exactly() {
+    if !have_chromium() {
+        return;
+    }
+    let dir = scratch("browser-censored");
+    let args = [
+        "--policy",
+        "global-rg",
+        "--k",
+        "1",
+        "--credit",
+        "overheard",
+        "--goal-order",
+        "shuffled",
+        "--robots",
+        "8",
+        "--max-steps",
+        "6000",
+        "--seed",
+        "11",
+    ];
+    let page = watch(&dir, "censored.html", &args);
+    let reference = reference(&dir, &args);
+    assert_eq!(reference.0["censored"], true);
+    assert!(reference.0["messages"]["count"].as_u64().unwrap() > 0);
+    check_in_browser(&dir, &page, &reference);
 }
