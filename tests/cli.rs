@@ -283,6 +283,7 @@ fn help_lists_every_subcommand() {
         top,
         [
             "run",
+            "watch",
             "dilemma",
             "sweep-k",
             "sweep-goals",
