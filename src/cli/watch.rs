@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use crate::experiments::experiment::Point;
 use crate::experiments::runner::RunError;
+use crate::experiments::Point;
 use crate::files;
 use crate::model::mission::{Mission, MissionResult};
 use crate::model::record::{trace_lines, Recording};
