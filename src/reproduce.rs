@@ -4,11 +4,11 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::report::{self, ReportInput, RunData};
-use crate::experiments::experiment::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::lock::FolderLock;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
+use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::files;
 use crate::pictures::{self, PlotError};
 

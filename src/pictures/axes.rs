@@ -4,7 +4,7 @@ use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::prelude::*;
 
 use super::figure::DataPoint;
-use crate::experiments::experiment::FigureKind;
+use crate::experiments::FigureKind;
 
 /// A tick step of 1, 2, 2.5 or 5 times a power of ten giving about `target` ticks.
 fn nice_step(span: f64, target: f64) -> f64 {

@@ -2,7 +2,8 @@
 //!
 //! Each figure table is drawn the way a paper shows it ([`figure`], on the [`axes`]
 //! and series [`markers`] chosen here), and a testbed the way the thesis's Figure 1.0
-//! showed it ([`testbed`]). One drawing serves both formats: [`svg`] draws it as text
+//! showed it ([`testbed`]), and a recorded mission as a page that replays it on that
+//! picture ([`watch`]). One drawing serves both formats: [`svg`] draws it as text
 //! and annotates it with its numbers, [`png`] draws it as a bitmap [`PNG_SCALE`] times
 //! larger. Text is laid out with the DejaVu Sans bytes of the `dejavu` crate ([`text`]),
 //! so no system font is needed and a picture looks the same on every machine.
@@ -23,13 +24,14 @@ mod png;
 mod svg;
 mod testbed;
 mod text;
+pub mod watch;
 
 pub use error::PlotError;
 pub use figure::{data_points, figure_png, figure_svg, DataPoint, FigureInfo, FIGURE_SIZE};
 pub use folder::{plot_dir, read_rows};
 pub use png::PNG_SCALE;
 pub use svg::DATA_ID;
-pub use testbed::{testbed_png, testbed_size, testbed_svg, write_testbed};
+pub use testbed::{testbed_grid, testbed_png, testbed_size, testbed_svg, write_testbed};
 
 /// A drawing backend's error, or any other fault while drawing, as its message.
 fn err<E: fmt::Display>(e: E) -> String {

@@ -51,6 +51,13 @@ pub fn testbed_size(t: &Testbed) -> (u32, u32) {
     (w, h)
 }
 
+/// Where a testbed picture's grid lies in its SVG: the top-left corner of cell (0, 0)
+/// and the side of a cell, in SVG pixels (the watch page draws its robots there).
+pub fn testbed_grid(t: &Testbed) -> (f64, f64, f64) {
+    let g = Grid::of(t, testbed_size(t).0, 1);
+    (g.x0 as f64, g.y0 as f64, g.c as f64)
+}
+
 fn cue_colour(c: Colour) -> RGBColor {
     match c {
         Colour::Red => RGBColor(214, 39, 40),
@@ -111,6 +118,19 @@ struct Grid {
 }
 
 impl Grid {
+    /// The cells of `t` in a picture `width` pixels wide, every length times `s`.
+    fn of(t: &Testbed, width: u32, s: u32) -> Grid {
+        let c = (cell_side(t) * s) as i32;
+        let (w, h) = (t.width() as i32 * c, t.height() as i32 * c);
+        Grid {
+            x0: (width as i32 - w) / 2,
+            y0: ((TESTBED_MARGIN + TESTBED_TITLE) * s) as i32,
+            c,
+            w,
+            h,
+        }
+    }
+
     /// The top left corner of cell (x, y).
     fn corner(&self, x: usize, y: usize) -> (i32, i32) {
         (self.x0 + x as i32 * self.c, self.y0 + y as i32 * self.c)
@@ -124,16 +144,9 @@ fn draw_testbed<DB: DrawingBackend>(
     s: u32,
 ) -> Result<(), String> {
     let (width, _) = root.dim_in_pixel();
-    let c = (cell_side(t) * s) as i32;
+    let g = Grid::of(t, width, s);
+    let (c, w, h) = (g.c, g.w, g.h);
     root.fill(&WHITE).map_err(err)?;
-    let (w, h) = (t.width() as i32 * c, t.height() as i32 * c);
-    let g = Grid {
-        x0: (width as i32 - w) / 2,
-        y0: ((TESTBED_MARGIN + TESTBED_TITLE) * s) as i32,
-        c,
-        w,
-        h,
-    };
     draw_title(root, t, s)?;
     draw_floor(root, t, g)?;
     draw_obstacles(root, t, g, s)?;

@@ -4,8 +4,8 @@ use std::fmt::{self, Write as _};
 
 use super::numbers::{count, fmt_check, pct, two};
 use crate::analysis::claims::{kf, Assessment, Claim, Context, Expect, Verdict, MC, TIME};
-use crate::experiments::experiment::{Metric, Point};
 use crate::experiments::tables::Samples;
+use crate::experiments::{Metric, Point};
 use crate::model::policy::K;
 use crate::stats;
 

@@ -14,6 +14,7 @@ use crate::model::bus::{Bus, Message};
 use crate::model::goals::{Goal, GoalList};
 use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{PeerCounters, Policy};
+use crate::model::record::{Event, NoRecorder, Recorder};
 use crate::model::robot::{Action, Pose};
 use crate::model::testbed::{CueId, Testbed};
 
@@ -65,9 +66,10 @@ impl Member {
     }
 }
 
-/// A mission in progress: a plain value to build, step and inspect.
+/// A mission in progress: a plain value to build, step and inspect. `R` hears every
+/// action and event ([`crate::model::record`]); by default nothing does.
 #[derive(Clone, Debug)]
-pub struct Mission<'t> {
+pub struct Mission<'t, R: Recorder = NoRecorder> {
     testbed: &'t Testbed,
     config: MissionConfig,
     /// By cue: whether it is one of the mission goals every robot was given.
@@ -84,6 +86,7 @@ pub struct Mission<'t> {
     /// Scratch buffers for one exchange, kept to avoid allocating in the loop.
     offers: Vec<Offer>,
     heads: Vec<(CueId, usize)>,
+    recorder: R,
 }
 
 impl<'t> Mission<'t> {
@@ -95,6 +98,19 @@ impl<'t> Mission<'t> {
         config: MissionConfig,
         seed: u64,
     ) -> Result<Mission<'t>, ConfigError> {
+        Mission::recorded(testbed, config, seed, NoRecorder)
+    }
+}
+
+impl<'t, R: Recorder> Mission<'t, R> {
+    /// [`Mission::new`], telling `recorder` everything from the goals given at step 0
+    /// on. The recorder draws nothing from the generator, so the mission is the same.
+    pub fn recorded(
+        testbed: &'t Testbed,
+        config: MissionConfig,
+        seed: u64,
+        recorder: R,
+    ) -> Result<Mission<'t, R>, ConfigError> {
         let goals = config.checked_goals(testbed)?;
         let cues = testbed.cues().len();
         let mut is_mission_goal = vec![false; cues];
@@ -121,7 +137,7 @@ impl<'t> Mission<'t> {
                 }
             })
             .collect();
-        Ok(Mission {
+        let mut mission = Mission {
             testbed,
             config,
             is_mission_goal,
@@ -133,7 +149,67 @@ impl<'t> Mission<'t> {
             active: config.robots,
             offers: Vec::new(),
             heads: Vec::new(),
-        })
+            recorder,
+        };
+        for r in 0..mission.team.len() {
+            mission.tell_goals(r, 0);
+        }
+        Ok(mission)
+    }
+
+    /// Tells the recorder of the event `event` builds, if anything records.
+    #[inline(always)]
+    fn tell(&mut self, event: impl FnOnce(&Self) -> Event) {
+        if R::ON {
+            let e = event(self);
+            self.recorder.event(self.time, e);
+        }
+    }
+
+    /// Tells the recorder of robot `r`'s goals from position `from` of its list on.
+    fn tell_goals(&mut self, r: usize, from: usize) {
+        if R::ON {
+            let cue = |id: CueId| self.testbed.cue(id);
+            let added: Vec<Event> = self.team[r]
+                .goals
+                .iter()
+                .skip(from)
+                .map(|g| Event::Goal {
+                    robot: r,
+                    cue: cue(g.cue),
+                    root: cue(g.root),
+                    offered_by: g.offered_by,
+                })
+                .collect();
+            for e in added {
+                self.recorder.event(self.time, e);
+            }
+        }
+    }
+
+    pub fn recorder(&self) -> &R {
+        &self.recorder
+    }
+
+    /// Steps until the mission is over, tells the recorder where every robot ended,
+    /// and reports the mission with what the recorder kept.
+    pub fn run_recorded(mut self) -> (MissionResult, R) {
+        while !self.is_over() {
+            self.step();
+        }
+        for r in 0..self.team.len() {
+            self.tell(|m| {
+                let pose = m.team[r].pose;
+                let (x, y) = m.testbed.coords(pose.cell);
+                Event::End {
+                    robot: r,
+                    x,
+                    y,
+                    heading: pose.heading,
+                }
+            });
+        }
+        (self.result(), self.recorder)
     }
 
     pub fn config(&self) -> &MissionConfig {
@@ -233,6 +309,7 @@ impl<'t> Mission<'t> {
     /// tallies any route this completed and handles the arrival.
     fn take(&mut self, r: usize, action: Action) {
         let testbed = self.testbed;
+        self.recorder.action(r, action);
         let m = &mut self.team[r];
         let before = m.pose;
         // Move and sense before storing anything, so the testbed is read once.
@@ -252,6 +329,7 @@ impl<'t> Mission<'t> {
                 if had_goals && self.team[r].goals.is_empty() {
                     self.team[r].finished_at = Some(self.time);
                     self.active -= 1;
+                    self.tell(|_| Event::Finish { robot: r });
                 }
             }
         }
@@ -260,6 +338,20 @@ impl<'t> Mission<'t> {
     /// Classifies a route robot `r` has just learned by experience (§4.1's map
     /// contribution, docs/MODEL.md "Map contribution").
     fn tally_route(&mut self, r: usize, id: ChunkId) {
+        self.tell(|m| {
+            let route = m.team[r].memory.chunk(id);
+            let tail = route.tail().expect("a route has a tail");
+            let goal = m.team[r].goals.get(tail);
+            Event::Learn {
+                robot: r,
+                head: m.testbed.cue(route.head().expect("a route has a head")),
+                tail: m.testbed.cue(tail),
+                len: route.len(),
+                map_contribution: goal.is_some_and(|g| g.is_auto_rooted()),
+                subgoal: goal.is_some_and(|g| !g.is_auto_rooted()),
+                mission_goal: m.is_mission_goal[tail.index()],
+            }
+        });
         let m = &mut self.team[r];
         let tail = m.memory.chunk(id).tail().expect("a route has a tail");
         m.tally.routes_by_experience += 1;
@@ -272,6 +364,7 @@ impl<'t> Mission<'t> {
                 if let Policy::GlobalRg { .. } = self.config.policy {
                     let value = m.tally.map_contribution;
                     self.bus.send(Message::Count { from: r, value });
+                    self.tell(|_| Event::Count { robot: r, value });
                 }
             } else {
                 m.tally.subgoal_routes_by_experience += 1;
@@ -289,6 +382,10 @@ impl<'t> Mission<'t> {
     /// 5. failing all, it goes on babbling into the chunk now headed `here`.
     fn arrive(&mut self, r: usize, here: CueId) {
         self.team[r].tally.cues_found += 1;
+        self.tell(|m| Event::Arrive {
+            robot: r,
+            cue: m.testbed.cue(here),
+        });
         if self.achieve(r, here) || self.team[r].goals.is_empty() {
             return;
         }
@@ -306,6 +403,12 @@ impl<'t> Mission<'t> {
         let Some(goal) = self.team[r].goals.achieve(here) else {
             return false;
         };
+        self.tell(|m| Event::Achieve {
+            robot: r,
+            cue: m.testbed.cue(goal.cue),
+            root: m.testbed.cue(goal.root),
+            subgoal: !goal.is_auto_rooted(),
+        });
         if goal.is_auto_rooted() {
             self.team[r].tally.goals_achieved += 1;
             false
@@ -336,6 +439,7 @@ impl<'t> Mission<'t> {
         let abstains = self.config.policy.abstains(r, team.len(), counts);
         if abstains {
             self.team[r].tally.abstentions += 1;
+            self.tell(|_| Event::Abstain { robot: r });
         }
         abstains
     }
