@@ -295,6 +295,87 @@ fn resume_rebuilds_a_deleted_manifest_and_keeps_the_trials() {
     }
 }
 
+/// Every file of a folder, by name, byte for byte.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            (name, fs::read(&p).unwrap())
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// A trials.csv changed by hand: a column renamed, two swapped, one dropped, a mission
+/// time emptied in a trial that is not censored. --resume refuses each, naming the
+/// column or line, and leaves the folder as it was; restored, it resumes to the same.
+#[test]
+fn resume_refuses_a_tampered_trials_file_and_leaves_the_folder_as_it_was() {
+    let out = scratch("tampered");
+    ok(&run_small(&out, &[]));
+    let path = out.join("trials.csv");
+    let text = fs::read_to_string(&path).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let time = header.iter().position(|c| *c == "mission_time").unwrap();
+    let col = time + 1;
+    // Applies `f` to the cells of every line from `from` on.
+    let cells = |from: usize, f: &dyn Fn(&mut Vec<&str>)| -> String {
+        let mut lines = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            let mut c: Vec<&str> = line.split(',').collect();
+            if n >= from {
+                f(&mut c);
+            }
+            lines.push(c.join(","));
+        }
+        lines.join("\n") + "\n"
+    };
+    let cases = [
+        (
+            text.replacen(",mission_time,", ",mission_tim,", 1),
+            format!(
+                ":1: unknown column 'mission_tim' (column {col}, where 'mission_time' belongs)"
+            ),
+        ),
+        (
+            cells(0, &|c| c.swap(time, time + 1)),
+            format!(
+                ":1: column {col} is 'steps_run', where 'mission_time' belongs: the columns \
+                 are out of order"
+            ),
+        ),
+        (
+            cells(0, &|c| {
+                c.remove(time);
+            }),
+            format!(":1: no 'mission_time' column (column {col} should be it)"),
+        ),
+        (
+            cells(4, &|c| c[time] = ""),
+            ":5: mission_time is empty, but the trial is not censored".to_string(),
+        ),
+    ];
+    for (tampered, want) in cases {
+        fs::write(&path, &tampered).unwrap();
+        let before = snapshot(&out);
+        let o = run_small(&out, &["--resume"]);
+        assert!(!o.status.success(), "{want}");
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr),
+            format!("error: {}{want}\n", path.display())
+        );
+        assert_eq!(snapshot(&out), before, "{want}: left as it was");
+    }
+    fs::write(&path, &text).unwrap();
+    let before = tables(&out);
+    ok(&run_small(&out, &["--resume"]));
+    assert_eq!(tables(&out), before, "nothing lost");
+}
+
 /// More trials on resume extend the sweep: the first trials are the same ones.
 #[test]
 fn resume_with_more_trials_extends_the_sweep() {
