@@ -446,14 +446,12 @@ mod tests {
         path
     }
 
-    /// Swaps two cells of every line (the header included, or not).
-    fn swap_cells(text: &str, a: usize, b: usize, skip: usize) -> String {
+    /// Swaps two cells of every line, the header's included.
+    fn swap_cells(text: &str, a: usize, b: usize) -> String {
         let mut out = String::new();
-        for (n, line) in text.lines().enumerate() {
+        for line in text.lines() {
             let mut cells: Vec<&str> = line.split(',').collect();
-            if n >= skip {
-                cells.swap(a, b);
-            }
+            cells.swap(a, b);
             out.push_str(&cells.join(","));
             out.push('\n');
         }
@@ -466,20 +464,21 @@ mod tests {
         let time = cols.iter().position(|c| c == "mission_time").unwrap();
         let steps = time + 1;
         assert_eq!(cols[steps], "steps_run");
-        let drop_column = |text: &str| -> String {
-            let mut out = String::new();
-            for line in text.lines() {
-                let mut cells: Vec<&str> = line.split(',').collect();
-                cells.remove(time);
-                out.push_str(&cells.join(","));
-                out.push('\n');
-            }
-            out
+        let text = {
+            let path = tampered("original", str::to_string);
+            std::fs::read_to_string(path).unwrap()
         };
-        let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, String)> = vec![
+        let mut dropped = String::new();
+        for line in text.lines() {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells.remove(time);
+            dropped.push_str(&cells.join(","));
+            dropped.push('\n');
+        }
+        let cases = [
             (
                 "renamed",
-                Box::new(|t: &str| t.replacen(",mission_time,", ",mission_tim,", 1)),
+                text.replacen(",mission_time,", ",mission_tim,", 1),
                 format!(
                     "unknown column 'mission_tim' (column {}, where 'mission_time' belongs)",
                     time + 1
@@ -487,7 +486,7 @@ mod tests {
             ),
             (
                 "swapped",
-                Box::new(move |t: &str| swap_cells(t, time, steps, 0)),
+                swap_cells(&text, time, steps),
                 format!(
                     "column {} is 'steps_run', where 'mission_time' belongs: the columns are \
                      out of order",
@@ -496,7 +495,7 @@ mod tests {
             ),
             (
                 "dropped",
-                Box::new(drop_column),
+                dropped,
                 format!(
                     "no 'mission_time' column (column {} should be it)",
                     time + 1
@@ -504,15 +503,15 @@ mod tests {
             ),
             (
                 "extra",
-                Box::new(|t: &str| t.replace('\n', ",x\n")),
+                text.replace('\n', ",x\n"),
                 format!(
                     "unknown column 'x' (column {}, after the last one)",
                     cols.len() + 1
                 ),
             ),
         ];
-        for (name, edit, want) in cases {
-            let path = tampered(name, edit);
+        for (name, edited, want) in cases {
+            let path = tampered(name, |_| edited.clone());
             let e = read(&path).unwrap_err();
             assert_eq!(
                 e.to_string(),
