@@ -9,12 +9,12 @@ use std::time::{Duration, Instant};
 mod common;
 use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec};
 
-/// The CSV files of a result folder, by name, byte for byte.
-fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
+/// The files of a folder that `keep` keeps, by name, byte for byte.
+fn files(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .filter(|p| p.is_file() && keep(p))
         .map(|p| {
             (
                 p.file_name().unwrap().to_string_lossy().to_string(),
@@ -24,6 +24,16 @@ fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .collect();
     files.sort();
     files
+}
+
+/// The CSV files of a result folder, by name, byte for byte.
+fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    files(dir, |p| p.extension().is_some_and(|x| x == "csv"))
+}
+
+/// Every file of a folder, by name, byte for byte.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    files(dir, |_| true)
 }
 
 /// `dir` holds the tables `{prefix}1.csv` to `{prefix}{count}.csv`.
@@ -132,6 +142,20 @@ fn shards_merged_equal_a_single_run() {
     assert!(fs::read_dir(&incomplete).unwrap().next().is_none());
 }
 
+/// Leaves the small sweep's folder `dir` as a run killed after `rows` trials leaves it:
+/// the header and `rows` rows of trials.csv, then half of the next row, and no tables.
+fn cut_after(dir: &Path, rows: usize) {
+    let text = fs::read_to_string(dir.join("trials.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut cut = lines[..=rows].join("\n");
+    cut.push('\n');
+    cut.push_str(&lines[rows + 1][..lines[rows + 1].len() / 2]);
+    fs::write(dir.join("trials.csv"), cut).unwrap();
+    for f in ["figA.csv", "figB.csv", "points.csv"] {
+        fs::remove_file(dir.join(f)).unwrap();
+    }
+}
+
 /// A crash leaves trials.csv with some rows and perhaps half a row; --resume runs only
 /// the missing trials and ends with the same files as an uninterrupted run.
 #[test]
@@ -140,16 +164,7 @@ fn resume_after_a_simulated_crash_matches_an_uninterrupted_run() {
     ok(&run_small(&whole, &[]));
     let crashed = scratch("crashed");
     ok(&run_small(&crashed, &[]));
-    // Keep the header and five rows, then half of the sixth, as a kill mid-write leaves it.
-    let text = fs::read_to_string(crashed.join("trials.csv")).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    let mut cut = lines[..6].join("\n");
-    cut.push('\n');
-    cut.push_str(&lines[6][..lines[6].len() / 2]);
-    fs::write(crashed.join("trials.csv"), cut).unwrap();
-    for f in ["figA.csv", "figB.csv", "points.csv"] {
-        fs::remove_file(crashed.join(f)).unwrap();
-    }
+    cut_after(&crashed, 5);
     let o = run_small(&crashed, &["--resume"]);
     ok(&o);
     assert_eq!(tables(&whole), tables(&crashed));
@@ -263,12 +278,8 @@ fn resume_rebuilds_a_deleted_manifest_and_keeps_the_trials() {
     ok(&run_small(&whole, &[]));
     let out = scratch("manifest-deleted");
     ok(&run_small(&out, &[]));
-    let text = fs::read_to_string(out.join("trials.csv")).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    fs::write(out.join("trials.csv"), lines[..8].join("\n") + "\n").unwrap();
-    for f in ["manifest.json", "figA.csv", "figB.csv", "points.csv"] {
-        fs::remove_file(out.join(f)).unwrap();
-    }
+    cut_after(&out, 7);
+    fs::remove_file(out.join("manifest.json")).unwrap();
     let o = run_small(&out, &[]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("use --resume to keep its trials"));
@@ -293,21 +304,6 @@ fn resume_rebuilds_a_deleted_manifest_and_keeps_the_trials() {
     for key in ["fingerprint", "plan", "testbeds", "trials_done", "complete"] {
         assert_eq!(m[key], w[key], "{key}");
     }
-}
-
-/// Every file of a folder, by name, byte for byte.
-fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().to_string();
-            (name, fs::read(&p).unwrap())
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 /// A trials.csv changed by hand: a column renamed, two swapped, one dropped, a mission
