@@ -335,6 +335,7 @@ impl Point {
             policy: self.policy(),
             credit: self.credit.unwrap_or_default(),
             goal_order: self.goal_order,
+            exchange: Default::default(),
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
         }
