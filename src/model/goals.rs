@@ -323,6 +323,22 @@ mod tests {
         assert_eq!(g.first().unwrap().cue, B);
     }
 
+    /// Generation run again on a goal already listed (`regenerate: learn`): the heads of
+    /// the routes now ending in it join as its subgoals, and generation goes on from
+    /// them; on a cue that is no goal, or with nothing new, it adds nothing.
+    #[test]
+    fn regeneration_runs_on_an_existing_goal() {
+        let mut g = GoalList::new(CUES);
+        let empty = Memory::new(CUES, 10);
+        g.add_and_generate([Goal::auto_rooted(A), Goal::auto_rooted(B)], &empty);
+        assert_eq!(g.pairs(), vec![(A, A), (B, B)]);
+        let m = thesis_memory();
+        assert_eq!(g.regenerate(A, &m), 3);
+        assert_eq!(g.pairs(), vec![(A, A), (B, B), (D, A), (X, D), (Z, D)]);
+        assert_eq!(g.regenerate(E, &m), 0, "E is no goal");
+        assert_eq!(g.regenerate(A, &m), 0, "nothing new");
+    }
+
     #[test]
     fn ranks_follow_list_order() {
         let m = thesis_memory();
