@@ -9,7 +9,7 @@ use super::err;
 use super::figure::{zero_style, Scale};
 use super::markers::{draw_marker, series_style, Marker};
 use super::text::{font, text_width};
-use crate::experiments::experiment::FigureKind;
+use crate::experiments::FigureKind;
 
 struct LegendItem {
     label: String,

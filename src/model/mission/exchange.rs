@@ -5,6 +5,7 @@ use rand::RngExt;
 use crate::model::bus::Message;
 use crate::model::goals::Goal;
 use crate::model::policy::{Credit, Policy};
+use crate::model::record::{Event, Recorder};
 use crate::model::testbed::CueId;
 
 use super::{CreditFor, FinishedAnswer, KnownOffer, Mission, Regenerate};
@@ -17,7 +18,7 @@ pub(super) struct Offer {
     len: usize,
 }
 
-impl Mission<'_> {
+impl<R: Recorder> Mission<'_, R> {
     /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
     /// RGC(r, Q) for `goal` (the one its `rgc_goal` reading asks about). Each peer that
     /// the co-operation policy lets answer replies with an rRGC per route it has ending
@@ -28,6 +29,11 @@ impl Mission<'_> {
         self.bus.send(Message::Rgc {
             from: r,
             goal: goal.cue,
+        });
+        self.tell(|m| Event::Rgc {
+            robot: r,
+            goal: m.testbed.cue(goal.cue),
+            subgoal: !goal.is_auto_rooted(),
         });
         if goal.is_auto_rooted() {
             self.team[r].tally.rgc_auto_rooted += 1;
@@ -109,6 +115,13 @@ impl Mission<'_> {
                 head,
                 len,
             });
+            self.tell(|m| Event::RRgc {
+                robot: from,
+                to: r,
+                goal: m.testbed.cue(goal),
+                head: m.testbed.cue(head),
+                len,
+            });
             if credit_for == CreditFor::Offer {
                 self.credit(r, from);
             }
@@ -148,7 +161,9 @@ impl Mission<'_> {
             }
         }
         let m = &mut self.team[r];
+        let before = m.goals.len();
         m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
+        self.tell_goals(r, before);
     }
 
     /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
@@ -163,6 +178,12 @@ impl Mission<'_> {
             goal,
             head,
         });
+        self.tell(|m| Event::Cm {
+            robot: r,
+            to: from,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
+        });
         let Some(id) = self.team[from].memory.best_route(head, goal) else {
             return false;
         };
@@ -172,6 +193,13 @@ impl Mission<'_> {
             to: r,
             goal,
             head,
+            len: route.len(),
+        });
+        self.tell(|m| Event::Sas {
+            robot: from,
+            to: r,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
             len: route.len(),
         });
         if self.config.exchange.credit_for == CreditFor::Route {
@@ -193,7 +221,9 @@ impl Mission<'_> {
     fn regenerate_on(&mut self, r: usize, goal: CueId) {
         if self.config.exchange.regenerate == Regenerate::Learn {
             let m = &mut self.team[r];
+            let before = m.goals.len();
             m.tally.subgoals_added += m.goals.regenerate(goal, &m.memory) as u64;
+            self.tell_goals(r, before);
         }
     }
 
@@ -223,6 +253,10 @@ impl Mission<'_> {
                 from: responder,
                 value,
             });
+            self.tell(|_| Event::Count {
+                robot: responder,
+                value,
+            });
         }
     }
 
@@ -241,6 +275,13 @@ impl Mission<'_> {
             m.tally.refusals_when_finished += 1;
         }
         m.tally.first_refusal.get_or_insert(time);
+        let finished = m.goals.is_empty();
+        self.tell(|_| Event::Refuse {
+            robot: responder,
+            to: requester,
+            at_zero: zero,
+            finished,
+        });
     }
 
     /// The shortest of the offers matching `pred`, ties broken uniformly at random

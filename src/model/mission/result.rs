@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::model::bus::MessageCounts;
+use crate::model::record::Recorder;
 
 use super::Mission;
 
@@ -55,7 +56,7 @@ pub struct Tally {
     pub abstentions: u64,
 }
 
-impl Mission<'_> {
+impl<R: Recorder> Mission<'_, R> {
     /// The mission's outcome so far.
     pub fn result(&self) -> MissionResult {
         let robots: Vec<RobotResult> = self
