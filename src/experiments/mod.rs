@@ -12,6 +12,7 @@ pub mod seeds;
 pub mod spec;
 pub mod tables;
 pub mod trials;
+pub mod values;
 
 pub use catalog::{built_in, BUILT_IN, EXTENSIONS};
 pub use metrics::Metric;

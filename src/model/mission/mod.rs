@@ -709,6 +709,15 @@ colours:
         }
     }
 
+    /// A route of two moves from `from` to `to`, for scenes that never replay it.
+    pub(super) fn hop(from: CueId, to: CueId) -> Chunk {
+        Chunk::route(
+            from,
+            &[(Action::Forward, Cell::FREE), (Action::Left, Cell::cue(to))],
+            Origin::Experience,
+        )
+    }
+
     /// The steps a walk of `actions` from the pose `at` senses: a route that replays
     /// exactly on `t`.
     pub(super) fn route_steps(
@@ -1062,13 +1071,6 @@ colours:
         let (a, b) = (cue('A', Colour::Red), cue('A', Colour::Green));
         // X and Z are [K,blue] and [M,blue]: the testbed's letters stop at O.
         let [d, e, f, x, z] = ['D', 'E', 'F', 'K', 'M'].map(|l| cue(l, Colour::Blue));
-        let hop = |from: CueId, to: CueId| {
-            Chunk::route(
-                from,
-                &[(Action::Forward, Cell::FREE), (Action::Left, Cell::cue(to))],
-                Origin::Experience,
-            )
-        };
         let mut m = Mission::new(&t, config(1, 2, Policy::NoSharing), 1).unwrap();
         let mut ids = Vec::new();
         for (from, to) in [(d, a), (e, b), (f, b), (x, d), (z, d)] {

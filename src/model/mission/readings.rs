@@ -168,15 +168,16 @@ pub struct ExchangeReadings {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{config, corridor, pose, red, route_b_to_a, route_c_to_a, FACING_B};
+    use super::super::tests::{
+        config, corridor, hop, pose, red, route_b_to_a, route_c_to_a, FACING_B,
+    };
     use super::super::{Mission, MissionConfig};
     use super::*;
     use crate::model::bus::Message;
     use crate::model::goals::Goal;
-    use crate::model::memory::{Chunk, Origin};
     use crate::model::policy::{Policy, K};
     use crate::model::robot::Action;
-    use crate::model::testbed::{Cell, Colour, Cue, CueId, Heading, Testbed};
+    use crate::model::testbed::{Colour, Cue, CueId, Heading, Testbed};
 
     /// The corridor with a fourth cue: [A,red] faced westwards from (2,3), [A,green]
     /// eastwards from (6,3), [C,red] northwards from (4,1) and [D,red] southwards from
@@ -189,15 +190,6 @@ mod tests {
 
     fn cue(t: &Testbed, letter: char, colour: Colour) -> CueId {
         t.cue_id(Cue { letter, colour }).unwrap()
-    }
-
-    /// A route of two moves from `from` to `to`, for scenes that never replay it.
-    fn hop(from: CueId, to: CueId) -> Chunk {
-        Chunk::route(
-            from,
-            &[(Action::Forward, Cell::FREE), (Action::Left, Cell::cue(to))],
-            Origin::Experience,
-        )
     }
 
     /// A `robots`-robot team with `goals` goals under `policy` and `exchange`, tracing its
