@@ -3,5 +3,6 @@
 
 pub mod experiment;
 pub mod runner;
+pub mod slurm;
 pub mod tables;
 pub mod trials;

@@ -68,3 +68,5 @@ pub fn run_small(out: &Path, extra: &[&str]) -> Output {
     args.extend_from_slice(extra);
     cooplearn(&args)
 }
+
+pub mod slurm;
