@@ -2,6 +2,8 @@
 //! parallel, and the figures as tidy tables.
 
 pub mod experiment;
+pub mod inputs;
+pub mod replay;
 pub mod runner;
 pub mod slurm;
 pub mod tables;

@@ -257,6 +257,9 @@ pub struct Testbed {
     /// FNV-1a 64 of the file text with `\r\n` read as `\n`, so outputs can name exactly
     /// which testbed they used, whatever the platform's line endings.
     content_hash: u64,
+    /// The file's text, `\r\n` read as `\n`: what the hash is of, so a result folder
+    /// can keep the very testbed its trials ran on.
+    text: String,
 }
 
 impl Testbed {
@@ -296,6 +299,11 @@ impl Testbed {
 
     pub fn starts(&self) -> &[Start] {
         &self.starts
+    }
+
+    /// The text the testbed was read from, line endings as `\n`.
+    pub fn text(&self) -> &str {
+        &self.text
     }
 
     pub fn content_hash(&self) -> u64 {
@@ -830,6 +838,7 @@ impl<'a> Parser<'a> {
 
         // North and west as wrapping offsets: adding one subtracts.
         let (north, west) = (stride.wrapping_neg(), 1usize.wrapping_neg());
+        let text = text.replace("\r\n", "\n");
         Ok(Testbed {
             name: name.unwrap_or_else(|| default_name(self.origin)),
             width,
@@ -839,7 +848,8 @@ impl<'a> Parser<'a> {
             cues,
             cue_cells,
             starts,
-            content_hash: fnv1a64(text.replace("\r\n", "\n").as_bytes()),
+            content_hash: fnv1a64(text.as_bytes()),
+            text,
         })
     }
 }
