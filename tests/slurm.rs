@@ -1,10 +1,14 @@
 //! Sweeps as Slurm job arrays on a real one-node cluster that the test brings up
 //! (tests/common/slurm.rs): skipped, saying how to run it, where Slurm or root is missing.
 
+use std::fs;
+use std::path::Path;
+use std::process::Command;
 use std::time::Duration;
 
 mod common;
-use common::slurm::Cluster;
+use common::slurm::{Cluster, PARTITION};
+use common::{ok, run_small, scratch, small_spec, stdout};
 
 /// The cluster itself: an array job and a job that waits on it both run to the end.
 #[test]
@@ -51,4 +55,88 @@ fn a_private_cluster_runs_an_array_and_its_dependent_job() {
         let text = std::fs::read_to_string(format!("{}-{i}.txt", out.display())).unwrap();
         assert_eq!(text, format!("task {i}\n"));
     }
+}
+
+/// Every result file of a folder but its manifest (whose wall time and thread count are
+/// the run's own), by name, byte for byte; the job's own `slurm/` folder left out.
+fn results(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && p.file_name().unwrap() != "manifest.json")
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().to_string(),
+                fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// The job ids `cooplearn slurm --submit` printed.
+fn job_ids(out: &str) -> (String, String) {
+    let after = |word: &str| {
+        out.split(word)
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .unwrap_or_else(|| panic!("no '{word}' in {out}"))
+            .to_string()
+    };
+    (after("array job "), after("merge job "))
+}
+
+/// A small sweep as a 4-task array on the real cluster, through `cooplearn slurm
+/// --submit`: the merge job's folder is what one machine writes, and a resubmission
+/// after a task was cut short resumes that shard instead of starting it over.
+#[test]
+fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
+    let Some(cluster) = Cluster::start_or_skip("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes")
+    else {
+        return;
+    };
+    let dir = scratch("slurm-sweep");
+    let whole = dir.join("whole");
+    ok(&run_small(&whole, &[]));
+    let out = dir.join("array");
+    let spec = small_spec();
+    let submit = || {
+        let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+            .args(["slurm", "sweep", "--spec", spec.as_str()])
+            .args(["--tasks", "4", "--partition", PARTITION, "--time", "10"])
+            .arg("--out")
+            .arg(&out)
+            .arg("--submit")
+            .env("SLURM_CONF", cluster.conf())
+            .output()
+            .unwrap();
+        ok(&o);
+        job_ids(&stdout(&o))
+    };
+    let (array, merge) = submit();
+    let limit = Duration::from_secs(300);
+    assert_eq!(cluster.wait_for(&merge, limit), "COMPLETED");
+    assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
+    assert_eq!(results(&out), results(&whole));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["complete"], true);
+    assert_eq!(m["merged_from"].as_array().unwrap().len(), 4);
+    let log = |i: u32| fs::read_to_string(out.join(format!("slurm/logs/shard-{i}.log"))).unwrap();
+    assert!(log(3).contains("3 trials (3 run now)"), "{}", log(3));
+
+    // Task 3 cut short after one trial, so the merge never ran: resubmitting runs only
+    // the rest of shard 3, and merges to the same bytes.
+    fs::remove_file(out.join("manifest.json")).unwrap();
+    let trials = out.join("slurm/shard-3-of-4/trials.csv");
+    let text = fs::read_to_string(&trials).unwrap();
+    let kept: Vec<&str> = text.lines().take(2).collect();
+    fs::write(&trials, kept.join("\n") + "\n").unwrap();
+    let (array, merge) = submit();
+    assert_eq!(cluster.wait_for(&merge, limit), "COMPLETED");
+    assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
+    assert!(log(3).contains("3 trials (2 run now)"), "{}", log(3));
+    assert!(log(1).contains("(0 run now)"), "{}", log(1));
+    assert_eq!(results(&out), results(&whole));
 }

@@ -1,0 +1,241 @@
+//! `cooplearn slurm`: a sweep's or `reproduce`'s command line turned into a Slurm array job of its shards and the merge job after it, and submitted on request.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+
+use crate::cli::{CliError, ReproduceArgs, SweepArgs};
+use crate::experiments::experiment::Experiment;
+use crate::experiments::folder::MANIFEST;
+use crate::experiments::slurm::{self, SlurmJob};
+use crate::reproduce;
+
+/// The options of `cooplearn slurm`, and the command to run on the cluster.
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    #[command(subcommand)]
+    pub job: SlurmCommand,
+    /// Array tasks: the run is split into this many shards, one a task.
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub tasks: Option<u32>,
+    /// The Slurm partition to run in (default: the cluster's).
+    #[arg(long, global = true, value_name = "P")]
+    pub partition: Option<String>,
+    /// Each task's time limit, as Slurm reads it: minutes, HH:MM:SS or D-HH:MM:SS
+    /// (default: the partition's).
+    #[arg(long, global = true, value_name = "T")]
+    pub time: Option<String>,
+    /// CPUs per task; each task runs that many threads.
+    #[arg(long, global = true, default_value_t = 1, value_name = "C", value_parser = clap::value_parser!(u32).range(1..))]
+    pub cpus_per_task: u32,
+    /// Submit the jobs with sbatch and print their ids, instead of only writing them.
+    #[arg(long, global = true)]
+    pub submit: bool,
+}
+
+/// What `cooplearn slurm` can run.
+#[derive(Debug, Subcommand)]
+pub enum SlurmCommand {
+    /// A sweep written as a spec file.
+    Sweep {
+        /// The spec file (JSON).
+        #[arg(long, value_name = "FILE")]
+        spec: PathBuf,
+        #[command(flatten)]
+        args: SweepArgs,
+    },
+    /// The whole reproduction, every stage sharded, and the report after the merge.
+    Reproduce(ReproduceArgs),
+    /// Experiment 1 (§4.2).
+    Dilemma(SweepArgs),
+    /// Experiment 2 (§4.2.1).
+    SweepK(SweepArgs),
+    /// Experiment 3 (§4.2.3).
+    SweepGoals(SweepArgs),
+    /// Experiment 4 (§4.2.4).
+    SweepPopulation(SweepArgs),
+}
+
+/// `path` made absolute against the working folder, as a job that starts elsewhere
+/// needs it.
+fn absolute(path: &Path) -> Result<PathBuf, CliError> {
+    std::path::absolute(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The flags of `a` that every shard passes on, paths absolute. The flags each task
+/// sets itself are refused: Slurm decides them.
+fn sweep_flags(a: &SweepArgs) -> Result<Vec<String>, CliError> {
+    let refuse = |flag: &'static str, why: &str| {
+        Err(CliError::Flag {
+            flag,
+            message: format!("cooplearn slurm sets it: {why}"),
+        })
+    };
+    if a.shard.is_some() {
+        return refuse("shard", "each array task runs one shard of --tasks");
+    }
+    if a.threads.is_some() {
+        return refuse("threads", "each task runs --cpus-per-task threads");
+    }
+    let mut flags = Vec::new();
+    let mut value = |flag: &str, v: Option<String>| {
+        if let Some(v) = v {
+            flags.push(flag.to_string());
+            flags.push(v);
+        }
+    };
+    value("--trials", a.trials.map(|t| t.to_string()));
+    value("--seed", a.seed.map(|s| s.to_string()));
+    value("--max-steps", a.max_steps.map(|s| s.to_string()));
+    // A built-in testbed's name stays a name; a file becomes its absolute path.
+    let testbed = match &a.testbed {
+        Some(t) if t.exists() => Some(absolute(t)?.display().to_string()),
+        t => t.as_ref().map(|t| t.display().to_string()),
+    };
+    value("--testbed", testbed);
+    for (on, flag) in [
+        (a.pooled, "--pooled"),
+        (a.include_censored, "--include-censored"),
+        (a.quiet, "--quiet"),
+    ] {
+        if on {
+            flags.push(flag.to_string());
+        }
+    }
+    Ok(flags)
+}
+
+/// The command each task runs (without the per-task flags), the experiment it runs
+/// (read now, so a bad spec is reported before anything is queued) and its sweep flags.
+fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), CliError> {
+    let built_in = |name: &str, a: &SweepArgs| -> Result<_, CliError> {
+        let exp = Experiment::built_in(name, &a.overrides())?;
+        let mut words = vec![name.to_string()];
+        words.extend(sweep_flags(a)?);
+        Ok((words, exp))
+    };
+    let (words, exp, args) = match job {
+        SlurmCommand::Sweep { spec, args } => {
+            let exp = crate::cli::read_spec(spec, args)?;
+            let mut words = vec![
+                "sweep".to_string(),
+                "--spec".to_string(),
+                absolute(spec)?.display().to_string(),
+            ];
+            words.extend(sweep_flags(args)?);
+            (words, exp, args)
+        }
+        SlurmCommand::Reproduce(r) => {
+            let exp = reproduce::thesis_design(&r.sweep.overrides())?;
+            let mut words = vec!["reproduce".to_string()];
+            words.extend(sweep_flags(&r.sweep)?);
+            for (flag, n) in [
+                ("--recheck-trials", r.recheck_trials),
+                ("--policy-trials", r.policy_trials),
+                ("--sensitivity-trials", r.sensitivity_trials),
+                ("--large-team-trials", r.large_team_trials),
+            ] {
+                words.extend([flag.to_string(), n.to_string()]);
+            }
+            if r.thesis_only {
+                words.push("--thesis-only".to_string());
+            }
+            (words, exp, &r.sweep)
+        }
+        SlurmCommand::Dilemma(a) => with(built_in("dilemma", a)?, a),
+        SlurmCommand::SweepK(a) => with(built_in("sweep-k", a)?, a),
+        SlurmCommand::SweepGoals(a) => with(built_in("sweep-goals", a)?, a),
+        SlurmCommand::SweepPopulation(a) => with(built_in("sweep-population", a)?, a),
+    };
+    Ok((words, exp, args))
+}
+
+fn with<A, B, C>((a, b): (A, B), c: C) -> (A, B, C) {
+    (a, b, c)
+}
+
+/// Writes the job's scripts under its output folder and, with `--submit`, submits them.
+pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let tasks = a.tasks.ok_or_else(|| CliError::Flag {
+        flag: "tasks",
+        message: "how many array tasks (shards) to split the run into is required".to_string(),
+    })?;
+    let (words, exp, args) = command(&a.job)?;
+    let dir = absolute(
+        &args
+            .out
+            .clone()
+            .unwrap_or_else(|| Path::new("results").join(&exp.plan.name)),
+    )?;
+    let program = std::env::current_exe().map_err(|source| CliError::Read {
+        path: PathBuf::from("the cooplearn binary"),
+        source,
+    })?;
+    let job = SlurmJob {
+        name: exp.plan.name.clone(),
+        program,
+        command: words,
+        merge_flags: if args.include_censored {
+            vec!["--include-censored".to_string()]
+        } else {
+            Vec::new()
+        },
+        tasks,
+        out: dir.clone(),
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+    };
+    job.check()?;
+    if dir.join(MANIFEST).exists() && !args.force {
+        return Err(CliError::Flag {
+            flag: "out",
+            message: format!(
+                "{} already holds results; use --force to replace them (and start the \
+                 shards over)",
+                dir.display()
+            ),
+        });
+    }
+    if args.force {
+        for i in 1..=tasks {
+            let shard = job.shard_dir(i);
+            match std::fs::remove_dir_all(&shard) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(source) => return Err(CliError::Read { path: shard, source }),
+            }
+        }
+    }
+    let scripts = job.write()?;
+    writeln!(
+        out,
+        "wrote {} ({tasks} array tasks), {} and {} in {}",
+        slurm::ARRAY_SCRIPT,
+        slurm::MERGE_SCRIPT,
+        slurm::SUBMIT_SCRIPT,
+        job.slurm_dir().display()
+    )?;
+    if a.submit {
+        let ids = slurm::submit(&scripts)?;
+        writeln!(
+            out,
+            "submitted array job {} ({tasks} tasks) and merge job {} (after the array \
+             succeeds); the result goes to {}",
+            ids.array,
+            ids.merge,
+            dir.display()
+        )?;
+    } else {
+        writeln!(
+            out,
+            "submit both with: bash {}",
+            scripts.submit.display()
+        )?;
+    }
+    Ok(())
+}
