@@ -8,8 +8,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use crate::analysis::report;
+use crate::audit;
 use crate::experiments::experiment::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
+use crate::experiments::inputs;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions, Shard};
+use crate::experiments::slurm::SlurmError;
 use crate::experiments::tables;
 use crate::model::mission::{
     ConfigError, GoalOrder, Mission, MissionResult, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
@@ -49,14 +52,49 @@ pub enum Command {
         #[arg(default_value = "results/reproduce", value_name = "DIR")]
         dir: PathBuf,
     },
-    /// Any sweep written as a spec file (see experiments/ for the four of the thesis).
+    /// Any sweep written as a spec file (see experiments/ for the four of the thesis), or
+    /// the sweep a result folder ran, again.
     Sweep {
         /// The spec file (JSON).
-        #[arg(long, value_name = "FILE")]
-        spec: PathBuf,
+        #[arg(long, value_name = "FILE", required_unless_present = "rerun")]
+        spec: Option<PathBuf>,
+        /// Run the sweep of this result folder again, from the spec and testbeds it keeps
+        /// (spec.json, testbeds/): the same bytes, anywhere.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "trials", "seed", "testbed", "max_steps", "pooled"])]
+        rerun: Option<PathBuf>,
         #[command(flatten)]
         args: SweepArgs,
     },
+    /// Run the trial of one row of a result folder's trials.csv again, with its exact
+    /// parameters, testbed and seed; print what `run` prints, and fail naming every
+    /// measure that differs from the row.
+    Replay {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// The row of trials.csv, 1 for the first trial.
+        #[arg(long, value_name = "N")]
+        row: usize,
+        /// Print the result as one JSON object, as `run --json` does.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Replay a sample of a result folder's rows and report how many agree: a cheap
+    /// audit of a folder someone sent you.
+    Verify {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// Rows to replay (all of them if the folder has fewer).
+        #[arg(long, default_value_t = 20, value_name = "K")]
+        sample: usize,
+        /// Seed of the choice of rows.
+        #[arg(long, default_value_t = 1, value_name = "S")]
+        seed: u64,
+    },
+    /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
+    /// after it (docs/CLUSTER.md); with --submit, submit both.
+    Slurm(crate::cluster::SlurmArgs),
     /// Combine the folders of every shard of one sweep into the result a single run gives.
     Merge {
         /// The shard folders.
@@ -211,7 +249,7 @@ pub struct SweepArgs {
 }
 
 impl SweepArgs {
-    fn overrides(&self) -> Overrides {
+    pub fn overrides(&self) -> Overrides {
         Overrides {
             trials: self.trials,
             seed: self.seed,
@@ -287,6 +325,9 @@ pub enum CliError {
     Write(io::Error),
     /// A figure or testbed picture that could not be drawn or written.
     Plot(PlotError),
+    Slurm(SlurmError),
+    /// A replayed trial is not what its row says.
+    Disagrees(String),
 }
 
 impl fmt::Display for CliError {
@@ -300,6 +341,8 @@ impl fmt::Display for CliError {
             CliError::Read { path, source } => write!(f, "{}: {}", path.display(), source),
             CliError::Write(e) => write!(f, "writing output: {e}"),
             CliError::Plot(e) => e.fmt(f),
+            CliError::Slurm(e) => e.fmt(f),
+            CliError::Disagrees(e) => e.fmt(f),
         }
     }
 }
@@ -333,6 +376,12 @@ impl From<RunError> for CliError {
 impl From<io::Error> for CliError {
     fn from(e: io::Error) -> CliError {
         CliError::Write(e)
+    }
+}
+
+impl From<SlurmError> for CliError {
+    fn from(e: SlurmError) -> CliError {
+        CliError::Slurm(e)
     }
 }
 
@@ -374,16 +423,17 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
-        Command::Sweep { spec, args } => {
-            let text = std::fs::read_to_string(&spec).map_err(|source| CliError::Read {
-                path: spec.clone(),
-                source,
-            })?;
-            let dir = spec.parent().unwrap_or(Path::new(""));
-            let exp =
-                Experiment::from_spec(&spec.display().to_string(), &text, dir, &args.overrides())?;
+        Command::Sweep { spec, rerun, args } => {
+            let exp = match (&spec, &rerun) {
+                (_, Some(dir)) => inputs::read(dir).map_err(RunError::from)?,
+                (Some(spec), None) => read_spec(spec, &args)?,
+                (None, None) => unreachable!("clap requires --spec or --rerun"),
+            };
             sweep(&exp, &args, out, err)
         }
+        Command::Replay { dir, row, json } => audit::replay(&dir, row, json, out),
+        Command::Verify { dir, sample, seed } => audit::verify(&dir, sample, seed, out, err),
+        Command::Slurm(a) => crate::cluster::slurm(&a, out),
         Command::Merge {
             dirs,
             out: dir,
@@ -441,8 +491,23 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
     }
 }
 
+/// Reads a spec file, with the command line's overrides.
+pub fn read_spec(spec: &Path, args: &SweepArgs) -> Result<Experiment, CliError> {
+    let text = std::fs::read_to_string(spec).map_err(|source| CliError::Read {
+        path: spec.to_path_buf(),
+        source,
+    })?;
+    let dir = spec.parent().unwrap_or(Path::new(""));
+    Ok(Experiment::from_spec(
+        &spec.display().to_string(),
+        &text,
+        dir,
+        &args.overrides(),
+    )?)
+}
+
 /// The thesis's four experiments as one plan, with `o` applied.
-fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
+pub fn thesis_design(o: &Overrides) -> Result<Experiment, CliError> {
     let parts = crate::experiments::experiment::BUILT_IN
         .iter()
         .map(|(name, _)| Experiment::built_in(name, o))
@@ -837,7 +902,7 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     Ok(())
 }
 
-fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
+pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
     let c = r.config;
     let mut sharing = match c.k {
         Some(k) if c.sharing => format!("{} policy, k = {k}", c.policy.name()),

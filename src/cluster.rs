@@ -7,9 +7,8 @@ use clap::{Args, Subcommand};
 
 use crate::cli::{CliError, ReproduceArgs, SweepArgs};
 use crate::experiments::experiment::Experiment;
-use crate::experiments::folder::MANIFEST;
+use crate::experiments::runner::MANIFEST;
 use crate::experiments::slurm::{self, SlurmJob};
-use crate::reproduce;
 
 /// The options of `cooplearn slurm`, and the command to run on the cluster.
 #[derive(Debug, Args)]
@@ -130,7 +129,7 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             (words, exp, args)
         }
         SlurmCommand::Reproduce(r) => {
-            let exp = reproduce::thesis_design(&r.sweep.overrides())?;
+            let exp = crate::cli::thesis_design(&r.sweep.overrides())?;
             let mut words = vec!["reproduce".to_string()];
             words.extend(sweep_flags(&r.sweep)?);
             for (flag, n) in [
@@ -207,7 +206,12 @@ pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
             match std::fs::remove_dir_all(&shard) {
                 Ok(()) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(source) => return Err(CliError::Read { path: shard, source }),
+                Err(source) => {
+                    return Err(CliError::Read {
+                        path: shard,
+                        source,
+                    })
+                }
             }
         }
     }
@@ -231,11 +235,7 @@ pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
             dir.display()
         )?;
     } else {
-        writeln!(
-            out,
-            "submit both with: bash {}",
-            scripts.submit.display()
-        )?;
+        writeln!(out, "submit both with: bash {}", scripts.submit.display())?;
     }
     Ok(())
 }

@@ -11,7 +11,8 @@
 //! - [`pictures`]: the figures and the testbed drawn;
 //! - [`stats`]: t intervals, the dependency-free bottom, and [`files`]: writing files
 //!   whole or not at all;
-//! - [`cli`]: the command line.
+//! - [`cli`]: the command line; [`audit`]: replaying a folder's rows; [`cluster`]: a
+//!   run as a Slurm job array.
 //!
 //! ```
 //! use cooplearn::model::mission::{Mission, MissionConfig};
@@ -24,7 +25,9 @@
 //! ```
 
 pub mod analysis;
+pub mod audit;
 pub mod cli;
+pub mod cluster;
 pub mod experiments;
 pub mod files;
 pub mod model;

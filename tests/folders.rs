@@ -61,7 +61,10 @@ fn a_folder_made_on_a_custom_testbed_reruns_from_itself() {
     let dir = scratch("rerun");
     let testbed = custom_testbed(&dir);
     let first = dir.join("first");
-    ok(&run_small(&first, &["--testbed", testbed.to_str().unwrap()]));
+    ok(&run_small(
+        &first,
+        &["--testbed", testbed.to_str().unwrap()],
+    ));
     // The folder keeps the spec and the testbed's text beside its hash.
     let m = manifest(&first);
     let hash = m["testbeds"][0]["hash"].as_str().unwrap().to_string();
@@ -93,7 +96,11 @@ fn a_folder_made_on_a_custom_testbed_reruns_from_itself() {
         dir.join("third").to_str().unwrap(),
     ]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains(&format!("testbeds/{hash}.txt")), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("testbeds/{hash}.txt")),
+        "{}",
+        stderr(&o)
+    );
     assert!(!dir.join("third").exists(), "nothing written");
 }
 
@@ -148,12 +155,19 @@ fn replay_reruns_a_row_and_names_what_differs() {
     let o = cooplearn(&["replay", d, "--row", "3"]);
     assert!(!o.status.success());
     let err = stderr(&o);
-    assert!(err.contains("row 3") && err.contains("robot_steps: 12345 in the row"), "{err}");
+    assert!(
+        err.contains("row 3") && err.contains("robot_steps: 12345 in the row"),
+        "{err}"
+    );
     // Rows that are not there.
     for bad in ["0", "13"] {
         let o = cooplearn(&["replay", d, "--row", bad]);
         assert!(!o.status.success());
-        assert!(stderr(&o).contains("--row: trials.csv has 12 rows"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("--row: trials.csv has 12 rows"),
+            "{}",
+            stderr(&o)
+        );
     }
 }
 
@@ -164,11 +178,19 @@ fn verify_audits_a_sample_and_fails_on_an_edited_row() {
     let d = dir.to_str().unwrap();
     let o = cooplearn(&["verify", d, "--sample", "4"]);
     ok(&o);
-    assert!(stdout(&o).contains("4 of 4 sampled rows agree"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("4 of 4 sampled rows agree"),
+        "{}",
+        stdout(&o)
+    );
     edit_row(&dir.join("trials.csv"), 5, "rgc", "999999");
     let o = cooplearn(&["verify", d, "--sample", "12"]);
     assert!(!o.status.success());
-    assert!(stdout(&o).contains("11 of 12 sampled rows agree"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("11 of 12 sampled rows agree"),
+        "{}",
+        stdout(&o)
+    );
     assert!(stderr(&o).contains("row 5: rgc"), "{}", stderr(&o));
 }
 

@@ -92,7 +92,8 @@ fn job_ids(out: &str) -> (String, String) {
 /// after a task was cut short resumes that shard instead of starting it over.
 #[test]
 fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
-    let Some(cluster) = Cluster::start_or_skip("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes")
+    let Some(cluster) =
+        Cluster::start_or_skip("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes")
     else {
         return;
     };

@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::inputs::{self, InputsError};
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialLog, TrialRecord, TrialsError};
 use crate::model::mission::{ConfigError, Mission};
@@ -126,6 +127,7 @@ pub enum RunError {
     Trials(TrialsError),
     Config(ConfigError),
     Threads(String),
+    Inputs(InputsError),
 }
 
 impl fmt::Display for RunError {
@@ -136,11 +138,18 @@ impl fmt::Display for RunError {
             RunError::Trials(e) => e.fmt(f),
             RunError::Config(e) => e.fmt(f),
             RunError::Threads(e) => write!(f, "cannot start worker threads: {e}"),
+            RunError::Inputs(e) => e.fmt(f),
         }
     }
 }
 
 impl std::error::Error for RunError {}
+
+impl From<InputsError> for RunError {
+    fn from(e: InputsError) -> RunError {
+        RunError::Inputs(e)
+    }
+}
 
 impl From<TrialsError> for RunError {
     fn from(e: TrialsError) -> RunError {
@@ -184,15 +193,16 @@ struct Unit {
     trial: u32,
 }
 
+/// The units of `plan` in plan order, those of `shard` only if given. A unit's shard
+/// goes by its place in trial-major order (every point's trial 0, then every point's
+/// trial 1, ...), which does not depend on the number of trials: a plan with more
+/// trials per point puts each of a shard's trials in the same shard, so the recheck of
+/// a sharded `reproduce` starts from its shard's own main trials.
 fn units(plan: &Plan, shard: Option<Shard>) -> Vec<Unit> {
-    let all = plan
-        .points
-        .iter()
-        .enumerate()
-        .flat_map(|(point, _)| (0..plan.trials).map(move |trial| Unit { point, trial }));
-    all.enumerate()
-        .filter(|(i, _)| shard.is_none_or(|s| s.holds(*i)))
-        .map(|(_, u)| u)
+    let points = plan.points.len();
+    (0..points)
+        .flat_map(|point| (0..plan.trials).map(move |trial| Unit { point, trial }))
+        .filter(|u| shard.is_none_or(|s| s.holds(u.trial as usize * points + u.point)))
         .collect()
 }
 
@@ -488,6 +498,7 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     );
     m.update(&kept, 0.0);
     write_json_atomically(&manifest_path, &m)?;
+    inputs::write(&opts.out, exp)?;
 
     let trials_path = opts.out.join(TRIALS);
     let log = Mutex::new(TrialLog::open(&trials_path)?);
@@ -677,6 +688,15 @@ pub fn merge(
     let trials_path = out.join(TRIALS);
     trials::write_atomically(&trials_path, &records).map_err(io_at(&trials_path))?;
     let tables = write_tables(&plan, &records, out, include_censored)?;
+    // The merged folder keeps the inputs as a single run's does, from the first shard.
+    let testbeds = inputs::read_testbeds(first_dir, &plan)?;
+    inputs::write(
+        out,
+        &Experiment {
+            plan: plan.clone(),
+            testbeds,
+        },
+    )?;
     let threads = parts.iter().map(|(_, p)| p.threads).max().unwrap_or(0);
     let mut m = Manifest::new(
         &plan,

@@ -1,0 +1,134 @@
+//! `replay` and `verify`: rows of a result folder's trials.csv run again from the folder alone and compared with what the row says, a check that its numbers are what the program gives.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use crate::cli::{print_run, CliError, RunRecord};
+use crate::experiments::inputs;
+use crate::experiments::replay::{self, Replayed};
+use crate::experiments::runner::{self, RunError};
+use crate::experiments::trials::{self, TrialRecord};
+use crate::model::testbed::Testbed;
+
+/// A folder's rows, the testbeds they ran on, and its base seed.
+struct Folder {
+    rows: Vec<TrialRecord>,
+    testbeds: HashMap<String, Testbed>,
+    seed: u64,
+}
+
+fn open(dir: &Path) -> Result<Folder, CliError> {
+    let m = runner::read_manifest(&dir.join(runner::MANIFEST))?.ok_or_else(|| {
+        CliError::Run(RunError::Folder {
+            path: dir.to_path_buf(),
+            message: format!("has no {}: not a cooplearn result folder", runner::MANIFEST),
+        })
+    })?;
+    let rows = trials::read(&dir.join(runner::TRIALS)).map_err(RunError::from)?;
+    let testbeds = inputs::read_testbeds(dir, &m.plan).map_err(RunError::from)?;
+    Ok(Folder {
+        rows,
+        testbeds,
+        seed: m.plan.seed,
+    })
+}
+
+impl Folder {
+    /// Replays row `index` (0-based).
+    fn replay(&self, index: usize) -> Result<Replayed, CliError> {
+        let row = &self.rows[index];
+        let testbed = &self.testbeds[&row.testbed_hash];
+        Ok(replay::replay(row, testbed, Some(self.seed))?)
+    }
+}
+
+/// What differs in a replay, as one line.
+fn differences(r: &Replayed) -> String {
+    r.differences
+        .iter()
+        .map(|d| format!("{}: {} in the row, {} replayed", d.field, d.row, d.replay))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// `cooplearn replay DIR --row N`: the trial of row N (1-based) of `DIR/trials.csv`
+/// run again and printed as `run` prints it; an error naming every differing field if
+/// any measure is not the row's.
+pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result<(), CliError> {
+    let folder = open(dir)?;
+    if row == 0 || row > folder.rows.len() {
+        return Err(CliError::Flag {
+            flag: "row",
+            message: format!(
+                "{} has {} rows; give one from 1 to {}",
+                runner::TRIALS,
+                folder.rows.len(),
+                folder.rows.len()
+            ),
+        });
+    }
+    let r = folder.replay(row - 1)?;
+    let record = RunRecord {
+        config: &r.point,
+        seed: r.seed,
+        result: &r.result,
+    };
+    if json {
+        serde_json::to_writer(&mut *out, &record).map_err(std::io::Error::from)?;
+        writeln!(out)?;
+    } else {
+        print_run(&record, out)?;
+    }
+    if r.differences.is_empty() {
+        return Ok(());
+    }
+    Err(CliError::Disagrees(format!(
+        "{} row {row} is not what its replay gives: {}",
+        dir.join(runner::TRIALS).display(),
+        differences(&r)
+    )))
+}
+
+/// `cooplearn verify DIR --sample K --seed S`: K rows chosen by S replayed, in
+/// parallel; how many agree, and an error naming each row that does not.
+pub fn verify(
+    dir: &Path,
+    sample: usize,
+    seed: u64,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let folder = open(dir)?;
+    let chosen = replay::sample(folder.rows.len(), sample, seed);
+    let replays: Vec<Replayed> = chosen
+        .par_iter()
+        .map(|&i| folder.replay(i))
+        .collect::<Result<_, _>>()?;
+    let mut differing = 0;
+    for (i, r) in chosen.iter().zip(&replays) {
+        if !r.differences.is_empty() {
+            differing += 1;
+            writeln!(err, "row {}: {}", i + 1, differences(r))?;
+        }
+    }
+    let path = dir.join(runner::TRIALS);
+    writeln!(
+        out,
+        "{}: {} of {} sampled rows agree with their replay ({} rows in all, sample seed {seed})",
+        path.display(),
+        chosen.len() - differing,
+        chosen.len(),
+        folder.rows.len()
+    )?;
+    if differing > 0 {
+        return Err(CliError::Disagrees(format!(
+            "{differing} of {} sampled rows of {} are not what the program gives",
+            chosen.len(),
+            path.display()
+        )));
+    }
+    Ok(())
+}
