@@ -7,9 +7,10 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use crate::cli::{print_run, CliError, RunRecord};
+use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::replay::{self, Replayed};
-use crate::experiments::runner::{self, RunError};
+use crate::experiments::runner::RunError;
 use crate::experiments::trials::{self, TrialRecord};
 use crate::model::testbed::Testbed;
 
@@ -21,13 +22,13 @@ struct Folder {
 }
 
 fn open(dir: &Path) -> Result<Folder, CliError> {
-    let m = runner::read_manifest(&dir.join(runner::MANIFEST))?.ok_or_else(|| {
+    let m = folder::read_manifest(&dir.join(folder::MANIFEST))?.ok_or_else(|| {
         CliError::Run(RunError::Folder {
             path: dir.to_path_buf(),
-            message: format!("has no {}: not a cooplearn result folder", runner::MANIFEST),
+            message: format!("has no {}: not a cooplearn result folder", folder::MANIFEST),
         })
     })?;
-    let rows = trials::read(&dir.join(runner::TRIALS)).map_err(RunError::from)?;
+    let rows = trials::read(&dir.join(folder::TRIALS)).map_err(RunError::from)?;
     let testbeds = inputs::read_testbeds(dir, &m.plan).map_err(RunError::from)?;
     Ok(Folder {
         rows,
@@ -64,7 +65,7 @@ pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result
             flag: "row",
             message: format!(
                 "{} has {} rows; give one from 1 to {}",
-                runner::TRIALS,
+                folder::TRIALS,
                 folder.rows.len(),
                 folder.rows.len()
             ),
@@ -87,7 +88,7 @@ pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result
     }
     Err(CliError::Disagrees(format!(
         "{} row {row} is not what its replay gives: {}",
-        dir.join(runner::TRIALS).display(),
+        dir.join(folder::TRIALS).display(),
         differences(&r)
     )))
 }
@@ -114,7 +115,7 @@ pub fn verify(
             writeln!(err, "row {}: {}", i + 1, differences(r))?;
         }
     }
-    let path = dir.join(runner::TRIALS);
+    let path = dir.join(folder::TRIALS);
     writeln!(
         out,
         "{}: {} of {} sampled rows agree with their replay ({} rows in all, sample seed {seed})",

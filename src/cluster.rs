@@ -7,8 +7,9 @@ use clap::{Args, Subcommand};
 
 use crate::cli::{CliError, ReproduceArgs, SweepArgs};
 use crate::experiments::experiment::Experiment;
-use crate::experiments::runner::MANIFEST;
+use crate::experiments::folder::MANIFEST;
 use crate::experiments::slurm::{self, SlurmJob};
+use crate::reproduce;
 
 /// The options of `cooplearn slurm`, and the command to run on the cluster.
 #[derive(Debug, Args)]
@@ -111,13 +112,16 @@ fn sweep_flags(a: &SweepArgs) -> Result<Vec<String>, CliError> {
 /// The command each task runs (without the per-task flags), the experiment it runs
 /// (read now, so a bad spec is reported before anything is queued) and its sweep flags.
 fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), CliError> {
-    let built_in = |name: &str, a: &SweepArgs| -> Result<_, CliError> {
+    fn built_in<'a>(
+        name: &str,
+        a: &'a SweepArgs,
+    ) -> Result<(Vec<String>, Experiment, &'a SweepArgs), CliError> {
         let exp = Experiment::built_in(name, &a.overrides())?;
         let mut words = vec![name.to_string()];
         words.extend(sweep_flags(a)?);
-        Ok((words, exp))
-    };
-    let (words, exp, args) = match job {
+        Ok((words, exp, a))
+    }
+    match job {
         SlurmCommand::Sweep { spec, args } => {
             let exp = crate::cli::read_spec(spec, args)?;
             let mut words = vec![
@@ -126,11 +130,11 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
                 absolute(spec)?.display().to_string(),
             ];
             words.extend(sweep_flags(args)?);
-            (words, exp, args)
+            Ok((words, exp, args))
         }
         SlurmCommand::Reproduce(r) => {
-            let exp = crate::cli::thesis_design(&r.sweep.overrides())?;
-            let mut words = vec!["reproduce".to_string()];
+            let exp = reproduce::thesis_design(&r.sweep.overrides())?;
+            let mut words = vec![reproduce::NAME.to_string()];
             words.extend(sweep_flags(&r.sweep)?);
             for (flag, n) in [
                 ("--recheck-trials", r.recheck_trials),
@@ -143,18 +147,13 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             if r.thesis_only {
                 words.push("--thesis-only".to_string());
             }
-            (words, exp, &r.sweep)
+            Ok((words, exp, &r.sweep))
         }
-        SlurmCommand::Dilemma(a) => with(built_in("dilemma", a)?, a),
-        SlurmCommand::SweepK(a) => with(built_in("sweep-k", a)?, a),
-        SlurmCommand::SweepGoals(a) => with(built_in("sweep-goals", a)?, a),
-        SlurmCommand::SweepPopulation(a) => with(built_in("sweep-population", a)?, a),
-    };
-    Ok((words, exp, args))
-}
-
-fn with<A, B, C>((a, b): (A, B), c: C) -> (A, B, C) {
-    (a, b, c)
+        SlurmCommand::Dilemma(a) => built_in("dilemma", a),
+        SlurmCommand::SweepK(a) => built_in("sweep-k", a),
+        SlurmCommand::SweepGoals(a) => built_in("sweep-goals", a),
+        SlurmCommand::SweepPopulation(a) => built_in("sweep-population", a),
+    }
 }
 
 /// Writes the job's scripts under its output folder and, with `--submit`, submits them.

@@ -125,7 +125,7 @@ fn replay_reruns_a_row_and_names_what_differs() {
     let got: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     // What `run` prints for the same configuration and seed.
     let c = &got["config"];
-    let mut args = vec![
+    let args = vec![
         "run".to_string(),
         "--json".to_string(),
         "--robots".to_string(),

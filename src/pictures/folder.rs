@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::figure::{figure_png, figure_svg, FigureInfo};
 use super::{write_pictures, PlotError};
 use crate::experiments::experiment::Figure;
-use crate::experiments::runner::{Manifest, MANIFEST};
+use crate::experiments::folder::{Manifest, MANIFEST};
 use crate::experiments::tables::FigureRow;
 
 /// Reads a figure table.
