@@ -64,6 +64,25 @@ pub enum Command {
         #[command(flatten)]
         args: SweepArgs,
     },
+    /// Combine the folders of every shard of one sweep, or of reproduce, into the result a
+    /// single run gives.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged result.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Replace results already in the output folder.
+        #[arg(long)]
+        force: bool,
+        /// Let censored trials into the means, with the step limit as their mission time.
+        #[arg(long)]
+        include_censored: bool,
+    },
+    /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
+    /// after it (docs/CLUSTER.md); with --submit, submit both.
+    Slurm(crate::cluster::SlurmArgs),
     /// Run the trial of one row of a result folder's trials.csv again, with its exact
     /// parameters, testbed and seed; print what `run` prints, and fail naming every
     /// measure that differs from the row.
@@ -90,25 +109,6 @@ pub enum Command {
         /// Seed of the choice of rows.
         #[arg(long, default_value_t = 1, value_name = "S")]
         seed: u64,
-    },
-    /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
-    /// after it (docs/CLUSTER.md); with --submit, submit both.
-    Slurm(crate::cluster::SlurmArgs),
-    /// Combine the folders of every shard of one sweep, or of reproduce, into the result a
-    /// single run gives.
-    Merge {
-        /// The shard folders.
-        #[arg(required = true, value_name = "DIR")]
-        dirs: Vec<PathBuf>,
-        /// Where to write the merged result.
-        #[arg(long, value_name = "DIR")]
-        out: PathBuf,
-        /// Replace results already in the output folder.
-        #[arg(long)]
-        force: bool,
-        /// Let censored trials into the means, with the step limit as their mission time.
-        #[arg(long)]
-        include_censored: bool,
     },
     /// Draw every figure table (fig*.csv) in a result folder as figX.svg and figX.png,
     /// captions and axes from its manifest.json.

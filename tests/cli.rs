@@ -291,6 +291,9 @@ fn help_lists_every_subcommand() {
             "report",
             "sweep",
             "merge",
+            "slurm",
+            "replay",
+            "verify",
             "plot",
             "testbed",
             "help"

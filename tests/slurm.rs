@@ -141,3 +141,90 @@ fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
     assert!(log(1).contains("(0 run now)"), "{}", log(1));
     assert_eq!(results(&out), results(&whole));
 }
+
+/// Without --submit (and without Slurm), `cooplearn slurm` writes the job for every
+/// command it offers, naming this binary and absolute paths; what Slurm would decide
+/// itself, and bad input, are refused before anything is written.
+#[test]
+fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
+    let dir = scratch("slurm-write");
+    let help = common::stdout(&common::cooplearn(&["slurm", "--help"]));
+    for c in [
+        "sweep",
+        "reproduce",
+        "dilemma",
+        "sweep-k",
+        "sweep-goals",
+        "sweep-population",
+    ] {
+        assert!(help.contains(&format!("\n  {c} ")), "{c} in {help}");
+    }
+    let out = dir.join("k");
+    let o = common::cooplearn(&[
+        "slurm",
+        "sweep",
+        "--spec",
+        "tests/fixtures/specs/small.json",
+        "--trials",
+        "3",
+        "--tasks",
+        "3",
+        "--cpus-per-task",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&o);
+    assert!(
+        stdout(&o).contains("submit both with: bash"),
+        "{}",
+        stdout(&o)
+    );
+    let array = fs::read_to_string(out.join("slurm/array.sbatch")).unwrap();
+    let spec = common::manifest_dir().join("tests/fixtures/specs/small.json");
+    for want in [
+        format!("'{}'", env!("CARGO_BIN_EXE_cooplearn")),
+        format!("'{}'", spec.display()),
+        "#SBATCH --array=1-3".to_string(),
+        "#SBATCH --cpus-per-task=2".to_string(),
+        "'--trials' \\\n    '3'".to_string(),
+    ] {
+        assert!(array.contains(&want), "{want} in\n{array}");
+    }
+    assert!(!out.join("manifest.json").exists(), "nothing run yet");
+    let refused: [(&[&str], &str); 4] = [
+        (
+            &["sweep-k", "--shard", "1/2"],
+            "--shard: cooplearn slurm sets it",
+        ),
+        (
+            &["sweep-k", "--threads", "2"],
+            "--threads: cooplearn slurm sets it",
+        ),
+        (&["sweep-k", "--trials", "0"], "--trials"),
+        (
+            &["sweep", "--spec", "tests/fixtures/bad-specs/nope.json"],
+            "nope.json",
+        ),
+    ];
+    for (args, want) in refused {
+        let bad = dir.join("bad");
+        let mut all = vec!["slurm"];
+        all.extend_from_slice(args);
+        all.extend(["--tasks", "2", "--out", bad.to_str().unwrap()]);
+        let o = common::cooplearn(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(
+            common::stderr(&o).contains(want),
+            "{args:?}: {}",
+            common::stderr(&o)
+        );
+        assert!(!bad.exists(), "{args:?} wrote nothing");
+    }
+    let o = common::cooplearn(&["slurm", "sweep-k", "--out", out.to_str().unwrap()]);
+    assert!(
+        common::stderr(&o).contains("--tasks:"),
+        "{}",
+        common::stderr(&o)
+    );
+}
