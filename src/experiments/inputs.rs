@@ -102,7 +102,7 @@ pub fn read_testbeds(dir: &Path, plan: &Plan) -> Result<HashMap<String, Testbed>
         let testbed = match std::fs::read_to_string(&path) {
             Ok(text) => Testbed::parse(&path.display().to_string(), &text)?,
             Err(e) if e.kind() == io::ErrorKind::NotFound => Testbed::built_in(&name)
-                .filter(|t| format!("{:016x}", t.content_hash()) == hash)
+                .filter(|t| t.content_hash_hex() == hash)
                 .ok_or_else(|| InputsError::Missing {
                     path: path.clone(),
                     name: name.clone(),
@@ -110,7 +110,7 @@ pub fn read_testbeds(dir: &Path, plan: &Plan) -> Result<HashMap<String, Testbed>
                 })?,
             Err(source) => return Err(InputsError::Io { path, source }),
         };
-        let got = format!("{:016x}", testbed.content_hash());
+        let got = testbed.content_hash_hex();
         if got != hash {
             return Err(InputsError::Changed {
                 path,

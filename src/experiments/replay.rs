@@ -103,7 +103,7 @@ mod tests {
         let testbed = Testbed::kirke1998();
         let point = Point {
             testbed: testbed.name().to_string(),
-            testbed_hash: format!("{:016x}", testbed.content_hash()),
+            testbed_hash: testbed.content_hash_hex(),
             robots: 3,
             goals: 8,
             sharing: true,
