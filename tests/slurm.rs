@@ -228,3 +228,55 @@ fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
         common::stderr(&o)
     );
 }
+
+/// `reproduce` as a 2-task array: every stage sharded in the tasks, and the merge job
+/// leaves the folder one `reproduce` leaves, REPORT.md and the merged stages included.
+#[test]
+fn reproduce_as_a_slurm_array_ends_with_its_report() {
+    let test = "reproduce_as_a_slurm_array_ends_with_its_report";
+    let Some(cluster) = Cluster::start_or_skip(test) else {
+        return;
+    };
+    let out = scratch("slurm-reproduce").join("r");
+    let small = [
+        "--trials",
+        "1",
+        "--recheck-trials",
+        "2",
+        "--policy-trials",
+        "1",
+        "--sensitivity-trials",
+        "1",
+        "--large-team-trials",
+        "1",
+        "--quiet",
+    ];
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(["slurm", "reproduce"])
+        .args(small)
+        .args(["--tasks", "2", "--submit", "--out"])
+        .arg(&out)
+        .env("SLURM_CONF", cluster.conf())
+        .output()
+        .unwrap();
+    ok(&o);
+    let (array, merge) = job_ids(&stdout(&o));
+    assert_eq!(
+        cluster.wait_for(&merge, Duration::from_secs(300)),
+        "COMPLETED"
+    );
+    assert_eq!(cluster.job_states(&array), "COMPLETED\nCOMPLETED");
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.starts_with("# Does cooplearn reproduce Kirke (1998)?"),
+        "{report}"
+    );
+    assert!(!report.contains("**Left out of this report**"), "{report}");
+    for sub in ["", "recheck/", "policies/", "sensitivity/", "large-teams/"] {
+        let m: serde_json::Value =
+            serde_json::from_slice(&fs::read(out.join(format!("{sub}manifest.json"))).unwrap())
+                .unwrap();
+        assert_eq!(m["complete"], true, "{sub}");
+        assert_eq!(m["merged_from"].as_array().unwrap().len(), 2, "{sub}");
+    }
+}

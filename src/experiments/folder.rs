@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::inputs;
 use crate::experiments::merge::Shard;
 use crate::experiments::runner::{units, Order, RunError, RunOptions};
 use crate::experiments::tables::{self, FigureRow, Samples};
@@ -176,11 +177,16 @@ fn result_files(out: &Path) -> Vec<PathBuf> {
             }
         }
     }
+    // The inputs it kept, so that a replaced run keeps only its own testbeds.
+    files.push(out.join(inputs::SPEC));
+    if let Ok(entries) = std::fs::read_dir(out.join(inputs::TESTBEDS)) {
+        files.extend(entries.flatten().map(|e| e.path()));
+    }
     files
 }
 
-/// Removes the files of a previous run from `out`: its manifest, trials and tables, and
-/// the figures drawn from them.
+/// Removes the files of a previous run from `out`: its manifest, trials and tables, the
+/// figures drawn from them, and the inputs it kept.
 pub fn clear(out: &Path) -> Result<(), RunError> {
     for f in result_files(out) {
         match std::fs::remove_file(&f) {
