@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use crate::cli::{CliError, ReproduceArgs, SweepArgs};
-use crate::experiments::experiment::Experiment;
 use crate::experiments::folder::MANIFEST;
 use crate::experiments::slurm::{self, SlurmJob};
+use crate::experiments::Experiment;
 use crate::reproduce;
 
 /// The options of `cooplearn slurm`, and the command to run on the cluster.

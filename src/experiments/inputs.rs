@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use crate::experiments::experiment::{Experiment, Plan};
+use crate::experiments::{Experiment, Plan};
 use crate::model::testbed::{Testbed, TestbedError};
 
 /// The spec a folder ran.
@@ -141,7 +141,7 @@ pub fn read(dir: &Path) -> Result<Experiment, InputsError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::experiment::Overrides;
+    use crate::experiments::Overrides;
 
     fn scratch(name: &str) -> PathBuf {
         let dir =

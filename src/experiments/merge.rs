@@ -6,11 +6,11 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::Experiment;
 use crate::experiments::folder::{self, Manifest, MANIFEST, TRIALS};
 use crate::experiments::inputs;
 use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
 use crate::experiments::trials;
+use crate::experiments::Experiment;
 
 /// One part of a sweep split across machines: `--shard 2/4` runs the second quarter.
 /// The unit at place i (in trial-major order, see [`units`]) belongs to shard

@@ -3,8 +3,8 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::experiments::experiment::{trial_seed, Point};
 use crate::experiments::trials::TrialRecord;
+use crate::experiments::{trial_seed, Point};
 use crate::model::mission::{ConfigError, Mission, MissionResult};
 use crate::model::testbed::Testbed;
 

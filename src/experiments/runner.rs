@@ -9,12 +9,12 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
 use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
 use crate::experiments::inputs::{self, InputsError};
 use crate::experiments::merge::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
+use crate::experiments::{trial_seed, Experiment, Figure, Plan};
 use crate::model::mission::{ConfigError, Mission};
 
 /// How to run: where to write, on how many threads, and what to do with an existing folder.
@@ -242,8 +242,8 @@ pub(crate) mod tests {
     use std::path::{Path, PathBuf};
 
     use super::*;
-    use crate::experiments::experiment::Overrides;
     use crate::experiments::trials;
+    use crate::experiments::Overrides;
 
     /// The small fixed-seed sweep of the integration tests (6 points, 2 trials each),
     /// with `seed` as its base seed.

@@ -6,7 +6,7 @@ use super::explained::explanations;
 use super::numbers::{count, fmt_check, pct};
 use super::{picture, RunData};
 use crate::analysis::claims::{base_point, k_claims, kf, Context, Expect, MC, TIME};
-use crate::experiments::experiment::Point;
+use crate::experiments::Point;
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
 
