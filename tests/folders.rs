@@ -6,42 +6,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{cooplearn, manifest_dir, ok, run_small, scratch, stderr, stdout};
-
-/// Every file under `dir` but its manifests (whose wall times and thread counts are
-/// the run's own) and the folders `skip` names, by path, byte for byte.
-fn files(dir: &Path, skip: &[&str]) -> Vec<(PathBuf, Vec<u8>)> {
-    fn walk(root: &Path, dir: &Path, skip: &[&str], all: &mut Vec<(PathBuf, Vec<u8>)>) {
-        for e in fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            let rel = p.strip_prefix(root).unwrap().to_path_buf();
-            if skip.iter().any(|s| rel == Path::new(s)) {
-                continue;
-            }
-            if p.is_dir() {
-                walk(root, &p, skip, all);
-            } else if p.file_name().unwrap() != "manifest.json" {
-                all.push((rel, fs::read(&p).unwrap()));
-            }
-        }
-    }
-    let mut all = Vec::new();
-    walk(dir, dir, skip, &mut all);
-    all.sort();
-    all
-}
-
-fn names(files: &[(PathBuf, Vec<u8>)]) -> Vec<String> {
-    files.iter().map(|(p, _)| p.display().to_string()).collect()
-}
-
-/// Asserts two folders hold the same files with the same bytes, naming any that differ.
-fn same_files(a: &[(PathBuf, Vec<u8>)], b: &[(PathBuf, Vec<u8>)]) {
-    assert_eq!(names(a), names(b));
-    for ((p, x), (_, y)) in a.iter().zip(b) {
-        assert!(x == y, "{} differs", p.display());
-    }
-}
+use common::{
+    cooplearn, files, manifest_dir, ok, run_small, same_files, scratch, stderr, stdout,
+    SMALL_REPRODUCE,
+};
 
 fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&fs::read(dir.join("manifest.json")).unwrap()).unwrap()
@@ -193,21 +161,6 @@ fn verify_audits_a_sample_and_fails_on_an_edited_row() {
     );
     assert!(stderr(&o).contains("row 5: rgc"), "{}", stderr(&o));
 }
-
-/// The options that keep `reproduce` small enough for a test.
-const SMALL_REPRODUCE: [&str; 11] = [
-    "--trials",
-    "1",
-    "--recheck-trials",
-    "2",
-    "--policy-trials",
-    "1",
-    "--sensitivity-trials",
-    "1",
-    "--large-team-trials",
-    "1",
-    "--quiet",
-];
 
 /// REPORT.md without its run line, whose wall time and thread count are the run's own.
 fn report(dir: &Path) -> String {

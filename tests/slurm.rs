@@ -2,13 +2,12 @@
 //! (tests/common/slurm.rs): skipped, saying how to run it, where Slurm or root is missing.
 
 use std::fs;
-use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 
 mod common;
 use common::slurm::{Cluster, PARTITION};
-use common::{ok, run_small, scratch, small_spec, stdout};
+use common::{files, ok, run_small, same_files, scratch, small_spec, stdout};
 
 /// The cluster itself: an array job and a job that waits on it both run to the end.
 #[test]
@@ -57,24 +56,6 @@ fn a_private_cluster_runs_an_array_and_its_dependent_job() {
     }
 }
 
-/// Every result file of a folder but its manifest (whose wall time and thread count are
-/// the run's own), by name, byte for byte; the job's own `slurm/` folder left out.
-fn results(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file() && p.file_name().unwrap() != "manifest.json")
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().to_string(),
-                fs::read(&p).unwrap(),
-            )
-        })
-        .collect();
-    files.sort();
-    files
-}
-
 /// The job ids `cooplearn slurm --submit` printed.
 fn job_ids(out: &str) -> (String, String) {
     let after = |word: &str| {
@@ -119,7 +100,7 @@ fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
     let limit = Duration::from_secs(300);
     assert_eq!(cluster.wait_for(&merge, limit), "COMPLETED");
     assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
-    assert_eq!(results(&out), results(&whole));
+    same_files(&files(&out, &["slurm"]), &files(&whole, &[]));
     let m: serde_json::Value =
         serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(m["complete"], true);
@@ -139,7 +120,7 @@ fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
     assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
     assert!(log(3).contains("3 trials (2 run now)"), "{}", log(3));
     assert!(log(1).contains("(0 run now)"), "{}", log(1));
-    assert_eq!(results(&out), results(&whole));
+    same_files(&files(&out, &["slurm"]), &files(&whole, &[]));
 }
 
 /// Without --submit (and without Slurm), `cooplearn slurm` writes the job for every
@@ -238,22 +219,9 @@ fn reproduce_as_a_slurm_array_ends_with_its_report() {
         return;
     };
     let out = scratch("slurm-reproduce").join("r");
-    let small = [
-        "--trials",
-        "1",
-        "--recheck-trials",
-        "2",
-        "--policy-trials",
-        "1",
-        "--sensitivity-trials",
-        "1",
-        "--large-team-trials",
-        "1",
-        "--quiet",
-    ];
     let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
         .args(["slurm", "reproduce"])
-        .args(small)
+        .args(common::SMALL_REPRODUCE)
         .args(["--tasks", "2", "--submit", "--out"])
         .arg(&out)
         .env("SLURM_CONF", cluster.conf())

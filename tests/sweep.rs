@@ -562,21 +562,8 @@ fn manifest_seed_column(header: &str) -> usize {
 fn reproduce_reports_only_its_own_subfolders() {
     let out = scratch("reproduce-own");
     let o = out.display().to_string();
-    let small = [
-        "--trials",
-        "1",
-        "--recheck-trials",
-        "2",
-        "--policy-trials",
-        "1",
-        "--sensitivity-trials",
-        "1",
-        "--large-team-trials",
-        "1",
-        "--quiet",
-    ];
     let mut first = vec!["reproduce", "--out", o.as_str()];
-    first.extend_from_slice(&small);
+    first.extend_from_slice(&common::SMALL_REPRODUCE);
     ok(&cooplearn(&first));
     // The thesis's design again with another seed: the old subfolders are not its own.
     ok(&cooplearn(&[

@@ -69,4 +69,55 @@ pub fn run_small(out: &Path, extra: &[&str]) -> Output {
     cooplearn(&args)
 }
 
+/// The options that keep `reproduce` small enough for a test: one trial per point, and
+/// the stages beyond the thesis at one or two.
+pub const SMALL_REPRODUCE: [&str; 11] = [
+    "--trials",
+    "1",
+    "--recheck-trials",
+    "2",
+    "--policy-trials",
+    "1",
+    "--sensitivity-trials",
+    "1",
+    "--large-team-trials",
+    "1",
+    "--quiet",
+];
+
+/// Every file under `dir` but its manifests (whose wall times and thread counts are
+/// the run's own) and the folders `skip` names, by path, byte for byte.
+pub fn files(dir: &Path, skip: &[&str]) -> Vec<(PathBuf, Vec<u8>)> {
+    fn walk(root: &Path, dir: &Path, skip: &[&str], all: &mut Vec<(PathBuf, Vec<u8>)>) {
+        for e in fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(root).unwrap().to_path_buf();
+            if skip.iter().any(|s| rel == Path::new(s)) {
+                continue;
+            }
+            if p.is_dir() {
+                walk(root, &p, skip, all);
+            } else if p.file_name().unwrap() != "manifest.json" {
+                all.push((rel, fs::read(&p).unwrap()));
+            }
+        }
+    }
+    let mut all = Vec::new();
+    walk(dir, dir, skip, &mut all);
+    all.sort();
+    all
+}
+
+pub fn names(files: &[(PathBuf, Vec<u8>)]) -> Vec<String> {
+    files.iter().map(|(p, _)| p.display().to_string()).collect()
+}
+
+/// Asserts two folders hold the same files with the same bytes, naming any that differ.
+pub fn same_files(a: &[(PathBuf, Vec<u8>)], b: &[(PathBuf, Vec<u8>)]) {
+    assert_eq!(names(a), names(b));
+    for ((p, x), (_, y)) in a.iter().zip(b) {
+        assert!(x == y, "{} differs", p.display());
+    }
+}
+
 pub mod slurm;
