@@ -13,11 +13,14 @@ use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::runner::{RunError, RunOptions};
 use crate::experiments::slurm::SlurmError;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
-use crate::model::mission::{ConfigError, Mission, MissionResult};
+use crate::model::mission::{ConfigError, MissionResult};
 use crate::model::policy::{check_tau, PolicyKind};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
+
+mod watch;
+pub use watch::{RecordArgs, WatchArgs};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -31,6 +34,9 @@ pub struct Cli {
 pub enum Command {
     /// Run one mission and print what happened.
     Run(RunArgs),
+    /// Run one mission and write a page that replays it in a browser: the robots on the
+    /// testbed, their messages, each robot's goals and counters, charts over time.
+    Watch(WatchArgs),
     /// Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2).
     Dilemma(SweepArgs),
     /// Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4).
@@ -178,6 +184,8 @@ macro_rules! run_args_view {
             /// Print the result as one JSON object.
             #[arg(long)]
             pub json: bool,
+            #[command(flatten)]
+            pub record: RecordArgs,
         }
 
         impl RunArgs {
@@ -382,7 +390,8 @@ pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
 /// Runs a parsed command line, writing results to `out` and warnings to `err`.
 pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
-        Command::Run(args) => run_mission(&args, out),
+        Command::Run(args) => run_mission(&args, None, out, err),
+        Command::Watch(a) => run_mission(&a.run, Some(&a.out), out, err),
         Command::Dilemma(a) => built_in_sweep("dilemma", &a, out, err),
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
@@ -531,7 +540,14 @@ pub struct RunRecord<'a> {
     pub result: &'a MissionResult,
 }
 
-fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+/// Runs one mission and prints it, writing the page to `page` and what `args` asks to
+/// record.
+fn run_mission(
+    args: &RunArgs,
+    page: Option<&Path>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
     // The policy's own check (τ must be positive), which its flag parser cannot make;
     // made on the flags as given, before k = ∞ turns any policy into plain sharing.
@@ -542,7 +558,7 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         })?;
     }
     let point = args.point(&testbed);
-    let result = Mission::new(&testbed, point.config(), args.seed)?.run();
+    let (result, written) = watch::run(&testbed, &point, args, page)?;
     let record = RunRecord {
         config: &point,
         seed: args.seed,
@@ -551,8 +567,10 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.json {
         serde_json::to_writer(&mut *out, &record).map_err(io::Error::from)?;
         writeln!(out)?;
+        watch::tell_written(&written, err)?;
     } else {
         print_run(&record, out)?;
+        watch::tell_written(&written, out)?;
     }
     Ok(())
 }

@@ -5,6 +5,7 @@ use rand::RngExt;
 use crate::model::bus::Message;
 use crate::model::goals::Goal;
 use crate::model::policy::{Credit, Policy};
+use crate::model::record::{Event, Recorder};
 use crate::model::testbed::CueId;
 
 use super::Mission;
@@ -17,7 +18,7 @@ pub(super) struct Offer {
     len: usize,
 }
 
-impl Mission<'_> {
+impl<R: Recorder> Mission<'_, R> {
     /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
     /// RGC(r, Q) for its first goal Q. Each peer that the co-operation policy lets answer
     /// replies with an rRGC per route it has ending in Q, and is credited for it (§3.3.5;
@@ -29,6 +30,11 @@ impl Mission<'_> {
         let first = *self.team[r].goals.first().expect("r has goals");
         let goal = first.cue;
         self.bus.send(Message::Rgc { from: r, goal });
+        self.tell(|m| Event::Rgc {
+            robot: r,
+            goal: m.testbed.cue(goal),
+            subgoal: !first.is_auto_rooted(),
+        });
         if first.is_auto_rooted() {
             self.team[r].tally.rgc_auto_rooted += 1;
         } else {
@@ -67,12 +73,20 @@ impl Mission<'_> {
                 continue;
             }
             self.credit(r, other);
-            for &(head, len) in &self.heads {
+            for i in 0..self.heads.len() {
+                let (head, len) = self.heads[i];
                 self.bus.send(Message::RRgc {
                     from: other,
                     to: r,
                     goal,
                     head,
+                    len,
+                });
+                self.tell(|m| Event::RRgc {
+                    robot: other,
+                    to: r,
+                    goal: m.testbed.cue(goal),
+                    head: m.testbed.cue(head),
                     len,
                 });
                 self.offers.push(Offer {
@@ -102,7 +116,9 @@ impl Mission<'_> {
             });
         }
         let m = &mut self.team[r];
+        let before = m.goals.len();
         m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
+        self.tell_goals(r, before);
     }
 
     /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
@@ -115,6 +131,12 @@ impl Mission<'_> {
             goal,
             head,
         });
+        self.tell(|m| Event::Cm {
+            robot: r,
+            to: from,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
+        });
         let Some(id) = self.team[from].memory.best_route(head, goal) else {
             return false;
         };
@@ -124,6 +146,13 @@ impl Mission<'_> {
             to: r,
             goal,
             head,
+            len: route.len(),
+        });
+        self.tell(|m| Event::Sas {
+            robot: from,
+            to: r,
+            goal: m.testbed.cue(goal),
+            head: m.testbed.cue(head),
             len: route.len(),
         });
         let m = &mut self.team[r];
@@ -155,6 +184,10 @@ impl Mission<'_> {
                 from: responder,
                 value,
             });
+            self.tell(|_| Event::Count {
+                robot: responder,
+                value,
+            });
         }
     }
 
@@ -173,6 +206,13 @@ impl Mission<'_> {
             m.tally.refusals_when_finished += 1;
         }
         m.tally.first_refusal.get_or_insert(time);
+        let finished = m.goals.is_empty();
+        self.tell(|_| Event::Refuse {
+            robot: responder,
+            to: requester,
+            at_zero: zero,
+            finished,
+        });
     }
 
     /// The shortest of the offers matching `pred`, ties broken uniformly at random
