@@ -6,9 +6,12 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use crate::audit;
+use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
 use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::slurm::SlurmError;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::model::mission::{ConfigError, MissionResult};
 use crate::model::policy::{check_tau, PolicyKind};
@@ -53,15 +56,21 @@ pub enum Command {
         #[arg(default_value = "results/reproduce", value_name = "DIR")]
         dir: PathBuf,
     },
-    /// Any sweep written as a spec file (see experiments/ for the four of the thesis).
+    /// Any sweep written as a spec file (see experiments/ for the four of the thesis), or
+    /// the sweep a result folder ran, again.
     Sweep {
         /// The spec file (JSON).
-        #[arg(long, value_name = "FILE")]
-        spec: PathBuf,
+        #[arg(long, value_name = "FILE", required_unless_present = "rerun")]
+        spec: Option<PathBuf>,
+        /// Run the sweep of this result folder again, from the spec and testbeds it keeps
+        /// (spec.json, testbeds/): the same bytes, anywhere.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "trials", "seed", "testbed", "max_steps", "pooled"])]
+        rerun: Option<PathBuf>,
         #[command(flatten)]
         args: SweepArgs,
     },
-    /// Combine the folders of every shard of one sweep into the result a single run gives.
+    /// Combine the folders of every shard of one sweep, or of reproduce, into the result a
+    /// single run gives.
     Merge {
         /// The shard folders.
         #[arg(required = true, value_name = "DIR")]
@@ -75,6 +84,36 @@ pub enum Command {
         /// Let censored trials into the means, with the step limit as their mission time.
         #[arg(long)]
         include_censored: bool,
+    },
+    /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
+    /// after it (docs/CLUSTER.md); with --submit, submit both.
+    Slurm(crate::cluster::SlurmArgs),
+    /// Run the trial of one row of a result folder's trials.csv again, with its exact
+    /// parameters, testbed and seed; print what `run` prints, and fail naming every
+    /// measure that differs from the row.
+    Replay {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// The row of trials.csv, 1 for the first trial.
+        #[arg(long, value_name = "N")]
+        row: usize,
+        /// Print the result as one JSON object, as `run --json` does.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Replay a sample of a result folder's rows and report how many agree: a cheap
+    /// audit of a folder someone sent you.
+    Verify {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// Rows to replay (all of them if the folder has fewer).
+        #[arg(long, default_value_t = 20, value_name = "K")]
+        sample: usize,
+        /// Seed of the choice of rows.
+        #[arg(long, default_value_t = 1, value_name = "S")]
+        seed: u64,
     },
     /// Draw every figure table (fig*.csv) in a result folder as figX.svg and figX.png,
     /// captions and axes from its manifest.json.
@@ -227,7 +266,7 @@ pub struct SweepArgs {
 }
 
 impl SweepArgs {
-    fn overrides(&self) -> Overrides {
+    pub fn overrides(&self) -> Overrides {
         Overrides {
             trials: self.trials,
             seed: self.seed,
@@ -281,15 +320,6 @@ pub struct ReproduceArgs {
 impl ReproduceArgs {
     /// What `reproduce` is to do, or why these flags cannot ask it.
     fn reproduce(&self) -> Result<Reproduce, CliError> {
-        if self.sweep.shard.is_some() {
-            return Err(CliError::Flag {
-                flag: "shard",
-                message: "reproduce runs several sweeps and reports on them all, so it cannot \
-                          be sharded; shard one sweep instead (cooplearn sweep --spec FILE \
-                          --shard I/N, or sweep-k ... --shard I/N) and merge the shards"
-                    .to_string(),
-            });
-        }
         Ok(Reproduce {
             overrides: self.sweep.overrides(),
             run: self.sweep.options(reproduce::NAME),
@@ -327,6 +357,11 @@ pub enum CliError {
     /// A figure or testbed picture that could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    #[error(transparent)]
+    Slurm(#[from] SlurmError),
+    /// A replayed trial is not what its row says.
+    #[error("{0}")]
+    Disagrees(String),
 }
 
 impl CliError {
@@ -367,22 +402,34 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
-        Command::Sweep { spec, args } => {
-            let text = std::fs::read_to_string(&spec).map_err(|source| CliError::Read {
-                path: spec.clone(),
-                source,
-            })?;
-            let dir = spec.parent().unwrap_or(Path::new(""));
-            let exp =
-                Experiment::from_spec(&spec.display().to_string(), &text, dir, &args.overrides())?;
+        Command::Sweep { spec, rerun, args } => {
+            let exp = match (&spec, &rerun) {
+                (_, Some(dir)) => inputs::read(dir).map_err(RunError::from)?,
+                (Some(spec), None) => read_spec(spec, &args)?,
+                (None, None) => unreachable!("clap requires --spec or --rerun"),
+            };
             sweep(&exp, &args, out, err)
         }
+        Command::Replay { dir, row, json } => audit::replay(&dir, row, json, out),
+        Command::Verify { dir, sample, seed } => audit::verify(&dir, sample, seed, out, err),
+        Command::Slurm(a) => crate::cluster::slurm(&a, out),
         Command::Merge {
             dirs,
             out: dir,
             force,
             include_censored,
         } => {
+            // The shards of `reproduce` merge stage by stage, and end with its report.
+            if dirs.first().map(|d| reproduce::is_shard(d)).transpose()? == Some(true) {
+                return Ok(reproduce::merge_shards(
+                    &dirs,
+                    &dir,
+                    force,
+                    include_censored,
+                    out,
+                    err,
+                )?);
+            }
             let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
             Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
         }
@@ -408,6 +455,21 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             svg,
         }) => show_testbed(file.as_deref(), color, png.as_deref(), svg.as_deref(), out),
     }
+}
+
+/// Reads a spec file, with the command line's overrides.
+pub fn read_spec(spec: &Path, args: &SweepArgs) -> Result<Experiment, CliError> {
+    let text = std::fs::read_to_string(spec).map_err(|source| CliError::Read {
+        path: spec.to_path_buf(),
+        source,
+    })?;
+    let dir = spec.parent().unwrap_or(Path::new(""));
+    Ok(Experiment::from_spec(
+        &spec.display().to_string(),
+        &text,
+        dir,
+        &args.overrides(),
+    )?)
 }
 
 /// Draws a testbed as pictures, if asked for any, or as text.
@@ -513,7 +575,7 @@ fn run_mission(
     Ok(())
 }
 
-fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
+pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
     let c = r.config;
     let mut sharing = match c.k {
         Some(k) if c.sharing => format!("{} policy, k = {k}", c.policy.name()),

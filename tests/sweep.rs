@@ -644,29 +644,13 @@ fn manifest_seed_column(header: &str) -> usize {
     header.split(',').position(|c| c == "seed").unwrap()
 }
 
-/// `reproduce` cannot be sharded, and its report leaves out subfolders of another run.
+/// The report of `reproduce` leaves out subfolders of another run.
 #[test]
-fn reproduce_refuses_shards_and_reports_only_its_own_subfolders() {
+fn reproduce_reports_only_its_own_subfolders() {
     let out = scratch("reproduce-own");
     let o = out.display().to_string();
-    let r = cooplearn(&["reproduce", "--shard", "1/2", "--out", o.as_str()]);
-    assert!(!r.status.success());
-    assert!(String::from_utf8_lossy(&r.stderr).contains("--shard: reproduce runs several sweeps"));
-    let small = [
-        "--trials",
-        "1",
-        "--recheck-trials",
-        "2",
-        "--policy-trials",
-        "1",
-        "--sensitivity-trials",
-        "1",
-        "--large-team-trials",
-        "1",
-        "--quiet",
-    ];
     let mut first = vec!["reproduce", "--out", o.as_str()];
-    first.extend_from_slice(&small);
+    first.extend_from_slice(&common::SMALL_REPRODUCE);
     ok(&cooplearn(&first));
     // The thesis's design again with another seed: the old subfolders are not its own.
     ok(&cooplearn(&[

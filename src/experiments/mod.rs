@@ -3,12 +3,15 @@
 
 pub mod catalog;
 pub mod folder;
+pub mod inputs;
 pub mod merge;
 pub mod metrics;
 pub mod params;
 pub mod plan;
+pub mod replay;
 pub mod runner;
 pub mod seeds;
+pub mod slurm;
 pub mod spec;
 pub mod tables;
 pub mod trials;

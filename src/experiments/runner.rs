@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
+use crate::experiments::inputs::{self, InputsError};
 use crate::experiments::merge::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
@@ -47,6 +48,8 @@ pub enum RunError {
     Config(ConfigError),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
+    #[error(transparent)]
+    Inputs(#[from] InputsError),
 }
 
 /// What a finished run produced.
@@ -85,16 +88,16 @@ impl Unit {
     }
 }
 
-/// The units of `plan` in plan order, those of `shard` only if given.
+/// The units of `plan` in plan order, those of `shard` only if given. A unit's shard
+/// goes by its place in trial-major order (every point's trial 0, then every point's
+/// trial 1, ...), which does not depend on the number of trials: a plan with more
+/// trials per point keeps each of a shard's trials in that shard, so the recheck of a
+/// sharded `reproduce` starts from its own shard's main trials.
 pub fn units(plan: &Plan, shard: Option<Shard>) -> Vec<Unit> {
-    let all = plan
-        .points
-        .iter()
-        .enumerate()
-        .flat_map(|(point, _)| (0..plan.trials).map(move |trial| Unit { point, trial }));
-    all.enumerate()
-        .filter(|(i, _)| shard.is_none_or(|s| s.holds(*i)))
-        .map(|(_, u)| u)
+    let points = plan.points.len();
+    (0..points)
+        .flat_map(|point| (0..plan.trials).map(move |trial| Unit { point, trial }))
+        .filter(|u| shard.is_none_or(|s| s.holds(u.trial as usize * points + u.point)))
         .collect()
 }
 
@@ -220,6 +223,7 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     );
     m.update(&kept, 0.0);
     m.write(&opts.out)?;
+    inputs::write(&opts.out, exp)?;
 
     let new = run_units(exp, &todo, threads, opts)?;
     let mut records = kept;

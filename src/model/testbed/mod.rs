@@ -245,6 +245,9 @@ pub struct Testbed {
     /// FNV-1a 64 of the file text with `\r\n` read as `\n`, so outputs can name exactly
     /// which testbed they used, whatever the platform's line endings.
     content_hash: u64,
+    /// The file's text, `\r\n` read as `\n`: what the hash is of, so a result folder
+    /// can keep the very testbed its trials ran on.
+    text: String,
 }
 
 impl Testbed {
@@ -285,6 +288,11 @@ impl Testbed {
 
     pub fn starts(&self) -> &[Start] {
         &self.starts
+    }
+
+    /// The text the testbed was read from, line endings as `\n`.
+    pub fn text(&self) -> &str {
+        &self.text
     }
 
     pub fn content_hash(&self) -> u64 {
