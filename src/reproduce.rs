@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
+use crate::experiments::progress::Stage;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
@@ -190,11 +191,42 @@ pub fn reproduce(
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
     let exp = thesis_design(&r.overrides)?;
+    let mut stages = vec![Run {
+        name: "thesis design",
+        exp,
+        opts: r.run.clone(),
+        trials: None,
+    }];
+    if let Some(beyond) = r.beyond {
+        stages.extend(beyond_runs(r, beyond, stages[0].exp.plan.trials)?);
+    }
+    // What each stage is to run, for the time left overall: a recheck runs only the
+    // trials beyond the main run's, and a resumed stage fewer still.
+    let sizes: Vec<usize> = stages
+        .iter()
+        .map(|s| {
+            let all = runner::units(&s.exp.plan, None).len();
+            s.trials.map_or(all, |(main, more)| {
+                all / more as usize * (more - main) as usize
+            })
+        })
+        .collect();
+    let count = stages.len();
+    for (i, run) in stages.iter_mut().enumerate() {
+        run.opts.stage = (count > 1).then(|| Stage {
+            index: i + 1,
+            count,
+            name: run.name.to_string(),
+            trials_after: sizes[i + 1..].iter().sum(),
+        });
+    }
+    let mut stages = stages.into_iter();
+    let main = stages.next().expect("the thesis's design is a stage");
     let print = if r.quiet { Print::Quiet } else { Print::Full };
-    sweep(&exp, &r.run, print, out, err)?;
+    sweep(&main.exp, &main.opts, print, out, err)?;
     let dir = &r.run.out;
     // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
-    if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
+    if let Some(testbed) = main.exp.plan.points.first().map(|p| main.exp.testbed(p)) {
         pictures::write_testbed(
             testbed,
             Some(&dir.join("testbed.svg")),
@@ -209,8 +241,15 @@ pub fn reproduce(
             )?;
         }
     }
-    if let Some(beyond) = r.beyond {
-        run_beyond(r, beyond, exp.plan.trials, out, err)?;
+    for run in stages {
+        if run.trials.is_some() {
+            // The recheck starts from the main run's trials: seeds depend on the trial
+            // index, so its first trials are these, and only the rest need running.
+            if r.run.force || !run.opts.out.join(MANIFEST).exists() {
+                folder::seed_from(dir, &run.opts.out)?;
+            }
+        }
+        sweep(&run.exp, &run.opts, r.brief(run.name), out, err)?;
     }
     let path = write_report(dir)?;
     if !r.quiet {
@@ -219,35 +258,41 @@ pub fn reproduce(
     Ok(())
 }
 
+/// One run of `reproduce`: its name, experiment and options.
+struct Run {
+    name: &'static str,
+    exp: Experiment,
+    opts: RunOptions,
+    /// For the recheck, the main run's trials per point and its own.
+    trials: Option<(u32, u32)>,
+}
+
 /// The runs beyond the thesis's design, each in its subfolder of the main run's.
-fn run_beyond(
+fn beyond_runs(
     r: &Reproduce,
     beyond: Beyond,
     main_trials: u32,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> Result<(), ReproduceError> {
+) -> Result<Vec<Run>, ReproduceError> {
     let dir = &r.run.out;
+    let mut runs = Vec::new();
     if beyond.recheck > main_trials {
-        let recheck = thesis_design(&Overrides {
+        let exp = thesis_design(&Overrides {
             trials: Some(beyond.recheck),
             ..r.overrides.clone()
         })?;
+        // The recheck always resumes from the main run's trials (seeded into it).
         let opts = RunOptions {
             out: dir.join(RECHECK),
-            ..r.run.clone()
-        };
-        // The recheck starts from the main run's trials: seeds depend on the trial
-        // index, so its first trials are these, and only the rest need running.
-        if opts.force || !opts.out.join(MANIFEST).exists() {
-            folder::seed_from(dir, &opts.out)?;
-        }
-        let opts = RunOptions {
             resume: true,
             force: false,
-            ..opts
+            ..r.run.clone()
         };
-        sweep(&recheck, &opts, r.brief("recheck"), out, err)?;
+        runs.push(Run {
+            name: RECHECK,
+            exp,
+            opts,
+            trials: Some((main_trials, beyond.recheck)),
+        });
     }
     for (name, trials) in [
         (POLICIES, beyond.policies),
@@ -268,9 +313,14 @@ fn run_beyond(
             out: dir.join(name),
             ..r.run.clone()
         };
-        sweep(&exp, &opts, r.brief(name), out, err)?;
+        runs.push(Run {
+            name,
+            exp,
+            opts,
+            trials: None,
+        });
     }
-    Ok(())
+    Ok(runs)
 }
 
 /// The runs of a reproduce folder that its report draws on.

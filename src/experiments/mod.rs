@@ -7,6 +7,7 @@ pub mod merge;
 pub mod metrics;
 pub mod params;
 pub mod plan;
+pub mod progress;
 pub mod runner;
 pub mod seeds;
 pub mod spec;
