@@ -6,15 +6,19 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use crate::experiments::folder;
 use crate::experiments::merge::{self, Shard};
-use crate::experiments::params::{mission_params, set_param};
+use crate::experiments::params::{mission_params, set_param, Param};
 use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
-use crate::model::mission::{ConfigError, Mission, MissionResult};
-use crate::model::policy::{check_tau, PolicyKind};
+use crate::model::bus::MessageCounts;
+use crate::model::mission::{ConfigError, Mission, MissionResult, RobotResult};
+use crate::model::policy::{check_tau, PolicyKind, K};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
+use crate::stats::TTest;
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -69,6 +73,12 @@ pub enum Command {
         /// Let censored trials into the means, with the step limit as their mission time.
         #[arg(long)]
         include_censored: bool,
+        /// Student's pooled-variance t-test instead of Welch's.
+        #[arg(long)]
+        pooled: bool,
+        /// No summary table.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Draw every figure table (fig*.csv) in a result folder as figX.svg and figX.png,
     /// captions and axes from its manifest.json.
@@ -76,6 +86,10 @@ pub enum Command {
         /// The result folder.
         #[arg(value_name = "DIR")]
         dir: PathBuf,
+        /// Recompute the tables of a finished run with Student's pooled-variance t-test
+        /// instead of Welch's (its manifest then says so), then draw them.
+        #[arg(long)]
+        pooled: bool,
     },
     /// Check or draw a testbed file.
     #[command(subcommand)]
@@ -87,7 +101,7 @@ pub enum TestbedCommand {
     /// Validate a testbed and summarise it: size, cues, start cells, and cues robots
     /// cannot reach or can face from more than one cell.
     Check {
-        /// The testbed file.
+        /// The testbed file, or a built-in name (kirke1998, kirke1998-x4).
         file: PathBuf,
         /// Print the summary as JSON.
         #[arg(long)]
@@ -96,6 +110,7 @@ pub enum TestbedCommand {
     /// Draw a testbed in the terminal, cues in their colours (the default testbed if no
     /// file is given), or as a picture with --png or --svg.
     Show {
+        /// The testbed file, or a built-in name (default: kirke1998, the thesis's).
         file: Option<PathBuf>,
         /// When to colour the cues.
         #[arg(long, value_enum, default_value_t = ColourChoice::Auto)]
@@ -142,12 +157,13 @@ macro_rules! run_args_view {
         }
 
         impl RunArgs {
-            /// The mission the flags describe, on `testbed` (the one `--testbed` names).
-            fn point(&self, testbed: &Testbed) -> Point {
+            /// The mission the flags describe, on `testbed` (the one `--testbed` names),
+            /// before what has no effect is dropped ([`Point::normalised`]).
+            fn as_given(&self, testbed: &Testbed) -> Point {
                 let mut p = Point::unset();
                 let flags = (self, testbed);
                 $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
-                p.normalised()
+                p
             }
         }
     };
@@ -183,7 +199,8 @@ pub struct SweepArgs {
     /// Trials per point (default: the spec's, 10 for the thesis's experiments).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
     pub trials: Option<u32>,
-    /// Base seed; each trial's seed derives from it, its configuration and its index.
+    /// Base seed; each trial's seed derives from it, its configuration and its index
+    /// (default: the spec's, 1998 for the thesis's experiments).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// Worker threads (default: all cores).
@@ -240,6 +257,7 @@ impl SweepArgs {
             force: self.force,
             shard: self.shard,
             progress: !self.quiet,
+            stage: None,
             include_censored: self.include_censored,
         }
     }
@@ -347,7 +365,7 @@ pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
 /// Runs a parsed command line, writing results to `out` and warnings to `err`.
 pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
-        Command::Run(args) => run_mission(&args, out),
+        Command::Run(args) => run_mission(&args, out, err),
         Command::Dilemma(a) => built_in_sweep("dilemma", &a, out, err),
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
@@ -373,17 +391,42 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             out: dir,
             force,
             include_censored,
+            pooled,
+            quiet,
         } => {
-            let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
-            Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
+            let test = pooled.then_some(TTest::Pooled);
+            let outcome = merge::merge(&dirs, &dir, force, include_censored, test)?;
+            let print = if quiet { Print::Quiet } else { Print::Full };
+            Ok(reproduce::finish(&outcome, &dir, print, out, err)?)
         }
-        Command::Plot { dir } => {
+        Command::Plot { dir, pooled } => {
+            if pooled {
+                folder::retest(&dir, TTest::Pooled)?;
+            }
             let n = plot::plot_dir(&dir)?;
             writeln!(out, "{}", reproduce::drew(n, &dir))?;
             Ok(())
         }
         Command::Testbed(TestbedCommand::Check { file, json }) => {
             let summary = load_testbed(Some(&file))?.summary();
+            // §3.3.2: a goal is achieved by facing its cue, so a mission with such a
+            // cue among its goals cannot finish (`run` and specs refuse one).
+            for (places, why) in [
+                (&summary.no_approach, "it has no free neighbour"),
+                (
+                    &summary.unreachable,
+                    "no start cell has a free path to a cell beside it",
+                ),
+            ] {
+                for p in places.iter() {
+                    writeln!(
+                        err,
+                        "warning: {}: cue {p} can never be faced: {why}; a mission with it \
+                         among its goals cannot finish",
+                        file.display()
+                    )?;
+                }
+            }
             if json {
                 serde_json::to_writer_pretty(&mut *out, &summary).map_err(io::Error::from)?;
                 writeln!(out)?;
@@ -460,16 +503,22 @@ fn sweep(
 }
 
 /// The configuration and outcome of one `run`, as `--json` prints it: the mission as a
-/// sweep's point (the same fields as a row of `trials.csv`), its seed, then the outcome.
+/// sweep's point (the same fields as a row of `trials.csv`), its seed, the team-level
+/// measures (the rest of that row, by the same names), then the messages by kind and
+/// each robot's part.
 #[derive(Debug, Serialize)]
 pub struct RunRecord<'a> {
     pub config: &'a Point,
     pub seed: u64,
     #[serde(flatten)]
+    pub team: TeamMeasures,
+    pub messages: MessageCounts,
+    pub robots: &'a [RobotResult],
+    #[serde(skip)]
     pub result: &'a MissionResult,
 }
 
-fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+fn run_mission(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
     // The policy's own check (τ must be positive), which its flag parser cannot make;
     // made on the flags as given, before k = ∞ turns any policy into plain sharing.
@@ -479,11 +528,17 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             message,
         })?;
     }
-    let point = args.point(&testbed);
+    let point = args.as_given(&testbed).normalised();
+    for note in no_effect(args, &testbed)? {
+        writeln!(err, "warning: {note}")?;
+    }
     let result = Mission::new(&testbed, point.config(), args.seed)?.run();
     let record = RunRecord {
         config: &point,
         seed: args.seed,
+        team: TeamMeasures::of(&result),
+        messages: result.messages,
+        robots: &result.robots,
         result: &result,
     };
     if args.json {
@@ -493,6 +548,53 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         print_run(&record, out)?;
     }
     Ok(())
+}
+
+/// The flags set away from their default that the mission they describe does not use
+/// ([`Point::normalised`] drops them): each as a note, or as an error without sharing,
+/// where `--no-sharing` refuses the same flags.
+fn no_effect(args: &RunArgs, testbed: &Testbed) -> Result<Vec<String>, CliError> {
+    let given = args.as_given(testbed);
+    let used = given.clone().normalised();
+    let Ok(Cli {
+        command: Command::Run(defaults),
+    }) = Cli::try_parse_from(["cooplearn", "run"])
+    else {
+        unreachable!("`run` alone parses")
+    };
+    let default = defaults.as_given(testbed);
+    let mut notes = Vec::new();
+    for param in Param::ALL {
+        let value = given.get(param);
+        if value == used.get(param) || value == default.get(param) {
+            continue;
+        }
+        let flag = format!("--{}", param.name().replace('_', "-"));
+        let why = match param {
+            _ if !used.sharing => {
+                return Err(CliError::Flag {
+                    flag: "policy",
+                    message: format!(
+                        "none is no sharing, which {flag} has no part in (as with \
+                         --no-sharing); leave {flag} out"
+                    ),
+                })
+            }
+            Param::Policy | Param::Credit if used.k == Some(K::Infinite) => {
+                "at k = inf every policy always answers, so the mission is plain map sharing \
+                 (the thesis's k = inf); give --k to use it"
+                    .to_string()
+            }
+            Param::Credit => format!(
+                "the {} policy keeps no peer counters to credit",
+                used.policy.name()
+            ),
+            Param::Tau => "tau belongs to the probabilistic policy".to_string(),
+            _ => "the mission does not use it".to_string(),
+        };
+        notes.push(format!("{flag} {value} has no effect: {why}"));
+    }
+    Ok(notes)
 }
 
 fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
