@@ -6,19 +6,25 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use crate::audit;
 use crate::experiments::folder;
+use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
 use crate::experiments::params::{mission_params, set_param, Param};
 use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::slurm::SlurmError;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::model::bus::MessageCounts;
-use crate::model::mission::{ConfigError, Mission, MissionResult, RobotResult};
+use crate::model::mission::{ConfigError, MissionResult, RobotResult};
 use crate::model::policy::{check_tau, PolicyKind, K};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
 use crate::stats::TTest;
+
+mod watch;
+pub use watch::{RecordArgs, WatchArgs};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -32,6 +38,9 @@ pub struct Cli {
 pub enum Command {
     /// Run one mission and print what happened.
     Run(RunArgs),
+    /// Run one mission and write a page that replays it in a browser: the robots on the
+    /// testbed, their messages, each robot's goals and counters, charts over time.
+    Watch(WatchArgs),
     /// Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2).
     Dilemma(SweepArgs),
     /// Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4).
@@ -51,15 +60,21 @@ pub enum Command {
         #[arg(default_value = "results/reproduce", value_name = "DIR")]
         dir: PathBuf,
     },
-    /// Any sweep written as a spec file (see experiments/ for the four of the thesis).
+    /// Any sweep written as a spec file (see experiments/ for the four of the thesis), or
+    /// the sweep a result folder ran, again.
     Sweep {
         /// The spec file (JSON).
-        #[arg(long, value_name = "FILE")]
-        spec: PathBuf,
+        #[arg(long, value_name = "FILE", required_unless_present = "rerun")]
+        spec: Option<PathBuf>,
+        /// Run the sweep of this result folder again, from the spec and testbeds it keeps
+        /// (spec.json, testbeds/): the same bytes, anywhere.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "trials", "seed", "testbed", "max_steps", "pooled"])]
+        rerun: Option<PathBuf>,
         #[command(flatten)]
         args: SweepArgs,
     },
-    /// Combine the folders of every shard of one sweep into the result a single run gives.
+    /// Combine the folders of every shard of one sweep, or of reproduce, into the result a
+    /// single run gives.
     Merge {
         /// The shard folders.
         #[arg(required = true, value_name = "DIR")]
@@ -79,6 +94,36 @@ pub enum Command {
         /// No summary table.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
+    /// after it (docs/CLUSTER.md); with --submit, submit both.
+    Slurm(crate::cluster::SlurmArgs),
+    /// Run the trial of one row of a result folder's trials.csv again, with its exact
+    /// parameters, testbed and seed; print what `run` prints, and fail naming every
+    /// measure that differs from the row.
+    Replay {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// The row of trials.csv, 1 for the first trial.
+        #[arg(long, value_name = "N")]
+        row: usize,
+        /// Print the result as one JSON object, as `run --json` does.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Replay a sample of a result folder's rows and report how many agree: a cheap
+    /// audit of a folder someone sent you.
+    Verify {
+        /// The result folder.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// Rows to replay (all of them if the folder has fewer).
+        #[arg(long, default_value_t = 20, value_name = "K")]
+        sample: usize,
+        /// Seed of the choice of rows.
+        #[arg(long, default_value_t = 1, value_name = "S")]
+        seed: u64,
     },
     /// Draw every figure table (fig*.csv) in a result folder as figX.svg and figX.png,
     /// captions and axes from its manifest.json.
@@ -154,6 +199,8 @@ macro_rules! run_args_view {
             /// Print the result as one JSON object.
             #[arg(long)]
             pub json: bool,
+            #[command(flatten)]
+            pub record: RecordArgs,
         }
 
         impl RunArgs {
@@ -236,7 +283,7 @@ pub struct SweepArgs {
 }
 
 impl SweepArgs {
-    fn overrides(&self) -> Overrides {
+    pub fn overrides(&self) -> Overrides {
         Overrides {
             trials: self.trials,
             seed: self.seed,
@@ -291,15 +338,6 @@ pub struct ReproduceArgs {
 impl ReproduceArgs {
     /// What `reproduce` is to do, or why these flags cannot ask it.
     fn reproduce(&self) -> Result<Reproduce, CliError> {
-        if self.sweep.shard.is_some() {
-            return Err(CliError::Flag {
-                flag: "shard",
-                message: "reproduce runs several sweeps and reports on them all, so it cannot \
-                          be sharded; shard one sweep instead (cooplearn sweep --spec FILE \
-                          --shard I/N, or sweep-k ... --shard I/N) and merge the shards"
-                    .to_string(),
-            });
-        }
         Ok(Reproduce {
             overrides: self.sweep.overrides(),
             run: self.sweep.options(reproduce::NAME),
@@ -337,6 +375,11 @@ pub enum CliError {
     /// A figure or testbed picture that could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    #[error(transparent)]
+    Slurm(#[from] SlurmError),
+    /// A replayed trial is not what its row says.
+    #[error("{0}")]
+    Disagrees(String),
 }
 
 impl CliError {
@@ -365,7 +408,8 @@ pub fn load_testbed(path: Option<&Path>) -> Result<Testbed, CliError> {
 /// Runs a parsed command line, writing results to `out` and warnings to `err`.
 pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
-        Command::Run(args) => run_mission(&args, out, err),
+        Command::Run(args) => run_mission(&args, None, out, err),
+        Command::Watch(a) => run_mission(&a.run, Some(&a.out), out, err),
         Command::Dilemma(a) => built_in_sweep("dilemma", &a, out, err),
         Command::SweepK(a) => built_in_sweep("sweep-k", &a, out, err),
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
@@ -376,16 +420,17 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
-        Command::Sweep { spec, args } => {
-            let text = std::fs::read_to_string(&spec).map_err(|source| CliError::Read {
-                path: spec.clone(),
-                source,
-            })?;
-            let dir = spec.parent().unwrap_or(Path::new(""));
-            let exp =
-                Experiment::from_spec(&spec.display().to_string(), &text, dir, &args.overrides())?;
+        Command::Sweep { spec, rerun, args } => {
+            let exp = match (&spec, &rerun) {
+                (_, Some(dir)) => inputs::read(dir).map_err(RunError::from)?,
+                (Some(spec), None) => read_spec(spec, &args)?,
+                (None, None) => unreachable!("clap requires --spec or --rerun"),
+            };
             sweep(&exp, &args, out, err)
         }
+        Command::Replay { dir, row, json } => audit::replay(&dir, row, json, out),
+        Command::Verify { dir, sample, seed } => audit::verify(&dir, sample, seed, out, err),
+        Command::Slurm(a) => crate::cluster::slurm(&a, out),
         Command::Merge {
             dirs,
             out: dir,
@@ -394,8 +439,17 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             pooled,
             quiet,
         } => {
-            let test = pooled.then_some(TTest::Pooled);
-            let outcome = merge::merge(&dirs, &dir, force, include_censored, test)?;
+            let merging = reproduce::Merging {
+                force,
+                include_censored,
+                test: pooled.then_some(TTest::Pooled),
+                quiet,
+            };
+            // The shards of `reproduce` merge stage by stage, and end with its report.
+            if dirs.first().map(|d| reproduce::is_shard(d)).transpose()? == Some(true) {
+                return Ok(reproduce::merge_shards(&dirs, &dir, merging, out, err)?);
+            }
+            let outcome = merge::merge(&dirs, &dir, force, include_censored, merging.test)?;
             let print = if quiet { Print::Quiet } else { Print::Full };
             Ok(reproduce::finish(&outcome, &dir, print, out, err)?)
         }
@@ -442,6 +496,21 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             svg,
         }) => show_testbed(file.as_deref(), color, png.as_deref(), svg.as_deref(), out),
     }
+}
+
+/// Reads a spec file, with the command line's overrides.
+pub fn read_spec(spec: &Path, args: &SweepArgs) -> Result<Experiment, CliError> {
+    let text = std::fs::read_to_string(spec).map_err(|source| CliError::Read {
+        path: spec.to_path_buf(),
+        source,
+    })?;
+    let dir = spec.parent().unwrap_or(Path::new(""));
+    Ok(Experiment::from_spec(
+        &spec.display().to_string(),
+        &text,
+        dir,
+        &args.overrides(),
+    )?)
 }
 
 /// Draws a testbed as pictures, if asked for any, or as text.
@@ -518,7 +587,28 @@ pub struct RunRecord<'a> {
     pub result: &'a MissionResult,
 }
 
-fn run_mission(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
+impl<'a> RunRecord<'a> {
+    /// The record of a mission at `config` with `seed` that gave `result`.
+    pub fn new(config: &'a Point, seed: u64, result: &'a MissionResult) -> RunRecord<'a> {
+        RunRecord {
+            config,
+            seed,
+            team: TeamMeasures::of(result),
+            messages: result.messages,
+            robots: &result.robots,
+            result,
+        }
+    }
+}
+
+/// Runs one mission and prints it, writing the page to `page` and what `args` asks to
+/// record.
+fn run_mission(
+    args: &RunArgs,
+    page: Option<&Path>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
     let testbed = load_testbed(args.testbed.as_deref())?;
     // The policy's own check (τ must be positive), which its flag parser cannot make;
     // made on the flags as given, before k = ∞ turns any policy into plain sharing.
@@ -532,20 +622,15 @@ fn run_mission(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Resu
     for note in no_effect(args, &testbed)? {
         writeln!(err, "warning: {note}")?;
     }
-    let result = Mission::new(&testbed, point.config(), args.seed)?.run();
-    let record = RunRecord {
-        config: &point,
-        seed: args.seed,
-        team: TeamMeasures::of(&result),
-        messages: result.messages,
-        robots: &result.robots,
-        result: &result,
-    };
+    let (result, written) = watch::run(&testbed, &point, args, page)?;
+    let record = RunRecord::new(&point, args.seed, &result);
     if args.json {
         serde_json::to_writer(&mut *out, &record).map_err(io::Error::from)?;
         writeln!(out)?;
+        watch::tell_written(&written, err)?;
     } else {
         print_run(&record, out)?;
+        watch::tell_written(&written, out)?;
     }
     Ok(())
 }
@@ -597,7 +682,7 @@ fn no_effect(args: &RunArgs, testbed: &Testbed) -> Result<Vec<String>, CliError>
     Ok(notes)
 }
 
-fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
+pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
     let c = r.config;
     let mut sharing = match c.k {
         Some(k) if c.sharing => format!("{} policy, k = {k}", c.policy.name()),

@@ -1,16 +1,19 @@
-//! The pipeline above the layers: a run finished (figures drawn, summary printed), `reproduce` from the thesis's design to REPORT.md, and the report rewritten from a folder.
+//! The pipeline above the layers: a run finished (figures drawn, summary printed), `reproduce` from the thesis's design to REPORT.md (whole, or sharded and merged), and the report rewritten from a folder.
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
+use crate::experiments::inputs;
+use crate::experiments::merge;
 use crate::experiments::progress::Stage;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::files;
 use crate::pictures::{self, PlotError};
+use crate::stats::TTest;
 
 /// The name of the thesis's four experiments run as one plan, and of its folder.
 pub const NAME: &str = "reproduce";
@@ -205,7 +208,7 @@ pub fn reproduce(
     let sizes: Vec<usize> = stages
         .iter()
         .map(|s| {
-            let all = runner::units(&s.exp.plan, None).len();
+            let all = runner::units(&s.exp.plan, s.opts.shard).len();
             s.trials.map_or(all, |(main, more)| {
                 all / more as usize * (more - main) as usize
             })
@@ -225,21 +228,9 @@ pub fn reproduce(
     let print = if r.quiet { Print::Quiet } else { Print::Full };
     sweep(&main.exp, &main.opts, print, out, err)?;
     let dir = &r.run.out;
-    // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
-    if let Some(testbed) = main.exp.plan.points.first().map(|p| main.exp.testbed(p)) {
-        pictures::write_testbed(
-            testbed,
-            Some(&dir.join("testbed.svg")),
-            Some(&dir.join("testbed.png")),
-        )?;
-        if !r.quiet {
-            writeln!(
-                out,
-                "drew testbed {} as testbed.svg and testbed.png in {}",
-                testbed.name(),
-                dir.display()
-            )?;
-        }
+    let sharded = r.run.shard.is_some();
+    if !sharded {
+        draw_testbed(&main.exp, dir, r.quiet, out)?;
     }
     for run in stages {
         if run.trials.is_some() {
@@ -251,11 +242,96 @@ pub fn reproduce(
         }
         sweep(&run.exp, &run.opts, r.brief(run.name), out, err)?;
     }
+    // A shard holds part of every stage; the testbed and the report come with `merge`.
+    if sharded {
+        return Ok(());
+    }
     let path = write_report(dir)?;
     if !r.quiet {
         writeln!(out, "wrote {}", path.display())?;
     }
     Ok(())
+}
+
+/// The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
+fn draw_testbed(
+    exp: &Experiment,
+    dir: &Path,
+    quiet: bool,
+    out: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
+        pictures::write_testbed(
+            testbed,
+            Some(&dir.join("testbed.svg")),
+            Some(&dir.join("testbed.png")),
+        )?;
+        if !quiet {
+            writeln!(
+                out,
+                "drew testbed {} as testbed.svg and testbed.png in {}",
+                testbed.name(),
+                dir.display()
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Whether `dir` holds a shard of `reproduce` (rather than of one sweep).
+pub fn is_shard(dir: &Path) -> Result<bool, ReproduceError> {
+    Ok(folder::read_manifest(&dir.join(MANIFEST))?
+        .is_some_and(|m| m.shard.is_some() && m.plan.name == NAME))
+}
+
+/// Merges the shard folders of a sharded `reproduce` into `dir`: every stage as `merge`
+/// merges one sweep (with `test` in place of the plans' t-test if given), then the
+/// testbed and `REPORT.md`, so that `dir` is what one `reproduce` writes.
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    dir: &Path,
+    merging: Merging,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let Merging {
+        force,
+        include_censored,
+        test,
+        quiet,
+    } = merging;
+    let outcome = merge::merge(dirs, dir, force, include_censored, test)?;
+    let print = |name| match (quiet, name) {
+        (true, _) => Print::Quiet,
+        (false, None) => Print::Full,
+        (false, Some(name)) => Print::Brief(name),
+    };
+    finish(&outcome, dir, print(None), out, err)?;
+    for name in [RECHECK, POLICIES, SENSITIVITY, LARGE_TEAMS] {
+        let parts: Vec<PathBuf> = dirs.iter().map(|d| d.join(name)).collect();
+        if !parts.iter().any(|p| p.join(MANIFEST).exists()) {
+            continue;
+        }
+        let sub = dir.join(name);
+        let outcome = merge::merge(&parts, &sub, force, include_censored, test)?;
+        finish(&outcome, &sub, print(Some(name)), out, err)?;
+    }
+    draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, quiet, out)?;
+    let path = write_report(dir)?;
+    if !quiet {
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    Ok(())
+}
+
+/// How `merge` is asked to combine shards: its flags.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Merging {
+    pub force: bool,
+    pub include_censored: bool,
+    /// In place of the plan's t-test (`--pooled`).
+    pub test: Option<TTest>,
+    pub quiet: bool,
 }
 
 /// One run of `reproduce`: its name, experiment and options.

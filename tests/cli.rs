@@ -284,6 +284,7 @@ fn help_lists_every_subcommand() {
         top,
         [
             "run",
+            "watch",
             "dilemma",
             "sweep-k",
             "sweep-goals",
@@ -292,6 +293,9 @@ fn help_lists_every_subcommand() {
             "report",
             "sweep",
             "merge",
+            "slurm",
+            "replay",
+            "verify",
             "plot",
             "testbed",
             "help"

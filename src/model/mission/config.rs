@@ -334,20 +334,8 @@ mod tests {
     /// limit: here robot 1 is walled off from [A,red].
     #[test]
     fn a_goal_no_path_reaches_is_an_error() {
-        let text = "\
-map:
-#######
-#v.A..#
-#######
-#>.B..#
-#######
-colours:
-.......
-...r...
-.......
-...g...
-.......
-";
+        // The bad-spec fixture's testbed: three walled rooms.
+        let text = include_str!("../../../tests/fixtures/bad-specs/walled.testbed");
         let t = Testbed::parse("walled.txt", text).unwrap();
         let one = MissionConfig {
             robots: 1,

@@ -1,4 +1,4 @@
-//! A testbed file's lines, read within bounds: any line ending, a byte-order mark skipped, each line checked to be UTF-8, and the file hashed as it streams.
+//! A testbed file's lines, read within bounds: any line ending, a byte-order mark skipped, each line checked to be UTF-8, and the text kept as read with every line ending as `\n`.
 //!
 //! The file is never read whole: a line longer than [`MAX_LINE_BYTES`] or a file longer
 //! than [`MAX_FILE_BYTES`] stops the reading where it is found, so `/dev/zero` or a
@@ -6,7 +6,7 @@
 
 use std::io::{self, BufRead};
 
-use super::{Fnv1a64, MAX_SIDE};
+use super::MAX_SIDE;
 
 /// The longest line accepted, in bytes: a row of [`MAX_SIDE`] cells written in
 /// four-byte characters, with as much again of trailing blanks.
@@ -37,16 +37,16 @@ pub(super) enum LineError {
 /// The lines of a testbed text, numbered from 1, each without its ending.
 ///
 /// A line ends at `\n`, `\r\n` or a lone `\r` (old Mac files), so every editor's file
-/// reads alike. The hash is FNV-1a 64 of the text with each line ending written as
-/// `\n` and without a byte-order mark, so line endings and a BOM do not change which
-/// testbed a file is.
+/// reads alike. The text read is kept with each line ending written as `\n` and
+/// without a byte-order mark (what the testbed's hash is of), so line endings and a BOM
+/// do not change which testbed a file is.
 pub(super) struct Lines<R> {
     reader: R,
     line: usize,
     bytes: u64,
     /// The last line ended with `\r`: a `\n` right after it belongs to that ending.
     after_cr: bool,
-    hash: Fnv1a64,
+    text: String,
     done: bool,
     /// [`MAX_LINE_BYTES`] and [`MAX_FILE_BYTES`], smaller in tests.
     max_line: usize,
@@ -64,16 +64,16 @@ impl<R: BufRead> Lines<R> {
             line: 0,
             bytes: 0,
             after_cr: false,
-            hash: Fnv1a64::new(),
+            text: String::new(),
             done: false,
             max_line,
             max_file,
         }
     }
 
-    /// The hash of everything read so far (see [`Lines`]).
-    pub(super) fn hash(&self) -> u64 {
-        self.hash.finish()
+    /// Everything read (see [`Lines`]).
+    pub(super) fn into_text(self) -> String {
+        self.text
     }
 
     /// The next line, or `None` at the end of the text.
@@ -91,14 +91,17 @@ impl<R: BufRead> Lines<R> {
         if self.line == 1 && raw.starts_with(b"\xEF\xBB\xBF") {
             raw.drain(..3);
         }
-        self.hash.write(&raw);
-        if ended {
-            self.hash.write(b"\n");
-        } else {
+        if !ended {
             self.done = true;
         }
         match String::from_utf8(raw) {
-            Ok(text) => Ok(Some((self.line, text))),
+            Ok(text) => {
+                self.text.push_str(&text);
+                if ended {
+                    self.text.push('\n');
+                }
+                Ok(Some((self.line, text)))
+            }
             Err(e) => {
                 let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
                 let column = String::from_utf8_lossy(good).chars().count() + 1;
@@ -149,31 +152,31 @@ impl<R: BufRead> Lines<R> {
 mod tests {
     use super::*;
 
-    fn all(text: &[u8]) -> (Vec<String>, u64) {
+    fn all(text: &[u8]) -> (Vec<String>, String) {
         let mut lines = Lines::new(text);
         let mut out = Vec::new();
         while let Some((n, l)) = lines.next_line().unwrap() {
             assert_eq!(n, out.len() + 1);
             out.push(l);
         }
-        (out, lines.hash())
+        (out, lines.into_text())
     }
 
     #[test]
-    fn every_line_ending_reads_alike_and_hashes_alike() {
+    fn every_line_ending_reads_alike_and_keeps_alike() {
         let (lf, h) = all(b"a\nbb\n\nc\n");
         assert_eq!(lf, ["a", "bb", "", "c"]);
-        assert_eq!(h, super::super::fnv1a64(b"a\nbb\n\nc\n"));
+        assert_eq!(h, "a\nbb\n\nc\n");
         for other in [
             &b"a\r\nbb\r\n\r\nc\r\n"[..],
             b"a\rbb\r\rc\r",
             b"\xEF\xBB\xBFa\nbb\r\n\rc\n",
         ] {
-            assert_eq!(all(other), (lf.clone(), h), "{other:?}");
+            assert_eq!(all(other), (lf.clone(), h.clone()), "{other:?}");
         }
         let (last, h2) = all(b"a\nb");
         assert_eq!(last, ["a", "b"]);
-        assert_eq!(h2, super::super::fnv1a64(b"a\nb"), "no ending is added");
+        assert_eq!(h2, "a\nb", "no ending is added");
         assert_eq!(all(b"").0, Vec::<String>::new());
     }
 

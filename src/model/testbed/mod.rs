@@ -260,6 +260,9 @@ pub struct Testbed {
     /// mark, so outputs can name exactly which testbed they used, whatever the
     /// platform's line endings.
     content_hash: u64,
+    /// The file's text, each line ending read as `\n` and no byte-order mark: what the
+    /// hash is of, so a result folder can keep the very testbed its trials ran on.
+    text: String,
     /// Which cues each start cell can reach (see [`reach`]).
     regions: reach::Regions,
 }
@@ -302,6 +305,11 @@ impl Testbed {
 
     pub fn starts(&self) -> &[Start] {
         &self.starts
+    }
+
+    /// The text the testbed was read from, line endings as `\n`.
+    pub fn text(&self) -> &str {
+        &self.text
     }
 
     pub fn content_hash(&self) -> u64 {
@@ -373,30 +381,12 @@ impl Testbed {
 
 /// FNV-1a, 64 bit: a small, fixed, portable hash for naming file contents.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h = Fnv1a64::new();
-    h.write(bytes);
-    h.finish()
-}
-
-/// [`fnv1a64`] fed in pieces, for a file read as it streams.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Fnv1a64(u64);
-
-impl Fnv1a64 {
-    pub(crate) fn new() -> Fnv1a64 {
-        Fnv1a64(0xcbf2_9ce4_8422_2325)
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-
-    pub(crate) fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 ^= b as u64;
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-
-    pub(crate) fn finish(&self) -> u64 {
-        self.0
-    }
+    h
 }
 
 #[cfg(test)]

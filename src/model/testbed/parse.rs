@@ -4,7 +4,7 @@ use std::fmt;
 use std::io::BufRead;
 
 use super::lines::{LineError, Lines, MAX_FILE_BYTES, MAX_LINE_BYTES};
-use super::{Cell, Colour, Cue, CueId, Heading, Start, Testbed, TestbedError, MAX_SIDE};
+use super::{fnv1a64, Cell, Colour, Cue, CueId, Heading, Start, Testbed, TestbedError, MAX_SIDE};
 
 /// A place in a testbed file: 1-based line and column (characters, not bytes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,9 +73,12 @@ pub(super) fn parse(origin: &str, text: impl BufRead) -> Result<Testbed, Testbed
         cues,
         cue_cells,
         starts: grid.starts,
-        content_hash: lines.hash(),
+        content_hash: 0,
+        text: String::new(),
         regions: Default::default(),
     };
+    testbed.text = lines.into_text();
+    testbed.content_hash = fnv1a64(testbed.text.as_bytes());
     testbed.regions = super::reach::Regions::of(&testbed);
     Ok(testbed)
 }
