@@ -10,19 +10,20 @@ use crate::audit;
 use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
-use crate::experiments::params::{mission_params, set_param, Param};
+use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::runner::{RunError, RunOptions};
 use crate::experiments::slurm::SlurmError;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
 use crate::model::bus::MessageCounts;
 use crate::model::mission::{ConfigError, MissionResult, RobotResult};
-use crate::model::policy::{check_tau, PolicyKind, K};
+use crate::model::policy::{check_tau, PolicyKind};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
 use crate::stats::TTest;
 
+mod options;
 mod watch;
 pub use watch::{RecordArgs, WatchArgs};
 
@@ -619,7 +620,7 @@ fn run_mission(
         })?;
     }
     let point = args.as_given(&testbed).normalised();
-    for note in no_effect(args, &testbed)? {
+    for note in options::no_effect(args, &testbed)? {
         writeln!(err, "warning: {note}")?;
     }
     let (result, written) = watch::run(&testbed, &point, args, page)?;
@@ -633,53 +634,6 @@ fn run_mission(
         watch::tell_written(&written, out)?;
     }
     Ok(())
-}
-
-/// The flags set away from their default that the mission they describe does not use
-/// ([`Point::normalised`] drops them): each as a note, or as an error without sharing,
-/// where `--no-sharing` refuses the same flags.
-fn no_effect(args: &RunArgs, testbed: &Testbed) -> Result<Vec<String>, CliError> {
-    let given = args.as_given(testbed);
-    let used = given.clone().normalised();
-    let Ok(Cli {
-        command: Command::Run(defaults),
-    }) = Cli::try_parse_from(["cooplearn", "run"])
-    else {
-        unreachable!("`run` alone parses")
-    };
-    let default = defaults.as_given(testbed);
-    let mut notes = Vec::new();
-    for param in Param::ALL {
-        let value = given.get(param);
-        if value == used.get(param) || value == default.get(param) {
-            continue;
-        }
-        let flag = format!("--{}", param.name().replace('_', "-"));
-        let why = match param {
-            _ if !used.sharing => {
-                return Err(CliError::Flag {
-                    flag: "policy",
-                    message: format!(
-                        "none is no sharing, which {flag} has no part in (as with \
-                         --no-sharing); leave {flag} out"
-                    ),
-                })
-            }
-            Param::Policy | Param::Credit if used.k == Some(K::Infinite) => {
-                "at k = inf every policy always answers, so the mission is plain map sharing \
-                 (the thesis's k = inf); give --k to use it"
-                    .to_string()
-            }
-            Param::Credit => format!(
-                "the {} policy keeps no peer counters to credit",
-                used.policy.name()
-            ),
-            Param::Tau => "tau belongs to the probabilistic policy".to_string(),
-            _ => "the mission does not use it".to_string(),
-        };
-        notes.push(format!("{flag} {value} has no effect: {why}"));
-    }
-    Ok(notes)
 }
 
 pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {

@@ -14,6 +14,7 @@ pub mod runner;
 pub mod seeds;
 pub mod slurm;
 pub mod spec;
+pub mod spec_json;
 pub mod tables;
 pub mod trials;
 
