@@ -337,6 +337,7 @@ impl Point {
             goal_order: self.goal_order,
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
+            ..MissionConfig::default()
         }
     }
 
