@@ -8,10 +8,10 @@ use std::fmt::{self, Write as _};
 use crate::analysis::claims::{
     assess_all, base_point, kf, Assessment, Check, Context, Verdict, CLAIMS, K_CONFIDENCE,
 };
-use crate::experiments::experiment::{Figure, Point};
 use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
+use crate::experiments::{Figure, Point};
 use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 
@@ -565,7 +565,7 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
 mod tests {
     use super::*;
     use crate::analysis::claims::MC;
-    use crate::experiments::experiment::{Experiment, Overrides, Plan, BUILT_IN};
+    use crate::experiments::{Experiment, Overrides, Plan, BUILT_IN};
     use crate::stats::{Interval, TTest};
 
     /// The thesis's four experiments as one plan, as `reproduce` runs them.

@@ -1,9 +1,21 @@
 //! The experiments of chapter 4 and any sweep a user writes: specs, seeded trials run in
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
-pub mod experiment;
+pub mod catalog;
 pub mod folder;
 pub mod merge;
+pub mod metrics;
+pub mod params;
+pub mod plan;
 pub mod runner;
+pub mod seeds;
+pub mod spec;
 pub mod tables;
 pub mod trials;
+
+pub use catalog::{built_in, BUILT_IN, EXTENSIONS};
+pub use metrics::Metric;
+pub use params::{Param, ParamValue, Point, PointId};
+pub use plan::{Baseline, Figure, FigureKind, Plan, DEFAULT_CONFIDENCE};
+pub use seeds::trial_seed;
+pub use spec::{Experiment, Overrides, SpecError, DEFAULT_SEED, DEFAULT_TRIALS, MAX_TRIALS};

@@ -266,6 +266,17 @@ pub fn check_tau(tau: f64) -> Result<f64, String> {
     }
 }
 
+/// `--counter-prior` as [`PeerCounters::with_prior`] needs it: a number of routes, at
+/// least 0.
+pub fn check_counter_prior(prior: f64) -> Result<f64, String> {
+    if prior.is_finite() && prior >= 0.0 {
+        // −0 and 0 are one prior; one spelling keeps them one point with one seed.
+        Ok(prior + 0.0)
+    } else {
+        Err(format!("must be a number of at least 0, not {prior}"))
+    }
+}
+
 impl Policy {
     /// The policy of `kind` with factor `k`; `tau` is used by the probabilistic policy
     /// only, and must have passed [`check_tau`].

@@ -13,8 +13,8 @@ use super::markers::{draw_marker, series_style};
 use super::png::{draw_png, PNG_SCALE};
 use super::svg::{annotate_svg, draw_svg};
 use super::text::{font, pack, text_width, wrap};
-use crate::experiments::experiment::{Figure, FigureKind, Metric, Param};
 use crate::experiments::tables::FigureRow;
+use crate::experiments::{Figure, FigureKind, Metric, Param};
 
 /// A figure's size in SVG pixels. The PNG is [`PNG_SCALE`] times larger, so lines and
 /// text stay smooth when it is printed or shrunk into a page.

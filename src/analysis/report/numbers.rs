@@ -1,7 +1,7 @@
 //! Numbers as the report prints them: thousands separated, true minus signs, estimates with their intervals.
 
 use crate::analysis::claims::Check;
-use crate::experiments::experiment::Metric;
+use crate::experiments::Metric;
 
 /// A whole number with thousands separated by commas, and a true minus sign.
 pub(super) fn thousands(x: f64) -> String {

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::model::memory::Mismatch;
-use crate::model::policy::{Credit, Policy, K};
+use crate::model::policy::{check_counter_prior, Credit, Policy, K};
 use crate::model::robot::Blocked;
 use crate::model::testbed::{Colour, Cue, CueId, Start, Testbed};
 
@@ -238,8 +238,8 @@ pub enum ConfigError {
     ChunkLimit(usize),
     #[error("max steps must be at least 1")]
     NoSteps,
-    #[error("counter prior must be a non-negative number, not {0}")]
-    CounterPrior(f64),
+    #[error("counter prior {0}")]
+    CounterPrior(String),
 }
 
 impl ConfigError {
@@ -295,8 +295,8 @@ impl MissionConfig {
         if self.max_steps == 0 {
             return Err(ConfigError::NoSteps);
         }
-        if !(self.counter_prior.is_finite() && self.counter_prior >= 0.0) {
-            return Err(ConfigError::CounterPrior(self.counter_prior));
+        if let Err(message) = check_counter_prior(self.counter_prior) {
+            return Err(ConfigError::CounterPrior(message));
         }
         let mut goals = mission_goals(testbed, self.goals)?;
         self.goal_list.arrange(&mut goals, testbed);
