@@ -142,7 +142,7 @@ macro_rules! mission_params {
                 default: $crate::model::memory::Mismatch::Babble,
                 param: Mismatch, "after a mismatch", nest 61,
                 spec: $crate::model::memory::Mismatch => into, baseline: yes,
-                seed: option("mismatch"),
+                seed: option("on mismatch"),
                 flag: /// After a mismatch a replaying robot babbles for the rest of the chunk (babble,
                     /// §3.3.2's rule) or goes on recalling the stored actions (follow, its worked example).
                     #[arg(long, default_value = "babble", value_name = "READING")]
@@ -154,7 +154,7 @@ macro_rules! mission_params {
                 default: $crate::model::robot::Blocked::Retry,
                 param: Blocked, "facing an obstacle", nest 63,
                 spec: $crate::model::robot::Blocked => into, baseline: yes,
-                seed: option("blocked"),
+                seed: option("when blocked"),
                 flag: /// A babbling robot facing an obstacle or a cue still draws forward (retry) or
                     /// draws among the other actions until its pose changes (cease, §3.3.2).
                     #[arg(long, default_value = "retry", value_name = "READING")]
@@ -733,5 +733,56 @@ mod tests {
             p.describe_options(),
             ", overheard credit, shuffled goal order"
         );
+    }
+
+    /// The readings of issue 10 print, like any option, only away from their default,
+    /// in column order.
+    #[test]
+    fn readings_print_only_when_not_their_default() {
+        let mut p = Point::unset();
+        p.k = Some(K::Finite(0.5));
+        let mut p = p.normalised();
+        p.mismatch = Mismatch::Babble;
+        p.counter_prior = 0.0;
+        assert_eq!(p.describe_options(), "");
+        p.mismatch = Mismatch::Follow;
+        p.blocked = Blocked::Cease;
+        p.start_cells = StartCells::Spread;
+        p.goal_list = GoalSequence::Colours;
+        p.counter_prior = 2.5;
+        assert_eq!(
+            p.describe_options(),
+            ", follow on mismatch, cease when blocked, spread start cells, colours goal list, \
+             2.5 counter prior"
+        );
+    }
+
+    /// The counter prior is dropped where no counter decides: without sharing, under a
+    /// global rule, and at k = ∞; it stays for the local and probabilistic rules at
+    /// finite k.
+    #[test]
+    fn counter_prior_is_kept_only_where_counters_decide() {
+        let with = |policy: PolicyKind, k: Option<K>| {
+            let mut p = Point::unset();
+            p.policy = policy;
+            p.k = k;
+            p.counter_prior = 1.0;
+            p.normalised().counter_prior
+        };
+        let half = Some(K::Finite(0.5));
+        assert_eq!(with(PolicyKind::Local, half), 1.0);
+        assert_eq!(with(PolicyKind::Probabilistic, half), 1.0);
+        assert_eq!(with(PolicyKind::Local, Some(K::Infinite)), 0.0);
+        assert_eq!(with(PolicyKind::GlobalC, half), 0.0);
+        assert_eq!(with(PolicyKind::None, half), 0.0);
+        assert_eq!(counter_prior_flag("1.5"), Ok(1.5));
+        assert_eq!(
+            counter_prior_flag("-1"),
+            Err("must be a number of at least 0, not -1".to_string())
+        );
+        assert!(counter_prior_flag("x")
+            .unwrap_err()
+            .contains("not a number"));
+        assert_eq!(counter_prior_flag("-0").unwrap().to_bits(), 0f64.to_bits());
     }
 }

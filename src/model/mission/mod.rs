@@ -20,6 +20,8 @@ use crate::model::testbed::{CueId, Testbed};
 mod config;
 mod exchange;
 mod result;
+#[cfg(test)]
+mod scenes;
 
 pub use config::{
     mission_goals, ConfigError, GoalOrder, GoalSequence, MissionConfig, StartCells,
