@@ -1,10 +1,12 @@
-//! The pipeline above the layers: a run finished (figures drawn, summary printed), `reproduce` from the thesis's design to REPORT.md, and the report rewritten from a folder.
+//! The pipeline above the layers: a run finished (figures drawn, summary printed), `reproduce` from the thesis's design to REPORT.md (whole, or sharded and merged), and the report rewritten from a folder.
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
+use crate::experiments::inputs;
+use crate::experiments::merge;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
@@ -193,14 +195,38 @@ pub fn reproduce(
     let print = if r.quiet { Print::Quiet } else { Print::Full };
     sweep(&exp, &r.run, print, out, err)?;
     let dir = &r.run.out;
-    // The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
+    let sharded = r.run.shard.is_some();
+    if !sharded {
+        draw_testbed(&exp, dir, r.quiet, out)?;
+    }
+    if let Some(beyond) = r.beyond {
+        run_beyond(r, beyond, exp.plan.trials, out, err)?;
+    }
+    // A shard holds part of every stage; the testbed and the report come with `merge`.
+    if sharded {
+        return Ok(());
+    }
+    let path = write_report(dir)?;
+    if !r.quiet {
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    Ok(())
+}
+
+/// The testbed the experiments ran on, as the thesis's Figure 1.0 shows it.
+fn draw_testbed(
+    exp: &Experiment,
+    dir: &Path,
+    quiet: bool,
+    out: &mut dyn Write,
+) -> Result<(), ReproduceError> {
     if let Some(testbed) = exp.plan.points.first().map(|p| exp.testbed(p)) {
         pictures::write_testbed(
             testbed,
             Some(&dir.join("testbed.svg")),
             Some(&dir.join("testbed.png")),
         )?;
-        if !r.quiet {
+        if !quiet {
             writeln!(
                 out,
                 "drew testbed {} as testbed.svg and testbed.png in {}",
@@ -209,13 +235,40 @@ pub fn reproduce(
             )?;
         }
     }
-    if let Some(beyond) = r.beyond {
-        run_beyond(r, beyond, exp.plan.trials, out, err)?;
+    Ok(())
+}
+
+/// Whether `dir` holds a shard of `reproduce` (rather than of one sweep).
+pub fn is_shard(dir: &Path) -> Result<bool, ReproduceError> {
+    Ok(folder::read_manifest(&dir.join(MANIFEST))?
+        .is_some_and(|m| m.shard.is_some() && m.plan.name == NAME))
+}
+
+/// Merges the shard folders of a sharded `reproduce` into `dir`: every stage as `merge`
+/// merges one sweep, then the testbed and `REPORT.md`, so that `dir` is what one
+/// `reproduce` writes.
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    dir: &Path,
+    force: bool,
+    include_censored: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let outcome = merge::merge(dirs, dir, force, include_censored)?;
+    finish(&outcome, dir, Print::Full, out, err)?;
+    for name in [RECHECK, POLICIES, SENSITIVITY, LARGE_TEAMS] {
+        let parts: Vec<PathBuf> = dirs.iter().map(|d| d.join(name)).collect();
+        if !parts.iter().any(|p| p.join(MANIFEST).exists()) {
+            continue;
+        }
+        let sub = dir.join(name);
+        let outcome = merge::merge(&parts, &sub, force, include_censored)?;
+        finish(&outcome, &sub, Print::Brief(name), out, err)?;
     }
+    draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, false, out)?;
     let path = write_report(dir)?;
-    if !r.quiet {
-        writeln!(out, "wrote {}", path.display())?;
-    }
+    writeln!(out, "wrote {}", path.display())?;
     Ok(())
 }
 

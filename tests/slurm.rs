@@ -1,0 +1,250 @@
+//! Sweeps as Slurm job arrays on a real one-node cluster that the test brings up
+//! (tests/common/slurm.rs): skipped, saying how to run it, where Slurm or root is missing.
+
+use std::fs;
+use std::process::Command;
+use std::time::Duration;
+
+mod common;
+use common::slurm::{Cluster, PARTITION};
+use common::{files, ok, run_small, same_files, scratch, small_spec, stdout};
+
+/// The cluster itself: an array job and a job that waits on it both run to the end.
+#[test]
+fn a_private_cluster_runs_an_array_and_its_dependent_job() {
+    let Some(cluster) =
+        Cluster::start_or_skip("a_private_cluster_runs_an_array_and_its_dependent_job")
+    else {
+        return;
+    };
+    let out = cluster.dir.join("hello");
+    let o = cluster.run(
+        "sbatch",
+        &[
+            "--parsable",
+            "--array=1-3",
+            &format!("--output={}-%a.txt", out.display()),
+            "--wrap",
+            "echo task $SLURM_ARRAY_TASK_ID",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let array = String::from_utf8(o.stdout).unwrap().trim().to_string();
+    let o = cluster.run(
+        "sbatch",
+        &[
+            "--parsable",
+            &format!("--dependency=afterok:{array}"),
+            &format!("--output={}-after.txt", out.display()),
+            "--wrap",
+            "echo after",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let after = String::from_utf8(o.stdout).unwrap().trim().to_string();
+    assert_eq!(
+        cluster.wait_for(&after, Duration::from_secs(120)),
+        "COMPLETED"
+    );
+    assert_eq!(
+        cluster.job_states(&array),
+        "COMPLETED\nCOMPLETED\nCOMPLETED"
+    );
+    for i in 1..=3 {
+        let text = std::fs::read_to_string(format!("{}-{i}.txt", out.display())).unwrap();
+        assert_eq!(text, format!("task {i}\n"));
+    }
+}
+
+/// The job ids `cooplearn slurm --submit` printed.
+fn job_ids(out: &str) -> (String, String) {
+    let after = |word: &str| {
+        out.split(word)
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .unwrap_or_else(|| panic!("no '{word}' in {out}"))
+            .to_string()
+    };
+    (after("array job "), after("merge job "))
+}
+
+/// A small sweep as a 4-task array on the real cluster, through `cooplearn slurm
+/// --submit`: the merge job's folder is what one machine writes, and a resubmission
+/// after a task was cut short resumes that shard instead of starting it over.
+#[test]
+fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
+    let Some(cluster) =
+        Cluster::start_or_skip("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes")
+    else {
+        return;
+    };
+    let dir = scratch("slurm-sweep");
+    let whole = dir.join("whole");
+    ok(&run_small(&whole, &[]));
+    let out = dir.join("array");
+    let spec = small_spec();
+    let submit = || {
+        let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+            .args(["slurm", "sweep", "--spec", spec.as_str()])
+            .args(["--tasks", "4", "--partition", PARTITION, "--time", "10"])
+            .arg("--out")
+            .arg(&out)
+            .arg("--submit")
+            .env("SLURM_CONF", cluster.conf())
+            .output()
+            .unwrap();
+        ok(&o);
+        job_ids(&stdout(&o))
+    };
+    let (array, merge) = submit();
+    let limit = Duration::from_secs(300);
+    assert_eq!(cluster.wait_for(&merge, limit), "COMPLETED");
+    assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
+    same_files(&files(&out, &["slurm"]), &files(&whole, &[]));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["complete"], true);
+    assert_eq!(m["merged_from"].as_array().unwrap().len(), 4);
+    let log = |i: u32| fs::read_to_string(out.join(format!("slurm/logs/shard-{i}.log"))).unwrap();
+    assert!(log(3).contains("3 trials (3 run now)"), "{}", log(3));
+
+    // Task 3 cut short after one trial, so the merge never ran: resubmitting runs only
+    // the rest of shard 3, and merges to the same bytes.
+    fs::remove_file(out.join("manifest.json")).unwrap();
+    let trials = out.join("slurm/shard-3-of-4/trials.csv");
+    let text = fs::read_to_string(&trials).unwrap();
+    let kept: Vec<&str> = text.lines().take(2).collect();
+    fs::write(&trials, kept.join("\n") + "\n").unwrap();
+    let (array, merge) = submit();
+    assert_eq!(cluster.wait_for(&merge, limit), "COMPLETED");
+    assert_eq!(cluster.job_states(&array), ["COMPLETED"; 4].join("\n"));
+    assert!(log(3).contains("3 trials (2 run now)"), "{}", log(3));
+    assert!(log(1).contains("(0 run now)"), "{}", log(1));
+    same_files(&files(&out, &["slurm"]), &files(&whole, &[]));
+}
+
+/// Without --submit (and without Slurm), `cooplearn slurm` writes the job for every
+/// command it offers, naming this binary and absolute paths; what Slurm would decide
+/// itself, and bad input, are refused before anything is written.
+#[test]
+fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
+    let dir = scratch("slurm-write");
+    let help = common::stdout(&common::cooplearn(&["slurm", "--help"]));
+    for c in [
+        "sweep",
+        "reproduce",
+        "dilemma",
+        "sweep-k",
+        "sweep-goals",
+        "sweep-population",
+    ] {
+        assert!(help.contains(&format!("\n  {c} ")), "{c} in {help}");
+    }
+    let out = dir.join("k");
+    let o = common::cooplearn(&[
+        "slurm",
+        "sweep",
+        "--spec",
+        "tests/fixtures/specs/small.json",
+        "--trials",
+        "3",
+        "--tasks",
+        "3",
+        "--cpus-per-task",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&o);
+    assert!(
+        stdout(&o).contains("submit both with: bash"),
+        "{}",
+        stdout(&o)
+    );
+    let array = fs::read_to_string(out.join("slurm/array.sbatch")).unwrap();
+    let spec = common::manifest_dir().join("tests/fixtures/specs/small.json");
+    for want in [
+        format!("'{}'", env!("CARGO_BIN_EXE_cooplearn")),
+        format!("'{}'", spec.display()),
+        "#SBATCH --array=1-3".to_string(),
+        "#SBATCH --cpus-per-task=2".to_string(),
+        "'--trials' \\\n    '3'".to_string(),
+    ] {
+        assert!(array.contains(&want), "{want} in\n{array}");
+    }
+    assert!(!out.join("manifest.json").exists(), "nothing run yet");
+    let refused: [(&[&str], &str); 4] = [
+        (
+            &["sweep-k", "--shard", "1/2"],
+            "--shard: cooplearn slurm sets it",
+        ),
+        (
+            &["sweep-k", "--threads", "2"],
+            "--threads: cooplearn slurm sets it",
+        ),
+        (&["sweep-k", "--trials", "0"], "--trials"),
+        (
+            &["sweep", "--spec", "tests/fixtures/bad-specs/nope.json"],
+            "nope.json",
+        ),
+    ];
+    for (args, want) in refused {
+        let bad = dir.join("bad");
+        let mut all = vec!["slurm"];
+        all.extend_from_slice(args);
+        all.extend(["--tasks", "2", "--out", bad.to_str().unwrap()]);
+        let o = common::cooplearn(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(
+            common::stderr(&o).contains(want),
+            "{args:?}: {}",
+            common::stderr(&o)
+        );
+        assert!(!bad.exists(), "{args:?} wrote nothing");
+    }
+    let o = common::cooplearn(&["slurm", "sweep-k", "--out", out.to_str().unwrap()]);
+    assert!(
+        common::stderr(&o).contains("--tasks:"),
+        "{}",
+        common::stderr(&o)
+    );
+}
+
+/// `reproduce` as a 2-task array: every stage sharded in the tasks, and the merge job
+/// leaves the folder one `reproduce` leaves, REPORT.md and the merged stages included.
+#[test]
+fn reproduce_as_a_slurm_array_ends_with_its_report() {
+    let test = "reproduce_as_a_slurm_array_ends_with_its_report";
+    let Some(cluster) = Cluster::start_or_skip(test) else {
+        return;
+    };
+    let out = scratch("slurm-reproduce").join("r");
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(["slurm", "reproduce"])
+        .args(common::SMALL_REPRODUCE)
+        .args(["--tasks", "2", "--submit", "--out"])
+        .arg(&out)
+        .env("SLURM_CONF", cluster.conf())
+        .output()
+        .unwrap();
+    ok(&o);
+    let (array, merge) = job_ids(&stdout(&o));
+    assert_eq!(
+        cluster.wait_for(&merge, Duration::from_secs(300)),
+        "COMPLETED"
+    );
+    assert_eq!(cluster.job_states(&array), "COMPLETED\nCOMPLETED");
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.starts_with("# Does cooplearn reproduce Kirke (1998)?"),
+        "{report}"
+    );
+    assert!(!report.contains("**Left out of this report**"), "{report}");
+    for sub in ["", "recheck/", "policies/", "sensitivity/", "large-teams/"] {
+        let m: serde_json::Value =
+            serde_json::from_slice(&fs::read(out.join(format!("{sub}manifest.json"))).unwrap())
+                .unwrap();
+        assert_eq!(m["complete"], true, "{sub}");
+        assert_eq!(m["merged_from"].as_array().unwrap().len(), 2, "{sub}");
+    }
+}
