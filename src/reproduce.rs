@@ -3,6 +3,7 @@
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
+use crate::analysis::claims::ClaimSet;
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::experiment::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
@@ -212,7 +213,7 @@ pub fn reproduce(
     if let Some(beyond) = r.beyond {
         run_beyond(r, beyond, exp.plan.trials, out, err)?;
     }
-    let path = write_report(dir)?;
+    let path = write_report(dir, &ClaimSet::thesis())?;
     if !r.quiet {
         writeln!(out, "wrote {}", path.display())?;
     }
@@ -330,7 +331,7 @@ impl Runs {
         })
     }
 
-    fn input(&self) -> ReportInput<'_> {
+    fn input<'a>(&'a self, claims: &'a ClaimSet) -> ReportInput<'a> {
         fn data<'a>(run: &'a Option<FinishedRun>, folder: &'a str) -> Option<RunData<'a>> {
             run.as_ref().map(|r| RunData {
                 manifest: &r.manifest,
@@ -339,6 +340,8 @@ impl Runs {
             })
         }
         ReportInput {
+            claims,
+            reproduce_folder: self.thesis.manifest.plan.name == NAME,
             thesis: RunData {
                 manifest: &self.thesis.manifest,
                 records: &self.thesis.records,
@@ -354,11 +357,12 @@ impl Runs {
     }
 }
 
-/// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever
-/// subfolders (recheck, policies, sensitivity, large teams) hold a finished run of it.
-pub fn write_report(dir: &Path) -> Result<PathBuf, ReproduceError> {
+/// Writes `REPORT.md` in a result folder, scoring `claims` on its trials and on those
+/// of whichever subfolders (recheck, policies, sensitivity, large teams) hold a finished
+/// run of the same `reproduce`.
+pub fn write_report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
     let runs = Runs::load(dir)?;
-    let text = report::markdown(&runs.input());
+    let text = report::markdown(&runs.input(claims));
     let path = dir.join(REPORT);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| ReproduceError::Io {
         path: path.clone(),

@@ -414,7 +414,8 @@ fn reproduce_writes_every_figure_and_the_report() {
     for part in [
         "# Does cooplearn reproduce Kirke (1998)?",
         "## Verdicts",
-        "### Claim 14:",
+        "### Claim 14 (§4.2.4):",
+        "## How the claims were chosen",
         "## The thesis's explanations, measured",
         "## Co-operation policies",
         "## Sensitivity to the chunk limit and the goal order",
