@@ -861,4 +861,43 @@ mod tests {
         let z = contrast(&[(1.0, &[2.0, 2.0][..]), (-1.0, &[2.0, 2.0][..])], 0.9);
         assert_eq!((z.estimate, z.p_value), (Some(0.0), Some(1.0)));
     }
+
+    /// Holm's adjustment by hand: p = (0.01, 0.04, 0.03, 0.20), m = 4. Sorted 0.01, 0.03,
+    /// 0.04, 0.20 become 4·0.01 = 0.04, max(0.04, 3·0.03) = 0.09, max(0.09, 2·0.04) =
+    /// 0.09, max(0.09, 1·0.20) = 0.20, given back in the input's order.
+    #[test]
+    fn holm_adjusts_by_hand() {
+        let adjusted = holm(&[0.01, 0.04, 0.03, 0.20]);
+        for (a, e) in adjusted.iter().zip([0.04, 0.09, 0.09, 0.20]) {
+            close(*a, e, EXACT);
+        }
+        // Capped at 1, and monotone in the sorted order: 2·0.6 = 1.2 → 1, then max(1, 0.7).
+        assert_eq!(holm(&[0.6, 0.7]), vec![1.0, 1.0]);
+        // One p-value is its own adjustment; none is none.
+        assert_eq!(holm(&[0.03]), vec![0.03]);
+        assert!(holm(&[]).is_empty());
+        // m = 3, ties: 3·0.02 = 0.06 for both of the two smallest, then max(0.06, 0.5).
+        let t = holm(&[0.5, 0.02, 0.02]);
+        for (a, e) in t.iter().zip([0.5, 0.06, 0.06]) {
+            close(*a, e, EXACT);
+        }
+    }
+
+    /// p_at is the test the interval inverts: at 0 it is the comparison's own p-value,
+    /// and at either end of the interval it is exactly 1 − confidence.
+    #[test]
+    fn p_at_is_dual_to_the_interval() {
+        let c = compare(&A, &B, 0.95, TTest::Welch);
+        let (d, se, df) = (c.difference.unwrap(), c.se.unwrap(), c.df.unwrap());
+        close(p_at(d, se, df, 0.0), c.p_value.unwrap(), TAIL);
+        let i = c.interval.unwrap();
+        close(p_at(d, se, df, i.low), 0.05, TAIL);
+        close(p_at(d, se, df, i.high), 0.05, TAIL);
+        close(p_at(d, se, df, d), 1.0, EXACT);
+        let k = contrast(&[(1.0, &A[..]), (-1.0, &B[..])], 0.90);
+        let ki = k.interval.unwrap();
+        close(p_at(k.estimate.unwrap(), k.se.unwrap(), k.df.unwrap(), ki.high), 0.10, TAIL);
+        assert_eq!(p_at(2.0, 0.0, 9.0, 2.0), 1.0);
+        assert_eq!(p_at(2.0, 0.0, 9.0, 0.0), 0.0);
+    }
 }

@@ -6,10 +6,10 @@
 use std::fmt::{self, Write as _};
 
 use crate::analysis::claims::{assess_all, ClaimSet, Context};
-use crate::experiments::experiment::{Figure, Point};
 use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
+use crate::experiments::{Figure, Point};
 use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 
@@ -365,7 +365,7 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::experiments::experiment::{Experiment, Overrides, Plan, BUILT_IN};
+    use crate::experiments::{Experiment, Overrides, Plan, BUILT_IN};
 
     /// The thesis's four experiments as one plan, as `reproduce` runs them.
     pub(crate) fn thesis_plan() -> Plan {

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiments::experiment::{trial_seed, Experiment, Figure, Plan};
 use crate::experiments::merge::Shard;
 use crate::experiments::runner::{units, Order, RunError, RunOptions};
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialRecord};
+use crate::experiments::{trial_seed, Experiment, Figure, Plan};
 use crate::files;
 
 /// The files a run writes into its output folder.

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use super::figure::{figure_png, figure_svg, FigureInfo};
 use super::{write_pictures, PlotError};
-use crate::experiments::experiment::Figure;
 use crate::experiments::folder::{Manifest, MANIFEST};
 use crate::experiments::tables::FigureRow;
+use crate::experiments::Figure;
 
 /// Reads a figure table.
 pub fn read_rows(path: &Path) -> Result<Vec<FigureRow>, PlotError> {

@@ -58,3 +58,104 @@ pub fn chance(m: usize, confidence: f64) -> (f64, f64) {
     let m = m as f64;
     (m * (1.0 - confidence), 1.0 - confidence.powf(m))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::{judge, Compared};
+    use crate::experiments::{Metric, Point};
+    use crate::stats::Interval;
+
+    /// A check of `expect` with estimate `e`, standard error `se` and 9 degrees of
+    /// freedom, judged at `confidence` as the claims module judges it.
+    pub(crate) fn check(expect: Expect, e: f64, se: f64, confidence: f64) -> Check {
+        let half = -se * {
+            use statrs::distribution::{ContinuousCDF, StudentsT};
+            StudentsT::new(0.0, 1.0, 9.0)
+                .unwrap()
+                .inverse_cdf((1.0 - confidence) / 2.0)
+        };
+        let interval = Some(Interval {
+            low: e - half,
+            high: e + half,
+        });
+        let point: Point = crate::analysis::report::tests::thesis_plan().points[0].clone();
+        Check {
+            label: format!("e={e}"),
+            metric: Metric::MeanMapContribution,
+            expect: expect.to_string(),
+            judged: expect,
+            estimate: Some(e),
+            interval,
+            p_value: Some(stats::p_at(e, se, 9.0, 0.0)),
+            se: Some(se),
+            df: Some(9.0),
+            delta: 1.0,
+            confidence,
+            n: (10, 10),
+            verdict: judge(expect, interval, 1.0),
+            holm: None,
+            compared: Compared::Difference {
+                treatment: point.clone(),
+                baseline: point,
+            },
+        }
+    }
+
+    /// A check fails exactly when its failure p-value is below 1 − confidence, for every
+    /// rule and on both sides of every bound.
+    #[test]
+    fn a_failure_p_below_alpha_is_a_failure() {
+        let rules = [
+            Expect::Rise,
+            Expect::Fall,
+            Expect::NoChange,
+            Expect::NoRise,
+            Expect::AtLeast(3.0),
+        ];
+        for expect in rules {
+            for i in -40..=40 {
+                let e = i as f64 * 0.137;
+                for se in [0.05, 0.3, 1.1] {
+                    let c = check(expect, e, se, 0.9);
+                    let p = failure_p(&c).unwrap();
+                    assert_eq!(
+                        c.verdict == Verdict::NotReproduced,
+                        p < 0.1,
+                        "{expect} e={e} se={se}: {:?} p={p}",
+                        c.verdict
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_failure_within_chance_is_inconclusive_family_wise() {
+        // Ten claimed absences of change at 90%; one fails with p = 0.05 by itself, which
+        // Holm's correction over ten checks (0.5) does not sustain.
+        let se = 0.2;
+        let e = se * 2.262_157_162_8; // t_{0.975, 9}: p = 0.05 exactly
+        let mut checks: Vec<Check> = (0..9).map(|_| check(Expect::NoChange, 0.0, se, 0.9)).collect();
+        checks.push(check(Expect::NoChange, e, se, 0.9));
+        assert_eq!(checks[9].verdict, Verdict::NotReproduced);
+        let family = holm(&mut checks, 0.9);
+        assert_eq!(family, Verdict::Inconclusive);
+        assert!((checks[9].holm.unwrap() - 0.5).abs() < 1e-6, "{:?}", checks[9].holm);
+        // A failure with p = 0.001 survives: 10 · 0.001 = 0.01 < 0.1.
+        let e = se * 4.780_912_585_9; // t_{0.9995, 9}
+        checks[9] = check(Expect::NoChange, e, se, 0.9);
+        assert_eq!(holm(&mut checks, 0.9), Verdict::NotReproduced);
+        assert!((checks[9].holm.unwrap() - 0.01).abs() < 1e-6);
+        // Checks that hold count in m but are never rejected.
+        assert_eq!(checks[0].holm, Some(1.0));
+    }
+
+    #[test]
+    fn chance_alone() {
+        let (misses, any) = chance(14, 0.9);
+        assert!((misses - 1.4).abs() < 1e-12);
+        assert!((any - (1.0 - 0.9f64.powi(14))).abs() < 1e-12);
+        assert!((any - 0.771_232_075_45).abs() < 1e-9);
+    }
+}

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::experiments::experiment::{Metric, Point};
+use crate::experiments::{Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
 
@@ -175,7 +175,12 @@ impl PointSpec {
             } else {
                 self.sharing
             }),
-            k: over.k.or(self.k),
+            // No sharing has no k.
+            k: if over.sharing == Some(false) {
+                None
+            } else {
+                over.k.or(self.k)
+            },
         }
     }
 
@@ -763,5 +768,218 @@ impl Validator<'_> {
             claims,
             left_out,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A claims file with one claim whose single test is `test` (JSON).
+    fn one(test: &str) -> Result<ClaimSet, ClaimsError> {
+        ClaimSet::parse(
+            "t.json",
+            &format!(
+                r#"{{"claims": [{{"id": 1, "experiment": 2, "section": "4.2.1",
+                "summary": "s", "quote": "q", "confidence": 0.9, "tests": [{test}]}}]}}"#
+            ),
+        )
+    }
+
+    fn fault(test: &str) -> String {
+        one(test).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn the_thesis_claims_load_with_their_ids_in_order() {
+        let set = ClaimSet::thesis();
+        let ids: Vec<u32> = set.claims.iter().map(|c| c.id).collect();
+        assert_eq!(ids, (1..=35).collect::<Vec<u32>>());
+        assert_eq!(set.base.label(), "robots=15, goals=56, k=inf");
+        assert!(!set.left_out.is_empty());
+        // Claim 9 is made at every goal count for each k, k outermost.
+        let Shape::Points { at, named, .. } = &set.claim(9).unwrap().tests[0].shape else {
+            panic!("claim 9 is made at points");
+        };
+        assert!(!named);
+        let labels: Vec<String> = at.iter().map(PointSpec::label).collect();
+        assert_eq!(labels.len(), 14);
+        assert_eq!(labels[0], "goals=8, k=2");
+        assert_eq!(labels[7], "goals=8, k=3.5");
+        // Defaults: δ by metric, baselines at k = ∞.
+        let t = &set.claim(10).unwrap().tests[0];
+        assert_eq!(t.delta, 10_000.0);
+        assert_eq!(t.expect, Expectation::AtLeast(35_000.0));
+        assert_eq!(set.claim(22).unwrap().confidence, 0.70);
+    }
+
+    /// No claim is paraphrased into existence: each quote, and each sentence left out,
+    /// occurs in the thesis (whitespace normalised). The thesis lies in `shared/` beside
+    /// the repository (`COOPLEARN_THESIS` names it elsewhere); without it the test says
+    /// so and passes.
+    #[test]
+    fn every_quote_is_the_thesis_verbatim() {
+        let path = std::env::var_os("COOPLEARN_THESIS")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| {
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("../shared/seeds/000_01a8060d80ad580a.txt")
+            });
+        let Ok(thesis) = std::fs::read_to_string(&path) else {
+            eprintln!(
+                "SKIPPED every_quote_is_the_thesis_verbatim: no thesis text at {} (set \
+                 COOPLEARN_THESIS to its path)",
+                path.display()
+            );
+            return;
+        };
+        let normal = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+        let thesis = normal(&thesis);
+        let set = ClaimSet::thesis();
+        let quotes = set
+            .claims
+            .iter()
+            .map(|c| (format!("claim {}", c.id), &c.quote))
+            .chain(
+                set.left_out
+                    .iter()
+                    .map(|l| (format!("left out from §{}", l.section), &l.quote)),
+            );
+        for (what, quote) in quotes {
+            assert!(
+                thesis.contains(&normal(quote)),
+                "{what}: not in the thesis: {quote}"
+            );
+        }
+    }
+
+    #[test]
+    fn faults_name_the_key() {
+        let ok = r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [0.5]}}"#;
+        assert!(one(ok).is_ok());
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rises", "at": {"k": [0.5]}}"#),
+            "t.json: claims[0].tests[0].expect: unknown expectation 'rises'; expected one of: \
+             rise, fall, no change, no rise, rise of at least, grows, rise only at"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [0.5, "x"]}}"#),
+            "t.json: claims[0].tests[0].at.k[1]: 'x' is not a valid k: expected a number such \
+             as 0.5 or -1, or 'inf'"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"robots": [3, 0]}}"#),
+            "t.json: claims[0].tests[0].at.robots[1]: must be at least 1"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"goals": []}}"#),
+            "t.json: claims[0].tests[0].at.goals: lists no values"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise of at least", "at": {"k": [1]}}"#),
+            "t.json: claims[0].tests[0].value: \"rise of at least\" needs the value it is at least"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "grows", "at": {"k": [1]}}"#),
+            "t.json: claims[0].tests[0].expect: \"grows\" compares the effects at two points: \
+             give steps"
+        );
+        assert_eq!(
+            fault(
+                r#"{"metric": "mission_time", "expect": "rise only at", "only": [{"goals": 9}],
+                "at": {"goals": [8, 16], "k": [2]}}"#
+            ),
+            "t.json: claims[0].tests[0].only[0]: matches no point of at"
+        );
+        assert_eq!(
+            fault(
+                r#"{"metric": "mission_time", "expect": "fall",
+                "steps": [{"from": {"goals": 8}, "to": {"goals": 16}}]}"#
+            ),
+            "t.json: claims[0].tests[0].expect: steps compare two effects: expect grows, no \
+             change or no rise"
+        );
+        assert_eq!(
+            fault(
+                r#"{"metric": "mission_time", "expect": "grows",
+                "steps": [{"from": {"goals": 8}, "to": {"goals": 8}}]}"#
+            ),
+            "t.json: claims[0].tests[0].steps[0]: from and to are the same point"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise"}"#),
+            "t.json: claims[0].tests[0]: give either at (points) or steps (pairs of points)"
+        );
+        assert_eq!(
+            fault(
+                r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1]}, "delta": -1}"#
+            ),
+            "t.json: claims[0].tests[0].delta: must be a positive number, not -1"
+        );
+        assert_eq!(
+            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1], "sharing": [false]}}"#),
+            "t.json: claims[0].tests[0].at: k has no effect without sharing: give one or the other"
+        );
+        // A misspelt key or an unknown metric is the JSON's fault: line and column.
+        let e = fault(r#"{"metric": "mission_tim", "expect": "rise", "at": {"k": [1]}}"#);
+        assert!(e.starts_with("t.json:2:"), "{e}");
+        assert!(e.contains("unknown variant `mission_tim`"), "{e}");
+        let e = fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"kk": [1]}}"#);
+        assert!(e.contains("unknown field `kk`"), "{e}");
+    }
+
+    #[test]
+    fn claim_level_faults_name_the_key() {
+        let claim = |id: u32, extra: &str| {
+            format!(
+                r#"{{"id": {id}, "experiment": 2, "section": "4.2.1", "summary": "s",
+                "quote": "q", "confidence": 0.9{extra}, "tests": [{{"metric": "mission_time",
+                "expect": "rise", "at": {{"k": [1]}}}}]}}"#
+            )
+        };
+        let file = |claims: &[String]| {
+            ClaimSet::parse("t.json", &format!(r#"{{"claims": [{}]}}"#, claims.join(",")))
+                .unwrap_err()
+                .to_string()
+        };
+        assert_eq!(
+            file(&[claim(1, ""), claim(1, "")]),
+            "t.json: claims[1].id: 1 is the id of claims[0] too"
+        );
+        assert_eq!(
+            file(&[claim(1, r#", "see_also": [7]"#)]),
+            "t.json: claims[0].see_also[0]: no claim has id 7"
+        );
+        assert_eq!(
+            file(&[claim(1, "").replace("0.9", "1.5")]),
+            "t.json: claims[0].confidence: must be between 0 and 1 (such as 0.9), not 1.5"
+        );
+        assert_eq!(
+            file(&[claim(1, "").replace(r#""quote": "q""#, r#""quote": " ""#)]),
+            "t.json: claims[0].quote: is empty"
+        );
+        assert_eq!(file(&[]), "t.json: claims: lists no claims");
+    }
+
+    #[test]
+    fn points_merge_match_and_label() {
+        let p = PointSpec {
+            robots: Some(3),
+            k: Some(K::Finite(0.5)),
+            ..PointSpec::default()
+        };
+        let against = PointSpec {
+            k: Some(K::Finite(2.0)),
+            ..PointSpec::default()
+        };
+        assert_eq!(p.merged(&against).label(), "robots=3, k=2");
+        let none = PointSpec {
+            sharing: Some(false),
+            ..PointSpec::default()
+        };
+        assert_eq!(p.merged(&none).label(), "robots=3, no sharing");
+        assert_eq!(p.differing(&p.merged(&against)).label(), "k=0.5");
+        assert!(against.within(&p.merged(&against)));
+        assert!(!against.within(&p));
     }
 }

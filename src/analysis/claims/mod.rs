@@ -28,7 +28,7 @@
 //! contribution (it reports rises "by at least 3"), 10,000 steps for mission time (rises
 //! "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
 
-use crate::experiments::experiment::{Metric, Plan, Point};
+use crate::experiments::{Metric, Plan, Point};
 use crate::experiments::tables::Samples;
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
@@ -437,7 +437,7 @@ pub fn assess_all(cx: &Context<'_>, set: &ClaimSet) -> Vec<Assessment> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::experiment::{Experiment, Overrides};
+    use crate::experiments::{Experiment, Overrides};
     use crate::experiments::trials::TrialRecord;
 
     #[test]
@@ -506,7 +506,7 @@ mod tests {
         rise_mc: impl Fn(f64) -> f64,
         rise_time: impl Fn(f64) -> f64,
     ) -> (Plan, Vec<TrialRecord>) {
-        let parts: Vec<Experiment> = crate::experiments::experiment::BUILT_IN
+        let parts: Vec<Experiment> = crate::experiments::BUILT_IN
             .iter()
             .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
             .collect();

@@ -6,7 +6,7 @@ use super::explained::explanations;
 use super::numbers::{count, fmt_check, pct};
 use super::{picture, RunData};
 use crate::analysis::claims::{base_point, k_claims, kf, ClaimSet, Context, Expect};
-use crate::experiments::experiment::{Metric, Point};
+use crate::experiments::{Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
 
