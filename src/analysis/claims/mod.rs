@@ -369,10 +369,16 @@ impl<'a> Context<'a> {
                     _ => (Expect::Rise, "grows"),
                 };
                 for (from, to) in steps {
+                    let shared = to.differing(&to.differing(from)).label();
                     let label = format!(
-                        "rise at {} − rise at {}",
+                        "{} → {}{}",
+                        from.differing(to).label(),
                         to.differing(from).label(),
-                        from.differing(to).label()
+                        if shared.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({shared})")
+                        }
                     );
                     let pair = |p: &PointSpec| (self.at(p), self.at(&p.merged(against)));
                     checks.push(self.growth(

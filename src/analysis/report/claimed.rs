@@ -390,9 +390,8 @@ pub(super) fn multiplicity(a: &Assessment) -> String {
     if failed > 0 {
         write!(
             s,
-            " {standing} of its {failed} {} {} Holm's correction.",
-            plural(failed, "failure", "failures"),
-            plural(standing, "survives", "survive")
+            " Holm's correction sustains {standing} of its {failed} {}.",
+            plural(failed, "failure", "failures")
         )
         .expect("a String takes any text");
     }
@@ -437,4 +436,167 @@ pub(super) fn claim_by_claim(
         writeln!(w)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::Compared;
+    use crate::analysis::report::tests::{input, manifest, thesis_plan};
+    use crate::experiments::tables::Samples;
+    use crate::experiments::Metric;
+    use crate::stats::Interval;
+
+    fn check(label: &str, estimate: f64, low: f64, high: f64, verdict: Verdict) -> Check {
+        let p = thesis_plan().points[0].clone();
+        Check {
+            label: label.to_string(),
+            metric: Metric::MeanMapContribution,
+            expect: "rise".to_string(),
+            judged: crate::analysis::claims::Expect::Rise,
+            estimate: Some(estimate),
+            interval: Some(Interval { low, high }),
+            p_value: None,
+            se: None,
+            df: None,
+            delta: 1.0,
+            confidence: 0.9,
+            n: (10, 10),
+            verdict,
+            holm: None,
+            compared: Compared::Difference {
+                treatment: p.clone(),
+                baseline: p,
+            },
+        }
+    }
+
+    fn assessment(claim: u32, verdict: Verdict, family: Verdict, checks: Vec<Check>) -> Assessment {
+        Assessment {
+            claim,
+            confidence: 0.9,
+            verdict,
+            family,
+            checks,
+        }
+    }
+
+    /// Three claims of a user's file: made at one point, two and two.
+    fn three() -> ClaimSet {
+        let claim = |id: u32| {
+            format!(
+                r#"{{"id": {id}, "experiment": 2, "section": "4.2.1", "summary": "claim {id}",
+                "quote": "q", "confidence": 0.9, "tests": [{{"metric": "mission_time",
+                "expect": "rise", "at": {{"k": [1]}}}}]}}"#
+            )
+        };
+        ClaimSet::parse(
+            "t.json",
+            &format!(r#"{{"claims": [{}, {}, {}]}}"#, claim(1), claim(2), claim(3)),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_claims_line_counts_the_checks_that_hold_and_names_the_decisive_one() {
+        let held = check("k=0.5", 3.0, 1.0, 5.0, Verdict::Reproduced);
+        let failed = check("k=2", -0.5, -0.9, 0.2, Verdict::NotReproduced);
+        let two = assessment(
+            4,
+            Verdict::NotReproduced,
+            Verdict::NotReproduced,
+            vec![held.clone(), failed.clone()],
+        );
+        assert_eq!(
+            measured(&two),
+            "1 of 2 checks holds; k=2: −0.50 [−0.90, +0.20]"
+        );
+        let none = assessment(
+            4,
+            Verdict::NotReproduced,
+            Verdict::NotReproduced,
+            vec![failed.clone(), failed],
+        );
+        assert_eq!(
+            measured(&none),
+            "0 of 2 checks hold; k=2: −0.50 [−0.90, +0.20]"
+        );
+        let one = assessment(3, Verdict::Reproduced, Verdict::Reproduced, vec![held]);
+        assert_eq!(measured(&one), "k=0.5: +3.00 [+1.00, +5.00]");
+        assert_eq!(
+            measured(&assessment(5, Verdict::NoData, Verdict::NoData, Vec::new())),
+            "–"
+        );
+    }
+
+    #[test]
+    fn the_verdicts_section_scores_only_claims_with_data() {
+        let plan = thesis_plan();
+        let m = manifest(&plan);
+        let set = three();
+        let input = input(&m, &set, Vec::new());
+        let samples = Samples::new(&[], false);
+        let base = set.base_point(&plan.points).unwrap().clone();
+        let cx = Context::new(&samples, base, TTest::Welch);
+        let ok = check("k=1", 3.0, 1.0, 5.0, Verdict::Reproduced);
+        let bad = check("k=1", -0.5, -0.9, 0.2, Verdict::NotReproduced);
+        let mut missing = ok.clone();
+        missing.verdict = Verdict::NoData;
+        let main = Assessed {
+            set: &set,
+            trials: 10,
+            all: vec![
+                assessment(1, Verdict::Reproduced, Verdict::Reproduced, vec![ok.clone()]),
+                assessment(2, Verdict::NotReproduced, Verdict::Inconclusive, vec![bad, ok.clone()]),
+                assessment(3, Verdict::NoData, Verdict::NoData, vec![ok, missing]),
+            ],
+        };
+        let mut w = String::new();
+        verdicts(&mut w, &input, &cx, &main, None).unwrap();
+        let expected = [
+            "Of the 3 claims of `t.json`, 2 have the trials they need in this folder. With 10 \
+             trials per point: **1 reproduced, 1 not reproduced, 0 inconclusive**; family-wise \
+             (Holm), 1 reproduced, 0 not reproduced, 1 inconclusive.\n",
+            "In short: reproduced, claims 1; not reproduced, claims 2; inconclusive, claims \
+             none.\n",
+            "The failures of claim 2 are within what chance alone gives for its number of \
+             checks: after Holm's correction it is inconclusive.\n",
+            "Not scored, as this folder lacks trials they need: claims 3 (1 of its 2 checks).\n",
+            "| 1 | 4.2.1 | claim 1 | – | k=1: +3.00 [+1.00, +5.00] | 1 | 0.10 (10%) | \
+             **reproduced** | reproduced |\n",
+            "Each claim is tested at its own confidence level (90% for claims 1, 2), with \
+             Welch's two-sample t intervals.\n",
+        ];
+        for e in expected {
+            assert!(w.contains(e), "{e}\nnot in\n{w}");
+        }
+        assert!(!w.contains("| 3 |"), "{w}");
+    }
+
+    #[test]
+    fn multiplicity_is_stated_with_its_numbers() {
+        let ok = check("k=1", 3.0, 1.0, 5.0, Verdict::Reproduced);
+        let mut bad = check("k=2", -0.5, -0.9, 0.2, Verdict::NotReproduced);
+        bad.holm = Some(0.4);
+        let a = assessment(
+            7,
+            Verdict::NotReproduced,
+            Verdict::Inconclusive,
+            vec![ok.clone(), bad.clone(), ok.clone()],
+        );
+        assert_eq!(
+            multiplicity(&a),
+            "3 checks at 90%: by chance alone about 0.30 of their intervals would miss the true \
+             value, and at least one would 27% of the time. Holm's correction sustains 0 of its 1 \
+             failure."
+        );
+        bad.holm = Some(0.01);
+        let a = assessment(7, Verdict::NotReproduced, Verdict::NotReproduced, vec![bad]);
+        assert_eq!(
+            multiplicity(&a),
+            "1 check at 90%: by chance alone about 0.10 of its intervals would miss the true \
+             value, and at least one would 10% of the time. Holm's correction sustains 1 of its 1 \
+             failure."
+        );
+    }
 }

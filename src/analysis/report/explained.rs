@@ -46,19 +46,31 @@ fn finite_k(p: &Point) -> Option<f64> {
 }
 
 /// The point of a failed check at which the zero-counter lock-out is suspected: the one
-/// with the larger finite k (for an increase over k = ∞, the treatment).
+/// with the larger finite k (for an increase over k = ∞, the treatment; for a growth,
+/// the point it grows to), if the failure shows that point doing more than claimed: a
+/// rise where none was claimed, or a higher k doing as much as a lower one.
 fn suspect(c: &Check) -> Option<&Point> {
-    let points: Vec<&Point> = match &c.compared {
+    let (points, applies): (Vec<&Point>, bool) = match &c.compared {
         Compared::Difference {
             treatment,
             baseline,
-        } => vec![treatment, baseline],
-        Compared::Growth { to, from } => vec![&to.0, &from.0],
+        } if finite_k(baseline).is_some() => (vec![treatment, baseline], c.judged == Expect::Rise),
+        Compared::Difference { treatment, .. } => (vec![treatment], more_than_none(c)),
+        Compared::Growth { to, from } => (vec![&from.0, &to.0], more_than_none(c)),
     };
+    if !applies {
+        return None;
+    }
+    // `max_by` keeps the last of equals: the growth's `to`.
     points
         .into_iter()
         .filter(|p| finite_k(p).is_some())
         .max_by(|a, b| finite_k(a).unwrap_or(0.0).total_cmp(&finite_k(b).unwrap_or(0.0)))
+}
+
+/// A rise where the claim expects none.
+fn more_than_none(c: &Check) -> bool {
+    matches!(c.judged, Expect::NoChange | Expect::NoRise) && c.estimate.is_some_and(|e| e > 0.0)
 }
 
 /// The lock-out explanation of a failed check, stated only when the trials bear it out:
@@ -136,47 +148,50 @@ fn absolute(cx: &Context<'_>, c: &Check, v: f64) -> Option<String> {
     ))
 }
 
-/// What the failed check says on its own: the effect the other way, too small, or
-/// significant where none was claimed; or, for an inconclusive one, too wide.
+/// What the failed check says on its own (its numbers are listed just before): the
+/// effect the other way, too small, or significant where none was claimed; or, for an
+/// inconclusive one, an interval too wide to tell.
 fn plainly(c: &Check) -> String {
-    let (iv, delta) = (fmt_check(c), fmt_num(c.delta, c.metric));
-    let n = format!("{} and {} trials", c.n.0, c.n.1);
-    let Some(i) = c.interval else {
-        return format!("At {} there are too few trials for an interval.", c.label);
+    let delta = fmt_num(c.delta, c.metric);
+    let n = if c.n.0 == c.n.1 {
+        format!("{} trials a side", c.n.0)
+    } else {
+        format!("{} and {} trials", c.n.0, c.n.1)
     };
-    match (c.verdict, c.judged) {
-        (Verdict::NotReproduced, Expect::Rise | Expect::Fall) if i.low >= -c.delta && i.high <= c.delta => format!(
-            "At {} the change is {iv}: within ±δ = {delta}, smaller than the smallest effect \
-             that matters here.",
-            c.label
+    let Some(i) = c.interval else {
+        return format!("{}: too few trials for an interval.", c.label);
+    };
+    let small = i.low >= -c.delta && i.high <= c.delta;
+    let what = match (c.verdict, c.judged) {
+        (Verdict::NotReproduced, Expect::Rise | Expect::Fall) if small => format!(
+            "the change lies within ±δ = {delta}, smaller than the smallest effect that \
+             matters here"
         ),
         (Verdict::NotReproduced, Expect::Rise | Expect::Fall) => {
-            format!("At {} the change goes the other way: {iv}.", c.label)
+            "the change goes the other way".to_string()
         }
-        (Verdict::NotReproduced, Expect::AtLeast(v)) => format!(
-            "At {} the increase is {iv}, below {} throughout.",
-            c.label,
-            fmt_num(v, c.metric)
-        ),
-        (Verdict::NotReproduced, _) => format!(
-            "At {} the change is {iv}: significant, where the claim expects {}.",
-            c.label, c.expect
-        ),
+        (Verdict::NotReproduced, Expect::AtLeast(v)) => {
+            format!("the increase is below {} throughout its interval", fmt_num(v, c.metric))
+        }
+        (Verdict::NotReproduced, _) => {
+            format!("the change is significant, where the claim expects {}", c.expect)
+        }
         (_, Expect::AtLeast(v)) => format!(
-            "At {} the interval {iv} holds {}: too wide to tell with {n}.",
-            c.label,
+            "the interval holds {}, so it is too wide to tell with {n}",
             fmt_num(v, c.metric)
         ),
         (_, Expect::NoRise) => format!(
-            "At {} the interval {iv} reaches above δ = {delta} without excluding 0: too wide to \
-             tell with {n}.",
-            c.label
+            "the interval reaches above δ = {delta} without excluding 0, so it is too wide to \
+             tell with {n}"
         ),
         _ => format!(
-            "At {} the interval {iv} holds 0 and reaches beyond ±δ = {delta}: too wide to tell \
-             with {n}.",
-            c.label
+            "the interval holds 0 and reaches beyond ±δ = {delta}, so it is too wide to tell \
+             with {n}"
         ),
+    };
+    match c.compared {
+        Compared::Growth { .. } => format!("For {}, {what}.", c.label),
+        Compared::Difference { .. } => format!("At {}, {what}.", c.label),
     }
 }
 
@@ -278,4 +293,116 @@ pub(super) fn explained(w: &mut String, cx: &Context<'_>) -> fmt::Result {
          cannot test this hypothesis as the thesis states it.\n"
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::ClaimSet;
+    use crate::analysis::report::tests::thesis_plan;
+    use crate::experiments::trials::TrialRecord;
+    use crate::stats::TTest;
+
+    /// Ten trials at each of k = ∞, 0.5 and 2 (15 robots, 56 goals): map contribution
+    /// 10, 14 and 13 on average, each with the same spread; at k = 2, 9 of every 10
+    /// refusals are of peers whose counter is 0.
+    fn records() -> Vec<TrialRecord> {
+        let set = ClaimSet::thesis();
+        let plan = thesis_plan();
+        let base = set.base_point(&plan.points).unwrap().clone();
+        let samples = crate::experiments::tables::Samples::new(&[], false);
+        let cx = Context::new(&samples, base, TTest::Welch);
+        let mut out = Vec::new();
+        for (k, mc) in [(None, 10.0), (Some(0.5), 14.0), (Some(2.0), 13.0)] {
+            let p = cx.point(15, 56, Some(k.map_or(K::Infinite, kf)));
+            for trial in 0..10u32 {
+                let noise = 0.3 * (trial as f64 - 4.5);
+                out.push(TrialRecord {
+                    mean_map_contribution: mc + noise,
+                    mission_time: Some(50_000),
+                    refusals_at_zero: if k == Some(2.0) { 9 } else { 0 },
+                    refusals_above_zero: 1,
+                    ..TrialRecord::blank(&p, trial, 0)
+                });
+            }
+        }
+        out
+    }
+
+    /// The reason for `claims` (a claims file's `claims` array) on [`records`].
+    fn reason_of(claims: &str) -> String {
+        let set = ClaimSet::parse("t.json", &format!(r#"{{"base": {{"robots": 15, "goals": 56, "k": "inf"}}, "claims": [{claims}]}}"#)).unwrap();
+        let records = records();
+        let samples = crate::experiments::tables::Samples::new(&records, false);
+        let plan = thesis_plan();
+        let base = set.base_point(&plan.points).unwrap().clone();
+        let cx = Context::new(&samples, base, TTest::Welch);
+        let a = cx.assess(&set.claims[0]);
+        assert_ne!(a.verdict, Verdict::Reproduced, "{:?}", a.checks);
+        reason(&a, &cx)
+    }
+
+    fn claim(tests: &str) -> String {
+        format!(
+            r#"{{"id": 1, "experiment": 2, "section": "4.2.1", "summary": "s", "quote": "q",
+            "confidence": 0.9, "tests": [{tests}]}}"#
+        )
+    }
+
+    #[test]
+    fn the_lock_out_is_named_at_the_failing_point() {
+        let text = reason_of(&claim(
+            r#"{"metric": "mean_map_contribution", "expect": "no change", "at": {"k": [2]}}"#,
+        ));
+        assert_eq!(
+            text,
+            "1 of 1 check does not hold: k=2 +3.00 [+2.30, +3.70] (not reproduced). With 15 \
+             robots, 56 goals and k = 2 the increase in map contribution (routes per robot) over \
+             k = ∞ is +3.00 [+2.30, +3.70], against +4.00 [+3.30, +4.70] at k = 0.5, and 90% of \
+             the refusals that withheld a route there were of peers whose counter was still 0. \
+             Under the literal rule (§3.3.5) such a peer is ignored by every finite k as soon as \
+             the responder has itself been helped (k · 0 < E(c)). So k = 2 withholds routes from \
+             most peers, much as k = 0.5 does."
+        );
+    }
+
+    #[test]
+    fn a_difference_the_lock_out_cannot_explain_is_stated_plainly() {
+        // k = 0.5 above k = 2 is a graded effect of k, not k = 2 acting like k = 0.5.
+        let text = reason_of(&claim(
+            r#"{"metric": "mean_map_contribution", "expect": "no change", "at": {"k": [0.5]},
+            "against": {"k": [2]}}"#,
+        ));
+        assert_eq!(
+            text,
+            "1 of 1 check does not hold: k=0.5 − k=2 +1.00 [+0.30, +1.70] (not reproduced). At \
+             k=0.5 − k=2, the change is significant, where the claim expects no change."
+        );
+        // Two checks, one holding: singular verbs, and the failing one named.
+        let text = reason_of(&claim(
+            r#"{"metric": "mean_map_contribution", "expect": "rise", "at": {"k": [0.5]}},
+            {"metric": "mean_map_contribution", "expect": "rise of at least", "value": 5,
+            "at": {"k": [0.5]}}"#,
+        ));
+        assert_eq!(
+            text,
+            "1 of 2 checks does not hold: k=0.5 +4.00 [+3.30, +4.70] (not reproduced). At \
+             k=0.5, the increase is below 5.00 throughout its interval."
+        );
+        // A growth too wide to tell at 95%: +1.00 with p = 0.09.
+        let text = reason_of(
+            &claim(
+                r#"{"metric": "mean_map_contribution", "expect": "grows", "steps": [
+                {"from": {"k": 2}, "to": {"k": 0.5}}]}"#,
+            )
+            .replace("0.9,", "0.95,"),
+        );
+        assert!(
+            text.ends_with(
+                "For k=2 → k=0.5, the interval holds 0 and reaches beyond ±δ = 1.00, so it is \
+                 too wide to tell with 10 trials a side."
+            ),
+            "{text}"
+        );
+    }
 }
