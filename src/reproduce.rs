@@ -33,7 +33,7 @@ pub enum ReproduceError {
     Run(#[from] RunError),
     #[error(transparent)]
     Plot(#[from] PlotError),
-    #[error("{}: holds no finished run to report on (run `cooplearn reproduce` first)", .0.display())]
+    #[error("{}: holds no finished run to report on (run `cooplearn reproduce`, or a sweep, first)", .0.display())]
     NothingToReport(PathBuf),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: io::Error },

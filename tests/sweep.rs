@@ -618,7 +618,8 @@ fn report_needs_a_finished_run() {
     assert_eq!(
         String::from_utf8_lossy(&r.stderr),
         format!(
-            "error: {o}: holds no finished run to report on (run `cooplearn reproduce` first)\n"
+            "error: {o}: holds no finished run to report on (run `cooplearn reproduce`, or a sweep, \
+             first)\n"
         )
     );
     // A shard is part of a sweep, not a run to report on.

@@ -110,9 +110,10 @@ pub(super) fn verdicts(
     let family = || scored.iter().map(|a| a.family);
     writeln!(
         w,
-        "Of the {} claims of `{}`, {} {} the trials {} {} in this folder. With {} trials per \
+        "Of the {} {} of `{}`, {} {} the trials {} {} in this folder. With {} trials per \
          point: **{}**; family-wise (Holm), {}.{}\n",
         main.all.len(),
+        plural(main.all.len(), "claim", "claims"),
         main.set.origin,
         scored.len(),
         plural(scored.len(), "has", "have"),
