@@ -82,6 +82,9 @@ pub enum Command {
         /// The result folder.
         #[arg(value_name = "DIR")]
         dir: PathBuf,
+        /// Draw each point's trials (from trials.csv) beside its interval.
+        #[arg(long)]
+        trials: bool,
     },
     /// Check or draw a testbed file.
     #[command(subcommand)]
@@ -395,8 +398,12 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
             Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
         }
-        Command::Plot { dir } => {
-            let n = plot::plot_dir(&dir)?;
+        Command::Plot { dir, trials } => {
+            let n = if trials {
+                plot::plot_dir_with_trials(&dir)?
+            } else {
+                plot::plot_dir(&dir)?
+            };
             writeln!(out, "{}", reproduce::drew(n, &dir))?;
             Ok(())
         }
