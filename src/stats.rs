@@ -896,7 +896,11 @@ mod tests {
         close(p_at(d, se, df, d), 1.0, EXACT);
         let k = contrast(&[(1.0, &A[..]), (-1.0, &B[..])], 0.90);
         let ki = k.interval.unwrap();
-        close(p_at(k.estimate.unwrap(), k.se.unwrap(), k.df.unwrap(), ki.high), 0.10, TAIL);
+        close(
+            p_at(k.estimate.unwrap(), k.se.unwrap(), k.df.unwrap(), ki.high),
+            0.10,
+            TAIL,
+        );
         assert_eq!(p_at(2.0, 0.0, 9.0, 2.0), 1.0);
         assert_eq!(p_at(2.0, 0.0, 9.0, 0.0), 0.0);
     }

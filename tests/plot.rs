@@ -287,7 +287,10 @@ fn plot_with_trials_draws_every_trial_of_every_point() {
             assert_eq!(p.trials.len(), r.n, "{fig} {}", r.series);
             let mean = p.trials.iter().sum::<f64>() / p.trials.len() as f64;
             let want = r.mean.unwrap();
-            assert!((mean - want).abs() <= 1e-6 * want.abs().max(1.0), "{fig}: {mean} vs {want}");
+            assert!(
+                (mean - want).abs() <= 1e-6 * want.abs().max(1.0),
+                "{fig}: {mean} vs {want}"
+            );
         }
         assert!(svg.contains("dots: the trials"), "{fig}");
     }

@@ -9,7 +9,9 @@ use common::{cooplearn, ok, scratch, stderr};
 fn sweep_k(name: &str) -> std::path::PathBuf {
     let out = scratch(name);
     let o = out.display().to_string();
-    ok(&cooplearn(&["sweep-k", "--trials", "2", "--quiet", "--out", &o]));
+    ok(&cooplearn(&[
+        "sweep-k", "--trials", "2", "--quiet", "--out", &o,
+    ]));
     out
 }
 
@@ -79,7 +81,13 @@ fn a_claims_file_of_ones_own_is_scored_and_a_bad_one_named() {
     assert!(!report.contains("## How the claims were chosen"));
 
     // A bad file: one line naming the key, a failure, and the report left as it was.
-    fs::write(&mine, fs::read_to_string(&mine).unwrap().replace("\"rise\"", "\"rises\"")).unwrap();
+    fs::write(
+        &mine,
+        fs::read_to_string(&mine)
+            .unwrap()
+            .replace("\"rise\"", "\"rises\""),
+    )
+    .unwrap();
     let r = cooplearn(&["report", &o, "--claims", &m]);
     assert_eq!(r.status.code(), Some(1));
     assert_eq!(
@@ -93,5 +101,9 @@ fn a_claims_file_of_ones_own_is_scored_and_a_bad_one_named() {
     let missing = out.join("nothing.json").display().to_string();
     let r = cooplearn(&["report", &o, "--claims", &missing]);
     assert_eq!(r.status.code(), Some(1));
-    assert!(stderr(&r).starts_with(&format!("error: {missing}: ")), "{}", stderr(&r));
+    assert!(
+        stderr(&r).starts_with(&format!("error: {missing}: ")),
+        "{}",
+        stderr(&r)
+    );
 }

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use super::figure::{figure_png_with, figure_svg_with, FigureInfo};
 use super::{write_pictures, PlotError};
 use crate::experiments::folder::{self, FinishedRun, Manifest, MANIFEST};
-use crate::experiments::tables::{self, Samples};
 use crate::experiments::tables::FigureRow;
+use crate::experiments::tables::{self, Samples};
 use crate::experiments::{Figure, Plan};
 
 /// Reads a figure table.

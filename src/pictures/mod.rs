@@ -26,8 +26,8 @@ mod text;
 
 pub use error::PlotError;
 pub use figure::{
-    data_points, figure_png, figure_png_with, figure_svg, figure_svg_with, DataPoint,
-    FigureInfo, Trials, FIGURE_SIZE,
+    data_points, figure_png, figure_png_with, figure_svg, figure_svg_with, DataPoint, FigureInfo,
+    Trials, FIGURE_SIZE,
 };
 pub use folder::{plot_dir, plot_dir_with_trials, read_rows};
 pub use png::PNG_SCALE;

@@ -136,12 +136,18 @@ mod tests {
         // Holm's correction over ten checks (0.5) does not sustain.
         let se = 0.2;
         let e = se * 2.262_157_162_8; // t_{0.975, 9}: p = 0.05 exactly
-        let mut checks: Vec<Check> = (0..9).map(|_| check(Expect::NoChange, 0.0, se, 0.9)).collect();
+        let mut checks: Vec<Check> = (0..9)
+            .map(|_| check(Expect::NoChange, 0.0, se, 0.9))
+            .collect();
         checks.push(check(Expect::NoChange, e, se, 0.9));
         assert_eq!(checks[9].verdict, Verdict::NotReproduced);
         let family = holm(&mut checks, 0.9);
         assert_eq!(family, Verdict::Inconclusive);
-        assert!((checks[9].holm.unwrap() - 0.5).abs() < 1e-6, "{:?}", checks[9].holm);
+        assert!(
+            (checks[9].holm.unwrap() - 0.5).abs() < 1e-6,
+            "{:?}",
+            checks[9].holm
+        );
         // A failure with p = 0.001 survives: 10 · 0.001 = 0.01 < 0.1.
         let e = se * 4.780_912_585_9; // t_{0.9995, 9}
         checks[9] = check(Expect::NoChange, e, se, 0.9);

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+pub use super::point::PointSpec;
 use crate::experiments::{Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
@@ -120,152 +121,6 @@ struct RawFile {
     claims: Vec<RawClaim>,
     #[serde(default)]
     left_out: Vec<RawLeftOut>,
-}
-
-/// A configuration named by the parameters it sets; the others are the base point's.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PointSpec {
-    pub robots: Option<usize>,
-    pub goals: Option<usize>,
-    pub chunk_limit: Option<usize>,
-    pub goal_order: Option<GoalOrder>,
-    pub policy: Option<PolicyKind>,
-    pub credit: Option<Credit>,
-    pub tau: Option<f64>,
-    /// `Some(false)`: no sharing.
-    pub sharing: Option<bool>,
-    pub k: Option<K>,
-}
-
-impl PointSpec {
-    /// The parameters it sets, as "name=value" in a fixed order: "robots=3, k=0.5".
-    pub fn label(&self) -> String {
-        let mut parts: Vec<String> = Vec::new();
-        let mut put = |name: &str, v: Option<String>| {
-            if let Some(v) = v {
-                parts.push(format!("{name}={v}"));
-            }
-        };
-        put("robots", self.robots.map(|v| v.to_string()));
-        put("goals", self.goals.map(|v| v.to_string()));
-        put("chunk_limit", self.chunk_limit.map(|v| v.to_string()));
-        put("goal_order", self.goal_order.map(|v| v.name().to_string()));
-        put("policy", self.policy.map(|v| v.name().to_string()));
-        put("credit", self.credit.map(|v| v.name().to_string()));
-        put("tau", self.tau.map(|v| v.to_string()));
-        put("k", self.k.map(|v| v.to_string()));
-        if self.sharing == Some(false) {
-            parts.push("no sharing".to_string());
-        }
-        parts.join(", ")
-    }
-
-    /// This configuration with every parameter `over` sets replaced by its value.
-    pub fn merged(&self, over: &PointSpec) -> PointSpec {
-        PointSpec {
-            robots: over.robots.or(self.robots),
-            goals: over.goals.or(self.goals),
-            chunk_limit: over.chunk_limit.or(self.chunk_limit),
-            goal_order: over.goal_order.or(self.goal_order),
-            policy: over.policy.or(self.policy),
-            credit: over.credit.or(self.credit),
-            tau: over.tau.or(self.tau),
-            sharing: over.sharing.or(if over.k.is_some() {
-                Some(true)
-            } else {
-                self.sharing
-            }),
-            // No sharing has no k.
-            k: if over.sharing == Some(false) {
-                None
-            } else {
-                over.k.or(self.k)
-            },
-        }
-    }
-
-    /// Only the parameters whose values differ from `other`'s.
-    pub fn differing(&self, other: &PointSpec) -> PointSpec {
-        fn keep<T: PartialEq + Copy>(a: Option<T>, b: Option<T>) -> Option<T> {
-            if a == b {
-                None
-            } else {
-                a
-            }
-        }
-        PointSpec {
-            robots: keep(self.robots, other.robots),
-            goals: keep(self.goals, other.goals),
-            chunk_limit: keep(self.chunk_limit, other.chunk_limit),
-            goal_order: keep(self.goal_order, other.goal_order),
-            policy: keep(self.policy, other.policy),
-            credit: keep(self.credit, other.credit),
-            tau: keep(self.tau, other.tau),
-            sharing: keep(self.sharing, other.sharing),
-            k: keep(self.k, other.k),
-        }
-    }
-
-    /// Whether every parameter this sets has the same value in `other`.
-    pub fn within(&self, other: &PointSpec) -> bool {
-        fn same<T: PartialEq>(a: &Option<T>, b: &Option<T>) -> bool {
-            a.is_none() || a == b
-        }
-        same(&self.robots, &other.robots)
-            && same(&self.goals, &other.goals)
-            && same(&self.chunk_limit, &other.chunk_limit)
-            && same(&self.goal_order, &other.goal_order)
-            && same(&self.policy, &other.policy)
-            && same(&self.credit, &other.credit)
-            && same(&self.tau, &other.tau)
-            && same(&self.sharing, &other.sharing)
-            && same(&self.k, &other.k)
-    }
-
-    /// Whether `p` has every value this sets.
-    pub fn matches(&self, p: &Point) -> bool {
-        let sharing = self.sharing.or(self.k.map(|_| true));
-        self.robots.is_none_or(|v| v == p.robots)
-            && self.goals.is_none_or(|v| v == p.goals)
-            && self.chunk_limit.is_none_or(|v| v == p.chunk_limit)
-            && self.goal_order.is_none_or(|v| v == p.goal_order)
-            && self.policy.is_none_or(|v| v == p.policy)
-            && self.credit.is_none_or(|v| Some(v) == p.credit)
-            && self.tau.is_none_or(|v| Some(v) == p.tau)
-            && sharing.is_none_or(|v| v == p.sharing)
-            && self.k.is_none_or(|v| Some(v) == p.k)
-    }
-
-    /// `base` with the values this sets. A finite k takes `policy` and `credit` (the
-    /// reading under test) unless this names its own.
-    pub fn apply(&self, base: &Point, policy: PolicyKind, credit: Option<Credit>) -> Point {
-        let mut p = base.clone();
-        p.robots = self.robots.unwrap_or(p.robots);
-        p.goals = self.goals.unwrap_or(p.goals);
-        p.chunk_limit = self.chunk_limit.unwrap_or(p.chunk_limit);
-        p.goal_order = self.goal_order.unwrap_or(p.goal_order);
-        if let Some(k) = self.k {
-            p.sharing = true;
-            p.k = Some(k);
-            if k != K::Infinite {
-                p.policy = policy;
-                p.credit = credit;
-            }
-        }
-        if let Some(policy) = self.policy {
-            p.policy = policy;
-        }
-        if self.credit.is_some() {
-            p.credit = self.credit;
-        }
-        if self.tau.is_some() {
-            p.tau = self.tau;
-        }
-        if self.sharing == Some(false) {
-            p.sharing = false;
-        }
-        p.normalised()
-    }
 }
 
 /// What a test expects of its estimates.
@@ -464,7 +319,10 @@ impl Validator<'_> {
                 .transpose()?,
         };
         if p.sharing == Some(false) && p.k.is_some() {
-            return Err(self.err(key, "k has no effect without sharing: give one or the other"));
+            return Err(self.err(
+                key,
+                "k has no effect without sharing: give one or the other",
+            ));
         }
         Ok(p)
     }
@@ -511,18 +369,38 @@ impl Validator<'_> {
         plain("sharing", raw.sharing.as_ref().map(Vec::len))?;
         let mut points = vec![PointSpec::default()];
         points = product(points, ks, |p, v| p.k = Some(v));
-        points = product(points, counts("robots", &raw.robots)?, |p, v| p.robots = Some(v));
-        points = product(points, counts("goals", &raw.goals)?, |p, v| p.goals = Some(v));
+        points = product(points, counts("robots", &raw.robots)?, |p, v| {
+            p.robots = Some(v)
+        });
+        points = product(points, counts("goals", &raw.goals)?, |p, v| {
+            p.goals = Some(v)
+        });
         points = product(points, counts("chunk_limit", &raw.chunk_limit)?, |p, v| {
             p.chunk_limit = Some(v)
         });
-        points = product(points, raw.goal_order.clone().unwrap_or_default(), |p, v| p.goal_order = Some(v));
-        points = product(points, raw.policy.clone().unwrap_or_default(), |p, v| p.policy = Some(v));
-        points = product(points, raw.credit.clone().unwrap_or_default(), |p, v| p.credit = Some(v));
+        points = product(
+            points,
+            raw.goal_order.clone().unwrap_or_default(),
+            |p, v| p.goal_order = Some(v),
+        );
+        points = product(points, raw.policy.clone().unwrap_or_default(), |p, v| {
+            p.policy = Some(v)
+        });
+        points = product(points, raw.credit.clone().unwrap_or_default(), |p, v| {
+            p.credit = Some(v)
+        });
         points = product(points, taus, |p, v| p.tau = Some(v));
-        points = product(points, raw.sharing.clone().unwrap_or_default(), |p, v| p.sharing = Some(v));
-        if points.iter().any(|p| p.sharing == Some(false) && p.k.is_some()) {
-            return Err(self.err(key, "k has no effect without sharing: give one or the other"));
+        points = product(points, raw.sharing.clone().unwrap_or_default(), |p, v| {
+            p.sharing = Some(v)
+        });
+        if points
+            .iter()
+            .any(|p| p.sharing == Some(false) && p.k.is_some())
+        {
+            return Err(self.err(
+                key,
+                "k has no effect without sharing: give one or the other",
+            ));
         }
         Ok(points)
     }
@@ -570,12 +448,18 @@ impl Validator<'_> {
             other => {
                 return Err(self.err(
                     &format!("{key}.expect"),
-                    format!("unknown expectation '{other}'; expected one of: {}", words.join(", ")),
+                    format!(
+                        "unknown expectation '{other}'; expected one of: {}",
+                        words.join(", ")
+                    ),
                 ))
             }
         };
         if raw.value.is_some() && !matches!(e, Expectation::AtLeast(_)) {
-            return Err(self.err(&format!("{key}.value"), "only \"rise of at least\" takes a value"));
+            return Err(self.err(
+                &format!("{key}.value"),
+                "only \"rise of at least\" takes a value",
+            ));
         }
         if raw.only.is_some() && !matches!(e, Expectation::RiseOnlyAt(_)) {
             return Err(self.err(&format!("{key}.only"), "only \"rise only at\" takes points"));
@@ -605,10 +489,9 @@ impl Validator<'_> {
                 if let Expectation::RiseOnlyAt(only) = &expect {
                     for (i, o) in only.iter().enumerate() {
                         if !at.iter().any(|p| o.within(p)) {
-                            return Err(self.err(
-                                &format!("{key}.only[{i}]"),
-                                "matches no point of at",
-                            ));
+                            return Err(
+                                self.err(&format!("{key}.only[{i}]"), "matches no point of at")
+                            );
                         }
                     }
                 }
@@ -686,7 +569,10 @@ impl Validator<'_> {
         if !(raw.confidence > 0.0 && raw.confidence < 1.0) {
             return Err(self.err(
                 &format!("{key}.confidence"),
-                format!("must be between 0 and 1 (such as 0.9), not {}", raw.confidence),
+                format!(
+                    "must be between 0 and 1 (such as 0.9), not {}",
+                    raw.confidence
+                ),
             ));
         }
         for (name, text) in [
@@ -911,13 +797,13 @@ mod tests {
             "t.json: claims[0].tests[0]: give either at (points) or steps (pairs of points)"
         );
         assert_eq!(
-            fault(
-                r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1]}, "delta": -1}"#
-            ),
+            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1]}, "delta": -1}"#),
             "t.json: claims[0].tests[0].delta: must be a positive number, not -1"
         );
         assert_eq!(
-            fault(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1], "sharing": [false]}}"#),
+            fault(
+                r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [1], "sharing": [false]}}"#
+            ),
             "t.json: claims[0].tests[0].at: k has no effect without sharing: give one or the other"
         );
         // A misspelt key or an unknown metric is the JSON's fault: line and column.
@@ -938,9 +824,12 @@ mod tests {
             )
         };
         let file = |claims: &[String]| {
-            ClaimSet::parse("t.json", &format!(r#"{{"claims": [{}]}}"#, claims.join(",")))
-                .unwrap_err()
-                .to_string()
+            ClaimSet::parse(
+                "t.json",
+                &format!(r#"{{"claims": [{}]}}"#, claims.join(",")),
+            )
+            .unwrap_err()
+            .to_string()
         };
         assert_eq!(
             file(&[claim(1, ""), claim(1, "")]),
@@ -959,27 +848,5 @@ mod tests {
             "t.json: claims[0].quote: is empty"
         );
         assert_eq!(file(&[]), "t.json: claims: lists no claims");
-    }
-
-    #[test]
-    fn points_merge_match_and_label() {
-        let p = PointSpec {
-            robots: Some(3),
-            k: Some(K::Finite(0.5)),
-            ..PointSpec::default()
-        };
-        let against = PointSpec {
-            k: Some(K::Finite(2.0)),
-            ..PointSpec::default()
-        };
-        assert_eq!(p.merged(&against).label(), "robots=3, k=2");
-        let none = PointSpec {
-            sharing: Some(false),
-            ..PointSpec::default()
-        };
-        assert_eq!(p.merged(&none).label(), "robots=3, no sharing");
-        assert_eq!(p.differing(&p.merged(&against)).label(), "k=0.5");
-        assert!(against.within(&p.merged(&against)));
-        assert!(!against.within(&p));
     }
 }

@@ -28,13 +28,14 @@
 //! contribution (it reports rises "by at least 3"), 10,000 steps for mission time (rises
 //! "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
 
-use crate::experiments::{Metric, Plan, Point};
 use crate::experiments::tables::Samples;
+use crate::experiments::{Metric, Plan, Point};
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
 pub mod family;
 pub mod file;
+mod point;
 
 pub use file::{Claim, ClaimSet, ClaimsError, Expectation, LeftOut, PointSpec, Shape, Test};
 
@@ -122,7 +123,8 @@ pub enum Compared {
     /// (to − its baseline) − (from − its baseline): does the effect grow?
     Growth {
         to: (Point, Point),
-        from: (Point, Point),
+        /// Boxed, so a growth takes little more room than a difference.
+        from: Box<(Point, Point)>,
     },
 }
 
@@ -329,7 +331,10 @@ impl<'a> Context<'a> {
             n: (tm.len().min(bm.len()), tl.len().min(bl.len())),
             verdict: judge(expect, c.interval, delta),
             holm: None,
-            compared: Compared::Growth { to, from },
+            compared: Compared::Growth {
+                to,
+                from: Box::new(from),
+            },
         }
     }
 
@@ -358,7 +363,9 @@ impl<'a> Context<'a> {
                             p.label()
                         };
                         let (t, base) = (self.at(p), self.at(&p.merged(b)));
-                        checks.push(self.compare(label, &t, &base, metric, expect, confidence, delta));
+                        checks.push(
+                            self.compare(label, &t, &base, metric, expect, confidence, delta),
+                        );
                     }
                 }
             }
@@ -443,8 +450,8 @@ pub fn assess_all(cx: &Context<'_>, set: &ClaimSet) -> Vec<Assessment> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::{Experiment, Overrides};
     use crate::experiments::trials::TrialRecord;
+    use crate::experiments::{Experiment, Overrides};
 
     #[test]
     fn judging_rules() {
@@ -573,7 +580,10 @@ mod tests {
         assert_eq!(v[12], Reproduced, "13");
         assert_eq!(v[13], NotReproduced, "14: no growth with the team");
         assert_eq!(v[18], NotReproduced, "19: k = 4 is 8 routes below k = 1");
-        assert_eq!(v[20], NotReproduced, "21: k = 4 is 60,000 steps below k = 1.5");
+        assert_eq!(
+            v[20], NotReproduced,
+            "21: k = 4 is 60,000 steps below k = 1.5"
+        );
         assert_eq!(v[16], NotReproduced, "17: a rise at 8 goals too");
     }
 

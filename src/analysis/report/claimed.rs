@@ -87,11 +87,7 @@ fn without_data(a: &Assessed<'_>) -> Option<String> {
         .filter(|x| x.verdict == Verdict::NoData)
         .map(|x| match x.with_data() {
             0 => x.claim.to_string(),
-            n => format!(
-                "{} ({n} of its {} checks)",
-                x.claim,
-                x.checks.len()
-            ),
+            n => format!("{} ({n} of its {} checks)", x.claim, x.checks.len()),
         })
         .collect();
     (!missing.is_empty()).then(|| missing.join(", "))
@@ -493,7 +489,12 @@ mod tests {
         };
         ClaimSet::parse(
             "t.json",
-            &format!(r#"{{"claims": [{}, {}, {}]}}"#, claim(1), claim(2), claim(3)),
+            &format!(
+                r#"{{"claims": [{}, {}, {}]}}"#,
+                claim(1),
+                claim(2),
+                claim(3)
+            ),
         )
         .unwrap()
     }
@@ -547,8 +548,18 @@ mod tests {
             set: &set,
             trials: 10,
             all: vec![
-                assessment(1, Verdict::Reproduced, Verdict::Reproduced, vec![ok.clone()]),
-                assessment(2, Verdict::NotReproduced, Verdict::Inconclusive, vec![bad, ok.clone()]),
+                assessment(
+                    1,
+                    Verdict::Reproduced,
+                    Verdict::Reproduced,
+                    vec![ok.clone()],
+                ),
+                assessment(
+                    2,
+                    Verdict::NotReproduced,
+                    Verdict::Inconclusive,
+                    vec![bad, ok.clone()],
+                ),
                 assessment(3, Verdict::NoData, Verdict::NoData, vec![ok, missing]),
             ],
         };

@@ -65,7 +65,11 @@ fn suspect(c: &Check) -> Option<&Point> {
     points
         .into_iter()
         .filter(|p| finite_k(p).is_some())
-        .max_by(|a, b| finite_k(a).unwrap_or(0.0).total_cmp(&finite_k(b).unwrap_or(0.0)))
+        .max_by(|a, b| {
+            finite_k(a)
+                .unwrap_or(0.0)
+                .total_cmp(&finite_k(b).unwrap_or(0.0))
+        })
 }
 
 /// A rise where the claim expects none.
@@ -171,10 +175,16 @@ fn plainly(c: &Check) -> String {
             "the change goes the other way".to_string()
         }
         (Verdict::NotReproduced, Expect::AtLeast(v)) => {
-            format!("the increase is below {} throughout its interval", fmt_num(v, c.metric))
+            format!(
+                "the increase is below {} throughout its interval",
+                fmt_num(v, c.metric)
+            )
         }
         (Verdict::NotReproduced, _) => {
-            format!("the change is significant, where the claim expects {}", c.expect)
+            format!(
+                "the change is significant, where the claim expects {}",
+                c.expect
+            )
         }
         (_, Expect::AtLeast(v)) => format!(
             "the interval holds {}, so it is too wide to tell with {n}",
@@ -228,9 +238,7 @@ pub(super) fn reason(a: &Assessment, cx: &Context<'_>) -> String {
             {
                 percentage(cx, c)
             }
-            (Verdict::NotReproduced, Expect::AtLeast(v)) if c.metric == TIME => {
-                absolute(cx, c, v)
-            }
+            (Verdict::NotReproduced, Expect::AtLeast(v)) if c.metric == TIME => absolute(cx, c, v),
             (Verdict::NotReproduced, _) => lock_out(cx, c),
             _ => None,
         };
@@ -331,7 +339,13 @@ mod tests {
 
     /// The reason for `claims` (a claims file's `claims` array) on [`records`].
     fn reason_of(claims: &str) -> String {
-        let set = ClaimSet::parse("t.json", &format!(r#"{{"base": {{"robots": 15, "goals": 56, "k": "inf"}}, "claims": [{claims}]}}"#)).unwrap();
+        let set = ClaimSet::parse(
+            "t.json",
+            &format!(
+                r#"{{"base": {{"robots": 15, "goals": 56, "k": "inf"}}, "claims": [{claims}]}}"#
+            ),
+        )
+        .unwrap();
         let records = records();
         let samples = crate::experiments::tables::Samples::new(&records, false);
         let plan = thesis_plan();
