@@ -11,7 +11,8 @@
 //! - [`pictures`]: the figures and the testbed drawn;
 //! - [`reproduce`]: the pipeline above them: a run finished with its figures, the whole
 //!   `reproduce` from the thesis's design to `REPORT.md`, and the report rewritten;
-//! - [`cli`]: the command line: arguments, dispatch and printing;
+//! - [`cli`]: the command line: arguments, dispatch and printing; beside it [`audit`]:
+//!   a folder's rows replayed, and [`cluster`]: a run as a Slurm job array;
 //! - [`stats`]: t intervals, the dependency-free bottom, and [`files`]: writing files
 //!   whole or not at all.
 //!
@@ -26,7 +27,9 @@
 //! ```
 
 pub mod analysis;
+pub mod audit;
 pub mod cli;
+pub mod cluster;
 pub mod experiments;
 pub mod files;
 pub mod model;

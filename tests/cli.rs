@@ -283,6 +283,7 @@ fn help_lists_every_subcommand() {
         top,
         [
             "run",
+            "watch",
             "dilemma",
             "sweep-k",
             "sweep-goals",
@@ -291,6 +292,9 @@ fn help_lists_every_subcommand() {
             "report",
             "sweep",
             "merge",
+            "slurm",
+            "replay",
+            "verify",
             "plot",
             "testbed",
             "help"

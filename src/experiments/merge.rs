@@ -7,11 +7,14 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::folder::{self, Manifest, MANIFEST, TRIALS};
+use crate::experiments::inputs;
 use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
 use crate::experiments::trials;
+use crate::experiments::Experiment;
 
 /// One part of a sweep split across machines: `--shard 2/4` runs the second quarter.
-/// Unit i (in plan order) belongs to shard `i mod count`, so shards get even shares.
+/// The unit at place i (in trial-major order, see [`units`]) belongs to shard
+/// `i mod count`, so shards get even shares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
     /// 1-based.
@@ -20,7 +23,7 @@ pub struct Shard {
 }
 
 impl Shard {
-    /// Whether the unit at `unit` in plan order is this shard's.
+    /// Whether the unit at place `unit` in trial-major order is this shard's.
     pub fn holds(&self, unit: usize) -> bool {
         unit % self.count as usize == (self.index - 1) as usize
     }
@@ -174,6 +177,15 @@ pub fn merge(
     }
     folder::write_trials(out, &records)?;
     let tables = folder::write_tables(&plan, &records, out, include_censored)?;
+    // The merged folder keeps the inputs as a single run's does, from the first shard.
+    let testbeds = inputs::read_testbeds(parts[0].0, &plan)?;
+    inputs::write(
+        out,
+        &Experiment {
+            plan: plan.clone(),
+            testbeds,
+        },
+    )?;
     let threads = parts.iter().map(|(_, p)| p.threads).max().unwrap_or(0);
     let mut m = Manifest::new(
         &plan,

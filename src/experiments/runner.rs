@@ -10,10 +10,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
+use crate::experiments::inputs::{self, InputsError};
 use crate::experiments::merge::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
-use crate::experiments::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::{trial_seed, Experiment, Figure, Plan, PointId};
 use crate::model::mission::{ConfigError, Mission};
 
 /// How to run: where to write, on how many threads, and what to do with an existing folder.
@@ -47,6 +48,8 @@ pub enum RunError {
     Config(ConfigError),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
+    #[error(transparent)]
+    Inputs(#[from] InputsError),
 }
 
 /// What a finished run produced.
@@ -85,36 +88,45 @@ impl Unit {
     }
 }
 
-/// The units of `plan` in plan order, those of `shard` only if given.
+/// The units of `plan` in plan order, those of `shard` only if given. A unit's shard
+/// goes by its place in trial-major order (every point's trial 0, then every point's
+/// trial 1, ...), which does not depend on the number of trials: a plan with more
+/// trials per point keeps each of a shard's trials in that shard, so the recheck of a
+/// sharded `reproduce` starts from its own shard's main trials.
 pub fn units(plan: &Plan, shard: Option<Shard>) -> Vec<Unit> {
-    let all = plan
-        .points
-        .iter()
-        .enumerate()
-        .flat_map(|(point, _)| (0..plan.trials).map(move |trial| Unit { point, trial }));
-    all.enumerate()
-        .filter(|(i, _)| shard.is_none_or(|s| s.holds(*i)))
-        .map(|(_, u)| u)
+    let points = plan.points.len();
+    (0..points)
+        .flat_map(|point| (0..plan.trials).map(move |trial| Unit { point, trial }))
+        .filter(|u| shard.is_none_or(|s| s.holds(u.trial as usize * points + u.point)))
         .collect()
 }
 
-/// The position of each (point key, trial) of a plan in plan order, to sort records by.
-pub struct Order(HashMap<(String, u32), usize>);
+/// The position of each point of a plan in plan order, by its typed key, to sort
+/// records by.
+pub struct Order {
+    points: HashMap<PointId, usize>,
+    trials: u32,
+}
 
 impl Order {
     pub fn of(plan: &Plan) -> Order {
-        let mut map = HashMap::new();
+        let mut points = HashMap::with_capacity(plan.points.len());
         for (i, p) in plan.points.iter().enumerate() {
-            for t in 0..plan.trials {
-                map.insert((p.key(), t), i * plan.trials as usize + t as usize);
-            }
+            points.entry(p.id()).or_insert(i);
         }
-        Order(map)
+        Order {
+            points,
+            trials: plan.trials,
+        }
     }
 
     /// Where a record's trial comes in plan order, `None` if the plan has no such trial.
     pub fn position(&self, r: &TrialRecord) -> Option<usize> {
-        self.0.get(&(r.point().key(), r.trial)).copied()
+        if r.trial >= self.trials {
+            return None;
+        }
+        let i = *self.points.get(&r.point().id())?;
+        Some(i * self.trials as usize + r.trial as usize)
     }
 
     /// Sorts records into plan order and drops any repeat of a (point, trial).
@@ -211,6 +223,7 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     );
     m.update(&kept, 0.0);
     m.write(&opts.out)?;
+    inputs::write(&opts.out, exp)?;
 
     let new = run_units(exp, &todo, threads, opts)?;
     let mut records = kept;

@@ -51,6 +51,7 @@ pub(super) fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
     let stride = width + 2;
     // North and west as wrapping offsets: adding one subtracts.
     let (north, west) = (stride.wrapping_neg(), 1usize.wrapping_neg());
+    let text = text.replace("\r\n", "\n");
     Ok(Testbed {
         name: sections.name.unwrap_or_else(|| default_name(origin)),
         width,
@@ -60,7 +61,8 @@ pub(super) fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
         cues,
         cue_cells,
         starts: grid.starts,
-        content_hash: fnv1a64(text.replace("\r\n", "\n").as_bytes()),
+        content_hash: fnv1a64(text.as_bytes()),
+        text,
     })
 }
 
