@@ -354,7 +354,12 @@ fn check_table(w: &mut String, checks: &[Check]) -> fmt::Result {
             ch.n.0,
             ch.n.1,
             ch.verdict,
-            fmt_p(ch.holm)
+            // A check that holds has no failure to adjust.
+            if ch.verdict == Verdict::Reproduced {
+                "–".to_string()
+            } else {
+                fmt_p(ch.holm)
+            }
         )?;
     }
     writeln!(w)?;
