@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::experiments::inputs;
 use crate::experiments::merge::Shard;
 use crate::experiments::runner::{units, Order, RunError, RunOptions};
 use crate::experiments::tables::{self, FigureRow, Samples};
@@ -176,11 +177,16 @@ fn result_files(out: &Path) -> Vec<PathBuf> {
             }
         }
     }
+    // The inputs it kept, so that a replaced run keeps only its own testbeds.
+    files.push(out.join(inputs::SPEC));
+    if let Ok(entries) = std::fs::read_dir(out.join(inputs::TESTBEDS)) {
+        files.extend(entries.flatten().map(|e| e.path()));
+    }
     files
 }
 
-/// Removes the files of a previous run from `out`: its manifest, trials and tables, and
-/// the figures drawn from them.
+/// Removes the files of a previous run from `out`: its manifest, trials and tables, the
+/// figures drawn from them, and the inputs it kept.
 pub fn clear(out: &Path) -> Result<(), RunError> {
     for f in result_files(out) {
         match std::fs::remove_file(&f) {
@@ -194,9 +200,9 @@ pub fn clear(out: &Path) -> Result<(), RunError> {
 
 /// Starts `dst` from the trials of the finished run in `src`: its results are replaced
 /// by `src`'s manifest and `trials.csv`, so that running a plan with the same points and
-/// more trials there with `resume` runs only the new trials.
-/// The seeded manifest's wall time starts at zero: the trials it takes from `src` cost
-/// `src`'s time, which `src`'s manifest already counts.
+/// more trials there with `resume` runs only the new trials. The seeded manifest's wall
+/// time starts at zero: the trials it takes from `src` cost `src`'s time, which `src`'s
+/// manifest already counts.
 pub fn seed_from(src: &Path, dst: &Path) -> Result<(), RunError> {
     let mut m = read_manifest(&src.join(MANIFEST))?.ok_or_else(|| RunError::Folder {
         path: src.to_path_buf(),
@@ -307,12 +313,12 @@ pub fn prepare(
     }
 }
 
-/// Whether `dir` holds every trial of `plan`, unsharded, as this build wrote them: a
-/// finished run that running `plan` again would only redraw.
-pub fn holds_complete(dir: &Path, plan: &Plan) -> Result<bool, RunError> {
+/// Whether `dir` holds every trial of `plan` (of its `shard`, if one), as this build
+/// wrote them: a finished run that running `plan` again would only redraw.
+pub fn holds_complete(dir: &Path, plan: &Plan, shard: Option<Shard>) -> Result<bool, RunError> {
     Ok(read_manifest(&dir.join(MANIFEST))?.is_some_and(|m| {
         m.complete
-            && m.shard.is_none()
+            && m.shard == shard
             && m.fingerprint == plan.fingerprint()
             && m.plan.trials == plan.trials
             && m.version == env!("CARGO_PKG_VERSION")

@@ -3,13 +3,16 @@
 
 pub mod catalog;
 pub mod folder;
+pub mod inputs;
 pub mod lock;
 pub mod merge;
 pub mod metrics;
 pub mod params;
 pub mod plan;
+pub mod replay;
 pub mod runner;
 pub mod seeds;
+pub mod slurm;
 pub mod spec;
 pub mod tables;
 pub mod trials;
