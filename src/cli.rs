@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use crate::analysis::claims::{ClaimSet, ClaimsError};
 use crate::audit;
 use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
@@ -50,11 +51,16 @@ pub enum Command {
     /// teams in its subfolders, and REPORT.md holding each claim of the thesis against the
     /// results.
     Reproduce(ReproduceArgs),
-    /// Rewrite REPORT.md from a reproduce folder (and its subfolders).
+    /// Rewrite REPORT.md from a result folder: a reproduce folder (and its subfolders)
+    /// or any sweep's, scoring the claims that folder has the trials for.
     Report {
-        /// The folder `reproduce` wrote.
+        /// The result folder.
         #[arg(default_value = "results/reproduce", value_name = "DIR")]
         dir: PathBuf,
+        /// Score the claims of this file (JSON, as experiments/claims.json) instead of
+        /// the thesis's.
+        #[arg(long, value_name = "FILE")]
+        claims: Option<PathBuf>,
     },
     /// Any sweep written as a spec file (see experiments/ for the four of the thesis), or
     /// the sweep a result folder ran, again.
@@ -121,6 +127,9 @@ pub enum Command {
         /// The result folder.
         #[arg(value_name = "DIR")]
         dir: PathBuf,
+        /// Draw each point's trials (from trials.csv) beside its interval.
+        #[arg(long)]
+        trials: bool,
     },
     /// Check or draw a testbed file.
     #[command(subcommand)]
@@ -347,6 +356,8 @@ pub enum CliError {
     Run(#[from] RunError),
     #[error(transparent)]
     Reproduce(#[from] ReproduceError),
+    #[error(transparent)]
+    Claims(#[from] ClaimsError),
     /// A flag whose value is wrong in a way its parser cannot see.
     #[error("--{flag}: {message}")]
     Flag { flag: &'static str, message: String },
@@ -397,8 +408,18 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
         Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
-        Command::Report { dir } => {
-            let path = reproduce::write_report(&dir)?;
+        Command::Report { dir, claims } => {
+            let claims = match claims {
+                None => ClaimSet::thesis(),
+                Some(path) => {
+                    let text = std::fs::read_to_string(&path).map_err(|source| CliError::Read {
+                        path: path.clone(),
+                        source,
+                    })?;
+                    ClaimSet::parse(&path.display().to_string(), &text)?
+                }
+            };
+            let path = reproduce::write_report(&dir, &claims)?;
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
@@ -433,8 +454,12 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
             Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
         }
-        Command::Plot { dir } => {
-            let n = plot::plot_dir(&dir)?;
+        Command::Plot { dir, trials } => {
+            let n = if trials {
+                plot::plot_dir_with_trials(&dir)?
+            } else {
+                plot::plot_dir(&dir)?
+            };
             writeln!(out, "{}", reproduce::drew(n, &dir))?;
             Ok(())
         }

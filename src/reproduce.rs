@@ -3,6 +3,7 @@
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
+use crate::analysis::claims::ClaimSet;
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::inputs;
@@ -34,7 +35,7 @@ pub enum ReproduceError {
     Run(#[from] RunError),
     #[error(transparent)]
     Plot(#[from] PlotError),
-    #[error("{}: holds no finished run to report on (run `cooplearn reproduce` first)", .0.display())]
+    #[error("{}: holds no finished run to report on (run `cooplearn reproduce`, or a sweep, first)", .0.display())]
     NothingToReport(PathBuf),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: io::Error },
@@ -206,7 +207,7 @@ pub fn reproduce(
     if sharded {
         return Ok(());
     }
-    let path = write_report(dir)?;
+    let path = write_report(dir, &ClaimSet::thesis())?;
     if !r.quiet {
         writeln!(out, "wrote {}", path.display())?;
     }
@@ -267,7 +268,7 @@ pub fn merge_shards(
         finish(&outcome, &sub, Print::Brief(name), out, err)?;
     }
     draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, false, out)?;
-    let path = write_report(dir)?;
+    let path = write_report(dir, &ClaimSet::thesis())?;
     writeln!(out, "wrote {}", path.display())?;
     Ok(())
 }
@@ -383,7 +384,7 @@ impl Runs {
         })
     }
 
-    fn input(&self) -> ReportInput<'_> {
+    fn input<'a>(&'a self, claims: &'a ClaimSet) -> ReportInput<'a> {
         fn data<'a>(run: &'a Option<FinishedRun>, folder: &'a str) -> Option<RunData<'a>> {
             run.as_ref().map(|r| RunData {
                 manifest: &r.manifest,
@@ -392,6 +393,8 @@ impl Runs {
             })
         }
         ReportInput {
+            claims,
+            reproduce_folder: self.thesis.manifest.plan.name == NAME,
             thesis: RunData {
                 manifest: &self.thesis.manifest,
                 records: &self.thesis.records,
@@ -407,11 +410,12 @@ impl Runs {
     }
 }
 
-/// Writes `REPORT.md` in a reproduce folder from its trials and those of whichever
-/// subfolders (recheck, policies, sensitivity, large teams) hold a finished run of it.
-pub fn write_report(dir: &Path) -> Result<PathBuf, ReproduceError> {
+/// Writes `REPORT.md` in a result folder, scoring `claims` on its trials and on those
+/// of whichever subfolders (recheck, policies, sensitivity, large teams) hold a finished
+/// run of the same `reproduce`.
+pub fn write_report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
     let runs = Runs::load(dir)?;
-    let text = report::markdown(&runs.input());
+    let text = report::markdown(&runs.input(claims));
     let path = dir.join(REPORT);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| ReproduceError::Io {
         path: path.clone(),

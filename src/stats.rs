@@ -143,6 +143,8 @@ pub struct Comparison {
     pub difference: Option<f64>,
     /// Degrees of freedom used; `None` when either sample has fewer than 2 values.
     pub df: Option<f64>,
+    /// Standard error of the difference; `None` with `df`.
+    pub se: Option<f64>,
     /// Two-sided interval for the difference; `None` when it cannot be computed.
     pub interval: Option<Interval>,
     /// Two-sided p-value for "the means are equal"; `None` when it cannot be computed.
@@ -193,6 +195,7 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
         treatment_mean,
         difference: None,
         df: None,
+        se: None,
         interval: None,
         p_value: None,
     };
@@ -210,6 +213,7 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
     let (n1, n2) = (n1 as f64, n2 as f64);
     if s1 == 0.0 && s2 == 0.0 {
         cmp.df = Some(n1 + n2 - 2.0);
+        cmp.se = Some(0.0);
         cmp.interval = Some(Interval { low: d, high: d });
         cmp.p_value = Some(if d == 0.0 { 1.0 } else { 0.0 });
         return cmp;
@@ -230,6 +234,7 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
         return cmp;
     };
     cmp.df = Some(df);
+    cmp.se = Some(se);
     cmp.p_value = Some((2.0 * t_dist(df).sf((d / se).abs())).clamp(0.0, 1.0));
     cmp.interval = interval_around(d, se, df, confidence);
     cmp
@@ -240,6 +245,8 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
 pub struct Contrast {
     pub estimate: Option<f64>,
     pub df: Option<f64>,
+    /// Standard error of the estimate; `None` with `df`.
+    pub se: Option<f64>,
     pub interval: Option<Interval>,
     pub p_value: Option<f64>,
     pub confidence: f64,
@@ -266,6 +273,7 @@ pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
     let mut c = Contrast {
         estimate: None,
         df: None,
+        se: None,
         interval: None,
         p_value: None,
         confidence,
@@ -290,6 +298,7 @@ pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
     }
     if var == 0.0 {
         c.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
+        c.se = Some(0.0);
         c.interval = Some(Interval {
             low: estimate,
             high: estimate,
@@ -301,9 +310,37 @@ pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
         return c;
     };
     c.df = Some(df);
+    c.se = Some(se);
     c.p_value = Some((2.0 * t_dist(df).sf((estimate / se).abs())).clamp(0.0, 1.0));
     c.interval = interval_around(estimate, se, df, confidence);
     c
+}
+
+/// The two-sided p-value of "the true value is `bound`" for an estimate with standard
+/// error `se` and `df` degrees of freedom: `2·P(T_df > |estimate − bound|/se)`. The
+/// two-sided interval at confidence c excludes `bound` exactly when this is below 1 − c.
+/// With `se == 0` it is 1 at the bound and 0 elsewhere.
+pub fn p_at(estimate: f64, se: f64, df: f64, bound: f64) -> f64 {
+    if se == 0.0 {
+        return if estimate == bound { 1.0 } else { 0.0 };
+    }
+    (2.0 * t_dist(df).sf(((estimate - bound) / se).abs())).clamp(0.0, 1.0)
+}
+
+/// Holm's step-down adjustment of a family of p-values, in their own order: the i-th
+/// smallest becomes `max over j ≤ i of min(1, (m − j + 1)·p_(j))`. Rejecting every
+/// adjusted p below α holds the chance of any false rejection in the family to α.
+pub fn holm(ps: &[f64]) -> Vec<f64> {
+    let m = ps.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| ps[a].total_cmp(&ps[b]));
+    let mut adjusted = vec![0.0; m];
+    let mut running: f64 = 0.0;
+    for (rank, &i) in order.iter().enumerate() {
+        running = running.max(((m - rank) as f64 * ps[i]).min(1.0));
+        adjusted[i] = running;
+    }
+    adjusted
 }
 
 /// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
@@ -823,5 +860,48 @@ mod tests {
         // All variances zero.
         let z = contrast(&[(1.0, &[2.0, 2.0][..]), (-1.0, &[2.0, 2.0][..])], 0.9);
         assert_eq!((z.estimate, z.p_value), (Some(0.0), Some(1.0)));
+    }
+
+    /// Holm's adjustment by hand: p = (0.01, 0.04, 0.03, 0.20), m = 4. Sorted 0.01, 0.03,
+    /// 0.04, 0.20 become 4·0.01 = 0.04, max(0.04, 3·0.03) = 0.09, max(0.09, 2·0.04) =
+    /// 0.09, max(0.09, 1·0.20) = 0.20, given back in the input's order.
+    #[test]
+    fn holm_adjusts_by_hand() {
+        let adjusted = holm(&[0.01, 0.04, 0.03, 0.20]);
+        for (a, e) in adjusted.iter().zip([0.04, 0.09, 0.09, 0.20]) {
+            close(*a, e, EXACT);
+        }
+        // Capped at 1, and monotone in the sorted order: 2·0.6 = 1.2 → 1, then max(1, 0.7).
+        assert_eq!(holm(&[0.6, 0.7]), vec![1.0, 1.0]);
+        // One p-value is its own adjustment; none is none.
+        assert_eq!(holm(&[0.03]), vec![0.03]);
+        assert!(holm(&[]).is_empty());
+        // m = 3, ties: 3·0.02 = 0.06 for both of the two smallest, then max(0.06, 0.5).
+        let t = holm(&[0.5, 0.02, 0.02]);
+        for (a, e) in t.iter().zip([0.5, 0.06, 0.06]) {
+            close(*a, e, EXACT);
+        }
+    }
+
+    /// p_at is the test the interval inverts: at 0 it is the comparison's own p-value,
+    /// and at either end of the interval it is exactly 1 − confidence.
+    #[test]
+    fn p_at_is_dual_to_the_interval() {
+        let c = compare(&A, &B, 0.95, TTest::Welch);
+        let (d, se, df) = (c.difference.unwrap(), c.se.unwrap(), c.df.unwrap());
+        close(p_at(d, se, df, 0.0), c.p_value.unwrap(), TAIL);
+        let i = c.interval.unwrap();
+        close(p_at(d, se, df, i.low), 0.05, TAIL);
+        close(p_at(d, se, df, i.high), 0.05, TAIL);
+        close(p_at(d, se, df, d), 1.0, EXACT);
+        let k = contrast(&[(1.0, &A[..]), (-1.0, &B[..])], 0.90);
+        let ki = k.interval.unwrap();
+        close(
+            p_at(k.estimate.unwrap(), k.se.unwrap(), k.df.unwrap(), ki.high),
+            0.10,
+            TAIL,
+        );
+        assert_eq!(p_at(2.0, 0.0, 9.0, 2.0), 1.0);
+        assert_eq!(p_at(2.0, 0.0, 9.0, 0.0), 0.0);
     }
 }

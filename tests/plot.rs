@@ -266,3 +266,39 @@ fn bad_folders_are_one_line_errors_that_write_nothing() {
     assert!(pictures(&dir).is_empty());
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// `plot --trials` draws each point's trials beside its interval: the SVG records them,
+/// one per trial, and they average to the plotted point (for an increase, each
+/// treatment trial minus the baseline mean averages to the increase).
+#[test]
+fn plot_with_trials_draws_every_trial_of_every_point() {
+    let out = scratch("plot-trials");
+    ok(&run_small(&out, &[]));
+    let plain = fs::read_to_string(out.join("figA.svg")).unwrap();
+    assert!(desc_points(&plain).iter().all(|p| p.trials.is_empty()));
+    assert!(!desc_text(&plain).contains("trials"));
+    let o = out.display().to_string();
+    ok(&cooplearn(&["plot", &o, "--trials"]));
+    for fig in ["figA", "figB"] {
+        carries_its_table(&out, fig);
+        let svg = fs::read_to_string(out.join(format!("{fig}.svg"))).unwrap();
+        let rows = csv_rows(&out.join(format!("{fig}.csv")));
+        for (p, r) in desc_points(&svg).iter().zip(&rows) {
+            assert_eq!(p.trials.len(), r.n, "{fig} {}", r.series);
+            let mean = p.trials.iter().sum::<f64>() / p.trials.len() as f64;
+            let want = r.mean.unwrap();
+            assert!(
+                (mean - want).abs() <= 1e-6 * want.abs().max(1.0),
+                "{fig}: {mean} vs {want}"
+            );
+        }
+        assert!(svg.contains("dots: the trials"), "{fig}");
+    }
+    // A shard has no finished run, so no trials to draw.
+    let shard = scratch("plot-trials-shard");
+    ok(&run_small(&shard, &["--shard", "1/2"]));
+    fs::copy(out.join("figA.csv"), shard.join("figA.csv")).unwrap();
+    let s = shard.display().to_string();
+    let r = cooplearn(&["plot", &s, "--trials"]);
+    fails_naming(&r, "holds no finished run, so no trials to draw");
+}

@@ -414,7 +414,8 @@ fn reproduce_writes_every_figure_and_the_report() {
     for part in [
         "# Does cooplearn reproduce Kirke (1998)?",
         "## Verdicts",
-        "### Claim 14:",
+        "### Claim 14 (§4.2.4):",
+        "## How the claims were chosen",
         "## The thesis's explanations, measured",
         "## Co-operation policies",
         "## Sensitivity to the chunk limit and the goal order",
@@ -601,7 +602,8 @@ fn report_needs_a_finished_run() {
     assert_eq!(
         String::from_utf8_lossy(&r.stderr),
         format!(
-            "error: {o}: holds no finished run to report on (run `cooplearn reproduce` first)\n"
+            "error: {o}: holds no finished run to report on (run `cooplearn reproduce`, or a sweep, \
+             first)\n"
         )
     );
     // A shard is part of a sweep, not a run to report on.

@@ -5,9 +5,7 @@
 
 use std::fmt::{self, Write as _};
 
-use crate::analysis::claims::{
-    assess_all, base_point, kf, Assessment, Check, Context, Verdict, CLAIMS, K_CONFIDENCE,
-};
+use crate::analysis::claims::{assess_all, ClaimSet, Context};
 use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
@@ -16,12 +14,14 @@ use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 
 mod beyond;
+mod claimed;
 mod explained;
 mod numbers;
 
 use beyond::{large_teams, policies, sensitivity};
-use explained::{explained, explanations, reason};
-use numbers::{fmt_check, fmt_p, pct, thousands};
+use claimed::{claim_by_claim, inventory, rules, verdicts, Assessed};
+use explained::explained;
+use numbers::thousands;
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).
@@ -49,6 +49,10 @@ impl<'a> RunData<'a> {
 /// Everything `REPORT.md` is written from: the thesis's design, and the runs beyond it
 /// that belong to the same run of `reproduce`.
 pub struct ReportInput<'a> {
+    /// The claims to score.
+    pub claims: &'a ClaimSet,
+    /// Whether `cooplearn reproduce` wrote the folder (else it holds some other run).
+    pub reproduce_folder: bool,
     pub thesis: RunData<'a>,
     pub recheck: Option<RunData<'a>>,
     pub policies: Option<RunData<'a>>,
@@ -104,34 +108,14 @@ pub fn picture(f: &Figure) -> String {
     f.file_name().replace(".csv", ".png")
 }
 
-/// One line for a claim's verdict: how many checks held, and the one that decided it.
-fn measured(a: &Assessment) -> String {
-    let held = a
-        .checks
-        .iter()
-        .filter(|c| c.verdict == Verdict::Reproduced)
-        .count();
-    let decisive = a
-        .checks
-        .iter()
-        .find(|c| c.verdict == Verdict::NotReproduced)
-        .or_else(|| a.checks.iter().find(|c| c.verdict != Verdict::Reproduced))
-        .or_else(|| a.checks.first());
-    match decisive {
-        None => "–".to_string(),
-        Some(c) if a.checks.len() == 1 => format!("{}: {}", c.label, fmt_check(c)),
-        Some(c) => format!(
-            "{held} of {} checks hold; {}: {}",
-            a.checks.len(),
-            c.label,
-            fmt_check(c)
-        ),
-    }
-}
-
-fn thesis_context<'a>(run: &'a RunData<'a>, samples: &'a Samples<'a>) -> Option<Context<'a>> {
+fn thesis_context<'a>(
+    run: &'a RunData<'a>,
+    samples: &'a Samples<'a>,
+    set: &ClaimSet,
+) -> Option<Context<'a>> {
     let plan = &run.manifest.plan;
-    Some(Context::new(samples, base_point(plan)?, plan.test))
+    let base = set.base_point(&plan.points)?.clone();
+    Some(Context::new(samples, base, plan.test))
 }
 
 /// `REPORT.md` for `input`.
@@ -145,30 +129,40 @@ pub fn markdown(input: &ReportInput<'_>) -> String {
 fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let run = &input.thesis;
     let samples = run.samples();
+    let set = input.claims;
     header(w, input)?;
-    let Some(cx) = thesis_context(run, &samples) else {
+    let Some(cx) = thesis_context(run, &samples, set) else {
         writeln!(
             w,
-            "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
-             k = ∞), so the claims cannot be tested."
+            "This run does not hold the claims' base configuration ({}), so the claims of \
+             `{}` cannot be tested.",
+            set.base.label(),
+            set.origin
         )?;
         return Ok(());
     };
-    let assessments = assess_all(&cx);
+    let main = Assessed {
+        set,
+        trials: run.manifest.plan.trials,
+        all: assess_all(&cx, set),
+    };
     let recheck_samples = input.recheck.as_ref().map(|r| r.samples());
-    let recheck: Option<(u32, Vec<Assessment>)> = match (&input.recheck, &recheck_samples) {
-        (Some(r), Some(s)) => {
-            thesis_context(r, s).map(|c| (r.manifest.plan.trials, assess_all(&c)))
-        }
+    let recheck: Option<Assessed<'_>> = match (&input.recheck, &recheck_samples) {
+        (Some(r), Some(s)) => thesis_context(r, s, set).map(|c| Assessed {
+            set,
+            trials: r.manifest.plan.trials,
+            all: assess_all(&c, set),
+        }),
         _ => None,
     };
-    verdicts(w, input, &cx, &assessments, recheck.as_ref())?;
+    verdicts(w, input, &cx, &main, recheck.as_ref())?;
     rules(w)?;
+    inventory(w, set)?;
     figures(w, input)?;
-    claim_by_claim(w, &cx, &assessments, recheck.as_ref())?;
+    claim_by_claim(w, &cx, &main, recheck.as_ref())?;
     explained(w, &cx)?;
     if let Some(pr) = &input.policies {
-        policies(w, pr)?;
+        policies(w, pr, set)?;
     }
     if let Some(sr) = &input.sensitivity {
         sensitivity(w, sr)?;
@@ -182,18 +176,25 @@ fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
 
 fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     let m = input.thesis.manifest;
+    let extended = input.extensions().next().is_some();
     writeln!(w, "# Does cooplearn reproduce Kirke (1998)?\n")?;
+    let who = if input.reproduce_folder {
+        "`cooplearn reproduce` wrote it".to_string()
+    } else {
+        format!(
+            "`cooplearn report` wrote it from a folder of the run `{}` ({})",
+            m.plan.name, m.plan.title
+        )
+    };
     writeln!(
         w,
-        "This report holds each claim of chapter 4 of A. J. Kirke, *Learning and Co-operation \
-         in Mobile Multi-Robot Systems* (University of Plymouth, 1998), against what \
-         `cooplearn` measured. `cooplearn reproduce` wrote it, and every number in it comes \
-         from the `trials.csv` files of this folder{}.\n",
-        if input.extensions().next().is_some() {
-            " and its subfolders"
-        } else {
-            ""
-        }
+        "This report holds the claims of `{}`, from chapter 4 of A. J. Kirke, *Learning and \
+         Co-operation in Mobile Multi-Robot Systems* (University of Plymouth, 1998), against \
+         what `cooplearn` measured. {who}, and every number in it comes from the \
+         `trials.csv` {} of this folder{}.\n",
+        input.claims.origin,
+        if extended { "files" } else { "file" },
+        if extended { " and its subfolders" } else { "" }
     )?;
     let testbeds: Vec<String> = m
         .testbeds
@@ -215,25 +216,30 @@ fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
             .extensions()
             .map(|r| r.manifest.wall_seconds)
             .sum::<f64>();
+    let beyond = if extended {
+        format!(
+            "; with the runs beyond the thesis below, {} trials in {total:.1} s",
+            thousands(
+                (m.trials_done
+                    + input
+                        .extensions()
+                        .map(|r| r.manifest.trials_done)
+                        .sum::<usize>()) as f64
+            )
+        )
+    } else {
+        String::new()
+    };
     writeln!(
         w,
         "**Run:** {} trials ({} configurations × {} trials per point{as_thesis}), base seed \
-         {}, {} threads, {:.1} s; with the runs beyond the thesis below, {} trials in {:.1} s. \
-         cooplearn {}{}. Testbed {}.{}\n",
+         {}, {} threads, {:.1} s{beyond}. cooplearn {}{}. Testbed {}.{}\n",
         m.trials_done,
         m.plan.points.len(),
         m.plan.trials,
         m.plan.seed,
         m.threads,
         m.wall_seconds,
-        thousands(
-            (m.trials_done
-                + input
-                    .extensions()
-                    .map(|r| r.manifest.trials_done)
-                    .sum::<usize>()) as f64
-        ),
-        total,
         m.version,
         m.git_commit
             .as_deref()
@@ -256,169 +262,6 @@ fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
             input.left_out.join("; ")
         )?;
     }
-    Ok(())
-}
-
-/// How many claims came out each way: "9 reproduced, 3 not reproduced, 2 inconclusive".
-fn tally(a: &[Assessment]) -> String {
-    let n = |v| a.iter().filter(|x| x.verdict == v).count();
-    let no_data = n(Verdict::NoData);
-    format!(
-        "{} reproduced, {} not reproduced, {} inconclusive{}",
-        n(Verdict::Reproduced),
-        n(Verdict::NotReproduced),
-        n(Verdict::Inconclusive),
-        if no_data > 0 {
-            format!(", {no_data} without the trials they need")
-        } else {
-            String::new()
-        }
-    )
-}
-
-fn verdicts(
-    w: &mut String,
-    input: &ReportInput<'_>,
-    cx: &Context<'_>,
-    assessments: &[Assessment],
-    recheck: Option<&(u32, Vec<Assessment>)>,
-) -> fmt::Result {
-    let ids = |v: Verdict| -> String {
-        let list: Vec<String> = assessments
-            .iter()
-            .filter(|x| x.verdict == v)
-            .map(|x| x.claim.to_string())
-            .collect();
-        if list.is_empty() {
-            "none".to_string()
-        } else {
-            list.join(", ")
-        }
-    };
-    let trials = input.thesis.manifest.plan.trials;
-    writeln!(w, "## Verdicts\n")?;
-    writeln!(
-        w,
-        "Of the {} claims, with {trials} trials per point: **{}**.{}\n",
-        assessments.len(),
-        tally(assessments),
-        recheck.map_or(String::new(), |(n, a)| format!(
-            " With {n} trials per point: {}.",
-            tally(a)
-        ))
-    )?;
-    let changed = recheck.map(|(n, a)| {
-        let moved: Vec<String> = assessments
-            .iter()
-            .zip(a)
-            .filter(|(x, y)| x.verdict != y.verdict)
-            .map(|(x, y)| format!("claim {} becomes {}", x.claim, y.verdict))
-            .collect();
-        if moved.is_empty() {
-            format!(" With {n} trials per point no verdict changes.")
-        } else {
-            format!(" With {n} trials per point {}.", moved.join(", "))
-        }
-    });
-    writeln!(
-        w,
-        "In short: reproduced, claims {}; not reproduced, claims {}; inconclusive, claims \
-         {}.{}\n",
-        ids(Verdict::Reproduced),
-        ids(Verdict::NotReproduced),
-        ids(Verdict::Inconclusive),
-        changed.unwrap_or_default()
-    )?;
-    let at2 = explanations(cx.samples(), &cx.point(15, 56, Some(kf(2.0))));
-    if at2.at_zero.is_some() {
-        writeln!(
-            w,
-            "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
-             still 0.{}\n",
-            pct(at2.at_zero),
-            if input.policies.is_some() {
-                " The readings and policies in \"Co-operation policies\" below differ in that share."
-            } else {
-                ""
-            }
-        )?;
-    }
-    verdict_table(w, input, assessments, recheck)
-}
-
-/// The table of every claim's verdict, with the check that decided it.
-fn verdict_table(
-    w: &mut String,
-    input: &ReportInput<'_>,
-    assessments: &[Assessment],
-    recheck: Option<&(u32, Vec<Assessment>)>,
-) -> fmt::Result {
-    write!(
-        w,
-        "| # | Claim | Figure | Measured (treatment − baseline, interval) | Verdict |"
-    )?;
-    if let Some((n, _)) = recheck {
-        write!(w, " {n} trials |")?;
-    }
-    write!(w, "\n|---|---|---|---|---|")?;
-    if recheck.is_some() {
-        write!(w, "---|")?;
-    }
-    writeln!(w)?;
-    for (i, a) in assessments.iter().enumerate() {
-        let c = &CLAIMS[i];
-        write!(
-            w,
-            "| {} | {} | {} | {} | **{}** |",
-            c.id,
-            c.text,
-            c.figures.join(", "),
-            measured(a),
-            a.verdict
-        )?;
-        if let Some((_, r)) = recheck {
-            write!(w, " {} |", r[i].verdict)?;
-        }
-        writeln!(w)?;
-    }
-    writeln!(
-        w,
-        "\nClaims 1 and 2 compare sharing with no sharing at 99%; the others compare with \
-         k = ∞ at {:.0}%, with {} two-sample t intervals.\n",
-        100.0 * K_CONFIDENCE,
-        match input.thesis.manifest.plan.test {
-            crate::stats::TTest::Welch => "Welch's",
-            crate::stats::TTest::Pooled => "Student's pooled-variance",
-        }
-    )?;
-    Ok(())
-}
-
-fn rules(w: &mut String) -> fmt::Result {
-    writeln!(w, "## How the verdicts are reached\n")?;
-    writeln!(
-        w,
-        "Each claim is tested on the raw trials at the thesis's confidence level.\n\n\
-         - A claimed **rise** (or fall) is *reproduced* when the interval excludes 0 on the \
-         claimed side. It is *not reproduced* when the interval excludes 0 on the other side, \
-         or holds 0 and lies within ±δ (any effect is smaller than the smallest that matters). \
-         Otherwise it is *inconclusive*.\n\
-         - A claimed **absence of change** is *reproduced* when the interval holds 0 and lies \
-         within ±δ. It is *not reproduced* when the change is significant, and *inconclusive* \
-         when the interval is too wide to tell.\n\
-         - A claimed **absence of rise** is reproduced when the interval's top is below δ and \
-         not reproduced when the rise is significant.\n\
-         - A claimed **rise of at least v** is reproduced when the interval's bottom is at least \
-         v, and not reproduced when its top is below v.\n\
-         - A claim made at several points (every goal count, every team) holds when it holds at \
-         all of them. It fails when it fails at any of them.\n\
-         - \"The rise grows\" compares two increases: (T₁ − B₁) − (T₂ − B₂), with a Welch \
-         interval over the four samples.\n\n\
-         δ, the smallest effect of interest, is a third of the smallest effect the thesis \
-         itself reports: 1 route per robot for map contribution (it reports rises \"by at \
-         least 3\"), 10,000 steps for mission time (rises \"of at least 35,000\"), and 2 \
-         percentage points for Figure 1.2's percentage.\n"
-    )?;
     Ok(())
 }
 
@@ -454,61 +297,6 @@ fn figures(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     Ok(())
 }
 
-fn check_table(w: &mut String, checks: &[Check]) -> fmt::Result {
-    writeln!(
-        w,
-        "| where | measure | expected | estimate [interval] | p | n | verdict |\n\
-         |---|---|---|---|---|---|---|"
-    )?;
-    for ch in checks {
-        writeln!(
-            w,
-            "| {} | {} | {} | {} | {} | {}/{} | {} |",
-            ch.label,
-            ch.metric.name(),
-            ch.expect,
-            fmt_check(ch),
-            fmt_p(ch.p_value),
-            ch.n.0,
-            ch.n.1,
-            ch.verdict
-        )?;
-    }
-    writeln!(w)?;
-    Ok(())
-}
-
-fn claim_by_claim(
-    w: &mut String,
-    cx: &Context<'_>,
-    assessments: &[Assessment],
-    recheck: Option<&(u32, Vec<Assessment>)>,
-) -> fmt::Result {
-    writeln!(w, "## Claim by claim\n")?;
-    for (i, a) in assessments.iter().enumerate() {
-        let c = &CLAIMS[i];
-        writeln!(w, "### Claim {}: {}\n", c.id, c.text)?;
-        writeln!(w, "> {}\n", c.thesis)?;
-        check_table(w, &a.checks)?;
-        write!(w, "**Verdict: {}.**", a.verdict)?;
-        if let Some((n, r)) = recheck {
-            write!(w, " With {n} trials per point: {}.", r[i].verdict)?;
-        }
-        writeln!(w)?;
-        if let Some(alt) = &c.alternative {
-            let b = alt.assess(cx);
-            writeln!(w, "\n*Another reading:* {}\n", alt.reading)?;
-            check_table(w, &b.checks)?;
-            writeln!(w, "Under that reading: {}.", b.verdict)?;
-        }
-        if a.verdict != Verdict::Reproduced {
-            writeln!(w, "\n*Why it may differ:* {}", reason(c, a, cx))?;
-        }
-        writeln!(w, "\n*Model choices that could move it:* {}\n", c.moved_by)?;
-    }
-    Ok(())
-}
-
 fn choices(w: &mut String) -> fmt::Result {
     writeln!(w, "## Choices that could move the results\n")?;
     writeln!(
@@ -533,14 +321,27 @@ fn choices(w: &mut String) -> fmt::Result {
 
 fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     writeln!(w, "## Reproduce this report\n")?;
-    writeln!(
-        w,
-        "```sh\n\
-         cargo run --release -- reproduce                # the thesis's design, the runs beyond it, this report\n\
-         cargo run --release -- reproduce --thesis-only  # the thesis's design alone\n\
-         cargo run --release -- report results/reproduce # rewrite this report from its folder\n\
-         ```\n"
-    )?;
+    if input.reproduce_folder {
+        writeln!(
+            w,
+            "```sh\n\
+             cargo run --release -- reproduce                # the thesis's design, the runs beyond it, this report\n\
+             cargo run --release -- reproduce --thesis-only  # the thesis's design alone\n\
+             cargo run --release -- report results/reproduce # rewrite this report from its folder\n\
+             ```\n"
+        )?;
+    } else {
+        writeln!(
+            w,
+            "This folder holds the run `{}`, seed {}, {} trials per point (its \
+             `manifest.json` has the whole plan). Run it again with the same plan and seed, \
+             then `cooplearn report DIR` (with `--claims FILE` for claims of your own) \
+             rewrites this report from the folder.\n",
+            input.thesis.manifest.plan.name,
+            input.thesis.manifest.plan.seed,
+            input.thesis.manifest.plan.trials
+        )?;
+    }
     let described: Vec<String> = [
         (&input.recheck, "the thesis's design with more trials; each point's first trials are the very trials above, since a trial's seed depends on its index"),
         (&input.policies, "`experiments/policies.json`"),
@@ -562,14 +363,12 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
-    use crate::analysis::claims::MC;
     use crate::experiments::{Experiment, Overrides, Plan, BUILT_IN};
-    use crate::stats::{Interval, TTest};
 
     /// The thesis's four experiments as one plan, as `reproduce` runs them.
-    fn thesis_plan() -> Plan {
+    pub(crate) fn thesis_plan() -> Plan {
         let parts: Vec<Experiment> = BUILT_IN
             .iter()
             .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
@@ -578,15 +377,21 @@ mod tests {
     }
 
     /// A manifest of `plan` from a known build, none of its trials run.
-    fn manifest(plan: &Plan) -> Manifest {
+    pub(crate) fn manifest(plan: &Plan) -> Manifest {
         let mut m = Manifest::new(plan, Vec::new(), None, 0, false, 2);
         m.version = "0.1.0".to_string();
         m.git_commit = Some("abc".to_string());
         m
     }
 
-    fn input<'a>(m: &'a Manifest, left_out: Vec<String>) -> ReportInput<'a> {
+    pub(crate) fn input<'a>(
+        m: &'a Manifest,
+        claims: &'a ClaimSet,
+        left_out: Vec<String>,
+    ) -> ReportInput<'a> {
         ReportInput {
+            claims,
+            reproduce_folder: m.plan.name == "reproduce",
             thesis: RunData {
                 manifest: m,
                 records: &[],
@@ -598,27 +403,6 @@ mod tests {
             large_teams: None,
             pictures: Vec::new(),
             left_out,
-        }
-    }
-
-    fn check(label: &str, estimate: f64, low: f64, high: f64, verdict: Verdict) -> Check {
-        Check {
-            label: label.to_string(),
-            metric: MC,
-            expect: "rise".to_string(),
-            estimate: Some(estimate),
-            interval: Some(Interval { low, high }),
-            p_value: None,
-            n: (10, 10),
-            verdict,
-        }
-    }
-
-    fn assessment(claim: u8, verdict: Verdict) -> Assessment {
-        Assessment {
-            claim,
-            verdict,
-            checks: Vec::new(),
         }
     }
 
@@ -650,78 +434,13 @@ mod tests {
     }
 
     #[test]
-    fn a_claims_line_counts_the_checks_that_hold_and_names_the_decisive_one() {
-        let held = check("k=0.5", 3.0, 1.0, 5.0, Verdict::Reproduced);
-        let failed = check("k=2", -0.5, -0.9, 0.2, Verdict::NotReproduced);
-        let two = Assessment {
-            claim: 4,
-            verdict: Verdict::NotReproduced,
-            checks: vec![held.clone(), failed],
-        };
-        assert_eq!(
-            measured(&two),
-            "1 of 2 checks hold; k=2: −0.50 [−0.90, +0.20]"
-        );
-        let one = Assessment {
-            claim: 3,
-            verdict: Verdict::Reproduced,
-            checks: vec![held],
-        };
-        assert_eq!(measured(&one), "k=0.5: +3.00 [+1.00, +5.00]");
-        assert_eq!(measured(&assessment(5, Verdict::NoData)), "–");
-    }
-
-    #[test]
-    fn the_verdicts_section_counts_and_lists_the_claims() {
-        let plan = thesis_plan();
-        let m = manifest(&plan);
-        let input = input(&m, Vec::new());
-        let samples = Samples::new(&[], false);
-        let cx = Context::new(&samples, base_point(&plan).unwrap(), TTest::Welch);
-        let assessments = [
-            assessment(1, Verdict::Reproduced),
-            assessment(2, Verdict::NotReproduced),
-            assessment(3, Verdict::Inconclusive),
-            assessment(4, Verdict::NoData),
-        ];
-        let recheck = (
-            50,
-            vec![
-                assessment(1, Verdict::Reproduced),
-                assessment(2, Verdict::Reproduced),
-                assessment(3, Verdict::Inconclusive),
-                assessment(4, Verdict::NoData),
-            ],
-        );
-        let mut w = String::new();
-        verdicts(&mut w, &input, &cx, &assessments, Some(&recheck)).unwrap();
-        assert!(
-            w.contains(
-                "Of the 4 claims, with 10 trials per point: **1 reproduced, 1 not reproduced, \
-                 1 inconclusive, 1 without the trials they need**. With 50 trials per point: \
-                 2 reproduced, 0 not reproduced, 1 inconclusive, 1 without the trials they \
-                 need.\n"
-            ),
-            "{w}"
-        );
-        assert!(
-            w.contains(
-                "In short: reproduced, claims 1; not reproduced, claims 2; inconclusive, claims \
-                 3. With 50 trials per point claim 2 becomes reproduced.\n"
-            ),
-            "{w}"
-        );
-        assert!(w.contains("| 2 | "), "{w}");
-        assert!(w.contains(" | **not reproduced** | reproduced |\n"), "{w}");
-    }
-
-    #[test]
     fn the_header_states_the_run_and_what_was_left_out() {
         let plan = thesis_plan();
         let mut m = manifest(&plan);
         m.censored = 2;
+        let set = ClaimSet::thesis();
         let left = vec!["`recheck/` has base seed 3, this run 1998".to_string()];
-        let text = markdown(&input(&m, left));
+        let text = markdown(&input(&m, &set, left));
         assert!(
             text.contains(
                 "**Left out of this report**, as they belong to another run: `recheck/` has \
@@ -731,22 +450,29 @@ mod tests {
         );
         assert!(
             text.contains(
-                "**Run:** 0 trials (57 configurations × 10 trials per point, as in the thesis), \
-                 base seed 1998, 2 threads, 0.0 s; with the runs beyond the thesis below, 0 \
-                 trials in 0.0 s. cooplearn 0.1.0 (commit abc). Testbed . **2 trials were \
-                 censored** (hit the step limit) and are excluded from every mean.\n"
+                "`cooplearn reproduce` wrote it, and every number in it comes from the \
+                 `trials.csv` file of this folder.\n"
             ),
             "{text}"
         );
-        // With no trials, every claim lacks the trials it needs.
         assert!(
             text.contains(
-                "**0 reproduced, 0 not reproduced, 0 inconclusive, 14 without the trials they \
-                 need**"
+                "**Run:** 0 trials (57 configurations × 10 trials per point, as in the thesis), \
+                 base seed 1998, 2 threads, 0.0 s. cooplearn 0.1.0 (commit abc). Testbed . **2 \
+                 trials were censored** (hit the step limit) and are excluded from every mean.\n"
             ),
             "{text}"
         );
-        assert!(!markdown(&input(&m, Vec::new())).contains("Left out"));
+        // With no trials, no claim is scored, and the report says so.
+        assert!(
+            text.contains(
+                "Of the 35 claims of `experiments/claims.json`, 0 have the trials they need in \
+                 this folder."
+            ),
+            "{text}"
+        );
+        assert!(!text.contains("## Claim by claim\n\n###"), "{text}");
+        assert!(!markdown(&input(&m, &set, Vec::new())).contains("Left out of this report"));
     }
 
     #[test]
@@ -754,11 +480,15 @@ mod tests {
         let mut plan = thesis_plan();
         plan.points.retain(|p| p.goals != 56);
         let m = manifest(&plan);
-        let text = markdown(&input(&m, Vec::new()));
-        assert!(text.ends_with(
-            "This run does not hold the thesis's base configuration (15 robots, 56 goals, \
-             k = ∞), so the claims cannot be tested.\n"
-        ));
+        let set = ClaimSet::thesis();
+        let text = markdown(&input(&m, &set, Vec::new()));
+        assert!(
+            text.ends_with(
+                "This run does not hold the claims' base configuration (robots=15, goals=56, \
+                 k=inf), so the claims of `experiments/claims.json` cannot be tested.\n"
+            ),
+            "{text}"
+        );
     }
 
     #[test]
@@ -766,5 +496,11 @@ mod tests {
         assert_eq!(thousands(1_234_567.4), "1,234,567");
         assert_eq!(thousands(-999.6), "−1,000");
         assert_eq!(thousands(12.0), "12");
+        assert_eq!(thousands(-0.3), "0");
+        // Rounded as the terminal's tables round ({:.0}, half to even), so both print
+        // the same whole number.
+        assert_eq!(thousands(43_552.5), "43,552");
+        assert_eq!(format!("{:+.0}", 43_552.5_f64), "+43552");
+        assert_eq!(thousands(43_553.5), "43,554");
     }
 }

@@ -160,6 +160,43 @@ fn note(n: usize, excluded: usize, n_baseline: Option<usize>) -> String {
     parts.join("; ")
 }
 
+/// The trials behind each plotted point of a figure, by series and x (as its rows name
+/// them): each trial's value, or for an increase figure each treatment trial minus the
+/// baseline's mean, so the trials scatter around the plotted increase.
+pub fn figure_trials(
+    plan: &Plan,
+    figure: &Figure,
+    samples: &Samples<'_>,
+) -> Vec<(String, String, Vec<f64>)> {
+    let mut out = Vec::new();
+    for p in plan.points.iter().filter(|p| figure.selects(p)) {
+        let offset = match figure.kind {
+            FigureKind::Means => 0.0,
+            FigureKind::Increase => {
+                let Some(b) = plan.baseline_of(p) else {
+                    continue;
+                };
+                match stats::mean(&samples.values(b, figure.metric).0) {
+                    Some(m) => m,
+                    None => continue,
+                }
+            }
+        };
+        let value = p.get(figure.x);
+        if value.as_f64().is_none() {
+            continue;
+        }
+        let trials = samples
+            .values(p, figure.metric)
+            .0
+            .into_iter()
+            .map(|v| v - offset)
+            .collect();
+        out.push((figure.series_of(p), value.to_string(), trials));
+    }
+    out
+}
+
 /// The rows of one figure: one per plotted point, by series (in order of first
 /// appearance) and then by x.
 pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<FigureRow> {

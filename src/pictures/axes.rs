@@ -150,8 +150,12 @@ pub(super) fn y_axis(points: &[DataPoint], kind: FigureKind) -> Axis {
     let values: Vec<f64> = points
         .iter()
         .filter(|p| p.mean.is_some())
-        .flat_map(|p| [p.mean, p.ci_low, p.ci_high])
-        .flatten()
+        .flat_map(|p| {
+            [p.mean, p.ci_low, p.ci_high]
+                .into_iter()
+                .flatten()
+                .chain(p.trials.iter().copied())
+        })
         .collect();
     let (mut lo, mut hi) = if values.is_empty() {
         (0.0, 1.0)
@@ -208,6 +212,7 @@ mod tests {
             mean,
             ci_low: ci.map(|c| c.0),
             ci_high: ci.map(|c| c.1),
+            trials: Vec::new(),
         }
     }
 

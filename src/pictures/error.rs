@@ -26,6 +26,9 @@ pub enum PlotError {
     /// A table whose rows do not read, at the line the message names.
     #[error("{}: {message}", path.display())]
     Table { path: PathBuf, message: String },
+    /// Trials asked for that the folder cannot give.
+    #[error("{}: {message}", path.display())]
+    Trials { path: PathBuf, message: String },
     /// A picture that cannot be drawn from what it was given.
     #[error("{}: {message}", path.display())]
     Draw { path: PathBuf, message: String },
@@ -42,6 +45,7 @@ impl PlotError {
             | PlotError::NotATable { path, .. }
             | PlotError::NoTables { path }
             | PlotError::Table { path, .. }
+            | PlotError::Trials { path, .. }
             | PlotError::Draw { path, .. } => path,
         }
     }

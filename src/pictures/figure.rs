@@ -29,6 +29,10 @@ pub struct DataPoint {
     pub mean: Option<f64>,
     pub ci_low: Option<f64>,
     pub ci_high: Option<f64>,
+    /// The trials behind the point, drawn beside its bar (`plot --trials`); for an
+    /// increase, each treatment trial minus the baseline's mean.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trials: Vec<f64>,
 }
 
 /// What a drawing needs beyond the rows: the words around the numbers.
@@ -122,13 +126,32 @@ pub fn data_points(rows: &[FigureRow]) -> Result<Vec<DataPoint>, String> {
                 mean: r.mean,
                 ci_low: r.ci_low,
                 ci_high: r.ci_high,
+                trials: Vec::new(),
             })
         })
         .collect()
 }
 
+/// The trials behind each row, by series and x, as [`DataPoint::trials`]; a row with
+/// none listed has none drawn.
+pub type Trials = [(String, String, Vec<f64>)];
+
+/// The points of the rows with their trials (see [`data_points`]).
+fn points_with(rows: &[FigureRow], trials: &Trials) -> Result<Vec<DataPoint>, String> {
+    let mut points = data_points(rows)?;
+    for (p, r) in points.iter_mut().zip(rows) {
+        if let Some((_, _, t)) = trials.iter().find(|(s, x, _)| *s == r.series && *x == r.x) {
+            if let Some(bad) = t.iter().find(|v| !v.is_finite()) {
+                return Err(format!("a trial of {} at x = {} is {bad}", r.series, r.x));
+            }
+            p.trials = t.clone();
+        }
+    }
+    Ok(points)
+}
+
 /// The line under the title: what a point is and what its bar is, from the rows.
-fn subtitle(info: &FigureInfo, rows: &[FigureRow]) -> Vec<String> {
+fn subtitle(info: &FigureInfo, rows: &[FigureRow], points: &[DataPoint]) -> Vec<String> {
     let mut parts = Vec::new();
     // A table no manifest describes is already titled "Figure X".
     if info.title != format!("Figure {}", info.id) {
@@ -176,6 +199,14 @@ fn subtitle(info: &FigureInfo, rows: &[FigureRow]) -> Vec<String> {
         .any(|r| r.ci_low.is_none() || r.ci_high.is_none())
     {
         parts.push("no bar: no interval (fewer than 2 trials)".to_string());
+    }
+    if points.iter().any(|p| !p.trials.is_empty()) {
+        parts.push(match info.kind {
+            FigureKind::Means => "dots: the trials".to_string(),
+            FigureKind::Increase => {
+                "dots: the trials, each treatment trial minus the baseline mean".to_string()
+            }
+        });
     }
     if rows.len() > drawn.len() {
         let missing = rows.len() - drawn.len();
@@ -231,7 +262,7 @@ fn draw_figure<DB: DrawingBackend>(
 
     let margin = sc.px(18.0);
     let text_width_max = width.saturating_sub(2 * margin as u32);
-    let top = draw_heading(root, info, rows, sc, margin, text_width_max)?;
+    let top = draw_heading(root, info, rows, points, sc, margin, text_width_max)?;
 
     // The legend's rows, packed to the width, laid out before the chart takes the rest.
     let series = series_of(points);
@@ -265,6 +296,7 @@ fn draw_heading<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     info: &FigureInfo,
     rows: &[FigureRow],
+    points: &[DataPoint],
     sc: Scale,
     margin: i32,
     text_width_max: u32,
@@ -282,7 +314,7 @@ fn draw_heading<DB: DrawingBackend>(
         y += sc.px(27.0);
     }
     y += sc.px(2.0);
-    for line in pack(&sub_font, &subtitle(info, rows), text_width_max) {
+    for line in pack(&sub_font, &subtitle(info, rows, points), text_width_max) {
         let style = sub_font.color(&grey).pos(Pos::new(HPos::Center, VPos::Top));
         root.draw_text(&line, &style, (centre, y)).map_err(err)?;
         y += sc.px(19.0);
@@ -388,6 +420,18 @@ fn draw_series<DB: DrawingBackend>(
             }
         }
     }
+    // The trials as small hollow dots just right of their point's bar.
+    for (i, name) in series.iter().enumerate() {
+        let (colour, _) = series_style(i);
+        let dot = colour.mix(0.7).stroke_width(sc.stroke(1.0));
+        for p in mine(name) {
+            for &v in &p.trials {
+                let (x, y) = at(i, p.x, v);
+                root.draw(&Circle::new((x + sc.px(5.0), y), sc.px(2.2), dot))
+                    .map_err(err)?;
+            }
+        }
+    }
     Ok(())
 }
 
@@ -457,7 +501,16 @@ fn data_json(points: &[DataPoint]) -> Result<String, String> {
 /// A figure as SVG text, its numbers in `<desc id="cooplearn-data">` as a JSON array of
 /// [`DataPoint`]s, one per row.
 pub fn figure_svg(info: &FigureInfo, rows: &[FigureRow]) -> Result<String, String> {
-    let points = data_points(rows)?;
+    figure_svg_with(info, rows, &[])
+}
+
+/// [`figure_svg`] with the trials behind each point drawn beside its bar.
+pub fn figure_svg_with(
+    info: &FigureInfo,
+    rows: &[FigureRow],
+    trials: &Trials,
+) -> Result<String, String> {
+    let points = points_with(rows, trials)?;
     let svg = draw_svg(FIGURE_SIZE, |root| {
         draw_figure(root, info, rows, &points, 1.0)
     })?;
@@ -467,7 +520,16 @@ pub fn figure_svg(info: &FigureInfo, rows: &[FigureRow]) -> Result<String, Strin
 
 /// A figure as PNG bytes, [`PNG_SCALE`] times [`FIGURE_SIZE`].
 pub fn figure_png(info: &FigureInfo, rows: &[FigureRow]) -> Result<Vec<u8>, String> {
-    let points = data_points(rows)?;
+    figure_png_with(info, rows, &[])
+}
+
+/// [`figure_png`] with the trials behind each point drawn beside its bar.
+pub fn figure_png_with(
+    info: &FigureInfo,
+    rows: &[FigureRow],
+    trials: &Trials,
+) -> Result<Vec<u8>, String> {
+    let points = points_with(rows, trials)?;
     let size = (FIGURE_SIZE.0 * PNG_SCALE, FIGURE_SIZE.1 * PNG_SCALE);
     draw_png(size, |root| {
         draw_figure(root, info, rows, &points, PNG_SCALE as f64)

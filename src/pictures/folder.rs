@@ -4,11 +4,12 @@ use std::collections::HashMap;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use super::figure::{figure_png, figure_svg, FigureInfo};
+use super::figure::{figure_png_with, figure_svg_with, FigureInfo};
 use super::{write_pictures, PlotError};
-use crate::experiments::folder::{Manifest, MANIFEST};
+use crate::experiments::folder::{self, FinishedRun, Manifest, MANIFEST};
 use crate::experiments::tables::FigureRow;
-use crate::experiments::Figure;
+use crate::experiments::tables::{self, Samples};
+use crate::experiments::{Figure, Plan};
 
 /// Reads a figure table.
 pub fn read_rows(path: &Path) -> Result<Vec<FigureRow>, PlotError> {
@@ -91,6 +92,27 @@ fn figure_tables(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
 /// with captions and axes from `dir/manifest.json` when it describes the figure.
 /// Returns how many figures were drawn. Nothing is written unless all can be.
 pub fn plot_dir(dir: &Path) -> Result<usize, PlotError> {
+    draw_dir(dir, None)
+}
+
+/// [`plot_dir`], with the trials of `dir/trials.csv` drawn beside each point's interval.
+/// The folder must hold a finished run; a table its manifest does not describe is
+/// drawn without trials.
+pub fn plot_dir_with_trials(dir: &Path) -> Result<usize, PlotError> {
+    let run = folder::read_finished(dir)
+        .map_err(|e| PlotError::Trials {
+            path: dir.to_path_buf(),
+            message: e.to_string(),
+        })?
+        .ok_or_else(|| PlotError::Trials {
+            path: dir.to_path_buf(),
+            message: "holds no finished run, so no trials to draw (a shard's come with merge)"
+                .to_string(),
+        })?;
+    draw_dir(dir, Some(&run))
+}
+
+fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
     let tables = figure_tables(dir)?;
     if tables.is_empty() {
         return Err(PlotError::NoTables {
@@ -98,22 +120,38 @@ pub fn plot_dir(dir: &Path) -> Result<usize, PlotError> {
         });
     }
     let figures = manifest_figures(dir)?;
+    let samples = run.map(|r| Samples::new(&r.records, r.manifest.include_censored));
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     for table in &tables {
         let rows = read_rows(table)?;
         let name = table.file_name().unwrap_or_default().to_string_lossy();
         let stem = name.trim_end_matches(".csv").to_string();
-        let info = match figures.get(name.as_ref()) {
+        let figure = figures.get(name.as_ref());
+        let info = match figure {
             Some(f) => FigureInfo::from_figure(f),
             None => FigureInfo::from_rows(&rows, stem.trim_start_matches("fig")),
         };
-        let svg = figure_svg(&info, &rows).map_err(|m| PlotError::draw(table, m))?;
-        let png = figure_png(&info, &rows).map_err(|m| PlotError::draw(table, m))?;
+        let trials = match (run, &samples, figure) {
+            (Some(r), Some(s), Some(f)) => trial_values(&r.manifest.plan, f, s),
+            _ => Vec::new(),
+        };
+        let svg = figure_svg_with(&info, &rows, &trials).map_err(|m| PlotError::draw(table, m))?;
+        let png = figure_png_with(&info, &rows, &trials).map_err(|m| PlotError::draw(table, m))?;
         files.push((table.with_extension("svg"), svg.into_bytes()));
         files.push((table.with_extension("png"), png));
     }
     write_pictures(&files)?;
     Ok(tables.len())
+}
+
+/// The trials of the plan (or of whichever of its parts holds the figure).
+fn trial_values(plan: &Plan, f: &Figure, samples: &Samples<'_>) -> Vec<(String, String, Vec<f64>)> {
+    let part = plan
+        .table_plans()
+        .into_iter()
+        .find(|p| p.figures.iter().any(|g| g.file_name() == f.file_name()))
+        .unwrap_or(plan);
+    tables::figure_trials(part, f, samples)
 }
 
 #[cfg(test)]

@@ -27,8 +27,11 @@ mod text;
 pub mod watch;
 
 pub use error::PlotError;
-pub use figure::{data_points, figure_png, figure_svg, DataPoint, FigureInfo, FIGURE_SIZE};
-pub use folder::{plot_dir, read_rows};
+pub use figure::{
+    data_points, figure_png, figure_png_with, figure_svg, figure_svg_with, DataPoint, FigureInfo,
+    Trials, FIGURE_SIZE,
+};
+pub use folder::{plot_dir, plot_dir_with_trials, read_rows};
 pub use png::PNG_SCALE;
 pub use svg::DATA_ID;
 pub use testbed::{testbed_grid, testbed_png, testbed_size, testbed_svg, write_testbed};

@@ -5,8 +5,8 @@ use std::fmt::{self, Write as _};
 use super::explained::explanations;
 use super::numbers::{count, fmt_check, pct};
 use super::{picture, RunData};
-use crate::analysis::claims::{base_point, k_claims, kf, Context, Expect, MC, TIME};
-use crate::experiments::Point;
+use crate::analysis::claims::{base_point, k_claims, kf, ClaimSet, Context, Expect};
+use crate::experiments::{Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
 
@@ -35,7 +35,10 @@ fn links(w: &mut String, run: &RunData<'_>) -> fmt::Result {
     Ok(())
 }
 
-pub(super) fn policies(w: &mut String, pr: &RunData<'_>) -> fmt::Result {
+const MC: Metric = Metric::MeanMapContribution;
+const TIME: Metric = Metric::MissionTime;
+
+pub(super) fn policies(w: &mut String, pr: &RunData<'_>, set: &ClaimSet) -> fmt::Result {
     let samples = pr.samples();
     let plan = &pr.manifest.plan;
     let Some(base) = base_point(plan) else {
@@ -53,11 +56,11 @@ pub(super) fn policies(w: &mut String, pr: &RunData<'_>) -> fmt::Result {
         plan.trials, pr.folder
     )?;
     write!(w, "| policy | credit |")?;
-    for c in k_claims() {
+    for c in k_claims(set) {
         write!(w, " claim {} |", c.id)?;
     }
     write!(w, "\n|---|---|")?;
-    for _ in k_claims() {
+    for _ in k_claims(set) {
         write!(w, "---|")?;
     }
     writeln!(w)?;
@@ -71,16 +74,17 @@ pub(super) fn policies(w: &mut String, pr: &RunData<'_>) -> fmt::Result {
             if thesis { " (the thesis's)" } else { "" },
             credit.map_or("–", |c| c.name())
         )?;
-        for c in k_claims() {
-            write!(w, " {} |", c.assess(&cx).verdict)?;
+        for c in k_claims(set) {
+            write!(w, " {} |", cx.assess(c).verdict)?;
         }
         writeln!(w)?;
     }
     writeln!(
         w,
         "\nThe measures of the thesis's explanations at k = 0.5 and k = 2 under each:\n\n\
-         | policy | credit | k | refusals per mission | of peers with counter 0 | by finished \
-         robots | first refusal (step) |\n|---|---|---|---|---|---|---|"
+         | policy | credit | k | refusals per mission | abstentions per mission | of peers \
+         with counter 0 | by finished robots | first refusal (step) |\n\
+         |---|---|---|---|---|---|---|---|"
     )?;
     for &(policy, credit) in &variants {
         let cx = Context::new(&samples, base.clone(), plan.test).under(policy, credit);
@@ -88,17 +92,23 @@ pub(super) fn policies(w: &mut String, pr: &RunData<'_>) -> fmt::Result {
             let e = explanations(&samples, &cx.point(15, 56, Some(kf(k))));
             writeln!(
                 w,
-                "| {} | {} | {k} | {} | {} | {} | {} |",
+                "| {} | {} | {k} | {} | {} | {} | {} | {} |",
                 policy.name(),
                 credit.map_or("–", |c| c.name()),
                 count(e.refusals),
+                count(e.abstentions),
                 pct(e.at_zero),
                 pct(e.when_finished),
                 count(e.first_refusal)
             )?;
         }
     }
-    writeln!(w)?;
+    writeln!(
+        w,
+        "\nUnder the global rules of §3.1 no robot refuses a request: a robot whose count is \
+         below k times the team mean abstains from asking. Their refusals are 0, and their \
+         abstentions carry the effect of k.\n"
+    )?;
     links(w, pr)?;
     Ok(())
 }

@@ -3,10 +3,13 @@
 use crate::analysis::claims::Check;
 use crate::experiments::Metric;
 
-/// A whole number with thousands separated by commas, and a true minus sign.
+/// A whole number with thousands separated by commas, and a true minus sign. It is
+/// rounded as Rust's formatter rounds (`{:.0}`, half to even), so the terminal's tables
+/// and the report print the same whole number for the same value.
 pub(super) fn thousands(x: f64) -> String {
-    let r = x.round() as i64;
-    let digits = r.unsigned_abs().to_string();
+    let whole = format!("{x:.0}");
+    let negative = whole.starts_with('-') && whole.trim_start_matches('-') != "0";
+    let digits = whole.trim_start_matches('-').to_string();
     let mut out = String::new();
     for (i, ch) in digits.chars().enumerate() {
         if i > 0 && (digits.len() - i) % 3 == 0 {
@@ -14,11 +17,20 @@ pub(super) fn thousands(x: f64) -> String {
         }
         out.push(ch);
     }
-    format!("{}{out}", if r < 0 { "−" } else { "" })
+    format!("{}{out}", if negative { "−" } else { "" })
+}
+
+/// `one` for a count of 1, `many` otherwise: "1 check", "2 checks".
+pub(super) fn plural<'a>(n: usize, one: &'a str, many: &'a str) -> &'a str {
+    if n == 1 {
+        one
+    } else {
+        many
+    }
 }
 
 /// A value of `metric` as the report prints it: steps whole, routes to two places.
-fn fmt_num(x: f64, metric: Metric) -> String {
+pub(super) fn fmt_num(x: f64, metric: Metric) -> String {
     match metric {
         Metric::MissionTime | Metric::RobotSteps | Metric::Messages => thousands(x),
         _ => format!("{}{:.2}", if x < 0.0 { "−" } else { "" }, x.abs()),

@@ -1,0 +1,109 @@
+//! `report` through the binary: on a folder that `reproduce` did not write, and with a claims file of the user's.
+
+use std::fs;
+
+mod common;
+use common::{cooplearn, ok, scratch, stderr};
+
+/// A sweep-k folder with 2 trials per point.
+fn sweep_k(name: &str) -> std::path::PathBuf {
+    let out = scratch(name);
+    let o = out.display().to_string();
+    ok(&cooplearn(&[
+        "sweep-k", "--trials", "2", "--quiet", "--out", &o,
+    ]));
+    out
+}
+
+#[test]
+fn a_sweep_folder_is_reported_for_what_it_holds() {
+    let out = sweep_k("report-sweep-k");
+    let o = out.display().to_string();
+    ok(&cooplearn(&["report", &o]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    for part in [
+        "`cooplearn report` wrote it from a folder of the run `sweep-k` (Experiment 2: the \
+         effects of altering k (§4.2.1)), and every number in it comes from the `trials.csv` \
+         file of this folder.\n",
+        "**Run:** 20 trials (10 configurations × 2 trials per point), base seed 1998,",
+        "Of the 35 claims of `experiments/claims.json`, 10 have the trials they need in this \
+         folder.",
+        "Not scored, as this folder lacks trials they need: claims 1, 2, 8 (1 of its 8 \
+         checks), 9 (2 of its 14 checks),",
+        "This folder holds the run `sweep-k`, seed 1998, 2 trials per point",
+    ] {
+        assert!(report.contains(part), "{part}\nnot in\n{report}");
+    }
+    for absent in [
+        "`cooplearn reproduce` wrote it",
+        "runs beyond the thesis",
+        "subfolders",
+        "cargo run --release -- reproduce",
+        "## Co-operation policies",
+    ] {
+        assert!(!report.contains(absent), "{absent} in\n{report}");
+    }
+    // Only the claims of Experiment 2 are scored: every claim section is one of them.
+    let scored: Vec<&str> = report
+        .lines()
+        .filter_map(|l| l.strip_prefix("### Claim "))
+        .map(|l| l.split(' ').next().unwrap())
+        .collect();
+    assert_eq!(
+        scored,
+        ["3", "4", "5", "6", "7", "18", "19", "20", "21", "22"]
+    );
+}
+
+#[test]
+fn a_claims_file_of_ones_own_is_scored_and_a_bad_one_named() {
+    let out = sweep_k("report-claims");
+    let o = out.display().to_string();
+    let mine = out.join("mine.json");
+    fs::write(
+        &mine,
+        r#"{"base": {"robots": 15, "goals": 56, "k": "inf"}, "claims": [
+        {"id": 7, "experiment": 2, "section": "mine", "summary": "k = 0 raises mission time.",
+         "quote": "k = 0 raises mission time", "confidence": 0.9,
+         "tests": [{"metric": "mission_time", "expect": "rise", "at": {"k": [0]}}]}]}"#,
+    )
+    .unwrap();
+    let m = mine.display().to_string();
+    ok(&cooplearn(&["report", &o, "--claims", &m]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.contains(&format!(
+            "Of the 1 claim of `{m}`, 1 has the trials it needs in this folder."
+        )),
+        "{report}"
+    );
+    assert!(report.contains("### Claim 7 (§mine): k = 0 raises mission time."));
+    assert!(!report.contains("## How the claims were chosen"));
+
+    // A bad file: one line naming the key, a failure, and the report left as it was.
+    fs::write(
+        &mine,
+        fs::read_to_string(&mine)
+            .unwrap()
+            .replace("\"rise\"", "\"rises\""),
+    )
+    .unwrap();
+    let r = cooplearn(&["report", &o, "--claims", &m]);
+    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(
+        stderr(&r),
+        format!(
+            "error: {m}: claims[0].tests[0].expect: unknown expectation 'rises'; expected one \
+             of: rise, fall, no change, no rise, rise of at least, grows, rise only at\n"
+        )
+    );
+    assert_eq!(fs::read_to_string(out.join("REPORT.md")).unwrap(), report);
+    let missing = out.join("nothing.json").display().to_string();
+    let r = cooplearn(&["report", &o, "--claims", &missing]);
+    assert_eq!(r.status.code(), Some(1));
+    assert!(
+        stderr(&r).starts_with(&format!("error: {missing}: ")),
+        "{}",
+        stderr(&r)
+    );
+}
