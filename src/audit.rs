@@ -72,11 +72,7 @@ pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result
         });
     }
     let r = folder.replay(row - 1)?;
-    let record = RunRecord {
-        config: &r.point,
-        seed: r.seed,
-        result: &r.result,
-    };
+    let record = RunRecord::new(&r.point, r.seed, &r.result);
     if json {
         serde_json::to_writer(&mut *out, &record).map_err(std::io::Error::from)?;
         writeln!(out)?;

@@ -8,18 +8,23 @@ use serde::Serialize;
 
 use crate::analysis::claims::{ClaimSet, ClaimsError};
 use crate::audit;
+use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
 use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::runner::{RunError, RunOptions};
 use crate::experiments::slurm::SlurmError;
+use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
-use crate::model::mission::{ConfigError, MissionResult};
+use crate::model::bus::MessageCounts;
+use crate::model::mission::{ConfigError, MissionResult, RobotResult};
 use crate::model::policy::{check_tau, PolicyKind};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
+use crate::stats::TTest;
 
+mod options;
 mod watch;
 pub use watch::{RecordArgs, WatchArgs};
 
@@ -90,6 +95,12 @@ pub enum Command {
         /// Let censored trials into the means, with the step limit as their mission time.
         #[arg(long)]
         include_censored: bool,
+        /// Student's pooled-variance t-test instead of Welch's.
+        #[arg(long)]
+        pooled: bool,
+        /// No summary table.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Write a sweep or reproduce as a Slurm job array of its shards and a merge job
     /// after it (docs/CLUSTER.md); with --submit, submit both.
@@ -130,6 +141,10 @@ pub enum Command {
         /// Draw each point's trials (from trials.csv) beside its interval.
         #[arg(long)]
         trials: bool,
+        /// Recompute the tables of a finished run with Student's pooled-variance t-test
+        /// instead of Welch's (its manifest then says so), then draw them.
+        #[arg(long)]
+        pooled: bool,
     },
     /// Check or draw a testbed file.
     #[command(subcommand)]
@@ -141,7 +156,7 @@ pub enum TestbedCommand {
     /// Validate a testbed and summarise it: size, cues, start cells, and cues robots
     /// cannot reach or can face from more than one cell.
     Check {
-        /// The testbed file.
+        /// The testbed file, or a built-in name (kirke1998, kirke1998-x4).
         file: PathBuf,
         /// Print the summary as JSON.
         #[arg(long)]
@@ -150,6 +165,7 @@ pub enum TestbedCommand {
     /// Draw a testbed in the terminal, cues in their colours (the default testbed if no
     /// file is given), or as a picture with --png or --svg.
     Show {
+        /// The testbed file, or a built-in name (default: kirke1998, the thesis's).
         file: Option<PathBuf>,
         /// When to colour the cues.
         #[arg(long, value_enum, default_value_t = ColourChoice::Auto)]
@@ -198,12 +214,13 @@ macro_rules! run_args_view {
         }
 
         impl RunArgs {
-            /// The mission the flags describe, on `testbed` (the one `--testbed` names).
-            fn point(&self, testbed: &Testbed) -> Point {
+            /// The mission the flags describe, on `testbed` (the one `--testbed` names),
+            /// before what has no effect is dropped ([`Point::normalised`]).
+            fn as_given(&self, testbed: &Testbed) -> Point {
                 let mut p = Point::unset();
                 let flags = (self, testbed);
                 $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
-                p.normalised()
+                p
             }
         }
     };
@@ -239,7 +256,8 @@ pub struct SweepArgs {
     /// Trials per point (default: the spec's, 10 for the thesis's experiments).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
     pub trials: Option<u32>,
-    /// Base seed; each trial's seed derives from it, its configuration and its index.
+    /// Base seed; each trial's seed derives from it, its configuration and its index
+    /// (default: the spec's, 1998 for the thesis's experiments).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// Worker threads (default: all cores).
@@ -296,6 +314,7 @@ impl SweepArgs {
             force: self.force,
             shard: self.shard,
             progress: !self.quiet,
+            stage: None,
             include_censored: self.include_censored,
         }
     }
@@ -439,22 +458,31 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             out: dir,
             force,
             include_censored,
+            pooled,
+            quiet,
         } => {
+            let merging = reproduce::Merging {
+                force,
+                include_censored,
+                test: pooled.then_some(TTest::Pooled),
+                quiet,
+            };
             // The shards of `reproduce` merge stage by stage, and end with its report.
             if dirs.first().map(|d| reproduce::is_shard(d)).transpose()? == Some(true) {
-                return Ok(reproduce::merge_shards(
-                    &dirs,
-                    &dir,
-                    force,
-                    include_censored,
-                    out,
-                    err,
-                )?);
+                return Ok(reproduce::merge_shards(&dirs, &dir, merging, out, err)?);
             }
-            let outcome = merge::merge(&dirs, &dir, force, include_censored)?;
-            Ok(reproduce::finish(&outcome, &dir, Print::Full, out, err)?)
+            let outcome = merge::merge(&dirs, &dir, force, include_censored, merging.test)?;
+            let print = if quiet { Print::Quiet } else { Print::Full };
+            Ok(reproduce::finish(&outcome, &dir, print, out, err)?)
         }
-        Command::Plot { dir, trials } => {
+        Command::Plot {
+            dir,
+            trials,
+            pooled,
+        } => {
+            if pooled {
+                folder::retest(&dir, TTest::Pooled)?;
+            }
             let n = if trials {
                 plot::plot_dir_with_trials(&dir)?
             } else {
@@ -465,6 +493,24 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         }
         Command::Testbed(TestbedCommand::Check { file, json }) => {
             let summary = load_testbed(Some(&file))?.summary();
+            // §3.3.2: a goal is achieved by facing its cue, so a mission with such a
+            // cue among its goals cannot finish (`run` and specs refuse one).
+            for (places, why) in [
+                (&summary.no_approach, "it has no free neighbour"),
+                (
+                    &summary.unreachable,
+                    "no start cell has a free path to a cell beside it",
+                ),
+            ] {
+                for p in places.iter() {
+                    writeln!(
+                        err,
+                        "warning: {}: cue {p} can never be faced: {why}; a mission with it \
+                         among its goals cannot finish",
+                        file.display()
+                    )?;
+                }
+            }
             if json {
                 serde_json::to_writer_pretty(&mut *out, &summary).map_err(io::Error::from)?;
                 writeln!(out)?;
@@ -556,13 +602,33 @@ fn sweep(
 }
 
 /// The configuration and outcome of one `run`, as `--json` prints it: the mission as a
-/// sweep's point (the same fields as a row of `trials.csv`), its seed, then the outcome.
+/// sweep's point (the same fields as a row of `trials.csv`), its seed, the team-level
+/// measures (the rest of that row, by the same names), then the messages by kind and
+/// each robot's part.
 #[derive(Debug, Serialize)]
 pub struct RunRecord<'a> {
     pub config: &'a Point,
     pub seed: u64,
     #[serde(flatten)]
+    pub team: TeamMeasures,
+    pub messages: MessageCounts,
+    pub robots: &'a [RobotResult],
+    #[serde(skip)]
     pub result: &'a MissionResult,
+}
+
+impl<'a> RunRecord<'a> {
+    /// The record of a mission at `config` with `seed` that gave `result`.
+    pub fn new(config: &'a Point, seed: u64, result: &'a MissionResult) -> RunRecord<'a> {
+        RunRecord {
+            config,
+            seed,
+            team: TeamMeasures::of(result),
+            messages: result.messages,
+            robots: &result.robots,
+            result,
+        }
+    }
 }
 
 /// Runs one mission and prints it, writing the page to `page` and what `args` asks to
@@ -582,13 +648,12 @@ fn run_mission(
             message,
         })?;
     }
-    let point = args.point(&testbed);
+    let point = args.as_given(&testbed).normalised();
+    for note in options::no_effect(args, &testbed)? {
+        writeln!(err, "warning: {note}")?;
+    }
     let (result, written) = watch::run(&testbed, &point, args, page)?;
-    let record = RunRecord {
-        config: &point,
-        seed: args.seed,
-        result: &result,
-    };
+    let record = RunRecord::new(&point, args.seed, &result);
     if args.json {
         serde_json::to_writer(&mut *out, &record).map_err(io::Error::from)?;
         writeln!(out)?;

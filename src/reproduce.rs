@@ -8,11 +8,13 @@ use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::inputs;
 use crate::experiments::merge;
+use crate::experiments::progress::Stage;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
 use crate::experiments::tables;
 use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::files;
 use crate::pictures::{self, PlotError};
+use crate::stats::TTest;
 
 /// The name of the thesis's four experiments run as one plan, and of its folder.
 pub const NAME: &str = "reproduce";
@@ -193,15 +195,53 @@ pub fn reproduce(
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
     let exp = thesis_design(&r.overrides)?;
+    let mut stages = vec![Run {
+        name: "thesis design",
+        exp,
+        opts: r.run.clone(),
+        trials: None,
+    }];
+    if let Some(beyond) = r.beyond {
+        stages.extend(beyond_runs(r, beyond, stages[0].exp.plan.trials)?);
+    }
+    // What each stage is to run, for the time left overall: a recheck runs only the
+    // trials beyond the main run's, and a resumed stage fewer still.
+    let sizes: Vec<usize> = stages
+        .iter()
+        .map(|s| {
+            let all = runner::units(&s.exp.plan, s.opts.shard).len();
+            s.trials.map_or(all, |(main, more)| {
+                all / more as usize * (more - main) as usize
+            })
+        })
+        .collect();
+    let count = stages.len();
+    for (i, run) in stages.iter_mut().enumerate() {
+        run.opts.stage = (count > 1).then(|| Stage {
+            index: i + 1,
+            count,
+            name: run.name.to_string(),
+            trials_after: sizes[i + 1..].iter().sum(),
+        });
+    }
+    let mut stages = stages.into_iter();
+    let main = stages.next().expect("the thesis's design is a stage");
     let print = if r.quiet { Print::Quiet } else { Print::Full };
-    sweep(&exp, &r.run, print, out, err)?;
+    sweep(&main.exp, &main.opts, print, out, err)?;
     let dir = &r.run.out;
     let sharded = r.run.shard.is_some();
     if !sharded {
-        draw_testbed(&exp, dir, r.quiet, out)?;
+        draw_testbed(&main.exp, dir, r.quiet, out)?;
     }
-    if let Some(beyond) = r.beyond {
-        run_beyond(r, beyond, exp.plan.trials, out, err)?;
+    for run in stages {
+        if run.trials.is_some() {
+            // The recheck starts from the main run's trials: seeds depend on the trial
+            // index, so its first trials are these, and only the rest need running.
+            if r.run.force || !run.opts.out.join(MANIFEST).exists() {
+                folder::seed_from(dir, &run.opts.out)?;
+            }
+        }
+        sweep(&run.exp, &run.opts, r.brief(run.name), out, err)?;
     }
     // A shard holds part of every stage; the testbed and the report come with `merge`.
     if sharded {
@@ -246,62 +286,90 @@ pub fn is_shard(dir: &Path) -> Result<bool, ReproduceError> {
 }
 
 /// Merges the shard folders of a sharded `reproduce` into `dir`: every stage as `merge`
-/// merges one sweep, then the testbed and `REPORT.md`, so that `dir` is what one
-/// `reproduce` writes.
+/// merges one sweep (with `test` in place of the plans' t-test if given), then the
+/// testbed and `REPORT.md`, so that `dir` is what one `reproduce` writes.
 pub fn merge_shards(
     dirs: &[PathBuf],
     dir: &Path,
-    force: bool,
-    include_censored: bool,
+    merging: Merging,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
-    let outcome = merge::merge(dirs, dir, force, include_censored)?;
-    finish(&outcome, dir, Print::Full, out, err)?;
+    let Merging {
+        force,
+        include_censored,
+        test,
+        quiet,
+    } = merging;
+    let outcome = merge::merge(dirs, dir, force, include_censored, test)?;
+    let print = |name| match (quiet, name) {
+        (true, _) => Print::Quiet,
+        (false, None) => Print::Full,
+        (false, Some(name)) => Print::Brief(name),
+    };
+    finish(&outcome, dir, print(None), out, err)?;
     for name in [RECHECK, POLICIES, SENSITIVITY, LARGE_TEAMS] {
         let parts: Vec<PathBuf> = dirs.iter().map(|d| d.join(name)).collect();
         if !parts.iter().any(|p| p.join(MANIFEST).exists()) {
             continue;
         }
         let sub = dir.join(name);
-        let outcome = merge::merge(&parts, &sub, force, include_censored)?;
-        finish(&outcome, &sub, Print::Brief(name), out, err)?;
+        let outcome = merge::merge(&parts, &sub, force, include_censored, test)?;
+        finish(&outcome, &sub, print(Some(name)), out, err)?;
     }
-    draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, false, out)?;
+    draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, quiet, out)?;
     let path = write_report(dir, &ClaimSet::thesis())?;
-    writeln!(out, "wrote {}", path.display())?;
+    if !quiet {
+        writeln!(out, "wrote {}", path.display())?;
+    }
     Ok(())
 }
 
+/// How `merge` is asked to combine shards: its flags.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Merging {
+    pub force: bool,
+    pub include_censored: bool,
+    /// In place of the plan's t-test (`--pooled`).
+    pub test: Option<TTest>,
+    pub quiet: bool,
+}
+
+/// One run of `reproduce`: its name, experiment and options.
+struct Run {
+    name: &'static str,
+    exp: Experiment,
+    opts: RunOptions,
+    /// For the recheck, the main run's trials per point and its own.
+    trials: Option<(u32, u32)>,
+}
+
 /// The runs beyond the thesis's design, each in its subfolder of the main run's.
-fn run_beyond(
+fn beyond_runs(
     r: &Reproduce,
     beyond: Beyond,
     main_trials: u32,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> Result<(), ReproduceError> {
+) -> Result<Vec<Run>, ReproduceError> {
     let dir = &r.run.out;
+    let mut runs = Vec::new();
     if beyond.recheck > main_trials {
-        let recheck = thesis_design(&Overrides {
+        let exp = thesis_design(&Overrides {
             trials: Some(beyond.recheck),
             ..r.overrides.clone()
         })?;
+        // The recheck always resumes from the main run's trials (seeded into it).
         let opts = RunOptions {
             out: dir.join(RECHECK),
-            ..r.run.clone()
-        };
-        // The recheck starts from the main run's trials: seeds depend on the trial
-        // index, so its first trials are these, and only the rest need running.
-        if opts.force || !opts.out.join(MANIFEST).exists() {
-            folder::seed_from(dir, &opts.out)?;
-        }
-        let opts = RunOptions {
             resume: true,
             force: false,
-            ..opts
+            ..r.run.clone()
         };
-        sweep(&recheck, &opts, r.brief("recheck"), out, err)?;
+        runs.push(Run {
+            name: RECHECK,
+            exp,
+            opts,
+            trials: Some((main_trials, beyond.recheck)),
+        });
     }
     for (name, trials) in [
         (POLICIES, beyond.policies),
@@ -322,9 +390,14 @@ fn run_beyond(
             out: dir.join(name),
             ..r.run.clone()
         };
-        sweep(&exp, &opts, r.brief(name), out, err)?;
+        runs.push(Run {
+            name,
+            exp,
+            opts,
+            trials: None,
+        });
     }
-    Ok(())
+    Ok(runs)
 }
 
 /// The runs of a reproduce folder that its report draws on.

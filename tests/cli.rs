@@ -147,9 +147,10 @@ fn fixtures() -> Vec<PathBuf> {
 #[test]
 fn malformed_testbeds_give_one_clear_error() {
     for path in fixtures() {
-        let text = std::fs::read_to_string(&path).unwrap();
+        // Bytes, not text: some fixtures are not UTF-8, or end their lines with a lone CR.
+        let text = String::from_utf8_lossy(&std::fs::read(&path).unwrap()).into_owned();
         let expect = text
-            .lines()
+            .split(['\n', '\r'])
             .next()
             .and_then(|l| l.strip_prefix("; expect: "))
             .unwrap_or_else(|| panic!("{}: no '; expect:' line", path.display()));
@@ -401,4 +402,312 @@ fn larger_testbed_by_name() {
         out.contains("cues with more than one approach cell: none"),
         "{out}"
     );
+}
+
+/// A scratch file of `bytes`, named `name`, unique to this process.
+fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
+    let path = std::env::temp_dir().join(format!("cooplearn-cli-{}-{name}", std::process::id()));
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+/// Testbed files are never read whole: an endless stream, a line past the side limit and
+/// a file past the stated size stop where the limit is passed, with one message.
+#[test]
+fn huge_testbeds_stop_at_the_first_limit() {
+    let line_cap = cooplearn::model::testbed::MAX_LINE_BYTES;
+    let long_line = format!("map:\nv{}\n", ".".repeat(line_cap + 10));
+    let long = scratch_file("long-line.txt", long_line.as_bytes());
+    // A sparse file as large as the issue's 600 MB map, which takes no disk.
+    let sparse = scratch_file("sparse.txt", b"map:\n");
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open(&sparse)
+        .unwrap()
+        .set_len(600_000_000)
+        .unwrap();
+    let mut cases = vec![
+        (
+            long.display().to_string(),
+            format!(
+                "2: line longer than {line_cap} bytes: no testbed line is (a map row has at most \
+                 4096 cells)"
+            ),
+        ),
+        (
+            sparse.display().to_string(),
+            " the file is larger than 64 MiB, the largest testbed file accepted".to_string(),
+        ),
+    ];
+    if std::path::Path::new("/dev/zero").exists() {
+        cases.push((
+            "/dev/zero".to_string(),
+            format!("1: line longer than {line_cap} bytes: no testbed line is (a map row has at most 4096 cells)"),
+        ));
+    }
+    for (path, want) in cases {
+        let o = cooplearn(&["testbed", "check", &path]);
+        assert_eq!(o.status.code(), Some(1), "{path}");
+        assert_eq!(stderr(&o), format!("error: {path}:{want}\n"));
+    }
+    for p in [long, sparse] {
+        std::fs::remove_file(p).unwrap();
+    }
+}
+
+/// A byte-order mark and every kind of line ending read as the plain file does, and name
+/// the same testbed (its hash).
+#[test]
+fn bom_and_line_endings_read_alike() {
+    let plain = "name: alike\nmap:\n#####\n#v.A#\n#####\ncolours:\n.....\n...r.\n.....\n";
+    let check = |bytes: &[u8], name: &str| {
+        let path = scratch_file(name, bytes);
+        let o = cooplearn(&["testbed", "check", "--json", path.to_str().unwrap()]);
+        std::fs::remove_file(&path).unwrap();
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let p = path.display().to_string();
+        let r = cooplearn(&[
+            "run",
+            "--json",
+            "--testbed",
+            &p,
+            "--robots",
+            "1",
+            "--goals",
+            "1",
+        ]);
+        (v, r.status.code())
+    };
+    let (want, _) = check(plain.as_bytes(), "lf.txt");
+    assert_eq!(want["name"], "alike");
+    let mut bom = b"\xEF\xBB\xBF".to_vec();
+    bom.extend_from_slice(plain.as_bytes());
+    for (bytes, name) in [
+        (bom, "bom.txt"),
+        (plain.replace('\n', "\r\n").into_bytes(), "crlf.txt"),
+        (plain.replace('\n', "\r").into_bytes(), "cr.txt"),
+    ] {
+        assert_eq!(check(&bytes, name).0, want, "{name}");
+    }
+}
+
+/// `testbed check` warns of a cue no start can reach; a mission with it among its goals
+/// is refused at once rather than run to its step limit.
+#[test]
+fn unreachable_goals_warn_in_check_and_stop_a_run() {
+    let walled = manifest_dir().join("tests/fixtures/bad-specs/walled.testbed");
+    let w = walled.display().to_string();
+    let o = cooplearn(&["testbed", "check", &w]);
+    assert!(
+        o.status.success(),
+        "a testbed with such a cue is still a testbed"
+    );
+    assert_eq!(
+        stderr(&o),
+        format!(
+            "warning: {w}: cue [C,yellow] at (3, 5) can never be faced: no start cell has a \
+             free path to a cell beside it; a mission with it among its goals cannot finish\n"
+        )
+    );
+    assert!(stdout(&o).contains("cues unreachable from every start cell: 1"));
+    // Robot 1 starts in the room of [B,green], walled off from the first goal, [A,red].
+    let o = cooplearn(&["run", "--testbed", &w, "--robots", "2", "--goals", "1"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(
+        stderr(&o),
+        "error: --testbed: goal [A,red] (goal 1 of 1) can never be faced by robot 1, which \
+         starts at (1, 3) on testbed 'walled': no free path leads from there to a cell beside \
+         the cue\n"
+    );
+    assert!(o.stdout.is_empty());
+    let o = cooplearn(&[
+        "run",
+        "--testbed",
+        &w,
+        "--robots",
+        "1",
+        "--goals",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        o.status.success(),
+        "robot 0 reaches its goal: {}",
+        stderr(&o)
+    );
+}
+
+/// An option set away from its default that the mission does not use is named: a
+/// warning with sharing, an error without it (as `--no-sharing` refuses the same flags).
+#[test]
+fn options_without_effect_are_named() {
+    let small = ["--robots", "2", "--goals", "4"];
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run"];
+        args.extend_from_slice(&small);
+        args.extend_from_slice(extra);
+        cooplearn(&args)
+    };
+    let o = run(&["--policy", "global-c", "--credit", "overheard"]);
+    assert!(o.status.success());
+    let plain = "at k = inf every policy always answers, so the mission is plain map sharing \
+                 (the thesis's k = inf); give --k to use it";
+    assert_eq!(
+        stderr(&o),
+        format!(
+            "warning: --policy global-c has no effect: {plain}\nwarning: --credit overheard has \
+             no effect: {plain}\n"
+        )
+    );
+    assert!(stdout(&o).contains("local policy, k = inf"));
+    assert_eq!(stdout(&o), stdout(&run(&[])), "it is plain sharing");
+    let o = run(&[
+        "--policy",
+        "global-c",
+        "--credit",
+        "overheard",
+        "--k",
+        "0.5",
+    ]);
+    assert_eq!(
+        stderr(&o),
+        "warning: --credit overheard has no effect: the global-c policy keeps no peer counters \
+         to credit\n"
+    );
+    let o = run(&["--tau", "3", "--k", "0.5"]);
+    assert_eq!(
+        stderr(&o),
+        "warning: --tau 3 has no effect: tau belongs to the probabilistic policy\n"
+    );
+    assert!(stderr(&run(&["--k", "0.5"])).is_empty(), "nothing to say");
+    // Without sharing, --policy none refuses --k as --no-sharing does.
+    let none = run(&["--policy", "none", "--k", "0.5"]);
+    assert_eq!(none.status.code(), Some(1));
+    assert_eq!(
+        stderr(&none),
+        "error: --policy: none is no sharing, which --k has no part in (as with --no-sharing); \
+         leave --k out\n"
+    );
+    assert!(none.stdout.is_empty());
+    let no_sharing = run(&["--no-sharing", "--k", "0.5"]);
+    assert_eq!(no_sharing.status.code(), Some(2), "clap's usage error");
+    assert!(stderr(&no_sharing).contains("cannot be used with '--k"));
+    assert!(run(&["--policy", "none"]).status.success());
+}
+
+/// `run --json` carries every team-level measure of `trials.csv`, by the same names and
+/// with the same values as the row of the same mission and seed.
+#[test]
+fn run_json_has_the_trial_row_measures() {
+    let dir = std::env::temp_dir().join(format!("cooplearn-cli-{}-json-row", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("one.json");
+    std::fs::write(
+        &spec,
+        r#"{"name": "one", "trials": 1, "base": {"robots": 3, "goals": 8, "k": 0.5}}"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = cooplearn(&[
+        "sweep",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut rows = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    let row = rows.records().next().unwrap().unwrap();
+    let column = |name: &str| {
+        row.get(header.iter().position(|h| h == name).unwrap())
+            .unwrap()
+    };
+    let seed = column("seed").to_string();
+    let o = cooplearn(&[
+        "run", "--json", "--robots", "3", "--goals", "8", "--k", "0.5", "--seed", &seed,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The printed text, not serde_json's reading of it, whose floats may be an ulp off:
+    // the configuration (no object inside it), then the measures before the robots.
+    let raw = stdout(&o);
+    let (head, _) = raw.split_once(",\"robots\":[").unwrap();
+    let (config, measures_text) = head.split_at(head.find('}').unwrap());
+    let printed = |text: &str, name: &str| -> Option<String> {
+        let after = text.split(&format!("\"{name}\":")).nth(1)?;
+        let value = &after[..after.find([',', '}']).unwrap_or(after.len())];
+        Some(value.trim_matches('"').replace("null", ""))
+    };
+    let same = |a: &str, b: &str| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    };
+    let mut measures = 0;
+    for name in header.iter().filter(|&n| n != "trial") {
+        let json = match printed(config, name) {
+            Some(c) => c,
+            None => {
+                measures += 1;
+                printed(measures_text, name).unwrap_or_else(|| panic!("run --json lacks {name}"))
+            }
+        };
+        let csv = column(name);
+        assert!(
+            same(&json, csv),
+            "{name}: run --json {json}, trials.csv {csv}"
+        );
+    }
+    assert!(measures >= 30, "{measures}");
+    for name in [
+        "refusals_at_zero",
+        "robots_refusing",
+        "mean_first_refusal",
+        "abstentions",
+    ] {
+        assert!(v.get(name).is_some(), "{name}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Help says what each default is and what every argument is, and the flags every
+/// command should share are there.
+#[test]
+fn help_shows_defaults_and_shared_flags() {
+    let help = |args: &[&str]| {
+        let mut all = args.to_vec();
+        all.push("--help");
+        let o = cooplearn(&all);
+        assert!(o.status.success(), "{args:?}");
+        stdout(&o)
+    };
+    let run = help(&["run"]);
+    assert!(run.contains("[default: 1]"), "{run}");
+    let seed = cooplearn::experiments::DEFAULT_SEED.to_string();
+    for command in ["sweep-k", "reproduce", "sweep"] {
+        let text = help(&[command]);
+        let line = text.lines().find(|l| l.contains("--seed")).unwrap();
+        assert!(
+            text.contains(&format!("{seed} for the thesis's experiments")),
+            "{line}"
+        );
+    }
+    let show = help(&["testbed", "show"]);
+    assert!(
+        show.contains("[FILE]  The testbed file, or a built-in name (default: kirke1998"),
+        "{show}"
+    );
+    let merge = help(&["merge"]);
+    let plot = help(&["plot"]);
+    for (text, flags) in [
+        (&merge, &["--quiet", "--pooled"][..]),
+        (&plot, &["--pooled"]),
+    ] {
+        for flag in flags {
+            assert!(text.contains(flag), "{flag}\n{text}");
+        }
+    }
 }

@@ -110,6 +110,40 @@ fn shards_merged_equal_a_single_run() {
     args.extend([dirs[3].as_str(), dirs[1].as_str()]);
     ok(&cooplearn(&args));
     assert_eq!(tables(&whole), tables(&merged));
+    // --pooled and --quiet as a sweep takes them: the tables a pooled run writes, and
+    // nothing on standard output.
+    let pooled_run = scratch("pooled-run");
+    ok(&run_small(&pooled_run, &["--pooled"]));
+    let pooled = scratch("merged-pooled");
+    let p = pooled.display().to_string();
+    let mut args = vec!["merge", "--quiet", "--pooled", "--out", p.as_str()];
+    args.extend(dirs.iter().map(String::as_str));
+    let o = cooplearn(&args);
+    ok(&o);
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert_eq!(tables(&pooled), tables(&pooled_run));
+    assert_ne!(
+        tables(&pooled),
+        tables(&whole),
+        "the t-test shows in the tables"
+    );
+    // plot --pooled recomputes a finished run's tables with the pooled test.
+    ok(&cooplearn(&[
+        "plot",
+        "--pooled",
+        &whole.display().to_string(),
+    ]));
+    assert_eq!(tables(&whole), tables(&pooled_run));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(whole.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["plan"]["test"], "pooled");
+    let o = cooplearn(&["plot", "--pooled", &dirs[0]]);
+    assert!(!o.status.success(), "a shard has no tables to recompute");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use merge --pooled"));
     // A missing shard is refused, and nothing is written.
     let incomplete = scratch("incomplete");
     let i = incomplete.display().to_string();
@@ -373,6 +407,19 @@ fn reproduce_writes_every_figure_and_the_report() {
     ]);
     ok(&r);
     has_figure_tables(&out, "fig1_", 12);
+    // Standard error is not a terminal here: each stage writes a plain progress line,
+    // naming itself.
+    let err = String::from_utf8_lossy(&r.stderr);
+    for line in [
+        "stage 1 of 5: thesis design: 0/114 trials\n",
+        "stage 2 of 5: recheck: 0/57 trials\n",
+        "stage 5 of 5: large-teams: 0/",
+    ] {
+        assert!(err.contains(line), "{line}\n{err}");
+    }
+    // A means figure over k keeps k = inf (plain sharing), last.
+    let p3 = fs::read_to_string(out.join("policies/figP3.csv")).unwrap();
+    assert!(p3.lines().any(|l| l.starts_with("P3,k,inf,")), "{p3}");
     let trials = fs::read_to_string(out.join("trials.csv")).unwrap();
     assert_eq!(
         trials.lines().count(),

@@ -13,6 +13,7 @@ use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialRecord};
 use crate::experiments::{trial_seed, Experiment, Figure, Plan};
 use crate::files;
+use crate::stats::TTest;
 
 /// The files a run writes into its output folder.
 pub const MANIFEST: &str = "manifest.json";
@@ -162,6 +163,26 @@ pub fn read_finished(dir: &Path) -> Result<Option<FinishedRun>, RunError> {
     }
     let records = trials::read(&dir.join(TRIALS))?;
     Ok(Some(FinishedRun { manifest, records }))
+}
+
+/// Recomputes the figure tables of the finished run in `dir` with `test` (`plot
+/// --pooled`), and says so in its manifest: the trials stay as they are.
+pub fn retest(dir: &Path, test: TTest) -> Result<(), RunError> {
+    let Some(FinishedRun {
+        mut manifest,
+        records,
+    }) = read_finished(dir)?
+    else {
+        return Err(RunError::Folder {
+            path: dir.to_path_buf(),
+            message: "holds no finished run whose tables could be recomputed with another \
+                      t-test (a shard's are made by merge: use merge --pooled)"
+                .to_string(),
+        });
+    };
+    manifest.plan.set_test(test);
+    write_tables(&manifest.plan, &records, dir, manifest.include_censored)?;
+    manifest.write(dir)
 }
 
 /// The files of a previous run, removed on `--force`: its tables and the figures drawn

@@ -11,6 +11,7 @@ use crate::experiments::inputs;
 use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
 use crate::experiments::trials;
 use crate::experiments::Experiment;
+use crate::stats::TTest;
 
 /// One part of a sweep split across machines: `--shard 2/4` runs the second quarter.
 /// The unit at place i (in trial-major order, see [`units`]) belongs to shard
@@ -138,16 +139,21 @@ fn check_shards<'a>(
 }
 
 /// Combines the folders of every shard of one sweep into `out`: the same `trials.csv`
-/// and tables a single run would have written.
+/// and tables a single run would have written, with `test` in place of the plan's
+/// t-test if given (as `--pooled` gives it a sweep).
 pub fn merge(
     dirs: &[PathBuf],
     out: &Path,
     force: bool,
     include_censored: bool,
+    test: Option<TTest>,
 ) -> Result<Outcome, RunError> {
     let parts = check_shards(dirs, out)?;
     let first = &parts[0].1;
-    let plan = first.plan.clone();
+    let mut plan = first.plan.clone();
+    if let Some(test) = test {
+        plan.set_test(test);
+    }
     let opts = RunOptions {
         out: out.to_path_buf(),
         force,
@@ -255,7 +261,7 @@ mod tests {
         assert!(one.records.iter().all(|r| !two.records.contains(r)));
 
         // Given in either order, the shards merge to the same trials.
-        let merged = merge(&[b.clone(), a.clone()], &dir.join("m"), false, false).unwrap();
+        let merged = merge(&[b.clone(), a.clone()], &dir.join("m"), false, false, None).unwrap();
         let order = Order::of(&merged.manifest.plan);
         let mut union: Vec<_> = one.records.iter().chain(&two.records).cloned().collect();
         union.sort_by_key(|r| order.position(r));
@@ -280,7 +286,7 @@ mod tests {
         let (a, b) = (dir.join("a"), dir.join("b"));
         shard(7, 1, 2, &a);
         shard(8, 2, 2, &b);
-        let e = merge(&[a.clone(), b.clone()], &dir.join("m"), false, false)
+        let e = merge(&[a.clone(), b.clone()], &dir.join("m"), false, false, None)
             .err()
             .unwrap()
             .to_string();
@@ -292,7 +298,7 @@ mod tests {
                 a.display()
             )
         );
-        let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false)
+        let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false, None)
             .err()
             .unwrap()
             .to_string();

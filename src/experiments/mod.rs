@@ -8,11 +8,13 @@ pub mod merge;
 pub mod metrics;
 pub mod params;
 pub mod plan;
+pub mod progress;
 pub mod replay;
 pub mod runner;
 pub mod seeds;
 pub mod slurm;
 pub mod spec;
+pub mod spec_json;
 pub mod tables;
 pub mod trials;
 

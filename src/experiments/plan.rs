@@ -192,6 +192,15 @@ impl Plan {
         }
     }
 
+    /// Uses `test` for every comparison of the plan and of its parts (`--pooled`, after
+    /// the fact); the trials are the same, so the fingerprint is too.
+    pub fn set_test(&mut self, test: TTest) {
+        self.test = test;
+        for part in &mut self.parts {
+            part.set_test(test);
+        }
+    }
+
     /// The baseline of a treatment point, if the plan has baselines and the point is
     /// not its own baseline.
     pub fn baseline_of(&self, p: &Point) -> Option<&Point> {

@@ -1,17 +1,17 @@
 //! Running a plan: every (point, trial) pair in parallel, each finished trial logged at once so a killed run resumes.
 
 use std::collections::{HashMap, HashSet};
-use std::io::{self, IsTerminal};
+use std::io;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
 use crate::experiments::inputs::{self, InputsError};
 use crate::experiments::merge::Shard;
+use crate::experiments::progress::{Progress, Stage};
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
 use crate::experiments::{trial_seed, Experiment, Figure, Plan, PointId};
@@ -28,8 +28,11 @@ pub struct RunOptions {
     /// Replace what is in the folder.
     pub force: bool,
     pub shard: Option<Shard>,
-    /// Show a progress bar on standard error (only drawn when it is a terminal).
+    /// Show progress on standard error: a bar on a terminal, otherwise a line every
+    /// ten seconds.
     pub progress: bool,
+    /// The stage of a longer pipeline this run is, for the progress shown.
+    pub stage: Option<Stage>,
     /// Let censored trials into the means, with their step limit as mission time.
     pub include_censored: bool,
 }
@@ -138,21 +141,6 @@ impl Order {
     }
 }
 
-fn progress_bar(show: bool, len: usize) -> ProgressBar {
-    if show && io::stderr().is_terminal() {
-        let bar = ProgressBar::new(len as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} trials  {per_sec}  elapsed {elapsed}  eta {eta}",
-            )
-            .expect("the template is valid"),
-        );
-        bar
-    } else {
-        ProgressBar::hidden()
-    }
-}
-
 /// Runs `todo` on `threads` workers, appending each finished trial to `trials.csv` in
 /// `opts.out` as it comes; returns the new trials in the order they finished.
 fn run_units(
@@ -168,7 +156,7 @@ fn run_units(
         .map_err(|e| RunError::Threads(e.to_string()))?;
     let trials_path = opts.out.join(TRIALS);
     let log = Mutex::new(TrialLog::open(&trials_path)?);
-    let progress = progress_bar(opts.progress, todo.len());
+    let progress = Progress::new(opts.progress, todo.len(), opts.stage.clone());
     let new: Mutex<Vec<TrialRecord>> = Mutex::new(Vec::with_capacity(todo.len()));
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|u| {
@@ -183,11 +171,11 @@ fn run_units(
                 .append(&record)
                 .map_err(io_at(&trials_path))?;
             new.lock().unwrap().push(record);
-            progress.inc(1);
+            progress.inc();
             Ok::<(), RunError>(())
         })
     })?;
-    progress.finish_and_clear();
+    progress.finish();
     Ok(new.into_inner().unwrap())
 }
 

@@ -15,6 +15,8 @@ use crate::experiments::params::{mission_params, set_param, Param, Point};
 use crate::experiments::plan::{
     unique, Baseline, Figure, FigureKind, Plan, PointIndex, DEFAULT_CONFIDENCE,
 };
+use crate::experiments::spec_json;
+pub use crate::experiments::spec_json::SpecError;
 use crate::model::policy::{check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
@@ -26,31 +28,6 @@ pub const DEFAULT_TRIALS: u32 = 10;
 /// The most trials per point a sweep may plan: far beyond any interval's need, and small
 /// enough that the plan of every (point, trial) pair fits in memory.
 pub const MAX_TRIALS: u32 = 100_000;
-
-/// A spec that cannot be used, and where the fault is.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{origin}{}: {message}", place(.position, .key))]
-pub struct SpecError {
-    /// The spec file, or the built-in spec's name.
-    pub origin: String,
-    /// Line and column, for a fault in the JSON itself.
-    pub position: Option<(usize, usize)>,
-    /// The key at fault, such as `axes.k[2]`, for a fault in a value.
-    pub key: Option<String>,
-    pub message: String,
-}
-
-/// `:line:column` and `: key`, as far as they are known.
-fn place(position: &Option<(usize, usize)>, key: &Option<String>) -> String {
-    let mut s = String::new();
-    if let Some((line, column)) = position {
-        s.push_str(&format!(":{line}:{column}"));
-    }
-    if let Some(key) = key {
-        s.push_str(&format!(": {key}"));
-    }
-    s
-}
 
 /// A value of k in a spec: a number or the text "inf".
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -241,17 +218,7 @@ impl Experiment {
         dir: &Path,
         overrides: &Overrides,
     ) -> Result<Experiment, SpecError> {
-        let raw: RawSpec = serde_json::from_str(text).map_err(|e| SpecError {
-            origin: origin.to_string(),
-            position: (e.line() > 0).then(|| (e.line(), e.column().max(1))),
-            key: None,
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
-        })?;
+        let raw: RawSpec = spec_json::read(origin, text)?;
         Validator {
             origin,
             dir,
@@ -357,7 +324,10 @@ impl Validator<'_> {
     fn k_value(&self, key: &str, raw: &RawK) -> Result<K, SpecError> {
         match raw {
             RawK::Number(x) if x.is_finite() => Ok(K::Finite(if *x == 0.0 { 0.0 } else { *x })),
-            RawK::Number(_) => Err(self.err(key, "k must be finite or \"inf\"")),
+            RawK::Number(_) => Err(self.err(
+                key,
+                "beyond the range of a number: write \"inf\" for k = inf",
+            )),
             RawK::Text(t) => t
                 .parse()
                 .map_err(|e: crate::model::policy::KError| self.err(key, e.to_string())),
@@ -396,11 +366,24 @@ impl Validator<'_> {
             ));
         }
         let mut next = Vec::with_capacity(points.len() * values.len());
-        for p in &points {
+        for (n, p) in points.iter().enumerate() {
             for (i, v) in values.iter().enumerate() {
                 let mut p = p.clone();
                 rule(self, &format!("axes.{name}[{i}]"), v, &mut p)?;
                 next.push(p);
+            }
+            // Two values that make one point (0.5 and "0.5", two names of one testbed)
+            // would plan the same trials twice over.
+            if n == 0 {
+                let made = &next[..values.len()];
+                for (i, p) in made.iter().enumerate() {
+                    if let Some(j) = made[..i].iter().position(|q| q.id() == p.id()) {
+                        return Err(self.err(
+                            format!("axes.{name}[{i}]"),
+                            format!("repeats axes.{name}[{j}]: each value of an axis must differ"),
+                        ));
+                    }
+                }
             }
         }
         Ok(next)
@@ -447,6 +430,14 @@ impl Validator<'_> {
         };
         if let Some(bl) = &baseline {
             let extra: Vec<Point> = points.iter().map(|p| bl.apply(p)).collect();
+            if extra.iter().zip(&points).all(|(b, p)| b.id() == p.id()) {
+                return Err(self.err(
+                    "baseline",
+                    "equals every point of the sweep: a baseline is what the points are \
+                     compared with, so it must differ from them (such as k = inf against \
+                     finite k)",
+                ));
+            }
             points.extend(extra);
         }
         let points = unique(points);
@@ -662,6 +653,13 @@ impl Validator<'_> {
             })
             .collect();
         if plotted.is_empty() {
+            if figure.kind == FigureKind::Increase && points.iter().any(|p| figure.selects(p)) {
+                return Err(self.err(
+                    key("kind"),
+                    "every point this figure selects is its own baseline, so it has no \
+                     increase to draw; select points the baseline differs from",
+                ));
+            }
             return Err(self.err(key("where"), "selects no point of the sweep"));
         }
         // A point whose x has no place on the axis (k = inf on a k axis) is left out of
@@ -818,6 +816,22 @@ mod tests {
         assert!(e.message.contains("invalid type"), "{e}");
         let e = spec("{\"name\": \"x\",").unwrap_err();
         assert!(e.position.is_some(), "{e}");
+        let e = spec("\n  [{\"name\": \"x\"}]").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.json:2:3: a spec must be a JSON object ({\"name\": ..., \"axes\": ...}), not an array"
+        );
+        assert!(spec("3").unwrap_err().to_string().ends_with("not a number"));
+    }
+
+    /// A byte-order mark before the JSON is how some editors save UTF-8: not a fault.
+    #[test]
+    fn a_byte_order_mark_is_skipped() {
+        let plain = spec(r#"{"name":"x","axes":{"k":[0.5]}}"#).unwrap().plan;
+        let bom = spec("\u{feff}{\"name\":\"x\",\"axes\":{\"k\":[0.5]}}")
+            .unwrap()
+            .plan;
+        assert_eq!(bom.fingerprint(), plain.fingerprint());
     }
 
     #[test]
@@ -877,6 +891,27 @@ mod tests {
             (
                 r#"{"name":"x","axes":{"goals":[8]},"figures":[{"id":"1","caption":"c","kind":"means","x":"goals","metric":"mission_time","where":{"goals":16}}]}"#,
                 "figures[0].where: selects no point",
+            ),
+            (
+                r#"{"name":"x","axes":{"k":[0.5,2,"0.5"]}}"#,
+                "axes.k[2]: repeats axes.k[0]: each value of an axis must differ",
+            ),
+            (
+                r#"{"name":"x","axes":{"goals":[8,16,8]}}"#,
+                "axes.goals[2]: repeats axes.goals[0]",
+            ),
+            (
+                r#"{"name":"x","axes":{"k":[0.5,"1e999"]}}"#,
+                "axes.k[1]: '1e999' is beyond the range of a number (about 1.8e308): write \
+                 'inf' for k = inf",
+            ),
+            (
+                r#"{"name":"x","base":{"k":"inf"},"baseline":{"k":"inf"}}"#,
+                "baseline: equals every point of the sweep",
+            ),
+            (
+                r#"{"name":"x","axes":{"k":[0.5,"inf"]},"baseline":{"k":"inf"},"figures":[{"id":"1","caption":"c","kind":"increase","x":"goals","metric":"mission_time","where":{"k":"inf"}}]}"#,
+                "figures[0].kind: every point this figure selects is its own baseline",
             ),
         ];
         for (text, want) in cases {
@@ -1086,11 +1121,15 @@ mod tests {
             e.to_string().contains("trials: must be at most 100000"),
             "{e}"
         );
-        // -0 and 0 are one point.
-        let e = spec(r#"{"name":"x","axes":{"k":[0,"-0",-0.0]}}"#)
-            .unwrap()
-            .plan;
-        assert_eq!(e.points.len(), 1);
+        // -0 and 0 are one point: one k, so an axis of both repeats a value.
+        let zero =
+            |k: &str| spec(&format!(r#"{{"name":"x","axes":{{"k":[{k}]}}}}"#)).map(|e| e.plan);
+        assert_eq!(zero("-0.0").unwrap().points, zero("0").unwrap().points);
+        assert_eq!(zero("\"-0\"").unwrap().points, zero("0").unwrap().points);
+        assert_eq!(
+            zero("0,\"-0\",-0.0").unwrap_err().to_string(),
+            "t.json: axes.k[1]: repeats axes.k[0]: each value of an axis must differ"
+        );
         // A float filter matches the points as they print (1.0 is "1").
         let e = spec(
             r#"{"name":"x","base":{"policy":"probabilistic"},"axes":{"tau":[1.0,2.5],"k":[0.5]},

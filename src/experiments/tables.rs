@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::experiments::params::mission_params;
 use crate::experiments::trials::TrialRecord;
-use crate::experiments::{Figure, FigureKind, Metric, Param, Plan, Point, PointId};
+use crate::experiments::{Figure, FigureKind, Metric, Param, ParamValue, Plan, Point, PointId};
+use crate::model::policy::K;
 use crate::stats::{self, TTest};
 
 /// One plotted point of a figure, as a row of `fig1_N.csv`. For a "means" figure
@@ -211,8 +212,14 @@ pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<F
             },
         };
         let value = p.get(figure.x);
-        let Some(x) = value.as_f64() else {
-            continue;
+        // k = ∞ has no place on a k axis, but a means figure keeps it, last (`x` reads
+        // "inf"), for the picture to draw across the chart rather than lose it.
+        let x = match value {
+            ParamValue::K(Some(K::Infinite)) if figure.kind == FigureKind::Means => f64::INFINITY,
+            _ => match value.as_f64() {
+                Some(x) => x,
+                None => continue,
+            },
         };
         let series = figure.series_of(p);
         let order = match series_order.iter().position(|s| *s == series) {

@@ -10,10 +10,56 @@ use crate::experiments::params::mission_params;
 use crate::experiments::{Metric, Point};
 use crate::model::mission::{MissionResult, Tally};
 
-/// The trial record's view of the parameter table: its point's columns first, in the
-/// table's order, then the trial's own.
+/// The team-level measures of a trial, declared once: the columns of `trials.csv` after
+/// the point's, and what `cooplearn run --json` prints after its configuration, by the
+/// same names. `team_measures!(view)` expands to `mission_params!(view { measures })`.
+macro_rules! team_measures {
+    ($view:ident) => {
+        mission_params! { $view {
+            censored: bool,
+            /// Empty when censored.
+            mission_time: Option<u64>,
+            steps_run: u64,
+            robot_steps: u64,
+            mean_map_contribution: f64,
+            /// Empty when no route was learned.
+            map_contribution_percent: Option<f64>,
+            mean_routes_by_experience: f64,
+            mean_routes_to_mission_goals: f64,
+            mean_subgoal_routes_by_experience: f64,
+            mean_routes_received: f64,
+            mean_goals_achieved: f64,
+            mean_subgoals_achieved: f64,
+            mean_cues_found: f64,
+            mean_rgc_answered: f64,
+            mismatches: u64,
+            rgc: u64,
+            rrgc: u64,
+            cm: u64,
+            sas: u64,
+            /// Count broadcasts of the global rules.
+            count_messages: u64,
+            /// Refusals (team totals) where the refused robot's counter was 0, was positive, and
+            /// by robots that had finished their goals.
+            refusals_at_zero: u64,
+            refusals_above_zero: u64,
+            refusals_when_finished: u64,
+            /// Robots that refused anyone at least once, and the mean step of their first
+            /// refusal (the end of the "for free" period); empty if none refused.
+            robots_refusing: usize,
+            mean_first_refusal: Option<f64>,
+            rgc_auto_rooted: u64,
+            rgc_subgoal: u64,
+            mean_subgoals_added: f64,
+            abstentions: u64,
+        } }
+    };
+}
+
+/// The trial record's view of the parameter table and the measures: its point's
+/// columns first, in the table's order, then the trial's own, then the measures.
 macro_rules! trial_record_view {
-    (() $(
+    (({ $( $(#[$mdoc:meta])* $measure:ident : $mty:ty ),* $(,)? }) $(
         $(#[$doc:meta])*
         $field:ident : $ty:ty $(, $comp:ident : $cty:ty)? {
             default: $default:expr,
@@ -30,42 +76,14 @@ macro_rules! trial_record_view {
             $( $(#[$doc])* pub $field: $ty, $( pub $comp: $cty, )? )*
             pub trial: u32,
             pub seed: u64,
-            pub censored: bool,
-            /// Empty when censored.
-            pub mission_time: Option<u64>,
-            pub steps_run: u64,
-            pub robot_steps: u64,
-            pub mean_map_contribution: f64,
-            /// Empty when no route was learned.
-            pub map_contribution_percent: Option<f64>,
-            pub mean_routes_by_experience: f64,
-            pub mean_routes_to_mission_goals: f64,
-            pub mean_subgoal_routes_by_experience: f64,
-            pub mean_routes_received: f64,
-            pub mean_goals_achieved: f64,
-            pub mean_subgoals_achieved: f64,
-            pub mean_cues_found: f64,
-            pub mean_rgc_answered: f64,
-            pub mismatches: u64,
-            pub rgc: u64,
-            pub rrgc: u64,
-            pub cm: u64,
-            pub sas: u64,
-            /// Count broadcasts of the global rules.
-            pub count_messages: u64,
-            /// Refusals (team totals) where the refused robot's counter was 0, was positive, and
-            /// by robots that had finished their goals.
-            pub refusals_at_zero: u64,
-            pub refusals_above_zero: u64,
-            pub refusals_when_finished: u64,
-            /// Robots that refused anyone at least once, and the mean step of their first
-            /// refusal (the end of the "for free" period); empty if none refused.
-            pub robots_refusing: usize,
-            pub mean_first_refusal: Option<f64>,
-            pub rgc_auto_rooted: u64,
-            pub rgc_subgoal: u64,
-            pub mean_subgoals_added: f64,
-            pub abstentions: u64,
+            $( $(#[$mdoc])* pub $measure: $mty, )*
+        }
+
+        /// A mission's team-level measures: a trial row without its point, trial and
+        /// seed (see [`team_measures!`]).
+        #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+        pub struct TeamMeasures {
+            $( $(#[$mdoc])* pub $measure: $mty, )*
         }
 
         impl TrialRecord {
@@ -85,14 +103,30 @@ macro_rules! trial_record_view {
                     $( $field: self.$field.clone(), $( $comp: self.$comp.clone(), )? )*
                 }
             }
+
+            /// The record of a trial at `point` whose mission gave `r`.
+            pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
+                let m = TeamMeasures::of(r);
+                TrialRecord {
+                    $( $measure: m.$measure, )*
+                    ..TrialRecord::blank(point, trial, seed)
+                }
+            }
+
+            /// The trial's measures, as `run --json` prints them.
+            pub fn measures(&self) -> TeamMeasures {
+                TeamMeasures { $( $measure: self.$measure, )* }
+            }
         }
     };
 }
 
-mission_params!(trial_record_view);
+team_measures!(trial_record_view);
 
-impl TrialRecord {
-    pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
+impl TeamMeasures {
+    /// The team-level measures of a mission's outcome: its totals, and per-robot counts
+    /// as team means.
+    pub fn of(r: &MissionResult) -> TeamMeasures {
         let n = r.robots.len() as f64;
         let total = |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>();
         let mean = |f: fn(&Tally) -> u64| total(f) as f64 / n;
@@ -101,7 +135,7 @@ impl TrialRecord {
             .iter()
             .filter_map(|x| x.tally.first_refusal)
             .collect();
-        TrialRecord {
+        TeamMeasures {
             censored: r.censored,
             mission_time: r.mission_time,
             steps_run: r.steps_run,
@@ -132,10 +166,11 @@ impl TrialRecord {
             rgc_subgoal: total(|t| t.rgc_subgoal),
             mean_subgoals_added: mean(|t| t.subgoals_added),
             abstentions: total(|t| t.abstentions),
-            ..TrialRecord::blank(point, trial, seed)
         }
     }
+}
 
+impl TrialRecord {
     /// The trial's value of `metric`, if it has one. A censored trial has no mission
     /// time; with `include_censored` its steps run stand in, a lower bound.
     pub fn metric(&self, metric: Metric, include_censored: bool) -> Option<f64> {

@@ -42,8 +42,14 @@ impl<'de> Deserialize<'de> for K {
 
 /// Why a text is not a valid k.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("'{0}' is not a valid k: expected a number such as 0.5 or -1, or 'inf'")]
-pub struct KError(String);
+pub enum KError {
+    #[error("'{0}' is not a valid k: expected a number such as 0.5 or -1, or 'inf'")]
+    NotK(String),
+    /// A number too large for a float: only the word means ∞, so a typo of an exponent
+    /// is not taken for plain sharing.
+    #[error("'{0}' is beyond the range of a number (about 1.8e308): write 'inf' for k = inf")]
+    OutOfRange(String),
+}
 
 impl FromStr for K {
     type Err = KError;
@@ -57,8 +63,11 @@ impl FromStr for K {
         match t.parse::<f64>() {
             // −0 and 0 are the same k; one spelling keeps them one point with one seed.
             Ok(k) if k.is_finite() => Ok(K::Finite(if k == 0.0 { 0.0 } else { k })),
-            Ok(k) if k == f64::INFINITY => Ok(K::Infinite),
-            _ => Err(KError(s.to_string())),
+            // A number written with digits that overflows; "-inf" is no k at all.
+            Ok(k) if k.is_infinite() && t.contains(|c: char| c.is_ascii_digit()) => {
+                Err(KError::OutOfRange(s.to_string()))
+            }
+            _ => Err(KError::NotK(s.to_string())),
         }
     }
 }
@@ -402,7 +411,14 @@ mod tests {
         assert_eq!(k("4"), K::Finite(4.0));
         assert_eq!(k("inf"), K::Infinite);
         assert_eq!(k("Infinity"), K::Infinite);
-        assert_eq!(k("1e400"), K::Infinite);
+        // Only the word means infinity: an overflowing number is a mistake, not k = inf.
+        for huge in ["1e400", "1e309", "-1e999"] {
+            assert_eq!(
+                huge.parse::<K>().unwrap_err().to_string(),
+                format!("'{huge}' is beyond the range of a number (about 1.8e308): write 'inf' for k = inf")
+            );
+        }
+        assert_eq!(k("1.7e308"), K::Finite(1.7e308));
         for bad in ["", "abc", "nan", "-inf", "0.5x"] {
             let e = bad.parse::<K>().unwrap_err();
             assert!(e.to_string().contains("is not a valid k"), "{e}");

@@ -111,7 +111,12 @@ impl Ranged for Axis {
 }
 
 pub(super) fn x_axis(points: &[DataPoint]) -> Axis {
-    let mut xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+    // k = ∞ has no place on the axis; it is drawn across it.
+    let mut xs: Vec<f64> = points
+        .iter()
+        .map(|p| p.x)
+        .filter(|x| x.is_finite())
+        .collect();
     xs.sort_by(f64::total_cmp);
     xs.dedup();
     let (min, max) = match (xs.first(), xs.last()) {

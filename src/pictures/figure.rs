@@ -25,6 +25,9 @@ pub const FIGURE_SIZE: (u32, u32) = (900, 620);
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DataPoint {
     pub series: String,
+    /// Infinite for k = ∞, written `"inf"`: a point with no place on the axis, drawn
+    /// as a dashed level across the chart.
+    #[serde(with = "x_value")]
     pub x: f64,
     pub mean: Option<f64>,
     pub ci_low: Option<f64>,
@@ -33,6 +36,34 @@ pub struct DataPoint {
     /// increase, each treatment trial minus the baseline's mean.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub trials: Vec<f64>,
+}
+
+/// A point's x in the SVG's data: a number, or `"inf"`, which JSON has no number for.
+mod x_value {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_infinite() {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_f64(*x)
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum X {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match X::deserialize(d)? {
+            X::Number(x) => Ok(x),
+            X::Text(t) if t == "inf" => Ok(f64::INFINITY),
+            X::Text(t) => Err(serde::de::Error::custom(format!("x '{t}' is not a number"))),
+        }
+    }
 }
 
 /// What a drawing needs beyond the rows: the words around the numbers.
@@ -105,12 +136,15 @@ pub fn data_points(rows: &[FigureRow]) -> Result<Vec<DataPoint>, String> {
         .enumerate()
         .map(|(i, r)| {
             let line = i + 2;
-            let x: f64 =
-                r.x.trim()
+            // k = ∞ is the one x a table may hold that is not a number.
+            let x: f64 = match r.x.trim() {
+                "inf" => f64::INFINITY,
+                text => text
                     .parse()
                     .ok()
                     .filter(|x: &f64| x.is_finite())
-                    .ok_or_else(|| format!("line {line}: x '{}' is not a number", r.x))?;
+                    .ok_or_else(|| format!("line {line}: x '{}' is not a number", r.x))?,
+            };
             for (name, v) in [
                 ("mean", r.mean),
                 ("ci_low", r.ci_low),
@@ -207,6 +241,12 @@ fn subtitle(info: &FigureInfo, rows: &[FigureRow], points: &[DataPoint]) -> Vec<
                 "dots: the trials, each treatment trial minus the baseline mean".to_string()
             }
         });
+    }
+    if let Some(r) = drawn.iter().find(|r| r.x.trim() == "inf") {
+        parts.push(format!(
+            "dashed: {} = inf, which has no place on the axis",
+            r.x_name
+        ));
     }
     if rows.len() > drawn.len() {
         let missing = rows.len() - drawn.len();
@@ -382,7 +422,11 @@ fn draw_series<DB: DrawingBackend>(
     series: &[String],
     sc: Scale,
 ) -> Result<(), String> {
-    let mut xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+    let mut xs: Vec<f64> = points
+        .iter()
+        .map(|p| p.x)
+        .filter(|x| x.is_finite())
+        .collect();
     xs.sort_by(f64::total_cmp);
     xs.dedup();
     let min_gap = xs
@@ -402,11 +446,22 @@ fn draw_series<DB: DrawingBackend>(
         (px_x + shift.round() as i32, px_y)
     };
     let mine = |name: &String| -> Vec<&DataPoint> {
-        points.iter().filter(|p| &p.series == name).collect()
+        points
+            .iter()
+            .filter(|p| &p.series == name && p.x.is_finite())
+            .collect()
     };
     for (i, name) in series.iter().enumerate() {
         let (colour, _) = series_style(i);
-        draw_line(root, &mine(name), |x, y| at(i, x, y), colour, sc)?;
+        draw_line(root, &mine(name), &xs, |x, y| at(i, x, y), colour, sc)?;
+        for p in points
+            .iter()
+            .filter(|p| &p.series == name && p.x.is_infinite())
+        {
+            if let Some(m) = p.mean {
+                draw_level(root, chart, m, colour, sc)?;
+            }
+        }
     }
     for (i, name) in series.iter().enumerate() {
         let (colour, _) = series_style(i);
@@ -435,24 +490,73 @@ fn draw_series<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A series' line: it joins neighbouring drawn points and breaks where a mean is missing.
+/// The fewest x values a figure must have for its series to be drawn as lines.
+pub const FEWEST_TO_JOIN: usize = 3;
+
+/// A series' line. A line claims a trend between its points, so it joins only points at
+/// neighbouring x values of the figure (`xs`, sorted), and only when the figure has at
+/// least [`FEWEST_TO_JOIN`] of them: two levels of a factor (k = 0.5 and 2) are two
+/// points, not a trend. It breaks where a mean is missing or the series skips an x.
 fn draw_line<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     points: &[&DataPoint],
+    xs: &[f64],
     at: impl Fn(f64, f64) -> (i32, i32),
     colour: RGBColor,
     sc: Scale,
 ) -> Result<(), String> {
+    if xs.len() < FEWEST_TO_JOIN {
+        return Ok(());
+    }
+    let grid = |x: f64| xs.iter().position(|&v| v == x);
     let mut runs: Vec<Vec<(i32, i32)>> = vec![Vec::new()];
+    let mut last: Option<usize> = None;
     for p in points {
+        let here = grid(p.x);
+        let next_to_last = matches!((last, here), (Some(a), Some(b)) if b == a + 1);
         match p.mean {
-            Some(m) => runs.last_mut().map_or((), |r| r.push(at(p.x, m))),
-            None => runs.push(Vec::new()),
+            Some(m) => {
+                if !next_to_last {
+                    runs.push(Vec::new());
+                }
+                if let Some(run) = runs.last_mut() {
+                    run.push(at(p.x, m));
+                }
+                last = here;
+            }
+            None => last = None,
         }
     }
     let line = colour.mix(0.8).stroke_width(sc.stroke(2.0));
     for r in runs.into_iter().filter(|r| r.len() > 1) {
         root.draw(&PathElement::new(r, line)).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// A point with no place on the x axis (k = ∞) as a dashed level across the chart at
+/// its mean, so a means figure over k still shows plain sharing.
+fn draw_level<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    mean: f64,
+    colour: RGBColor,
+    sc: Scale,
+) -> Result<(), String> {
+    let range = chart.x_range();
+    let (x0, x1) = (range.start, range.end);
+    let (a, b) = (
+        chart.backend_coord(&(x0, mean)),
+        chart.backend_coord(&(x1, mean)),
+    );
+    let style = colour.mix(0.8).stroke_width(sc.stroke(1.5));
+    let (dash, gap) = (sc.px(8.0), sc.px(5.0));
+    let mut x = a.0;
+    while x < b.0 {
+        let end = (x + dash).min(b.0);
+        root.draw(&PathElement::new(vec![(x, a.1), (end, a.1)], style))
+            .map_err(err)?;
+        x = end + gap;
     }
     Ok(())
 }
@@ -613,6 +717,88 @@ pub(super) mod tests {
             x_label: Param::Goals.label().to_string(),
             y_label: y_label(kind, Metric::MissionTime.label()),
         }
+    }
+
+    /// The series lines of an SVG: the polylines drawn at a line's opacity, each as its
+    /// number of points.
+    fn series_lines(svg: &str) -> Vec<usize> {
+        svg.split("<polyline")
+            .skip(1)
+            .filter(|e| e.contains("opacity=\"0.8\""))
+            .map(|e| {
+                let points = e.split("points=\"").nth(1).unwrap();
+                points[..points.find('"').unwrap()]
+                    .split_whitespace()
+                    .count()
+            })
+            .collect()
+    }
+
+    /// Lines join neighbouring x values of a figure with at least three; two levels of
+    /// a factor are points, not a trend, and a series that skips an x breaks there.
+    #[test]
+    fn lines_join_only_neighbouring_x_values_of_enough_of_them() {
+        let means = |xs: &[(&str, &str)]| {
+            let rows: Vec<FigureRow> = xs
+                .iter()
+                .map(|(series, x)| row("T", series, x, Some(x.parse().unwrap()), None, false))
+                .collect();
+            series_lines(&figure_svg(&info(FigureKind::Means), &rows).unwrap())
+        };
+        assert_eq!(
+            means(&[("a", "0.5"), ("a", "2"), ("b", "0.5"), ("b", "2")]),
+            Vec::<usize>::new()
+        );
+        assert_eq!(means(&[("a", "8"), ("a", "16"), ("a", "24")]), vec![3]);
+        // b has no point at 16: its 8 and 24 are not neighbours, so b draws no line.
+        assert_eq!(
+            means(&[
+                ("a", "8"),
+                ("a", "16"),
+                ("a", "24"),
+                ("b", "8"),
+                ("b", "24")
+            ]),
+            vec![3]
+        );
+    }
+
+    /// k = ∞ in a means figure over k is drawn as a dashed level, and the figure says so.
+    #[test]
+    fn k_inf_is_drawn_across_a_means_figure() {
+        let mut rows: Vec<FigureRow> = ["0", "0.5", "1"]
+            .iter()
+            .map(|x| row("T", "local", x, Some(10.0), None, false))
+            .collect();
+        rows.push(row(
+            "T",
+            "local",
+            "inf",
+            Some(40.0),
+            Some((38.0, 42.0)),
+            false,
+        ));
+        for r in &mut rows {
+            r.x_name = "k".to_string();
+        }
+        let points = data_points(&rows).unwrap();
+        assert_eq!(points[3].x, f64::INFINITY);
+        let svg = figure_svg(&info(FigureKind::Means), &rows).unwrap();
+        assert!(
+            svg.contains("dashed: k = inf, which has no place on the axis"),
+            "{svg}"
+        );
+        let lines = series_lines(&svg);
+        assert_eq!(lines[0], 3, "the finite points are joined");
+        assert!(
+            lines.len() > 5 && lines[1..].iter().all(|&n| n == 2),
+            "dashes: {lines:?}"
+        );
+        // The data records it as "inf", and reads back.
+        let desc = svg.split("<desc").nth(1).unwrap();
+        assert!(desc.contains("\"x\":\"inf\""), "{desc}");
+        let y = y_axis(&points, FigureKind::Means);
+        assert!(y.hi >= 42.0, "the level is on the chart");
     }
 
     #[test]

@@ -107,6 +107,24 @@ pub enum ConfigError {
         cue: Cue,
         testbed: String,
     },
+    /// §3.3.2: a goal is achieved by facing its cue from a free neighbouring cell; a
+    /// robot whose start cell no free path joins to one would search until the step
+    /// limit.
+    #[error(
+        "goal {cue} (goal {} of {goals}) can never be faced by robot {robot}, which starts \
+         at ({x}, {y}) on testbed '{testbed}': no free path leads from there to a cell \
+         beside the cue",
+        index + 1
+    )]
+    UnreachableGoal {
+        goals: usize,
+        index: usize,
+        cue: Cue,
+        robot: usize,
+        x: usize,
+        y: usize,
+        testbed: String,
+    },
     #[error("chunk limit must be at least 2 (a head and one move), not {0}")]
     ChunkLimit(usize),
     #[error("max steps must be at least 1")]
@@ -119,6 +137,7 @@ impl ConfigError {
         match self {
             ConfigError::NoRobots | ConfigError::TooManyRobots { .. } => "robots",
             ConfigError::NoGoals | ConfigError::MissingGoal { .. } => "goals",
+            ConfigError::UnreachableGoal { .. } => "testbed",
             ConfigError::ChunkLimit(_) => "chunk-limit",
             ConfigError::NoSteps => "max-steps",
         }
@@ -137,7 +156,8 @@ impl ConfigError {
 impl MissionConfig {
     /// Whether this mission can be set up on `testbed`: at least one robot and no more
     /// than the testbed has start cells, a chunk limit of at least 2, a step limit of at
-    /// least 1, and goals the testbed has cues for ([`mission_goals`]). The one place
+    /// least 1, and goals the testbed has cues for ([`mission_goals`]), each of which
+    /// every robot can reach from its start cell. The one place
     /// these rules live: [`Mission::new`] and spec validation both ask it, so a spec
     /// that validates is a mission that starts.
     pub fn check(&self, testbed: &Testbed) -> Result<(), ConfigError> {
@@ -162,7 +182,21 @@ impl MissionConfig {
         if self.max_steps == 0 {
             return Err(ConfigError::NoSteps);
         }
-        mission_goals(testbed, self.goals)
+        let goals = mission_goals(testbed, self.goals)?;
+        for (robot, start) in testbed.starts().iter().enumerate().take(self.robots) {
+            if let Some(index) = goals.iter().position(|&g| !testbed.can_face(robot, g)) {
+                return Err(ConfigError::UnreachableGoal {
+                    goals: self.goals,
+                    index,
+                    cue: testbed.cue(goals[index]),
+                    robot,
+                    x: start.x,
+                    y: start.y,
+                    testbed: testbed.name().to_string(),
+                });
+            }
+        }
+        Ok(goals)
     }
 }
 
@@ -294,5 +328,31 @@ mod tests {
         }
         assert_eq!(base.check(&t), Ok(()));
         assert!(MissionConfig { goals: 60, ..base }.check(&t).is_ok());
+    }
+
+    /// A goal a robot can never face is refused before the mission runs to its step
+    /// limit: here robot 1 is walled off from [A,red].
+    #[test]
+    fn a_goal_no_path_reaches_is_an_error() {
+        // The bad-spec fixture's testbed: three walled rooms.
+        let text = include_str!("../../../tests/fixtures/bad-specs/walled.testbed");
+        let t = Testbed::parse("walled.txt", text).unwrap();
+        let one = MissionConfig {
+            robots: 1,
+            goals: 1,
+            ..MissionConfig::default()
+        };
+        assert_eq!(one.check(&t), Ok(()), "robot 0 reaches [A,red]");
+        let e = MissionConfig { robots: 2, ..one }.check(&t).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "goal [A,red] (goal 1 of 1) can never be faced by robot 1, which starts at (1, 3) \
+             on testbed 'walled': no free path leads from there to a cell beside the cue"
+        );
+        assert_eq!((e.parameter(), e.spec_key()), ("testbed", "testbed"));
+        assert_eq!(
+            Mission::new(&t, MissionConfig { robots: 2, ..one }, 1).unwrap_err(),
+            e
+        );
     }
 }

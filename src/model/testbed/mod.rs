@@ -11,8 +11,12 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+mod lines;
 mod parse;
+mod reach;
 mod render;
+
+pub use lines::{MAX_FILE_BYTES, MAX_LINE_BYTES};
 
 pub use parse::{ParseError, Position};
 pub use render::{CuePlace, Summary};
@@ -216,11 +220,21 @@ pub fn lookup_in(dir: &Path, name_or_path: impl AsRef<Path>) -> Result<Testbed, 
         return Ok(t);
     }
     let path = dir.join(name_or_path);
-    let text = std::fs::read_to_string(&path).map_err(|source| TestbedError::Read {
+    let read_error = |source| TestbedError::Read {
         path: path.clone(),
         source,
-    })?;
-    Testbed::parse(&path.display().to_string(), &text)
+    };
+    let file = std::fs::File::open(&path).map_err(read_error)?;
+    // A regular file's size is known before reading: one too large is refused at once.
+    let size = file.metadata().map_err(read_error)?.len();
+    if size > MAX_FILE_BYTES {
+        return Err(TestbedError::Parse(ParseError {
+            origin: path.display().to_string(),
+            position: None,
+            message: parse::too_large(),
+        }));
+    }
+    parse::parse(&path.display().to_string(), io::BufReader::new(file))
 }
 
 /// A validated testbed. The grid is stored with a border of obstacles one cell wide
@@ -242,12 +256,15 @@ pub struct Testbed {
     /// Padded grid index of each cue, by [`CueId`].
     cue_cells: Vec<usize>,
     starts: Vec<Start>,
-    /// FNV-1a 64 of the file text with `\r\n` read as `\n`, so outputs can name exactly
-    /// which testbed they used, whatever the platform's line endings.
+    /// FNV-1a 64 of the file text with each line ending read as `\n` and no byte-order
+    /// mark, so outputs can name exactly which testbed they used, whatever the
+    /// platform's line endings.
     content_hash: u64,
-    /// The file's text, `\r\n` read as `\n`: what the hash is of, so a result folder
-    /// can keep the very testbed its trials ran on.
+    /// The file's text, each line ending read as `\n` and no byte-order mark: what the
+    /// hash is of, so a result folder can keep the very testbed its trials ran on.
     text: String,
+    /// Which cues each start cell can reach (see [`reach`]).
+    regions: reach::Regions,
 }
 
 impl Testbed {
@@ -267,7 +284,7 @@ impl Testbed {
     /// Reads a testbed file (docs/testbed-format.md). `origin` names it in error
     /// messages and, without a `name:` line, names the testbed.
     pub fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
-        parse::parse(origin, text)
+        parse::parse(origin, text.as_bytes())
     }
 
     pub fn name(&self) -> &str {

@@ -1,7 +1,9 @@
 //! Reading a testbed file (docs/testbed-format.md): its lines into sections, the map into cells, the colour layer into cues.
 
 use std::fmt;
+use std::io::BufRead;
 
+use super::lines::{LineError, Lines, MAX_FILE_BYTES, MAX_LINE_BYTES};
 use super::{fnv1a64, Cell, Colour, Cue, CueId, Heading, Start, Testbed, TestbedError, MAX_SIDE};
 
 /// A place in a testbed file: 1-based line and column (characters, not bytes).
@@ -32,11 +34,20 @@ pub struct ParseError {
     pub message: String,
 }
 
-/// Reads a testbed text; `origin` names it in error messages and, without a `name:`
-/// line, names the testbed.
-pub(super) fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
+/// The message for a file past [`MAX_FILE_BYTES`].
+pub(super) fn too_large() -> String {
+    format!(
+        "the file is larger than {} MiB, the largest testbed file accepted",
+        MAX_FILE_BYTES >> 20
+    )
+}
+
+/// Reads a testbed text as it streams (never whole: see [`Lines`]); `origin` names it
+/// in error messages and, without a `name:` line, names the testbed.
+pub(super) fn parse(origin: &str, text: impl BufRead) -> Result<Testbed, TestbedError> {
     let parser = Parser { origin };
-    let sections = parser.sections(text)?;
+    let mut lines = Lines::new(text);
+    let sections = parser.sections(&mut lines)?;
     let width = parser.width(&sections)?;
     let mut grid = parser.grid(&sections.map, width)?;
     let (cues, cue_cells) = parser.colour_cues(&sections, &mut grid)?;
@@ -51,9 +62,10 @@ pub(super) fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
     let stride = width + 2;
     // North and west as wrapping offsets: adding one subtracts.
     let (north, west) = (stride.wrapping_neg(), 1usize.wrapping_neg());
-    let text = text.replace("\r\n", "\n");
-    Ok(Testbed {
-        name: sections.name.unwrap_or_else(|| default_name(origin)),
+    let mut testbed = Testbed {
+        name: sections
+            .name
+            .map_or_else(|| default_name(origin), |(name, _)| name),
         width,
         height: sections.map.len(),
         cells: grid.cells,
@@ -61,9 +73,14 @@ pub(super) fn parse(origin: &str, text: &str) -> Result<Testbed, TestbedError> {
         cues,
         cue_cells,
         starts: grid.starts,
-        content_hash: fnv1a64(text.as_bytes()),
-        text,
-    })
+        content_hash: 0,
+        text: String::new(),
+        regions: Default::default(),
+    };
+    testbed.text = lines.into_text();
+    testbed.content_hash = fnv1a64(testbed.text.as_bytes());
+    testbed.regions = super::reach::Regions::of(&testbed);
+    Ok(testbed)
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -81,7 +98,8 @@ struct Row {
 
 /// The file's lines sorted into sections, before any cell is read.
 struct Sections {
-    name: Option<String>,
+    /// The name and the line it was given on.
+    name: Option<(String, usize)>,
     /// The last section begun: `Header` if the file has no `map:`.
     reached: Section,
     map: Vec<Row>,
@@ -121,9 +139,34 @@ impl Parser<'_> {
         })
     }
 
+    /// What went wrong reading a line, as a parse error at that line.
+    fn line_error(&self, e: LineError) -> TestbedError {
+        match e {
+            LineError::Io(source) => TestbedError::Read {
+                path: self.origin.into(),
+                source,
+            },
+            LineError::TooLong { line } => self.error(
+                line,
+                None,
+                format!(
+                    "line longer than {MAX_LINE_BYTES} bytes: no testbed line is (a map row has \
+                     at most {MAX_SIDE} cells)"
+                ),
+            ),
+            LineError::TooLarge { line } => self.error(line, None, too_large()),
+            LineError::NotUtf8 { line, column } => self.error(
+                line,
+                Some(column),
+                "not UTF-8 text: save the file as UTF-8 (a map needs only ASCII)",
+            ),
+        }
+    }
+
     /// Sorts the lines into header, map and colour rows, skipping comments and blank
-    /// lines, and reads the header.
-    fn sections(&self, text: &str) -> Result<Sections, TestbedError> {
+    /// lines, and reads the header. Stops at the first row past [`MAX_SIDE`] cells and
+    /// at the first grid of more than [`MAX_SIDE`] rows, before reading on.
+    fn sections<R: BufRead>(&self, lines: &mut Lines<R>) -> Result<Sections, TestbedError> {
         let mut s = Sections {
             name: None,
             reached: Section::Header,
@@ -133,8 +176,7 @@ impl Parser<'_> {
             colours_line: 0,
             last_line: 0,
         };
-        for (n, raw) in text.lines().enumerate() {
-            let line = n + 1;
+        while let Some((line, raw)) = lines.next_line().map_err(|e| self.line_error(e))? {
             s.last_line = line;
             let trimmed = raw.trim_end();
             if trimmed.is_empty() || trimmed.starts_with(';') {
@@ -160,18 +202,55 @@ impl Parser<'_> {
                     s.reached = Section::Colours;
                     s.colours_line = line;
                 }
-                (_, Section::Header) => s.name = Some(self.header(line, trimmed)?),
-                (_, Section::Map) => s.map.push(Row {
-                    line,
-                    chars: trimmed.chars().collect(),
-                }),
-                (_, Section::Colours) => s.colours.push(Row {
-                    line,
-                    chars: trimmed.chars().collect(),
-                }),
+                (_, Section::Header) => {
+                    let name = self.header(line, trimmed)?;
+                    if let Some((_, first)) = &s.name {
+                        return Err(self.error(
+                            line,
+                            Some(1),
+                            format!("a second 'name:' (the first is on line {first})"),
+                        ));
+                    }
+                    s.name = Some((name, line));
+                }
+                (_, section) => {
+                    let rows = if section == Section::Map {
+                        &mut s.map
+                    } else {
+                        &mut s.colours
+                    };
+                    rows.push(self.row(line, trimmed, rows.len())?);
+                }
             }
         }
         Ok(s)
+    }
+
+    /// A row of the map or the colour layer, the `index`th of its section, refused at
+    /// once if it would make a side larger than [`MAX_SIDE`].
+    fn row(&self, line: usize, text: &str, index: usize) -> Result<Row, TestbedError> {
+        let chars: Vec<char> = text.chars().collect();
+        if chars.len() > MAX_SIDE {
+            return Err(self.error(
+                line,
+                Some(MAX_SIDE + 1),
+                format!(
+                    "this row has {} cells; the largest accepted side is {MAX_SIDE}",
+                    chars.len()
+                ),
+            ));
+        }
+        if index == MAX_SIDE {
+            return Err(self.error(
+                line,
+                None,
+                format!(
+                    "row {} of a grid; the largest accepted side is {MAX_SIDE}",
+                    index + 1
+                ),
+            ));
+        }
+        Ok(Row { line, chars })
     }
 
     /// A header line: `name: TEXT`, the only key; gives the name.
@@ -186,6 +265,12 @@ impl Parser<'_> {
             ));
         };
         match key.trim() {
+            "name" if value.trim().is_empty() => Err(self.error(
+                line,
+                Some(text.len() + 1),
+                "empty name: write 'name: TEXT', or leave the line out to name the testbed \
+                 after its file",
+            )),
             "name" => Ok(value.trim().to_string()),
             other => Err(self.error(
                 line,
@@ -195,8 +280,8 @@ impl Parser<'_> {
         }
     }
 
-    /// The map's width: there is a map, it has rows, all as long as the first, and it is
-    /// no larger than [`MAX_SIDE`].
+    /// The map's width: there is a map, it has rows, and all are as long as the first
+    /// (each no longer than [`MAX_SIDE`], as [`Parser::row`] made sure).
     fn width(&self, s: &Sections) -> Result<usize, TestbedError> {
         if s.reached == Section::Header {
             return Err(self.error(
@@ -209,14 +294,10 @@ impl Parser<'_> {
             return Err(self.error(s.map_line, None, "the 'map:' section has no rows"));
         };
         let width = first.chars.len();
-        let height = s.map.len();
-        if width > MAX_SIDE || height > MAX_SIDE {
-            return Err(self.error(
-                s.map_line,
-                None,
-                format!("the map is {width} x {height}; the largest accepted side is {MAX_SIDE}"),
-            ));
-        }
+        debug_assert!(
+            width <= MAX_SIDE && s.map.len() <= MAX_SIDE,
+            "rows are bounded as read"
+        );
         for row in &s.map {
             if row.chars.len() != width {
                 return Err(self.error(

@@ -1,16 +1,14 @@
 //! The testbed as text: the drawing `testbed show` prints and the summary `testbed check` prints.
 
-use std::collections::VecDeque;
 use std::fmt;
 
 use serde::Serialize;
 
-use super::{Colour, Cue, CueId, Heading, Testbed};
+use super::{Colour, Cue, CueId, Testbed};
 
 impl Testbed {
     /// What `cooplearn testbed check` reports.
     pub fn summary(&self) -> Summary {
-        let reachable = self.reachable();
         let mut unreachable = Vec::new();
         let mut multiple_approaches = Vec::new();
         let mut no_approach = Vec::new();
@@ -21,7 +19,7 @@ impl Testbed {
             let place = CuePlace { cue, x, y };
             if approaches.is_empty() {
                 no_approach.push(place);
-            } else if !approaches.iter().any(|&(n, _)| reachable[n]) {
+            } else if !self.reachable_cue(id) {
                 unreachable.push(place);
             }
             if approaches.len() > 1 {
@@ -74,29 +72,6 @@ impl Testbed {
             out.push('\n');
         }
         out
-    }
-
-    /// Free cells reachable from any start cell by moving between free 4-neighbours.
-    fn reachable(&self) -> Vec<bool> {
-        let mut seen = vec![false; self.cells.len()];
-        let mut queue: VecDeque<usize> = VecDeque::new();
-        for s in &self.starts {
-            let i = self.index(s.x, s.y);
-            if !seen[i] {
-                seen[i] = true;
-                queue.push_back(i);
-            }
-        }
-        while let Some(i) = queue.pop_front() {
-            for h in Heading::ALL {
-                let n = self.neighbour(i, h);
-                if !seen[n] && self.cell(n).is_free() {
-                    seen[n] = true;
-                    queue.push_back(n);
-                }
-            }
-        }
-        seen
     }
 }
 
