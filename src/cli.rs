@@ -12,7 +12,7 @@ use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::merge::{self, Shard};
 use crate::experiments::params::{mission_params, set_param};
-use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::runner::{self, RunError, RunOptions};
 use crate::experiments::slurm::SlurmError;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
@@ -260,7 +260,8 @@ pub struct SweepArgs {
     /// (default: the spec's, 1998 for the thesis's experiments).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 4 × the cores, and never more than
+    /// there are trials to run).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub threads: Option<u64>,
     /// Output folder (default: results/<experiment>/).
@@ -303,20 +304,28 @@ impl SweepArgs {
         }
     }
 
-    fn options(&self, name: &str) -> RunOptions {
-        RunOptions {
+    fn options(&self, name: &str) -> Result<RunOptions, CliError> {
+        let threads = self
+            .threads
+            .map(|t| runner::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
+            .transpose()
+            .map_err(|message| CliError::Flag {
+                flag: "threads",
+                message,
+            })?;
+        Ok(RunOptions {
             out: self
                 .out
                 .clone()
                 .unwrap_or_else(|| Path::new("results").join(name)),
-            threads: self.threads.map(|t| t as usize),
+            threads,
             resume: self.resume,
             force: self.force,
             shard: self.shard,
             progress: !self.quiet,
             stage: None,
             include_censored: self.include_censored,
-        }
+        })
     }
 }
 
@@ -350,7 +359,7 @@ impl ReproduceArgs {
     fn reproduce(&self) -> Result<Reproduce, CliError> {
         Ok(Reproduce {
             overrides: self.sweep.overrides(),
-            run: self.sweep.options(reproduce::NAME),
+            run: self.sweep.options(reproduce::NAME)?,
             quiet: self.sweep.quiet,
             beyond: (!self.thesis_only).then_some(Beyond {
                 recheck: self.recheck_trials,
@@ -438,7 +447,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
                     ClaimSet::parse(&path.display().to_string(), &text)?
                 }
             };
-            let path = reproduce::write_report(&dir, &claims)?;
+            let path = reproduce::report(&dir, &claims)?;
             writeln!(out, "wrote {}", path.display())?;
             Ok(())
         }
@@ -597,7 +606,7 @@ fn sweep(
     } else {
         Print::Full
     };
-    let opts = args.options(&exp.plan.name);
+    let opts = args.options(&exp.plan.name)?;
     Ok(reproduce::sweep(exp, &opts, print, out, err)?)
 }
 

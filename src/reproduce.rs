@@ -7,6 +7,7 @@ use crate::analysis::claims::ClaimSet;
 use crate::analysis::report::{self, ReportInput, RunData};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::inputs;
+use crate::experiments::lock::FolderLock;
 use crate::experiments::merge;
 use crate::experiments::progress::Stage;
 use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
@@ -75,6 +76,41 @@ pub fn sweep(
     finish(&outcome, &opts.out, print, out, err)
 }
 
+/// `opts` for running `exp` inside `reproduce`: a folder that already holds every trial
+/// of `exp` is resumed, which runs nothing and rewrites what is drawn from the trials, so
+/// reproducing again over a finished folder reports it complete. The second value says
+/// whether it was.
+fn again(exp: &Experiment, opts: &RunOptions) -> Result<(RunOptions, bool), ReproduceError> {
+    let complete =
+        !opts.force && !opts.resume && folder::holds_complete(&opts.out, &exp.plan, opts.shard)?;
+    let opts = RunOptions {
+        resume: opts.resume || complete,
+        ..opts.clone()
+    };
+    Ok((opts, complete))
+}
+
+/// The line that says a folder already held every trial of its run.
+fn complete_line(dir: &Path, outcome: &Outcome) -> String {
+    format!(
+        "{} already holds all {} trials of this run: nothing to run; its tables and figures \
+         are rewritten from them",
+        dir.display(),
+        outcome.manifest.trials_done
+    )
+}
+
+/// "12.3 s", or "12.3 s (0.4 s now)" when earlier invocations ran some of the trials
+/// and this one ran the rest.
+fn seconds(outcome: &Outcome) -> String {
+    let total = outcome.manifest.wall_seconds;
+    if outcome.ran > 0 && total - outcome.seconds_now >= 0.05 {
+        format!("{total:.1} s ({:.1} s now)", outcome.seconds_now)
+    } else {
+        format!("{total:.1} s")
+    }
+}
+
 /// Finishes a run: prints what `print` asks, draws its figures (a shard has no tables
 /// yet; its figures are drawn when the shards are merged), and warns loudly on standard
 /// error of any censored trial.
@@ -86,6 +122,9 @@ pub fn finish(
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
     let m = &outcome.manifest;
+    for note in &outcome.notes {
+        writeln!(err, "{note}")?;
+    }
     if let Print::Full = print {
         write!(out, "{}", outcome.summary())?;
         writeln!(out)?;
@@ -102,11 +141,11 @@ pub fn finish(
         };
         writeln!(
             out,
-            "wrote {what} to {}: {} trials ({} run now) in {:.1} s on {} threads",
+            "wrote {what} to {}: {} trials ({} run now) in {} on {} threads",
             dir.display(),
             m.trials_done,
             outcome.ran,
-            m.wall_seconds,
+            seconds(outcome),
             m.threads
         )?;
     }
@@ -117,12 +156,19 @@ pub fn finish(
     };
     match print {
         Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
+        Print::Brief(what) if outcome.ran == 0 && m.complete => writeln!(
+            out,
+            "{what}: complete, all {} trials already there (run in {}), nothing run; {}",
+            m.trials_done,
+            seconds(outcome),
+            drew(drawn, dir)
+        )?,
         Print::Brief(what) => writeln!(
             out,
-            "{what}: {} trials ({} run now) in {:.1} s on {} threads; {}",
+            "{what}: {} trials ({} run now) in {} on {} threads; {}",
             m.trials_done,
             outcome.ran,
-            m.wall_seconds,
+            seconds(outcome),
             m.threads,
             drew(drawn, dir)
         )?,
@@ -227,8 +273,16 @@ pub fn reproduce(
     let mut stages = stages.into_iter();
     let main = stages.next().expect("the thesis's design is a stage");
     let print = if r.quiet { Print::Quiet } else { Print::Full };
-    sweep(&main.exp, &main.opts, print, out, err)?;
+    let threads = runner::threads(&main.opts)?;
     let dir = &r.run.out;
+    // Held to the end: the subfolders and the report are this run's too.
+    let lock = FolderLock::take(dir)?;
+    let (opts, complete) = again(&main.exp, &main.opts)?;
+    let outcome = runner::run_locked(&main.exp, &opts, threads, &lock)?;
+    if complete && !r.quiet {
+        writeln!(out, "{}", complete_line(dir, &outcome))?;
+    }
+    finish(&outcome, dir, print, out, err)?;
     let sharded = r.run.shard.is_some();
     if !sharded {
         draw_testbed(&main.exp, dir, r.quiet, out)?;
@@ -241,7 +295,8 @@ pub fn reproduce(
                 folder::seed_from(dir, &run.opts.out)?;
             }
         }
-        sweep(&run.exp, &run.opts, r.brief(run.name), out, err)?;
+        let (opts, _) = again(&run.exp, &run.opts)?;
+        sweep(&run.exp, &opts, r.brief(run.name), out, err)?;
     }
     // A shard holds part of every stage; the testbed and the report come with `merge`.
     if sharded {
@@ -481,6 +536,16 @@ impl Runs {
             left_out: self.left_out.clone(),
         }
     }
+}
+
+/// `cooplearn report`: rewrites `REPORT.md` in a result folder, scoring `claims`,
+/// holding the folder's lock so that no run is writing the trials it reads.
+pub fn report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
+    if !dir.is_dir() {
+        return Err(ReproduceError::NothingToReport(dir.to_path_buf()));
+    }
+    let _lock = FolderLock::take(dir)?;
+    write_report(dir, claims)
 }
 
 /// Writes `REPORT.md` in a result folder, scoring `claims` on its trials and on those

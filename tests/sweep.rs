@@ -9,12 +9,12 @@ use std::time::{Duration, Instant};
 mod common;
 use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec};
 
-/// The CSV files of a result folder, by name, byte for byte.
-fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
+/// The files of a folder that `keep` keeps, by name, byte for byte.
+fn files(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .filter(|p| p.is_file() && keep(p))
         .map(|p| {
             (
                 p.file_name().unwrap().to_string_lossy().to_string(),
@@ -24,6 +24,16 @@ fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .collect();
     files.sort();
     files
+}
+
+/// The CSV files of a result folder, by name, byte for byte.
+fn tables(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    files(dir, |p| p.extension().is_some_and(|x| x == "csv"))
+}
+
+/// Every file of a folder, by name, byte for byte.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    files(dir, |_| true)
 }
 
 /// `dir` holds the tables `{prefix}1.csv` to `{prefix}{count}.csv`.
@@ -155,8 +165,29 @@ fn shards_merged_equal_a_single_run() {
         dirs[1].as_str(),
     ]);
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 3/4 is missing"));
+    // The missing shards are named, against the shards given, not the --out folder.
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "error: shards 3/4, 4/4 of the sweep in {} are missing: give every shard's folder\n",
+            dirs[0]
+        )
+    );
     assert!(fs::read_dir(&incomplete).unwrap().next().is_none());
+}
+
+/// Leaves the small sweep's folder `dir` as a run killed after `rows` trials leaves it:
+/// the header and `rows` rows of trials.csv, then half of the next row, and no tables.
+fn cut_after(dir: &Path, rows: usize) {
+    let text = fs::read_to_string(dir.join("trials.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut cut = lines[..=rows].join("\n");
+    cut.push('\n');
+    cut.push_str(&lines[rows + 1][..lines[rows + 1].len() / 2]);
+    fs::write(dir.join("trials.csv"), cut).unwrap();
+    for f in ["figA.csv", "figB.csv", "points.csv"] {
+        fs::remove_file(dir.join(f)).unwrap();
+    }
 }
 
 /// A crash leaves trials.csv with some rows and perhaps half a row; --resume runs only
@@ -167,16 +198,7 @@ fn resume_after_a_simulated_crash_matches_an_uninterrupted_run() {
     ok(&run_small(&whole, &[]));
     let crashed = scratch("crashed");
     ok(&run_small(&crashed, &[]));
-    // Keep the header and five rows, then half of the sixth, as a kill mid-write leaves it.
-    let text = fs::read_to_string(crashed.join("trials.csv")).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    let mut cut = lines[..6].join("\n");
-    cut.push('\n');
-    cut.push_str(&lines[6][..lines[6].len() / 2]);
-    fs::write(crashed.join("trials.csv"), cut).unwrap();
-    for f in ["figA.csv", "figB.csv", "points.csv"] {
-        fs::remove_file(crashed.join(f)).unwrap();
-    }
+    cut_after(&crashed, 5);
     let o = run_small(&crashed, &["--resume"]);
     ok(&o);
     assert_eq!(tables(&whole), tables(&crashed));
@@ -224,6 +246,21 @@ fn resume_after_a_kill_matches_an_uninterrupted_run() {
         child.try_wait().unwrap().is_none(),
         "the sweep was still running"
     );
+    // While it runs, a second run into the folder is refused at once, naming the
+    // process that holds it, and takes nothing from it.
+    let mut second = args.to_vec();
+    second.push("--resume");
+    let o = cooplearn(&second);
+    assert!(!o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "error: {k} is in use by process {}; wait for that run to end, or choose another \
+             folder\n",
+            child.id()
+        )
+    );
+    // SIGKILL, as kill -9: the OS lets go of the lock with the process.
     child.kill().unwrap();
     child.wait().unwrap();
     let logged = fs::read_to_string(killed.join("trials.csv"))
@@ -265,6 +302,108 @@ fn an_existing_folder_is_never_silently_overwritten() {
     assert_eq!(tables(&out), before);
     ok(&run_small(&out, &["--seed", "8", "--force"]));
     assert_ne!(tables(&out), before);
+}
+
+/// A deleted manifest.json beside a valid trials.csv: --resume rebuilds it from the spec
+/// and keeps the trials, checked against it; nothing is lost.
+#[test]
+fn resume_rebuilds_a_deleted_manifest_and_keeps_the_trials() {
+    let whole = scratch("manifest-whole");
+    ok(&run_small(&whole, &[]));
+    let out = scratch("manifest-deleted");
+    ok(&run_small(&out, &[]));
+    cut_after(&out, 7);
+    fs::remove_file(out.join("manifest.json")).unwrap();
+    let o = run_small(&out, &[]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use --resume to keep its trials"));
+    assert!(!out.join("manifest.json").exists(), "left as it was");
+
+    let o = run_small(&out, &["--resume"]);
+    ok(&o);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "{}: no manifest.json beside trials.csv; rebuilt it from the spec, keeping the 7 \
+             trials there (each a trial this run plans, with its seed; the first recomputed \
+             the same)\n",
+            out.display()
+        )
+    );
+    assert_eq!(tables(&whole), tables(&out));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    let w: serde_json::Value =
+        serde_json::from_slice(&fs::read(whole.join("manifest.json")).unwrap()).unwrap();
+    for key in ["fingerprint", "plan", "testbeds", "trials_done", "complete"] {
+        assert_eq!(m[key], w[key], "{key}");
+    }
+}
+
+/// A trials.csv changed by hand: a column renamed, two swapped, one dropped, a mission
+/// time emptied in a trial that is not censored. --resume refuses each, naming the
+/// column or line, and leaves the folder as it was; restored, it resumes to the same.
+#[test]
+fn resume_refuses_a_tampered_trials_file_and_leaves_the_folder_as_it_was() {
+    let out = scratch("tampered");
+    ok(&run_small(&out, &[]));
+    let path = out.join("trials.csv");
+    let text = fs::read_to_string(&path).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let time = header.iter().position(|c| *c == "mission_time").unwrap();
+    let col = time + 1;
+    // Applies `f` to the cells of every line from `from` on.
+    let cells = |from: usize, f: &dyn Fn(&mut Vec<&str>)| -> String {
+        let mut lines = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            let mut c: Vec<&str> = line.split(',').collect();
+            if n >= from {
+                f(&mut c);
+            }
+            lines.push(c.join(","));
+        }
+        lines.join("\n") + "\n"
+    };
+    let cases = [
+        (
+            text.replacen(",mission_time,", ",mission_tim,", 1),
+            format!(
+                ":1: unknown column 'mission_tim' (column {col}, where 'mission_time' belongs)"
+            ),
+        ),
+        (
+            cells(0, &|c| c.swap(time, time + 1)),
+            format!(
+                ":1: column {col} is 'steps_run', where 'mission_time' belongs: the columns \
+                 are out of order"
+            ),
+        ),
+        (
+            cells(0, &|c| {
+                c.remove(time);
+            }),
+            format!(":1: no 'mission_time' column (column {col} should be it)"),
+        ),
+        (
+            cells(4, &|c| c[time] = ""),
+            ":5: mission_time is empty, but the trial is not censored".to_string(),
+        ),
+    ];
+    for (tampered, want) in cases {
+        fs::write(&path, &tampered).unwrap();
+        let before = snapshot(&out);
+        let o = run_small(&out, &["--resume"]);
+        assert!(!o.status.success(), "{want}");
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr),
+            format!("error: {}{want}\n", path.display())
+        );
+        assert_eq!(snapshot(&out), before, "{want}: left as it was");
+    }
+    fs::write(&path, &text).unwrap();
+    let before = tables(&out);
+    ok(&run_small(&out, &["--resume"]));
+    assert_eq!(tables(&out), before, "nothing lost");
 }
 
 /// More trials on resume extend the sweep: the first trials are the same ones.
@@ -319,9 +458,16 @@ fn malformed_specs_give_one_clear_error_and_no_output() {
 fn bad_flags_are_clear_errors_and_write_nothing() {
     let out = scratch("badflags").join("out");
     let o = out.display().to_string();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = format!(
+        "error: --threads: 100000 is more than {}, the most this machine allows (4 × its \
+         {cores} cores); more threads than cores only wait",
+        4 * cores
+    );
     let cases: &[(&[&str], &str)] = &[
         (&["--trials", "0"], "invalid value '0' for '--trials <N>'"),
         (&["--threads", "0"], "invalid value '0' for '--threads <N>'"),
+        (&["--threads", "100000"], &threads),
         (&["--shard", "5/4"], "'5/4' is not a shard"),
         (&["--shard", "x"], "'x' is not a shard"),
         (
@@ -390,7 +536,7 @@ fn summary_is_printed() {
 fn reproduce_writes_every_figure_and_the_report() {
     let out = scratch("reproduce");
     let o = out.display().to_string();
-    let r = cooplearn(&[
+    let args = [
         "reproduce",
         "--trials",
         "2",
@@ -404,7 +550,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--out",
         o.as_str(),
-    ]);
+    ];
+    let r = cooplearn(&args);
     ok(&r);
     has_figure_tables(&out, "fig1_", 12);
     // Standard error is not a terminal here: each stage writes a plain progress line,
@@ -506,6 +653,30 @@ fn reproduce_writes_every_figure_and_the_report() {
     // `report` rewrites it identically from the folder.
     ok(&cooplearn(&["report", o.as_str()]));
     assert_eq!(fs::read_to_string(out.join("REPORT.md")).unwrap(), report);
+    // The same command again over the complete folder: it says so, runs nothing, and
+    // rewrites the report.
+    let before = tables(&out);
+    fs::remove_file(out.join("REPORT.md")).unwrap();
+    let again = cooplearn(&args);
+    ok(&again);
+    let text = String::from_utf8_lossy(&again.stdout);
+    assert!(
+        text.contains(&format!(
+            "{o} already holds all 114 trials of this run: nothing to run"
+        )),
+        "{text}"
+    );
+    for (sub, n) in [
+        ("recheck", 171),
+        ("policies", 55),
+        ("sensitivity", 18),
+        ("large-teams", 12),
+    ] {
+        let line = format!("{sub}: complete, all {n} trials already there (run in ");
+        assert!(text.contains(&line), "{line} in {text}");
+    }
+    assert_eq!(tables(&out), before);
+    assert!(out.join("REPORT.md").exists());
 }
 
 /// The policy comparison of experiments/policies.json runs, and every trial row carries

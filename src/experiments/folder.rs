@@ -221,34 +221,44 @@ pub fn clear(out: &Path) -> Result<(), RunError> {
 
 /// Starts `dst` from the trials of the finished run in `src`: its results are replaced
 /// by `src`'s manifest and `trials.csv`, so that running a plan with the same points and
-/// more trials there with `resume` runs only the new trials.
+/// more trials there with `resume` runs only the new trials. The seeded manifest's wall
+/// time starts at zero: the trials it takes from `src` cost `src`'s time, which `src`'s
+/// manifest already counts.
 pub fn seed_from(src: &Path, dst: &Path) -> Result<(), RunError> {
+    let mut m = read_manifest(&src.join(MANIFEST))?.ok_or_else(|| RunError::Folder {
+        path: src.to_path_buf(),
+        message: format!("has no {MANIFEST} to start from"),
+    })?;
     std::fs::create_dir_all(dst).map_err(io_at(dst))?;
     clear(dst)?;
-    for name in [MANIFEST, TRIALS] {
-        let to = dst.join(name);
-        std::fs::copy(src.join(name), &to).map_err(io_at(&to))?;
-    }
-    Ok(())
+    let to = dst.join(TRIALS);
+    std::fs::copy(src.join(TRIALS), &to).map_err(io_at(&to))?;
+    m.wall_seconds = 0.0;
+    m.write(dst)
+}
+
+/// What a result folder holds for a run about to write it.
+#[derive(Debug, Default)]
+pub struct Found {
+    /// The trials to keep.
+    pub records: Vec<TrialRecord>,
+    /// The manifest of the run that wrote them, if it is kept.
+    pub previous: Option<Manifest>,
+    /// Whether the trials were found without a manifest, which the run rebuilds.
+    pub rebuilt: bool,
 }
 
 /// Checks what the output folder already holds against this run, before anything is
-/// written. Returns the trials to keep. `resumable` is whether the command offers
-/// `--resume`.
+/// written (the caller holds the folder's lock). `resumable` is whether the command
+/// offers `--resume`.
 pub fn prepare(
     plan: &Plan,
     order: &Order,
     shard: Option<Shard>,
     opts: &RunOptions,
     resumable: bool,
-) -> Result<Vec<TrialRecord>, RunError> {
+) -> Result<Found, RunError> {
     let out = &opts.out;
-    if out.exists() && !out.is_dir() {
-        return Err(RunError::Folder {
-            path: out.clone(),
-            message: "exists and is not a folder".to_string(),
-        });
-    }
     let manifest = if opts.force {
         None
     } else {
@@ -260,11 +270,25 @@ pub fn prepare(
         path: out.clone(),
         message,
     };
-    match (&manifest, opts.resume) {
+    let kept = |previous: Option<Manifest>| -> Result<Found, RunError> {
+        let records = trials::read(&trials_path)?;
+        check_resumed(plan, order, shard, &records).map_err(folder)?;
+        Ok(Found {
+            records,
+            rebuilt: previous.is_none(),
+            previous,
+        })
+    };
+    match (manifest, opts.resume) {
+        (None, true) if has_trials => kept(None),
+        (None, _) if has_trials && resumable => Err(folder(format!(
+            "holds a {TRIALS} without a {MANIFEST}; use --resume to keep its trials (each \
+             checked against this run) or --force to replace it"
+        ))),
         (None, _) if has_trials => Err(folder(format!(
             "holds a {TRIALS} without a {MANIFEST}; use --force to replace it"
         ))),
-        (None, _) => Ok(Vec::new()),
+        (None, _) => Ok(Found::default()),
         (Some(m), _) if m.fingerprint != plan.fingerprint() => Err(folder(format!(
             "holds results of a different configuration (experiment '{}', fingerprint {}; this \
              run is '{}', fingerprint {}); choose another --out or use --force to replace them",
@@ -302,13 +326,25 @@ pub fn prepare(
                 GIT_COMMIT.unwrap_or("unknown commit")
             )))
         }
-        (Some(_), true) if !has_trials => Ok(Vec::new()),
-        (Some(_), true) => {
-            let records = trials::read(&trials_path)?;
-            check_resumed(plan, order, shard, &records).map_err(folder)?;
-            Ok(records)
-        }
+        (Some(m), true) if !has_trials => Ok(Found {
+            previous: Some(m),
+            ..Found::default()
+        }),
+        (Some(m), true) => kept(Some(m)),
     }
+}
+
+/// Whether `dir` holds every trial of `plan` (of its `shard`, if one), as this build
+/// wrote them: a finished run that running `plan` again would only redraw.
+pub fn holds_complete(dir: &Path, plan: &Plan, shard: Option<Shard>) -> Result<bool, RunError> {
+    Ok(read_manifest(&dir.join(MANIFEST))?.is_some_and(|m| {
+        m.complete
+            && m.shard == shard
+            && m.fingerprint == plan.fingerprint()
+            && m.plan.trials == plan.trials
+            && m.version == env!("CARGO_PKG_VERSION")
+            && m.git_commit.as_deref() == GIT_COMMIT
+    }))
 }
 
 /// Checks that every trial a folder holds is one this run plans, with the seed it

@@ -3,11 +3,13 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::folder::{self, Manifest, MANIFEST, TRIALS};
 use crate::experiments::inputs;
+use crate::experiments::lock::FolderLock;
 use crate::experiments::runner::{units, Order, Outcome, RunError, RunOptions};
 use crate::experiments::trials;
 use crate::experiments::Experiment;
@@ -66,6 +68,9 @@ fn check_shards<'a>(
 ) -> Result<Vec<(&'a Path, Manifest)>, RunError> {
     let mut parts = Vec::new();
     for d in dirs {
+        if !d.is_dir() {
+            return Err(folder_error(d, "no such folder".to_string()));
+        }
         let m = folder::read_manifest(&d.join(MANIFEST))?.ok_or_else(|| {
             folder_error(
                 d,
@@ -120,20 +125,35 @@ fn check_shards<'a>(
             return Err(folder_error(d, format!("is shard {s}, as is {other}")));
         }
         if !m.complete {
+            // The manifest counts the trials at its last write; a killed run logged more
+            // since, and its trials.csv says how many.
+            let logged = trials::read(&d.join(TRIALS))
+                .map(|r| r.len())
+                .unwrap_or(m.trials_done);
             return Err(folder_error(
                 d,
                 format!(
-                    "shard {s} is unfinished ({} of {} trials); resume it first",
-                    m.trials_done, m.trials_planned
+                    "shard {s} is unfinished ({logged} of {} trials); resume it first",
+                    m.trials_planned
                 ),
             ));
         }
     }
-    if let Some(i) = seen.iter().position(Option::is_none) {
-        return Err(folder_error(
-            out,
-            format!("shard {}/{count} is missing", i + 1),
-        ));
+    let missing: Vec<String> = (0..count)
+        .filter(|&i| seen[i as usize].is_none())
+        .map(|i| format!("{}/{count}", i + 1))
+        .collect();
+    if !missing.is_empty() {
+        let (shards, are) = if missing.len() == 1 {
+            ("shard", "is")
+        } else {
+            ("shards", "are")
+        };
+        return Err(RunError::MissingShards(format!(
+            "{shards} {} of the sweep in {} {are} missing: give every shard's folder",
+            missing.join(", "),
+            first_dir.display()
+        )));
     }
     Ok(parts)
 }
@@ -148,20 +168,14 @@ pub fn merge(
     include_censored: bool,
     test: Option<TTest>,
 ) -> Result<Outcome, RunError> {
+    let started = Instant::now();
     let parts = check_shards(dirs, out)?;
     let first = &parts[0].1;
     let mut plan = first.plan.clone();
     if let Some(test) = test {
         plan.set_test(test);
     }
-    let opts = RunOptions {
-        out: out.to_path_buf(),
-        force,
-        include_censored,
-        ..RunOptions::default()
-    };
     let order = Order::of(&plan);
-    folder::prepare(&plan, &order, None, &opts, false)?;
     let mut records = Vec::new();
     for (d, _) in &parts {
         records.extend(trials::read(&d.join(TRIALS))?);
@@ -177,7 +191,14 @@ pub fn merge(
             ),
         ));
     }
-    std::fs::create_dir_all(out).map_err(folder::io_at(out))?;
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        force,
+        include_censored,
+        ..RunOptions::default()
+    };
+    let _lock = FolderLock::take(out)?;
+    folder::prepare(&plan, &order, None, &opts, false)?;
     if force {
         folder::clear(out)?;
     }
@@ -210,6 +231,8 @@ pub fn merge(
         records,
         tables,
         ran: 0,
+        seconds_now: started.elapsed().as_secs_f64(),
+        notes: Vec::new(),
     })
 }
 
@@ -280,6 +303,32 @@ mod tests {
         }
     }
 
+    /// A shard killed part-way: its manifest was last written as it started (no trials
+    /// done), and its trials.csv holds what it logged since.
+    #[test]
+    fn an_unfinished_shard_is_reported_with_the_trials_it_logged() {
+        let dir = scratch("merge-unfinished");
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        shard(7, 1, 2, &a);
+        let two = shard(7, 2, 2, &b);
+        let mut started = two.manifest.clone();
+        started.update(&[], 0.0);
+        started.write(&b).unwrap();
+        trials::write_atomically(&b.join(TRIALS), &two.records[..4]).unwrap();
+        let e = merge(&[a, b.clone()], &dir.join("m"), false, false, None)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: shard 2/2 is unfinished (4 of 6 trials); resume it first",
+                b.display()
+            )
+        );
+        assert!(!dir.join("m").exists(), "nothing written");
+    }
+
     #[test]
     fn merge_refuses_shards_of_different_plans_and_missing_shards() {
         let dir = scratch("merge-refuse");
@@ -298,13 +347,22 @@ mod tests {
                 a.display()
             )
         );
+        let nowhere = dir.join("no-such-shard");
+        let e = merge(&[a.clone(), nowhere.clone()], &dir.join("m"), false, false, None)
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(e, format!("{}: no such folder", nowhere.display()));
         let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false, None)
             .err()
             .unwrap()
             .to_string();
         assert_eq!(
             e,
-            format!("{}: shard 2/2 is missing", dir.join("m").display())
+            format!(
+                "shard 2/2 of the sweep in {} is missing: give every shard's folder",
+                a.display()
+            )
         );
         assert!(!dir.join("m").exists(), "nothing written");
     }

@@ -4,6 +4,7 @@
 pub mod catalog;
 pub mod folder;
 pub mod inputs;
+pub mod lock;
 pub mod merge;
 pub mod metrics;
 pub mod params;

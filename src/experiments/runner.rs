@@ -2,14 +2,15 @@
 
 use std::collections::{HashMap, HashSet};
 use std::io;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, TRIALS};
+use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, MANIFEST, TRIALS};
 use crate::experiments::inputs::{self, InputsError};
+use crate::experiments::lock::FolderLock;
 use crate::experiments::merge::Shard;
 use crate::experiments::progress::{Progress, Stage};
 use crate::experiments::tables::{self, FigureRow, Samples};
@@ -21,7 +22,7 @@ use crate::model::mission::{ConfigError, Mission};
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     pub out: PathBuf,
-    /// Worker threads; all cores when `None`.
+    /// Worker threads; all cores when `None`, at most [`max_threads`].
     pub threads: Option<usize>,
     /// Continue the trials already in the folder.
     pub resume: bool,
@@ -53,6 +54,42 @@ pub enum RunError {
     Threads(String),
     #[error(transparent)]
     Inputs(#[from] InputsError),
+    /// Shards of a sweep that `merge` was not given, named.
+    #[error("{0}")]
+    MissingShards(String),
+    /// Another run holds the folder's lock.
+    #[error(
+        "{} is in use by {}; wait for that run to end, or choose another folder",
+        dir.display(),
+        pid.map_or("another process".to_string(), |p| format!("process {p}"))
+    )]
+    Busy { dir: PathBuf, pid: Option<u32> },
+}
+
+/// How many worker threads per core a run may ask for: more only adds threads that wait.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The cores this process may use (its CPU affinity and quota, as the OS reports them).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The most worker threads a run may ask for: [`THREADS_PER_CORE`] × the cores.
+pub fn max_threads() -> usize {
+    THREADS_PER_CORE * cores()
+}
+
+/// Checks a number of worker threads asked for against [`max_threads`].
+pub fn check_threads(asked: usize) -> Result<usize, String> {
+    if asked > max_threads() {
+        return Err(format!(
+            "{asked} is more than {}, the most this machine allows ({THREADS_PER_CORE} × its {} \
+             cores); more threads than cores only wait",
+            max_threads(),
+            cores()
+        ));
+    }
+    Ok(asked)
 }
 
 /// What a finished run produced.
@@ -63,6 +100,12 @@ pub struct Outcome {
     pub tables: Vec<(Figure, Vec<FigureRow>)>,
     /// Trials run now (not already in the folder).
     pub ran: usize,
+    /// Seconds this invocation took (the manifest's `wall_seconds` adds up those of every
+    /// invocation that ran some of the folder's trials).
+    pub seconds_now: f64,
+    /// What the run found and did about it, to tell the user (a manifest rebuilt, a
+    /// folder already complete).
+    pub notes: Vec<String>,
 }
 
 impl Outcome {
@@ -179,15 +222,44 @@ fn run_units(
     Ok(new.into_inner().unwrap())
 }
 
-/// Runs an experiment into `opts.out`.
+/// Runs an experiment into `opts.out`, holding the folder's lock throughout.
 pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
+    let threads = threads(opts)?;
+    let lock = FolderLock::take(&opts.out)?;
+    run_locked(exp, opts, threads, &lock)
+}
+
+/// The worker threads `opts` ask for, all cores if they do not say, checked against
+/// [`max_threads`].
+pub fn threads(opts: &RunOptions) -> Result<usize, RunError> {
+    check_threads(opts.threads.unwrap_or_else(cores)).map_err(RunError::Threads)
+}
+
+/// Runs an experiment into `opts.out`, whose lock the caller holds, on at most `threads`
+/// workers (never more than there are trials to run).
+pub fn run_locked(
+    exp: &Experiment,
+    opts: &RunOptions,
+    threads: usize,
+    lock: &FolderLock,
+) -> Result<Outcome, RunError> {
+    debug_assert_eq!(lock.dir(), opts.out);
     let start = Instant::now();
     let plan = &exp.plan;
     let order = Order::of(plan);
-    let kept = folder::prepare(plan, &order, opts.shard, opts, true)?;
-    let threads = opts
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let found = folder::prepare(plan, &order, opts.shard, opts, true)?;
+    let mut notes = Vec::new();
+    if found.rebuilt && !found.records.is_empty() {
+        check_recomputed(exp, &order, &found.records[0], &opts.out)?;
+        notes.push(format!(
+            "{}: no {MANIFEST} beside {TRIALS}; rebuilt it from the spec, keeping the {} \
+             trials there (each a trial this run plans, with its seed; the first recomputed \
+             the same)",
+            opts.out.display(),
+            found.records.len()
+        ));
+    }
+    let kept = found.records;
 
     let all = units(plan, opts.shard);
     let done: HashSet<usize> = kept.iter().filter_map(|r| order.position(r)).collect();
@@ -196,8 +268,9 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         .copied()
         .filter(|u| !done.contains(&u.index(plan)))
         .collect();
+    let workers = threads.min(todo.len()).max(1);
+    let before = found.previous.as_ref();
 
-    std::fs::create_dir_all(&opts.out).map_err(io_at(&opts.out))?;
     if opts.force {
         folder::clear(&opts.out)?;
     }
@@ -207,13 +280,17 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
         opts.shard,
         all.len(),
         opts.include_censored,
-        threads,
+        match before {
+            Some(b) if todo.is_empty() => b.threads,
+            _ => workers,
+        },
     );
-    m.update(&kept, 0.0);
+    let earlier = before.map_or(0.0, |b| b.wall_seconds);
+    m.update(&kept, earlier);
     m.write(&opts.out)?;
     inputs::write(&opts.out, exp)?;
 
-    let new = run_units(exp, &todo, threads, opts)?;
+    let new = run_units(exp, &todo, workers, opts)?;
     let mut records = kept;
     records.extend(new);
     let records = order.sorted(records);
@@ -224,14 +301,51 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     } else {
         Vec::new()
     };
-    m.update(&records, start.elapsed().as_secs_f64());
+    let seconds_now = start.elapsed().as_secs_f64();
+    // The time it took to run the folder's trials: an invocation that ran none (a
+    // complete folder resumed) adds none.
+    m.update(
+        &records,
+        earlier + if todo.is_empty() { 0.0 } else { seconds_now },
+    );
     m.write(&opts.out)?;
     Ok(Outcome {
         manifest: m,
         records,
         tables,
         ran: todo.len(),
+        seconds_now,
+        notes,
     })
+}
+
+/// Runs the trial of `kept` again and checks this build computes the same row: with no
+/// manifest to say which program wrote a folder's trials, one recomputed trial is the
+/// check that they are this program's.
+fn check_recomputed(
+    exp: &Experiment,
+    order: &Order,
+    kept: &TrialRecord,
+    out: &Path,
+) -> Result<(), RunError> {
+    let unit = order.position(kept).expect("checked against the plan");
+    let point = &exp.plan.points[unit / exp.plan.trials as usize];
+    let result = Mission::new(exp.testbed(point), point.config(), kept.seed)
+        .map_err(RunError::Config)?
+        .run();
+    if TrialRecord::new(point, kept.trial, kept.seed, &result) != *kept {
+        return Err(RunError::Folder {
+            path: out.to_path_buf(),
+            message: format!(
+                "has no {MANIFEST}, and trial {} at {} of its {TRIALS} is not what this build \
+                 computes for it: its trials are of another program or were changed; use \
+                 --force to replace them",
+                kept.trial,
+                point.key()
+            ),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -343,6 +457,148 @@ pub(crate) mod tests {
             ..options(&dir)
         };
         assert_eq!(run(&exp, &forced).unwrap().records, whole.records);
+    }
+
+    /// The small sweep run whole into `dir/whole`, and `dir/cut` holding its first five
+    /// trials and `manifest` (or none): a run killed part-way.
+    fn whole_and_cut(dir: &Path, manifest: Option<&Manifest>) -> (Outcome, PathBuf) {
+        let whole = run(&small(7), &options(&dir.join("whole"))).unwrap();
+        let cut = dir.join("cut");
+        std::fs::create_dir_all(&cut).unwrap();
+        if let Some(m) = manifest {
+            m.write(&cut).unwrap();
+        }
+        trials::write_atomically(&cut.join(TRIALS), &whole.records[..5]).unwrap();
+        (whole, cut)
+    }
+
+    fn resume(out: &Path) -> RunOptions {
+        RunOptions {
+            resume: true,
+            ..options(out)
+        }
+    }
+
+    #[test]
+    fn wall_time_adds_up_over_resumes() {
+        let dir = scratch("wall");
+        let mut earlier = Manifest::new(
+            &small(7).plan,
+            TestbedInfo::of(&small(7)),
+            None,
+            12,
+            false,
+            2,
+        );
+        earlier.wall_seconds = 100.0;
+        let (_, cut) = whole_and_cut(&dir, Some(&earlier));
+        let resumed = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(resumed.ran, 7);
+        let m = folder::read_manifest(&cut.join(MANIFEST)).unwrap().unwrap();
+        assert_eq!(m.wall_seconds, 100.0 + resumed.seconds_now);
+        assert!(resumed.seconds_now > 0.0 && resumed.seconds_now < 100.0);
+        // Resuming the complete folder runs nothing and adds no time.
+        let again = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(again.ran, 0);
+        assert_eq!(again.manifest.wall_seconds, m.wall_seconds);
+        assert_eq!(again.manifest.threads, m.threads);
+    }
+
+    #[test]
+    fn never_more_workers_than_trials_and_no_more_threads_than_allowed() {
+        let dir = scratch("workers");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir.join("whole"))).unwrap();
+        // One trial left to run on up to two threads: one worker.
+        let cut = dir.join("cut");
+        std::fs::create_dir_all(&cut).unwrap();
+        whole.manifest.write(&cut).unwrap();
+        trials::write_atomically(&cut.join(TRIALS), &whole.records[..11]).unwrap();
+        let resumed = run(&exp, &resume(&cut)).unwrap();
+        assert_eq!((resumed.ran, resumed.manifest.threads), (1, 1));
+        assert_eq!(resumed.records, whole.records);
+
+        let too_many = RunOptions {
+            threads: Some(max_threads() + 1),
+            ..options(&dir.join("many"))
+        };
+        let e = run(&exp, &too_many).err().unwrap().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "cannot start worker threads: {} is more than {}, the most this machine \
+                 allows (4 × its {} cores); more threads than cores only wait",
+                max_threads() + 1,
+                max_threads(),
+                cores()
+            )
+        );
+        assert!(!dir.join("many").exists(), "nothing written");
+        assert!(check_threads(max_threads()).is_ok());
+    }
+
+    #[test]
+    fn a_deleted_manifest_is_rebuilt_on_resume_from_valid_trials() {
+        let dir = scratch("no-manifest");
+        let (whole, cut) = whole_and_cut(&dir, None);
+        // Without --resume the folder is left alone, and the message offers it.
+        let e = run(&small(7), &options(&cut)).err().unwrap().to_string();
+        assert!(e.ends_with("holds a trials.csv without a manifest.json; use --resume to keep its trials (each checked against this run) or --force to replace it"), "{e}");
+        assert!(!cut.join(MANIFEST).exists());
+
+        let resumed = run(&small(7), &resume(&cut)).unwrap();
+        assert_eq!(resumed.ran, 7, "the five trials kept");
+        assert_eq!(resumed.records, whole.records);
+        assert_eq!(resumed.tables, whole.tables);
+        assert_eq!(resumed.notes.len(), 1);
+        assert!(
+            resumed.notes[0].contains("rebuilt it from the spec, keeping the 5 trials there"),
+            "{:?}",
+            resumed.notes
+        );
+        let rebuilt = folder::read_manifest(&cut.join(MANIFEST)).unwrap().unwrap();
+        let same_but_time = Manifest {
+            wall_seconds: rebuilt.wall_seconds,
+            ..whole.manifest.clone()
+        };
+        assert_eq!(rebuilt, same_but_time);
+    }
+
+    #[test]
+    fn trials_without_a_manifest_are_refused_if_this_build_computes_them_otherwise() {
+        let dir = scratch("no-manifest-changed");
+        let (whole, cut) = whole_and_cut(&dir, None);
+        let mut changed = whole.records[..5].to_vec();
+        changed[0].mean_cues_found += 1.0;
+        trials::write_atomically(&cut.join(TRIALS), &changed).unwrap();
+        let before = std::fs::read(cut.join(TRIALS)).unwrap();
+        let e = run(&small(7), &resume(&cut)).err().unwrap().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: has no manifest.json, and trial 0 at {} of its trials.csv is not what \
+                 this build computes for it: its trials are of another program or were \
+                 changed; use --force to replace them",
+                cut.display(),
+                changed[0].point().key()
+            )
+        );
+        assert_eq!(std::fs::read(cut.join(TRIALS)).unwrap(), before);
+        assert!(!cut.join(MANIFEST).exists());
+    }
+
+    #[test]
+    fn a_folder_in_use_is_refused_and_left_as_it_was() {
+        let dir = scratch("busy");
+        let exp = small(7);
+        let whole = run(&exp, &options(&dir)).unwrap();
+        let before = std::fs::read(dir.join(TRIALS)).unwrap();
+        let held = FolderLock::take(&dir).unwrap();
+        let e = run(&exp, &resume(&dir)).err().unwrap();
+        assert!(matches!(e, RunError::Busy { pid: Some(p), .. } if p == std::process::id()));
+        assert_eq!(std::fs::read(dir.join(TRIALS)).unwrap(), before);
+        drop(held);
+        assert_eq!(run(&exp, &resume(&dir)).unwrap().records, whole.records);
     }
 
     #[test]

@@ -233,7 +233,10 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> TrialsError {
 }
 
 /// Reads every complete row of a trials file. A last line cut short by a kill (no
-/// final newline) is not a row and is ignored.
+/// final newline) is not a row and is ignored. The header must be [`columns`] exactly,
+/// since rows are read by it: a renamed column would read as empty, swapped ones as each
+/// other's data. Each row must agree with itself: a mission time exactly when the trial
+/// is not censored.
 pub fn read(path: &Path) -> Result<Vec<TrialRecord>, TrialsError> {
     let mut text = String::new();
     File::open(path)
@@ -241,18 +244,89 @@ pub fn read(path: &Path) -> Result<Vec<TrialRecord>, TrialsError> {
         .map_err(|e| io_error(path, e))?;
     let complete = match text.rfind('\n') {
         Some(i) => &text[..=i],
-        None => "",
+        None => return Ok(Vec::new()),
+    };
+    let at = |line: Option<u64>, message: String| TrialsError {
+        path: path.to_path_buf(),
+        line,
+        message,
     };
     let mut reader = csv::Reader::from_reader(complete.as_bytes());
+    let header = reader
+        .headers()
+        .map_err(|e| at(Some(1), format!("not a trials header: {e}")))?
+        .clone();
+    check_header(&header).map_err(|m| at(Some(1), m))?;
     let mut out = Vec::new();
-    for row in reader.deserialize::<TrialRecord>() {
-        out.push(row.map_err(|e| TrialsError {
-            path: path.to_path_buf(),
-            line: e.position().map(|p| p.line()),
-            message: format!("not a trial row: {e}"),
-        })?);
+    for row in reader.records() {
+        let row = row.map_err(|e| {
+            at(
+                e.position().map(|p| p.line()),
+                format!("not a trial row: {e}"),
+            )
+        })?;
+        let line = row.position().map(|p| p.line());
+        let record: TrialRecord = row
+            .deserialize(Some(&header))
+            .map_err(|e| at(line, format!("not a trial row: {e}")))?;
+        check_row(&record).map_err(|m| at(line, m))?;
+        out.push(record);
     }
     Ok(out)
+}
+
+/// The columns of `trials.csv` in order: the header a [`TrialLog`] writes.
+pub fn columns() -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(TrialRecord::default())
+        .expect("a record serialises");
+    let bytes = w.into_inner().expect("writing to memory cannot fail");
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    r.headers()
+        .expect("the header just written")
+        .iter()
+        .map(str::to_string)
+        .collect()
+}
+
+/// Checks a trials file's header against [`columns`]; the message names the first
+/// column that is not where it belongs.
+fn check_header(header: &csv::StringRecord) -> Result<(), String> {
+    let columns = columns();
+    let want: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let got: Vec<&str> = header.iter().collect();
+    let Some(i) = (0..want.len().max(got.len())).find(|&i| got.get(i) != want.get(i)) else {
+        return Ok(());
+    };
+    let column = i + 1;
+    Err(match (got.get(i), want.get(i)) {
+        (Some(g), Some(w)) if !want.contains(g) => {
+            format!("unknown column '{g}' (column {column}, where '{w}' belongs)")
+        }
+        (Some(g), None) if !want.contains(g) => {
+            format!("unknown column '{g}' (column {column}, after the last one)")
+        }
+        (_, Some(w)) if !got.contains(w) => {
+            format!("no '{w}' column (column {column} should be it)")
+        }
+        (Some(g), Some(w)) => {
+            format!("column {column} is '{g}', where '{w}' belongs: the columns are out of order")
+        }
+        (Some(g), None) => format!("column '{g}' a second time (column {column})"),
+        (None, _) => unreachable!("a missing column is named above"),
+    })
+}
+
+/// Checks that a row agrees with itself: the mission time is empty exactly when the
+/// trial is censored (it ran out of steps before its goals were done).
+fn check_row(r: &TrialRecord) -> Result<(), String> {
+    match (r.censored, r.mission_time) {
+        (false, None) => Err("mission_time is empty, but the trial is not censored".to_string()),
+        (true, Some(t)) => Err(format!(
+            "mission_time is {t}, but the trial is censored (a censored trial has none)"
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Writes records to a CSV file through a temporary file and a rename, so a reader
@@ -396,6 +470,135 @@ mod tests {
         let e = read(&path).unwrap_err();
         assert_eq!(e.line, Some(3));
         assert!(e.to_string().contains("not a trial row"), "{e}");
+    }
+
+    /// A trials file of two rows, with `edit` applied to its text.
+    fn tampered(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+        let path = temp(name);
+        write_atomically(&path, &[record(0), record(1)]).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, edit(&text)).unwrap();
+        path
+    }
+
+    /// Swaps two cells of every line, the header's included.
+    fn swap_cells(text: &str, a: usize, b: usize) -> String {
+        let mut out = String::new();
+        for line in text.lines() {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells.swap(a, b);
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn a_header_that_is_not_the_trials_columns_is_refused_naming_the_column() {
+        let cols = columns();
+        let time = cols.iter().position(|c| c == "mission_time").unwrap();
+        let steps = time + 1;
+        assert_eq!(cols[steps], "steps_run");
+        let text = {
+            let path = tampered("original", str::to_string);
+            std::fs::read_to_string(path).unwrap()
+        };
+        let mut dropped = String::new();
+        for line in text.lines() {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells.remove(time);
+            dropped.push_str(&cells.join(","));
+            dropped.push('\n');
+        }
+        let cases = [
+            (
+                "renamed",
+                text.replacen(",mission_time,", ",mission_tim,", 1),
+                format!(
+                    "unknown column 'mission_tim' (column {}, where 'mission_time' belongs)",
+                    time + 1
+                ),
+            ),
+            (
+                "swapped",
+                swap_cells(&text, time, steps),
+                format!(
+                    "column {} is 'steps_run', where 'mission_time' belongs: the columns are \
+                     out of order",
+                    time + 1
+                ),
+            ),
+            (
+                "dropped",
+                dropped,
+                format!(
+                    "no 'mission_time' column (column {} should be it)",
+                    time + 1
+                ),
+            ),
+            (
+                "extra",
+                text.replace('\n', ",x\n"),
+                format!(
+                    "unknown column 'x' (column {}, after the last one)",
+                    cols.len() + 1
+                ),
+            ),
+        ];
+        for (name, edited, want) in cases {
+            let path = tampered(name, |_| edited.clone());
+            let e = read(&path).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("{}:1: {want}", path.display()),
+                "{name}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_row_whose_mission_time_disagrees_with_censored_is_refused_naming_its_line() {
+        let time = columns().iter().position(|c| c == "mission_time").unwrap();
+        let censored = columns().iter().position(|c| c == "censored").unwrap();
+        let edit = |cell: usize, value: &'static str| {
+            move |t: &str| {
+                let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+                let mut cells: Vec<&str> = lines[2].split(',').collect();
+                cells[cell] = value;
+                lines[2] = cells.join(",");
+                lines.join("\n") + "\n"
+            }
+        };
+        let path = tampered("empty-time", edit(time, ""));
+        assert_eq!(
+            read(&path).unwrap_err().to_string(),
+            format!(
+                "{}:3: mission_time is empty, but the trial is not censored",
+                path.display()
+            )
+        );
+        let path = tampered("censored-time", edit(censored, "true"));
+        let t = record(1).mission_time.unwrap();
+        assert_eq!(
+            read(&path).unwrap_err().to_string(),
+            format!(
+                "{}:3: mission_time is {t}, but the trial is censored (a censored trial has \
+                 none)",
+                path.display()
+            )
+        );
+        // A censored trial with no mission time is a row like any other.
+        let path = tampered("censored", |t: &str| {
+            edit(time, "")(&edit(censored, "true")(t))
+        });
+        let rows = read(&path).unwrap();
+        assert!(rows[1].censored && rows[1].mission_time.is_none());
+    }
+
+    #[test]
+    fn a_file_cut_before_its_header_ended_holds_no_trials() {
+        let path = tampered("no-header", |t: &str| t[..20].to_string());
+        assert_eq!(read(&path).unwrap(), Vec::new());
     }
 
     #[test]

@@ -12,7 +12,7 @@ pub(super) fn thousands(x: f64) -> String {
     let digits = whole.trim_start_matches('-').to_string();
     let mut out = String::new();
     for (i, ch) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(ch);
