@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 mod common;
-use common::{cooplearn, manifest_dir, stderr, stdout};
+use common::{cooplearn, manifest_dir, ok, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["run", "--json"];
@@ -372,6 +372,80 @@ fn policy_flags() {
         assert!(!o.status.success(), "{args:?}");
         assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
     }
+}
+
+/// The readings of the exchange are flags of `run`: each value is named in the JSON and
+/// in the text, a default given explicitly changes nothing, and a bad value is one error.
+#[test]
+fn exchange_reading_flags() {
+    let base = ["--robots", "3", "--goals", "4", "--k", "0.5", "--seed", "3"];
+    let plain = cooplearn(&[&["run"][..], &base].concat());
+    ok(&plain);
+    let readings = [
+        (
+            "--rgc-goal",
+            "rgc_goal",
+            "first",
+            "newest",
+            "newest RGC goal",
+        ),
+        (
+            "--rgc-when",
+            "rgc_when",
+            "every",
+            "new-cue",
+            "new-cue RGC timing",
+        ),
+        (
+            "--own-route",
+            "own_route",
+            "any",
+            "asked",
+            "asked own route",
+        ),
+        (
+            "--credit-for",
+            "credit_for",
+            "answer",
+            "route",
+            "route credit basis",
+        ),
+        (
+            "--finished-answer",
+            "finished_answer",
+            "yes",
+            "no",
+            "no answering when finished",
+        ),
+        (
+            "--known-offer",
+            "known_offer",
+            "drop",
+            "remember",
+            "remember known offers",
+        ),
+        (
+            "--regenerate",
+            "regenerate",
+            "add",
+            "learn",
+            "learn goal regeneration",
+        ),
+    ];
+    for (flag, key, default, other, words) in readings {
+        let same = cooplearn(&[&["run"][..], &base, &[flag, default]].concat());
+        assert_eq!(same.stdout, plain.stdout, "{flag} {default}");
+        let v = run_json(&[&base[..], &[flag, other]].concat());
+        assert_eq!(v["config"][key], other, "{flag}");
+        assert_eq!(v["censored"], false, "{flag}");
+        let text = stdout(&cooplearn(&[&["run"][..], &base, &[flag, other]].concat()));
+        assert!(text.contains(&format!(", {words}")), "{flag}: {text}");
+    }
+    let o = cooplearn(&["run", "--rgc-goal", "last"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("'last' is not an RGC goal: expected 'first', 'newest' or 'unknown'")
+    );
 }
 
 /// The larger testbed is built in: a team of 60 runs on it by name, from any folder.

@@ -7,7 +7,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec};
+use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec, stderr};
 
 /// The files of a folder that `keep` keeps, by name, byte for byte.
 fn files(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<(String, Vec<u8>)> {
@@ -734,6 +734,93 @@ fn policies_spec_runs_and_records_the_measures() {
             "{policy}: {counts}"
         );
     }
+}
+
+/// The readings of the exchange are axes and baselines of a spec, columns of
+/// `trials.csv` and entries of the manifest's plan; at their defaults a point keeps the
+/// seeds it has in a spec that never names them.
+#[test]
+fn exchange_readings_are_axes_columns_and_manifest_entries() {
+    let dir = scratch("readings");
+    let spec = |name: &str, extra: &str| {
+        let text = format!(
+            r#"{{"name":"{name}","trials":2,"base":{{"robots":3,"goals":4,"k":0.5}}{extra}}}"#
+        );
+        let path = dir.join(format!("{name}.json"));
+        fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let run = |spec: String, out: &str| {
+        let out = dir.join(out);
+        let o = out.display().to_string();
+        ok(&cooplearn(&[
+            "sweep", "--spec", &spec, "--out", &o, "--quiet",
+        ]));
+        let mut rows = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+        let h = rows.headers().unwrap().clone();
+        let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+        let (goal, offer, seed) = (col("rgc_goal"), col("known_offer"), col("seed"));
+        let table: Vec<(String, String, String)> = rows
+            .records()
+            .map(|r| {
+                let r = r.unwrap();
+                (
+                    r[goal].to_string(),
+                    r[offer].to_string(),
+                    r[seed].to_string(),
+                )
+            })
+            .collect();
+        (
+            table,
+            fs::read_to_string(out.join("manifest.json")).unwrap(),
+        )
+    };
+    let axes = r#","axes":{"rgc_goal":["first","newest"],"known_offer":["drop","remember"]},
+        "baseline":{"rgc_goal":"first","known_offer":"drop"}"#;
+    let (table, manifest) = run(spec("axes", axes), "axes");
+    assert_eq!(table.len(), 4 * 2);
+    let (plain, _) = run(spec("plain", ""), "plain");
+    let seeds = |g: &str, o: &str| -> Vec<String> {
+        let at = table.iter().filter(|r| r.0 == g && r.1 == o);
+        at.map(|r| r.2.clone()).collect()
+    };
+    let plain_seeds: Vec<String> = plain.iter().map(|r| r.2.clone()).collect();
+    assert_eq!(plain[0].0, "first");
+    assert_eq!(
+        seeds("first", "drop"),
+        plain_seeds,
+        "defaults keep their seeds"
+    );
+    for (g, o) in [
+        ("newest", "drop"),
+        ("first", "remember"),
+        ("newest", "remember"),
+    ] {
+        assert_eq!(seeds(g, o).len(), 2);
+        assert!(
+            seeds(g, o).iter().all(|s| !plain_seeds.contains(s)),
+            "{g} {o}"
+        );
+    }
+    assert!(manifest.contains(r#""rgc_goal": "newest""#), "{manifest}");
+    assert!(manifest.contains(r#""known_offer": "remember""#));
+    // A reading's value is checked like any other: where it is, and what it may be.
+    let bad = spec("bad", r#","axes":{"rgc_when":["sometimes"]}"#);
+    let o = cooplearn(&[
+        "sweep",
+        "--spec",
+        &bad,
+        "--out",
+        &dir.join("bad").display().to_string(),
+    ]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("bad.json:1:") && err.contains("expected `every` or `new-cue`"),
+        "{err}"
+    );
+    assert!(!dir.join("bad").exists());
 }
 
 /// Resuming checks what it resumes: rows whose seeds are not this run's, and folders

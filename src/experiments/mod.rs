@@ -18,6 +18,7 @@ pub mod spec;
 pub mod spec_json;
 pub mod tables;
 pub mod trials;
+pub mod values;
 
 pub use catalog::{built_in, BUILT_IN, EXTENSIONS};
 pub use metrics::Metric;

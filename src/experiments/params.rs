@@ -18,11 +18,11 @@
 //! - `flag`: the `run` flag (its help, clap attributes, name and type) and how its value
 //!   becomes the point's: `into` or `with(rule)`, a function of the command line's.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
-use crate::model::mission::{GoalOrder, MissionConfig};
+pub use crate::experiments::values::{IsDefault, ParamType, ParamValue};
+
+use crate::model::mission::{CreditFor, ExchangeReadings, MissionConfig, OwnRoute, RgcGoal};
 use crate::model::policy::{Credit, Policy, PolicyKind, DEFAULT_TAU, K};
 
 /// The table of the mission's parameters (see the module's documentation). `mission_params!(view
@@ -132,6 +132,92 @@ macro_rules! mission_params {
                 flag: /// Stop after this many steps and report the mission as censored.
                     #[arg(long, default_value_t = $crate::model::mission::DEFAULT_MAX_STEPS, value_name = "N")]
                     max_steps: u64 => into,
+            }
+            // The readings of the exchange (§3.3.3 to §3.3.5, issue 10): each default the
+            // literal rule, `None` where it has no effect (see `Point::normalised`).
+            /// Which goal an RGC asks about.
+            #[serde(default)]
+            rgc_goal: Option<$crate::model::mission::RgcGoal> {
+                default: None,
+                param: RgcGoal, "goal an RGC asks about", nest 71,
+                spec: $crate::model::mission::RgcGoal => into, baseline: yes,
+                seed: option("RGC goal"),
+                flag: /// Which goal an RGC asks about: first (the first in the list, §3.3.4.1), newest
+                    /// (the latest still listed) or unknown (the first with no route or offered head known).
+                    #[arg(long, default_value = "first", value_name = "READING")]
+                    rgc_goal: $crate::model::mission::RgcGoal => into,
+            }
+            /// At which arrivals an RGC may be sent.
+            #[serde(default)]
+            rgc_when: Option<$crate::model::mission::RgcWhen> {
+                default: None,
+                param: RgcWhen, "when an RGC is sent", nest 72,
+                spec: $crate::model::mission::RgcWhen => into, baseline: yes,
+                seed: option("RGC timing"),
+                flag: /// When a robot sends an RGC: at every arrival at a cue (every) or only at a cue
+                    /// other than the one it last arrived at (new-cue).
+                    #[arg(long, default_value = "every", value_name = "READING")]
+                    rgc_when: $crate::model::mission::RgcWhen => into,
+            }
+            /// Which own route spares the RGC.
+            #[serde(default)]
+            own_route: Option<$crate::model::mission::OwnRoute> {
+                default: None,
+                param: OwnRoute, "own route that spares an RGC", nest 73,
+                spec: $crate::model::mission::OwnRoute => into, baseline: yes,
+                seed: option("own route"),
+                flag: /// A robot does not ask when it has its own route from here to any goal (any), or
+                    /// only to the goal it would ask about (asked, §3.3.4.1's "relevant chunks").
+                    #[arg(long, default_value = "any", value_name = "READING")]
+                    own_route: $crate::model::mission::OwnRoute => into,
+            }
+            /// What earns a peer a credit.
+            #[serde(default)]
+            credit_for: Option<$crate::model::mission::CreditFor> {
+                default: None,
+                param: CreditFor, "what earns a credit", nest 91,
+                spec: $crate::model::mission::CreditFor => into, baseline: yes,
+                seed: option("credit basis"),
+                flag: /// What earns c[j][i] += 1: an RGC of j's that i answers (answer, §3.3.5), a route j
+                    /// receives from i (route, §3.1), or each rRGC (offer).
+                    #[arg(long, default_value = "answer", value_name = "READING")]
+                    credit_for: $crate::model::mission::CreditFor => into,
+            }
+            /// Whether robots that have finished their goals answer RGCs.
+            #[serde(default)]
+            finished_answer: Option<$crate::model::mission::FinishedAnswer> {
+                default: None,
+                param: FinishedAnswer, "finished robots answer", nest 74,
+                spec: $crate::model::mission::FinishedAnswer => into, baseline: yes,
+                seed: option("answering when finished"),
+                flag: /// Whether robots that have achieved all their goals still answer RGCs (yes) or stay
+                    /// silent (no).
+                    #[arg(long, default_value = "yes", value_name = "READING")]
+                    finished_answer: $crate::model::mission::FinishedAnswer => into,
+            }
+            /// What becomes of an offered head that is already a goal.
+            #[serde(default)]
+            known_offer: Option<$crate::model::mission::KnownOffer> {
+                default: None,
+                param: KnownOffer, "offered head already a goal", nest 75,
+                spec: $crate::model::mission::KnownOffer => into, baseline: yes,
+                seed: option("known offers"),
+                flag: /// An offered head that is already a goal is dropped (drop), or remembered with its
+                    /// offerer so that reaching it sends the CM (remember, §3.3.4.1).
+                    #[arg(long, default_value = "drop", value_name = "READING")]
+                    known_offer: $crate::model::mission::KnownOffer => into,
+            }
+            /// When goal generation runs.
+            #[serde(default)]
+            regenerate: Option<$crate::model::mission::Regenerate> {
+                default: None,
+                param: Regenerate, "when goal generation runs", nest 76,
+                spec: $crate::model::mission::Regenerate => into, baseline: yes,
+                seed: option("goal regeneration"),
+                flag: /// Goal generation only when a goal is added (add, §3.3.3), or also when a robot
+                    /// learns or receives a route ending in one of its goals (learn).
+                    #[arg(long, default_value = "add", value_name = "READING")]
+                    regenerate: $crate::model::mission::Regenerate => into,
             }
         }
     };
@@ -324,178 +410,6 @@ impl Param {
     }
 }
 
-/// A point's value of one parameter.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ParamValue {
-    Int(u64),
-    Float(Option<f64>),
-    Bool(bool),
-    K(Option<K>),
-    Text(Option<String>),
-}
-
-impl ParamValue {
-    /// The value as a number, for a figure's x axis.
-    pub fn as_f64(&self) -> Option<f64> {
-        match self {
-            ParamValue::Int(i) => Some(*i as f64),
-            ParamValue::Float(x) => *x,
-            ParamValue::K(Some(K::Finite(k))) => Some(*k),
-            _ => None,
-        }
-    }
-}
-
-impl fmt::Display for ParamValue {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ParamValue::Int(i) => write!(f, "{i}"),
-            ParamValue::Float(Some(x)) => write!(f, "{x}"),
-            ParamValue::Bool(b) => write!(f, "{b}"),
-            ParamValue::K(Some(k)) => write!(f, "{k}"),
-            ParamValue::Text(Some(t)) => f.write_str(t),
-            ParamValue::K(None) | ParamValue::Float(None) | ParamValue::Text(None) => {
-                f.write_str("none")
-            }
-        }
-    }
-}
-
-/// The type of a point's field: its value as figures and filters see it, and its part
-/// of [`PointId`].
-pub trait ParamType {
-    type Key: Clone + fmt::Debug + Eq + std::hash::Hash + Ord;
-    fn value(&self) -> ParamValue;
-    fn key(&self) -> Self::Key;
-}
-
-/// An option's test for its default, the value that adds nothing to the seed key.
-pub trait IsDefault {
-    fn is_default(&self) -> bool;
-}
-
-impl ParamType for String {
-    type Key = String;
-    fn value(&self) -> ParamValue {
-        ParamValue::Text(Some(self.clone()))
-    }
-    fn key(&self) -> String {
-        self.clone()
-    }
-}
-
-impl ParamType for usize {
-    type Key = usize;
-    fn value(&self) -> ParamValue {
-        ParamValue::Int(*self as u64)
-    }
-    fn key(&self) -> usize {
-        *self
-    }
-}
-
-impl ParamType for u64 {
-    type Key = u64;
-    fn value(&self) -> ParamValue {
-        ParamValue::Int(*self)
-    }
-    fn key(&self) -> u64 {
-        *self
-    }
-}
-
-impl ParamType for bool {
-    type Key = bool;
-    fn value(&self) -> ParamValue {
-        ParamValue::Bool(*self)
-    }
-    fn key(&self) -> bool {
-        *self
-    }
-}
-
-/// A number by its bits: -0 and 0 are made one by the spec's and the flags' parsers.
-impl ParamType for f64 {
-    type Key = u64;
-    fn value(&self) -> ParamValue {
-        ParamValue::Float(Some(*self))
-    }
-    fn key(&self) -> u64 {
-        self.to_bits()
-    }
-}
-
-impl IsDefault for f64 {
-    fn is_default(&self) -> bool {
-        *self == 0.0
-    }
-}
-
-impl ParamType for Option<f64> {
-    type Key = Option<u64>;
-    fn value(&self) -> ParamValue {
-        ParamValue::Float(*self)
-    }
-    fn key(&self) -> Option<u64> {
-        self.map(f64::to_bits)
-    }
-}
-
-impl ParamType for Option<K> {
-    /// `None` for k = ∞, else the bits of the finite k.
-    type Key = Option<Option<u64>>;
-    fn value(&self) -> ParamValue {
-        ParamValue::K(*self)
-    }
-    fn key(&self) -> Option<Option<u64>> {
-        self.map(|k| match k {
-            K::Finite(x) => Some(x.to_bits()),
-            K::Infinite => None,
-        })
-    }
-}
-
-/// An option parameter's enum: shown and keyed by its name, default by `Default`.
-macro_rules! enum_param {
-    ($($t:ty),*) => {$(
-        impl ParamType for $t {
-            type Key = &'static str;
-            fn value(&self) -> ParamValue {
-                ParamValue::Text(Some(self.name().to_string()))
-            }
-            fn key(&self) -> &'static str {
-                self.name()
-            }
-        }
-
-        impl IsDefault for $t {
-            fn is_default(&self) -> bool {
-                *self == <$t>::default()
-            }
-        }
-
-        /// `None` where the option has no effect.
-        impl ParamType for Option<$t> {
-            type Key = Option<&'static str>;
-            fn value(&self) -> ParamValue {
-                ParamValue::Text(self.map(|v| v.name().to_string()))
-            }
-            fn key(&self) -> Option<&'static str> {
-                self.map(|v| v.name())
-            }
-        }
-
-        /// Without effect is as good as the default: it adds nothing to the seed key.
-        impl IsDefault for Option<$t> {
-            fn is_default(&self) -> bool {
-                self.unwrap_or_default() == <$t>::default()
-            }
-        }
-    )*};
-}
-
-enum_param!(PolicyKind, Credit, GoalOrder);
-
 impl Point {
     /// The co-operation policy of this point.
     pub fn policy(&self) -> Policy {
@@ -514,6 +428,15 @@ impl Point {
             policy: self.policy(),
             credit: self.credit.unwrap_or_default(),
             goal_order: self.goal_order,
+            exchange: ExchangeReadings {
+                rgc_goal: self.rgc_goal.unwrap_or_default(),
+                rgc_when: self.rgc_when.unwrap_or_default(),
+                own_route: self.own_route.unwrap_or_default(),
+                credit_for: self.credit_for.unwrap_or_default(),
+                finished_answer: self.finished_answer.unwrap_or_default(),
+                known_offer: self.known_offer.unwrap_or_default(),
+                regenerate: self.regenerate.unwrap_or_default(),
+            },
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
         }
@@ -575,13 +498,50 @@ impl Point {
         } else {
             self.credit = None;
         }
+        self.normalise_readings();
         self
+    }
+
+    /// The readings of the exchange where they have an effect (docs/MODEL.md, "Readings
+    /// of the exchange"). What earns a credit matters where the credit reading does (at
+    /// k = ∞ a credit is never looked at). Without sharing there is no RGC, rRGC or SAS,
+    /// so only the pick among a robot's own routes is left: `own_route: asked` prefers
+    /// the route to the goal it would ask about, which is the route `any` takes unless
+    /// that goal is the newest, so the two matter only as `newest` with `asked`.
+    fn normalise_readings(&mut self) {
+        if self.sharing && self.k == Some(K::Infinite) {
+            self.credit_for = Some(CreditFor::Answer);
+        }
+        if self.credit.is_some() {
+            self.credit_for.get_or_insert_default();
+        } else {
+            self.credit_for = None;
+        }
+        if self.sharing {
+            self.rgc_goal.get_or_insert_default();
+            self.rgc_when.get_or_insert_default();
+            self.own_route.get_or_insert_default();
+            self.finished_answer.get_or_insert_default();
+            self.known_offer.get_or_insert_default();
+            self.regenerate.get_or_insert_default();
+            return;
+        }
+        self.rgc_when = None;
+        self.finished_answer = None;
+        self.known_offer = None;
+        self.regenerate = None;
+        let own_pick = (self.rgc_goal, self.own_route);
+        if own_pick != (Some(RgcGoal::Newest), Some(OwnRoute::Asked)) {
+            self.rgc_goal = None;
+            self.own_route = None;
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::mission::{GoalOrder, RgcWhen};
 
     #[test]
     fn params_are_named_as_their_fields_and_serde_names() {
@@ -596,8 +556,15 @@ mod tests {
                 "max_steps",
                 "goal_order",
                 "sharing",
+                "rgc_goal",
+                "rgc_when",
+                "own_route",
+                "finished_answer",
+                "known_offer",
+                "regenerate",
                 "policy",
                 "credit",
+                "credit_for",
                 "tau",
                 "k"
             ],
@@ -638,5 +605,47 @@ mod tests {
             p.describe_options(),
             ", overheard credit, shuffled goal order"
         );
+        p.rgc_when = Some(RgcWhen::NewCue);
+        p.credit_for = Some(CreditFor::Route);
+        assert!(p
+            .describe_options()
+            .ends_with(", new-cue RGC timing, route credit basis"));
+    }
+
+    /// The readings of the exchange are `None` where they change nothing, and the
+    /// default where they do, so equal missions have equal keys.
+    #[test]
+    fn readings_are_none_where_they_have_no_effect() {
+        let mut p = Point::unset();
+        p.k = Some(K::Finite(0.5));
+        let shared = p.clone().normalised();
+        assert_eq!(shared.config().exchange, ExchangeReadings::default());
+        assert_eq!(
+            (shared.rgc_goal, shared.credit_for),
+            (Some(RgcGoal::First), Some(CreditFor::Answer))
+        );
+        assert_eq!(shared.options_set(), []);
+        // Under a global rule no peer counter is credited.
+        p.policy = PolicyKind::GlobalC;
+        p.credit_for = Some(CreditFor::Route);
+        assert_eq!(p.clone().normalised().credit_for, None);
+        // At k = inf a credit is never looked at.
+        p.policy = PolicyKind::Local;
+        p.k = Some(K::Infinite);
+        assert_eq!(p.clone().normalised().credit_for, Some(CreditFor::Answer));
+        // Without sharing only `newest` with `asked` changes which own route is taken.
+        let mut alone = Point::unset();
+        alone.sharing = false;
+        alone.rgc_when = Some(RgcWhen::NewCue);
+        alone.rgc_goal = Some(RgcGoal::Newest);
+        let n = alone.clone().normalised();
+        assert_eq!((n.rgc_when, n.rgc_goal, n.own_route), (None, None, None));
+        alone.own_route = Some(OwnRoute::Asked);
+        let n = alone.normalised();
+        assert_eq!(
+            (n.rgc_goal, n.own_route),
+            (Some(RgcGoal::Newest), Some(OwnRoute::Asked))
+        );
+        assert_eq!(n.options_set(), [Param::RgcGoal, Param::OwnRoute]);
     }
 }

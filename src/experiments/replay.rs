@@ -114,6 +114,7 @@ mod tests {
             goal_order: crate::model::mission::GoalOrder::Same,
             chunk_limit: MissionConfig::default().chunk_limit,
             max_steps: 400_000,
+            ..Point::unset()
         }
         .normalised();
         let seed = trial_seed(7, &point, 1);

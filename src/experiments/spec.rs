@@ -738,7 +738,9 @@ mod tests {
             goal_order: GoalOrder::Same,
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
-        };
+            ..Point::unset()
+        }
+        .normalised();
         assert_eq!(
             all.points.iter().filter(|p| p.id() == shared.id()).count(),
             1

@@ -408,7 +408,9 @@ mod tests {
             goal_order: GoalOrder::Same,
             chunk_limit: 150,
             max_steps: 100_000,
-        };
+            ..Point::unset()
+        }
+        .normalised();
         let config: MissionConfig = point.config();
         let r = Mission::new(&t, config, trial as u64).unwrap().run();
         TrialRecord::new(&point, trial, trial as u64, &r)

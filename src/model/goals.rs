@@ -74,6 +74,11 @@ impl GoalList {
         self.goals.first()
     }
 
+    /// The most recently added goal still in the list (list order is insertion order).
+    pub fn newest(&self) -> Option<&Goal> {
+        self.goals.last()
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &Goal> {
         self.goals.iter()
     }
@@ -112,8 +117,8 @@ impl GoalList {
     /// these chunks as goals at the end of the list", then does the same for each goal so
     /// added, in list order, until no new goal comes: all subgoals in one go. The thesis
     /// calls this only for auto-rooted goals and goals received from another robot, never
-    /// for a subgoal on its own (that could recurse without end), and this is the only
-    /// place goals are added. Returns how many goals were added, subgoals included.
+    /// for a subgoal on its own (that could recurse without end). Returns how many goals
+    /// were added, subgoals included.
     pub fn add_and_generate(
         &mut self,
         goals: impl IntoIterator<Item = Goal>,
@@ -123,17 +128,40 @@ impl GoalList {
         for g in goals {
             self.push(g);
         }
-        // Everything from `start` on is new, in the order the thesis expands it.
+        self.generate_from(start, memory);
+        self.goals.len() - start
+    }
+
+    /// Goal generation run again on `cue`, already a goal, as if it had just been added:
+    /// the heads of the routes now ending in it become goals rooted at it, and generation
+    /// goes on from those (the `regenerate: learn` reading, docs/MODEL.md). Returns how
+    /// many goals were added.
+    pub fn regenerate(&mut self, cue: CueId, memory: &Memory) -> usize {
+        if !self.contains(cue) {
+            return 0;
+        }
+        let start = self.goals.len();
+        self.add_heads(cue, memory);
+        self.generate_from(start, memory);
+        self.goals.len() - start
+    }
+
+    /// Generation on every goal from index `start` on, in list order, including those it
+    /// adds: everything from `start` on is new, in the order the thesis expands it.
+    fn generate_from(&mut self, start: usize, memory: &Memory) {
         let mut i = start;
         while i < self.goals.len() {
-            let root = self.goals[i].cue;
-            for &id in memory.ending_in(root) {
-                let head = memory.chunk(id).head().expect("a stored route has a head");
-                self.push(Goal::rooted_at(head, root));
-            }
+            self.add_heads(self.goals[i].cue, memory);
             i += 1;
         }
-        self.goals.len() - start
+    }
+
+    /// The heads of the routes ending in `root`, as goals rooted at it.
+    fn add_heads(&mut self, root: CueId, memory: &Memory) {
+        for &id in memory.ending_in(root) {
+            let head = memory.chunk(id).head().expect("a stored route has a head");
+            self.push(Goal::rooted_at(head, root));
+        }
     }
 
     /// §3.3.3: the robot has reached `cue`. If it is a goal, it is removed, and then so
@@ -293,6 +321,22 @@ mod tests {
         );
         assert_eq!(g.get(D).unwrap().offered_by, Some(3));
         assert_eq!(g.first().unwrap().cue, B);
+    }
+
+    /// Generation run again on a goal already listed (`regenerate: learn`): the heads of
+    /// the routes now ending in it join as its subgoals, and generation goes on from
+    /// them; on a cue that is no goal, or with nothing new, it adds nothing.
+    #[test]
+    fn regeneration_runs_on_an_existing_goal() {
+        let mut g = GoalList::new(CUES);
+        let empty = Memory::new(CUES, 10);
+        g.add_and_generate([Goal::auto_rooted(A), Goal::auto_rooted(B)], &empty);
+        assert_eq!(g.pairs(), vec![(A, A), (B, B)]);
+        let m = thesis_memory();
+        assert_eq!(g.regenerate(A, &m), 3);
+        assert_eq!(g.pairs(), vec![(A, A), (B, B), (D, A), (X, D), (Z, D)]);
+        assert_eq!(g.regenerate(E, &m), 0, "E is no goal");
+        assert_eq!(g.regenerate(A, &m), 0, "nothing new");
     }
 
     #[test]

@@ -56,7 +56,8 @@ pub enum Event {
         subgoal: bool,
         mission_goal: bool,
     },
-    /// §3.3.4.1: RGC(r, Q), broadcast for the robot's first goal.
+    /// §3.3.4.1: RGC(r, Q), broadcast for the goal the `rgc_goal` reading asks about
+    /// (by default the robot's first goal).
     Rgc {
         robot: usize,
         #[serde(serialize_with = "named")]
@@ -64,7 +65,8 @@ pub enum Event {
         subgoal: bool,
     },
     /// §3.3.4.1: rRGC(R, r, Q, q): the robot offers `to` its route from `head` to `goal`.
-    /// §3.3.5: a robot's first rRGC to an RGC is the one its helper credits it for.
+    /// §3.3.5: under `credit_for: answer` (the default) a robot's first rRGC to an RGC is
+    /// the one its helper credits it for.
     #[strum_discriminants(strum(serialize = "rrgc"))]
     #[serde(rename = "rrgc")]
     RRgc {
@@ -416,7 +418,7 @@ mod tests {
     /// Each robot's tally and messages sent, rebuilt from the events and the actions.
     fn tallies(rec: &Recording, robots: usize) -> Vec<(Tally, MessageCounts)> {
         let mut out = vec![(Tally::default(), MessageCounts::default()); robots];
-        // §3.3.5: a responder is credited once per RGC it answers, at its first rRGC.
+        // A responder's answers (`rgc_answered`) count once per RGC, at its first rRGC.
         let mut answered = vec![false; robots];
         for &(step, e) in rec.events() {
             let (t, m) = &mut out[e.robot()];

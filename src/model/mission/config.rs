@@ -5,6 +5,8 @@ use serde::Serialize;
 use crate::model::policy::{Credit, Policy, K};
 use crate::model::testbed::{Colour, Cue, CueId, Testbed};
 
+use super::readings::ExchangeReadings;
+
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
 /// The default step limit, after which a mission is reported as censored.
@@ -20,6 +22,8 @@ pub struct MissionConfig {
     /// Who credits a robot that answers an RGC (for the policies that use peer counters).
     pub credit: Credit,
     pub goal_order: GoalOrder,
+    /// How the open rules of the exchange are read (docs/MODEL.md, "Readings").
+    pub exchange: ExchangeReadings,
     pub chunk_limit: usize,
     pub max_steps: u64,
 }
@@ -32,6 +36,7 @@ impl Default for MissionConfig {
             policy: Policy::Local { k: K::Infinite },
             credit: Credit::Own,
             goal_order: GoalOrder::Same,
+            exchange: ExchangeReadings::default(),
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
         }

@@ -1,4 +1,4 @@
-//! The message exchange of §3.3.4.1 and §3.3.5: an RGC, the rRGCs that answer it (as the co-operation policy lets each peer), the CM and the SAS, and the peer counters each answer credits.
+//! The message exchange of §3.3.4.1 and §3.3.5: an RGC, the rRGCs that answer it (as the co-operation policy lets each peer), the CM and the SAS, and the peer counters they credit.
 
 use rand::RngExt;
 
@@ -8,7 +8,7 @@ use crate::model::policy::{Credit, Policy};
 use crate::model::record::{Event, Recorder};
 use crate::model::testbed::CueId;
 
-use super::Mission;
+use super::{CreditFor, FinishedAnswer, KnownOffer, Mission, Regenerate};
 
 /// An rRGC as the requester sees it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,42 +20,45 @@ pub(super) struct Offer {
 
 impl<R: Recorder> Mission<'_, R> {
     /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
-    /// RGC(r, Q) for its first goal Q. Each peer that the co-operation policy lets answer
-    /// replies with an rRGC per route it has ending in Q, and is credited for it (§3.3.5;
-    /// by `r` alone, or by every robot that hears it, as the credit reading says). If an
-    /// offered route starts here, `r` takes the shortest (ties at random) by CM;
-    /// otherwise every offered head becomes a goal rooted at Q, followed by goal
-    /// generation on it.
-    pub(super) fn request(&mut self, r: usize, here: CueId) {
-        let first = *self.team[r].goals.first().expect("r has goals");
-        let goal = first.cue;
-        self.bus.send(Message::Rgc { from: r, goal });
+    /// RGC(r, Q) for `goal` (the one its `rgc_goal` reading asks about). Each peer that
+    /// the co-operation policy lets answer replies with an rRGC per route it has ending
+    /// in Q (§3.3.5). If an offered route starts here, `r` takes the shortest (ties at
+    /// random) by CM; otherwise every offered head becomes a goal rooted at Q, followed
+    /// by goal generation on it. Returns whether `r` now follows a route.
+    pub(super) fn request(&mut self, r: usize, here: CueId, goal: Goal) -> bool {
+        self.bus.send(Message::Rgc {
+            from: r,
+            goal: goal.cue,
+        });
         self.tell(|m| Event::Rgc {
             robot: r,
-            goal: m.testbed.cue(goal),
-            subgoal: !first.is_auto_rooted(),
+            goal: m.testbed.cue(goal.cue),
+            subgoal: !goal.is_auto_rooted(),
         });
-        if first.is_auto_rooted() {
+        if goal.is_auto_rooted() {
             self.team[r].tally.rgc_auto_rooted += 1;
         } else {
             self.team[r].tally.rgc_subgoal += 1;
         }
-        self.collect_offers(r, goal);
+        self.collect_offers(r, goal.cue);
+        self.send_offers(r, goal.cue);
         if let Some(offer) = self.shortest_offer(|o| o.head == here) {
-            self.cue_match(r, offer.from, here, goal);
-            return;
+            return self.cue_match(r, offer.from, here, goal.cue);
         }
-        self.adopt_offered_heads(r, goal);
+        self.adopt_offered_heads(r, goal.cue);
+        false
     }
 
     /// §3.3.4.1: "A robot R receiving the broadcast will search its chunks for those
-    /// ending with Q. It will then broadcast a series of replies rRGC(R,r,Q,q_i)", if the
-    /// co-operation policy lets it answer (§3.3.5); each answer is credited once. The
-    /// offers are kept in `self.offers`, in the order sent.
+    /// ending with Q", and answers if the co-operation policy lets it (§3.3.5). Every
+    /// peer decides from the counters as they stood when the RGC was heard: nothing is
+    /// credited until all have decided ([`Mission::send_offers`]), so no answer depends
+    /// on which peers happen to decide first. The offers are kept in `self.offers`, in
+    /// robot order.
     fn collect_offers(&mut self, r: usize, goal: CueId) {
         self.offers.clear();
         for other in 0..self.team.len() {
-            if other == r {
+            if other == r || !self.hears(other) {
                 continue;
             }
             // A peer with no route ending in Q has nothing to give or to withhold: the
@@ -72,48 +75,90 @@ impl<R: Recorder> Mission<'_, R> {
                 self.tally_refusal(other, r);
                 continue;
             }
-            self.credit(r, other);
-            for i in 0..self.heads.len() {
-                let (head, len) = self.heads[i];
-                self.bus.send(Message::RRgc {
-                    from: other,
-                    to: r,
-                    goal,
-                    head,
-                    len,
-                });
-                self.tell(|m| Event::RRgc {
-                    robot: other,
-                    to: r,
-                    goal: m.testbed.cue(goal),
-                    head: m.testbed.cue(head),
-                    len,
-                });
-                self.offers.push(Offer {
+            self.offers
+                .extend(self.heads.iter().map(|&(head, len)| Offer {
                     from: other,
                     head,
                     len,
-                });
+                }));
+        }
+    }
+
+    /// §3.3.1, §4.2.1, by the `finished_answer` reading: whether robot `other` takes part
+    /// in answering RGCs: always (`yes`: a robot that has achieved all its goals stands
+    /// still but still listens), or only while it has goals (`no`).
+    fn hears(&self, other: usize) -> bool {
+        match self.config.exchange.finished_answer {
+            FinishedAnswer::Yes => true,
+            FinishedAnswer::No => !self.team[other].goals.is_empty(),
+        }
+    }
+
+    /// §3.3.4.1: each answering peer R "will then broadcast a series of replies
+    /// rRGC(R,r,Q,q_i)", in robot order, and is credited by the `credit_for` reading: once
+    /// for the answer (`answer`) or once per rRGC (`offer`); under `route` the credit
+    /// waits for the SAS ([`Mission::cue_match`]).
+    fn send_offers(&mut self, r: usize, goal: CueId) {
+        let credit_for = self.config.exchange.credit_for;
+        for i in 0..self.offers.len() {
+            let Offer { from, head, len } = self.offers[i];
+            if i == 0 || self.offers[i - 1].from != from {
+                self.count_answer(from);
+                if credit_for == CreditFor::Answer {
+                    self.credit(r, from);
+                }
+            }
+            self.bus.send(Message::RRgc {
+                from,
+                to: r,
+                goal,
+                head,
+                len,
+            });
+            self.tell(|m| Event::RRgc {
+                robot: from,
+                to: r,
+                goal: m.testbed.cue(goal),
+                head: m.testbed.cue(head),
+                len,
+            });
+            if credit_for == CreditFor::Offer {
+                self.credit(r, from);
             }
         }
     }
 
     /// §3.3.4.1: "If robot r is not at a q_i then it just adds the goals q_i (with root
     /// Q) to its goal list - generating more goals locally afterwards if appropriate",
-    /// each remembering who offered the shortest route from it, for the CM.
+    /// each remembering who offered the shortest route from it, for the CM. A head that
+    /// is already a goal is not added again (§3.3.3); under `known_offer: remember` the
+    /// offer is kept beside the goal list ([`Mission::follow_remembered_offer`]).
     fn adopt_offered_heads(&mut self, r: usize, goal: CueId) {
+        let remember = self.config.exchange.known_offer == KnownOffer::Remember;
         let mut new_goals = Vec::new();
         for i in 0..self.offers.len() {
             let head = self.offers[i].head;
-            if self.team[r].goals.contains(head) || new_goals.iter().any(|g: &Goal| g.cue == head) {
+            if new_goals.iter().any(|g: &Goal| g.cue == head) {
                 continue;
             }
+            let known = self.team[r].goals.contains(head);
+            if known {
+                let kept = |o: &Goal| o.cue == head && o.root == goal;
+                if !remember || self.team[r].remembered.iter().any(kept) {
+                    continue;
+                }
+            }
             let offer = self.shortest_offer(|o| o.head == head).unwrap();
-            new_goals.push(Goal {
+            let offered = Goal {
                 cue: head,
                 root: goal,
                 offered_by: Some(offer.from),
-            });
+            };
+            if known {
+                self.team[r].remembered.push(offered);
+            } else {
+                new_goals.push(offered);
+            }
         }
         let m = &mut self.team[r];
         let before = m.goals.len();
@@ -123,7 +168,9 @@ impl<R: Recorder> Mission<'_, R> {
 
     /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
     /// always answers with its shortest route from `head` to `goal` ("my word is my
-    /// bond") if it still has one; `r` stores the route and follows it.
+    /// bond") if it still has one; `r` stores the route and follows it. Under
+    /// `credit_for: route` the SAS earns `from` its credit; under `regenerate: learn` goal
+    /// generation runs again on `goal`, which the new route ends in.
     pub(super) fn cue_match(&mut self, r: usize, from: usize, head: CueId, goal: CueId) -> bool {
         self.bus.send(Message::Cm {
             from: r,
@@ -155,18 +202,34 @@ impl<R: Recorder> Mission<'_, R> {
             head: m.testbed.cue(head),
             len: route.len(),
         });
+        if self.config.exchange.credit_for == CreditFor::Route {
+            self.credit(r, from);
+        }
         let m = &mut self.team[r];
         let id = m.memory.store(route);
         m.memory.follow(id);
         m.tally.routes_received += 1;
+        self.regenerate_on(r, goal);
         true
     }
 
-    /// §3.3.5: robot `responder` has answered `requester`'s RGC positively. Under the
-    /// thesis's reading only the requester credits it; under the "overheard" reading
-    /// every robot that hears the broadcast rRGC does. The team count c_i of §3.1 (the
-    /// responder's `rgc_answered`) goes up too, announced by broadcast under the
-    /// global-c rule.
+    /// §3.3.3 under `regenerate: learn`: robot `r` has a new route ending in `goal`, so
+    /// goal generation runs on `goal` again. Under `add` (the thesis's "goal generation
+    /// only happens when an auto-rooted goal is added") nothing happens. A route learned
+    /// by experience never gets here: it ends where the robot stands, and the arrival
+    /// achieves its tail at once (docs/MODEL.md, "When goal generation runs").
+    fn regenerate_on(&mut self, r: usize, goal: CueId) {
+        if self.config.exchange.regenerate == Regenerate::Learn {
+            let m = &mut self.team[r];
+            let before = m.goals.len();
+            m.tally.subgoals_added += m.goals.regenerate(goal, &m.memory) as u64;
+            self.tell_goals(r, before);
+        }
+    }
+
+    /// §3.3.5: robot `responder` has earned a credit from `requester` (what earns one is
+    /// the `credit_for` reading). Under the thesis's reading only the requester credits
+    /// it; under the "overheard" reading every robot that hears the broadcast does.
     fn credit(&mut self, requester: usize, responder: usize) {
         match self.config.credit {
             Credit::Own => self.counters.credit(requester, responder),
@@ -176,6 +239,12 @@ impl<R: Recorder> Mission<'_, R> {
                 }
             }
         }
+    }
+
+    /// Robot `responder` has answered an RGC with at least one rRGC: the team count c_i
+    /// of §3.1 (its `rgc_answered`) goes up, announced by broadcast under the global-c
+    /// rule.
+    fn count_answer(&mut self, responder: usize) {
         let answered = &mut self.team[responder].tally.rgc_answered;
         *answered += 1;
         if let Policy::GlobalC { .. } = self.config.policy {
@@ -245,7 +314,8 @@ impl<R: Recorder> Mission<'_, R> {
 #[cfg(test)]
 mod tests {
     use super::super::tests::{
-        config, corridor, pose, red, route_b_to_a, route_c_to_a, scripted, FACING_B, FACING_C,
+        config, corridor, pose, red, route_b_to_a, route_c_to_a, route_steps, scripted, FACING_B,
+        FACING_C,
     };
     use super::super::{Mission, MissionConfig};
     use crate::model::bus::Message;
@@ -449,6 +519,86 @@ mod tests {
         assert_eq!(heard.counters().get(1, 1), 0, "no robot credits itself");
         // Robot 2 had nothing to offer: nobody credits it.
         assert_eq!(heard.counters().get(0, 2) + heard.counters().get(1, 2), 0);
+    }
+
+    /// Every responder decides from the counters as they stood when the RGC was heard.
+    /// Robots P and Q both hold a route ending in A on a 3-robot team at k = 1, and
+    /// robot 0 asks: under either credit reading both answer, whichever of them decides
+    /// first (P and Q swap robot numbers between the two runs). Crediting inside the
+    /// loop made the second refuse under `overheard`: the first one's credit had already
+    /// raised its mean above 1 · c = 0.
+    #[test]
+    fn every_responder_decides_before_any_credit() {
+        let t = corridor();
+        let b = red(&t, 'B');
+        for credit in [Credit::Own, Credit::Overheard] {
+            let mut seen = Vec::new();
+            for (p, q) in [(1, 2), (2, 1)] {
+                let mut m = three(&t, Policy::Local { k: K::Finite(1.0) }, credit);
+                m.team[1].memory = Memory::new(t.cues().len(), 50);
+                m.learn(p, route_b_to_a(&t));
+                m.learn(q, route_c_to_a(&t));
+                m.arrive(0, b);
+                let answered = |who: usize| {
+                    m.bus()
+                        .trace()
+                        .iter()
+                        .any(|x| matches!(x, Message::RRgc { from, .. } if *from == who))
+                };
+                let by_role = (answered(p), answered(q));
+                let c = m.counters();
+                let counts = (c.get(0, p), c.get(0, q), c.get(p, q), c.get(q, p));
+                let refusals =
+                    m.team()[p].tally().refusals_at_zero + m.team()[q].tally().refusals_at_zero;
+                seen.push((by_role, counts, refusals));
+            }
+            assert_eq!(
+                seen[0], seen[1],
+                "{credit:?}: the order of deciding matters"
+            );
+            assert_eq!(seen[0].0, (true, true), "{credit:?}: both answer");
+            let overheard = u32::from(credit == Credit::Overheard);
+            assert_eq!(seen[0].1, (1, 1, overheard, overheard), "{credit:?}");
+        }
+    }
+
+    /// §3.3.4.1 "generating more goals locally afterwards": an offered head becomes a goal
+    /// and goal generation runs on it against the robot's own memory. Robot 0 at B knows
+    /// B→C; robot 1 offers C for A; so B becomes a subgoal rooted at C. Then the chain
+    /// plays out as §3.3.3's Z → D → A: reaching B the robot follows its own B→C, and at C
+    /// asks robot 1 for C→A by CM, and reaches A.
+    #[test]
+    fn offered_heads_generate_from_the_robots_own_memory() {
+        use Action::*;
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_B);
+        m.team[1].memory = Memory::new(t.cues().len(), 50);
+        m.learn(1, route_c_to_a(&t));
+        let walk_b_to_c = [Left, Forward, Forward, Left, Forward, Forward, Right];
+        m.learn(
+            0,
+            Chunk::route(
+                b,
+                &route_steps(&t, FACING_B, &walk_b_to_c),
+                Origin::Experience,
+            ),
+        );
+        m.arrive(0, b);
+        assert_eq!(m.team()[0].goals().pairs(), [(a, a), (c, a), (b, c)]);
+        m.act_as(0, Left);
+        m.act_as(0, Right); // faces B again: B is reached, and leads on to C
+        assert_eq!(m.team()[0].tally().subgoals_achieved, 1);
+        for _ in 0..walk_b_to_c.len() {
+            m.act(0);
+        }
+        assert_eq!(m.team()[0].tally().subgoals_achieved, 2, "C reached");
+        assert_eq!(m.bus().total().cm, 1);
+        for _ in 0..route_c_to_a(&t).len() {
+            m.act(0);
+        }
+        assert!(m.team()[0].goals().is_empty(), "A reached");
+        assert_eq!(m.team()[0].memory().mismatches(), 0);
     }
 
     /// §3.1 global-c: each answer raises the helper's team count, announced by one

@@ -20,10 +20,14 @@ use crate::model::testbed::{CueId, Testbed};
 
 mod config;
 mod exchange;
+mod readings;
 mod result;
 
 pub use config::{
     mission_goals, ConfigError, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+};
+pub use readings::{
+    CreditFor, ExchangeReadings, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
 };
 pub use result::{MissionResult, RobotResult, Tally};
 
@@ -41,6 +45,11 @@ pub struct Member {
     goals: GoalList,
     tally: Tally,
     finished_at: Option<u64>,
+    /// The cue of its last arrival (for `rgc_when: new-cue`).
+    last_arrival: Option<CueId>,
+    /// Offers of heads that were already goals, kept under `known_offer: remember`: the
+    /// head as `cue`, the goal asked about as `root`, and who offered it.
+    remembered: Vec<Goal>,
 }
 
 impl Member {
@@ -134,6 +143,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
                     goals: list,
                     tally: Tally::default(),
                     finished_at: None,
+                    last_arrival: None,
+                    remembered: Vec::new(),
                 }
             })
             .collect();
@@ -374,27 +385,105 @@ impl<'t, R: Recorder> Mission<'t, R> {
 
     /// Robot `r` has come to face cue `here`. In the thesis's order:
     /// 1. §3.3.3: if `here` is a goal it is achieved and removed (with the goals that
-    ///    depended on it); a subgoal sends the robot on towards its root;
+    ///    depended on it); a subgoal sends the robot on towards its root, and so does a
+    ///    remembered offer of `here` (`known_offer: remember`);
     /// 2. §3.3.1: a robot with no goals left stops;
-    /// 3. §3.3.3: otherwise it tries its goals in order for a route of its own from here;
-    /// 4. §3.3.4.1: failing that it broadcasts an RGC for its first goal, unless a global
-    ///    rule (§3.1) holds it back;
-    /// 5. failing all, it goes on babbling into the chunk now headed `here`.
+    /// 3. §3.3.3: otherwise it tries its goals in order for a route of its own from here
+    ///    (under `own_route: asked`, only to the goal it would ask about);
+    /// 4. §3.3.4.1: failing that it broadcasts an RGC for the goal its reading asks
+    ///    about, unless the RGC timing or a global rule (§3.1) holds it back;
+    /// 5. under `own_route: asked`, an exchange that gave it no route leaves it its own
+    ///    route to any goal;
+    /// 6. failing all, it goes on babbling into the chunk now headed `here`.
     fn arrive(&mut self, r: usize, here: CueId) {
         self.team[r].tally.cues_found += 1;
         self.tell(|m| Event::Arrive {
             robot: r,
             cue: m.testbed.cue(here),
         });
+        let previous = self.team[r].last_arrival.replace(here);
         if self.achieve(r, here) || self.team[r].goals.is_empty() {
             return;
         }
-        if self.follow_own_route(r, here) || self.holds_back(r) {
+        if self.follow_remembered_offer(r, here) {
             return;
         }
-        if self.config.policy.shares() {
-            self.request(r, here);
+        let asked_only = self.config.exchange.own_route == OwnRoute::Asked;
+        if !asked_only && self.follow_own_route(r, here) {
+            return;
         }
+        if let Some(goal) = self.goal_to_ask(r) {
+            if asked_only && self.follow_route_to(r, here, goal.cue) {
+                return;
+            }
+            if self.may_ask(here, previous)
+                && !self.holds_back(r)
+                && self.config.policy.shares()
+                && self.request(r, here, goal)
+            {
+                return;
+            }
+        }
+        if asked_only {
+            self.follow_own_route(r, here);
+        }
+    }
+
+    /// §3.3.4.1: the goal robot `r`'s RGC asks about, by the `rgc_goal` reading: "Q being
+    /// the first goal in its goal list" (`first`); the newest goal still listed
+    /// (`newest`); or the first for which it knows neither a route of its own ending
+    /// there nor an offered head (`unknown`, `None` if it knows something for every goal).
+    fn goal_to_ask(&self, r: usize) -> Option<Goal> {
+        let m = &self.team[r];
+        match self.config.exchange.rgc_goal {
+            RgcGoal::First => m.goals.first().copied(),
+            RgcGoal::Newest => m.goals.newest().copied(),
+            RgcGoal::Unknown => m.goals.iter().copied().find(|g| {
+                let offered = |o: &Goal| o.root == g.cue && o.offered_by.is_some();
+                m.memory.ending_in(g.cue).is_empty()
+                    && !m.goals.iter().any(offered)
+                    && !m.remembered.iter().any(offered)
+            }),
+        }
+    }
+
+    /// §3.3.4.1, "whenever it finds any discriminable salient point": whether an arrival
+    /// at `here`, after one at `previous`, may send an RGC under the `rgc_when` reading:
+    /// always (`every`), or only at a cue other than the last one (`new-cue`).
+    fn may_ask(&self, here: CueId, previous: Option<CueId>) -> bool {
+        match self.config.exchange.rgc_when {
+            RgcWhen::Every => true,
+            RgcWhen::NewCue => previous != Some(here),
+        }
+    }
+
+    /// §3.3.4.1, "a robot will always check if it has the relevant chunks itself", read
+    /// as `own_route: asked`: its own shortest route from `here` to `goal`, if it has
+    /// one, which it then follows.
+    fn follow_route_to(&mut self, r: usize, here: CueId, goal: CueId) -> bool {
+        let id = self.team[r].memory.best_route(here, goal);
+        self.follow(r, id)
+    }
+
+    /// §3.3.4.1 under `known_offer: remember`: "If it later finds itself at one of the q_i
+    /// then ... it will broadcast a CM on Q": at `here`, the remembered offer whose goal Q
+    /// comes first in the list sends the robot on to Q, by its own route or a CM to the
+    /// offerer. Offers whose Q is no longer a goal are forgotten.
+    fn follow_remembered_offer(&mut self, r: usize, here: CueId) -> bool {
+        let m = &mut self.team[r];
+        if m.remembered.is_empty() {
+            return false;
+        }
+        let goals = &m.goals;
+        m.remembered.retain(|o| goals.contains(o.root));
+        let Some(i) = (0..m.remembered.len())
+            .filter(|&i| m.remembered[i].cue == here)
+            .min_by_key(|&i| goals.rank(m.remembered[i].root))
+        else {
+            return false;
+        };
+        let offer = m.remembered.remove(i);
+        self.head_for_root(r, offer)
     }
 
     /// §3.3.3: if `here` is one of robot `r`'s goals it is achieved; a subgoal leads on
@@ -421,15 +510,17 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// §3.3.3: "it selects the first goal in the queue ... and searches its chunks to
     /// find if it has the chunk C->A", then the next goal. Returns whether it found one.
     fn follow_own_route(&mut self, r: usize, here: CueId) -> bool {
-        let m = &mut self.team[r];
-        let goals = &m.goals;
-        match m.memory.route_to_first_goal(here, |c| goals.rank(c)) {
-            Some(id) => {
-                m.memory.follow(id);
-                true
-            }
-            None => false,
+        let m = &self.team[r];
+        let id = m.memory.route_to_first_goal(here, |c| m.goals.rank(c));
+        self.follow(r, id)
+    }
+
+    /// Robot `r` starts following stored route `id`, if there is one; returns whether.
+    fn follow(&mut self, r: usize, id: Option<ChunkId>) -> bool {
+        if let Some(id) = id {
+            self.team[r].memory.follow(id);
         }
+        id.is_some()
     }
 
     /// §3.1: whether a global rule makes robot `r` hold back its RGC, counted if so.
@@ -449,8 +540,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// own shortest, or, if it has none and the goal came in an rRGC, the one it asks
     /// the offering robot for with a CM. Returns whether it now follows a route.
     fn head_for_root(&mut self, r: usize, goal: Goal) -> bool {
-        if let Some(id) = self.team[r].memory.best_route(goal.cue, goal.root) {
-            self.team[r].memory.follow(id);
+        if self.follow_route_to(r, goal.cue, goal.root) {
             return true;
         }
         match goal.offered_by {
@@ -617,6 +707,32 @@ colours:
             cell: t.index(at.0, at.1),
             heading: at.2,
         }
+    }
+
+    /// A route of two moves from `from` to `to`, for scenes that never replay it.
+    pub(super) fn hop(from: CueId, to: CueId) -> Chunk {
+        Chunk::route(
+            from,
+            &[(Action::Forward, Cell::FREE), (Action::Left, Cell::cue(to))],
+            Origin::Experience,
+        )
+    }
+
+    /// The steps a walk of `actions` from the pose `at` senses: a route that replays
+    /// exactly on `t`.
+    pub(super) fn route_steps(
+        t: &Testbed,
+        at: (usize, usize, Heading),
+        actions: &[Action],
+    ) -> Vec<(Action, Cell)> {
+        let mut p = pose(t, at);
+        actions
+            .iter()
+            .map(|&a| {
+                p = p.after(t, a);
+                (a, p.sense(t))
+            })
+            .collect()
     }
 
     /// Two robots with the one goal [A,red]; robot 1 already knows B→A, and robot 0 is
@@ -941,5 +1057,54 @@ colours:
             tally.subgoals_achieved, 1,
             "and C, reached, led on to A by CM"
         );
+    }
+
+    /// §3.3.3's example at mission level: with chunks D→A, E→B, F→B, X→D, Z→D and goals
+    /// (A, B) (here [A,red] and [A,green]) the list is (A, B, D_A, E_B, F_B, X_D, Z_D). The robot also knows Z→B,
+    /// learned after the list was made. Reaching Z it "notes that Z has root D" and
+    /// follows Z→D, although B comes before D in the list; at D it follows D→A; at A the
+    /// list is (B, E, F), X gone with D.
+    #[test]
+    fn thesis_chain_z_d_a_heads_for_the_root() {
+        let t = Testbed::kirke1998();
+        let cue = |letter, colour| t.cue_id(Cue { letter, colour }).unwrap();
+        let (a, b) = (cue('A', Colour::Red), cue('A', Colour::Green));
+        // X and Z are [K,blue] and [M,blue]: the testbed's letters stop at O.
+        let [d, e, f, x, z] = ['D', 'E', 'F', 'K', 'M'].map(|l| cue(l, Colour::Blue));
+        let mut m = Mission::new(&t, config(1, 2, Policy::NoSharing), 1).unwrap();
+        let mut ids = Vec::new();
+        for (from, to) in [(d, a), (e, b), (f, b), (x, d), (z, d)] {
+            ids.push(m.learn(0, hop(from, to)));
+        }
+        let r0 = &mut m.team[0];
+        r0.goals = GoalList::new(t.cues().len());
+        r0.goals
+            .add_and_generate([Goal::auto_rooted(a), Goal::auto_rooted(b)], &r0.memory);
+        let list = [(a, a), (b, b), (d, a), (e, b), (f, b), (x, d), (z, d)];
+        assert_eq!(m.team()[0].goals().pairs(), list);
+        m.learn(0, hop(z, b));
+        m.arrive(0, z);
+        assert_eq!(m.team()[0].memory().replaying(), Some((ids[4], 1)), "Z→D");
+        m.arrive(0, d);
+        assert_eq!(m.team()[0].memory().replaying(), Some((ids[0], 1)), "D→A");
+        m.arrive(0, a);
+        assert_eq!(m.team()[0].goals().pairs(), [(b, b), (e, b), (f, b)]);
+        assert_eq!(m.team()[0].tally().subgoals_achieved, 2);
+        assert_eq!(m.team()[0].tally().goals_achieved, 1);
+    }
+
+    /// §3.3.4.1: an RGC asks about "the first goal in its goal list", here with a
+    /// subgoal and a second goal after it.
+    #[test]
+    fn an_rgc_asks_about_the_first_goal() {
+        let t = corridor();
+        let (a, b, c) = (red(&t, 'A'), red(&t, 'B'), red(&t, 'C'));
+        let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
+        m.team[1].memory = Memory::new(t.cues().len(), 50);
+        let r0 = &mut m.team[0];
+        r0.goals
+            .add_and_generate([Goal::rooted_at(b, a)], &r0.memory);
+        m.arrive(0, c);
+        assert_eq!(m.bus().trace(), &[Message::Rgc { from: 0, goal: a }]);
     }
 }
