@@ -307,6 +307,81 @@ fn help_lists_every_subcommand() {
     assert_eq!(sub, ["check", "show", "help"], "{testbed}");
 }
 
+/// The readings of §3.3.2, §4.1 and §4.2.3 and the counter prior are flags of `run`: the
+/// JSON names each, the defaults are today's rules (the same mission as no flag), a
+/// reading changes the mission, and a bad value is one message naming the flag.
+#[test]
+fn reading_flags() {
+    // On the dotted testbed, so that replayed routes meet mismatches at all.
+    let base = [
+        "--testbed",
+        "kirke1998-dotted",
+        "--goals",
+        "8",
+        "--robots",
+        "6",
+        "--k",
+        "0.5",
+        "--seed",
+        "2",
+    ];
+    let plain = run_json(&base);
+    let mut defaults = base.to_vec();
+    defaults.extend([
+        "--mismatch",
+        "babble",
+        "--blocked",
+        "retry",
+        "--start-cells",
+        "first",
+        "--goal-list",
+        "letters",
+        "--counter-prior",
+        "0",
+    ]);
+    assert_eq!(run_json(&defaults), plain);
+    for (flag, value, key, json) in [
+        ("--mismatch", "follow", "mismatch", "follow"),
+        ("--blocked", "cease", "blocked", "cease"),
+        ("--start-cells", "spread", "start_cells", "spread"),
+        ("--goal-list", "colours", "goal_list", "colours"),
+        ("--counter-prior", "1", "counter_prior", "1.0"),
+    ] {
+        let mut args = base.to_vec();
+        args.extend([flag, value]);
+        let v = run_json(&args);
+        assert_eq!(
+            v["config"][key].to_string().trim_matches('"'),
+            json,
+            "{flag}"
+        );
+        assert_ne!(
+            v["robot_steps"], plain["robot_steps"],
+            "{flag} changes the mission"
+        );
+    }
+    let cases: &[(&[&str], &str)] = &[
+        (&["--mismatch", "x"], "'x' is not a mismatch reading"),
+        (
+            &["--blocked", "x"],
+            "'x' is not a reading of a blocked robot",
+        ),
+        (&["--start-cells", "x"], "'x' is not a start-cells reading"),
+        (&["--goal-list", "x"], "'x' is not a goal list"),
+        (
+            &["--counter-prior", "-1"],
+            "--counter-prior <X>': must be a number of at least 0, not -1",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut all = vec!["run"];
+        all.extend_from_slice(args);
+        let o = cooplearn(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+    }
+}
+
 /// The co-operation policies, credit readings and goal orders are flags of `run`, and the
 /// JSON names them.
 #[test]
@@ -446,6 +521,40 @@ fn exchange_reading_flags() {
     assert!(
         stderr(&o).contains("'last' is not an RGC goal: expected 'first', 'newest' or 'unknown'")
     );
+}
+
+/// The dotted testbed is built in and checks clean: every cue reachable and faceable,
+/// each with more than one approach cell; a mission on it relearns routes.
+#[test]
+fn dotted_testbed_by_name() {
+    let o = cooplearn(&["testbed", "check", "kirke1998-dotted"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    for line in [
+        "size:         93 x 33",
+        "cues:         60 (2.0% of the cells)",
+        "start cells:  15",
+        "cues unreachable from every start cell: none",
+        "cues with no free neighbour: none",
+        "cues with more than one approach cell: 60",
+    ] {
+        assert!(out.contains(line), "{line}: {out}");
+    }
+    let v = run_json(&[
+        "--testbed",
+        "kirke1998-dotted",
+        "--goals",
+        "8",
+        "--robots",
+        "3",
+    ]);
+    let mismatches: u64 = v["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["mismatches"].as_u64().unwrap())
+        .sum();
+    assert!(mismatches > 0);
 }
 
 /// The larger testbed is built in: a team of 60 runs on it by name, from any folder.

@@ -348,10 +348,16 @@ mod tests {
             )
         );
         let nowhere = dir.join("no-such-shard");
-        let e = merge(&[a.clone(), nowhere.clone()], &dir.join("m"), false, false, None)
-            .err()
-            .unwrap()
-            .to_string();
+        let e = merge(
+            &[a.clone(), nowhere.clone()],
+            &dir.join("m"),
+            false,
+            false,
+            None,
+        )
+        .err()
+        .unwrap()
+        .to_string();
         assert_eq!(e, format!("{}: no such folder", nowhere.display()));
         let e = merge(std::slice::from_ref(&a), &dir.join("m"), false, false, None)
             .err()

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::experiments::values::{IsDefault, ParamType, ParamValue};
 
 use crate::model::mission::{CreditFor, ExchangeReadings, MissionConfig, OwnRoute, RgcGoal};
-use crate::model::policy::{Credit, Policy, PolicyKind, DEFAULT_TAU, K};
+use crate::model::policy::{check_counter_prior, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
 
 /// The table of the mission's parameters (see the module's documentation). `mission_params!(view
 /// args)` expands to `view! { (args) entries }`.
@@ -219,6 +219,68 @@ macro_rules! mission_params {
                     #[arg(long, default_value = "add", value_name = "READING")]
                     regenerate: $crate::model::mission::Regenerate => into,
             }
+            // The readings of §3.3.2, §4.1 and §4.2.3 (issue 10), each default today's rule.
+            /// After a mismatch: babble (§3.3.2's rule) or follow (its worked example).
+            #[serde(default)]
+            mismatch: $crate::model::memory::Mismatch {
+                default: $crate::model::memory::Mismatch::Babble,
+                param: Mismatch, "after a mismatch", nest 61,
+                spec: $crate::model::memory::Mismatch => into, baseline: yes,
+                seed: option("on mismatch"),
+                flag: /// After a mismatch a replaying robot babbles for the rest of the chunk (babble,
+                    /// §3.3.2's rule) or goes on recalling the stored actions (follow, its worked example).
+                    #[arg(long, default_value = "babble", value_name = "READING")]
+                    mismatch: $crate::model::memory::Mismatch => into,
+            }
+            /// Facing an obstacle or a cue: retry (forward still drawn) or cease.
+            #[serde(default)]
+            blocked: $crate::model::robot::Blocked {
+                default: $crate::model::robot::Blocked::Retry,
+                param: Blocked, "facing an obstacle", nest 63,
+                spec: $crate::model::robot::Blocked => into, baseline: yes,
+                seed: option("when blocked"),
+                flag: /// A babbling robot facing an obstacle or a cue still draws forward (retry) or
+                    /// draws among the other actions until its pose changes (cease, §3.3.2).
+                    #[arg(long, default_value = "retry", value_name = "READING")]
+                    blocked: $crate::model::robot::Blocked => into,
+            }
+            /// A smaller team's start cells: the first in reading order, or spread.
+            #[serde(default)]
+            start_cells: $crate::model::mission::StartCells {
+                default: $crate::model::mission::StartCells::First,
+                param: StartCells, "start cells", nest 65,
+                spec: $crate::model::mission::StartCells => into, baseline: yes,
+                seed: option("start cells"),
+                flag: /// A team smaller than the start line takes its first cells in reading order
+                    /// (first) or cells spread evenly along it (spread).
+                    #[arg(long, default_value = "first", value_name = "READING")]
+                    start_cells: $crate::model::mission::StartCells => into,
+            }
+            /// The goals' order: letter by letter, or colour by colour.
+            #[serde(default)]
+            goal_list: $crate::model::mission::GoalSequence {
+                default: $crate::model::mission::GoalSequence::Letters,
+                param: GoalList, "goal list", nest 67,
+                spec: $crate::model::mission::GoalSequence => into, baseline: yes,
+                seed: option("goal list"),
+                flag: /// The goals listed letter by letter, [A,red], [A,green], ... (letters), or colour
+                    /// by colour, [A,red], [B,red], ... (colours, §4.2.3).
+                    #[arg(long, default_value = "letters", value_name = "READING")]
+                    goal_list: $crate::model::mission::GoalSequence => into,
+            }
+            /// The value every peer counter starts at (beyond the thesis); 0 where no
+            /// counter decides (without peer counters, or at k = ∞).
+            #[serde(default)]
+            counter_prior: f64 {
+                default: 0.0,
+                param: CounterPrior, "counter prior (routes)", nest 93,
+                spec: f64 => with(counter_prior), baseline: yes,
+                seed: option("counter prior"),
+                flag: /// The value every peer counter c[j][i] starts at (§3.3.5: 0); beyond the thesis.
+                    #[arg(long, default_value_t = 0.0, value_name = "X", allow_hyphen_values = true,
+                          value_parser = $crate::experiments::params::counter_prior_flag)]
+                    counter_prior: f64 => into,
+            }
         }
     };
 }
@@ -410,6 +472,15 @@ impl Param {
     }
 }
 
+/// `--counter-prior`'s parser: the rule of [`check_counter_prior`], named by clap.
+pub fn counter_prior_flag(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    check_counter_prior(x)
+}
+
 impl Point {
     /// The co-operation policy of this point.
     pub fn policy(&self) -> Policy {
@@ -439,6 +510,11 @@ impl Point {
             },
             chunk_limit: self.chunk_limit,
             max_steps: self.max_steps,
+            mismatch: self.mismatch,
+            blocked: self.blocked,
+            start_cells: self.start_cells,
+            goal_list: self.goal_list,
+            counter_prior: self.counter_prior,
         }
     }
 
@@ -472,8 +548,8 @@ impl Point {
     /// The point with what has no effect dropped, so equal missions have equal keys:
     /// without sharing the policy is none and has no k; at k = ∞ every policy is plain
     /// sharing (the local rule, own credit); τ belongs to the probabilistic policy and
-    /// the credit reading to the policies that keep peer counters. A policy of "none" is
-    /// the same as no sharing.
+    /// the credit reading to the policies that keep peer counters, and the counter
+    /// prior to those at finite k. A policy of "none" is the same as no sharing.
     pub fn normalised(mut self) -> Point {
         if self.policy == PolicyKind::None {
             self.sharing = false;
@@ -499,6 +575,10 @@ impl Point {
             self.credit = None;
         }
         self.normalise_readings();
+        // The counters start at the prior; only a finite k compares them.
+        if !self.policy().uses_peer_counters() || self.k == Some(K::Infinite) {
+            self.counter_prior = 0.0;
+        }
         self
     }
 
@@ -541,7 +621,9 @@ impl Point {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mission::{GoalOrder, RgcWhen};
+    use crate::model::memory::Mismatch;
+    use crate::model::mission::{GoalOrder, GoalSequence, RgcWhen, StartCells};
+    use crate::model::robot::Blocked;
 
     #[test]
     fn params_are_named_as_their_fields_and_serde_names() {
@@ -555,6 +637,10 @@ mod tests {
                 "chunk_limit",
                 "max_steps",
                 "goal_order",
+                "mismatch",
+                "blocked",
+                "start_cells",
+                "goal_list",
                 "sharing",
                 "rgc_goal",
                 "rgc_when",
@@ -565,6 +651,7 @@ mod tests {
                 "policy",
                 "credit",
                 "credit_for",
+                "counter_prior",
                 "tau",
                 "k"
             ],
@@ -647,5 +734,56 @@ mod tests {
             (Some(RgcGoal::Newest), Some(OwnRoute::Asked))
         );
         assert_eq!(n.options_set(), [Param::RgcGoal, Param::OwnRoute]);
+    }
+
+    /// The readings of issue 10 print, like any option, only away from their default,
+    /// in column order.
+    #[test]
+    fn readings_print_only_when_not_their_default() {
+        let mut p = Point::unset();
+        p.k = Some(K::Finite(0.5));
+        let mut p = p.normalised();
+        p.mismatch = Mismatch::Babble;
+        p.counter_prior = 0.0;
+        assert_eq!(p.describe_options(), "");
+        p.mismatch = Mismatch::Follow;
+        p.blocked = Blocked::Cease;
+        p.start_cells = StartCells::Spread;
+        p.goal_list = GoalSequence::Colours;
+        p.counter_prior = 2.5;
+        assert_eq!(
+            p.describe_options(),
+            ", follow on mismatch, cease when blocked, spread start cells, colours goal list, \
+             2.5 counter prior"
+        );
+    }
+
+    /// The counter prior is dropped where no counter decides: without sharing, under a
+    /// global rule, and at k = ∞; it stays for the local and probabilistic rules at
+    /// finite k.
+    #[test]
+    fn counter_prior_is_kept_only_where_counters_decide() {
+        let with = |policy: PolicyKind, k: Option<K>| {
+            let mut p = Point::unset();
+            p.policy = policy;
+            p.k = k;
+            p.counter_prior = 1.0;
+            p.normalised().counter_prior
+        };
+        let half = Some(K::Finite(0.5));
+        assert_eq!(with(PolicyKind::Local, half), 1.0);
+        assert_eq!(with(PolicyKind::Probabilistic, half), 1.0);
+        assert_eq!(with(PolicyKind::Local, Some(K::Infinite)), 0.0);
+        assert_eq!(with(PolicyKind::GlobalC, half), 0.0);
+        assert_eq!(with(PolicyKind::None, half), 0.0);
+        assert_eq!(counter_prior_flag("1.5"), Ok(1.5));
+        assert_eq!(
+            counter_prior_flag("-1"),
+            Err("must be a number of at least 0, not -1".to_string())
+        );
+        assert!(counter_prior_flag("x")
+            .unwrap_err()
+            .contains("not a number"));
+        assert_eq!(counter_prior_flag("-0").unwrap().to_bits(), 0f64.to_bits());
     }
 }

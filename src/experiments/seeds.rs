@@ -143,4 +143,48 @@ mod tests {
             .seed_key()
             .ends_with(";chunk_limit=150;credit=overheard;goal_order=shuffled"));
     }
+
+    /// The readings of issue 10 add nothing at their defaults (so every seed above
+    /// stands) and `;name=value` each away from it, in column order.
+    #[test]
+    fn readings_enter_the_seed_key_only_away_from_their_default() {
+        use crate::model::memory::Mismatch;
+        use crate::model::mission::{GoalSequence, StartCells};
+        use crate::model::robot::Blocked;
+        let base = point(15, 56, PolicyKind::Local, Some(K::Finite(0.5)));
+        let frozen =
+            "testbed=eff07ba4e2fff8cf;robots=15;goals=56;policy=local;k=0.5;chunk_limit=150";
+        let mut p = base.clone();
+        p.mismatch = Mismatch::Babble;
+        p.blocked = Blocked::Retry;
+        p.start_cells = StartCells::First;
+        p.goal_list = GoalSequence::Letters;
+        p.counter_prior = 0.0;
+        assert_eq!(p.seed_key(), frozen);
+        let mut seeds = vec![trial_seed(1998, &p, 0)];
+        type Change = (&'static str, fn(&mut Point));
+        let changes: [Change; 5] = [
+            ("mismatch=follow", |p| p.mismatch = Mismatch::Follow),
+            ("blocked=cease", |p| p.blocked = Blocked::Cease),
+            ("start_cells=spread", |p| p.start_cells = StartCells::Spread),
+            ("goal_list=colours", |p| p.goal_list = GoalSequence::Colours),
+            ("counter_prior=0.5", |p| p.counter_prior = 0.5),
+        ];
+        for (text, change) in changes {
+            let mut q = base.clone();
+            change(&mut q);
+            assert_eq!(q.seed_key(), format!("{frozen};{text}"));
+            seeds.push(trial_seed(1998, &q, 0));
+        }
+        let mut all = base.clone();
+        for (_, change) in changes {
+            change(&mut all);
+        }
+        assert!(all.seed_key().ends_with(
+            ";mismatch=follow;blocked=cease;start_cells=spread;goal_list=colours;counter_prior=0.5"
+        ));
+        seeds.sort();
+        seeds.dedup();
+        assert_eq!(seeds.len(), 6, "each reading its own stream");
+    }
 }

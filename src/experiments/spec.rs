@@ -17,7 +17,7 @@ use crate::experiments::plan::{
 };
 use crate::experiments::spec_json;
 pub use crate::experiments::spec_json::SpecError;
-use crate::model::policy::{check_tau, K};
+use crate::model::policy::{check_counter_prior, check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
 
@@ -307,6 +307,11 @@ impl Validator<'_> {
 
     fn tau(&mut self, key: &str, t: &f64, p: &mut Point) -> Result<(), SpecError> {
         p.tau = Some(check_tau(*t).map_err(|message| self.err(key, message))?);
+        Ok(())
+    }
+
+    fn counter_prior(&mut self, key: &str, x: &f64, p: &mut Point) -> Result<(), SpecError> {
+        p.counter_prior = check_counter_prior(*x).map_err(|message| self.err(key, message))?;
         Ok(())
     }
 }
@@ -1025,6 +1030,74 @@ mod tests {
         assert!(o.points[0]
             .seed_key()
             .ends_with(";credit=overheard;goal_order=shuffled"));
+    }
+
+    /// The readings of issue 10 as a spec's base, axes and baseline: each axis value is
+    /// its own point, the baseline is the reading's default, and a default value is the
+    /// same point as none given. A bad value names its key.
+    #[test]
+    fn readings_are_axes_with_a_baseline() {
+        use crate::model::memory::Mismatch;
+        use crate::model::mission::{GoalSequence, StartCells};
+        use crate::model::robot::Blocked;
+        let e = spec(
+            r#"{"name":"x","base":{"k":0.5,"robots":3,"goals":8},
+                "axes":{"mismatch":["babble","follow"],"blocked":["retry","cease"],
+                    "start_cells":["first","spread"],"goal_list":["letters","colours"],
+                    "counter_prior":[0,1]},
+                "baseline":{"mismatch":"babble","blocked":"retry","start_cells":"first",
+                    "goal_list":"letters","counter_prior":0}}"#,
+        )
+        .unwrap()
+        .plan;
+        assert_eq!(e.points.len(), 32);
+        let all = e
+            .points
+            .iter()
+            .find(|p| p.mismatch == Mismatch::Follow && p.counter_prior == 1.0)
+            .unwrap();
+        let base = e.baseline_of(all).unwrap();
+        assert_eq!(
+            (
+                base.mismatch,
+                base.blocked,
+                base.start_cells,
+                base.goal_list,
+                base.counter_prior
+            ),
+            (
+                Mismatch::Babble,
+                Blocked::Retry,
+                StartCells::First,
+                GoalSequence::Letters,
+                0.0
+            )
+        );
+        let plain = spec(r#"{"name":"x","base":{"k":0.5,"robots":3,"goals":8}}"#)
+            .unwrap()
+            .plan;
+        assert_eq!(
+            base.id(),
+            plain.points[0].id(),
+            "the defaults are no option at all"
+        );
+        let cases = [
+            (
+                r#"{"name":"x","base":{"counter_prior":-1}}"#,
+                "base.counter_prior",
+            ),
+            (
+                r#"{"name":"x","axes":{"counter_prior":[0,-2]}}"#,
+                "axes.counter_prior[1]",
+            ),
+        ];
+        for (text, key) in cases {
+            let e = spec(text).unwrap_err();
+            assert_eq!(e.key.as_deref(), Some(key), "{e}");
+            assert!(e.to_string().contains("at least 0"), "{e}");
+        }
+        let e = spec(r#"{"name":"x","base":{"blocked":"stop"}}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown variant `stop`"), "{e}");
     }
 
     #[test]

@@ -2,10 +2,13 @@
 
 use std::fmt;
 
+use crate::model::memory::Mismatch;
 use crate::model::mission::{
-    CreditFor, FinishedAnswer, GoalOrder, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
+    CreditFor, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute, Regenerate, RgcGoal,
+    RgcWhen, StartCells,
 };
 use crate::model::policy::{Credit, PolicyKind, K};
+use crate::model::robot::Blocked;
 
 /// A point's value of one parameter.
 #[derive(Clone, Debug, PartialEq)]
@@ -187,5 +190,9 @@ enum_param!(
     CreditFor,
     FinishedAnswer,
     KnownOffer,
-    Regenerate
+    Regenerate,
+    Mismatch,
+    Blocked,
+    StartCells,
+    GoalSequence
 );

@@ -114,6 +114,50 @@ impl Chunk {
     }
 }
 
+/// What a robot replaying a route does after a mismatch (the `--mismatch` reading;
+/// §3.3.2 gives a general rule and a worked example that differ, docs/MODEL.md "After a
+/// mismatch").
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_a_mismatch
+)]
+pub enum Mismatch {
+    /// "It will thus start relearning, ignoring all stored actions from this point -
+    /// but keeping the earlier actions in the sequence - and just motor babbling."
+    #[default]
+    Babble,
+    /// The worked example: it relearns the mismatched SAP and goes on recalling the
+    /// stored actions after it ("It will then turn left and be facing [A,red]").
+    Follow,
+}
+
+impl Mismatch {
+    /// The name the command line, specs and outputs use (the serde name too).
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+}
+
+fn not_a_mismatch(s: &str) -> String {
+    use strum::VariantNames;
+    crate::model::not_one_of("mismatch reading", s, Mismatch::VARIANTS)
+}
+
 /// Names a stored chunk within one robot's memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ChunkId(pub u32);
@@ -154,6 +198,13 @@ pub struct Memory {
     limit: usize,
     /// SAPs compared against a recalled sense that did not match (§3.3.2 novelty).
     mismatches: u64,
+    /// What the robot does after a mismatch.
+    after_mismatch: Mismatch,
+    /// Under [`Mismatch::Follow`], while relearning: the rest of the route that
+    /// mismatched, still recalled, and the index of its SAP to recall next. Empty
+    /// otherwise (and always under [`Mismatch::Babble`]).
+    guide: Vec<Sap>,
+    guide_next: usize,
 }
 
 impl Memory {
@@ -172,7 +223,16 @@ impl Memory {
             replay: None,
             limit,
             mismatches: 0,
+            after_mismatch: Mismatch::Babble,
+            guide: Vec::new(),
+            guide_next: 0,
         }
+    }
+
+    /// This memory with reading `after` of what follows a mismatch.
+    pub fn with_mismatch(mut self, after: Mismatch) -> Memory {
+        self.after_mismatch = after;
+        self
     }
 
     pub fn chunk(&self, id: ChunkId) -> &Chunk {
@@ -294,7 +354,7 @@ impl Memory {
     pub fn recalled_action(&self) -> Option<Action> {
         match self.replay {
             Some((id, next)) => self.chunks[id.0 as usize].saps[next].action,
-            None => None,
+            None => self.guide.get(self.guide_next).and_then(|sap| sap.action),
         }
     }
 
@@ -304,6 +364,7 @@ impl Memory {
     pub fn follow(&mut self, id: ChunkId) {
         debug_assert!(!self.chunk(id).is_empty());
         self.replay = Some((id, 1));
+        self.guide.clear();
     }
 
     /// Records the outcome of the action just taken: `sense` is what the robot now
@@ -311,7 +372,8 @@ impl Memory {
     ///
     /// - replaying, a matching sense moves on to the next SAP; a mismatch is novelty:
     ///   the route is taken out of store, the SAPs before the mismatch are kept, the new
-    ///   sense is stored, and from here on the robot babbles into it ("relearning");
+    ///   sense is stored, and from here on the robot babbles into it ("relearning"), or
+    ///   under [`Mismatch::Follow`] goes on recalling the rest of it ([`Memory::relearn`]);
     /// - learning, the SAP (action, sense) is stored;
     /// - on facing a cue the chunk ends: a chunk with a different cue at its head is a
     ///   route and is stored; a circular chunk (A→A) or a chunk without a cue head is
@@ -335,12 +397,9 @@ impl Memory {
                     replayed: true,
                 };
             }
-            self.mismatches += 1;
-            self.replay = None;
-            let route = self.take(id);
-            self.working.saps.clear();
-            self.working.saps.extend_from_slice(&route.saps[..next]);
-            self.working.origin = Origin::Relearned;
+            self.relearn(id, next);
+        } else if !self.guide.is_empty() {
+            self.follow_guide(sense);
         }
         let working = &mut self.working;
         working.saps.push(Sap {
@@ -358,6 +417,7 @@ impl Memory {
                 _ => None,
             };
             self.working.start_at(cue);
+            self.guide.clear();
             return Recorded::AtCue {
                 cue,
                 learned,
@@ -367,9 +427,44 @@ impl Memory {
         if working.saps.len() >= self.limit {
             working.saps.clear();
             working.origin = Origin::Experience;
+            self.guide.clear();
             return Recorded::Reset;
         }
         Recorded::Stepped
+    }
+
+    /// §3.3.2: replaying route `id`, the SAP at `next` met a mismatch: "the SAS is no
+    /// longer valid". The route is taken out of store and relearned: the SAPs before the
+    /// mismatch are kept and the new sense will be stored. What comes after is the
+    /// reading's: under [`Mismatch::Babble`] ("ignoring all stored actions from this
+    /// point ... and just motor babbling") nothing more is recalled; under
+    /// [`Mismatch::Follow`] (the worked example, "It will then turn left and be facing
+    /// [A,red]") the rest of the route is still recalled, as the guide.
+    fn relearn(&mut self, id: ChunkId, next: usize) {
+        self.mismatches += 1;
+        self.replay = None;
+        let route = self.take(id);
+        self.working.saps.clear();
+        self.working.saps.extend_from_slice(&route.saps[..next]);
+        self.working.origin = Origin::Relearned;
+        if self.after_mismatch == Mismatch::Follow {
+            self.guide.clear();
+            self.guide.extend_from_slice(&route.saps[next + 1..]);
+            self.guide_next = 0;
+        }
+    }
+
+    /// §3.3.2 under [`Mismatch::Follow`]: the guide's SAP just recalled is compared with
+    /// what the robot now senses, a mismatch counted and relearned like the first (the
+    /// SAP stored is what was sensed); past the guide's end the robot babbles.
+    fn follow_guide(&mut self, sense: Cell) {
+        if self.guide[self.guide_next].sense != sense {
+            self.mismatches += 1;
+        }
+        self.guide_next += 1;
+        if self.guide_next == self.guide.len() {
+            self.guide.clear();
+        }
     }
 }
 
@@ -556,6 +651,96 @@ mod tests {
         assert_eq!(route.saps()[3].sense, Cell::FREE);
         assert_eq!(route.origin(), Origin::Relearned);
         assert_eq!(m.ending_in(A), &[new]);
+    }
+
+    /// The worked example's route C→A: (forward,0), (right,0), (forward,1), (left,[A,red]).
+    fn worked_example(m: &mut Memory) -> ChunkId {
+        m.store(Chunk::route(
+            C,
+            &[
+                (Forward, Cell::FREE),
+                (Right, Cell::FREE),
+                (Forward, Cell::OBSTACLE),
+                (Left, cue(A)),
+            ],
+            Origin::Experience,
+        ))
+    }
+
+    /// §3.3.2's worked example under `--mismatch follow`: after relearning (forward,1)
+    /// as (forward,0) the robot recalls the stored left turn ("It will then turn left
+    /// and be facing [A,red]") where `babble` recalls nothing; the route it stores is
+    /// the relearned one.
+    #[test]
+    fn follow_recalls_the_actions_after_a_mismatch() {
+        let mut babble = Memory::new(3, 20);
+        let mut follow = Memory::new(3, 20).with_mismatch(Mismatch::Follow);
+        for m in [&mut babble, &mut follow] {
+            let id = worked_example(m);
+            m.follow(id);
+            m.record(Forward, Cell::FREE);
+            m.record(Right, Cell::FREE);
+            assert_eq!(
+                m.record(Forward, Cell::FREE),
+                Recorded::Stepped,
+                "the mismatch"
+            );
+            assert_eq!(m.mismatches(), 1);
+            assert!(m.ending_in(A).is_empty(), "out of store while relearned");
+        }
+        assert_eq!(babble.recalled_action(), None);
+        assert_eq!(follow.recalled_action(), Some(Left));
+        let Recorded::AtCue {
+            learned: Some(new), ..
+        } = follow.record(Left, cue(A))
+        else {
+            panic!("the relearned route is stored")
+        };
+        let route = follow.chunk(new);
+        assert_eq!(
+            (route.head(), route.tail(), route.len()),
+            (Some(C), Some(A), 4)
+        );
+        assert_eq!(route.saps()[3].sense, Cell::FREE);
+        assert_eq!(route.origin(), Origin::Relearned);
+        assert_eq!(follow.recalled_action(), None, "a new chunk from A");
+    }
+
+    /// Under `follow`, each later SAP that does not match is a mismatch too and is
+    /// relearned as sensed; once the rest of the route is used up the robot babbles.
+    #[test]
+    fn follow_relearns_every_later_mismatch_then_babbles() {
+        let mut m = Memory::new(3, 20).with_mismatch(Mismatch::Follow);
+        let id = worked_example(&mut m);
+        m.follow(id);
+        m.record(Forward, Cell::OBSTACLE); // mismatch 1: expected free
+        assert_eq!(m.recalled_action(), Some(Right));
+        m.record(Right, Cell::FREE); // matches
+        assert_eq!(m.recalled_action(), Some(Forward));
+        m.record(Forward, Cell::FREE); // mismatch 2: expected the obstacle
+        assert_eq!(m.recalled_action(), Some(Left));
+        m.record(Left, Cell::FREE); // mismatch 3: expected [A,red]
+        assert_eq!(m.mismatches(), 3);
+        assert_eq!(m.recalled_action(), None, "past the route's end: babbling");
+        let w = m.working().unwrap();
+        let senses: Vec<Cell> = w.saps()[1..].iter().map(|s| s.sense).collect();
+        assert_eq!(senses, [Cell::OBSTACLE, Cell::FREE, Cell::FREE, Cell::FREE]);
+        assert_eq!(w.origin(), Origin::Relearned);
+        // Following a stored route afresh drops what is left of a guide.
+        let mut n = Memory::new(3, 20).with_mismatch(Mismatch::Follow);
+        let id = worked_example(&mut n);
+        let other = n.store(Chunk::route(B, &[(Back, cue(C))], Origin::Received));
+        n.follow(id);
+        n.record(Forward, Cell::OBSTACLE);
+        n.follow(other);
+        assert_eq!(n.recalled_action(), Some(Back));
+        n.record(Back, cue(C));
+        assert_eq!(n.recalled_action(), None);
+        assert_eq!("follow".parse::<Mismatch>(), Ok(Mismatch::Follow));
+        assert_eq!(
+            "stop".parse::<Mismatch>().unwrap_err(),
+            "'stop' is not a mismatch reading: expected 'babble' or 'follow'"
+        );
     }
 
     /// Replaying an unchanged route reaches its tail, learns nothing new, and starts a

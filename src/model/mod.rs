@@ -14,3 +14,12 @@ pub mod policy;
 pub mod record;
 pub mod robot;
 pub mod testbed;
+
+/// A reading's parse error, as every option enum's `FromStr` gives it: "'x' is not a
+/// {what}: expected 'a' or 'b'".
+pub(crate) fn not_one_of(what: &str, s: &str, variants: &[&str]) -> String {
+    format!(
+        "'{s}' is not a {what}: expected '{}'",
+        variants.join("' or '")
+    )
+}

@@ -73,28 +73,46 @@ impl FromStr for K {
 }
 
 /// §3.3.5: "each robot j has a set of counters c_ji (i between 1 and P) which are
-/// initially set to 0". A P×P table; the diagonal stays 0 and is never used.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// initially set to 0". A P×P table of credits; the diagonal stays 0 and is never used.
+/// A counter's value is its credits plus the prior every counter starts at, 0 as the
+/// thesis has it unless `--counter-prior` says otherwise ([`PeerCounters::with_prior`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct PeerCounters {
     robots: usize,
     c: Vec<u32>,
     /// Σ_i c[j][i] for each j, kept as the counters change, so the mean a responder
     /// compares with costs O(1) rather than O(P) per RGC.
     sums: Vec<u64>,
+    prior: f64,
 }
 
 impl PeerCounters {
     pub fn new(robots: usize) -> PeerCounters {
+        PeerCounters::with_prior(robots, 0.0)
+    }
+
+    /// Beyond the thesis (`--counter-prior X`): every counter starts at `prior` rather
+    /// than "initially set to 0" (§3.3.5), so a fresh team's k·c is k·X against a mean
+    /// of X: a remedy for the lock-out of a peer never credited (§4.2.1's "priced
+    /// themselves out of the market") to set against the probabilistic rule. With
+    /// `prior` 0 every value is the plain count, bit for bit.
+    pub fn with_prior(robots: usize, prior: f64) -> PeerCounters {
         PeerCounters {
             robots,
             c: vec![0; robots * robots],
             sums: vec![0; robots],
+            prior,
         }
     }
 
-    /// c[j][i]: how many of j's RGCs robot i has answered.
+    /// How many times j has credited i: how many of j's RGCs robot i has answered.
     pub fn get(&self, j: usize, i: usize) -> u32 {
         self.c[j * self.robots + i]
+    }
+
+    /// c[j][i] as the rule compares it: the credits plus the prior.
+    pub fn value(&self, j: usize, i: usize) -> f64 {
+        f64::from(self.get(j, i)) + self.prior
     }
 
     /// §3.3.5: "Robot 2 increments c_{2,1} whenever robot 1 responds to an RGC
@@ -122,9 +140,9 @@ impl PeerCounters {
     /// thesis's 8/14 example divides by the 14 peers of a 15-robot team).
     pub fn mean(&self, j: usize) -> f64 {
         if self.robots < 2 {
-            return 0.0;
+            return self.prior;
         }
-        self.sum(j) as f64 / (self.robots - 1) as f64
+        self.sum(j) as f64 / (self.robots - 1) as f64 + self.prior
     }
 }
 
@@ -257,6 +275,17 @@ pub fn check_tau(tau: f64) -> Result<f64, String> {
     }
 }
 
+/// `--counter-prior` as [`PeerCounters::with_prior`] needs it: a number of routes, at
+/// least 0.
+pub fn check_counter_prior(prior: f64) -> Result<f64, String> {
+    if prior.is_finite() && prior >= 0.0 {
+        // −0 and 0 are one prior; one spelling keeps them one point with one seed.
+        Ok(prior + 0.0)
+    } else {
+        Err(format!("must be a number of at least 0, not {prior}"))
+    }
+}
+
 impl Policy {
     /// The policy of `kind` with factor `k`; `tau` is used by the probabilistic policy
     /// only, and must have passed [`check_tau`].
@@ -325,7 +354,7 @@ impl Policy {
                 tau,
             } => {
                 let p = help_probability(
-                    k * f64::from(counters.get(responder, requester)),
+                    k * counters.value(responder, requester),
                     counters.mean(responder),
                     tau,
                 );
@@ -385,7 +414,7 @@ pub fn help_probability(kc: f64, mean: f64, tau: f64) -> f64 {
 pub fn ignores(k: K, counters: &PeerCounters, j: usize, i: usize) -> bool {
     match k {
         K::Infinite => false,
-        K::Finite(k) => k * f64::from(counters.get(j, i)) < counters.mean(j),
+        K::Finite(k) => k * counters.value(j, i) < counters.mean(j),
     }
 }
 
@@ -453,6 +482,62 @@ mod tests {
             c7.credit(0, i);
         }
         assert!(answers(local, &c7, 0, 1));
+    }
+
+    /// `--counter-prior X`: every counter, and so the mean, is X higher. At 0 the values
+    /// are the plain counts, bit for bit. After the thesis's eight credits (§4.2.1) a
+    /// peer never credited is refused at k = 1.1 with prior 0 (0 < 0.57) and answered
+    /// with prior 10 (11 ≥ 10.57); but k·X < X for k < 1, so at k = 0.5 a prior ends the
+    /// fresh team's "for free" period before it starts.
+    #[test]
+    fn counter_prior_shifts_every_counter() {
+        let credited = |prior: f64| {
+            let mut c = PeerCounters::with_prior(15, prior);
+            for i in 1..=8 {
+                c.credit(0, i);
+            }
+            c
+        };
+        let zero = credited(0.0);
+        let plain = {
+            let mut c = PeerCounters::new(15);
+            for i in 1..=8 {
+                c.credit(0, i);
+            }
+            c
+        };
+        assert_eq!(zero, plain);
+        for i in 0..15 {
+            assert_eq!(
+                zero.value(0, i).to_bits(),
+                f64::from(zero.get(0, i)).to_bits()
+            );
+        }
+        assert_eq!(zero.mean(0).to_bits(), (8.0f64 / 14.0).to_bits());
+        let ten = credited(10.0);
+        assert_eq!(ten.value(0, 1), 11.0);
+        assert_eq!(ten.value(0, 9), 10.0);
+        assert!((ten.mean(0) - (10.0 + 8.0 / 14.0)).abs() < 1e-12);
+        let one = Policy::Local { k: K::Finite(1.0) };
+        assert!(!answers(one, &zero, 0, 9), "a non-giver is locked out at 0");
+        assert!(
+            !answers(one, &ten, 0, 9),
+            "10 < 10.57: still below the mean"
+        );
+        let near = Policy::Local { k: K::Finite(1.1) };
+        assert!(!answers(near, &zero, 0, 9), "1.1 x 0 < 0.57");
+        assert!(answers(near, &ten, 0, 9), "1.1 x 10 = 11 clears 10.57");
+        let half = Policy::Local { k: K::Finite(0.5) };
+        assert!(answers(half, &PeerCounters::new(4), 0, 1), "0 < 0 is false");
+        assert!(
+            !answers(half, &PeerCounters::with_prior(4, 1.0), 0, 1),
+            "0.5 < 1"
+        );
+        // The probabilistic rule sees the same values.
+        let p = |c: &PeerCounters| help_probability(1.1 * c.value(0, 9), c.mean(0), 1.0);
+        assert!(p(&ten) > 0.5 && p(&zero) < 0.5);
+        // A one-robot team has no peers; its mean is the prior.
+        assert_eq!(PeerCounters::with_prior(1, 2.0).mean(0), 2.0);
     }
 
     #[test]

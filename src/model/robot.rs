@@ -74,6 +74,18 @@ impl Action {
         Action::from_u32(rng.next_u32())
     }
 
+    /// §3.3.2: "A robot can detect an obstacle by contact, and will then cease trying to
+    /// move into the obstacle": the §3.3.1 distribution without forward, renormalised
+    /// (right, left and back with 0.16, 0.16 and 0.02 out of 0.34). One `u32`, as
+    /// [`Action::babble`] draws, scaled onto the part of the scale above `FORWARD`, so
+    /// the three keep their thresholds' proportions exactly.
+    #[inline]
+    pub fn babble_except_forward<R: Rng + ?Sized>(rng: &mut R) -> Action {
+        const ABOVE_FORWARD: u64 = (1 << 32) - FORWARD as u64;
+        let u = u64::from(rng.next_u32());
+        Action::from_u32(FORWARD + ((u * ABOVE_FORWARD) >> 32) as u32)
+    }
+
     #[inline]
     fn from_u32(u: u32) -> Action {
         // A match rather than an index into `ALL`, which the compiler turns into plain
@@ -85,6 +97,63 @@ impl Action {
             _ => Action::Back,
         }
     }
+}
+
+/// What a babbling robot does when the cell in front is an obstacle or a cue (the
+/// `--blocked` reading; §3.3.2 says only that it "will then cease trying to move into the
+/// obstacle", docs/MODEL.md "A robot facing an obstacle").
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_a_blocked
+)]
+pub enum Blocked {
+    /// It draws from the §3.3.1 distribution as anywhere: forward, with probability
+    /// 0.66, bumps and leaves it where it is.
+    #[default]
+    Retry,
+    /// Until its pose changes it draws among the other three actions
+    /// ([`Action::babble_except_forward`]).
+    Cease,
+}
+
+impl Blocked {
+    /// The name the command line, specs and outputs use (the serde name too).
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    /// §3.3.2, "will then cease trying to move into the obstacle": the action a robot
+    /// at `pose` babbles. Under `retry` this is [`Action::babble`] and reads nothing
+    /// else; under `cease` a robot facing anything but a free cell does not draw
+    /// forward. Either way one `u32` is drawn.
+    #[inline]
+    pub fn babble<R: Rng + ?Sized>(self, pose: Pose, testbed: &Testbed, rng: &mut R) -> Action {
+        match self {
+            Blocked::Retry => Action::babble(rng),
+            Blocked::Cease if !pose.sense(testbed).is_free() => Action::babble_except_forward(rng),
+            Blocked::Cease => Action::babble(rng),
+        }
+    }
+}
+
+fn not_a_blocked(s: &str) -> String {
+    use strum::VariantNames;
+    crate::model::not_one_of("reading of a blocked robot", s, Blocked::VARIANTS)
 }
 
 /// Where a robot is and which way it faces. `cell` is a padded grid index of the testbed.
@@ -139,7 +208,7 @@ impl Pose {
 mod tests {
     use super::*;
     use crate::model::testbed::CueId;
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     #[test]
@@ -198,6 +267,73 @@ colours:
             let f = *c as f64 / n as f64;
             assert!((f - p).abs() < 5.0 * se, "frequency {f} vs {p}");
         }
+    }
+
+    /// Without forward the other three keep their proportions: 0.16, 0.16 and 0.02 out
+    /// of 0.34, within 5 standard errors, from one `u32` a draw.
+    #[test]
+    fn babble_except_forward_renormalises() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let n = 200_000;
+        let mut counts = [0usize; 4];
+        for _ in 0..n {
+            counts[Action::babble_except_forward(&mut rng) as usize] += 1;
+        }
+        assert_eq!(counts[Action::Forward as usize], 0);
+        for (c, p) in counts[1..].iter().zip([0.16, 0.16, 0.02]) {
+            let p = p / 0.34;
+            let se = (p * (1.0 - p) / n as f64).sqrt();
+            let f = *c as f64 / n as f64;
+            assert!((f - p).abs() < 5.0 * se, "frequency {f} vs {p}");
+        }
+        let mut a = ChaCha8Rng::seed_from_u64(1);
+        let mut b = a.clone();
+        Action::babble_except_forward(&mut a);
+        b.next_u32();
+        assert_eq!(a.next_u32(), b.next_u32(), "one u32 a draw");
+    }
+
+    /// §3.3.2 "cease trying to move into the obstacle": facing the wall, `cease` never
+    /// draws forward and `retry` does; where the way ahead is free both draw exactly as
+    /// `Action::babble` does, from the same stream.
+    #[test]
+    fn blocked_reading_decides_the_draw_facing_a_wall() {
+        let t = room();
+        let at_wall = Pose {
+            cell: t.index(1, 1),
+            heading: Heading::West,
+        };
+        let open = Pose {
+            heading: Heading::East,
+            ..at_wall
+        };
+        let draws = |blocked: Blocked, pose: Pose| {
+            let mut rng = ChaCha8Rng::seed_from_u64(3);
+            (0..2_000)
+                .map(|_| blocked.babble(pose, &t, &mut rng))
+                .collect::<Vec<_>>()
+        };
+        let plain: Vec<Action> = {
+            let mut rng = ChaCha8Rng::seed_from_u64(3);
+            (0..2_000).map(|_| Action::babble(&mut rng)).collect()
+        };
+        assert_eq!(draws(Blocked::Retry, at_wall), plain);
+        assert_eq!(draws(Blocked::Retry, open), plain);
+        assert_eq!(draws(Blocked::Cease, open), plain);
+        let ceased = draws(Blocked::Cease, at_wall);
+        assert!(plain.contains(&Action::Forward));
+        assert!(!ceased.contains(&Action::Forward));
+        // Facing the cue is being blocked too.
+        let at_cue = Pose::at_start(&t, t.starts()[0]);
+        assert!(!draws(Blocked::Cease, at_cue).contains(&Action::Forward));
+        assert_eq!(
+            (Blocked::Retry.name(), "cease".parse::<Blocked>()),
+            ("retry", Ok(Blocked::Cease))
+        );
+        assert_eq!(
+            "stop".parse::<Blocked>().unwrap_err(),
+            "'stop' is not a reading of a blocked robot: expected 'retry' or 'cease'"
+        );
     }
 
     #[test]

@@ -2,8 +2,10 @@
 
 use serde::Serialize;
 
-use crate::model::policy::{Credit, Policy, K};
-use crate::model::testbed::{Colour, Cue, CueId, Testbed};
+use crate::model::memory::Mismatch;
+use crate::model::policy::{check_counter_prior, Credit, Policy, K};
+use crate::model::robot::Blocked;
+use crate::model::testbed::{Colour, Cue, CueId, Start, Testbed};
 
 use super::readings::ExchangeReadings;
 
@@ -26,6 +28,16 @@ pub struct MissionConfig {
     pub exchange: ExchangeReadings,
     pub chunk_limit: usize,
     pub max_steps: u64,
+    /// What a replaying robot does after a mismatch (§3.3.2).
+    pub mismatch: Mismatch,
+    /// What a babbling robot does facing an obstacle or a cue (§3.3.2).
+    pub blocked: Blocked,
+    /// Which start cells a team smaller than the start line takes (§4.1, §4.2.4).
+    pub start_cells: StartCells,
+    /// The order the mission goals are listed in (§4.2.3).
+    pub goal_list: GoalSequence,
+    /// The value every peer counter c[j][i] starts at (§3.3.5: 0); beyond the thesis.
+    pub counter_prior: f64,
 }
 
 impl Default for MissionConfig {
@@ -39,6 +51,11 @@ impl Default for MissionConfig {
             exchange: ExchangeReadings::default(),
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
+            mismatch: Mismatch::Babble,
+            blocked: Blocked::Retry,
+            start_cells: StartCells::First,
+            goal_list: GoalSequence::Letters,
+            counter_prior: 0.0,
         }
     }
 }
@@ -80,10 +97,129 @@ impl GoalOrder {
 
 fn not_a_goal_order(s: &str) -> String {
     use strum::VariantNames;
-    format!(
-        "'{s}' is not a goal order: expected '{}'",
-        GoalOrder::VARIANTS.join("' or '")
-    )
+    crate::model::not_one_of("goal order", s, GoalOrder::VARIANTS)
+}
+
+/// Which start cells a team smaller than the testbed's start line takes (the
+/// `--start-cells` reading; docs/MODEL.md "The start cells").
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_start_cells
+)]
+pub enum StartCells {
+    /// The first P start cells in reading order.
+    #[default]
+    First,
+    /// P cells spread evenly along the start line.
+    Spread,
+}
+
+impl StartCells {
+    /// The name the command line, specs and outputs use (the serde name too).
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    /// §4.1 and §4.2.4: the cells a team of `robots` starts on, from the testbed's
+    /// `line` of start cells in reading order. §4.2.4 runs teams of 3 to 15 and §4.1
+    /// puts the team "in a line across the top", leaving open where a smaller team
+    /// stands on that line: `first` takes its first `robots` cells; `spread` cuts the
+    /// line into `robots` equal parts and takes the cell at the middle of each
+    /// (cell ⌊(2i+1)·N/2P⌋ for robot i of P on N cells), so a full team is the whole
+    /// line either way.
+    pub fn cells(self, line: &[Start], robots: usize) -> Vec<Start> {
+        self.indices(line.len(), robots)
+            .into_iter()
+            .map(|i| line[i])
+            .collect()
+    }
+
+    /// The places on a line of `n` start cells (reading order) of a team of `robots`,
+    /// as [`StartCells::cells`] takes them.
+    pub fn indices(self, n: usize, robots: usize) -> Vec<usize> {
+        match self {
+            StartCells::First => (0..robots).collect(),
+            StartCells::Spread => (0..robots)
+                .map(|i| (2 * i + 1) * n / (2 * robots))
+                .collect(),
+        }
+    }
+}
+
+fn not_start_cells(s: &str) -> String {
+    use strum::VariantNames;
+    crate::model::not_one_of("start-cells reading", s, StartCells::VARIANTS)
+}
+
+/// The order the mission goals are listed in (the `--goal-list` reading; §4.2.3 names
+/// the goals, not their order: docs/MODEL.md "The goal list").
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(
+    serialize_all = "lowercase",
+    parse_err_ty = String,
+    parse_err_fn = not_a_goal_sequence
+)]
+pub enum GoalSequence {
+    /// Letter by letter: [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
+    #[default]
+    Letters,
+    /// Colour by colour: [A,red], [B,red], ..., then green, yellow and blue.
+    Colours,
+}
+
+impl GoalSequence {
+    /// The name the command line, specs and outputs use (the serde name too).
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    /// §4.2.3: "Each robot's n goals where the first n letters of the alphabet in red,
+    /// green, yellow and blue." `goals` are [`mission_goals`], letter by letter;
+    /// `colours` lists the same goals colour by colour (red, green, yellow, blue, as
+    /// the sentence names them), letters in order within each colour. The goals are
+    /// the same either way: only the order the robot gives them attention changes.
+    pub fn arrange(self, goals: &mut [CueId], testbed: &Testbed) {
+        if self == GoalSequence::Colours {
+            let colour_rank = |c: Colour| Colour::GOAL_ORDER.iter().position(|&o| o == c);
+            goals.sort_by_key(|&g| {
+                let cue = testbed.cue(g);
+                (colour_rank(cue.colour), cue.letter)
+            });
+        }
+    }
+}
+
+fn not_a_goal_sequence(s: &str) -> String {
+    use strum::VariantNames;
+    crate::model::not_one_of("goal list", s, GoalSequence::VARIANTS)
 }
 
 /// A mission that cannot be set up on the given testbed. Each message names the value
@@ -134,6 +270,8 @@ pub enum ConfigError {
     ChunkLimit(usize),
     #[error("max steps must be at least 1")]
     NoSteps,
+    #[error("counter prior {0}")]
+    CounterPrior(String),
 }
 
 impl ConfigError {
@@ -145,6 +283,7 @@ impl ConfigError {
             ConfigError::UnreachableGoal { .. } => "testbed",
             ConfigError::ChunkLimit(_) => "chunk-limit",
             ConfigError::NoSteps => "max-steps",
+            ConfigError::CounterPrior(_) => "counter-prior",
         }
     }
 
@@ -153,6 +292,7 @@ impl ConfigError {
         match self {
             ConfigError::ChunkLimit(_) => "chunk_limit",
             ConfigError::NoSteps => "max_steps",
+            ConfigError::CounterPrior(_) => "counter_prior",
             _ => self.parameter(),
         }
     }
@@ -161,15 +301,17 @@ impl ConfigError {
 impl MissionConfig {
     /// Whether this mission can be set up on `testbed`: at least one robot and no more
     /// than the testbed has start cells, a chunk limit of at least 2, a step limit of at
-    /// least 1, and goals the testbed has cues for ([`mission_goals`]), each of which
-    /// every robot can reach from its start cell. The one place
+    /// least 1, a counter prior that is a number of at least 0, and goals the testbed
+    /// has cues for ([`mission_goals`]), each of which every robot can reach from its
+    /// start cell. The one place
     /// these rules live: [`Mission::new`] and spec validation both ask it, so a spec
     /// that validates is a mission that starts.
     pub fn check(&self, testbed: &Testbed) -> Result<(), ConfigError> {
         self.checked_goals(testbed).map(drop)
     }
 
-    /// [`MissionConfig::check`], giving the mission goals when it passes.
+    /// [`MissionConfig::check`], giving the mission goals, in the order of the goal
+    /// list, when it passes.
     pub(super) fn checked_goals(&self, testbed: &Testbed) -> Result<Vec<CueId>, ConfigError> {
         if self.robots == 0 {
             return Err(ConfigError::NoRobots);
@@ -187,16 +329,26 @@ impl MissionConfig {
         if self.max_steps == 0 {
             return Err(ConfigError::NoSteps);
         }
-        let goals = mission_goals(testbed, self.goals)?;
-        for (robot, start) in testbed.starts().iter().enumerate().take(self.robots) {
-            if let Some(index) = goals.iter().position(|&g| !testbed.can_face(robot, g)) {
+        if let Err(message) = check_counter_prior(self.counter_prior) {
+            return Err(ConfigError::CounterPrior(message));
+        }
+        let mut goals = mission_goals(testbed, self.goals)?;
+        self.goal_list.arrange(&mut goals, testbed);
+        let line = testbed.starts();
+        for (robot, start) in self
+            .start_cells
+            .indices(line.len(), self.robots)
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(index) = goals.iter().position(|&g| !testbed.can_face(start, g)) {
                 return Err(ConfigError::UnreachableGoal {
                     goals: self.goals,
                     index,
                     cue: testbed.cue(goals[index]),
                     robot,
-                    x: start.x,
-                    y: start.y,
+                    x: line[start].x,
+                    y: line[start].y,
                     testbed: testbed.name().to_string(),
                 });
             }

@@ -22,9 +22,12 @@ mod config;
 mod exchange;
 mod readings;
 mod result;
+#[cfg(test)]
+mod scenes;
 
 pub use config::{
-    mission_goals, ConfigError, GoalOrder, MissionConfig, DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
+    mission_goals, ConfigError, GoalOrder, GoalSequence, MissionConfig, StartCells,
+    DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 pub use readings::{
     CreditFor, ExchangeReadings, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
@@ -99,8 +102,9 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
 }
 
 impl<'t> Mission<'t> {
-    /// Places the team on the testbed's first start cells (in reading order) and gives
-    /// every robot the mission goals. All randomness comes from `seed`. Fails where
+    /// Places the team on the testbed's start cells (the first in reading order, or
+    /// spread along the line: [`StartCells::cells`]) and gives every robot the mission
+    /// goals, in the goal list's order. All randomness comes from `seed`. Fails where
     /// [`MissionConfig::check`] does.
     pub fn new(
         testbed: &'t Testbed,
@@ -127,10 +131,12 @@ impl<'t, R: Recorder> Mission<'t, R> {
             is_mission_goal[g.index()] = true;
         }
         let mut rng = MissionRng::seed_from_u64(seed);
-        let team = testbed.starts()[..config.robots]
-            .iter()
-            .map(|&start| {
-                let memory = Memory::new(cues, config.chunk_limit);
+        let team = config
+            .start_cells
+            .cells(testbed.starts(), config.robots)
+            .into_iter()
+            .map(|start| {
+                let memory = Memory::new(cues, config.chunk_limit).with_mismatch(config.mismatch);
                 let mut order = goals.clone();
                 if config.goal_order == GoalOrder::Shuffled {
                     shuffle(&mut order, &mut rng);
@@ -153,7 +159,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
             config,
             is_mission_goal,
             team,
-            counters: PeerCounters::new(config.robots),
+            counters: PeerCounters::with_prior(config.robots, config.counter_prior),
             bus: Bus::new(config.robots),
             rng,
             time: 0,
@@ -306,11 +312,15 @@ impl<'t, R: Recorder> Mission<'t, R> {
     }
 
     /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
-    /// the action.
+    /// the action. A babbling robot facing an obstacle draws as the `blocked` reading
+    /// says ([`crate::model::robot::Blocked::babble`]).
     fn act(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
             Some(a) => a,
-            None => Action::babble(&mut self.rng),
+            None => self
+                .config
+                .blocked
+                .babble(self.team[r].pose, self.testbed, &mut self.rng),
         };
         self.take(r, action);
     }

@@ -26,10 +26,16 @@ pub const KIRKE1998: &str = include_str!("../../../testbeds/kirke1998.txt");
 /// The name under which [`KIRKE1998`] is known in outputs and error messages.
 pub const KIRKE1998_NAME: &str = "kirke1998";
 
-/// The testbeds built into the program, by name: the thesis's, and one of four times its
-/// area (186×66, 104 cues, 62 start cells) for larger teams.
-pub const BUILT_IN: [(&str, &str); 2] = [
+/// The testbeds built into the program, by name: the thesis's; the same with its cues
+/// "dotted around the space" as free-standing blocks of two to four approach cells
+/// (§4.1, the second reading of Figure 1.0, where replayed routes can mismatch); and
+/// one of four times its area (186×66, 104 cues, 62 start cells) for larger teams.
+pub const BUILT_IN: [(&str, &str); 3] = [
     (KIRKE1998_NAME, KIRKE1998),
+    (
+        "kirke1998-dotted",
+        include_str!("../../../testbeds/kirke1998-dotted.txt"),
+    ),
     (
         "kirke1998-x4",
         include_str!("../../../testbeds/kirke1998-x4.txt"),
@@ -205,7 +211,8 @@ pub enum TestbedError {
 
 /// Finds a testbed by what a user wrote: one rule for every command and spec.
 ///
-/// A built-in name ([`BUILT_IN`]: `kirke1998`, `kirke1998-x4`, and any added later)
+/// A built-in name ([`BUILT_IN`]: `kirke1998`, `kirke1998-dotted`, `kirke1998-x4`, and any
+/// added later)
 /// always means the built-in testbed, even if a file of that name exists; anything else
 /// is a file path. Write `./kirke1998` to load a file of that name.
 pub fn lookup(name_or_path: impl AsRef<Path>) -> Result<Testbed, TestbedError> {
@@ -501,6 +508,47 @@ colours:
         // About 2% of the cells are cues (§4.1).
         let share: f64 = 60.0 / (93.0 * 33.0);
         assert!((share - 0.02).abs() < 0.001);
+    }
+
+    /// `kirke1998-dotted` is kirke1998 with the cues moved: the same size, start line and
+    /// 60 cues, every obstacle of kirke1998 still one (the cues' old cells too), and
+    /// each cue a block standing free, off the outer wall, with two to four approach
+    /// cells, all reachable; it has blocks of each kind.
+    #[test]
+    fn dotted_testbed_is_kirke1998_with_its_cues_dotted() {
+        let d = Testbed::built_in("kirke1998-dotted").unwrap();
+        let k = Testbed::kirke1998();
+        assert_eq!((d.width(), d.height()), (93, 33));
+        assert_eq!(d.starts(), k.starts());
+        let mut cues = d.cues().to_vec();
+        let mut want = k.cues().to_vec();
+        cues.sort();
+        want.sort();
+        assert_eq!(cues, want);
+        for y in 0..33 {
+            for x in 0..93 {
+                let (kc, dc) = (k.cell(k.index(x, y)), d.cell(d.index(x, y)));
+                if !kc.is_free() {
+                    assert_eq!(dc, Cell::OBSTACLE, "({x}, {y})");
+                }
+            }
+        }
+        let s = d.summary();
+        assert!(s.unreachable.is_empty() && s.no_approach.is_empty());
+        let mut kinds = [0; 5];
+        for id in 0..60 {
+            let id = CueId(id);
+            let n = d.approaches(id).len();
+            assert!((2..=4).contains(&n), "{}: {n}", d.cue(id));
+            kinds[n] += 1;
+            let (x, y) = d.coords(d.cue_cells[id.index()]);
+            assert!(
+                x > 1 && x < 91 && y > 1 && y < 31,
+                "{} by the wall",
+                d.cue(id)
+            );
+        }
+        assert_eq!(kinds, [0, 0, 30, 15, 15]);
     }
 
     #[test]
