@@ -158,8 +158,7 @@ impl GoalList {
 
     /// The heads of the routes ending in `root`, as goals rooted at it.
     fn add_heads(&mut self, root: CueId, memory: &Memory) {
-        for &id in memory.ending_in(root) {
-            let head = memory.chunk(id).head().expect("a stored route has a head");
+        for head in memory.heads_ending_in(root) {
             self.push(Goal::rooted_at(head, root));
         }
     }

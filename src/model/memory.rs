@@ -1,5 +1,7 @@
 //! A robot's sequence memory (§3.3.2, §3.3.2.1): sensory-action pairs in chunks, recalled one by one, relearned on novelty, stored as routes between cues.
 
+use std::collections::BTreeSet;
+
 use serde::Serialize;
 
 use crate::model::robot::Action;
@@ -188,6 +190,17 @@ pub struct Memory {
     chunks: Vec<Chunk>,
     by_head: Vec<Vec<ChunkId>>,
     by_tail: Vec<Vec<ChunkId>>,
+    /// For each (head, tail), row by head, the route [`Memory::best_route`] takes: kept
+    /// up to date as routes are stored and taken out, so a robot heading for a root
+    /// does not scan every route from its cue at every step (a long mission stores
+    /// tens of thousands).
+    best: Vec<BTreeSet<(usize, ChunkId)>>,
+    /// For each (head, tail), the routes between them in id order (oldest first).
+    by_pair: Vec<Vec<ChunkId>>,
+    /// For each tail cue, the distinct heads of the routes ending in it with each head's
+    /// oldest such route, in that route's order: goal generation's heads without the
+    /// repeats.
+    heads_by_tail: Vec<Vec<(CueId, ChunkId)>>,
     /// The chunk being learned into, unless `replay` is set. It keeps its buffer for the
     /// whole mission (emptied, never dropped), so learning does not allocate: only a
     /// route that is stored gets a buffer of its own, of its exact length.
@@ -216,6 +229,9 @@ impl Memory {
             chunks: Vec::new(),
             by_head: vec![Vec::new(); cues],
             by_tail: vec![Vec::new(); cues],
+            best: vec![BTreeSet::new(); cues * cues],
+            by_pair: vec![Vec::new(); cues * cues],
+            heads_by_tail: vec![Vec::new(); cues],
             working: Chunk {
                 saps: Vec::with_capacity(limit.min(256)),
                 origin: Origin::Experience,
@@ -280,8 +296,25 @@ impl Memory {
         let id = ChunkId(self.chunks.len() as u32);
         self.by_head[head.index()].push(id);
         self.by_tail[tail.index()].push(id);
+        let slot = self.pair(head, tail);
+        self.best[slot].insert((chunk.len(), id));
+        self.by_pair[slot].push(id);
+        if self.by_pair[slot].len() == 1 {
+            self.heads_by_tail[tail.index()].push((head, id));
+        }
         self.chunks.push(chunk);
         id
+    }
+
+    /// Where (head, tail) is in [`Memory::best`].
+    fn pair(&self, head: CueId, tail: CueId) -> usize {
+        head.index() * self.by_head.len() + tail.index()
+    }
+
+    /// The distinct heads of the routes ending in `cue`, in the order of each head's
+    /// oldest such route (the order of [`Memory::ending_in`] with repeats left out).
+    pub fn heads_ending_in(&self, cue: CueId) -> impl Iterator<Item = CueId> + '_ {
+        self.heads_by_tail[cue.index()].iter().map(|&(h, _)| h)
     }
 
     /// Takes a stored route out of memory and its indexes (to relearn it).
@@ -294,8 +327,31 @@ impl Memory {
             },
         );
         let (head, tail) = (chunk.head().unwrap(), chunk.tail().unwrap());
-        self.by_head[head.index()].retain(|&c| c != id);
-        self.by_tail[tail.index()].retain(|&c| c != id);
+        // Every list is in id order (routes are pushed as stored).
+        let slot = self.pair(head, tail);
+        for list in [
+            &mut self.by_head[head.index()],
+            &mut self.by_tail[tail.index()],
+            &mut self.by_pair[slot],
+        ] {
+            if let Ok(i) = list.binary_search(&id) {
+                list.remove(i);
+            }
+        }
+        self.best[slot].remove(&(chunk.len(), id));
+        // The head keeps its place among the tail's heads unless this was its oldest
+        // route: then it moves to the place of its next oldest, or goes.
+        let heads = &mut self.heads_by_tail[tail.index()];
+        if let Some(at) = heads
+            .iter()
+            .position(|&(h, oldest)| h == head && oldest == id)
+        {
+            heads.remove(at);
+            if let Some(&next) = self.by_pair[slot].first() {
+                let to = heads.partition_point(|&(_, oldest)| oldest < next);
+                heads.insert(to, (head, next));
+            }
+        }
         chunk
     }
 
@@ -318,9 +374,7 @@ impl Memory {
     /// The route to follow from `from` to `to`: the shortest stored one, the earliest
     /// stored on ties (docs/MODEL.md, "Which route a robot follows").
     pub fn best_route(&self, from: CueId, to: CueId) -> Option<ChunkId> {
-        self.shortest(self.starting_at(from), |c| {
-            (c.tail() == Some(to)).then_some(())
-        })
+        self.best[self.pair(from, to)].first().map(|&(_, id)| id)
     }
 
     /// §3.3.3: at cue `from`, try the goals in order for a route from here: the route to
@@ -479,6 +533,49 @@ mod tests {
 
     fn cue(c: CueId) -> Cell {
         Cell::cue(c)
+    }
+
+    /// The two indexes kept beside the lists give what scanning the lists gives, through
+    /// any sequence of routes stored and taken out (for relearning): the shortest route
+    /// for each pair, earliest on ties, and each tail's heads in order of their oldest
+    /// route.
+    #[test]
+    fn the_kept_indexes_agree_with_scanning_the_lists() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let cues = [A, B, C, CueId(3)];
+        let mut m = Memory::new(4, 10);
+        for round in 0..400 {
+            if round % 5 == 4 {
+                let live: Vec<ChunkId> = m.routes().map(|(id, _)| id).collect();
+                if !live.is_empty() {
+                    m.take(live[rng.random_range(0..live.len())]);
+                }
+            } else {
+                let (h, t) = (cues[rng.random_range(0..4)], cues[rng.random_range(0..4)]);
+                let steps: Vec<(Action, Cell)> = (0..rng.random_range(0..4))
+                    .map(|_| (Forward, Cell::FREE))
+                    .chain([(Forward, cue(t))])
+                    .collect();
+                m.store(Chunk::route(h, &steps, Origin::Experience));
+            }
+            for &h in &cues {
+                for &t in &cues {
+                    let scanned =
+                        m.shortest(m.starting_at(h), |c| (c.tail() == Some(t)).then_some(()));
+                    assert_eq!(m.best_route(h, t), scanned, "round {round}: {h:?} to {t:?}");
+                }
+                let mut heads: Vec<CueId> = Vec::new();
+                for &id in m.ending_in(h) {
+                    let head = m.chunk(id).head().unwrap();
+                    if !heads.contains(&head) {
+                        heads.push(head);
+                    }
+                }
+                let kept: Vec<CueId> = m.heads_ending_in(h).collect();
+                assert_eq!(kept, heads, "round {round}: heads ending in {h:?}");
+            }
+        }
     }
 
     /// Reaching a cue while learning: a headless chunk is reset with the cue at its head.
