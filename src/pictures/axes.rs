@@ -7,7 +7,7 @@ use super::figure::DataPoint;
 use crate::experiments::FigureKind;
 
 /// A tick step of 1, 2, 2.5 or 5 times a power of ten giving about `target` ticks.
-fn nice_step(span: f64, target: f64) -> f64 {
+pub(super) fn nice_step(span: f64, target: f64) -> f64 {
     let raw = span / target;
     let magnitude = 10f64.powf(raw.log10().floor());
     let norm = raw / magnitude;
@@ -26,7 +26,7 @@ fn nice_step(span: f64, target: f64) -> f64 {
 }
 
 /// Decimals needed to print every multiple of `step` exactly.
-fn decimals(step: f64) -> usize {
+pub(super) fn decimals(step: f64) -> usize {
     (0..=9)
         .find(|&d| {
             let scaled = step * 10f64.powi(d as i32);

@@ -302,7 +302,13 @@ fn draw_figure<DB: DrawingBackend>(
 
     let margin = sc.px(18.0);
     let text_width_max = width.saturating_sub(2 * margin as u32);
-    let top = draw_heading(root, info, rows, points, sc, margin, text_width_max)?;
+    let heading = Heading::new(
+        &info.title,
+        &subtitle(info, rows, points),
+        sc,
+        text_width_max,
+    );
+    let top = heading.draw(root, margin, sc)?;
 
     // The legend's rows, packed to the width, laid out before the chart takes the rest.
     let series = series_of(points);
@@ -330,36 +336,58 @@ fn draw_figure<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draws the title and the subtitle, wrapped and centred, from `margin` down; returns
-/// where the chart may begin.
-fn draw_heading<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    info: &FigureInfo,
-    rows: &[FigureRow],
-    points: &[DataPoint],
-    sc: Scale,
-    margin: i32,
-    text_width_max: u32,
-) -> Result<i32, String> {
-    let centre = root.dim_in_pixel().0 as i32 / 2;
-    let title_font = font(22.0 * sc.0, true);
-    let sub_font = font(15.0 * sc.0, false);
-    let grey = RGBColor(90, 90, 90);
-    let mut y = margin;
-    for line in wrap(&title_font, &info.title, text_width_max) {
-        let style = title_font
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Top));
-        root.draw_text(&line, &style, (centre, y)).map_err(err)?;
-        y += sc.px(27.0);
+/// A picture's title and the line under it, wrapped and centred. The lines are broken
+/// once, so a picture whose size follows its heading can be sized before it is drawn,
+/// and drawn at any scale with the same breaks.
+pub(super) struct Heading {
+    title: Vec<String>,
+    subtitle: Vec<String>,
+}
+
+impl Heading {
+    /// The title wrapped, and the subtitle's phrases packed, to `width` pixels at `sc`.
+    pub fn new(title: &str, phrases: &[String], sc: Scale, width: u32) -> Heading {
+        Heading {
+            title: wrap(&font(22.0 * sc.0, true), title, width),
+            subtitle: pack(&font(15.0 * sc.0, false), phrases, width),
+        }
     }
-    y += sc.px(2.0);
-    for line in pack(&sub_font, &subtitle(info, rows, points), text_width_max) {
-        let style = sub_font.color(&grey).pos(Pos::new(HPos::Center, VPos::Top));
-        root.draw_text(&line, &style, (centre, y)).map_err(err)?;
-        y += sc.px(19.0);
+
+    /// From the heading's top to where a chart may begin, at `sc`.
+    pub fn height(&self, sc: Scale) -> i32 {
+        self.title.len() as i32 * sc.px(27.0)
+            + sc.px(2.0)
+            + self.subtitle.len() as i32 * sc.px(19.0)
+            + sc.px(6.0)
     }
-    Ok(y + sc.px(6.0))
+
+    /// Draws the heading from `top` down at `sc`; returns where the chart may begin.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        top: i32,
+        sc: Scale,
+    ) -> Result<i32, String> {
+        let centre = root.dim_in_pixel().0 as i32 / 2;
+        let title_font = font(22.0 * sc.0, true);
+        let sub_font = font(15.0 * sc.0, false);
+        let grey = RGBColor(90, 90, 90);
+        let mut y = top;
+        for line in &self.title {
+            let style = title_font
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Top));
+            root.draw_text(line, &style, (centre, y)).map_err(err)?;
+            y += sc.px(27.0);
+        }
+        y += sc.px(2.0);
+        for line in &self.subtitle {
+            let style = sub_font.color(&grey).pos(Pos::new(HPos::Center, VPos::Top));
+            root.draw_text(line, &style, (centre, y)).map_err(err)?;
+            y += sc.px(19.0);
+        }
+        Ok(y + sc.px(6.0))
+    }
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
@@ -589,8 +617,8 @@ fn draw_bars<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The `<desc>` payload: a JSON array with one point per line, easy to read and diff.
-fn data_json(points: &[DataPoint]) -> Result<String, String> {
+/// The `<desc>` payload: a JSON array with one item per line, easy to read and diff.
+pub(super) fn data_json<T: Serialize>(points: &[T]) -> Result<String, String> {
     let lines = points
         .iter()
         .map(serde_json::to_string)

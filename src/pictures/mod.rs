@@ -21,6 +21,7 @@ mod folder;
 mod legend;
 mod markers;
 mod png;
+pub mod readings;
 mod svg;
 mod testbed;
 mod text;
@@ -33,6 +34,10 @@ pub use figure::{
 };
 pub use folder::{plot_dir, plot_dir_with_trials, read_rows};
 pub use png::PNG_SCALE;
+pub use readings::{
+    effects_png, effects_svg, heat_map_png, heat_map_svg, write_readings_pictures, Held,
+    MainEffect, VerdictCell,
+};
 pub use svg::DATA_ID;
 pub use testbed::{testbed_grid, testbed_png, testbed_size, testbed_svg, write_testbed};
 
