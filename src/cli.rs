@@ -21,6 +21,7 @@ use crate::model::mission::{ConfigError, MissionResult, RobotResult};
 use crate::model::policy::{check_tau, PolicyKind};
 use crate::model::testbed::{self, Testbed, TestbedError};
 use crate::pictures::{self as plot, PlotError};
+use crate::readings::{self, Search};
 use crate::reproduce::{self, Beyond, Print, Reproduce, ReproduceError};
 use crate::stats::TTest;
 
@@ -56,6 +57,11 @@ pub enum Command {
     /// teams in its subfolders, and REPORT.md holding each claim of the thesis against the
     /// results.
     Reproduce(ReproduceArgs),
+    /// Which reading of the model reproduces the thesis: each open decision alone on
+    /// Experiment 2, a resolution IV screening of 15 options on Experiments 1 and 2 (the
+    /// claims chosen on), the best readings confirmed on all four, judged on the held-out
+    /// claims of Experiments 3 and 4; READINGS.md, readings.csv, effects.csv, alone.csv.
+    Readings(ReadingsArgs),
     /// Rewrite REPORT.md from a result folder: a reproduce folder (and its subfolders)
     /// or any sweep's, scoring the claims that folder has the trials for.
     Report {
@@ -156,7 +162,7 @@ pub enum TestbedCommand {
     /// Validate a testbed and summarise it: size, cues, start cells, and cues robots
     /// cannot reach or can face from more than one cell.
     Check {
-        /// The testbed file, or a built-in name (kirke1998, kirke1998-x4).
+        /// The testbed file, or a built-in name (kirke1998, kirke1998-dotted, kirke1998-x4).
         file: PathBuf,
         /// Print the summary as JSON.
         #[arg(long)]
@@ -371,6 +377,56 @@ impl ReproduceArgs {
     }
 }
 
+/// The options of `readings`: a sweep's (30 trials per point unless given; the testbed
+/// and the t-test are the search's own), and how many readings it confirms.
+#[derive(Debug, Args)]
+pub struct ReadingsArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// How many of the best screened readings (by the calibration claims) are confirmed
+    /// on all four experiments beside the literal reading.
+    #[arg(long, default_value_t = 5, value_name = "N")]
+    pub confirm: usize,
+}
+
+impl ReadingsArgs {
+    fn search(&self) -> Result<Search, CliError> {
+        let refuse = |flag: &'static str, given: bool, why: &str| {
+            if given {
+                Err(CliError::Flag {
+                    flag,
+                    message: why.to_string(),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        refuse(
+            "testbed",
+            self.sweep.testbed.is_some(),
+            "the testbed is one of the options the search varies (kirke1998, kirke1998-dotted)",
+        )?;
+        refuse(
+            "pooled",
+            self.sweep.pooled,
+            "the search scores its claims with Welch's test, as the report does",
+        )?;
+        refuse(
+            "include-censored",
+            self.sweep.include_censored,
+            "the search leaves censored trials out of the means and counts them per reading",
+        )?;
+        let mut overrides = self.sweep.overrides();
+        overrides.trials = Some(overrides.trials.unwrap_or(30));
+        Ok(Search {
+            overrides,
+            run: self.sweep.options(readings::NAME)?,
+            confirm: self.confirm,
+            quiet: self.sweep.quiet,
+        })
+    }
+}
+
 /// Everything that can stop a command, each saying what and where.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -436,6 +492,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepGoals(a) => built_in_sweep("sweep-goals", &a, out, err),
         Command::SweepPopulation(a) => built_in_sweep("sweep-population", &a, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
+        Command::Readings(a) => Ok(readings::readings(&a.search()?, out, err)?),
         Command::Report { dir, claims } => {
             let claims = match claims {
                 None => ClaimSet::thesis(),

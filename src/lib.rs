@@ -34,5 +34,6 @@ pub mod experiments;
 pub mod files;
 pub mod model;
 pub mod pictures;
+pub mod readings;
 pub mod reproduce;
 pub mod stats;

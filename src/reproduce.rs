@@ -80,7 +80,10 @@ pub fn sweep(
 /// of `exp` is resumed, which runs nothing and rewrites what is drawn from the trials, so
 /// reproducing again over a finished folder reports it complete. The second value says
 /// whether it was.
-fn again(exp: &Experiment, opts: &RunOptions) -> Result<(RunOptions, bool), ReproduceError> {
+pub(crate) fn again(
+    exp: &Experiment,
+    opts: &RunOptions,
+) -> Result<(RunOptions, bool), ReproduceError> {
     let complete =
         !opts.force && !opts.resume && folder::holds_complete(&opts.out, &exp.plan, opts.shard)?;
     let opts = RunOptions {

@@ -290,6 +290,7 @@ fn help_lists_every_subcommand() {
             "sweep-goals",
             "sweep-population",
             "reproduce",
+            "readings",
             "report",
             "sweep",
             "merge",

@@ -1,4 +1,5 @@
 //! What the results say: the thesis's claims as tests, and the reproduction report.
 
 pub mod claims;
+pub mod readings;
 pub mod report;

@@ -2,6 +2,7 @@
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
 pub mod catalog;
+pub mod design;
 pub mod folder;
 pub mod inputs;
 pub mod lock;
@@ -10,6 +11,7 @@ pub mod metrics;
 pub mod params;
 pub mod plan;
 pub mod progress;
+pub mod readings;
 pub mod replay;
 pub mod runner;
 pub mod seeds;

@@ -96,10 +96,17 @@ macro_rules! baseline_view {
             /// The baseline point for a treatment point.
             pub fn apply(&self, p: &Point) -> Point {
                 let mut b = p.clone();
-                $( if let Some(v) = &self.$field {
-                    b.$field = v.clone();
-                } )*
+                self.set(&mut b);
                 b.normalised()
+            }
+
+            /// Sets the values this baseline changes, leaving the point as it is otherwise
+            /// (not normalised: a reading set on a k = ∞ point keeps what matters only
+            /// at finite k).
+            pub fn set(&self, p: &mut Point) {
+                $( if let Some(v) = &self.$field {
+                    p.$field = v.clone();
+                } )*
             }
 
             /// Whether a spec's baseline may change `p` (the entry's `baseline: yes`).
@@ -224,6 +231,14 @@ impl Plan {
             }
             index
         })
+    }
+
+    /// The plan with each point replaced by `f`'s (a reading set on it, say) or dropped
+    /// where `f` gives none, each configuration once.
+    pub fn map_points(mut self, f: impl Fn(&Point) -> Option<Point>) -> Plan {
+        self.points = unique(self.points.iter().filter_map(f));
+        self.index = PointIndex::default();
+        self
     }
 
     /// Combines several plans into one whose points are the union, in order of first

@@ -29,7 +29,7 @@
 //! "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
 
 use crate::experiments::tables::Samples;
-use crate::experiments::{Metric, Plan, Point};
+use crate::experiments::{Baseline, Metric, Plan, Point};
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
@@ -186,6 +186,8 @@ pub struct Context<'a> {
     policy: PolicyKind,
     credit: Option<Credit>,
     test: TTest,
+    /// The reading of the model the trials ran under, set on every point looked up.
+    reading: Option<Baseline>,
 }
 
 /// The thesis's confidence level for the effects of k (§4.1).
@@ -205,7 +207,19 @@ impl<'a> Context<'a> {
             policy: PolicyKind::Local,
             credit: Some(Credit::Own),
             test,
+            reading: None,
         }
+    }
+
+    /// The same context, looking up every point under a reading of the model (its
+    /// values set before the claim's own, so a claim about M still sets M).
+    pub fn reading(mut self, values: Baseline) -> Context<'a> {
+        // The credit reading is the context's own for every finite k it looks up.
+        if let Some(credit) = values.credit {
+            self.credit = credit;
+        }
+        self.reading = Some(values);
+        self
     }
 
     /// The same context, with the claims about k tested under another policy.
@@ -235,7 +249,14 @@ impl<'a> Context<'a> {
 
     /// The base point with the values `spec` sets, under the context's policy.
     pub fn at(&self, spec: &PointSpec) -> Point {
-        spec.apply(&self.base, self.policy, self.credit)
+        match &self.reading {
+            None => spec.apply(&self.base, self.policy, self.credit),
+            Some(values) => {
+                let mut base = self.base.clone();
+                values.set(&mut base);
+                spec.apply(&base, self.policy, self.credit)
+            }
+        }
     }
 
     fn values(&self, p: &Point, metric: Metric) -> Vec<f64> {

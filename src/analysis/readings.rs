@@ -1,0 +1,514 @@
+//! Which reading reproduces the thesis: each reading's claims scored, the screening's main effects, the robustness of the confirmed readings, and the tables that say so.
+//!
+//! The claims of Experiments 1 and 2 are the calibration set: the only ones a reading
+//! is chosen on. Those of Experiments 3 and 4 are held out and only reported.
+
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal};
+
+use crate::analysis::claims::{Assessment, Claim, ClaimSet, Context, Expect, Verdict};
+use crate::experiments::design::Design;
+use crate::experiments::readings::{Reading, CHOICES, SCREENED};
+use crate::experiments::tables::Samples;
+use crate::experiments::{Plan, Point};
+use crate::stats::TTest;
+
+/// Which set a claim belongs to in the search: the claims a reading is chosen on, or
+/// those held out to test that choice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, strum::Display)]
+#[serde(rename_all = "snake_case")]
+pub enum Held {
+    /// Experiments 1 and 2: a reading is chosen on these.
+    #[strum(to_string = "calibration")]
+    Calibration,
+    /// Experiments 3 and 4: never used to choose, only reported.
+    #[strum(to_string = "validation")]
+    Validation,
+}
+
+impl Held {
+    pub fn of(claim: &Claim) -> Held {
+        if claim.experiment <= 2 {
+            Held::Calibration
+        } else {
+            Held::Validation
+        }
+    }
+}
+
+/// A reading's claims, assessed on the trials it ran.
+#[derive(Clone, Debug)]
+pub struct Scored {
+    pub reading: Reading,
+    /// The claims of the sets scored, in the claim file's order.
+    pub assessments: Vec<(Held, Assessment)>,
+    /// Censored trials among the reading's, which the means leave out.
+    pub censored: usize,
+}
+
+/// How many of a set's claims came out each way, family-wise.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    pub reproduced: usize,
+    pub not_reproduced: usize,
+    pub inconclusive: usize,
+    pub no_data: usize,
+}
+
+impl Tally {
+    pub fn total(&self) -> usize {
+        self.reproduced + self.not_reproduced + self.inconclusive + self.no_data
+    }
+}
+
+impl Scored {
+    /// The family-wise verdicts of one set's claims, counted.
+    pub fn tally(&self, held: Held) -> Tally {
+        let mut t = Tally::default();
+        for (h, a) in &self.assessments {
+            if *h != held {
+                continue;
+            }
+            match a.family {
+                Verdict::Reproduced => t.reproduced += 1,
+                Verdict::NotReproduced => t.not_reproduced += 1,
+                Verdict::Inconclusive => t.inconclusive += 1,
+                Verdict::NoData => t.no_data += 1,
+            }
+        }
+        t
+    }
+
+    fn of(&self, claim: u32) -> Option<&Assessment> {
+        self.assessments
+            .iter()
+            .map(|(_, a)| a)
+            .find(|a| a.claim == claim)
+    }
+}
+
+/// Scores `reading` on the claims of the `sets` given, from the trials of a plan whose
+/// parts are named `<reading>/<experiment>`.
+pub fn score(
+    reading: &Reading,
+    plan: &Plan,
+    samples: &Samples<'_>,
+    claims: &ClaimSet,
+    sets: &[Held],
+    test: TTest,
+) -> Scored {
+    let prefix = format!("{}/", reading.name);
+    let points: Vec<Point> = plan
+        .parts
+        .iter()
+        .filter(|p| p.name.starts_with(&prefix))
+        .flat_map(|p| p.points.iter().cloned())
+        .collect();
+    let censored = points.iter().map(|p| samples.censored(p)).sum();
+    let wanted = claims.claims.iter().filter(|c| sets.contains(&Held::of(c)));
+    let assessments = match claims.base_point(&points) {
+        Some(base) => {
+            let cx = Context::new(samples, base.clone(), test).reading(reading.values());
+            wanted.map(|c| (Held::of(c), cx.assess(c))).collect()
+        }
+        None => wanted
+            .map(|c| {
+                let a = Assessment {
+                    claim: c.id,
+                    confidence: c.confidence,
+                    verdict: Verdict::NoData,
+                    family: Verdict::NoData,
+                    checks: Vec::new(),
+                };
+                (Held::of(c), a)
+            })
+            .collect(),
+    };
+    Scored {
+        reading: reading.clone(),
+        assessments,
+        censored,
+    }
+}
+
+/// The order readings are chosen in by their calibration claims: most reproduced, then
+/// fewest not reproduced, then fewest censored trials, then the order they were run in.
+pub fn ranked(scored: &[Scored]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scored.len()).collect();
+    order.sort_by_key(|&i| {
+        let t = scored[i].tally(Held::Calibration);
+        (
+            std::cmp::Reverse(t.reproduced),
+            t.not_reproduced,
+            scored[i].censored,
+            i,
+        )
+    });
+    order
+}
+
+/// A claim's statistic: the mean over its checks of how far each estimate lies on the
+/// claim's side, in units of the check's δ (rise: the estimate; fall: minus it; no rise:
+/// minus it; no change: minus its size; at least v: its excess over v), with its
+/// standard error, the checks taken as independent (they share baselines, so this is an
+/// approximation). Positive is towards the claim.
+pub fn statistic(a: &Assessment) -> Option<(f64, f64)> {
+    let mut sum = 0.0;
+    let mut var = 0.0;
+    let mut m = 0usize;
+    for c in &a.checks {
+        let (Some(e), Some(se)) = (c.estimate, c.se) else {
+            return None;
+        };
+        let d = if c.delta > 0.0 { c.delta } else { 1.0 };
+        let toward = match c.judged {
+            Expect::Rise => e,
+            Expect::Fall | Expect::NoRise => -e,
+            Expect::NoChange => -e.abs(),
+            Expect::AtLeast(v) => e - v,
+        };
+        sum += toward / d;
+        var += (se / d).powi(2);
+        m += 1;
+    }
+    (m > 0).then(|| (sum / m as f64, var.sqrt() / m as f64))
+}
+
+/// The two-sided normal critical value at `confidence`.
+fn z(confidence: f64) -> f64 {
+    let n = Normal::new(0.0, 1.0).expect("the standard normal");
+    -n.inverse_cdf((1.0 - confidence) / 2.0)
+}
+
+/// One screened option's main effect on one claim's statistic.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Effect {
+    pub option: &'static str,
+    pub low: &'static str,
+    pub high: &'static str,
+    pub claim: u32,
+    /// Mean statistic at the high level minus at the low level.
+    pub effect: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+    /// The runs with a statistic for the claim (all of the design's, or none).
+    pub runs: usize,
+}
+
+/// The main effect of each screened factor on each calibration claim's statistic, with
+/// a 95% interval: the balanced contrast (2/n) Σ sign·s over the n runs, whose standard
+/// error is (2/n) √Σ se². A claim any run has no statistic for gets no effects.
+pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<Effect> {
+    let mut effects = Vec::new();
+    let z = z(0.95);
+    for c in claims
+        .claims
+        .iter()
+        .filter(|c| Held::of(c) == Held::Calibration)
+    {
+        let stats: Option<Vec<(f64, f64)>> = runs
+            .iter()
+            .map(|s| s.of(c.id).and_then(statistic))
+            .collect();
+        let Some(stats) = stats else { continue };
+        if stats.len() != design.runs() {
+            continue;
+        }
+        let n = stats.len() as f64;
+        for (f, &(option, low, high)) in SCREENED.iter().enumerate() {
+            let effect: f64 = stats
+                .iter()
+                .enumerate()
+                .map(|(r, (s, _))| design.sign(r, f) * s)
+                .sum::<f64>()
+                * 2.0
+                / n;
+            let se = stats.iter().map(|(_, se)| se * se).sum::<f64>().sqrt() * 2.0 / n;
+            effects.push(Effect {
+                option,
+                low,
+                high,
+                claim: c.id,
+                effect,
+                ci_low: effect - z * se,
+                ci_high: effect + z * se,
+                runs: stats.len(),
+            });
+        }
+    }
+    effects
+}
+
+/// The header of `readings.csv`: the stage and reading, every option in [`CHOICES`]
+/// order, then the claim and how it came out.
+pub fn reading_columns() -> Vec<&'static str> {
+    let mut h = vec!["stage", "reading"];
+    h.extend(CHOICES.iter().map(|c| c.option));
+    h.extend([
+        "claim",
+        "set",
+        "checks",
+        "statistic",
+        "ci_low",
+        "ci_high",
+        "verdict",
+        "family_verdict",
+    ]);
+    h
+}
+
+/// The rows of `readings.csv` as text fields in [`reading_columns`] order.
+pub fn reading_records(stage: &'static str, scored: &[Scored]) -> Vec<Vec<String>> {
+    let z = z(0.95);
+    let mut rows = Vec::new();
+    for s in scored {
+        for (held, a) in &s.assessments {
+            let mut r = vec![stage.to_string(), s.reading.name.clone()];
+            r.extend(
+                CHOICES
+                    .iter()
+                    .map(|c| s.reading.value(c.option).to_string()),
+            );
+            let st = statistic(a);
+            let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
+            r.extend([
+                a.claim.to_string(),
+                held.to_string(),
+                a.with_data().to_string(),
+                num(st.map(|(v, _)| v)),
+                num(st.map(|(v, se)| v - z * se)),
+                num(st.map(|(v, se)| v + z * se)),
+                a.verdict.to_string(),
+                a.family.to_string(),
+            ]);
+            rows.push(r);
+        }
+    }
+    rows
+}
+
+/// How one claim fares across the confirmed readings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robustness {
+    pub claim: u32,
+    pub held: Held,
+    /// The readings under which it is reproduced (family-wise).
+    pub holds_under: Vec<String>,
+    pub of: usize,
+    /// Options whose value alone tells the readings it holds under from the others.
+    pub decided_by: Vec<String>,
+}
+
+/// For each claim, under which confirmed readings it holds, and which options (if any)
+/// separate those readings exactly from the rest.
+pub fn robustness(confirmed: &[Scored], claims: &ClaimSet) -> Vec<Robustness> {
+    claims
+        .claims
+        .iter()
+        .map(|c| {
+            let holds: Vec<bool> = confirmed
+                .iter()
+                .map(|s| s.of(c.id).is_some_and(|a| a.family == Verdict::Reproduced))
+                .collect();
+            let mut decided_by = Vec::new();
+            if holds.iter().any(|&h| h) && holds.iter().any(|&h| !h) {
+                for choice in &CHOICES {
+                    let value = |i: usize| confirmed[i].reading.value(choice.option);
+                    let yes: Vec<&str> =
+                        (0..holds.len()).filter(|&i| holds[i]).map(value).collect();
+                    let no: Vec<&str> =
+                        (0..holds.len()).filter(|&i| !holds[i]).map(value).collect();
+                    if yes.iter().all(|v| *v == yes[0]) && !no.contains(&yes[0]) {
+                        decided_by.push(format!("{}={}", choice.option, yes[0]));
+                    }
+                }
+            }
+            Robustness {
+                claim: c.id,
+                held: Held::of(c),
+                holds_under: confirmed
+                    .iter()
+                    .zip(&holds)
+                    .filter(|(_, &h)| h)
+                    .map(|(s, _)| s.reading.name.clone())
+                    .collect(),
+                of: confirmed.len(),
+                decided_by,
+            }
+        })
+        .collect()
+}
+
+/// "12 of 13 reproduced, 1 not, 0 inconclusive".
+pub fn tally_text(t: Tally) -> String {
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{} of {} reproduced, {} not reproduced, {} inconclusive",
+        t.reproduced,
+        t.total(),
+        t.not_reproduced,
+        t.inconclusive
+    );
+    if t.no_data > 0 {
+        let _ = write!(s, ", {} without data", t.no_data);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::Check;
+
+    fn check(judged: Expect, estimate: f64, se: f64, delta: f64) -> Check {
+        Check {
+            label: String::new(),
+            metric: crate::experiments::Metric::MissionTime,
+            expect: judged.to_string(),
+            judged,
+            estimate: Some(estimate),
+            interval: None,
+            p_value: None,
+            se: Some(se),
+            df: Some(10.0),
+            delta,
+            confidence: 0.9,
+            n: (10, 10),
+            verdict: Verdict::Inconclusive,
+            holm: None,
+            compared: crate::analysis::claims::Compared::Difference {
+                treatment: Point::unset(),
+                baseline: Point::unset(),
+            },
+        }
+    }
+
+    fn assessment(claim: u32, family: Verdict, checks: Vec<Check>) -> Assessment {
+        Assessment {
+            claim,
+            confidence: 0.9,
+            verdict: family,
+            family,
+            checks,
+        }
+    }
+
+    #[test]
+    fn the_statistic_points_towards_the_claim_in_units_of_delta() {
+        let a = assessment(
+            1,
+            Verdict::Reproduced,
+            vec![
+                check(Expect::Rise, 4.0, 1.0, 2.0),
+                check(Expect::Fall, -2.0, 1.0, 2.0),
+                check(Expect::NoChange, -6.0, 2.0, 2.0),
+                check(Expect::AtLeast(1.0), 3.0, 0.0, 2.0),
+            ],
+        );
+        let (s, se) = statistic(&a).unwrap();
+        // (2 + 1 - 3 + 1) / 4 and √(0.25 + 0.25 + 1 + 0) / 4
+        assert!((s - 0.25).abs() < 1e-12, "{s}");
+        assert!((se - 1.5f64.sqrt() / 4.0).abs() < 1e-12, "{se}");
+        assert_eq!(statistic(&assessment(2, Verdict::NoData, vec![])), None);
+    }
+
+    /// A factor that alone moves a claim's statistic by +2 between its levels has a
+    /// main effect of 2, and every other factor of 0, whatever the design's aliasing.
+    #[test]
+    fn main_effects_recover_a_planted_effect() {
+        let design = Design::resolution_iv(SCREENED.len()).unwrap();
+        let claims = ClaimSet::thesis();
+        let target = claims
+            .claims
+            .iter()
+            .find(|c| Held::of(c) == Held::Calibration)
+            .unwrap()
+            .id;
+        let planted = 6; // rgc_goal
+        let runs: Vec<Scored> = (0..design.runs())
+            .map(|r| {
+                let s = if design.high(r, planted) { 3.0 } else { 1.0 };
+                Scored {
+                    reading: Reading::literal(),
+                    assessments: vec![(
+                        Held::Calibration,
+                        assessment(
+                            target,
+                            Verdict::Reproduced,
+                            vec![check(Expect::Rise, s, 0.5, 1.0)],
+                        ),
+                    )],
+                    censored: 0,
+                }
+            })
+            .collect();
+        let effects = main_effects(&design, &runs, &claims);
+        assert_eq!(effects.len(), SCREENED.len());
+        for e in &effects {
+            let want = if e.option == SCREENED[planted].0 {
+                2.0
+            } else {
+                0.0
+            };
+            assert!(
+                (e.effect - want).abs() < 1e-12,
+                "{}: {}",
+                e.option,
+                e.effect
+            );
+            let half = 1.959963984540054 * (0.25f64 * 32.0).sqrt() * 2.0 / 32.0;
+            assert!((e.ci_high - e.effect - half).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn ranking_prefers_more_reproduced_then_fewer_failures() {
+        let s = |name: &str, verdicts: &[Verdict]| Scored {
+            reading: Reading::new(name, &[]),
+            assessments: verdicts
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (Held::Calibration, assessment(i as u32, v, vec![])))
+                .collect(),
+            censored: 0,
+        };
+        use Verdict::*;
+        let scored = [
+            s("a", &[Reproduced, NotReproduced, NotReproduced]),
+            s("b", &[Reproduced, Reproduced, NotReproduced]),
+            s("c", &[Reproduced, Inconclusive, NotReproduced]),
+        ];
+        assert_eq!(ranked(&scored), vec![1, 2, 0]);
+        assert_eq!(
+            tally_text(scored[2].tally(Held::Calibration)),
+            "1 of 3 reproduced, 1 not reproduced, 1 inconclusive"
+        );
+    }
+
+    #[test]
+    fn robustness_names_the_option_that_separates() {
+        let claims = ClaimSet::thesis();
+        let id = claims.claims[0].id;
+        let s = |name: &str, set: &[(&'static str, &'static str)], v: Verdict| Scored {
+            reading: Reading::new(name, set),
+            assessments: vec![(Held::Calibration, assessment(id, v, vec![]))],
+            censored: 0,
+        };
+        let confirmed = [
+            s("literal", &[], Verdict::NotReproduced),
+            s(
+                "x",
+                &[("rgc_goal", "newest"), ("blocked", "cease")],
+                Verdict::Reproduced,
+            ),
+            s("y", &[("rgc_goal", "newest")], Verdict::Reproduced),
+        ];
+        let r = robustness(&confirmed, &claims);
+        assert_eq!(r[0].holds_under, vec!["x", "y"]);
+        assert_eq!(r[0].decided_by, vec!["rgc_goal=newest"]);
+        assert!(r[1].holds_under.is_empty() && r[1].decided_by.is_empty());
+    }
+}

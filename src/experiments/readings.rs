@@ -1,0 +1,383 @@
+//! The readings of the thesis's model a search compares: each open decision an option with its literal value and alternatives, a reading a choice among them, and the experiments run under a reading.
+
+use serde_json::{Map, Value};
+
+use crate::experiments::design::Design;
+use crate::experiments::plan::{Baseline, Plan};
+use crate::experiments::{Experiment, Overrides, Point, SpecError};
+use crate::model::policy::K;
+
+/// One open decision and the values it may take, the literal reading's first. The names
+/// are the spec keys and `trials.csv` columns (docs/MODEL.md gives the thesis's words on
+/// each side).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Choice {
+    pub option: &'static str,
+    pub levels: &'static [&'static str],
+}
+
+impl Choice {
+    pub fn literal(&self) -> &'static str {
+        self.levels[0]
+    }
+}
+
+/// Every option a reading may set, in `readings.csv`'s column order: the testbed and the
+/// chunk limit M (the two things the thesis states least exactly), then the model's open
+/// decisions from the robot up to the exchange and the counters.
+pub const CHOICES: [Choice; 16] = [
+    Choice {
+        option: "testbed",
+        levels: &["kirke1998", "kirke1998-dotted"],
+    },
+    Choice {
+        option: "chunk_limit",
+        levels: &["150", "100", "300"],
+    },
+    Choice {
+        option: "mismatch",
+        levels: &["babble", "follow"],
+    },
+    Choice {
+        option: "blocked",
+        levels: &["retry", "cease"],
+    },
+    Choice {
+        option: "start_cells",
+        levels: &["first", "spread"],
+    },
+    Choice {
+        option: "goal_list",
+        levels: &["letters", "colours"],
+    },
+    Choice {
+        option: "goal_order",
+        levels: &["same", "shuffled"],
+    },
+    Choice {
+        option: "rgc_goal",
+        levels: &["first", "newest", "unknown"],
+    },
+    Choice {
+        option: "rgc_when",
+        levels: &["every", "new-cue"],
+    },
+    Choice {
+        option: "own_route",
+        levels: &["any", "asked"],
+    },
+    Choice {
+        option: "finished_answer",
+        levels: &["yes", "no"],
+    },
+    Choice {
+        option: "known_offer",
+        levels: &["drop", "remember"],
+    },
+    Choice {
+        option: "regenerate",
+        levels: &["add", "learn"],
+    },
+    Choice {
+        option: "credit",
+        levels: &["own", "overheard"],
+    },
+    Choice {
+        option: "credit_for",
+        levels: &["answer", "route", "offer"],
+    },
+    Choice {
+        option: "counter_prior",
+        levels: &["0", "1"],
+    },
+];
+
+/// The choice named `option`.
+pub fn choice(option: &str) -> Option<&'static Choice> {
+    CHOICES.iter().find(|c| c.option == option)
+}
+
+/// The two levels each option takes in the screening, low first: the literal value and
+/// the alternative the thesis's own words favour most (docs/MODEL.md), M at 100 and 300
+/// either side of its 150. `start_cells` is left out: the calibration experiments run
+/// the full team of 15, for whom both readings are the whole start line. The third
+/// levels (`rgc_goal` unknown, `credit_for` offer, M = 150) are measured alone.
+pub const SCREENED: [(&str, &str, &str); 15] = [
+    ("testbed", "kirke1998", "kirke1998-dotted"),
+    ("chunk_limit", "100", "300"),
+    ("mismatch", "babble", "follow"),
+    ("blocked", "retry", "cease"),
+    ("goal_list", "letters", "colours"),
+    ("goal_order", "same", "shuffled"),
+    ("rgc_goal", "first", "newest"),
+    ("rgc_when", "every", "new-cue"),
+    ("own_route", "any", "asked"),
+    ("finished_answer", "yes", "no"),
+    ("known_offer", "drop", "remember"),
+    ("regenerate", "add", "learn"),
+    ("credit", "own", "overheard"),
+    ("credit_for", "answer", "route"),
+    ("counter_prior", "0", "1"),
+];
+
+/// A reading of the model: the value of each option that is not the literal one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Reading {
+    /// Names it in folders, tables and figures: `literal`, `s07`, `rgc_goal=newest`.
+    pub name: String,
+    /// (option, value) off the literal reading, in [`CHOICES`] order.
+    pub set: Vec<(&'static str, &'static str)>,
+}
+
+impl Reading {
+    /// The thesis's rules read literally: every option at its first level.
+    pub fn literal() -> Reading {
+        Reading {
+            name: "literal".to_string(),
+            set: Vec::new(),
+        }
+    }
+
+    /// A reading of the given values; those equal to the literal one are left out.
+    pub fn new(name: impl Into<String>, values: &[(&'static str, &'static str)]) -> Reading {
+        let mut set: Vec<(&'static str, &'static str)> = CHOICES
+            .iter()
+            .filter_map(|c| {
+                let v = values.iter().find(|(o, _)| *o == c.option)?.1;
+                (v != c.literal()).then_some((c.option, v))
+            })
+            .collect();
+        set.dedup();
+        Reading {
+            name: name.into(),
+            set,
+        }
+    }
+
+    /// The value this reading gives `option`.
+    pub fn value(&self, option: &str) -> &'static str {
+        self.set
+            .iter()
+            .find(|(o, _)| *o == option)
+            .map(|(_, v)| *v)
+            .or_else(|| choice(option).map(Choice::literal))
+            .unwrap_or("")
+    }
+
+    /// "rgc_goal=newest, credit_for=route", or "the literal reading".
+    pub fn describe(&self) -> String {
+        if self.set.is_empty() {
+            return "the literal reading".to_string();
+        }
+        let parts: Vec<String> = self.set.iter().map(|(o, v)| format!("{o}={v}")).collect();
+        parts.join(", ")
+    }
+
+    /// The values this reading sets on a point, as a spec's baseline would set them (the
+    /// testbed is set by name when the experiment is read, see [`Reading::experiment`]).
+    pub fn values(&self) -> Baseline {
+        let mut m = Map::new();
+        for (o, v) in &self.set {
+            if *o == "testbed" {
+                continue;
+            }
+            let value = match v.parse::<f64>() {
+                Ok(x) if x.fract() == 0.0 && *o == "chunk_limit" => Value::from(x as u64),
+                Ok(x) => Value::from(x),
+                Err(_) => Value::from(*v),
+            };
+            m.insert(o.to_string(), value);
+        }
+        serde_json::from_value(Value::Object(m))
+            .expect("every level in CHOICES is a valid value of its parameter")
+    }
+
+    /// A built-in experiment run under this reading: every point with the reading's
+    /// values set, and only the points `keep` keeps; named `<reading>/<experiment>`
+    /// and without figures (a search draws its own).
+    pub fn experiment(
+        &self,
+        name: &str,
+        overrides: &Overrides,
+        keep: impl Fn(&Point) -> bool,
+    ) -> Result<Experiment, SpecError> {
+        let mut o = overrides.clone();
+        if let Some(t) = self.set.iter().find(|(o, _)| *o == "testbed") {
+            o.testbed = Some(t.1.into());
+        }
+        let mut e = Experiment::built_in(name, &o)?;
+        let values = self.values();
+        e.plan = e.plan.map_points(|p| {
+            keep(p).then(|| {
+                let mut q = p.clone();
+                values.set(&mut q);
+                q.normalised()
+            })
+        });
+        e.plan.name = format!("{}/{name}", self.name);
+        e.plan.figures.clear();
+        Ok(e)
+    }
+}
+
+/// The runs of a screening: the design's runs, each a reading named `s01`, `s02`, ...,
+/// the factors [`SCREENED`] in order (run 1 has every factor low).
+pub fn screening(design: &Design) -> Vec<Reading> {
+    (0..design.runs())
+        .map(|run| {
+            let values: Vec<(&str, &str)> = SCREENED
+                .iter()
+                .enumerate()
+                .map(|(f, &(o, low, high))| (o, if design.high(run, f) { high } else { low }))
+                .collect();
+            Reading::new(format!("s{:02}", run + 1), &values)
+        })
+        .collect()
+}
+
+/// The literal reading and every other value of every option, each alone.
+pub fn one_at_a_time() -> Vec<Reading> {
+    let mut all = vec![Reading::literal()];
+    for c in &CHOICES {
+        for v in &c.levels[1..] {
+            all.push(Reading::new(format!("{}={v}", c.option), &[(c.option, v)]));
+        }
+    }
+    all
+}
+
+/// The k values of the one-at-a-time table: Experiment 2 at k = 0.5, 2 and ∞.
+pub fn one_at_a_time_point(p: &Point) -> bool {
+    matches!(p.k, Some(K::Infinite)) || matches!(p.k, Some(K::Finite(k)) if k == 0.5 || k == 2.0)
+}
+
+/// Several readings of several built-in experiments as one plan, each (reading,
+/// experiment) a part; points the readings share (the k = ∞ baseline where only a
+/// counter reading differs, say) are run once.
+pub fn union(
+    name: &str,
+    readings: &[Reading],
+    experiments: &[&str],
+    overrides: &Overrides,
+    keep: impl Fn(&Point) -> bool + Copy,
+) -> Result<Experiment, SpecError> {
+    let mut parts = Vec::new();
+    let mut testbeds = std::collections::HashMap::new();
+    for r in readings {
+        for e in experiments {
+            let exp = r.experiment(e, overrides, keep)?;
+            testbeds.extend(exp.testbeds);
+            parts.push(exp.plan);
+        }
+    }
+    let title = format!("{} readings of {}", readings.len(), experiments.join(", "));
+    let plan = Plan::union(name, &title, &parts).map_err(|message| SpecError {
+        origin: name.to_string(),
+        position: None,
+        key: None,
+        message,
+    })?;
+    Ok(Experiment { plan, testbeds })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::mission::{CreditFor, RgcGoal};
+
+    #[test]
+    fn every_level_is_a_value_of_its_parameter() {
+        for r in one_at_a_time() {
+            let b = r.values();
+            // The testbed is set by name, not through the values.
+            assert_eq!(b.testbed, None, "{}", r.name);
+        }
+        let r = Reading::new(
+            "x",
+            &[
+                ("rgc_goal", "newest"),
+                ("credit_for", "route"),
+                ("chunk_limit", "300"),
+            ],
+        );
+        let b = r.values();
+        assert_eq!(b.rgc_goal, Some(Some(RgcGoal::Newest)));
+        assert_eq!(b.credit_for, Some(Some(CreditFor::Route)));
+        assert_eq!(b.chunk_limit, Some(300));
+        assert_eq!(
+            r.describe(),
+            "chunk_limit=300, rgc_goal=newest, credit_for=route"
+        );
+        assert_eq!(r.value("mismatch"), "babble");
+        assert_eq!(
+            Reading::new("l", &[("rgc_goal", "first")]),
+            Reading::new("l", &[])
+        );
+    }
+
+    #[test]
+    fn screening_runs_are_the_design_and_the_first_is_literal_but_for_m() {
+        let d = Design::resolution_iv(SCREENED.len()).unwrap();
+        let runs = screening(&d);
+        assert_eq!(runs.len(), 32);
+        assert_eq!(runs[0].set, vec![("chunk_limit", "100")]);
+        for (f, &(o, low, high)) in SCREENED.iter().enumerate() {
+            let highs = runs.iter().filter(|r| r.value(o) == high).count();
+            assert_eq!(highs, 16, "{o}");
+            assert!(
+                runs.iter().all(|r| [low, high].contains(&r.value(o))),
+                "{o}"
+            );
+            assert!(choice(o).unwrap().levels.contains(&high), "{o} {f}");
+        }
+    }
+
+    /// A reading set on Experiment 2 changes its points where the option has an effect
+    /// and keeps the k = ∞ baseline shared with the literal reading when the option is
+    /// one of the counters'.
+    #[test]
+    fn a_reading_sets_its_values_on_the_experiment() {
+        let o = Overrides::default();
+        let literal = Reading::literal()
+            .experiment("sweep-k", &o, one_at_a_time_point)
+            .unwrap();
+        assert_eq!(literal.plan.points.len(), 3);
+        let route = Reading::new("r", &[("credit_for", "route")])
+            .experiment("sweep-k", &o, one_at_a_time_point)
+            .unwrap();
+        assert_eq!(route.plan.name, "r/sweep-k");
+        let ids = |e: &Experiment| e.plan.points.iter().map(Point::id).collect::<Vec<_>>();
+        let (a, b) = (ids(&literal), ids(&route));
+        assert_eq!(
+            a.iter().filter(|i| b.contains(i)).count(),
+            1,
+            "only k = inf is shared"
+        );
+        assert!(route
+            .plan
+            .points
+            .iter()
+            .all(|p| p.k == Some(K::Infinite) || p.credit_for == Some(CreditFor::Route)));
+        let dotted = Reading::new("d", &[("testbed", "kirke1998-dotted")])
+            .experiment("sweep-k", &o, one_at_a_time_point)
+            .unwrap();
+        assert!(dotted
+            .plan
+            .points
+            .iter()
+            .all(|p| p.testbed == "kirke1998-dotted"));
+        let all = union(
+            "u",
+            &[
+                Reading::literal(),
+                Reading::new("r", &[("credit_for", "route")]),
+            ],
+            &["sweep-k"],
+            &o,
+            one_at_a_time_point,
+        )
+        .unwrap();
+        assert_eq!(all.plan.points.len(), 5);
+        assert_eq!(all.plan.parts.len(), 2);
+    }
+}

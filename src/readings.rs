@@ -1,0 +1,564 @@
+//! `cooplearn readings`: which reading of the thesis's model reproduces its results, by a search that chooses on Experiments 1 and 2 and is judged on 3 and 4.
+//!
+//! Four stages, each its own sweep folder inside the search's folder, written as it
+//! finishes and resumable like any sweep:
+//! 1. *alone*: each option's other values one at a time on Experiment 2 at k = 0.5, 2
+//!    and ∞ (docs/MODEL.md's one-at-a-time table); chooses nothing.
+//! 2. *screening*: a 32-run resolution IV design over the 15 options of
+//!    [`SCREENED`] on Experiments 1 and 2, each run scored on the calibration claims;
+//!    the main effect of each option on each claim's statistic.
+//! 3. *confirmation*: the literal reading and the best screened readings (by the
+//!    calibration claims only) on all four experiments.
+//! 4. *validation and robustness*: the held-out claims of Experiments 3 and 4 reported
+//!    for every confirmed reading, and which claims hold under all, none or some.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::analysis::claims::ClaimSet;
+use crate::analysis::readings::{
+    self, main_effects, ranked, reading_columns, reading_records, robustness, tally_text, Effect,
+    Held, Robustness, Scored,
+};
+use crate::experiments::design::Design;
+use crate::experiments::folder::{self, MANIFEST, TRIALS};
+use crate::experiments::readings::{
+    one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED,
+};
+use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::tables::Samples;
+use crate::experiments::{trials, Experiment, Metric, Overrides, BUILT_IN};
+use crate::files;
+use crate::pictures::{self, MainEffect, VerdictCell};
+use crate::reproduce::{self, Print, ReproduceError};
+use crate::stats::{self, TTest};
+
+/// The search's name, and its folder's under `results/`.
+pub const NAME: &str = "readings";
+/// The section the search writes, which `reproduce`'s report includes.
+pub const SECTION: &str = "READINGS.md";
+
+/// What `cooplearn readings` is to do.
+#[derive(Clone, Debug)]
+pub struct Search {
+    /// Trials per point and the base seed.
+    pub overrides: Overrides,
+    /// The search's folder (each stage a subfolder), threads, resume, shard.
+    pub run: RunOptions,
+    /// How many screened readings beside the literal one are confirmed.
+    pub confirm: usize,
+    pub quiet: bool,
+}
+
+/// One stage's trials, ready to score.
+struct StageData {
+    exp: Experiment,
+    records: Vec<trials::TrialRecord>,
+}
+
+impl StageData {
+    fn samples(&self) -> Samples<'_> {
+        Samples::new(&self.records, false)
+    }
+}
+
+/// Runs the search, stage by stage, writing each stage's tables as it finishes.
+pub fn readings(
+    s: &Search,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), ReproduceError> {
+    let dir = &s.run.out;
+    std::fs::create_dir_all(dir).map_err(|source| io_error(dir, source))?;
+    let claims = ClaimSet::thesis();
+    let test = TTest::Welch;
+
+    let alone_exp = union(
+        "readings-alone",
+        &one_at_a_time(),
+        &["sweep-k"],
+        &s.overrides,
+        one_at_a_time_point,
+    )?;
+    let Some(alone) = stage(s, "alone", alone_exp, out, err)? else {
+        return Ok(());
+    };
+    write_csv(&dir.join("alone.csv"), &alone_rows(&alone))?;
+
+    let design = Design::resolution_iv(SCREENED.len()).map_err(|message| spec_error(message))?;
+    let runs = screening(&design);
+    let screen_exp = union(
+        "readings-screening",
+        &runs,
+        &["dilemma", "sweep-k"],
+        &s.overrides,
+        |_| true,
+    )?;
+    let Some(screen) = stage(s, "screening", screen_exp, out, err)? else {
+        return Ok(());
+    };
+    let samples = screen.samples();
+    let screened: Vec<Scored> = runs
+        .iter()
+        .map(|r| {
+            readings::score(
+                r,
+                &screen.exp.plan,
+                &samples,
+                &claims,
+                &[Held::Calibration],
+                test,
+            )
+        })
+        .collect();
+    let effects = main_effects(&design, &screened, &claims);
+    write_effects(&dir.join("effects.csv"), &effects)?;
+    write_readings_csv(dir, &[("screening", &screened)])?;
+
+    // Chosen on the calibration claims of the screening alone.
+    let mut chosen = vec![Reading::literal()];
+    chosen.extend(
+        ranked(&screened)
+            .into_iter()
+            .take(s.confirm)
+            .map(|i| runs[i].clone()),
+    );
+    let confirm_exp = union(
+        "readings-confirmation",
+        &chosen,
+        &BUILT_IN.map(|(n, _)| n),
+        &s.overrides,
+        |_| true,
+    )?;
+    let Some(confirmation) = stage(s, "confirmation", confirm_exp, out, err)? else {
+        return Ok(());
+    };
+    let samples = confirmation.samples();
+    let confirmed: Vec<Scored> = chosen
+        .iter()
+        .map(|r| {
+            readings::score(
+                r,
+                &confirmation.exp.plan,
+                &samples,
+                &claims,
+                &[Held::Calibration, Held::Validation],
+                test,
+            )
+        })
+        .collect();
+    write_readings_csv(
+        dir,
+        &[("screening", &screened), ("confirmation", &confirmed)],
+    )?;
+    let pictures = write_pictures(dir, &screened, &confirmed, &effects)?;
+    let robust = robustness(&confirmed, &claims);
+    let text = section(&Findings {
+        trials: screen.exp.plan.trials,
+        design: &design,
+        screened: &screened,
+        confirmed: &confirmed,
+        effects: &effects,
+        robust: &robust,
+        claims: &claims,
+        alone: alone.exp.plan.parts.len(),
+    });
+    let path = dir.join(SECTION);
+    files::write_atomically(&path, text.as_bytes()).map_err(|source| io_error(&path, source))?;
+    if !s.quiet {
+        writeln!(
+            out,
+            "wrote {} (readings.csv, effects.csv, alone.csv and {pictures} pictures beside it)",
+            path.display()
+        )?;
+    }
+    Ok(())
+}
+
+/// Runs one stage into its subfolder (or, for a shard, into `<stage>.shard-I-of-N`) and
+/// reads back its trials; `None` when a shard has run its part and the stage's shards
+/// must be merged before the search can go on. A stage whose folder already holds all
+/// its trials (finished earlier, or merged from shards) is not run again.
+fn stage(
+    s: &Search,
+    name: &'static str,
+    exp: Experiment,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<Option<StageData>, ReproduceError> {
+    let whole = s.run.out.join(name);
+    if !folder::holds_complete(&whole, &exp.plan, None)? {
+        let sub = match s.run.shard {
+            None => whole.clone(),
+            Some(sh) => s
+                .run
+                .out
+                .join(format!("{name}.shard-{}-of-{}", sh.index, sh.count)),
+        };
+        let opts = RunOptions {
+            out: sub.clone(),
+            ..s.run.clone()
+        };
+        let (opts, _) = reproduce::again(&exp, &opts)?;
+        let print = if s.quiet {
+            Print::Quiet
+        } else {
+            Print::Brief(name)
+        };
+        reproduce::sweep(&exp, &opts, print, out, err)?;
+        if let Some(sh) = s.run.shard {
+            writeln!(
+                out,
+                "readings: shard {sh} of stage '{name}' is in {}; when every shard has run, \
+                 `cooplearn merge {}/{name}.shard-*-of-{} --out {}` and run `cooplearn readings` \
+                 again to go on",
+                sub.display(),
+                s.run.out.display(),
+                sh.count,
+                whole.display()
+            )?;
+            return Ok(None);
+        }
+    }
+    let records = trials::read(&whole.join(TRIALS)).map_err(RunError::from)?;
+    Ok(Some(StageData { exp, records }))
+}
+
+/// Rows of `alone.csv`: for each one-at-a-time reading and k, mission time and map
+/// contribution with their 95% intervals, and the difference from the literal reading
+/// at the same k with its Welch interval.
+fn alone_rows(alone: &StageData) -> Vec<Vec<String>> {
+    let samples = alone.samples();
+    let plan = &alone.exp.plan;
+    let literal = &plan.parts[0];
+    let mut rows = vec![[
+        "reading",
+        "option",
+        "value",
+        "k",
+        "metric",
+        "n",
+        "censored",
+        "mean",
+        "ci_low",
+        "ci_high",
+        "difference",
+        "difference_low",
+        "difference_high",
+    ]
+    .map(String::from)
+    .to_vec()];
+    let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.3}"));
+    for (reading, part) in one_at_a_time().iter().zip(&plan.parts) {
+        let (option, value) = reading.set.first().copied().unwrap_or(("", ""));
+        for p in &part.points {
+            let same_k = literal.points.iter().find(|q| q.k == p.k);
+            for metric in [Metric::MissionTime, Metric::MeanMapContribution] {
+                let (xs, _) = samples.values(p, metric);
+                let sum = stats::summarise(&xs, 0.95);
+                let base = same_k
+                    .map(|q| samples.values(q, metric).0)
+                    .unwrap_or_default();
+                let diff = stats::compare(&base, &xs, 0.95, TTest::Welch);
+                rows.push(vec![
+                    reading.name.clone(),
+                    option.to_string(),
+                    value.to_string(),
+                    p.k.map_or("none".to_string(), |k| k.to_string()),
+                    metric.name().to_string(),
+                    sum.n.to_string(),
+                    samples.censored(p).to_string(),
+                    num(sum.mean),
+                    num(sum.interval.map(|i| i.low)),
+                    num(sum.interval.map(|i| i.high)),
+                    num(diff.difference),
+                    num(diff.interval.map(|i| i.low)),
+                    num(diff.interval.map(|i| i.high)),
+                ]);
+            }
+        }
+    }
+    rows
+}
+
+/// The heat map (the confirmed readings on every claim, then each screened reading on
+/// the calibration claims) and the main-effects chart; how many files were written.
+fn write_pictures(
+    dir: &Path,
+    screened: &[Scored],
+    confirmed: &[Scored],
+    effects: &[Effect],
+) -> Result<usize, ReproduceError> {
+    let mut cells = Vec::new();
+    for (prefix, set) in [("confirmed ", confirmed), ("", screened)] {
+        for s in set {
+            for (held, a) in &s.assessments {
+                cells.push(VerdictCell {
+                    reading: format!("{prefix}{}", s.reading.name),
+                    claim: a.claim.to_string(),
+                    held: *held,
+                    verdict: a.family,
+                });
+            }
+        }
+    }
+    let effects: Vec<MainEffect> = effects
+        .iter()
+        .map(|e| MainEffect {
+            option: format!("{} {}→{}", e.option, e.low, e.high),
+            claim: e.claim.to_string(),
+            effect: e.effect,
+            low: e.ci_low,
+            high: e.ci_high,
+        })
+        .collect();
+    if cells.is_empty() || effects.is_empty() {
+        return Ok(0);
+    }
+    Ok(pictures::write_readings_pictures(dir, &cells, &effects)?.len())
+}
+
+fn write_readings_csv(
+    dir: &Path,
+    stages: &[(&'static str, &[Scored])],
+) -> Result<(), ReproduceError> {
+    let mut rows = vec![reading_columns()
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>()];
+    for (stage, scored) in stages {
+        rows.extend(reading_records(stage, scored));
+    }
+    write_csv(&dir.join("readings.csv"), &rows)
+}
+
+fn write_effects(path: &Path, effects: &[Effect]) -> Result<(), ReproduceError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for e in effects {
+        w.serialize(e).map_err(|e| io_error(path, e.into()))?;
+    }
+    let bytes = w.into_inner().map_err(|e| io_error(path, e.into_error()))?;
+    files::write_atomically(path, &bytes).map_err(|source| io_error(path, source))
+}
+
+fn write_csv(path: &Path, rows: &[Vec<String>]) -> Result<(), ReproduceError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.write_record(r).map_err(|e| io_error(path, e.into()))?;
+    }
+    let bytes = w.into_inner().map_err(|e| io_error(path, e.into_error()))?;
+    files::write_atomically(path, &bytes).map_err(|source| io_error(path, source))
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> ReproduceError {
+    ReproduceError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn spec_error(message: String) -> ReproduceError {
+    ReproduceError::Spec(crate::experiments::SpecError {
+        origin: NAME.to_string(),
+        position: None,
+        key: None,
+        message,
+    })
+}
+
+/// What the section reports.
+struct Findings<'a> {
+    trials: u32,
+    design: &'a Design,
+    screened: &'a [Scored],
+    confirmed: &'a [Scored],
+    effects: &'a [Effect],
+    robust: &'a [Robustness],
+    claims: &'a ClaimSet,
+    alone: usize,
+}
+
+/// The report section "Which reading reproduces the thesis?".
+fn section(f: &Findings<'_>) -> String {
+    let mut w = String::new();
+    let calibration = f
+        .claims
+        .claims
+        .iter()
+        .filter(|c| Held::of(c) == Held::Calibration)
+        .count();
+    let validation = f.claims.claims.len() - calibration;
+    let _ = writeln!(w, "## Which reading reproduces the thesis?\n");
+    let _ = writeln!(
+        w,
+        "`cooplearn readings`, {} trials per point. The {calibration} claims of Experiments 1 and 2 \
+         are the calibration set, the only claims a reading is chosen on; the {validation} claims \
+         of Experiments 3 and 4 are held out and only reported. Verdicts are family-wise (Holm).\n",
+        f.trials
+    );
+    let _ = writeln!(
+        w,
+        "**Readings tried: {}.** A resolution IV fractional factorial of {} runs over {} options \
+         (generators {}), each on Experiments 1 and 2; then the literal reading and the {} best by \
+         calibration claims on all four experiments. (The one-at-a-time stage ran {} readings of \
+         Experiment 2 for docs/MODEL.md and chose nothing.)\n",
+        f.screened.len() + 1,
+        f.design.runs(),
+        f.design.factors(),
+        f.design.generators().join(", "),
+        f.confirmed.len() - 1,
+        f.alone
+    );
+    let _ = writeln!(
+        w,
+        "| reading | options off the literal reading | calibration | held out | censored trials |"
+    );
+    let _ = writeln!(w, "|---|---|---|---|---:|");
+    for s in f.confirmed {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} |",
+            s.reading.name,
+            s.reading.describe(),
+            tally_text(s.tally(Held::Calibration)),
+            tally_text(s.tally(Held::Validation)),
+            s.censored
+        );
+    }
+    let best_cal = f
+        .confirmed
+        .iter()
+        .map(|s| s.tally(Held::Calibration).reproduced)
+        .max()
+        .unwrap_or(0);
+    let best_val = f
+        .confirmed
+        .iter()
+        .map(|s| s.tally(Held::Validation).reproduced)
+        .max()
+        .unwrap_or(0);
+    let _ = writeln!(w);
+    if best_cal * 2 <= calibration || best_val * 2 <= validation {
+        let _ = writeln!(
+            w,
+            "No confirmed reading reproduces most claims of both sets (best: {best_cal} of \
+             {calibration} calibration, {best_val} of {validation} held out). That is a finding: \
+             among the documented readings, none is the one the thesis's figures came from.\n"
+        );
+    }
+    let _ = writeln!(
+        w,
+        "### Robustness across the {} confirmed readings\n",
+        f.confirmed.len()
+    );
+    let all: Vec<String> = f
+        .robust
+        .iter()
+        .filter(|r| r.holds_under.len() == r.of)
+        .map(|r| r.claim.to_string())
+        .collect();
+    let none: Vec<String> = f
+        .robust
+        .iter()
+        .filter(|r| r.holds_under.is_empty())
+        .map(|r| r.claim.to_string())
+        .collect();
+    let _ = writeln!(
+        w,
+        "- Reproduced under every confirmed reading: {}.",
+        list(&all)
+    );
+    let _ = writeln!(w, "- Reproduced under none: {}.", list(&none));
+    let _ = writeln!(w, "- Reproduced under some:");
+    for r in f
+        .robust
+        .iter()
+        .filter(|r| !r.holds_under.is_empty() && r.holds_under.len() < r.of)
+    {
+        let by = if r.decided_by.is_empty() {
+            "no single option separates them".to_string()
+        } else {
+            format!("exactly those with {}", r.decided_by.join(" or "))
+        };
+        let _ = writeln!(
+            w,
+            "  - claim {} ({}): under {}; {by}.",
+            r.claim,
+            r.held,
+            r.holds_under.join(", ")
+        );
+    }
+    let _ = writeln!(w, "\n### Main effects in the screening\n");
+    let _ = writeln!(
+        w,
+        "Each option's effect on each calibration claim's statistic (the mean over its checks of \
+         the estimate on the claim's side, in units of δ; positive is towards the claim), high \
+         level minus low, with a 95% interval; `effects.csv` has them all. The effects whose \
+         interval excludes 0, largest first:\n"
+    );
+    let mut clear: Vec<&Effect> = f
+        .effects
+        .iter()
+        .filter(|e| e.ci_low > 0.0 || e.ci_high < 0.0)
+        .collect();
+    clear.sort_by(|a, b| b.effect.abs().total_cmp(&a.effect.abs()));
+    let _ = writeln!(w, "| option | low → high | claim | effect | 95% interval |");
+    let _ = writeln!(w, "|---|---|---:|---:|---|");
+    for e in clear.iter().take(20) {
+        let _ = writeln!(
+            w,
+            "| {} | {} → {} | {} | {:+.2} | [{:+.2}, {:+.2}] |",
+            e.option, e.low, e.high, e.claim, e.effect, e.ci_low, e.ci_high
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nOptions, and the values the screening gave them: {}.",
+        SCREENED
+            .iter()
+            .map(|(o, l, h)| format!("`{o}` {l} | {h}"))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    let _ = writeln!(
+        w,
+        "Every option of docs/MODEL.md: {}.",
+        CHOICES
+            .iter()
+            .map(|c| format!("`{}`", c.option))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    w
+}
+
+fn list(ids: &[String]) -> String {
+    if ids.is_empty() {
+        "none".to_string()
+    } else {
+        ids.join(", ")
+    }
+}
+
+/// The section of a search in the folder `dir` or beside it, for `reproduce`'s report.
+pub fn section_beside(dir: &Path) -> Option<String> {
+    let candidates = [
+        dir.join(NAME),
+        dir.parent().map(|p| p.join(NAME)).unwrap_or_default(),
+    ];
+    candidates
+        .iter()
+        .map(|d| d.join(SECTION))
+        .find(|p| {
+            p.is_file()
+                && p.parent()
+                    .is_some_and(|d| d.join(MANIFEST).exists() || d.join("readings.csv").exists())
+        })
+        .and_then(|p| std::fs::read_to_string(p).ok())
+}
+
+/// The folder a search writes to when none is given.
+pub fn default_dir() -> PathBuf {
+    Path::new("results").join(NAME)
+}

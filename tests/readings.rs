@@ -1,0 +1,107 @@
+//! `cooplearn readings` end to end, on missions cut short so that it runs in seconds: every stage's folder and table, the number of readings tried, and resuming a finished search changes no byte.
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+
+use common::{cooplearn, ok, scratch, stdout};
+
+/// The search at 2 trials per point, missions cut at 20,000 steps (so nearly every trial
+/// is censored and most claims have no data: this pins the pipeline, not the science).
+fn search(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let d = dir.to_str().unwrap();
+    let base = [
+        "readings",
+        "--trials",
+        "2",
+        "--max-steps",
+        "20000",
+        "--confirm",
+        "1",
+        "--quiet",
+        "--out",
+        d,
+    ];
+    cooplearn(&[&base[..], extra].concat())
+}
+
+#[test]
+fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
+    let dir = scratch("readings-search");
+    ok(&search(&dir, &["--threads", "2"]));
+    for stage in ["alone", "screening", "confirmation"] {
+        assert!(dir.join(stage).join("manifest.json").is_file(), "{stage}");
+    }
+    let readings = fs::read_to_string(dir.join("readings.csv")).unwrap();
+    let mut lines = readings.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("stage,reading,testbed,chunk_limit,mismatch,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",claim,set,checks,statistic,ci_low,ci_high,verdict,family_verdict"));
+    let rows: Vec<&str> = lines.collect();
+    let screening = rows.iter().filter(|r| r.starts_with("screening,")).count();
+    let confirmation = rows
+        .iter()
+        .filter(|r| r.starts_with("confirmation,"))
+        .count();
+    // 32 screened readings on the 13 calibration claims; 2 confirmed readings on all 35.
+    assert_eq!(screening, 32 * 13);
+    assert_eq!(confirmation, 2 * 35);
+    assert!(rows
+        .iter()
+        .any(|r| r.starts_with("confirmation,literal,kirke1998,150,babble,")));
+    assert!(!rows
+        .iter()
+        .any(|r| r.starts_with("screening,") && r.contains(",validation,")));
+    let section = fs::read_to_string(dir.join("READINGS.md")).unwrap();
+    assert!(
+        section.starts_with("## Which reading reproduces the thesis?"),
+        "{section}"
+    );
+    assert!(section.contains("**Readings tried: 33.**"), "{section}");
+    let alone = fs::read_to_string(dir.join("alone.csv")).unwrap();
+    // The literal reading and 19 other values, each at k = 0.5, 2 and inf, two metrics.
+    assert_eq!(alone.lines().count(), 1 + 20 * 3 * 2, "{alone}");
+
+    let before = snapshot(&dir);
+    let again = search(&dir, &["--threads", "1"]);
+    ok(&again);
+    assert_eq!(
+        snapshot(&dir),
+        before,
+        "a second search over a finished one changed a table"
+    );
+}
+
+#[test]
+fn the_search_refuses_what_it_varies_itself() {
+    let dir = scratch("readings-refused");
+    let o = search(&dir, &["--testbed", "kirke1998"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(
+        err.contains("--testbed: the testbed is one of the options the search varies"),
+        "{err}"
+    );
+    assert!(!dir.exists() || fs::read_dir(&dir).unwrap().next().is_none());
+    let help = stdout(&cooplearn(&["readings", "--help"]));
+    assert!(help.contains("--confirm <N>"), "{help}");
+}
+
+/// The tables a search writes, by name (manifests left out: they hold wall times).
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> =
+        ["readings.csv", "effects.csv", "alone.csv", "READINGS.md"]
+            .iter()
+            .filter(|n| dir.join(n).exists())
+            .map(|n| (n.to_string(), fs::read(dir.join(n)).unwrap()))
+            .collect();
+    for stage in ["alone", "screening", "confirmation"] {
+        let f = dir.join(stage).join("trials.csv");
+        files.push((format!("{stage}/trials.csv"), fs::read(f).unwrap()));
+    }
+    files
+}
