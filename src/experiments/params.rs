@@ -45,7 +45,7 @@ macro_rules! mission_params {
                 param: Robots, "robots in the team", nest 20,
                 spec: u64 => with(robots), baseline: yes,
                 seed: fixed,
-                flag: /// Number of robots; they take the testbed's first start cells in reading order.
+                flag: /// Number of robots; they take the testbed's start cells as --start-cells says.
                     #[arg(long, default_value_t = 15, value_name = "N")]
                     robots: usize => into,
             }
@@ -54,7 +54,7 @@ macro_rules! mission_params {
                 param: Goals, "goals per robot", nest 30,
                 spec: u64 => with(goals), baseline: yes,
                 seed: fixed,
-                flag: /// Number of goals: the first N of [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
+                flag: /// Number of goals: the first N of the goal list (see --goal-list).
                     #[arg(long, default_value_t = 56, value_name = "N")]
                     goals: usize => into,
             }

@@ -447,10 +447,11 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
     for (p, c) in censored {
         let _ = writeln!(
             out,
-            "  {} robots, {} goals, {}: {c} of {}",
+            "  {} robots, {} goals, {}{}: {c} of {}",
             p.robots,
             p.goals,
             p.describe(Param::K),
+            p.describe_options(),
             samples.trials(p).len()
         );
     }
@@ -461,7 +462,7 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
 mod tests {
     use super::*;
     use crate::experiments::{Experiment, Overrides};
-    use crate::model::policy::K;
+    use crate::model::policy::{Credit, K};
 
     /// A synthetic record at a point with a chosen map contribution and mission time.
     fn rec(p: &Point, trial: u32, mc: f64, time: Option<u64>) -> TrialRecord {
@@ -553,6 +554,25 @@ mod tests {
         let rows = figure_rows(&plan, time, &with);
         let r = rows.iter().find(|r| r.x == "0.5").unwrap();
         assert_eq!(r.n, 3);
+        // A point that differs only in an option is labelled by it.
+        let mut plan = plan;
+        let mut overheard = half.clone();
+        overheard.credit = Some(Credit::Overheard);
+        overheard.counter_prior = 1.0;
+        plan.points.push(overheard.clone());
+        let mut with_option = records.clone();
+        with_option.push(rec(&overheard, 0, 1.0, None));
+        let text = censored_warning(&plan, &Samples::new(&with_option, false)).unwrap();
+        assert!(
+            text.contains("\n  15 robots, 56 goals, k=0.5: 1 of 3\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "\n  15 robots, 56 goals, k=0.5, overheard credit, 1 counter prior: 1 of 1\n"
+            ),
+            "{text}"
+        );
     }
 
     #[test]
