@@ -14,7 +14,7 @@
 
 use std::fmt::Write as _;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::analysis::claims::ClaimSet;
 use crate::analysis::readings::{
@@ -22,7 +22,7 @@ use crate::analysis::readings::{
     Held, Robustness, Scored,
 };
 use crate::experiments::design::Design;
-use crate::experiments::folder::{self, MANIFEST, TRIALS};
+use crate::experiments::folder::{self, TRIALS};
 use crate::experiments::readings::{
     one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED,
 };
@@ -541,24 +541,35 @@ fn list(ids: &[String]) -> String {
     }
 }
 
-/// The section of a search in the folder `dir` or beside it, for `reproduce`'s report.
+/// The section of a search in the folder `dir` or beside it (`results/readings` beside
+/// `results/reproduce`), for `reproduce`'s report.
 pub fn section_beside(dir: &Path) -> Option<String> {
-    let candidates = [
-        dir.join(NAME),
-        dir.parent().map(|p| p.join(NAME)).unwrap_or_default(),
-    ];
-    candidates
-        .iter()
+    let beside = dir.parent().map(|p| p.join(NAME));
+    [Some(dir.join(NAME)), beside]
+        .into_iter()
+        .flatten()
         .map(|d| d.join(SECTION))
-        .find(|p| {
-            p.is_file()
-                && p.parent()
-                    .is_some_and(|d| d.join(MANIFEST).exists() || d.join("readings.csv").exists())
-        })
+        .find(|p| p.is_file())
         .and_then(|p| std::fs::read_to_string(p).ok())
 }
 
-/// The folder a search writes to when none is given.
-pub fn default_dir() -> PathBuf {
-    Path::new("results").join(NAME)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_search_beside_a_reproduce_folder_is_found() {
+        let root = std::env::temp_dir().join(format!("cooplearn-section-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let reproduce = root.join("reproduce");
+        std::fs::create_dir_all(&reproduce).unwrap();
+        assert_eq!(section_beside(&reproduce), None);
+        std::fs::create_dir_all(root.join(NAME)).unwrap();
+        std::fs::write(root.join(NAME).join(SECTION), "## Which reading\n").unwrap();
+        assert_eq!(
+            section_beside(&reproduce).as_deref(),
+            Some("## Which reading\n")
+        );
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

@@ -556,7 +556,12 @@ pub fn report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> 
 /// run of the same `reproduce`.
 pub fn write_report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
     let runs = Runs::load(dir)?;
-    let text = report::markdown(&runs.input(claims));
+    let mut text = report::markdown(&runs.input(claims));
+    // A readings search in the folder or beside it answers the report's open question.
+    if let Some(section) = crate::readings::section_beside(dir) {
+        text.push('\n');
+        text.push_str(&section);
+    }
     let path = dir.join(REPORT);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| ReproduceError::Io {
         path: path.clone(),

@@ -385,20 +385,28 @@ impl Memory {
         from: CueId,
         rank: impl Fn(CueId) -> Option<u32>,
     ) -> Option<ChunkId> {
-        self.shortest(self.starting_at(from), |c| c.tail().and_then(&rank))
+        // The best route of each (from, goal) pair, the earliest goal's winning: what
+        // scanning every route from `from` by (rank, length, age) would pick.
+        (0..self.by_tail.len())
+            .filter_map(|t| {
+                let tail = CueId(t as u8);
+                let r = rank(tail)?;
+                let &(len, id) = self.best[self.pair(from, tail)].first()?;
+                Some((r, len, id))
+            })
+            .min()
+            .map(|(_, _, id)| id)
     }
 
     /// §3.3.4.1: the offers this memory makes for an RGC on `goal`, one per distinct head
     /// cue with the length of the shortest route from it: the rRGCs (R, r, Q, q_i).
     pub fn offers(&self, goal: CueId, out: &mut Vec<(CueId, usize)>) {
         out.clear();
-        for &id in self.ending_in(goal) {
-            let c = self.chunk(id);
-            let head = c.head().unwrap();
-            match out.iter_mut().find(|(h, _)| *h == head) {
-                Some((_, len)) => *len = (*len).min(c.len()),
-                None => out.push((head, c.len())),
-            }
+        for head in self.heads_ending_in(goal) {
+            let &(len, _) = self.best[self.pair(head, goal)]
+                .first()
+                .expect("a head listed for a tail has a route to it");
+            out.push((head, len));
         }
     }
 
@@ -535,10 +543,10 @@ mod tests {
         Cell::cue(c)
     }
 
-    /// The two indexes kept beside the lists give what scanning the lists gives, through
-    /// any sequence of routes stored and taken out (for relearning): the shortest route
-    /// for each pair, earliest on ties, and each tail's heads in order of their oldest
-    /// route.
+    /// The indexes kept beside the lists give what scanning the lists gives (a pair's
+    /// best route, the route to the first goal, the offers, a tail's heads in order of
+    /// their oldest route), through any sequence of routes stored and taken out (for
+    /// relearning).
     #[test]
     fn the_kept_indexes_agree_with_scanning_the_lists() {
         use rand::{RngExt, SeedableRng};
@@ -572,6 +580,24 @@ mod tests {
                         heads.push(head);
                     }
                 }
+                let rank = |c: CueId| (c != h).then_some(3 - c.0 as u32);
+                let scanned = m.shortest(m.starting_at(h), |c| c.tail().and_then(rank));
+                assert_eq!(
+                    m.route_to_first_goal(h, rank),
+                    scanned,
+                    "round {round}: goals from {h:?}"
+                );
+                let mut offers = Vec::new();
+                m.offers(h, &mut offers);
+                let mut scanned: Vec<(CueId, usize)> = Vec::new();
+                for &id in m.ending_in(h) {
+                    let c = m.chunk(id);
+                    match scanned.iter_mut().find(|(x, _)| Some(*x) == c.head()) {
+                        Some((_, len)) => *len = (*len).min(c.len()),
+                        None => scanned.push((c.head().unwrap(), c.len())),
+                    }
+                }
+                assert_eq!(offers, scanned, "round {round}: offers for {h:?}");
                 let kept: Vec<CueId> = m.heads_ending_in(h).collect();
                 assert_eq!(kept, heads, "round {round}: heads ending in {h:?}");
             }
