@@ -86,7 +86,7 @@ pub fn readings(
     };
     write_csv(&dir.join("alone.csv"), &alone_rows(&alone))?;
 
-    let design = Design::resolution_iv(SCREENED.len()).map_err(|message| spec_error(message))?;
+    let design = Design::resolution_iv(SCREENED.len()).map_err(spec_error)?;
     let runs = screening(&design);
     let screen_exp = union(
         "readings-screening",
@@ -439,6 +439,23 @@ fn section(f: &Findings<'_>) -> String {
         .max()
         .unwrap_or(0);
     let _ = writeln!(w);
+    // The counter prior is a remedy beyond the thesis, not a reading of it: say what the
+    // search gives without it.
+    let thesis_own = ranked(f.screened)
+        .into_iter()
+        .map(|i| &f.screened[i])
+        .find(|s| s.reading.value("counter_prior") == "0");
+    if let Some(s) = thesis_own {
+        let _ = writeln!(
+            w,
+            "`counter_prior` is beyond the thesis, whose counters are \"initially set to 0\" \
+             (§3.3.5). The best screened reading that keeps them at 0 is {} ({}): {} of the \
+             calibration claims.\n",
+            s.reading.name,
+            s.reading.describe(),
+            tally_text(s.tally(Held::Calibration))
+        );
+    }
     if best_cal * 2 <= calibration || best_val * 2 <= validation {
         let _ = writeln!(
             w,

@@ -74,6 +74,31 @@ fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
         before,
         "a second search over a finished one changed a table"
     );
+
+    // Sharded: each shard runs its part of the first stage and stops; the stage's
+    // shards merged are the unsharded stage, byte for byte.
+    let sharded = scratch("readings-sharded");
+    for shard in ["1/2", "2/2"] {
+        let o = search(&sharded, &["--shard", shard]);
+        ok(&o);
+        assert!(stdout(&o).contains("of stage 'alone'"), "{}", stdout(&o));
+    }
+    assert!(
+        !sharded.join("screening").exists(),
+        "no shard goes past a stage unmerged"
+    );
+    let parts: Vec<String> = ["alone.shard-1-of-2", "alone.shard-2-of-2"]
+        .iter()
+        .map(|p| sharded.join(p).display().to_string())
+        .collect();
+    let merged = sharded.join("alone").display().to_string();
+    ok(&cooplearn(&[
+        "merge", &parts[0], &parts[1], "--out", &merged, "--quiet",
+    ]));
+    assert_eq!(
+        fs::read(sharded.join("alone/trials.csv")).unwrap(),
+        fs::read(dir.join("alone/trials.csv")).unwrap()
+    );
 }
 
 #[test]

@@ -59,7 +59,7 @@ impl Design {
     pub fn high(&self, run: usize, factor: usize) -> bool {
         let mask = self.columns[factor];
         let low_letters = mask.count_ones() - (run as u32 & mask).count_ones();
-        low_letters % 2 == 0
+        low_letters.is_multiple_of(2)
     }
 
     /// The sign (+1 high, −1 low) of `factor` in `run`.

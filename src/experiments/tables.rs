@@ -444,7 +444,10 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
          from the means (unless --include-censored), which biases mission times downwards. \
          Raise --max-steps to finish them. Censored trials per point:\n"
     );
-    for (p, c) in censored {
+    // A search over readings can censor at hundreds of points; trials.csv has them all.
+    let shown = censored.len().min(MAX_LISTED);
+    let more = censored.len() - shown;
+    for (p, c) in censored.into_iter().take(shown) {
         let _ = writeln!(
             out,
             "  {} robots, {} goals, {}{}: {c} of {}",
@@ -455,8 +458,17 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
             samples.trials(p).len()
         );
     }
+    if more > 0 {
+        let _ = writeln!(
+            out,
+            "  and {more} more points (trials.csv's `censored` column)"
+        );
+    }
     Some(out)
 }
+
+/// The most points [`censored_warning`] lists one by one.
+const MAX_LISTED: usize = 12;
 
 #[cfg(test)]
 mod tests {
@@ -571,6 +583,26 @@ mod tests {
             text.contains(
                 "\n  15 robots, 56 goals, k=0.5, overheard credit, 1 counter prior: 1 of 1\n"
             ),
+            "{text}"
+        );
+        // Past a dozen points the list stops and says how many more there are.
+        let mut many = Vec::new();
+        for prior in 2..22 {
+            let mut p = half.clone();
+            p.counter_prior = prior as f64;
+            plan.points.push(p.clone());
+            many.push(rec(&p, 0, 1.0, None));
+        }
+        let text = censored_warning(&plan, &Samples::new(&many, false)).unwrap();
+        assert!(text.starts_with("WARNING: 20 censored trial(s)"), "{text}");
+        assert_eq!(
+            text.lines()
+                .filter(|l| l.starts_with("  15 robots"))
+                .count(),
+            12
+        );
+        assert!(
+            text.ends_with("  and 8 more points (trials.csv's `censored` column)\n"),
             "{text}"
         );
     }

@@ -355,7 +355,9 @@ impl Memory {
         chunk
     }
 
-    /// The best of `candidates` by (key, length), earliest stored on ties.
+    /// The best of `candidates` by (key, length), earliest stored on ties: the scan the
+    /// kept indexes replace, which the tests compare them with.
+    #[cfg(test)]
     fn shortest<K: Ord>(
         &self,
         candidates: &[ChunkId],
