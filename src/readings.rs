@@ -461,7 +461,7 @@ fn section(f: &Findings<'_>) -> String {
             w,
             "No confirmed reading reproduces most claims of both sets (best: {best_cal} of \
              {calibration} calibration, {best_val} of {validation} held out). That is a finding: \
-             among the documented readings, none is the one the thesis's figures came from.\n"
+             no combination of the documented readings tried here reproduces most of chapter 4.\n"
         );
     }
     let _ = writeln!(
