@@ -23,6 +23,7 @@ use crate::analysis::readings::{
 };
 use crate::experiments::design::Design;
 use crate::experiments::folder::{self, TRIALS};
+use crate::experiments::progress::Stage;
 use crate::experiments::readings::{
     one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED,
 };
@@ -61,6 +62,15 @@ impl StageData {
     fn samples(&self) -> Samples<'_> {
         Samples::new(&self.records, false)
     }
+
+    /// Each of `readings` scored on the claims of `sets` from this stage's trials.
+    fn score(&self, readings: &[Reading], claims: &ClaimSet, sets: &[Held]) -> Vec<Scored> {
+        let samples = self.samples();
+        readings
+            .iter()
+            .map(|r| readings::score(r, &self.exp.plan, &samples, claims, sets, TTest::Welch))
+            .collect()
+    }
 }
 
 /// Runs the search, stage by stage, writing each stage's tables as it finishes.
@@ -72,8 +82,7 @@ pub fn readings(
     let dir = &s.run.out;
     std::fs::create_dir_all(dir).map_err(|source| io_error(dir, source))?;
     let claims = ClaimSet::thesis();
-    let test = TTest::Welch;
-
+    let trials = s.overrides.trials.unwrap_or(30) as usize;
     let alone_exp = union(
         "readings-alone",
         &one_at_a_time(),
@@ -81,11 +90,6 @@ pub fn readings(
         &s.overrides,
         one_at_a_time_point,
     )?;
-    let Some(alone) = stage(s, "alone", alone_exp, out, err)? else {
-        return Ok(());
-    };
-    write_csv(&dir.join("alone.csv"), &alone_rows(&alone))?;
-
     let design = Design::resolution_iv(SCREENED.len()).map_err(spec_error)?;
     let runs = screening(&design);
     let screen_exp = union(
@@ -95,23 +99,33 @@ pub fn readings(
         &s.overrides,
         |_| true,
     )?;
-    let Some(screen) = stage(s, "screening", screen_exp, out, err)? else {
+    // The confirmation's readings are chosen later; its size, for the time left overall,
+    // is taken as that many copies of the literal reading's four experiments.
+    let four = BUILT_IN.map(|(n, _)| n);
+    let confirm_size = union("size", &[Reading::literal()], &four, &s.overrides, |_| true)?
+        .plan
+        .points
+        .len()
+        * trials
+        * (s.confirm + 1);
+    let screen_size = screen_exp.plan.points.len() * trials;
+
+    let Some(alone) = stage(
+        s,
+        (1, "alone", screen_size + confirm_size),
+        alone_exp,
+        out,
+        err,
+    )?
+    else {
         return Ok(());
     };
-    let samples = screen.samples();
-    let screened: Vec<Scored> = runs
-        .iter()
-        .map(|r| {
-            readings::score(
-                r,
-                &screen.exp.plan,
-                &samples,
-                &claims,
-                &[Held::Calibration],
-                test,
-            )
-        })
-        .collect();
+    write_csv(&dir.join("alone.csv"), &alone_rows(&alone))?;
+
+    let Some(screen) = stage(s, (2, "screening", confirm_size), screen_exp, out, err)? else {
+        return Ok(());
+    };
+    let screened = screen.score(&runs, &claims, &[Held::Calibration]);
     let effects = main_effects(&design, &screened, &claims);
     write_effects(&dir.join("effects.csv"), &effects)?;
     write_readings_csv(dir, &[("screening", &screened)])?;
@@ -127,27 +141,14 @@ pub fn readings(
     let confirm_exp = union(
         "readings-confirmation",
         &chosen,
-        &BUILT_IN.map(|(n, _)| n),
+        &four,
         &s.overrides,
         |_| true,
     )?;
-    let Some(confirmation) = stage(s, "confirmation", confirm_exp, out, err)? else {
+    let Some(confirmation) = stage(s, (3, "confirmation", 0), confirm_exp, out, err)? else {
         return Ok(());
     };
-    let samples = confirmation.samples();
-    let confirmed: Vec<Scored> = chosen
-        .iter()
-        .map(|r| {
-            readings::score(
-                r,
-                &confirmation.exp.plan,
-                &samples,
-                &claims,
-                &[Held::Calibration, Held::Validation],
-                test,
-            )
-        })
-        .collect();
+    let confirmed = confirmation.score(&chosen, &claims, &[Held::Calibration, Held::Validation]);
     write_readings_csv(
         dir,
         &[("screening", &screened), ("confirmation", &confirmed)],
@@ -182,7 +183,7 @@ pub fn readings(
 /// its trials (finished earlier, or merged from shards) is not run again.
 fn stage(
     s: &Search,
-    name: &'static str,
+    (index, name, trials_after): (usize, &'static str, usize),
     exp: Experiment,
     out: &mut dyn Write,
     err: &mut dyn Write,
@@ -198,6 +199,12 @@ fn stage(
         };
         let opts = RunOptions {
             out: sub.clone(),
+            stage: Some(Stage {
+                index,
+                count: 3,
+                name: name.to_string(),
+                trials_after,
+            }),
             ..s.run.clone()
         };
         let (opts, _) = reproduce::again(&exp, &opts)?;

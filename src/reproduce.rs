@@ -93,6 +93,15 @@ pub(crate) fn again(
     Ok((opts, complete))
 }
 
+/// "1 thread", "2 threads".
+fn threads(n: usize) -> String {
+    if n == 1 {
+        "1 thread".to_string()
+    } else {
+        format!("{n} threads")
+    }
+}
+
 /// The line that says a folder already held every trial of its run.
 fn complete_line(dir: &Path, outcome: &Outcome) -> String {
     format!(
@@ -131,11 +140,10 @@ pub fn finish(
     if let Print::Full = print {
         write!(out, "{}", outcome.summary())?;
         writeln!(out)?;
-        let what = if outcome.tables.is_empty() {
-            format!(
-                "shard {}: trials.csv and manifest.json (merge the shards for the tables)",
-                m.shard.map_or("-".to_string(), |s| s.to_string())
-            )
+        let what = if let Some(shard) = m.shard {
+            format!("shard {shard}: trials.csv and manifest.json (merge the shards for the tables)")
+        } else if outcome.tables.is_empty() {
+            "points.csv, trials.csv and manifest.json (the plan has no figures)".to_string()
         } else {
             format!(
                 "{} figure tables, points.csv, trials.csv and manifest.json",
@@ -144,12 +152,12 @@ pub fn finish(
         };
         writeln!(
             out,
-            "wrote {what} to {}: {} trials ({} run now) in {} on {} threads",
+            "wrote {what} to {}: {} trials ({} run now) in {} on {}",
             dir.display(),
             m.trials_done,
             outcome.ran,
             seconds(outcome),
-            m.threads
+            threads(m.threads)
         )?;
     }
     let drawn = if outcome.tables.is_empty() {
@@ -157,23 +165,27 @@ pub fn finish(
     } else {
         pictures::plot_dir(dir)?
     };
+    // A run without figures (a readings stage) says nothing of drawing.
+    let drawing = if drawn > 0 {
+        format!("; {}", drew(drawn, dir))
+    } else {
+        String::new()
+    };
     match print {
         Print::Full if drawn > 0 => writeln!(out, "{}", drew(drawn, dir))?,
         Print::Brief(what) if outcome.ran == 0 && m.complete => writeln!(
             out,
-            "{what}: complete, all {} trials already there (run in {}), nothing run; {}",
+            "{what}: complete, all {} trials already there (run in {}), nothing run{drawing}",
             m.trials_done,
             seconds(outcome),
-            drew(drawn, dir)
         )?,
         Print::Brief(what) => writeln!(
             out,
-            "{what}: {} trials ({} run now) in {} on {} threads; {}",
+            "{what}: {} trials ({} run now) in {} on {}{drawing}",
             m.trials_done,
             outcome.ran,
             seconds(outcome),
-            m.threads,
-            drew(drawn, dir)
+            threads(m.threads),
         )?,
         _ => {}
     }
