@@ -311,14 +311,7 @@ impl SweepArgs {
     }
 
     fn options(&self, name: &str) -> Result<RunOptions, CliError> {
-        let threads = self
-            .threads
-            .map(|t| runner::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
-            .transpose()
-            .map_err(|message| CliError::Flag {
-                flag: "threads",
-                message,
-            })?;
+        let threads = threads_flag(self.threads)?;
         Ok(RunOptions {
             out: self
                 .out
@@ -377,12 +370,39 @@ impl ReproduceArgs {
     }
 }
 
-/// The options of `readings`: a sweep's (30 trials per point unless given; the testbed
-/// and the t-test are the search's own), and how many readings it confirms.
+/// The options of `readings`: those of a sweep that make sense for a search whose
+/// testbed, t-test and treatment of censored trials are its own, and how many readings
+/// it confirms.
 #[derive(Debug, Args)]
 pub struct ReadingsArgs {
-    #[command(flatten)]
-    pub sweep: SweepArgs,
+    /// Trials per point of every stage.
+    #[arg(long, default_value_t = 30, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
+    pub trials: u32,
+    /// Base seed; each trial's seed derives from it, its configuration and its index.
+    #[arg(long, default_value_t = crate::experiments::DEFAULT_SEED, value_name = "S")]
+    pub seed: u64,
+    /// Worker threads (default: all cores; at most 4 × the cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// The search's folder, each stage a subfolder of it.
+    #[arg(long, value_name = "DIR", default_value = "results/readings")]
+    pub out: PathBuf,
+    /// Continue a stage whose trials are partly there (after a kill, say).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace results already in the stages' folders.
+    #[arg(long)]
+    pub force: bool,
+    /// Run part I of N of each stage, into DIR/<stage>.shard-I-of-N; merge a stage's
+    /// shards into DIR/<stage> with `cooplearn merge` before the next stage.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// No progress and no summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Step limit per mission (default: the experiments', 2,000,000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
     /// How many of the best screened readings (by the calibration claims) are confirmed
     /// on all four experiments beside the literal reading.
     #[arg(long, default_value_t = 5, value_name = "N")]
@@ -391,40 +411,39 @@ pub struct ReadingsArgs {
 
 impl ReadingsArgs {
     fn search(&self) -> Result<Search, CliError> {
-        let refuse = |flag: &'static str, given: bool, why: &str| {
-            if given {
-                Err(CliError::Flag {
-                    flag,
-                    message: why.to_string(),
-                })
-            } else {
-                Ok(())
-            }
-        };
-        refuse(
-            "testbed",
-            self.sweep.testbed.is_some(),
-            "the testbed is one of the options the search varies (kirke1998, kirke1998-dotted)",
-        )?;
-        refuse(
-            "pooled",
-            self.sweep.pooled,
-            "the search scores its claims with Welch's test, as the report does",
-        )?;
-        refuse(
-            "include-censored",
-            self.sweep.include_censored,
-            "the search leaves censored trials out of the means and counts them per reading",
-        )?;
-        let mut overrides = self.sweep.overrides();
-        overrides.trials = Some(overrides.trials.unwrap_or(30));
+        let threads = threads_flag(self.threads)?;
         Ok(Search {
-            overrides,
-            run: self.sweep.options(readings::NAME)?,
+            overrides: Overrides {
+                trials: Some(self.trials),
+                seed: Some(self.seed),
+                max_steps: self.max_steps,
+                ..Overrides::default()
+            },
+            run: RunOptions {
+                out: self.out.clone(),
+                threads,
+                resume: self.resume,
+                force: self.force,
+                shard: self.shard,
+                progress: !self.quiet,
+                stage: None,
+                include_censored: false,
+            },
             confirm: self.confirm,
-            quiet: self.sweep.quiet,
+            quiet: self.quiet,
         })
     }
+}
+
+/// `--threads`, checked against the most a run may use.
+fn threads_flag(threads: Option<u64>) -> Result<Option<usize>, CliError> {
+    threads
+        .map(|t| runner::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
+        .transpose()
+        .map_err(|message| CliError::Flag {
+            flag: "threads",
+            message,
+        })
 }
 
 /// Everything that can stop a command, each saying what and where.

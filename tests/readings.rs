@@ -102,18 +102,30 @@ fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
 }
 
 #[test]
-fn the_search_refuses_what_it_varies_itself() {
+fn the_search_takes_no_flag_for_what_it_varies_itself() {
     let dir = scratch("readings-refused");
-    let o = search(&dir, &["--testbed", "kirke1998"]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    for flag in ["--testbed", "--pooled", "--include-censored"] {
+        let o = cooplearn(&["readings", flag, "--out", dir.to_str().unwrap()]);
+        assert!(!o.status.success(), "{flag}");
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(
+            err.contains(&format!("unexpected argument '{flag}'")),
+            "{err}"
+        );
+    }
     assert!(
-        err.contains("--testbed: the testbed is one of the options the search varies"),
-        "{err}"
+        fs::read_dir(&dir).unwrap().next().is_none(),
+        "nothing written"
     );
-    assert!(!dir.exists() || fs::read_dir(&dir).unwrap().next().is_none());
     let help = stdout(&cooplearn(&["readings", "--help"]));
-    assert!(help.contains("--confirm <N>"), "{help}");
+    for line in [
+        "--confirm <N>",
+        "[default: 30]",
+        "[default: results/readings]",
+        "[default: 1998]",
+    ] {
+        assert!(help.contains(line), "{line}: {help}");
+    }
 }
 
 /// The tables a search writes, by name (manifests left out: they hold wall times).
