@@ -1,14 +1,14 @@
 //! `cooplearn readings`: which reading of the thesis's model reproduces its results, by a search that chooses on Experiments 1 and 2 and is judged on 3 and 4.
 //!
-//! Four stages, each its own sweep folder inside the search's folder, written as it
-//! finishes and resumable like any sweep:
+//! Three stages, each its own sweep folder inside the search's folder, written as it
+//! finishes and resumable like any sweep, then the verdicts:
 //! 1. *alone*: each option's other values one at a time on Experiment 2 at k = 0.5, 2
 //!    and ∞ (docs/MODEL.md's one-at-a-time table); chooses nothing.
-//! 2. *screening*: a 32-run resolution IV design over the 15 options of
-//!    [`SCREENED`] on Experiments 1 and 2, each run scored on the calibration claims;
-//!    the main effect of each option on each claim's statistic.
+//! 2. *screening*: a 32-run design, M at three levels and the 14 options of
+//!    [`SCREENED`] at two (resolution IV among them), on Experiments 1 and 2, each run
+//!    scored on the calibration claims; the main effect of each option on each claim.
 //! 3. *confirmation*: the literal reading and the best screened readings (by the
-//!    calibration claims only) on all four experiments.
+//!    calibration claims only) on all four experiments, with fresh trials.
 //! 4. *validation and robustness*: the held-out claims of Experiments 3 and 4 reported
 //!    for every confirmed reading, and which claims hold under all, none or some.
 
@@ -18,14 +18,14 @@ use std::path::Path;
 
 use crate::analysis::claims::ClaimSet;
 use crate::analysis::readings::{
-    self, main_effects, ranked, reading_columns, reading_records, robustness, tally_text, Effect,
-    Held, Robustness, Scored,
+    self, main_effects, ranked, reading_columns, reading_records, robustness, tally_text,
+    without_effects, Effect, Held, Robustness, Scored,
 };
 use crate::experiments::design::Design;
 use crate::experiments::folder::{self, TRIALS};
 use crate::experiments::progress::Stage;
 use crate::experiments::readings::{
-    one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED,
+    one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED, SCREENED_M,
 };
 use crate::experiments::runner::{RunError, RunOptions};
 use crate::experiments::tables::Samples;
@@ -90,7 +90,7 @@ pub fn readings(
         &s.overrides,
         one_at_a_time_point,
     )?;
-    let design = Design::resolution_iv(SCREENED.len()).map_err(spec_error)?;
+    let design = Design::mixed(SCREENED.len()).map_err(spec_error)?;
     let runs = screening(&design);
     let screen_exp = union(
         "readings-screening",
@@ -130,21 +130,23 @@ pub fn readings(
     write_effects(&dir.join("effects.csv"), &effects)?;
     write_readings_csv(dir, &[("screening", &screened)])?;
 
-    // Chosen on the calibration claims of the screening alone.
-    let mut chosen = vec![Reading::literal()];
+    // Chosen on the calibration claims of the screening alone (run 1, the literal
+    // reading, is confirmed anyway). The confirmation draws fresh trials, from the next
+    // base seed, so no screening trial is scored again.
+    let literal = Reading::literal();
+    let mut chosen = vec![literal.clone()];
     chosen.extend(
         ranked(&screened)
             .into_iter()
+            .filter(|&i| runs[i].set != literal.set)
             .take(s.confirm)
             .map(|i| runs[i].clone()),
     );
-    let confirm_exp = union(
-        "readings-confirmation",
-        &chosen,
-        &four,
-        &s.overrides,
-        |_| true,
-    )?;
+    let fresh = Overrides {
+        seed: Some(confirmation_seed(&s.overrides)),
+        ..s.overrides.clone()
+    };
+    let confirm_exp = union("readings-confirmation", &chosen, &four, &fresh, |_| true)?;
     let Some(confirmation) = stage(s, (3, "confirmation", 0), confirm_exp, out, err)? else {
         return Ok(());
     };
@@ -164,6 +166,7 @@ pub fn readings(
         robust: &robust,
         claims: &claims,
         alone: alone.exp.plan.parts.len(),
+        confirm_seed: confirmation_seed(&s.overrides),
     });
     let path = dir.join(SECTION);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| io_error(&path, source))?;
@@ -384,6 +387,7 @@ struct Findings<'a> {
     robust: &'a [Robustness],
     claims: &'a ClaimSet,
     alone: usize,
+    confirm_seed: u64,
 }
 
 /// The report section "Which reading reproduces the thesis?".
@@ -406,15 +410,18 @@ fn section(f: &Findings<'_>) -> String {
     );
     let _ = writeln!(
         w,
-        "**Readings tried: {}.** A resolution IV fractional factorial of {} runs over {} options \
-         (generators {}), each on Experiments 1 and 2; then the literal reading and the {} best by \
-         calibration claims on all four experiments. (The one-at-a-time stage ran {} readings of \
-         Experiment 2 for docs/MODEL.md and chose nothing.)\n",
-        f.screened.len() + 1,
-        f.design.runs(),
+        "**Readings tried: {}**, the runs of a fractional factorial design: M at three levels on \
+         base factors A and B, and {} two-level options on columns {} (resolution IV among \
+         them), each run on Experiments 1 and 2; run s01 is the literal reading. Then the \
+         literal reading and the {} best by calibration claims on all four experiments, with \
+         fresh trials (base seed {}), so no screening trial is scored again. (The \
+         one-at-a-time stage ran {} readings of Experiment 2 for docs/MODEL.md and chose \
+         nothing.)\n",
+        f.screened.len(),
         f.design.factors(),
-        f.design.generators().join(", "),
+        f.design.columns().join(", "),
         f.confirmed.len() - 1,
+        f.confirm_seed,
         f.alone
     );
     let _ = writeln!(
@@ -513,6 +520,22 @@ fn section(f: &Findings<'_>) -> String {
             r.holds_under.join(", ")
         );
     }
+    let _ = writeln!(w, "\n### The screening\n");
+    let _ = writeln!(
+        w,
+        "| run | options off the literal reading | calibration | censored trials |"
+    );
+    let _ = writeln!(w, "|---|---|---|---:|");
+    for s in f.screened {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} |",
+            s.reading.name,
+            s.reading.describe(),
+            tally_text(s.tally(Held::Calibration)),
+            s.censored
+        );
+    }
     let _ = writeln!(w, "\n### Main effects in the screening\n");
     let _ = writeln!(
         w,
@@ -521,6 +544,16 @@ fn section(f: &Findings<'_>) -> String {
          level minus low, with a 95% interval; `effects.csv` has them all. The effects whose \
          interval excludes 0, largest first:\n"
     );
+    let missing = without_effects(f.screened, f.claims);
+    if !missing.is_empty() {
+        let ids: Vec<String> = missing.iter().map(u32::to_string).collect();
+        let _ = writeln!(
+            w,
+            "Claims {} have no main effects: some run has no statistic for them (every trial \
+             of one of its points censored).\n",
+            ids.join(", ")
+        );
+    }
     let mut clear: Vec<&Effect> = f
         .effects
         .iter()
@@ -538,7 +571,9 @@ fn section(f: &Findings<'_>) -> String {
     }
     let _ = writeln!(
         w,
-        "\nOptions, and the values the screening gave them: {}.",
+        "\nOptions, and the values the screening gave them: `{}` {}; {}.",
+        SCREENED_M.0,
+        SCREENED_M.1.join(" | "),
         SCREENED
             .iter()
             .map(|(o, l, h)| format!("`{o}` {l} | {h}"))
@@ -563,6 +598,13 @@ fn list(ids: &[String]) -> String {
     } else {
         ids.join(", ")
     }
+}
+
+/// The base seed of the confirmation's trials: the next after the search's.
+fn confirmation_seed(o: &Overrides) -> u64 {
+    o.seed
+        .unwrap_or(crate::experiments::DEFAULT_SEED)
+        .wrapping_add(1)
 }
 
 /// The section of a search in the folder `dir` or beside it (`results/readings` beside

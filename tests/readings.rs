@@ -61,7 +61,7 @@ fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
         section.starts_with("## Which reading reproduces the thesis?"),
         "{section}"
     );
-    assert!(section.contains("**Readings tried: 33.**"), "{section}");
+    assert!(section.contains("**Readings tried: 32**"), "{section}");
     let alone = fs::read_to_string(dir.join("alone.csv")).unwrap();
     // The literal reading and 19 other values, each at k = 0.5, 2 and inf, two metrics.
     assert_eq!(alone.lines().count(), 1 + 20 * 3 * 2, "{alone}");

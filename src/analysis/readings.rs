@@ -10,7 +10,7 @@ use statrs::distribution::{ContinuousCDF, Normal};
 
 use crate::analysis::claims::{Assessment, Claim, ClaimSet, Context, Expect, Verdict};
 use crate::experiments::design::Design;
-use crate::experiments::readings::{Reading, CHOICES, SCREENED};
+use crate::experiments::readings::{Reading, CHOICES, SCREENED, SCREENED_M};
 use crate::experiments::tables::Samples;
 use crate::experiments::{Plan, Point};
 use crate::stats::TTest;
@@ -198,8 +198,10 @@ pub struct Effect {
 }
 
 /// The main effect of each screened factor on each calibration claim's statistic, with
-/// a 95% interval: the balanced contrast (2/n) Σ sign·s over the n runs, whose standard
-/// error is (2/n) √Σ se². A claim any run has no statistic for gets no effects.
+/// a 95% interval: for a two-level option the balanced contrast (2/n) Σ sign·s over the
+/// n runs, whose standard error is (2/n) √Σ se²; for M, the mean at 100 and at 300 each
+/// less the mean at 150. A claim any run has no statistic for gets no effects (see
+/// [`without_effects`]).
 pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<Effect> {
     let mut effects = Vec::new();
     let z = z(0.95);
@@ -215,6 +217,31 @@ pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<
         let Some(stats) = stats else { continue };
         if stats.len() != design.runs() {
             continue;
+        }
+        let mean_at = |level: usize| {
+            let at: Vec<&(f64, f64)> = (0..stats.len())
+                .filter(|&r| design.level(r) == level)
+                .map(|r| &stats[r])
+                .collect();
+            let n = at.len() as f64;
+            let mean = at.iter().map(|(s, _)| s).sum::<f64>() / n;
+            let var = at.iter().map(|(_, se)| se * se).sum::<f64>() / (n * n);
+            (mean, var)
+        };
+        let (base, base_var) = mean_at(0);
+        for level in 1..3 {
+            let (m, var) = mean_at(level);
+            let (effect, se) = (m - base, (var + base_var).sqrt());
+            effects.push(Effect {
+                option: SCREENED_M.0,
+                low: SCREENED_M.1[0],
+                high: SCREENED_M.1[level],
+                claim: c.id,
+                effect,
+                ci_low: effect - z * se,
+                ci_high: effect + z * se,
+                runs: stats.len(),
+            });
         }
         let n = stats.len() as f64;
         for (f, &(option, low, high)) in SCREENED.iter().enumerate() {
@@ -239,6 +266,21 @@ pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<
         }
     }
     effects
+}
+
+/// The calibration claims the screening gives no main effects for: some run has no
+/// statistic for them (every trial of one of its points censored, say).
+pub fn without_effects(runs: &[Scored], claims: &ClaimSet) -> Vec<u32> {
+    claims
+        .claims
+        .iter()
+        .filter(|c| Held::of(c) == Held::Calibration)
+        .filter(|c| {
+            runs.iter()
+                .any(|s| s.of(c.id).and_then(statistic).is_none())
+        })
+        .map(|c| c.id)
+        .collect()
 }
 
 /// The header of `readings.csv`: the stage and reading, every option in [`CHOICES`]
@@ -415,11 +457,12 @@ mod tests {
         assert_eq!(statistic(&assessment(2, Verdict::NoData, vec![])), None);
     }
 
-    /// A factor that alone moves a claim's statistic by +2 between its levels has a
-    /// main effect of 2, and every other factor of 0, whatever the design's aliasing.
+    /// Planted effects come back exactly whatever the design's aliasing: +2 for one
+    /// two-level option between its levels, +4 and −1 for M at 300 and at 100 against
+    /// 150, and 0 for every other option.
     #[test]
-    fn main_effects_recover_a_planted_effect() {
-        let design = Design::resolution_iv(SCREENED.len()).unwrap();
+    fn main_effects_recover_planted_effects() {
+        let design = Design::mixed(SCREENED.len()).unwrap();
         let claims = ClaimSet::thesis();
         let target = claims
             .claims
@@ -427,41 +470,50 @@ mod tests {
             .find(|c| Held::of(c) == Held::Calibration)
             .unwrap()
             .id;
-        let planted = 6; // rgc_goal
+        let planted = 5;
+        assert_eq!(SCREENED[planted].0, "rgc_goal");
         let runs: Vec<Scored> = (0..design.runs())
             .map(|r| {
-                let s = if design.high(r, planted) { 3.0 } else { 1.0 };
+                let m = [0.0, -1.0, 4.0][design.level(r)];
+                let s = 1.0 + m + if design.high(r, planted) { 2.0 } else { 0.0 };
+                let a = assessment(
+                    target,
+                    Verdict::Reproduced,
+                    vec![check(Expect::Rise, s, 0.5, 1.0)],
+                );
                 Scored {
                     reading: Reading::literal(),
-                    assessments: vec![(
-                        Held::Calibration,
-                        assessment(
-                            target,
-                            Verdict::Reproduced,
-                            vec![check(Expect::Rise, s, 0.5, 1.0)],
-                        ),
-                    )],
+                    assessments: vec![(Held::Calibration, a)],
                     censored: 0,
                 }
             })
             .collect();
         let effects = main_effects(&design, &runs, &claims);
-        assert_eq!(effects.len(), SCREENED.len());
+        assert_eq!(effects.len(), SCREENED.len() + 2);
+        let z = 1.959963984540054;
         for e in &effects {
-            let want = if e.option == SCREENED[planted].0 {
-                2.0
-            } else {
-                0.0
+            let (want, se) = match (e.option, e.high) {
+                ("chunk_limit", "100") => {
+                    (-1.0, (8.0 * 0.25 / 64.0 + 16.0 * 0.25 / 256.0f64).sqrt())
+                }
+                ("chunk_limit", "300") => {
+                    (4.0, (8.0 * 0.25 / 64.0 + 16.0 * 0.25 / 256.0f64).sqrt())
+                }
+                (o, _) => (
+                    if o == "rgc_goal" { 2.0 } else { 0.0 },
+                    (0.25f64 * 32.0).sqrt() * 2.0 / 32.0,
+                ),
             };
             assert!(
                 (e.effect - want).abs() < 1e-12,
-                "{}: {}",
+                "{} {}: {}",
                 e.option,
+                e.high,
                 e.effect
             );
-            let half = 1.959963984540054 * (0.25f64 * 32.0).sqrt() * 2.0 / 32.0;
-            assert!((e.ci_high - e.effect - half).abs() < 1e-9);
+            assert!((e.ci_high - e.effect - z * se).abs() < 1e-9, "{}", e.option);
         }
+        assert!(without_effects(&runs, &claims).iter().all(|&c| c != target));
     }
 
     #[test]

@@ -9,13 +9,17 @@
 //! many factors (Box, Hunter & Hunter, "Statistics for Experimenters", 2nd ed., §6.13,
 //! the fold-over of a saturated resolution III design).
 
-/// A resolution IV two-level design: `runs` runs of `columns.len()` factors.
+/// A resolution IV two-level design: `runs` runs of `columns.len()` factors, and
+/// optionally one three-level factor on the first two base factors.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Design {
     /// The base factors (b of them, for 2^b runs).
     base: u32,
-    /// For each factor, the base factors whose product is its column (a bit mask).
+    /// For each two-level factor, the base factors whose product is its column (a bit
+    /// mask).
     columns: Vec<u32>,
+    /// Whether base factors A and B carry a three-level factor (see [`Design::mixed`]).
+    three_level: bool,
 }
 
 impl Design {
@@ -42,7 +46,52 @@ impl Design {
         Ok(Design {
             base,
             columns: masks,
+            three_level: false,
         })
+    }
+
+    /// One three-level factor and `factors` two-level ones. The three-level factor takes
+    /// its level from base factors A and B: level 0 where they agree (half the runs),
+    /// level 1 where A alone is high, level 2 where B alone is (a quarter each). The
+    /// two-level factors take odd-weight columns other than A and B, so within each of
+    /// the three levels every two-level factor is balanced (its column is none of 1,
+    /// A, B, AB) and each level's mean is clear of their main effects, and theirs clear
+    /// of its. Their main effects stay clear of interactions among themselves; the AB
+    /// part of the three-level factor is aliased with some of its interactions with
+    /// them (AB·C = ABC), the price of a third level in as many runs.
+    pub fn mixed(factors: usize) -> Result<Design, String> {
+        let mut base = 2;
+        let odd_without_ab = |b: u32| (1u32 << (b - 1)) as usize - 2;
+        while odd_without_ab(base) < factors {
+            base += 1;
+            if base > 20 {
+                return Err(format!(
+                    "{factors} factors is too many for a screening design"
+                ));
+            }
+        }
+        let mut masks: Vec<u32> = (1..1u32 << base)
+            .filter(|m| m.count_ones() % 2 == 1 && *m != 0b01 && *m != 0b10)
+            .collect();
+        masks.sort_by_key(|m| (m.count_ones(), *m));
+        masks.truncate(factors);
+        Ok(Design {
+            base,
+            columns: masks,
+            three_level: true,
+        })
+    }
+
+    /// The three-level factor's level in `run` (0, 1 or 2); 0 when the design has none.
+    pub fn level(&self, run: usize) -> usize {
+        if !self.three_level {
+            return 0;
+        }
+        match (run & 1 == 1, run & 2 == 2) {
+            (true, false) => 1,
+            (false, true) => 2,
+            _ => 0,
+        }
     }
 
     pub fn runs(&self) -> usize {
@@ -71,30 +120,18 @@ impl Design {
         }
     }
 
-    /// The design's generators in the usual notation, base factors named A, B, ...:
-    /// "F = ABC" for each factor beyond the base ones.
-    pub fn generators(&self) -> Vec<String> {
-        let word = |m: u32| -> String {
-            (0..self.base)
-                .filter(|i| m >> i & 1 == 1)
-                .map(|i| char::from(b'A' + i as u8))
-                .collect()
-        };
+    /// Each two-level factor's column as a word in the base factors A, B, ...: "C",
+    /// "ABC", ... (the three-level factor of a mixed design is on A and B).
+    pub fn columns(&self) -> Vec<String> {
         self.columns
             .iter()
-            .enumerate()
-            .filter(|(_, m)| m.count_ones() > 1)
-            .map(|(j, &m)| format!("{} = {}", factor_letter(j), word(m)))
+            .map(|&m| {
+                (0..self.base)
+                    .filter(|i| m >> i & 1 == 1)
+                    .map(|i| char::from(b'A' + i as u8))
+                    .collect()
+            })
             .collect()
-    }
-}
-
-/// The letter a factor goes by in [`Design::generators`]: A–Z, then A1, B1, ...
-fn factor_letter(j: usize) -> String {
-    let letter = char::from(b'A' + (j % 26) as u8);
-    match j / 26 {
-        0 => letter.to_string(),
-        n => format!("{letter}{n}"),
     }
 }
 
@@ -153,6 +190,41 @@ mod tests {
         assert_eq!(dot(&ab, &prod).abs(), d.runs() as f64);
     }
 
+    /// The mixed design: 14 two-level factors and one of three levels in 32 runs; every
+    /// two-level column balanced within each level, orthogonal to the others and to
+    /// their products; run 0 has everything low and level 0.
+    #[test]
+    fn fourteen_factors_and_a_three_level_one_in_32_runs() {
+        let d = Design::mixed(14).unwrap();
+        assert_eq!(d.runs(), 32);
+        let levels: Vec<usize> = (0..32).map(|r| d.level(r)).collect();
+        assert_eq!(levels.iter().filter(|&&l| l == 0).count(), 16);
+        assert_eq!(levels.iter().filter(|&&l| l == 1).count(), 8);
+        assert_eq!(levels.iter().filter(|&&l| l == 2).count(), 8);
+        assert_eq!(d.level(0), 0);
+        assert!((0..14).all(|f| !d.high(0, f)));
+        let cols: Vec<Vec<f64>> = (0..14).map(|f| column(&d, f)).collect();
+        for (i, a) in cols.iter().enumerate() {
+            for level in 0..3 {
+                let within: f64 = (0..32).filter(|&r| levels[r] == level).map(|r| a[r]).sum();
+                assert_eq!(within, 0.0, "factor {i} unbalanced at level {level}");
+            }
+            for (j, b) in cols.iter().enumerate() {
+                if j != i {
+                    assert_eq!(dot(a, b), 0.0, "factors {i} and {j}");
+                }
+                for (k, c) in cols.iter().enumerate().skip(j + 1) {
+                    if i != j && i != k {
+                        let bc: Vec<f64> = b.iter().zip(c).map(|(x, y)| x * y).collect();
+                        assert_eq!(dot(a, &bc), 0.0, "{i} aliased with {j}×{k}");
+                    }
+                }
+            }
+        }
+        assert!(Design::mixed(15).unwrap().runs() == 64);
+        assert_eq!(Design::resolution_iv(3).unwrap().level(3), 0);
+    }
+
     #[test]
     fn sizes_and_generators() {
         assert_eq!(Design::resolution_iv(1).unwrap().runs(), 2);
@@ -162,7 +234,9 @@ mod tests {
         assert_eq!(Design::resolution_iv(16).unwrap().runs(), 32);
         assert_eq!(Design::resolution_iv(17).unwrap().runs(), 64);
         assert!(Design::resolution_iv(0).is_err());
-        let g = Design::resolution_iv(6).unwrap().generators();
-        assert_eq!(g, vec!["E = ABC", "F = ABD"]);
+        let g = Design::resolution_iv(6).unwrap().columns();
+        assert_eq!(g, vec!["A", "B", "C", "D", "ABC", "ABD"]);
+        let m = Design::mixed(4).unwrap().columns();
+        assert_eq!(m, vec!["C", "D", "ABC", "ABD"]);
     }
 }

@@ -97,14 +97,17 @@ pub fn choice(option: &str) -> Option<&'static Choice> {
     CHOICES.iter().find(|c| c.option == option)
 }
 
-/// The two levels each option takes in the screening, low first: the literal value and
-/// the alternative the thesis's own words favour most (docs/MODEL.md), M at 100 and 300
-/// either side of its 150. `start_cells` is left out: the calibration experiments run
-/// the full team of 15, for whom both readings are the whole start line. The third
-/// levels (`rgc_goal` unknown, `credit_for` offer, M = 150) are measured alone.
-pub const SCREENED: [(&str, &str, &str); 15] = [
+/// The chunk limit M's three levels in the screening, the literal 150 first: the
+/// design's three-level factor (issue 14: M ∈ {100, 150, 300}).
+pub const SCREENED_M: (&str, [&str; 3]) = ("chunk_limit", ["150", "100", "300"]);
+
+/// The two levels each other option takes in the screening, low first: the literal
+/// value and the alternative the thesis's own words favour most (docs/MODEL.md).
+/// `start_cells` is left out: the calibration experiments run the full team of 15, for
+/// whom both readings are the whole start line. The third levels (`rgc_goal` unknown,
+/// `credit_for` offer) are measured alone.
+pub const SCREENED: [(&str, &str, &str); 14] = [
     ("testbed", "kirke1998", "kirke1998-dotted"),
-    ("chunk_limit", "100", "300"),
     ("mismatch", "babble", "follow"),
     ("blocked", "retry", "cease"),
     ("goal_list", "letters", "colours"),
@@ -220,16 +223,20 @@ impl Reading {
     }
 }
 
-/// The runs of a screening: the design's runs, each a reading named `s01`, `s02`, ...,
-/// the factors [`SCREENED`] in order (run 1 has every factor low).
+/// The runs of a screening: the design's runs, each a reading named `s01`, `s02`, ...:
+/// M at the design's three-level factor, the options [`SCREENED`] at its two-level
+/// ones in order. Run 1 has everything at its first level: the literal reading.
 pub fn screening(design: &Design) -> Vec<Reading> {
     (0..design.runs())
         .map(|run| {
-            let values: Vec<(&str, &str)> = SCREENED
-                .iter()
-                .enumerate()
-                .map(|(f, &(o, low, high))| (o, if design.high(run, f) { high } else { low }))
-                .collect();
+            let mut values: Vec<(&str, &str)> =
+                vec![(SCREENED_M.0, SCREENED_M.1[design.level(run)])];
+            values.extend(
+                SCREENED
+                    .iter()
+                    .enumerate()
+                    .map(|(f, &(o, low, high))| (o, if design.high(run, f) { high } else { low })),
+            );
             Reading::new(format!("s{:02}", run + 1), &values)
         })
         .collect()
@@ -316,11 +323,18 @@ mod tests {
     }
 
     #[test]
-    fn screening_runs_are_the_design_and_the_first_is_literal_but_for_m() {
-        let d = Design::resolution_iv(SCREENED.len()).unwrap();
+    fn screening_runs_are_the_design_and_the_first_is_literal() {
+        let d = Design::mixed(SCREENED.len()).unwrap();
         let runs = screening(&d);
         assert_eq!(runs.len(), 32);
-        assert_eq!(runs[0].set, vec![("chunk_limit", "100")]);
+        assert!(runs[0].set.is_empty());
+        for (m, n) in [("150", 16), ("100", 8), ("300", 8)] {
+            assert_eq!(
+                runs.iter().filter(|r| r.value("chunk_limit") == m).count(),
+                n,
+                "M = {m}"
+            );
+        }
         for (f, &(o, low, high)) in SCREENED.iter().enumerate() {
             let highs = runs.iter().filter(|r| r.value(o) == high).count();
             assert_eq!(highs, 16, "{o}");
