@@ -510,7 +510,10 @@ fn section(f: &Findings<'_>) -> String {
         let by = if r.decided_by.is_empty() {
             "no single option separates them".to_string()
         } else {
-            format!("exactly those with {}", r.decided_by.join(" or "))
+            format!(
+                "exactly those with {} (which may differ from the rest in other options too)",
+                r.decided_by.join(" or ")
+            )
         };
         let _ = writeln!(
             w,
@@ -549,8 +552,9 @@ fn section(f: &Findings<'_>) -> String {
         let ids: Vec<String> = missing.iter().map(u32::to_string).collect();
         let _ = writeln!(
             w,
-            "Claims {} have no main effects: some run has no statistic for them (every trial \
-             of one of its points censored).\n",
+            "For claims {} some runs have no statistic (every trial of one of their points \
+             censored): their effects are over the other runs, no longer a balanced design, \
+             and only approximate (`effects.csv` gives each effect's runs).\n",
             ids.join(", ")
         );
     }

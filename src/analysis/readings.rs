@@ -193,15 +193,17 @@ pub struct Effect {
     pub effect: f64,
     pub ci_low: f64,
     pub ci_high: f64,
-    /// The runs with a statistic for the claim (all of the design's, or none).
+    /// The runs with a statistic for the claim, out of the design's.
     pub runs: usize,
 }
 
 /// The main effect of each screened factor on each calibration claim's statistic, with
-/// a 95% interval: for a two-level option the balanced contrast (2/n) Σ sign·s over the
-/// n runs, whose standard error is (2/n) √Σ se²; for M, the mean at 100 and at 300 each
-/// less the mean at 150. A claim any run has no statistic for gets no effects (see
-/// [`without_effects`]).
+/// a 95% interval: the mean statistic of the runs at the high level less that of the
+/// runs at the low level (for M, at 100 and at 300 less at 150), with standard error
+/// √(Σse²/n_high² + Σse²/n_low²). Over a whole design this is the balanced contrast
+/// (2/n) Σ sign·s; a run with no statistic for the claim (all its trials of a point
+/// censored) is left out, which unbalances the design, so such a claim's effects are
+/// approximate and say over how many runs they are (see [`without_effects`]).
 pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<Effect> {
     let mut effects = Vec::new();
     let z = z(0.95);
@@ -210,66 +212,57 @@ pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<
         .iter()
         .filter(|c| Held::of(c) == Held::Calibration)
     {
-        let stats: Option<Vec<(f64, f64)>> = runs
+        let stats: Vec<(usize, f64, f64)> = runs
             .iter()
-            .map(|s| s.of(c.id).and_then(statistic))
+            .enumerate()
+            .filter_map(|(r, s)| s.of(c.id).and_then(statistic).map(|(v, se)| (r, v, se)))
             .collect();
-        let Some(stats) = stats else { continue };
-        if stats.len() != design.runs() {
-            continue;
-        }
-        let mean_at = |level: usize| {
-            let at: Vec<&(f64, f64)> = (0..stats.len())
-                .filter(|&r| design.level(r) == level)
-                .map(|r| &stats[r])
-                .collect();
-            let n = at.len() as f64;
-            let mean = at.iter().map(|(s, _)| s).sum::<f64>() / n;
-            let var = at.iter().map(|(_, se)| se * se).sum::<f64>() / (n * n);
-            (mean, var)
+        // The mean and its variance over the runs `at` picks.
+        let mean_of = |at: &dyn Fn(usize) -> bool| {
+            let chosen: Vec<&(usize, f64, f64)> = stats.iter().filter(|(r, _, _)| at(*r)).collect();
+            let n = chosen.len() as f64;
+            (n > 0.0).then(|| {
+                let mean = chosen.iter().map(|(_, v, _)| v).sum::<f64>() / n;
+                let var = chosen.iter().map(|(_, _, se)| se * se).sum::<f64>() / (n * n);
+                (mean, var)
+            })
         };
-        let (base, base_var) = mean_at(0);
+        let mut push =
+            |option, low, high, hi: &dyn Fn(usize) -> bool, lo: &dyn Fn(usize) -> bool| {
+                if let (Some((mh, vh)), Some((ml, vl))) = (mean_of(hi), mean_of(lo)) {
+                    let (effect, se) = (mh - ml, (vh + vl).sqrt());
+                    effects.push(Effect {
+                        option,
+                        low,
+                        high,
+                        claim: c.id,
+                        effect,
+                        ci_low: effect - z * se,
+                        ci_high: effect + z * se,
+                        runs: stats.len(),
+                    });
+                }
+            };
         for level in 1..3 {
-            let (m, var) = mean_at(level);
-            let (effect, se) = (m - base, (var + base_var).sqrt());
-            effects.push(Effect {
-                option: SCREENED_M.0,
-                low: SCREENED_M.1[0],
-                high: SCREENED_M.1[level],
-                claim: c.id,
-                effect,
-                ci_low: effect - z * se,
-                ci_high: effect + z * se,
-                runs: stats.len(),
-            });
+            push(
+                SCREENED_M.0,
+                SCREENED_M.1[0],
+                SCREENED_M.1[level],
+                &|r| design.level(r) == level,
+                &|r| design.level(r) == 0,
+            );
         }
-        let n = stats.len() as f64;
         for (f, &(option, low, high)) in SCREENED.iter().enumerate() {
-            let effect: f64 = stats
-                .iter()
-                .enumerate()
-                .map(|(r, (s, _))| design.sign(r, f) * s)
-                .sum::<f64>()
-                * 2.0
-                / n;
-            let se = stats.iter().map(|(_, se)| se * se).sum::<f64>().sqrt() * 2.0 / n;
-            effects.push(Effect {
-                option,
-                low,
-                high,
-                claim: c.id,
-                effect,
-                ci_low: effect - z * se,
-                ci_high: effect + z * se,
-                runs: stats.len(),
+            push(option, low, high, &|r| design.high(r, f), &|r| {
+                !design.high(r, f)
             });
         }
     }
     effects
 }
 
-/// The calibration claims the screening gives no main effects for: some run has no
-/// statistic for them (every trial of one of its points censored, say).
+/// The calibration claims whose main effects leave out some run: it has no statistic
+/// for them (every trial of one of its points censored, say).
 pub fn without_effects(runs: &[Scored], claims: &ClaimSet) -> Vec<u32> {
     claims
         .claims
@@ -514,6 +507,25 @@ mod tests {
             assert!((e.ci_high - e.effect - z * se).abs() < 1e-9, "{}", e.option);
         }
         assert!(without_effects(&runs, &claims).iter().all(|&c| c != target));
+        // A run without data is left out: the effects are over the other 31 runs, and
+        // the planted one still comes back (no other factor moves the statistic).
+        let mut short: Vec<Scored> = runs
+            .iter()
+            .enumerate()
+            .map(|(r, s)| {
+                let mut s = s.clone();
+                let v = if design.high(r, planted) { 3.0 } else { 1.0 };
+                s.assessments[0].1.checks = vec![check(Expect::Rise, v, 0.5, 1.0)];
+                s
+            })
+            .collect();
+        short[3].assessments[0].1.checks.clear();
+        let effects = main_effects(&design, &short, &claims);
+        assert_eq!(effects.len(), SCREENED.len() + 2);
+        assert!(effects.iter().all(|e| e.runs == 31));
+        let rgc = effects.iter().find(|e| e.option == "rgc_goal").unwrap();
+        assert!((rgc.effect - 2.0).abs() < 1e-12);
+        assert!(without_effects(&short, &claims).contains(&target));
     }
 
     #[test]
