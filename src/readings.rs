@@ -540,13 +540,6 @@ fn section(f: &Findings<'_>) -> String {
         );
     }
     let _ = writeln!(w, "\n### Main effects in the screening\n");
-    let _ = writeln!(
-        w,
-        "Each option's effect on each calibration claim's statistic (the mean over its checks of \
-         the estimate on the claim's side, in units of δ; positive is towards the claim), high \
-         level minus low, with a 95% interval; `effects.csv` has them all. The effects whose \
-         interval excludes 0, largest first:\n"
-    );
     let missing = without_effects(f.screened, f.claims);
     if !missing.is_empty() {
         let ids: Vec<String> = missing.iter().map(u32::to_string).collect();
@@ -558,20 +551,34 @@ fn section(f: &Findings<'_>) -> String {
             ids.join(", ")
         );
     }
-    let mut clear: Vec<&Effect> = f
-        .effects
+    let _ = writeln!(
+        w,
+        "Each option's effect on each calibration claim's statistic (the mean over its checks of \
+         the estimate on the claim's side, in units of the claim's δ; positive is towards the \
+         claim), high level minus low, with a 95% interval; `effects.csv` has them all. For \
+         each claim, the two largest whose interval excludes 0:\n"
+    );
+    let _ = writeln!(w, "| claim | option | low → high | effect | 95% interval |");
+    let _ = writeln!(w, "|---:|---|---|---:|---|");
+    for c in f
+        .claims
+        .claims
         .iter()
-        .filter(|e| e.ci_low > 0.0 || e.ci_high < 0.0)
-        .collect();
-    clear.sort_by(|a, b| b.effect.abs().total_cmp(&a.effect.abs()));
-    let _ = writeln!(w, "| option | low → high | claim | effect | 95% interval |");
-    let _ = writeln!(w, "|---|---|---:|---:|---|");
-    for e in clear.iter().take(20) {
-        let _ = writeln!(
-            w,
-            "| {} | {} → {} | {} | {:+.2} | [{:+.2}, {:+.2}] |",
-            e.option, e.low, e.high, e.claim, e.effect, e.ci_low, e.ci_high
-        );
+        .filter(|c| Held::of(c) == Held::Calibration)
+    {
+        let mut clear: Vec<&Effect> = f
+            .effects
+            .iter()
+            .filter(|e| e.claim == c.id && (e.ci_low > 0.0 || e.ci_high < 0.0))
+            .collect();
+        clear.sort_by(|a, b| b.effect.abs().total_cmp(&a.effect.abs()));
+        for e in clear.iter().take(2) {
+            let _ = writeln!(
+                w,
+                "| {} | {} | {} → {} | {:+.2} | [{:+.2}, {:+.2}] |",
+                e.claim, e.option, e.low, e.high, e.effect, e.ci_low, e.ci_high
+            );
+        }
     }
     let _ = writeln!(
         w,
