@@ -183,7 +183,8 @@ pub fn readings(
 /// Runs one stage into its subfolder (or, for a shard, into `<stage>.shard-I-of-N`) and
 /// reads back its trials; `None` when a shard has run its part and the stage's shards
 /// must be merged before the search can go on. A stage whose folder already holds all
-/// its trials (finished earlier, or merged from shards) is not run again.
+/// its trials (finished earlier, or merged from shards) is not run again, unless
+/// `--force` asks.
 fn stage(
     s: &Search,
     (index, name, trials_after): (usize, &'static str, usize),
@@ -192,7 +193,7 @@ fn stage(
     err: &mut dyn Write,
 ) -> Result<Option<StageData>, ReproduceError> {
     let whole = s.run.out.join(name);
-    if !folder::holds_complete(&whole, &exp.plan, None)? {
+    if s.run.force || !folder::holds_complete(&whole, &exp.plan, None)? {
         let sub = match s.run.shard {
             None => whole.clone(),
             Some(sh) => s

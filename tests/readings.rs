@@ -74,6 +74,21 @@ fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
         before,
         "a second search over a finished one changed a table"
     );
+    // Forced, every stage runs again, on one thread: the same bytes as on two.
+    let modified = |d: &Path| {
+        fs::metadata(d.join("alone/trials.csv"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let first = modified(&dir);
+    ok(&search(&dir, &["--threads", "1", "--force"]));
+    assert_ne!(modified(&dir), first, "--force reran the stages");
+    assert_eq!(
+        snapshot(&dir),
+        before,
+        "one thread gave other bytes than two"
+    );
 
     // Sharded: each shard runs its part of the first stage and stops; the stage's
     // shards merged are the unsharded stage, byte for byte.
