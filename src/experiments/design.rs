@@ -29,25 +29,7 @@ impl Design {
         if factors == 0 {
             return Err("a design needs at least one factor".to_string());
         }
-        let mut base = 1;
-        while 1usize << (base - 1) < factors {
-            base += 1;
-            if base > 20 {
-                return Err(format!(
-                    "{factors} factors is too many for a screening design"
-                ));
-            }
-        }
-        let mut masks: Vec<u32> = (1..1u32 << base)
-            .filter(|m| m.count_ones() % 2 == 1)
-            .collect();
-        masks.sort_by_key(|m| (m.count_ones(), *m));
-        masks.truncate(factors);
-        Ok(Design {
-            base,
-            columns: masks,
-            three_level: false,
-        })
+        Design::odd_columns(factors, false)
     }
 
     /// One three-level factor and `factors` two-level ones. The three-level factor takes
@@ -60,9 +42,17 @@ impl Design {
     /// part of the three-level factor is aliased with some of its interactions with
     /// them (AB·C = ABC), the price of a third level in as many runs.
     pub fn mixed(factors: usize) -> Result<Design, String> {
-        let mut base = 2;
-        let odd_without_ab = |b: u32| (1u32 << (b - 1)) as usize - 2;
-        while odd_without_ab(base) < factors {
+        Design::odd_columns(factors, true)
+    }
+
+    /// The fewest base factors whose odd-weight columns (less A and B when they carry a
+    /// three-level factor) number at least `factors`, and the first `factors` of those
+    /// columns by weight, then by mask.
+    fn odd_columns(factors: usize, three_level: bool) -> Result<Design, String> {
+        let reserved: &[u32] = if three_level { &[0b01, 0b10] } else { &[] };
+        let usable = |b: u32| (1usize << (b - 1)) - reserved.len();
+        let mut base = if three_level { 2 } else { 1 };
+        while usable(base) < factors {
             base += 1;
             if base > 20 {
                 return Err(format!(
@@ -71,14 +61,14 @@ impl Design {
             }
         }
         let mut masks: Vec<u32> = (1..1u32 << base)
-            .filter(|m| m.count_ones() % 2 == 1 && *m != 0b01 && *m != 0b10)
+            .filter(|m| m.count_ones() % 2 == 1 && !reserved.contains(m))
             .collect();
         masks.sort_by_key(|m| (m.count_ones(), *m));
         masks.truncate(factors);
         Ok(Design {
             base,
             columns: masks,
-            three_level: true,
+            three_level,
         })
     }
 
