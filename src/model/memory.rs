@@ -116,48 +116,18 @@ impl Chunk {
     }
 }
 
-/// What a robot replaying a route does after a mismatch (the `--mismatch` reading;
-/// §3.3.2 gives a general rule and a worked example that differ, docs/MODEL.md "After a
-/// mismatch").
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    serde::Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_a_mismatch
-)]
-pub enum Mismatch {
-    /// "It will thus start relearning, ignoring all stored actions from this point -
-    /// but keeping the earlier actions in the sequence - and just motor babbling."
-    #[default]
-    Babble,
-    /// The worked example: it relearns the mismatched SAP and goes on recalling the
-    /// stored actions after it ("It will then turn left and be facing [A,red]").
-    Follow,
-}
-
-impl Mismatch {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
+reading! {
+    /// What a robot replaying a route does after a mismatch (the `--mismatch` reading;
+    /// §3.3.2 gives a general rule and a worked example that differ, docs/MODEL.md "After a
+    /// mismatch").
+    Mismatch, "a mismatch reading", not_a_mismatch {
+        /// "It will thus start relearning, ignoring all stored actions from this point -
+        /// but keeping the earlier actions in the sequence - and just motor babbling."
+        Babble,
+        /// The worked example: it relearns the mismatched SAP and goes on recalling the
+        /// stored actions after it ("It will then turn left and be facing [A,red]").
+        Follow,
     }
-}
-
-fn not_a_mismatch(s: &str) -> String {
-    use strum::VariantNames;
-    crate::model::not_one_of("mismatch reading", s, Mismatch::VARIANTS)
 }
 
 /// Names a stored chunk within one robot's memory.

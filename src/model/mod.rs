@@ -6,6 +6,65 @@
 //! [`mission`] (one mission, §4.1), which tells a [`record`]er what happens as it
 //! runs, if one listens.
 
+/// Declares an option of the model (a reading): an enum named on the command line, in
+/// specs and outputs by its kebab-case variant names (strum and serde agree), its first
+/// variant the default, `name()` its name, and a parse error that lists every value.
+macro_rules! reading {
+    (
+        $(#[$doc:meta])*
+        $name:ident, $noun:literal, $err:ident {
+            $(#[$ddoc:meta])* $default:ident,
+            $( $(#[$vdoc:meta])* $variant:ident, )+
+        }
+    ) => {
+        $(#[$doc])*
+        #[derive(
+            Clone,
+            Copy,
+            Debug,
+            Default,
+            PartialEq,
+            Eq,
+            Hash,
+            ::serde::Serialize,
+            ::serde::Deserialize,
+            ::strum::IntoStaticStr,
+            ::strum::EnumString,
+            ::strum::VariantNames,
+        )]
+        #[serde(rename_all = "kebab-case")]
+        #[strum(serialize_all = "kebab-case", parse_err_ty = String, parse_err_fn = $err)]
+        pub enum $name {
+            $(#[$ddoc])*
+            #[default]
+            $default,
+            $( $(#[$vdoc])* $variant, )+
+        }
+
+        impl $name {
+            /// The name the command line, specs and outputs use (the serde name too).
+            pub fn name(self) -> &'static str {
+                self.into()
+            }
+        }
+
+        fn $err(s: &str) -> String {
+            use ::strum::VariantNames;
+            $crate::model::not_one_of(s, $noun, $name::VARIANTS)
+        }
+    };
+}
+
+/// A reading's parse error, as every option enum's `FromStr` gives it: "'x' is not
+/// {noun}: expected 'a', 'b' or 'c'".
+pub(crate) fn not_one_of(s: &str, noun: &str, names: &[&str]) -> String {
+    let (last, rest) = names.split_last().expect("a reading has variants");
+    format!(
+        "'{s}' is not {noun}: expected '{}' or '{last}'",
+        rest.join("', '")
+    )
+}
+
 pub mod bus;
 pub mod goals;
 pub mod memory;
@@ -14,12 +73,3 @@ pub mod policy;
 pub mod record;
 pub mod robot;
 pub mod testbed;
-
-/// A reading's parse error, as every option enum's `FromStr` gives it: "'x' is not a
-/// {what}: expected 'a' or 'b'".
-pub(crate) fn not_one_of(what: &str, s: &str, variants: &[&str]) -> String {
-    format!(
-        "'{s}' is not a {what}: expected '{}'",
-        variants.join("' or '")
-    )
-}

@@ -146,48 +146,16 @@ impl PeerCounters {
     }
 }
 
-/// Who credits a robot for answering an RGC (§3.3.5 leaves this open).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_a_credit
-)]
-pub enum Credit {
-    /// Only the requester credits the robot that answered its RGC, the parenthesis of
-    /// §3.3.5 ("whenever robot 1 has a chunk that robot 2 has requested").
-    #[default]
-    Own,
-    /// Every robot that hears the broadcast rRGC credits its sender (rRGCs are broadcast,
-    /// §3.3.4.1, so every robot learns who answers).
-    Overheard,
-}
-
-impl Credit {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
+reading! {
+    /// Who credits a robot for answering an RGC (§3.3.5 leaves this open).
+    Credit, "a credit reading", not_a_credit {
+        /// Only the requester credits the robot that answered its RGC, the parenthesis of
+        /// §3.3.5 ("whenever robot 1 has a chunk that robot 2 has requested").
+        Own,
+        /// Every robot that hears the broadcast rRGC credits its sender (rRGCs are broadcast,
+        /// §3.3.4.1, so every robot learns who answers).
+        Overheard,
     }
-}
-
-fn not_a_credit(s: &str) -> String {
-    format!(
-        "'{s}' is not a credit reading: expected '{}'",
-        Credit::VARIANTS.join("' or '")
-    )
 }
 
 /// How a team shares routes: the co-operation policy. The thesis's model is

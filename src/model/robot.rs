@@ -99,44 +99,21 @@ impl Action {
     }
 }
 
-/// What a babbling robot does when the cell in front is an obstacle or a cue (the
-/// `--blocked` reading; §3.3.2 says only that it "will then cease trying to move into the
-/// obstacle", docs/MODEL.md "A robot facing an obstacle").
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    serde::Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_a_blocked
-)]
-pub enum Blocked {
-    /// It draws from the §3.3.1 distribution as anywhere: forward, with probability
-    /// 0.66, bumps and leaves it where it is.
-    #[default]
-    Retry,
-    /// Until its pose changes it draws among the other three actions
-    /// ([`Action::babble_except_forward`]).
-    Cease,
+reading! {
+    /// What a babbling robot does when the cell in front is an obstacle or a cue (the
+    /// `--blocked` reading; §3.3.2 says only that it "will then cease trying to move into the
+    /// obstacle", docs/MODEL.md "A robot facing an obstacle").
+    Blocked, "a reading of a blocked robot", not_a_blocked {
+        /// It draws from the §3.3.1 distribution as anywhere: forward, with probability
+        /// 0.66, bumps and leaves it where it is.
+        Retry,
+        /// Until its pose changes it draws among the other three actions
+        /// ([`Action::babble_except_forward`]).
+        Cease,
+    }
 }
 
 impl Blocked {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
-    }
-
     /// §3.3.2, "will then cease trying to move into the obstacle": the action a robot
     /// at `pose` babbles. Under `retry` this is [`Action::babble`] and reads nothing
     /// else; under `cease` a robot facing anything but a free cell does not draw
@@ -149,11 +126,6 @@ impl Blocked {
             Blocked::Cease => Action::babble(rng),
         }
     }
-}
-
-fn not_a_blocked(s: &str) -> String {
-    use strum::VariantNames;
-    crate::model::not_one_of("reading of a blocked robot", s, Blocked::VARIANTS)
 }
 
 /// Where a robot is and which way it faces. `cell` is a padded grid index of the testbed.

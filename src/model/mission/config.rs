@@ -1,7 +1,5 @@
 //! What a mission is (§4.1, §4.2.3): its team, goals, co-operation and limits, and the one check that it fits its testbed.
 
-use serde::Serialize;
-
 use crate::model::memory::Mismatch;
 use crate::model::policy::{check_counter_prior, Credit, Policy, K};
 use crate::model::robot::Blocked;
@@ -60,81 +58,28 @@ impl Default for MissionConfig {
     }
 }
 
-/// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    serde::Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_a_goal_order
-)]
-pub enum GoalOrder {
-    /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
-    #[default]
-    Same,
-    /// Each robot lists them in its own random order, drawn at the start of the mission.
-    Shuffled,
-}
-
-impl GoalOrder {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
+reading! {
+    /// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
+    GoalOrder, "a goal order", not_a_goal_order {
+        /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
+        Same,
+        /// Each robot lists them in its own random order, drawn at the start of the mission.
+        Shuffled,
     }
 }
 
-fn not_a_goal_order(s: &str) -> String {
-    use strum::VariantNames;
-    crate::model::not_one_of("goal order", s, GoalOrder::VARIANTS)
-}
-
-/// Which start cells a team smaller than the testbed's start line takes (the
-/// `--start-cells` reading; docs/MODEL.md "The start cells").
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    serde::Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_start_cells
-)]
-pub enum StartCells {
-    /// The first P start cells in reading order.
-    #[default]
-    First,
-    /// P cells spread evenly along the start line.
-    Spread,
+reading! {
+    /// Which start cells a team smaller than the testbed's start line takes (the
+    /// `--start-cells` reading; docs/MODEL.md "The start cells").
+    StartCells, "a start-cells reading", not_start_cells {
+        /// The first P start cells in reading order.
+        First,
+        /// P cells spread evenly along the start line.
+        Spread,
+    }
 }
 
 impl StartCells {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
-    }
-
     /// §4.1 and §4.2.4: the cells a team of `robots` starts on, from the testbed's
     /// `line` of start cells in reading order. §4.2.4 runs teams of 3 to 15 and §4.1
     /// puts the team "in a line across the top", leaving open where a smaller team
@@ -161,46 +106,18 @@ impl StartCells {
     }
 }
 
-fn not_start_cells(s: &str) -> String {
-    use strum::VariantNames;
-    crate::model::not_one_of("start-cells reading", s, StartCells::VARIANTS)
-}
-
-/// The order the mission goals are listed in (the `--goal-list` reading; §4.2.3 names
-/// the goals, not their order: docs/MODEL.md "The goal list").
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    Serialize,
-    serde::Deserialize,
-    strum::IntoStaticStr,
-    strum::EnumString,
-    strum::VariantNames,
-)]
-#[serde(rename_all = "lowercase")]
-#[strum(
-    serialize_all = "lowercase",
-    parse_err_ty = String,
-    parse_err_fn = not_a_goal_sequence
-)]
-pub enum GoalSequence {
-    /// Letter by letter: [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
-    #[default]
-    Letters,
-    /// Colour by colour: [A,red], [B,red], ..., then green, yellow and blue.
-    Colours,
+reading! {
+    /// The order the mission goals are listed in (the `--goal-list` reading; §4.2.3 names
+    /// the goals, not their order: docs/MODEL.md "The goal list").
+    GoalSequence, "a goal list", not_a_goal_sequence {
+        /// Letter by letter: [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...
+        Letters,
+        /// Colour by colour: [A,red], [B,red], ..., then green, yellow and blue.
+        Colours,
+    }
 }
 
 impl GoalSequence {
-    /// The name the command line, specs and outputs use (the serde name too).
-    pub fn name(self) -> &'static str {
-        self.into()
-    }
-
     /// §4.2.3: "Each robot's n goals where the first n letters of the alphabet in red,
     /// green, yellow and blue." `goals` are [`mission_goals`], letter by letter;
     /// `colours` lists the same goals colour by colour (red, green, yellow, blue, as
@@ -215,11 +132,6 @@ impl GoalSequence {
             });
         }
     }
-}
-
-fn not_a_goal_sequence(s: &str) -> String {
-    use strum::VariantNames;
-    crate::model::not_one_of("goal list", s, GoalSequence::VARIANTS)
 }
 
 /// A mission that cannot be set up on the given testbed. Each message names the value

@@ -4,64 +4,6 @@
 //! `Mission::goal_to_ask`, `Mission::credit`, ...); this module names the choices, and
 //! docs/MODEL.md quotes the thesis's words on each side.
 
-use serde::{Deserialize, Serialize};
-
-/// Declares a reading: an enum named on the command line, in specs and outputs by its
-/// kebab-case variant names (strum and serde agree), its first variant the default.
-macro_rules! reading {
-    (
-        $(#[$doc:meta])*
-        $name:ident, $noun:literal, $err:ident {
-            $(#[$ddoc:meta])* $default:ident,
-            $( $(#[$vdoc:meta])* $variant:ident, )+
-        }
-    ) => {
-        $(#[$doc])*
-        #[derive(
-            Clone,
-            Copy,
-            Debug,
-            Default,
-            PartialEq,
-            Eq,
-            Hash,
-            Serialize,
-            Deserialize,
-            strum::IntoStaticStr,
-            strum::EnumString,
-            strum::VariantNames,
-        )]
-        #[serde(rename_all = "kebab-case")]
-        #[strum(serialize_all = "kebab-case", parse_err_ty = String, parse_err_fn = $err)]
-        pub enum $name {
-            $(#[$ddoc])*
-            #[default]
-            $default,
-            $( $(#[$vdoc])* $variant, )+
-        }
-
-        impl $name {
-            /// The name the command line, specs and outputs use (the serde name too).
-            pub fn name(self) -> &'static str {
-                self.into()
-            }
-        }
-
-        fn $err(s: &str) -> String {
-            use strum::VariantNames;
-            not_one_of(s, $noun, $name::VARIANTS)
-        }
-    };
-}
-
-fn not_one_of(s: &str, noun: &str, names: &[&str]) -> String {
-    let (last, rest) = names.split_last().expect("a reading has variants");
-    format!(
-        "'{s}' is not {noun}: expected '{}' or '{last}'",
-        rest.join("', '")
-    )
-}
-
 reading! {
     /// Which goal an RGC asks about (§3.3.4.1, §4.2.1).
     RgcGoal, "an RGC goal", not_an_rgc_goal {
