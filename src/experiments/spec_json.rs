@@ -38,13 +38,15 @@ pub(crate) fn read<T: DeserializeOwned>(origin: &str, text: &str) -> Result<T, S
         origin: origin.to_string(),
         position: (e.line() > 0).then(|| (e.line(), e.column().max(1))),
         key: None,
-        message: e
-            .to_string()
-            .split(" at line ")
-            .next()
-            .unwrap_or("")
-            .to_string(),
+        message: serde_message(&e),
     })
+}
+
+/// serde_json's message without its " at line L column C", which every caller gives as
+/// `:L:C` after the file's name instead.
+pub(crate) fn serde_message(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    text.split(" at line ").next().unwrap_or("").to_string()
 }
 
 /// A spec whose JSON value is not an object (`[...]`, a number, a string), named as

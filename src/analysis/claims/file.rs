@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 pub use super::point::PointSpec;
+use crate::experiments::spec_json::serde_message;
 use crate::experiments::{Metric, Point};
 use crate::model::mission::GoalOrder;
 use crate::model::policy::{Credit, PolicyKind, K};
@@ -219,12 +220,7 @@ impl ClaimSet {
         let raw: RawFile = serde_json::from_str(text).map_err(|e| ClaimsError {
             origin: origin.to_string(),
             place: format!(":{}:{}", e.line(), e.column().max(1)),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
+            message: serde_message(&e),
         })?;
         Validator { origin }.file(raw)
     }
