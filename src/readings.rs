@@ -120,14 +120,14 @@ pub fn readings(
     else {
         return Ok(());
     };
-    write_csv(&dir.join("alone.csv"), &alone_rows(&alone))?;
+    write_rows(&dir.join("alone.csv"), &alone_rows(&alone))?;
 
     let Some(screen) = stage(s, (2, "screening", confirm_size), screen_exp, out, err)? else {
         return Ok(());
     };
     let screened = screen.score(&runs, &claims, &[Held::Calibration]);
     let effects = main_effects(&design, &screened, &claims);
-    write_effects(&dir.join("effects.csv"), &effects)?;
+    write_rows(&dir.join("effects.csv"), &effects)?;
     write_readings_csv(dir, &[("screening", &screened)])?;
 
     // Chosen on the calibration claims of the screening alone (run 1, the literal
@@ -341,22 +341,15 @@ fn write_readings_csv(
     for (stage, scored) in stages {
         rows.extend(reading_records(stage, scored));
     }
-    write_csv(&dir.join("readings.csv"), &rows)
+    write_rows(&dir.join("readings.csv"), &rows)
 }
 
-fn write_effects(path: &Path, effects: &[Effect]) -> Result<(), ReproduceError> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for e in effects {
-        w.serialize(e).map_err(|e| io_error(path, e.into()))?;
-    }
-    let bytes = w.into_inner().map_err(|e| io_error(path, e.into_error()))?;
-    files::write_atomically(path, &bytes).map_err(|source| io_error(path, source))
-}
-
-fn write_csv(path: &Path, rows: &[Vec<String>]) -> Result<(), ReproduceError> {
+/// Writes `rows` as CSV, whole or not at all: a struct's fields give the header, a
+/// `Vec<String>` row is written as it is.
+fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), ReproduceError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        w.write_record(r).map_err(|e| io_error(path, e.into()))?;
+        w.serialize(r).map_err(|e| io_error(path, e.into()))?;
     }
     let bytes = w.into_inner().map_err(|e| io_error(path, e.into_error()))?;
     files::write_atomically(path, &bytes).map_err(|source| io_error(path, source))
