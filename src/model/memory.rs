@@ -171,6 +171,9 @@ pub struct Memory {
     /// oldest such route, in that route's order: goal generation's heads without the
     /// repeats.
     heads_by_tail: Vec<Vec<(CueId, ChunkId)>>,
+    /// For each head cue, the tails it has routes to (in no set order): the pairs
+    /// [`Memory::route_to_first_goal`] looks at, not every cue.
+    tails_by_head: Vec<Vec<CueId>>,
     /// The chunk being learned into, unless `replay` is set. It keeps its buffer for the
     /// whole mission (emptied, never dropped), so learning does not allocate: only a
     /// route that is stored gets a buffer of its own, of its exact length.
@@ -202,6 +205,7 @@ impl Memory {
             best: vec![BTreeSet::new(); cues * cues],
             by_pair: vec![Vec::new(); cues * cues],
             heads_by_tail: vec![Vec::new(); cues],
+            tails_by_head: vec![Vec::new(); cues],
             working: Chunk {
                 saps: Vec::with_capacity(limit.min(256)),
                 origin: Origin::Experience,
@@ -271,6 +275,7 @@ impl Memory {
         self.by_pair[slot].push(id);
         if self.by_pair[slot].len() == 1 {
             self.heads_by_tail[tail.index()].push((head, id));
+            self.tails_by_head[head.index()].push(tail);
         }
         self.chunks.push(chunk);
         id
@@ -309,6 +314,9 @@ impl Memory {
             }
         }
         self.best[slot].remove(&(chunk.len(), id));
+        if self.by_pair[slot].is_empty() {
+            self.tails_by_head[head.index()].retain(|&t| t != tail);
+        }
         // The head keeps its place among the tail's heads unless this was its oldest
         // route: then it moves to the place of its next oldest, or goes.
         let heads = &mut self.heads_by_tail[tail.index()];
@@ -359,9 +367,9 @@ impl Memory {
     ) -> Option<ChunkId> {
         // The best route of each (from, goal) pair, the earliest goal's winning: what
         // scanning every route from `from` by (rank, length, age) would pick.
-        (0..self.by_tail.len())
-            .filter_map(|t| {
-                let tail = CueId(t as u8);
+        self.tails_by_head[from.index()]
+            .iter()
+            .filter_map(|&tail| {
                 let r = rank(tail)?;
                 let &(len, id) = self.best[self.pair(from, tail)].first()?;
                 Some((r, len, id))
