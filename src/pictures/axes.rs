@@ -3,7 +3,7 @@
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::prelude::*;
 
-use super::figure::DataPoint;
+use super::style::DataPoint;
 use crate::experiments::FigureKind;
 
 /// A tick step of 1, 2, 2.5 or 5 times a power of ten giving about `target` ticks.

@@ -3,68 +3,22 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
-use serde::{Deserialize, Serialize};
 
 use super::axes::{plain, tick_label, x_axis, y_axis, Axis};
 use super::err;
+use super::heading::Heading;
 use super::legend::Legend;
 use super::markers::{draw_marker, series_style};
 use super::png::{draw_png, PNG_SCALE};
-use super::svg::{annotate_svg, draw_svg};
-use super::text::{font, pack, text_width, wrap};
+use super::style::{zero_style, DataPoint, Scale};
+use super::svg::{annotate_svg, data_json, draw_svg};
+use super::text::{font, text_width};
 use crate::experiments::tables::FigureRow;
 use crate::experiments::{Figure, FigureKind, Metric, Param};
 
 /// A figure's size in SVG pixels. The PNG is [`PNG_SCALE`] times larger, so lines and
 /// text stay smooth when it is printed or shrunk into a page.
 pub const FIGURE_SIZE: (u32, u32) = (900, 620);
-
-/// One plotted point as the SVG records it, so a figure can be checked against its
-/// table without reading pixels. An empty mean is a point that was not drawn.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DataPoint {
-    pub series: String,
-    /// Infinite for k = ∞, written `"inf"`: a point with no place on the axis, drawn
-    /// as a dashed level across the chart.
-    #[serde(with = "x_value")]
-    pub x: f64,
-    pub mean: Option<f64>,
-    pub ci_low: Option<f64>,
-    pub ci_high: Option<f64>,
-    /// The trials behind the point, drawn beside its bar (`plot --trials`); for an
-    /// increase, each treatment trial minus the baseline's mean.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub trials: Vec<f64>,
-}
-
-/// A point's x in the SVG's data: a number, or `"inf"`, which JSON has no number for.
-mod x_value {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if x.is_infinite() {
-            s.serialize_str("inf")
-        } else {
-            s.serialize_f64(*x)
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum X {
-        Number(f64),
-        Text(String),
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        match X::deserialize(d)? {
-            X::Number(x) => Ok(x),
-            X::Text(t) if t == "inf" => Ok(f64::INFINITY),
-            X::Text(t) => Err(serde::de::Error::custom(format!("x '{t}' is not a number"))),
-        }
-    }
-}
 
 /// What a drawing needs beyond the rows: the words around the numbers.
 #[derive(Clone, Debug, PartialEq)]
@@ -256,26 +210,6 @@ fn subtitle(info: &FigureInfo, rows: &[FigureRow], points: &[DataPoint]) -> Vec<
     parts
 }
 
-/// Lengths given in SVG pixels, in the backend's pixels: `s` of them to one SVG pixel.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Scale(pub f64);
-
-impl Scale {
-    pub fn px(self, v: f64) -> i32 {
-        (v * self.0).round() as i32
-    }
-
-    /// A line width: at least one pixel, however small the scale.
-    pub fn stroke(self, v: f64) -> u32 {
-        (v * self.0).round().max(1.0) as u32
-    }
-}
-
-/// The line an increase is read against, in the chart and in the legend.
-pub(super) fn zero_style(sc: Scale) -> ShapeStyle {
-    RGBColor(70, 70, 70).stroke_width(sc.stroke(1.5))
-}
-
 /// The series in the order the table lists them, with a colour and marker each.
 fn series_of(points: &[DataPoint]) -> Vec<String> {
     let mut series: Vec<String> = Vec::new();
@@ -334,60 +268,6 @@ fn draw_figure<DB: DrawingBackend>(
     legend.draw(root, legend_top)?;
     root.present().map_err(err)?;
     Ok(())
-}
-
-/// A picture's title and the line under it, wrapped and centred. The lines are broken
-/// once, so a picture whose size follows its heading can be sized before it is drawn,
-/// and drawn at any scale with the same breaks.
-pub(super) struct Heading {
-    title: Vec<String>,
-    subtitle: Vec<String>,
-}
-
-impl Heading {
-    /// The title wrapped, and the subtitle's phrases packed, to `width` pixels at `sc`.
-    pub fn new(title: &str, phrases: &[String], sc: Scale, width: u32) -> Heading {
-        Heading {
-            title: wrap(&font(22.0 * sc.0, true), title, width),
-            subtitle: pack(&font(15.0 * sc.0, false), phrases, width),
-        }
-    }
-
-    /// From the heading's top to where a chart may begin, at `sc`.
-    pub fn height(&self, sc: Scale) -> i32 {
-        self.title.len() as i32 * sc.px(27.0)
-            + sc.px(2.0)
-            + self.subtitle.len() as i32 * sc.px(19.0)
-            + sc.px(6.0)
-    }
-
-    /// Draws the heading from `top` down at `sc`; returns where the chart may begin.
-    pub fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        top: i32,
-        sc: Scale,
-    ) -> Result<i32, String> {
-        let centre = root.dim_in_pixel().0 as i32 / 2;
-        let title_font = font(22.0 * sc.0, true);
-        let sub_font = font(15.0 * sc.0, false);
-        let grey = RGBColor(90, 90, 90);
-        let mut y = top;
-        for line in &self.title {
-            let style = title_font
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Top));
-            root.draw_text(line, &style, (centre, y)).map_err(err)?;
-            y += sc.px(27.0);
-        }
-        y += sc.px(2.0);
-        for line in &self.subtitle {
-            let style = sub_font.color(&grey).pos(Pos::new(HPos::Center, VPos::Top));
-            root.draw_text(line, &style, (centre, y)).map_err(err)?;
-            y += sc.px(19.0);
-        }
-        Ok(y + sc.px(6.0))
-    }
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
@@ -615,19 +495,6 @@ fn draw_bars<DB: DrawingBackend>(
         }
     }
     Ok(())
-}
-
-/// The `<desc>` payload: a JSON array with one item per line, easy to read and diff.
-pub(super) fn data_json<T: Serialize>(points: &[T]) -> Result<String, String> {
-    let lines = points
-        .iter()
-        .map(serde_json::to_string)
-        .collect::<Result<Vec<String>, _>>()
-        .map_err(err)?;
-    if lines.is_empty() {
-        return Ok("[]".to_string());
-    }
-    Ok(format!("[\n{}\n]", lines.join(",\n")))
 }
 
 /// A figure as SVG text, its numbers in `<desc id="cooplearn-data">` as a JSON array of

@@ -6,8 +6,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontDesc;
 
 use super::err;
-use super::figure::{zero_style, Scale};
 use super::markers::{draw_marker, series_style, Marker};
+use super::style::{zero_style, Scale};
 use super::text::{font, text_width};
 use crate::experiments::FigureKind;
 

@@ -18,10 +18,12 @@ mod axes;
 mod error;
 mod figure;
 mod folder;
+mod heading;
 mod legend;
 mod markers;
 mod png;
 pub mod readings;
+mod style;
 mod svg;
 mod testbed;
 mod text;
@@ -29,8 +31,8 @@ pub mod watch;
 
 pub use error::PlotError;
 pub use figure::{
-    data_points, figure_png, figure_png_with, figure_svg, figure_svg_with, DataPoint, FigureInfo,
-    Trials, FIGURE_SIZE,
+    data_points, figure_png, figure_png_with, figure_svg, figure_svg_with, FigureInfo, Trials,
+    FIGURE_SIZE,
 };
 pub use folder::{plot_dir, plot_dir_with_trials, read_rows};
 pub use png::PNG_SCALE;
@@ -38,6 +40,7 @@ pub use readings::{
     effects_png, effects_svg, heat_map_png, heat_map_svg, write_readings_pictures, Held,
     MainEffect, VerdictCell,
 };
+pub use style::DataPoint;
 pub use svg::DATA_ID;
 pub use testbed::{testbed_grid, testbed_png, testbed_size, testbed_svg, write_testbed};
 

@@ -9,8 +9,10 @@ use plotters::style::{FontDesc, FontTransform};
 use serde::{Deserialize, Serialize};
 
 use super::axes::{decimals, nice_step, tick_label};
-use super::figure::{data_json, zero_style, Heading, Scale};
+use super::heading::Heading;
 use super::png::{draw_png, PNG_SCALE};
+use super::style::{zero_style, Scale};
+use super::svg::data_json;
 use super::svg::{annotate_svg, draw_svg};
 use super::text::{font, register_fonts, text_width};
 use super::{err, write_pictures, PlotError};

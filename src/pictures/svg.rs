@@ -3,6 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use serde::Serialize;
+
+use super::err;
 use super::text::register_fonts;
 
 /// The `id` of the `<desc>` element that carries a figure's numbers as JSON.
@@ -53,4 +56,16 @@ pub(super) fn annotate_svg(svg: &str, title: &str, desc: &str) -> String {
         xml_escape(desc),
         &svg[insert..]
     )
+}
+/// The `<desc>` payload: a JSON array with one item per line, easy to read and diff.
+pub(super) fn data_json<T: Serialize>(points: &[T]) -> Result<String, String> {
+    let lines = points
+        .iter()
+        .map(serde_json::to_string)
+        .collect::<Result<Vec<String>, _>>()
+        .map_err(err)?;
+    if lines.is_empty() {
+        return Ok("[]".to_string());
+    }
+    Ok(format!("[\n{}\n]", lines.join(",\n")))
 }
