@@ -10,7 +10,7 @@ use crate::cli::{print_run, CliError, RunRecord};
 use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::replay::{self, Replayed};
-use crate::experiments::runner::RunError;
+use crate::experiments::run_error::RunError;
 use crate::experiments::trials::{self, TrialRecord};
 use crate::model::testbed::Testbed;
 

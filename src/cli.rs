@@ -10,9 +10,11 @@ use crate::analysis::claims::{ClaimSet, ClaimsError};
 use crate::audit;
 use crate::experiments::folder;
 use crate::experiments::inputs;
-use crate::experiments::merge::{self, Shard};
+use crate::experiments::merge;
 use crate::experiments::params::{mission_params, set_param};
-use crate::experiments::runner::{self, RunError, RunOptions};
+use crate::experiments::run_error::RunError;
+use crate::experiments::run_options::{self, RunOptions};
+use crate::experiments::shard::Shard;
 use crate::experiments::slurm::SlurmError;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::{Experiment, Overrides, Point, SpecError, MAX_TRIALS};
@@ -438,7 +440,7 @@ impl ReadingsArgs {
 /// `--threads`, checked against the most a run may use.
 fn threads_flag(threads: Option<u64>) -> Result<Option<usize>, CliError> {
     threads
-        .map(|t| runner::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
+        .map(|t| run_options::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
         .transpose()
         .map_err(|message| CliError::Flag {
             flag: "threads",

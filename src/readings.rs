@@ -27,7 +27,8 @@ use crate::experiments::progress::Stage;
 use crate::experiments::readings::{
     one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED, SCREENED_M,
 };
-use crate::experiments::runner::{RunError, RunOptions};
+use crate::experiments::run_error::RunError;
+use crate::experiments::run_options::RunOptions;
 use crate::experiments::tables::Samples;
 use crate::experiments::{trials, Experiment, Metric, Overrides, BUILT_IN};
 use crate::files;

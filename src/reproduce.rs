@@ -9,9 +9,13 @@ use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::inputs;
 use crate::experiments::lock::FolderLock;
 use crate::experiments::merge;
+use crate::experiments::outcome::Outcome;
 use crate::experiments::progress::Stage;
-use crate::experiments::runner::{self, Outcome, RunError, RunOptions};
+use crate::experiments::run_error::RunError;
+use crate::experiments::run_options::{self, RunOptions};
+use crate::experiments::runner;
 use crate::experiments::tables;
+use crate::experiments::units;
 use crate::experiments::{Experiment, Overrides, SpecError, BUILT_IN};
 use crate::files;
 use crate::pictures::{self, PlotError};
@@ -270,7 +274,7 @@ pub fn reproduce(
     let sizes: Vec<usize> = stages
         .iter()
         .map(|s| {
-            let all = runner::units(&s.exp.plan, s.opts.shard).len();
+            let all = units::units(&s.exp.plan, s.opts.shard).len();
             s.trials.map_or(all, |(main, more)| {
                 all / more as usize * (more - main) as usize
             })
@@ -288,7 +292,7 @@ pub fn reproduce(
     let mut stages = stages.into_iter();
     let main = stages.next().expect("the thesis's design is a stage");
     let print = if r.quiet { Print::Quiet } else { Print::Full };
-    let threads = runner::threads(&main.opts)?;
+    let threads = run_options::threads(&main.opts)?;
     let dir = &r.run.out;
     // Held to the end: the subfolders and the report are this run's too.
     let lock = FolderLock::take(dir)?;

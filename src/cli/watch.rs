@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use crate::experiments::runner::RunError;
+use crate::experiments::run_error::RunError;
 use crate::experiments::Point;
 use crate::files;
 use crate::model::mission::{Mission, MissionResult};

@@ -7,10 +7,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::inputs;
-use crate::experiments::merge::Shard;
-use crate::experiments::runner::{units, Order, RunError, RunOptions};
+use crate::experiments::run_error::RunError;
+use crate::experiments::run_options::RunOptions;
+use crate::experiments::shard::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialRecord};
+use crate::experiments::units::{units, Order};
 use crate::experiments::{trial_seed, Experiment, Figure, Plan};
 use crate::files;
 use crate::stats::TTest;

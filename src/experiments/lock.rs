@@ -4,7 +4,7 @@ use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use crate::experiments::runner::RunError;
+use crate::experiments::run_error::RunError;
 
 /// The lock file in a result folder. It stays (empty) after a run; only the OS lock on
 /// it, and the process id written while it is held, say that a run is using the folder.

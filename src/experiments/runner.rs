@@ -1,188 +1,23 @@
 //! Running a plan: every (point, trial) pair in parallel, each finished trial logged at once so a killed run resumes.
 
-use std::collections::{HashMap, HashSet};
-use std::io;
-use std::path::{Path, PathBuf};
+use std::collections::HashSet;
+use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
 use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, MANIFEST, TRIALS};
-use crate::experiments::inputs::{self, InputsError};
+use crate::experiments::inputs::{self};
 use crate::experiments::lock::FolderLock;
-use crate::experiments::merge::Shard;
-use crate::experiments::progress::{Progress, Stage};
-use crate::experiments::tables::{self, FigureRow, Samples};
-use crate::experiments::trials::{TrialLog, TrialRecord, TrialsError};
-use crate::experiments::{trial_seed, Experiment, Figure, Plan, PointId};
-use crate::model::mission::{ConfigError, Mission};
-
-/// How to run: where to write, on how many threads, and what to do with an existing folder.
-#[derive(Clone, Debug, Default)]
-pub struct RunOptions {
-    pub out: PathBuf,
-    /// Worker threads; all cores when `None`, at most [`max_threads`].
-    pub threads: Option<usize>,
-    /// Continue the trials already in the folder.
-    pub resume: bool,
-    /// Replace what is in the folder.
-    pub force: bool,
-    pub shard: Option<Shard>,
-    /// Show progress on standard error: a bar on a terminal, otherwise a line every
-    /// ten seconds.
-    pub progress: bool,
-    /// The stage of a longer pipeline this run is, for the progress shown.
-    pub stage: Option<Stage>,
-    /// Let censored trials into the means, with their step limit as mission time.
-    pub include_censored: bool,
-}
-
-/// Why a run or merge could not be done.
-#[derive(Debug, thiserror::Error)]
-pub enum RunError {
-    /// The output folder holds something this run must not overwrite or cannot use.
-    #[error("{}: {message}", path.display())]
-    Folder { path: PathBuf, message: String },
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: io::Error },
-    #[error(transparent)]
-    Trials(#[from] TrialsError),
-    #[error(transparent)]
-    Config(ConfigError),
-    #[error("cannot start worker threads: {0}")]
-    Threads(String),
-    #[error(transparent)]
-    Inputs(#[from] InputsError),
-    /// Shards of a sweep that `merge` was not given, named.
-    #[error("{0}")]
-    MissingShards(String),
-    /// Another run holds the folder's lock.
-    #[error(
-        "{} is in use by {}; wait for that run to end, or choose another folder",
-        dir.display(),
-        pid.map_or("another process".to_string(), |p| format!("process {p}"))
-    )]
-    Busy { dir: PathBuf, pid: Option<u32> },
-}
-
-/// How many worker threads per core a run may ask for: more only adds threads that wait.
-pub const THREADS_PER_CORE: usize = 4;
-
-/// The cores this process may use (its CPU affinity and quota, as the OS reports them).
-pub fn cores() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-/// The most worker threads a run may ask for: [`THREADS_PER_CORE`] × the cores.
-pub fn max_threads() -> usize {
-    THREADS_PER_CORE * cores()
-}
-
-/// Checks a number of worker threads asked for against [`max_threads`].
-pub fn check_threads(asked: usize) -> Result<usize, String> {
-    if asked > max_threads() {
-        return Err(format!(
-            "{asked} is more than {}, the most this machine allows ({THREADS_PER_CORE} × its {} \
-             cores); more threads than cores only wait",
-            max_threads(),
-            cores()
-        ));
-    }
-    Ok(asked)
-}
-
-/// What a finished run produced.
-pub struct Outcome {
-    pub manifest: Manifest,
-    pub records: Vec<TrialRecord>,
-    /// Each figure with its rows; empty for a shard, whose tables wait for `merge`.
-    pub tables: Vec<(Figure, Vec<FigureRow>)>,
-    /// Trials run now (not already in the folder).
-    pub ran: usize,
-    /// Seconds this invocation took (the manifest's `wall_seconds` adds up those of every
-    /// invocation that ran some of the folder's trials).
-    pub seconds_now: f64,
-    /// What the run found and did about it, to tell the user (a manifest rebuilt, a
-    /// folder already complete).
-    pub notes: Vec<String>,
-}
-
-impl Outcome {
-    /// The trials by point, censored ones let in as the manifest says.
-    pub fn samples(&self) -> Samples<'_> {
-        Samples::new(&self.records, self.manifest.include_censored)
-    }
-
-    /// The summary to print: the figures' tables and any warning about censoring.
-    pub fn summary(&self) -> String {
-        tables::summary(&self.manifest.plan, &self.tables, &self.samples())
-    }
-}
-
-/// A (point, trial) pair: the unit of parallel work.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Unit {
-    pub point: usize,
-    pub trial: u32,
-}
-
-impl Unit {
-    /// The unit's position in plan order.
-    pub fn index(&self, plan: &Plan) -> usize {
-        self.point * plan.trials as usize + self.trial as usize
-    }
-}
-
-/// The units of `plan` in plan order, those of `shard` only if given. A unit's shard
-/// goes by its place in trial-major order (every point's trial 0, then every point's
-/// trial 1, ...), which does not depend on the number of trials: a plan with more
-/// trials per point keeps each of a shard's trials in that shard, so the recheck of a
-/// sharded `reproduce` starts from its own shard's main trials.
-pub fn units(plan: &Plan, shard: Option<Shard>) -> Vec<Unit> {
-    let points = plan.points.len();
-    (0..points)
-        .flat_map(|point| (0..plan.trials).map(move |trial| Unit { point, trial }))
-        .filter(|u| shard.is_none_or(|s| s.holds(u.trial as usize * points + u.point)))
-        .collect()
-}
-
-/// The position of each point of a plan in plan order, by its typed key, to sort
-/// records by.
-pub struct Order {
-    points: HashMap<PointId, usize>,
-    trials: u32,
-}
-
-impl Order {
-    pub fn of(plan: &Plan) -> Order {
-        let mut points = HashMap::with_capacity(plan.points.len());
-        for (i, p) in plan.points.iter().enumerate() {
-            points.entry(p.id()).or_insert(i);
-        }
-        Order {
-            points,
-            trials: plan.trials,
-        }
-    }
-
-    /// Where a record's trial comes in plan order, `None` if the plan has no such trial.
-    pub fn position(&self, r: &TrialRecord) -> Option<usize> {
-        if r.trial >= self.trials {
-            return None;
-        }
-        let i = *self.points.get(&r.point().id())?;
-        Some(i * self.trials as usize + r.trial as usize)
-    }
-
-    /// Sorts records into plan order and drops any repeat of a (point, trial).
-    pub fn sorted(&self, mut records: Vec<TrialRecord>) -> Vec<TrialRecord> {
-        let pos = |r: &TrialRecord| self.position(r).unwrap_or(usize::MAX);
-        records.sort_by_key(pos);
-        records.dedup_by(|a, b| pos(a) == pos(b));
-        records
-    }
-}
+use crate::experiments::outcome::Outcome;
+use crate::experiments::progress::Progress;
+use crate::experiments::run_error::RunError;
+use crate::experiments::run_options::{threads, RunOptions};
+use crate::experiments::trials::{TrialLog, TrialRecord};
+use crate::experiments::units::{units, Order, Unit};
+use crate::experiments::{trial_seed, Experiment};
+use crate::model::mission::Mission;
 
 /// Runs `todo` on `threads` workers, appending each finished trial to `trials.csv` in
 /// `opts.out` as it comes; returns the new trials in the order they finished.
@@ -227,12 +62,6 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome, RunError> {
     let threads = threads(opts)?;
     let lock = FolderLock::take(&opts.out)?;
     run_locked(exp, opts, threads, &lock)
-}
-
-/// The worker threads `opts` ask for, all cores if they do not say, checked against
-/// [`max_threads`].
-pub fn threads(opts: &RunOptions) -> Result<usize, RunError> {
-    check_threads(opts.threads.unwrap_or_else(cores)).map_err(RunError::Threads)
 }
 
 /// Runs an experiment into `opts.out`, whose lock the caller holds, on at most `threads`
@@ -353,6 +182,7 @@ pub(crate) mod tests {
     use std::path::{Path, PathBuf};
 
     use super::*;
+    use crate::experiments::run_options::{check_threads, cores, max_threads};
     use crate::experiments::trials;
     use crate::experiments::Overrides;
 
