@@ -27,9 +27,7 @@
 //! ```
 
 pub mod analysis;
-pub mod audit;
 pub mod cli;
-pub mod cluster;
 pub mod experiments;
 pub mod files;
 pub mod model;

@@ -2,7 +2,9 @@
 
 use clap::Parser;
 
-use super::{Cli, CliError, Command, RunArgs};
+use super::args::{Cli, Command};
+use super::error::CliError;
+use super::run_args::RunArgs;
 use crate::experiments::params::Param;
 use crate::model::policy::K;
 use crate::model::testbed::Testbed;

@@ -3,8 +3,6 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use clap::Args;
-
 use crate::experiments::run_error::RunError;
 use crate::experiments::Point;
 use crate::files;
@@ -14,33 +12,8 @@ use crate::model::testbed::Testbed;
 use crate::pictures::watch::{self, MapPicture, Watched};
 use crate::pictures::{testbed_grid, testbed_size, testbed_svg};
 
-use super::{CliError, RunArgs};
-
-/// What a run records for analysis, besides its result.
-#[derive(Debug, Args)]
-pub struct RecordArgs {
-    /// Write every event (arrivals, goals, routes learned, RGC, rRGC, CM, SAS, refusals)
-    /// here as JSON lines, one object per event.
-    #[arg(long, value_name = "FILE")]
-    pub trace: Option<PathBuf>,
-    /// Write the team's measures over time here as CSV, a row every --every steps.
-    #[arg(long, value_name = "FILE")]
-    pub series: Option<PathBuf>,
-    /// Steps between two rows of --series.
-    #[arg(long, default_value_t = 1000, value_name = "N", requires = "series",
-          value_parser = clap::value_parser!(u64).range(1..))]
-    pub every: u64,
-}
-
-/// `cooplearn watch`: the flags of `run`, and where the page goes.
-#[derive(Debug, Args)]
-pub struct WatchArgs {
-    #[command(flatten)]
-    pub run: RunArgs,
-    /// The page to write: one HTML file that opens offline in a browser.
-    #[arg(long, default_value = "mission.html", value_name = "FILE")]
-    pub out: PathBuf,
-}
+use super::error::CliError;
+use super::run_args::RunArgs;
 
 /// The testbed as its picture draws it, for the page.
 fn map_picture(testbed: &Testbed) -> Result<MapPicture, CliError> {

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use crate::cli::{print_run, CliError, RunRecord};
+use super::error::CliError;
+use super::print::{print_run, RunRecord};
 use crate::experiments::folder;
 use crate::experiments::inputs;
 use crate::experiments::replay::{self, Replayed};

@@ -3,59 +3,14 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use clap::{Args, Subcommand};
-
-use crate::cli::{CliError, ReproduceArgs, SweepArgs};
+use super::args::{SlurmArgs, SlurmCommand};
+use super::error::CliError;
+use super::sweep::read_spec;
+use super::sweep_args::SweepArgs;
 use crate::experiments::folder::MANIFEST;
 use crate::experiments::slurm::{self, SlurmJob};
 use crate::experiments::Experiment;
 use crate::reproduce;
-
-/// The options of `cooplearn slurm`, and the command to run on the cluster.
-#[derive(Debug, Args)]
-pub struct SlurmArgs {
-    #[command(subcommand)]
-    pub job: SlurmCommand,
-    /// Array tasks: the run is split into this many shards, one a task.
-    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
-    pub tasks: Option<u32>,
-    /// The Slurm partition to run in (default: the cluster's).
-    #[arg(long, global = true, value_name = "P")]
-    pub partition: Option<String>,
-    /// Each task's time limit, as Slurm reads it: minutes, HH:MM:SS or D-HH:MM:SS
-    /// (default: the partition's).
-    #[arg(long, global = true, value_name = "T")]
-    pub time: Option<String>,
-    /// CPUs per task; each task runs that many threads.
-    #[arg(long, global = true, default_value_t = 1, value_name = "C", value_parser = clap::value_parser!(u32).range(1..))]
-    pub cpus_per_task: u32,
-    /// Submit the jobs with sbatch and print their ids, instead of only writing them.
-    #[arg(long, global = true)]
-    pub submit: bool,
-}
-
-/// What `cooplearn slurm` can run.
-#[derive(Debug, Subcommand)]
-pub enum SlurmCommand {
-    /// A sweep written as a spec file.
-    Sweep {
-        /// The spec file (JSON).
-        #[arg(long, value_name = "FILE")]
-        spec: PathBuf,
-        #[command(flatten)]
-        args: SweepArgs,
-    },
-    /// The whole reproduction, every stage sharded, and the report after the merge.
-    Reproduce(ReproduceArgs),
-    /// Experiment 1 (§4.2).
-    Dilemma(SweepArgs),
-    /// Experiment 2 (§4.2.1).
-    SweepK(SweepArgs),
-    /// Experiment 3 (§4.2.3).
-    SweepGoals(SweepArgs),
-    /// Experiment 4 (§4.2.4).
-    SweepPopulation(SweepArgs),
-}
 
 /// `path` made absolute against the working folder, as a job that starts elsewhere
 /// needs it.
@@ -123,7 +78,7 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
     }
     match job {
         SlurmCommand::Sweep { spec, args } => {
-            let exp = crate::cli::read_spec(spec, args)?;
+            let exp = read_spec(spec, args)?;
             let mut words = vec![
                 "sweep".to_string(),
                 "--spec".to_string(),

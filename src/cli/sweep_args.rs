@@ -1,0 +1,202 @@
+//! The flags every sweep command shares, and those of `reproduce` and `readings`, turned into what the library runs.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::error::CliError;
+use crate::experiments::run_options::{self, RunOptions};
+use crate::experiments::shard::Shard;
+use crate::experiments::{Overrides, MAX_TRIALS};
+use crate::readings::Search;
+use crate::reproduce::{self, Beyond, Reproduce};
+
+/// The options every sweep command shares.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Trials per point (default: the spec's, 10 for the thesis's experiments).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
+    pub trials: Option<u32>,
+    /// Base seed; each trial's seed derives from it, its configuration and its index
+    /// (default: the spec's, 1998 for the thesis's experiments).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores; at most 4 × the cores, and never more than
+    /// there are trials to run).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// Output folder (default: results/<experiment>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Continue the trials already in the output folder.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace results already in the output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Run only part I of N of the trials (merge the parts with `cooplearn merge`).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// No progress bar and no summary table.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Student's pooled-variance t-test instead of Welch's.
+    #[arg(long)]
+    pub pooled: bool,
+    /// Run on this testbed instead of the spec's.
+    #[arg(long, value_name = "FILE")]
+    pub testbed: Option<PathBuf>,
+    /// Step limit per mission (default: the spec's, 2,000,000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+    /// Let censored trials into the means, with the step limit as their mission time.
+    #[arg(long)]
+    pub include_censored: bool,
+}
+
+impl SweepArgs {
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            trials: self.trials,
+            seed: self.seed,
+            testbed: self.testbed.clone(),
+            max_steps: self.max_steps,
+            pooled: self.pooled,
+        }
+    }
+
+    pub(super) fn options(&self, name: &str) -> Result<RunOptions, CliError> {
+        let threads = threads_flag(self.threads)?;
+        Ok(RunOptions {
+            out: self
+                .out
+                .clone()
+                .unwrap_or_else(|| Path::new("results").join(name)),
+            threads,
+            resume: self.resume,
+            force: self.force,
+            shard: self.shard,
+            progress: !self.quiet,
+            stage: None,
+            include_censored: self.include_censored,
+        })
+    }
+}
+
+/// The options of `reproduce`: a sweep's, and how far beyond the thesis's design to go.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Trials per point of the recheck of the thesis's design (its first trials are the
+    /// very ones of the main run); 0 to skip.
+    #[arg(long, default_value_t = 50, value_name = "N")]
+    pub recheck_trials: u32,
+    /// Trials per point of the policy comparison (experiments/policies.json); 0 to skip.
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub policy_trials: u32,
+    /// Trials per point of the sensitivity sweep (experiments/sensitivity.json); 0 to skip.
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub sensitivity_trials: u32,
+    /// Trials per point of the larger teams on a larger testbed
+    /// (experiments/large-teams.json); 0 to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub large_team_trials: u32,
+    /// The thesis's design only: no recheck, policy comparison, sensitivity sweep or
+    /// larger teams.
+    #[arg(long)]
+    pub thesis_only: bool,
+}
+
+impl ReproduceArgs {
+    /// What `reproduce` is to do, or why these flags cannot ask it.
+    pub(super) fn reproduce(&self) -> Result<Reproduce, CliError> {
+        Ok(Reproduce {
+            overrides: self.sweep.overrides(),
+            run: self.sweep.options(reproduce::NAME)?,
+            quiet: self.sweep.quiet,
+            beyond: (!self.thesis_only).then_some(Beyond {
+                recheck: self.recheck_trials,
+                policies: self.policy_trials,
+                sensitivity: self.sensitivity_trials,
+                large_teams: self.large_team_trials,
+            }),
+        })
+    }
+}
+
+/// The options of `readings`: those of a sweep that make sense for a search whose
+/// testbed, t-test and treatment of censored trials are its own, and how many readings
+/// it confirms.
+#[derive(Debug, Args)]
+pub struct ReadingsArgs {
+    /// Trials per point of every stage.
+    #[arg(long, default_value_t = 30, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TRIALS as i64))]
+    pub trials: u32,
+    /// Base seed; each trial's seed derives from it, its configuration and its index.
+    #[arg(long, default_value_t = crate::experiments::DEFAULT_SEED, value_name = "S")]
+    pub seed: u64,
+    /// Worker threads (default: all cores; at most 4 × the cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// The search's folder, each stage a subfolder of it.
+    #[arg(long, value_name = "DIR", default_value = "results/readings")]
+    pub out: PathBuf,
+    /// Continue a stage whose trials are partly there (after a kill, say).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace results already in the stages' folders.
+    #[arg(long)]
+    pub force: bool,
+    /// Run part I of N of each stage, into DIR/<stage>.shard-I-of-N; merge a stage's
+    /// shards into DIR/<stage> with `cooplearn merge` before the next stage.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// No progress and no summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Step limit per mission (default: the experiments', 2,000,000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+    /// How many of the best screened readings (by the calibration claims) are confirmed
+    /// on all four experiments beside the literal reading.
+    #[arg(long, default_value_t = 5, value_name = "N")]
+    pub confirm: usize,
+}
+
+impl ReadingsArgs {
+    pub(super) fn search(&self) -> Result<Search, CliError> {
+        let threads = threads_flag(self.threads)?;
+        Ok(Search {
+            overrides: Overrides {
+                trials: Some(self.trials),
+                seed: Some(self.seed),
+                max_steps: self.max_steps,
+                ..Overrides::default()
+            },
+            run: RunOptions {
+                out: self.out.clone(),
+                threads,
+                resume: self.resume,
+                force: self.force,
+                shard: self.shard,
+                progress: !self.quiet,
+                stage: None,
+                include_censored: false,
+            },
+            confirm: self.confirm,
+            quiet: self.quiet,
+        })
+    }
+}
+
+/// `--threads`, checked against the most a run may use.
+fn threads_flag(threads: Option<u64>) -> Result<Option<usize>, CliError> {
+    threads
+        .map(|t| run_options::check_threads(usize::try_from(t).unwrap_or(usize::MAX)))
+        .transpose()
+        .map_err(|message| CliError::Flag {
+            flag: "threads",
+            message,
+        })
+}
