@@ -32,6 +32,6 @@ pub mod experiments;
 pub mod files;
 pub mod model;
 pub mod pictures;
-pub mod readings;
 pub mod reproduce;
+pub mod search;
 pub mod stats;

@@ -33,6 +33,10 @@ pub const LARGE_TEAMS: &str = "large-teams";
 /// The report `reproduce` writes into its folder.
 pub const REPORT: &str = "REPORT.md";
 
+/// The section a readings search writes into its folder, which a report may include
+/// (`--readings DIR`).
+pub const READINGS: &str = "READINGS.md";
+
 /// Why the pipeline stopped, saying what and where.
 #[derive(Debug, thiserror::Error)]
 pub enum ReproduceError {
@@ -46,6 +50,9 @@ pub enum ReproduceError {
     NothingToReport(PathBuf),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: io::Error },
+    /// `--readings DIR` names a folder without a finished search's section.
+    #[error("--readings {}: holds no {READINGS} (run `cooplearn readings --out {}` to the end first)", .0.display(), .0.display())]
+    NoReadings(PathBuf),
     /// Standard output or error could not be written.
     #[error("writing output: {0}")]
     Write(#[from] io::Error),
@@ -239,6 +246,8 @@ pub struct Reproduce {
     pub quiet: bool,
     /// The runs beyond the thesis's design; `None` for the design alone.
     pub beyond: Option<Beyond>,
+    /// A readings search's folder, whose section the report includes.
+    pub readings: Option<PathBuf>,
 }
 
 impl Reproduce {
@@ -260,6 +269,8 @@ pub fn reproduce(
     err: &mut dyn Write,
 ) -> Result<(), ReproduceError> {
     let exp = thesis_design(&r.overrides)?;
+    // Read now, so that a wrong folder is named before anything runs.
+    let readings = r.readings.as_deref().map(readings_section).transpose()?;
     let mut stages = vec![Run {
         name: "thesis design",
         exp,
@@ -321,7 +332,7 @@ pub fn reproduce(
     if sharded {
         return Ok(());
     }
-    let path = write_report(dir, &ClaimSet::thesis())?;
+    let path = write_report(dir, &ClaimSet::thesis(), readings.as_deref())?;
     if !r.quiet {
         writeln!(out, "wrote {}", path.display())?;
     }
@@ -392,7 +403,7 @@ pub fn merge_shards(
         finish(&outcome, &sub, print(Some(name)), out, err)?;
     }
     draw_testbed(&inputs::read(dir).map_err(RunError::from)?, dir, quiet, out)?;
-    let path = write_report(dir, &ClaimSet::thesis())?;
+    let path = write_report(dir, &ClaimSet::thesis(), None)?;
     if !quiet {
         writeln!(out, "wrote {}", path.display())?;
     }
@@ -558,25 +569,46 @@ impl Runs {
 }
 
 /// `cooplearn report`: rewrites `REPORT.md` in a result folder, scoring `claims`,
-/// holding the folder's lock so that no run is writing the trials it reads.
-pub fn report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
+/// holding the folder's lock so that no run is writing the trials it reads, with the
+/// section of the readings search in `readings` if given.
+pub fn report(
+    dir: &Path,
+    claims: &ClaimSet,
+    readings: Option<&Path>,
+) -> Result<PathBuf, ReproduceError> {
     if !dir.is_dir() {
         return Err(ReproduceError::NothingToReport(dir.to_path_buf()));
     }
+    let readings = readings.map(readings_section).transpose()?;
     let _lock = FolderLock::take(dir)?;
-    write_report(dir, claims)
+    write_report(dir, claims, readings.as_deref())
+}
+
+/// The section of the readings search in `dir`, under its own heading with a line
+/// that names the folder it came from.
+pub fn readings_section(dir: &Path) -> Result<String, ReproduceError> {
+    let text = std::fs::read_to_string(dir.join(READINGS))
+        .map_err(|_| ReproduceError::NoReadings(dir.to_path_buf()))?;
+    let (heading, rest) = text.split_once('\n').unwrap_or((&text, ""));
+    Ok(format!(
+        "{heading}\n\nFrom the readings search in `{}` (its {READINGS}).\n{rest}",
+        dir.display()
+    ))
 }
 
 /// Writes `REPORT.md` in a result folder, scoring `claims` on its trials and on those
 /// of whichever subfolders (recheck, policies, sensitivity, large teams) hold a finished
-/// run of the same `reproduce`.
-pub fn write_report(dir: &Path, claims: &ClaimSet) -> Result<PathBuf, ReproduceError> {
+/// run of the same `reproduce`, and ending with the `readings` section if given.
+pub fn write_report(
+    dir: &Path,
+    claims: &ClaimSet,
+    readings: Option<&str>,
+) -> Result<PathBuf, ReproduceError> {
     let runs = Runs::load(dir)?;
     let mut text = report::markdown(&runs.input(claims));
-    // A readings search in the folder or beside it answers the report's open question.
-    if let Some(section) = crate::readings::section_beside(dir) {
+    if let Some(section) = readings {
         text.push('\n');
-        text.push_str(&section);
+        text.push_str(section);
     }
     let path = dir.join(REPORT);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| ReproduceError::Io {

@@ -107,3 +107,51 @@ fn a_claims_file_of_ones_own_is_scored_and_a_bad_one_named() {
         stderr(&r)
     );
 }
+
+/// `--readings DIR` ends the report with that search's section, naming the folder; a
+/// folder without one is refused before anything is written, and no folder is looked
+/// for unasked.
+#[test]
+fn a_readings_section_is_included_only_from_the_folder_named() {
+    let root = sweep_k("report-readings");
+    let out = root.join("reproduce");
+    fs::create_dir_all(&out).unwrap();
+    for f in ["manifest.json", "trials.csv"] {
+        fs::rename(root.join(f), out.join(f)).unwrap();
+    }
+    let o = out.display().to_string();
+    let search = root.join("search");
+    fs::create_dir_all(&search).unwrap();
+    let s = search.display().to_string();
+    let refused = cooplearn(&["report", &o, "--readings", &s]);
+    assert!(!refused.status.success());
+    assert_eq!(
+        stderr(&refused),
+        format!(
+            "error: --readings {s}: holds no READINGS.md (run `cooplearn readings --out {s}` \
+             to the end first)\n"
+        )
+    );
+    assert!(!out.join("REPORT.md").exists(), "nothing written");
+    fs::write(
+        search.join("READINGS.md"),
+        "## Which reading reproduces the thesis?\n\nThe search's words.\n",
+    )
+    .unwrap();
+    // A search beside the folder is not taken unasked.
+    let beside = root.join("readings");
+    fs::create_dir_all(&beside).unwrap();
+    fs::write(beside.join("READINGS.md"), "## Not this one\n").unwrap();
+    ok(&cooplearn(&["report", &o]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(!report.contains("Which reading") && !report.contains("Not this one"));
+    ok(&cooplearn(&["report", &o, "--readings", &s]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.ends_with(&format!(
+            "\n## Which reading reproduces the thesis?\n\nFrom the readings search in `{s}` \
+             (its READINGS.md).\n\nThe search's words.\n"
+        )),
+        "{report}"
+    );
+}

@@ -1,5 +1,4 @@
 //! What the results say: the thesis's claims as tests, and the reproduction report.
 
 pub mod claims;
-pub mod readings;
 pub mod report;

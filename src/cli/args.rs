@@ -50,6 +50,10 @@ pub enum Command {
         /// the thesis's.
         #[arg(long, value_name = "FILE")]
         claims: Option<PathBuf>,
+        /// End the report with the section of the readings search in this folder (its
+        /// READINGS.md, from `cooplearn readings --out DIR`).
+        #[arg(long, value_name = "DIR")]
+        readings: Option<PathBuf>,
     },
     /// Any sweep written as a spec file (see experiments/ for the four of the thesis), or
     /// the sweep a result folder ran, again.

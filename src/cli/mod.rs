@@ -5,8 +5,8 @@
 
 use std::io::Write;
 
-use crate::readings;
 use crate::reproduce::{self, Merging};
+use crate::search;
 use crate::stats::TTest;
 
 mod args;
@@ -39,8 +39,12 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::SweepGoals(a) => sweep::built_in_sweep("sweep-goals", &a, out, err),
         Command::SweepPopulation(a) => sweep::built_in_sweep("sweep-population", &a, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
-        Command::Readings(a) => Ok(readings::readings(&a.search()?, out, err)?),
-        Command::Report { dir, claims } => sweep::report(&dir, claims.as_deref(), out),
+        Command::Readings(a) => Ok(search::readings(&a.search()?, out, err)?),
+        Command::Report {
+            dir,
+            claims,
+            readings,
+        } => sweep::report(&dir, claims.as_deref(), readings.as_deref(), out),
         Command::Sweep { spec, rerun, args } => {
             sweep::spec_sweep(spec.as_deref(), rerun.as_deref(), &args, out, err)
         }

@@ -72,8 +72,13 @@ pub fn spec_sweep(
 }
 
 /// `cooplearn report`: REPORT.md rewritten from a folder, scoring the thesis's claims or
-/// those of a file.
-pub fn report(dir: &Path, claims: Option<&Path>, out: &mut dyn Write) -> Result<(), CliError> {
+/// those of a file, with a readings search's section if asked.
+pub fn report(
+    dir: &Path,
+    claims: Option<&Path>,
+    readings: Option<&Path>,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
     let claims = match claims {
         None => ClaimSet::thesis(),
         Some(path) => {
@@ -84,7 +89,7 @@ pub fn report(dir: &Path, claims: Option<&Path>, out: &mut dyn Write) -> Result<
             ClaimSet::parse(&path.display().to_string(), &text)?
         }
     };
-    let path = reproduce::report(dir, &claims)?;
+    let path = reproduce::report(dir, &claims, readings)?;
     writeln!(out, "wrote {}", path.display())?;
     Ok(())
 }

@@ -8,8 +8,8 @@ use super::error::CliError;
 use crate::experiments::run_options::{self, RunOptions};
 use crate::experiments::shard::Shard;
 use crate::experiments::{Overrides, MAX_TRIALS};
-use crate::readings::Search;
 use crate::reproduce::{self, Beyond, Reproduce};
+use crate::search::Search;
 
 /// The options every sweep command shares.
 #[derive(Debug, Args)]
@@ -106,6 +106,10 @@ pub struct ReproduceArgs {
     /// larger teams.
     #[arg(long)]
     pub thesis_only: bool,
+    /// End REPORT.md with the section of the readings search in this folder (its
+    /// READINGS.md, from `cooplearn readings --out DIR`).
+    #[arg(long, value_name = "DIR")]
+    pub readings: Option<PathBuf>,
 }
 
 impl ReproduceArgs {
@@ -121,6 +125,7 @@ impl ReproduceArgs {
                 sensitivity: self.sensitivity_trials,
                 large_teams: self.large_team_trials,
             }),
+            readings: self.readings.clone(),
         })
     }
 }

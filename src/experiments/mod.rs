@@ -2,7 +2,6 @@
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
 pub mod catalog;
-pub mod design;
 pub mod folder;
 pub mod inputs;
 pub mod lock;
@@ -12,7 +11,6 @@ pub mod outcome;
 pub mod params;
 pub mod plan;
 pub mod progress;
-pub mod readings;
 pub mod replay;
 pub mod run_error;
 pub mod run_options;

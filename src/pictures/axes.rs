@@ -7,7 +7,7 @@ use super::style::DataPoint;
 use crate::experiments::FigureKind;
 
 /// A tick step of 1, 2, 2.5 or 5 times a power of ten giving about `target` ticks.
-pub(super) fn nice_step(span: f64, target: f64) -> f64 {
+pub(crate) fn nice_step(span: f64, target: f64) -> f64 {
     let raw = span / target;
     let magnitude = 10f64.powf(raw.log10().floor());
     let norm = raw / magnitude;
@@ -26,7 +26,7 @@ pub(super) fn nice_step(span: f64, target: f64) -> f64 {
 }
 
 /// Decimals needed to print every multiple of `step` exactly.
-pub(super) fn decimals(step: f64) -> usize {
+pub(crate) fn decimals(step: f64) -> usize {
     (0..=9)
         .find(|&d| {
             let scaled = step * 10f64.powi(d as i32);
@@ -36,7 +36,7 @@ pub(super) fn decimals(step: f64) -> usize {
 }
 
 /// A tick label: fixed decimals, thousands grouped, a true minus sign.
-pub(super) fn tick_label(v: f64, decimals: usize) -> String {
+pub(crate) fn tick_label(v: f64, decimals: usize) -> String {
     let v = if v.abs() < 1e-12 { 0.0 } else { v };
     let text = format!("{:.*}", decimals, v.abs());
     let (int, frac) = match text.split_once('.') {
@@ -62,7 +62,7 @@ pub(super) fn tick_label(v: f64, decimals: usize) -> String {
 }
 
 /// A number as a person writes it: 90 not 90.0, 97.5 not 97.500.
-pub(super) fn plain(v: f64) -> String {
+pub(crate) fn plain(v: f64) -> String {
     let text = format!("{v:.3}");
     let text = text.trim_end_matches('0').trim_end_matches('.');
     text.to_string()
@@ -79,7 +79,7 @@ fn ticks_between(first: i64, last: i64, step: f64) -> Vec<f64> {
 
 /// An axis: its range, ticks and how to label them.
 #[derive(Clone, Debug)]
-pub(super) struct Axis {
+pub(crate) struct Axis {
     pub lo: f64,
     pub hi: f64,
     pub ticks: Vec<f64>,
@@ -110,7 +110,7 @@ impl Ranged for Axis {
     }
 }
 
-pub(super) fn x_axis(points: &[DataPoint]) -> Axis {
+pub(crate) fn x_axis(points: &[DataPoint]) -> Axis {
     // k = ∞ has no place on the axis; it is drawn across it.
     let mut xs: Vec<f64> = points
         .iter()
@@ -151,7 +151,7 @@ pub(super) fn x_axis(points: &[DataPoint]) -> Axis {
     }
 }
 
-pub(super) fn y_axis(points: &[DataPoint], kind: FigureKind) -> Axis {
+pub(crate) fn y_axis(points: &[DataPoint], kind: FigureKind) -> Axis {
     let values: Vec<f64> = points
         .iter()
         .filter(|p| p.mean.is_some())

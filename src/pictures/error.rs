@@ -51,7 +51,7 @@ impl PlotError {
     }
 
     /// A drawing of `path` that failed with `message`.
-    pub(super) fn draw(path: &Path, message: String) -> PlotError {
+    pub(crate) fn draw(path: &Path, message: String) -> PlotError {
         PlotError::Draw {
             path: path.to_path_buf(),
             message,

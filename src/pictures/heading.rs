@@ -11,7 +11,7 @@ use super::text::{font, pack, wrap};
 /// A picture's title and the line under it, wrapped and centred. The lines are broken
 /// once, so a picture whose size follows its heading can be sized before it is drawn,
 /// and drawn at any scale with the same breaks.
-pub(super) struct Heading {
+pub(crate) struct Heading {
     title: Vec<String>,
     subtitle: Vec<String>,
 }

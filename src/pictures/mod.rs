@@ -14,19 +14,18 @@
 use std::fmt;
 use std::path::PathBuf;
 
-mod axes;
+pub(crate) mod axes;
 mod error;
 mod figure;
 mod folder;
-mod heading;
+pub(crate) mod heading;
 mod legend;
 mod markers;
-mod png;
-pub mod readings;
-mod style;
-mod svg;
+pub(crate) mod png;
+pub(crate) mod style;
+pub(crate) mod svg;
 mod testbed;
-mod text;
+pub(crate) mod text;
 pub mod watch;
 
 pub use error::PlotError;
@@ -36,21 +35,17 @@ pub use figure::{
 };
 pub use folder::{plot_dir, plot_dir_with_trials, read_rows};
 pub use png::PNG_SCALE;
-pub use readings::{
-    effects_png, effects_svg, heat_map_png, heat_map_svg, write_readings_pictures, Held,
-    MainEffect, VerdictCell,
-};
 pub use style::DataPoint;
 pub use svg::DATA_ID;
 pub use testbed::{testbed_grid, testbed_png, testbed_size, testbed_svg, write_testbed};
 
 /// A drawing backend's error, or any other fault while drawing, as its message.
-fn err<E: fmt::Display>(e: E) -> String {
+pub(crate) fn err<E: fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
 /// Writes every picture or none, naming the file that could not be written.
-fn write_pictures(files: &[(PathBuf, Vec<u8>)]) -> Result<(), PlotError> {
+pub(crate) fn write_pictures(files: &[(PathBuf, Vec<u8>)]) -> Result<(), PlotError> {
     crate::files::write_all_atomically(files)
         .map_err(|(path, source)| PlotError::Write { path, source })
 }

@@ -17,7 +17,7 @@ pub const PNG_SCALE: u32 = 2;
 /// text unlike its own SVG backend; this one places glyphs by their bearings and
 /// kerning at the SVG's size and anchors, so the PNG matches the SVG. Every other call
 /// goes to the bitmap backend unchanged.
-pub(super) struct PngBackend<'a> {
+pub(crate) struct PngBackend<'a> {
     inner: BitMapBackend<'a>,
     faces: &'static Faces,
 }
@@ -26,7 +26,7 @@ type PngResult =
     Result<(), DrawingErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
 
 /// A picture `size` pixels large (already [`PNG_SCALE`]d) as PNG bytes, drawn by `draw`.
-pub(super) fn draw_png(
+pub(crate) fn draw_png(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<PngBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<Vec<u8>, String> {

@@ -51,7 +51,7 @@ mod x_value {
 
 /// Lengths given in SVG pixels, in the backend's pixels: `s` of them to one SVG pixel.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Scale(pub f64);
+pub(crate) struct Scale(pub f64);
 
 impl Scale {
     pub fn px(self, v: f64) -> i32 {
@@ -65,6 +65,6 @@ impl Scale {
 }
 
 /// The line an increase is read against, in the chart and in the legend.
-pub(super) fn zero_style(sc: Scale) -> ShapeStyle {
+pub(crate) fn zero_style(sc: Scale) -> ShapeStyle {
     RGBColor(70, 70, 70).stroke_width(sc.stroke(1.5))
 }

@@ -12,7 +12,7 @@ use super::text::register_fonts;
 pub const DATA_ID: &str = "cooplearn-data";
 
 /// A picture `size` pixels large as SVG text, drawn by `draw`.
-pub(super) fn draw_svg(
+pub(crate) fn draw_svg(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<String, String> {
@@ -41,7 +41,7 @@ fn xml_escape(text: &str) -> String {
 
 /// Puts a title and a `<desc>` right after the opening `<svg>` tag: the title names the
 /// picture for screen readers and file browsers, the desc carries its numbers.
-pub(super) fn annotate_svg(svg: &str, title: &str, desc: &str) -> String {
+pub(crate) fn annotate_svg(svg: &str, title: &str, desc: &str) -> String {
     let insert = match svg
         .find("<svg")
         .and_then(|i| svg[i..].find('>').map(|j| i + j + 1))
@@ -58,7 +58,7 @@ pub(super) fn annotate_svg(svg: &str, title: &str, desc: &str) -> String {
     )
 }
 /// The `<desc>` payload: a JSON array with one item per line, easy to read and diff.
-pub(super) fn data_json<T: Serialize>(points: &[T]) -> Result<String, String> {
+pub(crate) fn data_json<T: Serialize>(points: &[T]) -> Result<String, String> {
     let lines = points
         .iter()
         .map(serde_json::to_string)

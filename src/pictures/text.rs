@@ -16,7 +16,7 @@ const FONT: &str = "DejaVu Sans, sans-serif";
 const X_HEIGHT: f64 = 0.546;
 
 /// Makes the bundled faces known to plotters, once; every drawing calls it first.
-pub(super) fn register_fonts() -> Result<(), String> {
+pub(crate) fn register_fonts() -> Result<(), String> {
     static FONTS: OnceLock<Result<(), String>> = OnceLock::new();
     FONTS
         .get_or_init(|| {
@@ -32,7 +32,7 @@ pub(super) fn register_fonts() -> Result<(), String> {
         .clone()
 }
 
-pub(super) fn font(size: f64, bold: bool) -> FontDesc<'static> {
+pub(crate) fn font(size: f64, bold: bool) -> FontDesc<'static> {
     let style = if bold {
         FontStyle::Bold
     } else {
@@ -41,12 +41,12 @@ pub(super) fn font(size: f64, bold: bool) -> FontDesc<'static> {
     FontDesc::new(FontFamily::Name(FONT), size, style)
 }
 
-pub(super) fn text_width(f: &FontDesc<'_>, text: &str) -> u32 {
+pub(crate) fn text_width(f: &FontDesc<'_>, text: &str) -> u32 {
     f.box_size(text).map_or(0, |(w, _)| w)
 }
 
 /// Breaks text into lines no wider than `width`, at spaces.
-pub(super) fn wrap(f: &FontDesc<'_>, text: &str, width: u32) -> Vec<String> {
+pub(crate) fn wrap(f: &FontDesc<'_>, text: &str, width: u32) -> Vec<String> {
     let mut lines = Vec::new();
     let mut line = String::new();
     for word in text.split_whitespace() {
@@ -69,7 +69,7 @@ pub(super) fn wrap(f: &FontDesc<'_>, text: &str, width: u32) -> Vec<String> {
 
 /// Packs phrases into lines no wider than `width`, joined by a middle dot, so a line
 /// breaks between phrases rather than inside one (unless a phrase alone is too wide).
-pub(super) fn pack(f: &FontDesc<'_>, phrases: &[String], width: u32) -> Vec<String> {
+pub(crate) fn pack(f: &FontDesc<'_>, phrases: &[String], width: u32) -> Vec<String> {
     let mut lines: Vec<String> = Vec::new();
     let mut line = String::new();
     for phrase in phrases {
@@ -96,12 +96,12 @@ pub(super) fn pack(f: &FontDesc<'_>, phrases: &[String], width: u32) -> Vec<Stri
 }
 
 /// The faces the PNG text is drawn with, parsed once.
-pub(super) struct Faces {
+pub(crate) struct Faces {
     regular: FontRef<'static>,
     bold: FontRef<'static>,
 }
 
-pub(super) fn faces() -> Result<&'static Faces, String> {
+pub(crate) fn faces() -> Result<&'static Faces, String> {
     static FACES: OnceLock<Result<Faces, String>> = OnceLock::new();
     FACES
         .get_or_init(|| {
@@ -120,7 +120,7 @@ pub(super) fn faces() -> Result<&'static Faces, String> {
 
 /// A line of text laid out glyph by glyph, by each glyph's side bearing and kerning, at
 /// the size the SVG backend gives the same style.
-pub(super) struct Line {
+pub(crate) struct Line {
     pub face: &'static FontRef<'static>,
     /// On a baseline at y = 0, starting at x = 0.
     pub glyphs: Vec<Glyph>,

@@ -8,16 +8,15 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontDesc, FontTransform};
 use serde::{Deserialize, Serialize};
 
-use super::axes::{decimals, nice_step, tick_label};
-use super::heading::Heading;
-use super::png::{draw_png, PNG_SCALE};
-use super::style::{zero_style, Scale};
-use super::svg::data_json;
-use super::svg::{annotate_svg, draw_svg};
-use super::text::{font, register_fonts, text_width};
-use super::{err, write_pictures, PlotError};
+use super::scoring::Held;
 use crate::analysis::claims::Verdict;
-pub use crate::analysis::readings::Held;
+use crate::pictures::axes::{decimals, nice_step, tick_label};
+use crate::pictures::heading::Heading;
+use crate::pictures::png::{draw_png, PNG_SCALE};
+use crate::pictures::style::{zero_style, Scale};
+use crate::pictures::svg::{annotate_svg, data_json, draw_svg};
+use crate::pictures::text::{font, register_fonts, text_width};
+use crate::pictures::{err, write_pictures, PlotError};
 
 /// One cell of the heat map: a reading's verdict on a claim.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -925,7 +924,7 @@ mod tests {
         let doc = roxmltree::Document::parse(svg).unwrap();
         let d = doc
             .descendants()
-            .find(|n| n.has_tag_name("desc") && n.attribute("id") == Some(super::super::DATA_ID))
+            .find(|n| n.has_tag_name("desc") && n.attribute("id") == Some(crate::pictures::DATA_ID))
             .unwrap();
         d.text().unwrap().to_string()
     }

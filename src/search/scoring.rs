@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal};
 
+use super::choices::{Reading, CHOICES, SCREENED, SCREENED_M};
+use super::design::Design;
 use crate::analysis::claims::{Assessment, Claim, ClaimSet, Context, Expect, Verdict};
-use crate::experiments::design::Design;
-use crate::experiments::readings::{Reading, CHOICES, SCREENED, SCREENED_M};
 use crate::experiments::tables::Samples;
 use crate::experiments::{Plan, Point};
 use crate::stats::TTest;

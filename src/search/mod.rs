@@ -16,30 +16,35 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-use crate::analysis::claims::ClaimSet;
-use crate::analysis::readings::{
-    self, main_effects, ranked, reading_columns, reading_records, robustness, tally_text,
-    without_effects, Effect, Held, Robustness, Scored,
-};
-use crate::experiments::design::Design;
-use crate::experiments::folder::{self, TRIALS};
-use crate::experiments::progress::Stage;
-use crate::experiments::readings::{
+use self::choices::{
     one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED, SCREENED_M,
 };
+use self::design::Design;
+use self::pictures::{MainEffect, VerdictCell};
+use self::scoring::{
+    main_effects, ranked, reading_columns, reading_records, robustness, tally_text,
+    without_effects, Effect, Held, Robustness, Scored,
+};
+use crate::analysis::claims::ClaimSet;
+use crate::experiments::folder::{self, TRIALS};
+use crate::experiments::progress::Stage;
 use crate::experiments::run_error::RunError;
 use crate::experiments::run_options::RunOptions;
 use crate::experiments::tables::Samples;
 use crate::experiments::{trials, Experiment, Metric, Overrides, BUILT_IN};
 use crate::files;
-use crate::pictures::{self, MainEffect, VerdictCell};
 use crate::reproduce::{self, Print, ReproduceError};
 use crate::stats::{self, TTest};
 
+pub mod choices;
+pub mod design;
+pub mod pictures;
+pub mod scoring;
+
 /// The search's name, and its folder's under `results/`.
 pub const NAME: &str = "readings";
-/// The section the search writes, which `reproduce`'s report includes.
-pub const SECTION: &str = "READINGS.md";
+/// The section the search writes, which a report includes with `--readings DIR`.
+pub const SECTION: &str = reproduce::READINGS;
 
 /// What `cooplearn readings` is to do.
 #[derive(Clone, Debug)]
@@ -69,7 +74,7 @@ impl StageData {
         let samples = self.samples();
         readings
             .iter()
-            .map(|r| readings::score(r, &self.exp.plan, &samples, claims, sets, TTest::Welch))
+            .map(|r| scoring::score(r, &self.exp.plan, &samples, claims, sets, TTest::Welch))
             .collect()
     }
 }
@@ -611,37 +616,4 @@ fn confirmation_seed(o: &Overrides) -> u64 {
     o.seed
         .unwrap_or(crate::experiments::DEFAULT_SEED)
         .wrapping_add(1)
-}
-
-/// The section of a search in the folder `dir` or beside it (`results/readings` beside
-/// `results/reproduce`), for `reproduce`'s report.
-pub fn section_beside(dir: &Path) -> Option<String> {
-    let beside = dir.parent().map(|p| p.join(NAME));
-    [Some(dir.join(NAME)), beside]
-        .into_iter()
-        .flatten()
-        .map(|d| d.join(SECTION))
-        .find(|p| p.is_file())
-        .and_then(|p| std::fs::read_to_string(p).ok())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_search_beside_a_reproduce_folder_is_found() {
-        let root = std::env::temp_dir().join(format!("cooplearn-section-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
-        let reproduce = root.join("reproduce");
-        std::fs::create_dir_all(&reproduce).unwrap();
-        assert_eq!(section_beside(&reproduce), None);
-        std::fs::create_dir_all(root.join(NAME)).unwrap();
-        std::fs::write(root.join(NAME).join(SECTION), "## Which reading\n").unwrap();
-        assert_eq!(
-            section_beside(&reproduce).as_deref(),
-            Some("## Which reading\n")
-        );
-        std::fs::remove_dir_all(&root).unwrap();
-    }
 }

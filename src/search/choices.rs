@@ -2,7 +2,7 @@
 
 use serde_json::{Map, Value};
 
-use crate::experiments::design::Design;
+use super::design::Design;
 use crate::experiments::plan::{Baseline, Plan};
 use crate::experiments::{Experiment, Overrides, Point, SpecError};
 use crate::model::policy::K;
