@@ -362,12 +362,9 @@ fn reading_flags() {
         );
     }
     let cases: &[(&[&str], &str)] = &[
-        (&["--mismatch", "x"], "'x' is not a mismatch reading"),
-        (
-            &["--blocked", "x"],
-            "'x' is not a reading of a blocked robot",
-        ),
-        (&["--start-cells", "x"], "'x' is not a start-cells reading"),
+        (&["--mismatch", "x"], "'x' is not a mismatch rule"),
+        (&["--blocked", "x"], "'x' is not a blocked-robot rule"),
+        (&["--start-cells", "x"], "'x' is not a start-cells rule"),
         (&["--goal-list", "x"], "'x' is not a goal list"),
         (
             &["--counter-prior", "-1"],
@@ -430,7 +427,7 @@ fn policy_flags() {
     );
     let cases: &[(&[&str], &str)] = &[
         (&["--policy", "greedy"], "'greedy' is not a policy"),
-        (&["--credit", "all"], "'all' is not a credit reading"),
+        (&["--credit", "all"], "'all' is not a credit rule"),
         (&["--goal-order", "random"], "'random' is not a goal order"),
         (
             &["--policy", "probabilistic", "--tau", "0"],

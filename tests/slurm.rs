@@ -173,7 +173,11 @@ fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
         assert!(array.contains(&want), "{want} in\n{array}");
     }
     assert!(!out.join("manifest.json").exists(), "nothing run yet");
-    let refused: [(&[&str], &str); 4] = [
+    let refused: [(&[&str], &str); 5] = [
+        (
+            &["reproduce", "--readings", "results/readings"],
+            "--readings: the merge job writes the report without it",
+        ),
         (
             &["sweep-k", "--shard", "1/2"],
             "--shard: cooplearn slurm sets it",

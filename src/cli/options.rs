@@ -97,7 +97,7 @@ mod tests {
                          sharing (the thesis's k = inf); give --k to use it";
 
     /// At k = inf a credit is never looked at, so what earns one and the counters' prior
-    /// have no effect for the reason the policy and credit reading have none.
+    /// have no effect for the reason the policy and credit option have none.
     #[test]
     fn credit_basis_and_prior_at_infinite_k_give_the_k_reason() {
         assert_eq!(

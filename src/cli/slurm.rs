@@ -88,6 +88,15 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             Ok((words, exp, args))
         }
         SlurmCommand::Reproduce(r) => {
+            if r.readings.is_some() {
+                // The report is written by the merge job, after the array.
+                return Err(CliError::Flag {
+                    flag: "readings",
+                    message: "the merge job writes the report without it; add the section \
+                              after the merge with `cooplearn report DIR --readings R`"
+                        .to_string(),
+                });
+            }
             let exp = reproduce::thesis_design(&r.sweep.overrides())?;
             let mut words = vec![reproduce::NAME.to_string()];
             words.extend(sweep_flags(&r.sweep)?);

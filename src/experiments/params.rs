@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::experiments::values::{IsDefault, ParamType, ParamValue};
 
-use crate::model::mission::{CreditFor, ExchangeReadings, MissionConfig, OwnRoute, RgcGoal};
+use crate::model::mission::{CreditFor, ExchangeOptions, MissionConfig, OwnRoute, RgcGoal};
 use crate::model::policy::{check_counter_prior, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
 
 /// The table of the mission's parameters (see the module's documentation). `mission_params!(view
@@ -98,12 +98,12 @@ macro_rules! mission_params {
             }
             credit: Option<$crate::model::policy::Credit> {
                 default: None,
-                param: Credit, "credit reading", nest 90,
+                param: Credit, "credit rule", nest 90,
                 spec: $crate::model::policy::Credit => into, baseline: yes,
                 seed: option("credit"),
                 flag: /// Who credits a robot that answers an RGC: own (the requester only) or overheard
                     /// (every robot that hears the rRGC).
-                    #[arg(long, default_value = "own", value_name = "READING")]
+                    #[arg(long, default_value = "own", value_name = "RULE")]
                     credit: $crate::model::policy::Credit => into,
             }
             goal_order: $crate::model::mission::GoalOrder {
@@ -133,7 +133,7 @@ macro_rules! mission_params {
                     #[arg(long, default_value_t = $crate::model::mission::DEFAULT_MAX_STEPS, value_name = "N")]
                     max_steps: u64 => into,
             }
-            // The readings of the exchange (§3.3.3 to §3.3.5, issue 10): each default the
+            // The options of the exchange (§3.3.3 to §3.3.5, issue 10): each default the
             // literal rule, `None` where it has no effect (see `Point::normalised`).
             /// Which goal an RGC asks about.
             #[serde(default)]
@@ -144,7 +144,7 @@ macro_rules! mission_params {
                 seed: option("RGC goal"),
                 flag: /// Which goal an RGC asks about: first (the first in the list, §3.3.4.1), newest
                     /// (the latest still listed) or unknown (the first with no route or offered head known).
-                    #[arg(long, default_value = "first", value_name = "READING")]
+                    #[arg(long, default_value = "first", value_name = "RULE")]
                     rgc_goal: $crate::model::mission::RgcGoal => into,
             }
             /// At which arrivals an RGC may be sent.
@@ -156,7 +156,7 @@ macro_rules! mission_params {
                 seed: option("RGC timing"),
                 flag: /// When a robot sends an RGC: at every arrival at a cue (every) or only at a cue
                     /// other than the one it last arrived at (new-cue).
-                    #[arg(long, default_value = "every", value_name = "READING")]
+                    #[arg(long, default_value = "every", value_name = "RULE")]
                     rgc_when: $crate::model::mission::RgcWhen => into,
             }
             /// Which own route spares the RGC.
@@ -168,7 +168,7 @@ macro_rules! mission_params {
                 seed: option("own route"),
                 flag: /// A robot does not ask when it has its own route from here to any goal (any), or
                     /// only to the goal it would ask about (asked, §3.3.4.1's "relevant chunks").
-                    #[arg(long, default_value = "any", value_name = "READING")]
+                    #[arg(long, default_value = "any", value_name = "RULE")]
                     own_route: $crate::model::mission::OwnRoute => into,
             }
             /// What earns a peer a credit.
@@ -180,7 +180,7 @@ macro_rules! mission_params {
                 seed: option("credit basis"),
                 flag: /// What earns c[j][i] += 1: an RGC of j's that i answers (answer, §3.3.5), a route j
                     /// receives from i (route, §3.1), or each rRGC (offer).
-                    #[arg(long, default_value = "answer", value_name = "READING")]
+                    #[arg(long, default_value = "answer", value_name = "RULE")]
                     credit_for: $crate::model::mission::CreditFor => into,
             }
             /// Whether robots that have finished their goals answer RGCs.
@@ -192,7 +192,7 @@ macro_rules! mission_params {
                 seed: option("answering when finished"),
                 flag: /// Whether robots that have achieved all their goals still answer RGCs (yes) or stay
                     /// silent (no).
-                    #[arg(long, default_value = "yes", value_name = "READING")]
+                    #[arg(long, default_value = "yes", value_name = "RULE")]
                     finished_answer: $crate::model::mission::FinishedAnswer => into,
             }
             /// What becomes of an offered head that is already a goal.
@@ -204,7 +204,7 @@ macro_rules! mission_params {
                 seed: option("known offers"),
                 flag: /// An offered head that is already a goal is dropped (drop), or remembered with its
                     /// offerer so that reaching it sends the CM (remember, §3.3.4.1).
-                    #[arg(long, default_value = "drop", value_name = "READING")]
+                    #[arg(long, default_value = "drop", value_name = "RULE")]
                     known_offer: $crate::model::mission::KnownOffer => into,
             }
             /// When goal generation runs.
@@ -216,10 +216,10 @@ macro_rules! mission_params {
                 seed: option("goal regeneration"),
                 flag: /// Goal generation only when a goal is added (add, §3.3.3), or also when a robot
                     /// learns or receives a route ending in one of its goals (learn).
-                    #[arg(long, default_value = "add", value_name = "READING")]
+                    #[arg(long, default_value = "add", value_name = "RULE")]
                     regenerate: $crate::model::mission::Regenerate => into,
             }
-            // The readings of §3.3.2, §4.1 and §4.2.3 (issue 10), each default today's rule.
+            // The options of §3.3.2, §4.1 and §4.2.3 (issue 10), each default today's rule.
             /// After a mismatch: babble (§3.3.2's rule) or follow (its worked example).
             #[serde(default)]
             mismatch: $crate::model::memory::Mismatch {
@@ -229,7 +229,7 @@ macro_rules! mission_params {
                 seed: option("on mismatch"),
                 flag: /// After a mismatch a replaying robot babbles for the rest of the chunk (babble,
                     /// §3.3.2's rule) or goes on recalling the stored actions (follow, its worked example).
-                    #[arg(long, default_value = "babble", value_name = "READING")]
+                    #[arg(long, default_value = "babble", value_name = "RULE")]
                     mismatch: $crate::model::memory::Mismatch => into,
             }
             /// Facing an obstacle or a cue: retry (forward still drawn) or cease.
@@ -241,7 +241,7 @@ macro_rules! mission_params {
                 seed: option("when blocked"),
                 flag: /// A babbling robot facing an obstacle or a cue still draws forward (retry) or
                     /// draws among the other actions until its pose changes (cease, §3.3.2).
-                    #[arg(long, default_value = "retry", value_name = "READING")]
+                    #[arg(long, default_value = "retry", value_name = "RULE")]
                     blocked: $crate::model::robot::Blocked => into,
             }
             /// A smaller team's start cells: the first in reading order, or spread.
@@ -253,7 +253,7 @@ macro_rules! mission_params {
                 seed: option("start cells"),
                 flag: /// A team smaller than the start line takes its first cells in reading order
                     /// (first) or cells spread evenly along it (spread).
-                    #[arg(long, default_value = "first", value_name = "READING")]
+                    #[arg(long, default_value = "first", value_name = "RULE")]
                     start_cells: $crate::model::mission::StartCells => into,
             }
             /// The goals' order: letter by letter, or colour by colour.
@@ -265,7 +265,7 @@ macro_rules! mission_params {
                 seed: option("goal list"),
                 flag: /// The goals listed letter by letter, [A,red], [A,green], ... (letters), or colour
                     /// by colour, [A,red], [B,red], ... (colours, §4.2.3).
-                    #[arg(long, default_value = "letters", value_name = "READING")]
+                    #[arg(long, default_value = "letters", value_name = "RULE")]
                     goal_list: $crate::model::mission::GoalSequence => into,
             }
             /// The value every peer counter starts at (beyond the thesis); 0 where no
@@ -326,7 +326,7 @@ macro_rules! point_view {
     )*) => {
         /// One configuration of a sweep: everything a trial's mission needs but its seed.
         /// Parameters that have no effect are `None` (k without sharing, τ outside the
-        /// probabilistic policy, the credit reading under the global rules), so equal
+        /// probabilistic policy, the credit option under the global rules), so equal
         /// missions have equal keys.
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub struct Point {
@@ -499,7 +499,7 @@ impl Point {
             policy: self.policy(),
             credit: self.credit.unwrap_or_default(),
             goal_order: self.goal_order,
-            exchange: ExchangeReadings {
+            exchange: ExchangeOptions {
                 rgc_goal: self.rgc_goal.unwrap_or_default(),
                 rgc_when: self.rgc_when.unwrap_or_default(),
                 own_route: self.own_route.unwrap_or_default(),
@@ -548,7 +548,7 @@ impl Point {
     /// The point with what has no effect dropped, so equal missions have equal keys:
     /// without sharing the policy is none and has no k; at k = ∞ every policy is plain
     /// sharing (the local rule, own credit); τ belongs to the probabilistic policy and
-    /// the credit reading to the policies that keep peer counters, and the counter
+    /// the credit option to the policies that keep peer counters, and the counter
     /// prior to those at finite k. A policy of "none" is the same as no sharing.
     pub fn normalised(mut self) -> Point {
         if self.policy == PolicyKind::None {
@@ -559,7 +559,7 @@ impl Point {
             self.k = None;
         }
         // At k = ∞ every policy always answers and never abstains: plain map sharing, the
-        // thesis's k = ∞, whichever policy and credit reading are named.
+        // thesis's k = ∞, whichever policy and credit rule are named.
         if self.sharing && self.k == Some(K::Infinite) {
             self.policy = PolicyKind::Local;
             self.credit = Some(Credit::Own);
@@ -574,7 +574,7 @@ impl Point {
         } else {
             self.credit = None;
         }
-        self.normalise_readings();
+        self.normalise_options();
         // The counters start at the prior; only a finite k compares them.
         if !self.policy().uses_peer_counters() || self.k == Some(K::Infinite) {
             self.counter_prior = 0.0;
@@ -582,13 +582,13 @@ impl Point {
         self
     }
 
-    /// The readings of the exchange where they have an effect (docs/MODEL.md, "Readings
-    /// of the exchange"). What earns a credit matters where the credit reading does (at
+    /// The options of the exchange where they have an effect (docs/MODEL.md, "Options
+    /// of the exchange"). What earns a credit matters where the credit option does (at
     /// k = ∞ a credit is never looked at). Without sharing there is no RGC, rRGC or SAS,
     /// so only the pick among a robot's own routes is left: `own_route: asked` prefers
     /// the route to the goal it would ask about, which is the route `any` takes unless
     /// that goal is the newest, so the two matter only as `newest` with `asked`.
-    fn normalise_readings(&mut self) {
+    fn normalise_options(&mut self) {
         if self.sharing && self.k == Some(K::Infinite) {
             self.credit_for = Some(CreditFor::Answer);
         }
@@ -699,14 +699,14 @@ mod tests {
             .ends_with(", new-cue RGC timing, route credit basis"));
     }
 
-    /// The readings of the exchange are `None` where they change nothing, and the
+    /// The options of the exchange are `None` where they change nothing, and the
     /// default where they do, so equal missions have equal keys.
     #[test]
-    fn readings_are_none_where_they_have_no_effect() {
+    fn options_are_none_where_they_have_no_effect() {
         let mut p = Point::unset();
         p.k = Some(K::Finite(0.5));
         let shared = p.clone().normalised();
-        assert_eq!(shared.config().exchange, ExchangeReadings::default());
+        assert_eq!(shared.config().exchange, ExchangeOptions::default());
         assert_eq!(
             (shared.rgc_goal, shared.credit_for),
             (Some(RgcGoal::First), Some(CreditFor::Answer))
@@ -736,10 +736,10 @@ mod tests {
         assert_eq!(n.options_set(), [Param::RgcGoal, Param::OwnRoute]);
     }
 
-    /// The readings of issue 10 print, like any option, only away from their default,
+    /// The options of issue 10 print, like any other, only away from their default,
     /// in column order.
     #[test]
-    fn readings_print_only_when_not_their_default() {
+    fn issue_10_options_print_only_when_not_their_default() {
         let mut p = Point::unset();
         p.k = Some(K::Finite(0.5));
         let mut p = p.normalised();

@@ -144,10 +144,10 @@ mod tests {
             .ends_with(";chunk_limit=150;credit=overheard;goal_order=shuffled"));
     }
 
-    /// The readings of issue 10 add nothing at their defaults (so every seed above
+    /// The options of issue 10 add nothing at their defaults (so every seed above
     /// stands) and `;name=value` each away from it, in column order.
     #[test]
-    fn readings_enter_the_seed_key_only_away_from_their_default() {
+    fn options_enter_the_seed_key_only_away_from_their_default() {
         use crate::model::memory::Mismatch;
         use crate::model::mission::{GoalSequence, StartCells};
         use crate::model::robot::Blocked;
@@ -185,6 +185,6 @@ mod tests {
         ));
         seeds.sort();
         seeds.dedup();
-        assert_eq!(seeds.len(), 6, "each reading its own stream");
+        assert_eq!(seeds.len(), 6, "each option value its own stream");
     }
 }

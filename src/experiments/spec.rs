@@ -1032,11 +1032,11 @@ mod tests {
             .ends_with(";credit=overheard;goal_order=shuffled"));
     }
 
-    /// The readings of issue 10 as a spec's base, axes and baseline: each axis value is
-    /// its own point, the baseline is the reading's default, and a default value is the
+    /// The options of issue 10 as a spec's base, axes and baseline: each axis value is
+    /// its own point, the baseline is the option's default, and a default value is the
     /// same point as none given. A bad value names its key.
     #[test]
-    fn readings_are_axes_with_a_baseline() {
+    fn options_are_axes_with_a_baseline() {
         use crate::model::memory::Mismatch;
         use crate::model::mission::{GoalSequence, StartCells};
         use crate::model::robot::Blocked;

@@ -134,7 +134,7 @@ impl GoalList {
 
     /// Goal generation run again on `cue`, already a goal, as if it had just been added:
     /// the heads of the routes now ending in it become goals rooted at it, and generation
-    /// goes on from those (the `regenerate: learn` reading, docs/MODEL.md). Returns how
+    /// goes on from those (the `regenerate: learn` option, docs/MODEL.md). Returns how
     /// many goals were added.
     pub fn regenerate(&mut self, cue: CueId, memory: &Memory) -> usize {
         if !self.contains(cue) {

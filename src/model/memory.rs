@@ -116,11 +116,11 @@ impl Chunk {
     }
 }
 
-reading! {
-    /// What a robot replaying a route does after a mismatch (the `--mismatch` reading;
+model_option! {
+    /// What a robot replaying a route does after a mismatch (the `--mismatch` option;
     /// §3.3.2 gives a general rule and a worked example that differ, docs/MODEL.md "After a
     /// mismatch").
-    Mismatch, "a mismatch reading", not_a_mismatch {
+    Mismatch, "a mismatch rule", not_a_mismatch {
         /// "It will thus start relearning, ignoring all stored actions from this point -
         /// but keeping the earlier actions in the sequence - and just motor babbling."
         Babble,
@@ -219,7 +219,7 @@ impl Memory {
         }
     }
 
-    /// This memory with reading `after` of what follows a mismatch.
+    /// This memory with the rule `after` for what follows a mismatch.
     pub fn with_mismatch(mut self, after: Mismatch) -> Memory {
         self.after_mismatch = after;
         self
@@ -842,7 +842,7 @@ mod tests {
         assert_eq!("follow".parse::<Mismatch>(), Ok(Mismatch::Follow));
         assert_eq!(
             "stop".parse::<Mismatch>().unwrap_err(),
-            "'stop' is not a mismatch reading: expected 'babble' or 'follow'"
+            "'stop' is not a mismatch rule: expected 'babble' or 'follow'"
         );
     }
 

@@ -6,10 +6,10 @@
 //! [`mission`] (one mission, §4.1), which tells a [`record`]er what happens as it
 //! runs, if one listens.
 
-/// Declares an option of the model (a reading): an enum named on the command line, in
+/// Declares an option of the model (one open rule, read one way or another): an enum named on the command line, in
 /// specs and outputs by its kebab-case variant names (strum and serde agree), its first
 /// variant the default, `name()` its name, and a parse error that lists every value.
-macro_rules! reading {
+macro_rules! model_option {
     (
         $(#[$doc:meta])*
         $name:ident, $noun:literal, $err:ident {
@@ -55,10 +55,10 @@ macro_rules! reading {
     };
 }
 
-/// A reading's parse error, as every option enum's `FromStr` gives it: "'x' is not
+/// An option's parse error, as every option enum's `FromStr` gives it: "'x' is not
 /// {noun}: expected 'a', 'b' or 'c'".
 pub(crate) fn not_one_of(s: &str, noun: &str, names: &[&str]) -> String {
-    let (last, rest) = names.split_last().expect("a reading has variants");
+    let (last, rest) = names.split_last().expect("an option has variants");
     format!(
         "'{s}' is not {noun}: expected '{}' or '{last}'",
         rest.join("', '")

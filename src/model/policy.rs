@@ -146,9 +146,9 @@ impl PeerCounters {
     }
 }
 
-reading! {
+model_option! {
     /// Who credits a robot for answering an RGC (§3.3.5 leaves this open).
-    Credit, "a credit reading", not_a_credit {
+    Credit, "a credit rule", not_a_credit {
         /// Only the requester credits the robot that answered its RGC, the parenthesis of
         /// §3.3.5 ("whenever robot 1 has a chunk that robot 2 has requested").
         Own,
@@ -297,7 +297,7 @@ impl Policy {
         }
     }
 
-    /// Whether the policy uses the peer counters c[j][i], and so the credit reading.
+    /// Whether the policy uses the peer counters c[j][i], and so the credit option.
     pub fn uses_peer_counters(&self) -> bool {
         matches!(self, Policy::Local { .. } | Policy::Probabilistic { .. })
     }
@@ -716,7 +716,7 @@ mod tests {
         assert_eq!("own".parse::<Credit>(), Ok(Credit::Own));
         assert_eq!(
             "all".parse::<Credit>().unwrap_err(),
-            "'all' is not a credit reading: expected 'own' or 'overheard'"
+            "'all' is not a credit rule: expected 'own' or 'overheard'"
         );
     }
 

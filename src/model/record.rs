@@ -56,7 +56,7 @@ pub enum Event {
         subgoal: bool,
         mission_goal: bool,
     },
-    /// §3.3.4.1: RGC(r, Q), broadcast for the goal the `rgc_goal` reading asks about
+    /// §3.3.4.1: RGC(r, Q), broadcast for the goal the `rgc_goal` option asks about
     /// (by default the robot's first goal).
     Rgc {
         robot: usize,

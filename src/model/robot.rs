@@ -99,11 +99,11 @@ impl Action {
     }
 }
 
-reading! {
+model_option! {
     /// What a babbling robot does when the cell in front is an obstacle or a cue (the
-    /// `--blocked` reading; §3.3.2 says only that it "will then cease trying to move into the
+    /// `--blocked` option; §3.3.2 says only that it "will then cease trying to move into the
     /// obstacle", docs/MODEL.md "A robot facing an obstacle").
-    Blocked, "a reading of a blocked robot", not_a_blocked {
+    Blocked, "a blocked-robot rule", not_a_blocked {
         /// It draws from the §3.3.1 distribution as anywhere: forward, with probability
         /// 0.66, bumps and leaves it where it is.
         Retry,
@@ -269,7 +269,7 @@ colours:
     /// draws forward and `retry` does; where the way ahead is free both draw exactly as
     /// `Action::babble` does, from the same stream.
     #[test]
-    fn blocked_reading_decides_the_draw_facing_a_wall() {
+    fn blocked_option_decides_the_draw_facing_a_wall() {
         let t = room();
         let at_wall = Pose {
             cell: t.index(1, 1),
@@ -304,7 +304,7 @@ colours:
         );
         assert_eq!(
             "stop".parse::<Blocked>().unwrap_err(),
-            "'stop' is not a reading of a blocked robot: expected 'retry' or 'cease'"
+            "'stop' is not a blocked-robot rule: expected 'retry' or 'cease'"
         );
     }
 

@@ -178,11 +178,11 @@ impl Assessment {
 
 /// The trials claims are tested on, and the configuration they vary: a base point (the
 /// thesis's 15 robots, 56 goals, default testbed and chunk limit), with a policy and
-/// credit reading under test.
+/// credit option under test.
 pub struct Context<'a> {
     samples: &'a Samples<'a>,
     base: Point,
-    /// The policy and credit reading the claims about k are tested under.
+    /// The policy and credit option the claims about k are tested under.
     policy: PolicyKind,
     credit: Option<Credit>,
     test: TTest,
@@ -214,7 +214,7 @@ impl<'a> Context<'a> {
     /// The same context, looking up every point under a reading of the model (its
     /// values set before the claim's own, so a claim about M still sets M).
     pub fn reading(mut self, values: Baseline) -> Context<'a> {
-        // The credit reading is the context's own for every finite k it looks up.
+        // The credit option is the context's own for every finite k it looks up.
         if let Some(credit) = values.credit {
             self.credit = credit;
         }

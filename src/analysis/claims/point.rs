@@ -119,7 +119,7 @@ impl PointSpec {
     }
 
     /// `base` with the values this sets. A finite k takes `policy` and `credit` (the
-    /// reading under test) unless this names its own.
+    /// option under test) unless this names its own.
     pub fn apply(&self, base: &Point, policy: PolicyKind, credit: Option<Credit>) -> Point {
         let mut p = base.clone();
         p.robots = self.robots.unwrap_or(p.robots);

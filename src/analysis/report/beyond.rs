@@ -52,7 +52,7 @@ pub(super) fn policies(w: &mut String, pr: &RunData<'_>, set: &ClaimSet) -> fmt:
          approximates (§3.1), and proposes a probabilistic decision (§5.2). Neither was tried \
          in the thesis. `experiments/policies.json` runs Experiment 2's k sweep under each \
          ({} trials per point, folder `{}`), against plain sharing. The Experiment 2 claims \
-         under each policy and credit reading:\n",
+         under each policy and credit rule:\n",
         plan.trials, pr.folder
     )?;
     write!(w, "| policy | credit |")?;

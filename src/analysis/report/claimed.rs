@@ -183,7 +183,7 @@ pub(super) fn verdicts(
              still 0.{}\n",
             pct(at2.at_zero),
             if input.policies.is_some() {
-                " The readings and policies in \"Co-operation policies\" below differ in that share."
+                " The options and policies in \"Co-operation policies\" below differ in that share."
             } else {
                 ""
             }

@@ -5,7 +5,7 @@ use crate::model::policy::{check_counter_prior, Credit, Policy, K};
 use crate::model::robot::Blocked;
 use crate::model::testbed::{Colour, Cue, CueId, Start, Testbed};
 
-use super::readings::ExchangeReadings;
+use super::options::ExchangeOptions;
 
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
@@ -22,8 +22,8 @@ pub struct MissionConfig {
     /// Who credits a robot that answers an RGC (for the policies that use peer counters).
     pub credit: Credit,
     pub goal_order: GoalOrder,
-    /// How the open rules of the exchange are read (docs/MODEL.md, "Readings").
-    pub exchange: ExchangeReadings,
+    /// How the open rules of the exchange are read (docs/MODEL.md, "Options of the exchange").
+    pub exchange: ExchangeOptions,
     pub chunk_limit: usize,
     pub max_steps: u64,
     /// What a replaying robot does after a mismatch (§3.3.2).
@@ -46,7 +46,7 @@ impl Default for MissionConfig {
             policy: Policy::Local { k: K::Infinite },
             credit: Credit::Own,
             goal_order: GoalOrder::Same,
-            exchange: ExchangeReadings::default(),
+            exchange: ExchangeOptions::default(),
             chunk_limit: DEFAULT_CHUNK_LIMIT,
             max_steps: DEFAULT_MAX_STEPS,
             mismatch: Mismatch::Babble,
@@ -58,7 +58,7 @@ impl Default for MissionConfig {
     }
 }
 
-reading! {
+model_option! {
     /// The order of each robot's goal list (§4.2.3 gives the goals, not their order).
     GoalOrder, "a goal order", not_a_goal_order {
         /// Every robot lists the goals in the same order (docs/MODEL.md, "The goal list").
@@ -68,10 +68,10 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// Which start cells a team smaller than the testbed's start line takes (the
-    /// `--start-cells` reading; docs/MODEL.md "The start cells").
-    StartCells, "a start-cells reading", not_start_cells {
+    /// `--start-cells` option; docs/MODEL.md "The start cells").
+    StartCells, "a start-cells rule", not_start_cells {
         /// The first P start cells in reading order.
         First,
         /// P cells spread evenly along the start line.
@@ -106,8 +106,8 @@ impl StartCells {
     }
 }
 
-reading! {
-    /// The order the mission goals are listed in (the `--goal-list` reading; §4.2.3 names
+model_option! {
+    /// The order the mission goals are listed in (the `--goal-list` option; §4.2.3 names
     /// the goals, not their order: docs/MODEL.md "The goal list").
     GoalSequence, "a goal list", not_a_goal_sequence {
         /// Letter by letter: [A,red], [A,green], [A,yellow], [A,blue], [B,red], ...

@@ -20,7 +20,7 @@ pub(super) struct Offer {
 
 impl<R: Recorder> Mission<'_, R> {
     /// §3.3.4.1: robot `r`, at `here` with no route of its own to a goal, broadcasts
-    /// RGC(r, Q) for `goal` (the one its `rgc_goal` reading asks about). Each peer that
+    /// RGC(r, Q) for `goal` (the one its `rgc_goal` option asks about). Each peer that
     /// the co-operation policy lets answer replies with an rRGC per route it has ending
     /// in Q (§3.3.5). If an offered route starts here, `r` takes the shortest (ties at
     /// random) by CM; otherwise every offered head becomes a goal rooted at Q, followed
@@ -84,7 +84,7 @@ impl<R: Recorder> Mission<'_, R> {
         }
     }
 
-    /// §3.3.1, §4.2.1, by the `finished_answer` reading: whether robot `other` takes part
+    /// §3.3.1, §4.2.1, by the `finished_answer` option: whether robot `other` takes part
     /// in answering RGCs: always (`yes`: a robot that has achieved all its goals stands
     /// still but still listens), or only while it has goals (`no`).
     fn hears(&self, other: usize) -> bool {
@@ -95,7 +95,7 @@ impl<R: Recorder> Mission<'_, R> {
     }
 
     /// §3.3.4.1: each answering peer R "will then broadcast a series of replies
-    /// rRGC(R,r,Q,q_i)", in robot order, and is credited by the `credit_for` reading: once
+    /// rRGC(R,r,Q,q_i)", in robot order, and is credited by the `credit_for` option: once
     /// for the answer (`answer`) or once per rRGC (`offer`); under `route` the credit
     /// waits for the SAS ([`Mission::cue_match`]).
     fn send_offers(&mut self, r: usize, goal: CueId) {
@@ -228,8 +228,8 @@ impl<R: Recorder> Mission<'_, R> {
     }
 
     /// §3.3.5: robot `responder` has earned a credit from `requester` (what earns one is
-    /// the `credit_for` reading). Under the thesis's reading only the requester credits
-    /// it; under the "overheard" reading every robot that hears the broadcast does.
+    /// the `credit_for` option). Under the thesis's rule only the requester credits
+    /// it; under the "overheard" rule every robot that hears the broadcast does.
     fn credit(&mut self, requester: usize, responder: usize) {
         match self.config.credit {
             Credit::Own => self.counters.credit(requester, responder),
@@ -501,7 +501,7 @@ mod tests {
         m
     }
 
-    /// The credit readings: the requester alone credits its helper, or everyone who
+    /// The credit rules: the requester alone credits its helper, or everyone who
     /// hears the rRGC does.
     #[test]
     fn credit_own_and_overheard() {
@@ -523,7 +523,7 @@ mod tests {
 
     /// Every responder decides from the counters as they stood when the RGC was heard.
     /// Robots P and Q both hold a route ending in A on a 3-robot team at k = 1, and
-    /// robot 0 asks: under either credit reading both answer, whichever of them decides
+    /// robot 0 asks: under either credit rule both answer, whichever of them decides
     /// first (P and Q swap robot numbers between the two runs). Crediting inside the
     /// loop made the second refuse under `overheard`: the first one's credit had already
     /// raised its mean above 1 · c = 0.

@@ -20,7 +20,7 @@ use crate::model::testbed::{CueId, Testbed};
 
 mod config;
 mod exchange;
-mod readings;
+mod options;
 mod result;
 #[cfg(test)]
 mod scenes;
@@ -29,8 +29,8 @@ pub use config::{
     mission_goals, ConfigError, GoalOrder, GoalSequence, MissionConfig, StartCells,
     DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
-pub use readings::{
-    CreditFor, ExchangeReadings, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
+pub use options::{
+    CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
 };
 pub use result::{MissionResult, RobotResult, Tally};
 
@@ -312,7 +312,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     }
 
     /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
-    /// the action. A babbling robot facing an obstacle draws as the `blocked` reading
+    /// the action. A babbling robot facing an obstacle draws as the `blocked` option
     /// says ([`crate::model::robot::Blocked::babble`]).
     fn act(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
@@ -400,7 +400,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// 2. §3.3.1: a robot with no goals left stops;
     /// 3. §3.3.3: otherwise it tries its goals in order for a route of its own from here
     ///    (under `own_route: asked`, only to the goal it would ask about);
-    /// 4. §3.3.4.1: failing that it broadcasts an RGC for the goal its reading asks
+    /// 4. §3.3.4.1: failing that it broadcasts an RGC for the goal its `rgc_goal` option asks
     ///    about, unless the RGC timing or a global rule (§3.1) holds it back;
     /// 5. under `own_route: asked`, an exchange that gave it no route leaves it its own
     ///    route to any goal;
@@ -439,7 +439,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
         }
     }
 
-    /// §3.3.4.1: the goal robot `r`'s RGC asks about, by the `rgc_goal` reading: "Q being
+    /// §3.3.4.1: the goal robot `r`'s RGC asks about, by the `rgc_goal` option: "Q being
     /// the first goal in its goal list" (`first`); the newest goal still listed
     /// (`newest`); or the first for which it knows neither a route of its own ending
     /// there nor an offered head (`unknown`, `None` if it knows something for every goal).
@@ -458,7 +458,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     }
 
     /// §3.3.4.1, "whenever it finds any discriminable salient point": whether an arrival
-    /// at `here`, after one at `previous`, may send an RGC under the `rgc_when` reading:
+    /// at `here`, after one at `previous`, may send an RGC under the `rgc_when` option:
     /// always (`every`), or only at a cue other than the last one (`new-cue`).
     fn may_ask(&self, here: CueId, previous: Option<CueId>) -> bool {
         match self.config.exchange.rgc_when {

@@ -1,4 +1,4 @@
-//! Scripted scenes for the readings of §3.3.2, §4.1, §4.2.3 and the counter prior: each shows at mission level that its option changes what its rule says happens.
+//! Scripted scenes for the options of §3.3.2, §4.1, §4.2.3 and the counter prior: each shows at mission level that its option changes what its rule says happens.
 
 use super::tests::{config, corridor, pose, red, route_b_to_a, FACING_B};
 use super::*;
@@ -25,7 +25,7 @@ fn misremembered_b_to_a(t: &Testbed) -> Chunk {
 /// contribution; under `babble` the step after the mismatch is a babble (no action is
 /// recalled) and in six steps it has not arrived.
 #[test]
-fn mismatch_reading_decides_what_follows_a_mismatch() {
+fn mismatch_option_decides_what_follows_a_mismatch() {
     let t = corridor();
     let run = |mismatch: Mismatch| {
         let c = MissionConfig {
@@ -63,7 +63,7 @@ fn mismatch_reading_decides_what_follows_a_mismatch() {
 /// Under `retry` it often draws forward and bumps (its pose unchanged); under `cease`
 /// its pose changes every time.
 #[test]
-fn blocked_reading_decides_whether_a_robot_bumps() {
+fn blocked_option_decides_whether_a_robot_bumps() {
     let t = corridor();
     let bumps = |blocked: Blocked| {
         (0..40)
@@ -88,7 +88,7 @@ fn blocked_reading_decides_whether_a_robot_bumps() {
 /// three cells, or on cells 2, 7 and 12, the middles of three equal parts; a full team
 /// is the whole line either way.
 #[test]
-fn start_cells_reading_places_a_small_team() {
+fn start_cells_option_places_a_small_team() {
     let t = Testbed::kirke1998();
     let cells = |start_cells: StartCells, robots: usize| {
         let c = MissionConfig {
@@ -110,7 +110,7 @@ fn start_cells_reading_places_a_small_team() {
 
 /// §4.2.3, `--goal-list`: the same 8 goals, listed letter by letter or colour by colour.
 #[test]
-fn goal_list_reading_orders_the_goals() {
+fn goal_list_option_orders_the_goals() {
     let t = Testbed::kirke1998();
     let listed = |goal_list: GoalSequence| {
         let c = MissionConfig {
@@ -192,7 +192,7 @@ fn counter_prior_decides_a_fresh_teams_answer() {
 /// §4.1's cues "dotted around the space" (testbed `kirke1998-dotted`): a cue faced from
 /// another approach cell than the one a route was learned from replays that route from
 /// another pose, so missions there meet mismatches and relearn routes (§3.3.2), under
-/// both readings of what follows. On kirke1998, where every cue has one approach
+/// both rules of what follows. On kirke1998, where every cue has one approach
 /// cell, the same mission never mismatches.
 #[test]
 fn dotted_cues_make_missions_relearn() {

@@ -34,7 +34,7 @@ pub struct MapPicture {
 /// One recorded mission, as the page needs it.
 pub struct Watched<'a, C: Serialize> {
     pub testbed: &'a Testbed,
-    /// The run's configuration (shown, and read for the credit reading and the goals).
+    /// The run's configuration (shown, and read for the credit option and the goals).
     pub config: &'a C,
     pub seed: u64,
     pub result: &'a MissionResult,

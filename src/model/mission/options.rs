@@ -1,10 +1,10 @@
-//! The open readings of the exchange (§3.3.3 to §3.3.5): which goal an RGC asks about and when, what an own route spares, what earns a credit, who answers, and what offers and new routes do to the goal list; each default is the literal reading.
+//! The options of the exchange (§3.3.3 to §3.3.5): which goal an RGC asks about and when, what an own route spares, what earns a credit, who answers, and what offers and new routes do to the goal list; each default is the literal reading.
 //!
 //! The rules themselves live where the exchange happens (`Mission::arrive`,
 //! `Mission::goal_to_ask`, `Mission::credit`, ...); this module names the choices, and
 //! docs/MODEL.md quotes the thesis's words on each side.
 
-reading! {
+model_option! {
     /// Which goal an RGC asks about (§3.3.4.1, §4.2.1).
     RgcGoal, "an RGC goal", not_an_rgc_goal {
         /// §3.3.4.1: "Q being the first goal in its goal list".
@@ -19,7 +19,7 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// At which arrivals a robot may send an RGC (§3.3.4.1: "whenever it finds any
     /// discriminable salient point").
     RgcWhen, "an RGC timing", not_an_rgc_when {
@@ -30,10 +30,10 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// Which own route spares a robot the RGC (§3.3.4.1: "a robot will always check if it
     /// has the relevant chunks itself before it bothers broadcasting").
-    OwnRoute, "an own-route reading", not_an_own_route {
+    OwnRoute, "an own-route rule", not_an_own_route {
         /// A route of its own from here to any of its goals (§3.3.3's goals in order):
         /// it follows that and does not ask.
         Any,
@@ -43,7 +43,7 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// What earns robot i a credit c[j][i] += 1 (§3.3.5, §3.1, §4.2.1, §5.2).
     CreditFor, "a credit basis", not_a_credit_for {
         /// An RGC of j's that i answers with at least one rRGC (§3.3.5: "whenever robot 1
@@ -57,10 +57,10 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// Whether robots that have achieved all their goals still answer RGCs (§3.3.1,
     /// §4.2.1).
-    FinishedAnswer, "a finished-robot reading", not_a_finished_answer {
+    FinishedAnswer, "a finished-robot rule", not_a_finished_answer {
         /// They stand still but still hear and answer (the stationary team of the "I'm
         /// alright Jack" discussion, §4.2.1).
         Yes,
@@ -69,10 +69,10 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// What becomes of an offered head that is already one of the requester's goals
     /// (§3.3.4.1).
-    KnownOffer, "a known-offer reading", not_a_known_offer {
+    KnownOffer, "a known-offer rule", not_a_known_offer {
         /// It is dropped, and the offer with it: a cue is never a goal twice (§3.3.3).
         Drop,
         /// The goal stays as it is, and the offer is remembered with its offerer, so that
@@ -82,9 +82,9 @@ reading! {
     }
 }
 
-reading! {
+model_option! {
     /// When goal generation runs (§3.3.3).
-    Regenerate, "a regeneration reading", not_a_regenerate {
+    Regenerate, "a regeneration rule", not_a_regenerate {
         /// Only when a goal is added: an auto-rooted goal, or one provided by another
         /// robot (§3.3.3: "goal generation only happens when an auto-rooted goal is
         /// added").
@@ -95,10 +95,10 @@ reading! {
     }
 }
 
-/// The readings of the exchange a mission runs under. The default is the literal
+/// The options of the exchange a mission runs under. The default is the literal
 /// reading of every rule.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ExchangeReadings {
+pub struct ExchangeOptions {
     pub rgc_goal: RgcGoal,
     pub rgc_when: RgcWhen,
     pub own_route: OwnRoute,
@@ -141,7 +141,7 @@ mod tests {
         robots: usize,
         goals: usize,
         policy: Policy,
-        exchange: ExchangeReadings,
+        exchange: ExchangeOptions,
     ) -> Mission<'_> {
         let c = MissionConfig {
             exchange,
@@ -179,11 +179,11 @@ mod tests {
             (RgcGoal::Newest, c),
             (RgcGoal::Unknown, ag),
         ] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 rgc_goal,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 2, SHARE, readings);
+            let mut m = scene(&t, 2, 2, SHARE, options);
             let offered = Goal {
                 cue: c,
                 root: ar,
@@ -198,11 +198,11 @@ mod tests {
         }
         // `unknown` counts a route of the robot's own as known too, and asks nothing when
         // it knows something for every goal.
-        let readings = ExchangeReadings {
+        let options = ExchangeOptions {
             rgc_goal: RgcGoal::Unknown,
-            ..ExchangeReadings::default()
+            ..ExchangeOptions::default()
         };
-        let mut m = scene(&t, 2, 2, SHARE, readings);
+        let mut m = scene(&t, 2, 2, SHARE, options);
         m.learn(0, hop(c, ar));
         m.arrive(0, d);
         assert_eq!(rgcs(&m), [ag]);
@@ -213,17 +213,17 @@ mod tests {
 
     /// `rgc_when`: turning away from D and back is a second arrival at D: a second RGC
     /// under `every`, none under `new-cue`; an arrival at C and then at D again asks at
-    /// both under either reading.
+    /// both under either rule.
     #[test]
     fn rgc_when_new_cue_skips_a_repeated_arrival() {
         use Action::*;
         let t = four_cues();
         for (rgc_when, sent) in [(RgcWhen::Every, 4), (RgcWhen::NewCue, 3)] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 rgc_when,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 2, SHARE, readings);
+            let mut m = scene(&t, 2, 2, SHARE, options);
             m.place(0, pose(&t, (4, 3, Heading::East)));
             m.act_as(0, Right); // faces D
             m.act_as(0, Left);
@@ -251,11 +251,11 @@ mod tests {
             red(&t, 'D'),
         );
         let setup = |own_route, helper: bool| {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 own_route,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 2, SHARE, readings);
+            let mut m = scene(&t, 2, 2, SHARE, options);
             let own = m.learn(0, hop(d, ag));
             if helper {
                 m.learn(1, hop(d, ar));
@@ -293,16 +293,16 @@ mod tests {
             (CreditFor::Offer, 2, 1, 1),
             (CreditFor::Route, 1, 0, 1),
         ] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 credit_for,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 1, SHARE, readings);
+            let mut m = scene(&t, 2, 1, SHARE, options);
             m.learn(1, route_b_to_a(&t));
             m.learn(1, route_c_to_a(&t));
             m.arrive(0, b);
             assert_eq!(m.counters().get(0, 1), at_b, "{credit_for:?} at B");
-            let mut m = scene(&t, 2, 1, SHARE, readings);
+            let mut m = scene(&t, 2, 1, SHARE, options);
             m.learn(1, route_b_to_a(&t));
             m.arrive(0, c);
             assert_eq!(m.counters().get(0, 1), at_c, "{credit_for:?} at C");
@@ -320,11 +320,11 @@ mod tests {
     fn finished_answer_no_silences_finished_robots() {
         let t = corridor();
         for (finished_answer, messages) in [(FinishedAnswer::Yes, 4), (FinishedAnswer::No, 1)] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 finished_answer,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 1, Policy::Local { k: K::Finite(1.0) }, readings);
+            let mut m = scene(&t, 2, 1, Policy::Local { k: K::Finite(1.0) }, options);
             m.learn(1, route_b_to_a(&t));
             m.team[1].goals.achieve(red(&t, 'A'));
             m.arrive(0, red(&t, 'B'));
@@ -347,11 +347,11 @@ mod tests {
             red(&t, 'D'),
         );
         for known_offer in [KnownOffer::Drop, KnownOffer::Remember] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 known_offer,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 2, Policy::Local { k: K::Finite(0.5) }, readings);
+            let mut m = scene(&t, 2, 2, Policy::Local { k: K::Finite(0.5) }, options);
             m.learn(1, hop(ag, ar));
             m.arrive(0, d);
             assert_eq!(m.team()[0].goals().pairs(), [(ar, ar), (ag, ag)]);
@@ -395,11 +395,11 @@ mod tests {
             (Regenerate::Add, vec![(a, a)]),
             (Regenerate::Learn, vec![(a, a), (b, a), (c, b)]),
         ] {
-            let readings = ExchangeReadings {
+            let options = ExchangeOptions {
                 regenerate,
-                ..ExchangeReadings::default()
+                ..ExchangeOptions::default()
             };
-            let mut m = scene(&t, 2, 1, SHARE, readings);
+            let mut m = scene(&t, 2, 1, SHARE, options);
             m.learn(0, hop(c, b));
             m.learn(1, route_b_to_a(&t));
             m.place(0, pose(&t, FACING_B));
@@ -424,9 +424,9 @@ mod tests {
         );
         assert_eq!(
             "x".parse::<KnownOffer>().unwrap_err(),
-            "'x' is not a known-offer reading: expected 'drop' or 'remember'"
+            "'x' is not a known-offer rule: expected 'drop' or 'remember'"
         );
-        let d = ExchangeReadings::default();
+        let d = ExchangeOptions::default();
         assert_eq!(
             [
                 d.rgc_goal.name(),
