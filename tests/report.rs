@@ -155,3 +155,46 @@ fn a_readings_section_is_included_only_from_the_folder_named() {
         "{report}"
     );
 }
+
+/// A folder run under another reading (overheard credit, counter prior 1) is scored
+/// under it: a claim's unnamed parameters take the folder's values, so the claims of
+/// Experiment 2 have their trials, where under the literal reading they would have none.
+#[test]
+fn a_folder_of_another_reading_is_scored_under_it() {
+    let dir = scratch("report-overheard");
+    let spec = fs::read_to_string(common::manifest_dir().join("experiments/sweep-k.json"))
+        .unwrap()
+        .replace(
+            r#""max_steps": 2000000 }"#,
+            r#""max_steps": 2000000, "credit": "overheard", "counter_prior": 1 }"#,
+        );
+    assert!(spec.contains("overheard"));
+    let spec_path = dir.join("overheard.json");
+    fs::write(&spec_path, spec).unwrap();
+    let out = dir.join("run");
+    ok(&cooplearn(&[
+        "sweep",
+        "--spec",
+        spec_path.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    ok(&cooplearn(&["report", out.to_str().unwrap()]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.contains("Of the 35 claims of `experiments/claims.json`, 10 have the trials they need in this folder."),
+        "{report}"
+    );
+    let scored: Vec<&str> = report
+        .lines()
+        .filter_map(|l| l.strip_prefix("### Claim "))
+        .map(|l| l.split(' ').next().unwrap())
+        .collect();
+    assert_eq!(
+        scored,
+        ["3", "4", "5", "6", "7", "18", "19", "20", "21", "22"]
+    );
+}

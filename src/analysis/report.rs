@@ -115,7 +115,9 @@ fn thesis_context<'a>(
 ) -> Option<Context<'a>> {
     let plan = &run.manifest.plan;
     let base = set.base_point(&plan.points)?.clone();
-    Some(Context::new(samples, base, plan.test))
+    // A claim's unnamed parameters take the folder's: a folder run under another
+    // reading (overheard credit, say) is scored under it.
+    Some(Context::new(samples, base, plan.test).reading(plan.reading()))
 }
 
 /// `REPORT.md` for `input`.

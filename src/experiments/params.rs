@@ -390,6 +390,20 @@ macro_rules! point_view {
                 Point { $( $field: $default, $( $comp: <$cty>::default(), )? )* }
             }
 
+            /// Sets this point's value of `p` to `from`'s.
+            pub fn take(&mut self, from: &Point, p: Param) {
+                match p { $( Param::$P => {
+                    self.$field = from.$field.clone();
+                    $( self.$comp = from.$comp.clone(); )?
+                } )* }
+            }
+
+            /// Whether `p` is an option of the model (its seed key names it only off its
+            /// default), as opposed to a parameter of the thesis's own design.
+            pub fn is_option(p: Param) -> bool {
+                match p { $( Param::$P => is_option!($seed), )* }
+            }
+
             /// The options (see [`mission_params!`]) that differ from their default, in
             /// column order.
             pub fn options_set(&self) -> Vec<Param> {
@@ -427,6 +441,15 @@ macro_rules! noun {
     };
     ($seed:ident) => {
         None
+    };
+}
+
+macro_rules! is_option {
+    (option) => {
+        true
+    };
+    ($seed:ident) => {
+        false
     };
 }
 

@@ -109,6 +109,11 @@ macro_rules! baseline_view {
                 } )*
             }
 
+            /// Sets this baseline's value of `p` to `from`'s.
+            pub fn take(&mut self, p: Param, from: &Point) {
+                match p { $( Param::$P => self.$field = Some(from.$field.clone()), )* }
+            }
+
             /// Whether a spec's baseline may change `p` (the entry's `baseline: yes`).
             pub fn may_change(p: Param) -> bool {
                 match p { $( Param::$P => yes!($bl), )* }
@@ -190,6 +195,39 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// The reading the plan's points ran under: each option (see
+    /// [`Point::is_option`]) that every point where it takes effect has at one value.
+    /// An option takes effect at a point when any value the plan gives it elsewhere
+    /// survives [`Point::normalised`] there (the credit rule, say, has none at k = ∞).
+    /// A claim's unnamed parameters take these values, so claims are scored on a
+    /// folder of any reading.
+    pub fn reading(&self) -> Baseline {
+        let mut reading = Baseline::default();
+        for p in Param::ALL.into_iter().filter(|&p| Point::is_option(p)) {
+            // One point for each distinct value of `p`, in plan order.
+            let mut distinct: Vec<&Point> = Vec::new();
+            for point in &self.points {
+                if !distinct.iter().any(|d| d.get(p) == point.get(p)) {
+                    distinct.push(point);
+                }
+            }
+            let takes_effect = |point: &Point| {
+                distinct.iter().all(|d| {
+                    let mut q = point.clone();
+                    q.take(d, p);
+                    q.normalised().get(p) == d.get(p)
+                })
+            };
+            let mut values = self.points.iter().filter(|&q| takes_effect(q));
+            if let Some(first) = values.next() {
+                if values.all(|q| q.get(p) == first.get(p)) {
+                    reading.take(p, first);
+                }
+            }
+        }
+        reading
+    }
+
     /// The plans whose figures are computed: the parts of a union, or the plan itself.
     pub fn table_plans(&self) -> Vec<&Plan> {
         if self.parts.is_empty() {

@@ -50,18 +50,31 @@ macro_rules! spec_view {
             flag: $(#[$fattr:meta])* $flag:ident : $fty:ty => $fhow:ident $(($frule:ident))?,
         }
     )*) => {
-        /// Mission parameters as written in a spec's `base` and `baseline`.
+        /// Mission parameters as written in a spec's `base` and `baseline` (and in a
+        /// claims file's points).
         #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
         #[serde(deny_unknown_fields)]
-        struct RawParams {
+        pub(crate) struct RawParams {
             $( $field: Option<$raw>, )*
         }
 
-        /// The axes of a sweep: for each parameter, the values it takes.
+        /// The axes of a sweep (and a claims file's grids): for each parameter, the
+        /// values it takes.
         #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
         #[serde(deny_unknown_fields)]
-        struct RawAxes {
+        pub(crate) struct RawAxes {
             $( $field: Option<Vec<$raw>>, )*
+        }
+
+        impl RawAxes {
+            /// The parameters it has an axis for, with how many values each lists.
+            pub(crate) fn lengths(&self) -> Vec<(Param, usize)> {
+                let mut lengths = Vec::new();
+                $( if let Some(values) = &self.$field {
+                    lengths.push((Param::$P, values.len()));
+                } )*
+                lengths
+            }
         }
 
         impl RawParams {
@@ -96,6 +109,19 @@ macro_rules! spec_view {
                             Ok(())
                         }),
                     }, )*
+                }
+            }
+
+            /// A copy of `point` for each value of `param`'s axis, set by the parameter's
+            /// rule under the key `section.name[i]` (none if there is no such axis).
+            fn axis_values(&mut self, section: &str, param: Param, axes: &RawAxes, point: &Point) -> Result<Vec<Point>, SpecError> {
+                match param {
+                    $( Param::$P => axes.$field.iter().flatten().enumerate().map(|(i, raw)| {
+                        let mut p = point.clone();
+                        let key = format!("{section}.{}[{i}]", stringify!($field));
+                        set_param!(method self, &key, raw, &mut p, $field, $how $(($rule))?);
+                        Ok(p)
+                    }).collect(), )*
                 }
             }
 
@@ -255,11 +281,49 @@ impl Experiment {
     }
 }
 
+/// A configuration as a claims file writes it: the keys of a spec's `base`, each read by
+/// its parameter's rule under `section.name`, on a point where nothing else is set; with
+/// the parameters it sets.
+pub(crate) fn read_point(
+    origin: &str,
+    section: &str,
+    raw: &RawParams,
+) -> Result<(Point, Vec<Param>), SpecError> {
+    let mut v = Validator::for_points(origin);
+    let mut p = Point::unset();
+    v.set(section, raw, &mut p)?;
+    Ok((p, raw.given()))
+}
+
+/// A copy of `point` for each value of `param`'s axis in `axes`, each read by the
+/// parameter's rule under `section.name[i]`: a claims file's grid, one axis at a time.
+pub(crate) fn read_axis(
+    origin: &str,
+    section: &str,
+    param: Param,
+    axes: &RawAxes,
+    point: &Point,
+) -> Result<Vec<Point>, SpecError> {
+    Validator::for_points(origin).axis_values(section, param, axes, point)
+}
+
 struct Validator<'a> {
     origin: &'a str,
     dir: &'a Path,
     /// Loaded testbeds by the text that named them.
     testbeds: HashMap<String, Testbed>,
+}
+
+impl<'a> Validator<'a> {
+    /// A validator of points outside a spec: testbed files are looked up from the
+    /// working folder.
+    fn for_points(origin: &'a str) -> Validator<'a> {
+        Validator {
+            origin,
+            dir: Path::new("."),
+            testbeds: HashMap::new(),
+        }
+    }
 }
 
 /// A parameter's rule: checks a spec value under `key` and sets it on a point.

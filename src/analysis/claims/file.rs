@@ -9,10 +9,10 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 pub use super::point::PointSpec;
+use crate::experiments::spec::{read_axis, read_point, RawAxes, RawParams};
 use crate::experiments::spec_json::serde_message;
-use crate::experiments::{Metric, Point};
-use crate::model::mission::GoalOrder;
-use crate::model::policy::{Credit, PolicyKind, K};
+use crate::experiments::{Metric, Param, ParamValue, Point, SpecError};
+use crate::model::policy::K;
 
 /// Where the built-in claims come from, as messages name them.
 pub const DEFAULT_ORIGIN: &str = "experiments/claims.json";
@@ -30,49 +30,11 @@ pub struct ClaimsError {
     pub message: String,
 }
 
-/// A value of k as written: a number or the text "inf".
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged)]
-enum RawK {
-    Number(f64),
-    Text(String),
-}
-
-/// One configuration as written: the parameters it sets.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawPoint {
-    robots: Option<u64>,
-    goals: Option<u64>,
-    chunk_limit: Option<u64>,
-    goal_order: Option<GoalOrder>,
-    policy: Option<PolicyKind>,
-    credit: Option<Credit>,
-    tau: Option<f64>,
-    sharing: Option<bool>,
-    k: Option<RawK>,
-}
-
-/// Configurations as written: for each parameter, the values it takes.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGrid {
-    robots: Option<Vec<u64>>,
-    goals: Option<Vec<u64>>,
-    chunk_limit: Option<Vec<u64>>,
-    goal_order: Option<Vec<GoalOrder>>,
-    policy: Option<Vec<PolicyKind>>,
-    credit: Option<Vec<Credit>>,
-    tau: Option<Vec<f64>>,
-    sharing: Option<Vec<bool>>,
-    k: Option<Vec<RawK>>,
-}
-
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawStep {
-    from: RawPoint,
-    to: RawPoint,
+    from: RawParams,
+    to: RawParams,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -81,9 +43,9 @@ struct RawTest {
     metric: Metric,
     expect: String,
     value: Option<f64>,
-    only: Option<Vec<RawPoint>>,
-    at: Option<RawGrid>,
-    against: Option<RawGrid>,
+    only: Option<Vec<RawParams>>,
+    at: Option<RawAxes>,
+    against: Option<RawAxes>,
     steps: Option<Vec<RawStep>>,
     delta: Option<f64>,
 }
@@ -118,7 +80,7 @@ struct RawLeftOut {
 struct RawFile {
     title: Option<String>,
     selection: Option<String>,
-    base: Option<RawPoint>,
+    base: Option<RawParams>,
     claims: Vec<RawClaim>,
     #[serde(default)]
     left_out: Vec<RawLeftOut>,
@@ -236,27 +198,6 @@ impl ClaimSet {
     }
 }
 
-/// Each of `points` with each of `values` set (unchanged if `values` is empty: the
-/// parameter is not on the grid).
-fn product<T: Clone>(
-    points: Vec<PointSpec>,
-    values: Vec<T>,
-    set: impl Fn(&mut PointSpec, T),
-) -> Vec<PointSpec> {
-    if values.is_empty() {
-        return points;
-    }
-    let mut out = Vec::with_capacity(points.len() * values.len());
-    for p in points {
-        for v in &values {
-            let mut q = p.clone();
-            set(&mut q, v.clone());
-            out.push(q);
-        }
-    }
-    out
-}
-
 struct Validator<'a> {
     origin: &'a str,
 }
@@ -270,133 +211,85 @@ impl Validator<'_> {
         }
     }
 
-    fn count(&self, key: &str, v: u64) -> Result<usize, ClaimsError> {
-        if v == 0 {
+    /// A fault the parameter table's own rule found, as this file's.
+    fn spec_fault(&self, e: SpecError) -> ClaimsError {
+        ClaimsError {
+            origin: self.origin.to_string(),
+            place: e.key.map(|k| format!(": {k}")).unwrap_or_default(),
+            message: e.message,
+        }
+    }
+
+    /// A count a claim names (robots, goals, M) must be at least 1: a point of none
+    /// is no configuration a folder can hold.
+    fn counts(&self, key: &str, p: Param, value: ParamValue) -> Result<(), ClaimsError> {
+        let counted = [Param::Robots, Param::Goals, Param::ChunkLimit];
+        if counted.contains(&p) && value == ParamValue::Int(0) {
             return Err(self.err(key, "must be at least 1"));
         }
-        usize::try_from(v).map_err(|_| self.err(key, format!("{v} is too large")))
+        Ok(())
     }
 
-    fn k(&self, key: &str, raw: &RawK) -> Result<K, ClaimsError> {
-        match raw {
-            RawK::Number(x) if x.is_finite() => Ok(K::Finite(if *x == 0.0 { 0.0 } else { *x })),
-            RawK::Number(_) => Err(self.err(key, "k must be finite or \"inf\"")),
-            RawK::Text(t) => t
-                .parse()
-                .map_err(|e: crate::model::policy::KError| self.err(key, e.to_string())),
+    /// One configuration: the parameters it sets, each read by the parameter table's
+    /// rule (the spec's).
+    fn point(&self, key: &str, raw: &RawParams) -> Result<PointSpec, ClaimsError> {
+        let (values, given) = read_point(self.origin, key, raw).map_err(|e| self.spec_fault(e))?;
+        for &p in &given {
+            self.counts(&format!("{key}.{}", p.name()), p, values.get(p))?;
         }
-    }
-
-    fn tau(&self, key: &str, t: f64) -> Result<f64, ClaimsError> {
-        crate::model::policy::check_tau(t).map_err(|m| self.err(key, m))
-    }
-
-    fn point(&self, key: &str, raw: &RawPoint) -> Result<PointSpec, ClaimsError> {
-        let counted = |name: &str, v: Option<u64>| {
-            v.map(|v| self.count(&format!("{key}.{name}"), v))
-                .transpose()
-        };
-        let p = PointSpec {
-            robots: counted("robots", raw.robots)?,
-            goals: counted("goals", raw.goals)?,
-            chunk_limit: counted("chunk_limit", raw.chunk_limit)?,
-            goal_order: raw.goal_order,
-            policy: raw.policy,
-            credit: raw.credit,
-            tau: raw
-                .tau
-                .map(|t| self.tau(&format!("{key}.tau"), t))
-                .transpose()?,
-            sharing: raw.sharing,
-            k: raw
-                .k
-                .as_ref()
-                .map(|k| self.k(&format!("{key}.k"), k))
-                .transpose()?,
-        };
-        if p.sharing == Some(false) && p.k.is_some() {
-            return Err(self.err(
-                key,
-                "k has no effect without sharing: give one or the other",
-            ));
-        }
+        let p = PointSpec::of(values, given);
+        self.sharing_and_k(key, &p)?;
         Ok(p)
     }
 
-    /// Every combination of a grid's values, k outermost, then in the order of
-    /// [`PointSpec`]'s fields (the last varies fastest).
-    fn grid(&self, key: &str, raw: &RawGrid) -> Result<Vec<PointSpec>, ClaimsError> {
-        let listed = |name: &str, len: Option<usize>| -> Result<(), ClaimsError> {
-            match len {
-                Some(0) => Err(self.err(&format!("{key}.{name}"), "lists no values")),
-                _ => Ok(()),
-            }
-        };
-        let counts = |name: &str, v: &Option<Vec<u64>>| -> Result<Vec<usize>, ClaimsError> {
-            listed(name, v.as_ref().map(Vec::len))?;
-            v.iter()
-                .flatten()
-                .enumerate()
-                .map(|(i, &x)| self.count(&format!("{key}.{name}[{i}]"), x))
-                .collect()
-        };
-        let plain = |name: &str, len: Option<usize>| listed(name, len);
-        let ks: Vec<K> = {
-            listed("k", raw.k.as_ref().map(Vec::len))?;
-            raw.k
-                .iter()
-                .flatten()
-                .enumerate()
-                .map(|(i, k)| self.k(&format!("{key}.k[{i}]"), k))
-                .collect::<Result<_, _>>()?
-        };
-        let taus: Vec<f64> = {
-            listed("tau", raw.tau.as_ref().map(Vec::len))?;
-            raw.tau
-                .iter()
-                .flatten()
-                .enumerate()
-                .map(|(i, &t)| self.tau(&format!("{key}.tau[{i}]"), t))
-                .collect::<Result<_, _>>()?
-        };
-        plain("goal_order", raw.goal_order.as_ref().map(Vec::len))?;
-        plain("policy", raw.policy.as_ref().map(Vec::len))?;
-        plain("credit", raw.credit.as_ref().map(Vec::len))?;
-        plain("sharing", raw.sharing.as_ref().map(Vec::len))?;
-        let mut points = vec![PointSpec::default()];
-        points = product(points, ks, |p, v| p.k = Some(v));
-        points = product(points, counts("robots", &raw.robots)?, |p, v| {
-            p.robots = Some(v)
-        });
-        points = product(points, counts("goals", &raw.goals)?, |p, v| {
-            p.goals = Some(v)
-        });
-        points = product(points, counts("chunk_limit", &raw.chunk_limit)?, |p, v| {
-            p.chunk_limit = Some(v)
-        });
-        points = product(
-            points,
-            raw.goal_order.clone().unwrap_or_default(),
-            |p, v| p.goal_order = Some(v),
-        );
-        points = product(points, raw.policy.clone().unwrap_or_default(), |p, v| {
-            p.policy = Some(v)
-        });
-        points = product(points, raw.credit.clone().unwrap_or_default(), |p, v| {
-            p.credit = Some(v)
-        });
-        points = product(points, taus, |p, v| p.tau = Some(v));
-        points = product(points, raw.sharing.clone().unwrap_or_default(), |p, v| {
-            p.sharing = Some(v)
-        });
-        if points
-            .iter()
-            .any(|p| p.sharing == Some(false) && p.k.is_some())
-        {
+    fn sharing_and_k(&self, key: &str, p: &PointSpec) -> Result<(), ClaimsError> {
+        if p.sets(Param::K) && p.get(Param::Sharing) == ParamValue::Bool(false) {
             return Err(self.err(
                 key,
                 "k has no effect without sharing: give one or the other",
             ));
+        }
+        Ok(())
+    }
+
+    /// Every combination of a grid's values, k outermost, then in [`Param::ALL`] order
+    /// (the last varies fastest); each value read by the parameter table's rule.
+    fn grid(&self, key: &str, raw: &RawAxes) -> Result<Vec<PointSpec>, ClaimsError> {
+        let mut axes = raw.lengths();
+        if axes.is_empty() {
+            return Err(self.err(key, "sets no parameter: name at least one"));
+        }
+        axes.sort_by_key(|&(p, _)| (p != Param::K, Param::ALL.iter().position(|&a| a == p)));
+        let mut points = vec![PointSpec::default()];
+        for (param, len) in axes {
+            let name = format!("{key}.{}", param.name());
+            if len == 0 {
+                return Err(self.err(&name, "lists no values"));
+            }
+            let mut next = Vec::with_capacity(points.len() * len);
+            for (n, p) in points.iter().enumerate() {
+                let values = read_axis(self.origin, key, param, raw, p.values())
+                    .map_err(|e| self.spec_fault(e))?;
+                for (i, v) in values.into_iter().enumerate() {
+                    let at = format!("{name}[{i}]");
+                    // Every point has the same values of an axis: check them once.
+                    if n == 0 {
+                        self.counts(&at, param, v.get(param))?;
+                        if let Some(j) = next
+                            .iter()
+                            .position(|q: &PointSpec| q.get(param) == v.get(param))
+                        {
+                            return Err(self
+                                .err(&at, format!("repeats {name}[{j}]: each value must differ")));
+                        }
+                    }
+                    next.push(PointSpec::of(v, p.given().iter().copied().chain([param])));
+                }
+            }
+            points = next;
+        }
+        for p in &points {
+            self.sharing_and_k(key, p)?;
         }
         Ok(points)
     }
@@ -494,12 +387,7 @@ impl Validator<'_> {
                 Shape::Points {
                     at,
                     named: against.is_some(),
-                    against: against.unwrap_or_else(|| {
-                        vec![PointSpec {
-                            k: Some(K::Infinite),
-                            ..PointSpec::default()
-                        }]
-                    }),
+                    against: against.unwrap_or_else(|| vec![PointSpec::k(K::Infinite)]),
                 }
             }
             (None, Some(steps)) => {
@@ -528,10 +416,7 @@ impl Validator<'_> {
                     pairs.push((from, to));
                 }
                 let against = match against {
-                    None => PointSpec {
-                        k: Some(K::Infinite),
-                        ..PointSpec::default()
-                    },
+                    None => PointSpec::k(K::Infinite),
                     Some(mut one) if one.len() == 1 => one.remove(0),
                     Some(_) => {
                         return Err(self.err(&against_key, "steps take one baseline, not several"))

@@ -29,7 +29,7 @@
 //! "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
 
 use crate::experiments::tables::Samples;
-use crate::experiments::{Baseline, Metric, Plan, Point};
+use crate::experiments::{Baseline, Metric, Param, Plan, Point};
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
@@ -237,13 +237,10 @@ impl<'a> Context<'a> {
     /// The base point with some parameters changed, under the context's policy: `k`
     /// `None` is no sharing.
     pub fn point(&self, robots: usize, goals: usize, k: Option<K>) -> Point {
-        let spec = PointSpec {
-            robots: Some(robots),
-            goals: Some(goals),
-            sharing: Some(k.is_some()),
-            k,
-            ..PointSpec::default()
-        };
+        let mut values = Point::unset();
+        (values.robots, values.goals, values.sharing, values.k) = (robots, goals, k.is_some(), k);
+        let given = [Param::Robots, Param::Goals, Param::Sharing];
+        let spec = PointSpec::of(values, given.into_iter().chain(k.map(|_| Param::K)));
         self.at(&spec)
     }
 
