@@ -1,105 +1,104 @@
 //! The metric vocabulary: each per-trial measure a figure can plot, by its column name, with its axis label.
 
 use serde::{Deserialize, Serialize};
+use strum::{EnumMessage, IntoEnumIterator};
 
-/// A per-trial measure, by its column name in `trials.csv`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// A per-trial measure, by its column name in `trials.csv` (strum's and serde's name,
+/// snake case), with its axis label (strum's message).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::EnumIter,
+    strum::EnumMessage,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum Metric {
+    #[strum(message = "mission time (steps)")]
     MissionTime,
+    #[strum(message = "map contribution (routes per robot)")]
     MeanMapContribution,
+    #[strum(message = "map contribution (% of routes learned by experience)")]
     MapContributionPercent,
+    #[strum(message = "routes learned by experience (per robot)")]
     MeanRoutesByExperience,
+    #[strum(message = "routes received (per robot)")]
     MeanRoutesReceived,
+    #[strum(message = "routes to mission goals (per robot)")]
     MeanRoutesToMissionGoals,
+    #[strum(message = "subgoal routes by experience (per robot)")]
     MeanSubgoalRoutesByExperience,
+    #[strum(message = "robot steps")]
     RobotSteps,
+    #[strum(message = "messages sent")]
     Messages,
+    #[strum(message = "count broadcasts of the global rules")]
     CountMessages,
+    #[strum(message = "RGCs refused (team total)")]
     Refusals,
+    #[strum(message = "share of refusals where the refused robot's counter was 0")]
     RefusalShareAtZero,
+    #[strum(message = "share of refusals by robots that had finished")]
     RefusalShareWhenFinished,
+    #[strum(message = "step of a robot's first refusal (end of its free period)")]
     MeanFirstRefusal,
+    #[strum(message = "robots that ever refused")]
     RobotsRefusing,
+    #[strum(message = "share of RGCs asking for a subgoal")]
     RgcSubgoalShare,
+    #[strum(message = "subgoals added per robot")]
     MeanSubgoalsAdded,
+    #[strum(message = "RGCs held back under a global rule (team total)")]
     Abstentions,
 }
 
 impl Metric {
-    pub const ALL: [Metric; 18] = [
-        Metric::MissionTime,
-        Metric::MeanMapContribution,
-        Metric::MapContributionPercent,
-        Metric::MeanRoutesByExperience,
-        Metric::MeanRoutesReceived,
-        Metric::MeanRoutesToMissionGoals,
-        Metric::MeanSubgoalRoutesByExperience,
-        Metric::RobotSteps,
-        Metric::Messages,
-        Metric::CountMessages,
-        Metric::Refusals,
-        Metric::RefusalShareAtZero,
-        Metric::RefusalShareWhenFinished,
-        Metric::MeanFirstRefusal,
-        Metric::RobotsRefusing,
-        Metric::RgcSubgoalShare,
-        Metric::MeanSubgoalsAdded,
-        Metric::Abstentions,
-    ];
+    /// Every metric, in declaration order.
+    pub fn all() -> impl Iterator<Item = Metric> {
+        Metric::iter()
+    }
 
     pub fn name(self) -> &'static str {
-        match self {
-            Metric::MissionTime => "mission_time",
-            Metric::MeanMapContribution => "mean_map_contribution",
-            Metric::MapContributionPercent => "map_contribution_percent",
-            Metric::MeanRoutesByExperience => "mean_routes_by_experience",
-            Metric::MeanRoutesReceived => "mean_routes_received",
-            Metric::MeanRoutesToMissionGoals => "mean_routes_to_mission_goals",
-            Metric::MeanSubgoalRoutesByExperience => "mean_subgoal_routes_by_experience",
-            Metric::RobotSteps => "robot_steps",
-            Metric::Messages => "messages",
-            Metric::CountMessages => "count_messages",
-            Metric::Refusals => "refusals",
-            Metric::RefusalShareAtZero => "refusal_share_at_zero",
-            Metric::RefusalShareWhenFinished => "refusal_share_when_finished",
-            Metric::MeanFirstRefusal => "mean_first_refusal",
-            Metric::RobotsRefusing => "robots_refusing",
-            Metric::RgcSubgoalShare => "rgc_subgoal_share",
-            Metric::MeanSubgoalsAdded => "mean_subgoals_added",
-            Metric::Abstentions => "abstentions",
-        }
+        self.into()
     }
 
     pub fn from_name(s: &str) -> Option<Metric> {
-        Metric::ALL.into_iter().find(|m| m.name() == s)
+        Metric::all().find(|m| m.name() == s)
     }
 
     /// An axis label with units.
     pub fn label(self) -> &'static str {
-        match self {
-            Metric::MissionTime => "mission time (steps)",
-            Metric::MeanMapContribution => "map contribution (routes per robot)",
-            Metric::MapContributionPercent => {
-                "map contribution (% of routes learned by experience)"
-            }
-            Metric::MeanRoutesByExperience => "routes learned by experience (per robot)",
-            Metric::MeanRoutesReceived => "routes received (per robot)",
-            Metric::MeanRoutesToMissionGoals => "routes to mission goals (per robot)",
-            Metric::MeanSubgoalRoutesByExperience => "subgoal routes by experience (per robot)",
-            Metric::RobotSteps => "robot steps",
-            Metric::Messages => "messages sent",
-            Metric::CountMessages => "count broadcasts of the global rules",
-            Metric::Refusals => "RGCs refused (team total)",
-            Metric::RefusalShareAtZero => {
-                "share of refusals where the refused robot's counter was 0"
-            }
-            Metric::RefusalShareWhenFinished => "share of refusals by robots that had finished",
-            Metric::MeanFirstRefusal => "step of a robot's first refusal (end of its free period)",
-            Metric::RobotsRefusing => "robots that ever refused",
-            Metric::RgcSubgoalShare => "share of RGCs asking for a subgoal",
-            Metric::MeanSubgoalsAdded => "subgoals added per robot",
-            Metric::Abstentions => "RGCs held back under a global rule (team total)",
+        self.get_message().expect("every metric has a label")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names are the serde names, which trials.csv's columns and specs use.
+    #[test]
+    fn names_are_serde_names_and_every_metric_has_a_label() {
+        for m in Metric::all() {
+            assert_eq!(
+                serde_json::to_string(&m).unwrap(),
+                format!("\"{}\"", m.name())
+            );
+            assert_eq!(Metric::from_name(m.name()), Some(m));
+            assert!(!m.label().is_empty());
         }
+        assert_eq!(Metric::MissionTime.name(), "mission_time");
+        assert_eq!(
+            Metric::MeanMapContribution.label(),
+            "map contribution (routes per robot)"
+        );
+        assert_eq!(Metric::all().count(), 18);
     }
 }

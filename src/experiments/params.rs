@@ -349,7 +349,7 @@ macro_rules! point_view {
             pub const ALL: [Param; [$(Param::$P),*].len()] = by_nest([$((Param::$P, $nest)),*]);
 
             /// The parameter's name: its spec key, its column and its point's field.
-            pub fn name(self) -> &'static str {
+            pub const fn name(self) -> &'static str {
                 match self { $( Param::$P => stringify!($field), )* }
             }
 

@@ -653,7 +653,7 @@ impl Validator<'_> {
         }
         let x = param("x", &f.x)?;
         let metric = Metric::from_name(&f.metric).ok_or_else(|| {
-            let known: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
+            let known: Vec<&str> = Metric::all().map(|m| m.name()).collect();
             self.err(
                 key("metric"),
                 format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),

@@ -286,7 +286,7 @@ pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<F
 pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
     let mut rows = Vec::new();
     for p in &plan.points {
-        for metric in Metric::ALL {
+        for metric in Metric::all() {
             let (values, excluded) = samples.values(p, metric);
             let s = stats::summarise(&values, plan.confidence);
             rows.push(PointRow {

@@ -42,9 +42,11 @@ macro_rules! model_option {
         }
 
         impl $name {
-            /// The name the command line, specs and outputs use (the serde name too).
-            pub fn name(self) -> &'static str {
-                self.into()
+            /// The name the command line, specs and outputs use (the serde name too):
+            /// strum's, by the variant's place, so that tables of options can be
+            /// constants.
+            pub const fn name(self) -> &'static str {
+                <Self as ::strum::VariantNames>::VARIANTS[self as usize]
             }
         }
 

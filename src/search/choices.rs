@@ -4,8 +4,17 @@ use serde_json::{Map, Value};
 
 use super::design::Design;
 use crate::experiments::plan::{Baseline, Plan};
+use crate::experiments::Param;
 use crate::experiments::{Experiment, Overrides, Point, SpecError};
-use crate::model::policy::K;
+use crate::model::memory::Mismatch;
+use crate::model::mission::{
+    CreditFor, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute, Regenerate, RgcGoal,
+    RgcWhen, StartCells,
+};
+use crate::model::policy::{Credit, K};
+use crate::model::robot::Blocked;
+use crate::model::testbed::{KIRKE1998_DOTTED_NAME, KIRKE1998_NAME};
+use strum::VariantNames;
 
 /// One open decision and the values it may take, the literal reading's first. The names
 /// are the spec keys and `trials.csv` columns (docs/MODEL.md gives the thesis's words on
@@ -22,72 +31,44 @@ impl Choice {
     }
 }
 
+/// An option whose levels are its enum's values, in declaration order (the default,
+/// the literal rule, first): the names come from the enum itself, never retyped.
+macro_rules! enum_choice {
+    ($param:ident, $ty:ty) => {
+        Choice {
+            option: Param::$param.name(),
+            levels: <$ty as VariantNames>::VARIANTS,
+        }
+    };
+}
+
 /// Every option a reading may set, in `readings.csv`'s column order: the testbed and the
 /// chunk limit M (the two things the thesis states least exactly), then the model's open
 /// decisions from the robot up to the exchange and the counters.
 pub const CHOICES: [Choice; 16] = [
     Choice {
-        option: "testbed",
-        levels: &["kirke1998", "kirke1998-dotted"],
+        option: Param::Testbed.name(),
+        levels: &[KIRKE1998_NAME, KIRKE1998_DOTTED_NAME],
     },
     Choice {
-        option: "chunk_limit",
+        option: Param::ChunkLimit.name(),
         levels: &["150", "100", "300"],
     },
+    enum_choice!(Mismatch, Mismatch),
+    enum_choice!(Blocked, Blocked),
+    enum_choice!(StartCells, StartCells),
+    enum_choice!(GoalList, GoalSequence),
+    enum_choice!(GoalOrder, GoalOrder),
+    enum_choice!(RgcGoal, RgcGoal),
+    enum_choice!(RgcWhen, RgcWhen),
+    enum_choice!(OwnRoute, OwnRoute),
+    enum_choice!(FinishedAnswer, FinishedAnswer),
+    enum_choice!(KnownOffer, KnownOffer),
+    enum_choice!(Regenerate, Regenerate),
+    enum_choice!(Credit, Credit),
+    enum_choice!(CreditFor, CreditFor),
     Choice {
-        option: "mismatch",
-        levels: &["babble", "follow"],
-    },
-    Choice {
-        option: "blocked",
-        levels: &["retry", "cease"],
-    },
-    Choice {
-        option: "start_cells",
-        levels: &["first", "spread"],
-    },
-    Choice {
-        option: "goal_list",
-        levels: &["letters", "colours"],
-    },
-    Choice {
-        option: "goal_order",
-        levels: &["same", "shuffled"],
-    },
-    Choice {
-        option: "rgc_goal",
-        levels: &["first", "newest", "unknown"],
-    },
-    Choice {
-        option: "rgc_when",
-        levels: &["every", "new-cue"],
-    },
-    Choice {
-        option: "own_route",
-        levels: &["any", "asked"],
-    },
-    Choice {
-        option: "finished_answer",
-        levels: &["yes", "no"],
-    },
-    Choice {
-        option: "known_offer",
-        levels: &["drop", "remember"],
-    },
-    Choice {
-        option: "regenerate",
-        levels: &["add", "learn"],
-    },
-    Choice {
-        option: "credit",
-        levels: &["own", "overheard"],
-    },
-    Choice {
-        option: "credit_for",
-        levels: &["answer", "route", "offer"],
-    },
-    Choice {
-        option: "counter_prior",
+        option: Param::CounterPrior.name(),
         levels: &["0", "1"],
     },
 ];
@@ -99,7 +80,14 @@ pub fn choice(option: &str) -> Option<&'static Choice> {
 
 /// The chunk limit M's three levels in the screening, the literal 150 first: the
 /// design's three-level factor (issue 14: M ∈ {100, 150, 300}).
-pub const SCREENED_M: (&str, [&str; 3]) = ("chunk_limit", ["150", "100", "300"]);
+pub const SCREENED_M: (&str, [&str; 3]) = (Param::ChunkLimit.name(), ["150", "100", "300"]);
+
+/// An option screened at two levels: its default (the literal rule) and `high`.
+macro_rules! screened {
+    ($param:ident, $low:expr, $high:expr) => {
+        (Param::$param.name(), $low.name(), $high.name())
+    };
+}
 
 /// The two levels each other option takes in the screening, low first: the literal
 /// value and the alternative the thesis's own words favour most (docs/MODEL.md).
@@ -107,21 +95,29 @@ pub const SCREENED_M: (&str, [&str; 3]) = ("chunk_limit", ["150", "100", "300"])
 /// whom both readings are the whole start line. The third levels (`rgc_goal` unknown,
 /// `credit_for` offer) are measured alone.
 pub const SCREENED: [(&str, &str, &str); 14] = [
-    ("testbed", "kirke1998", "kirke1998-dotted"),
-    ("mismatch", "babble", "follow"),
-    ("blocked", "retry", "cease"),
-    ("goal_list", "letters", "colours"),
-    ("goal_order", "same", "shuffled"),
-    ("rgc_goal", "first", "newest"),
-    ("rgc_when", "every", "new-cue"),
-    ("own_route", "any", "asked"),
-    ("finished_answer", "yes", "no"),
-    ("known_offer", "drop", "remember"),
-    ("regenerate", "add", "learn"),
-    ("credit", "own", "overheard"),
-    ("credit_for", "answer", "route"),
-    ("counter_prior", "0", "1"),
+    (Param::Testbed.name(), KIRKE1998_NAME, KIRKE1998_DOTTED_NAME),
+    screened!(Mismatch, Mismatch::Babble, Mismatch::Follow),
+    screened!(Blocked, Blocked::Retry, Blocked::Cease),
+    screened!(GoalList, GoalSequence::Letters, GoalSequence::Colours),
+    screened!(GoalOrder, GoalOrder::Same, GoalOrder::Shuffled),
+    screened!(RgcGoal, RgcGoal::First, RgcGoal::Newest),
+    screened!(RgcWhen, RgcWhen::Every, RgcWhen::NewCue),
+    screened!(OwnRoute, OwnRoute::Any, OwnRoute::Asked),
+    screened!(FinishedAnswer, FinishedAnswer::Yes, FinishedAnswer::No),
+    screened!(KnownOffer, KnownOffer::Drop, KnownOffer::Remember),
+    screened!(Regenerate, Regenerate::Add, Regenerate::Learn),
+    screened!(Credit, Credit::Own, Credit::Overheard),
+    screened!(CreditFor, CreditFor::Answer, CreditFor::Route),
+    (Param::CounterPrior.name(), "0", "1"),
 ];
+
+// The screening's 32 runs hold M's three levels and 14 two-level options at resolution
+// IV; a 15th option needs 64 runs (`Design::mixed`), twice the search's time, so adding
+// one must be a decision: raise this bound and say so in README's search section.
+const _: () = assert!(
+    SCREENED.len() <= 14,
+    "a 15th screened option doubles the screening to 64 runs"
+);
 
 /// A reading of the model: the value of each option that is not the literal one.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -25,6 +25,8 @@ pub use render::{CuePlace, Summary};
 pub const KIRKE1998: &str = include_str!("../../../testbeds/kirke1998.txt");
 /// The name under which [`KIRKE1998`] is known in outputs and error messages.
 pub const KIRKE1998_NAME: &str = "kirke1998";
+/// The name of the built-in testbed with the thesis's cues dotted around the space.
+pub const KIRKE1998_DOTTED_NAME: &str = "kirke1998-dotted";
 
 /// The testbeds built into the program, by name: the thesis's; the same with its cues
 /// "dotted around the space" as free-standing blocks of two to four approach cells
@@ -33,7 +35,7 @@ pub const KIRKE1998_NAME: &str = "kirke1998";
 pub const BUILT_IN: [(&str, &str); 3] = [
     (KIRKE1998_NAME, KIRKE1998),
     (
-        "kirke1998-dotted",
+        KIRKE1998_DOTTED_NAME,
         include_str!("../../../testbeds/kirke1998-dotted.txt"),
     ),
     (
