@@ -12,19 +12,16 @@
 //! 4. *validation and robustness*: the held-out claims of Experiments 3 and 4 reported
 //!    for every confirmed reading, and which claims hold under all, none or some.
 
-use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-use self::choices::{
-    one_at_a_time, one_at_a_time_point, screening, union, Reading, CHOICES, SCREENED, SCREENED_M,
-};
+use self::choices::{one_at_a_time, one_at_a_time_point, screening, union, Reading, SCREENED};
 use self::design::Design;
 use self::pictures::{MainEffect, VerdictCell};
 use self::scoring::{
-    main_effects, ranked, reading_columns, reading_records, robustness, tally_text,
-    without_effects, Effect, Held, Robustness, Scored,
+    main_effects, ranked, reading_columns, reading_records, robustness, Effect, Held, Scored,
 };
+use self::section::{section, Findings};
 use crate::analysis::claims::ClaimSet;
 use crate::experiments::folder::{self, TRIALS};
 use crate::experiments::progress::Stage;
@@ -40,6 +37,7 @@ pub mod choices;
 pub mod design;
 pub mod pictures;
 pub mod scoring;
+mod section;
 
 /// The search's name, and its folder's under `results/`.
 pub const NAME: &str = "readings";
@@ -79,6 +77,59 @@ impl StageData {
     }
 }
 
+/// The search's first two stages, planned before anything runs, and the sizes the
+/// progress needs for the time left overall.
+struct Plans {
+    alone: Experiment,
+    design: Design,
+    /// The screening's runs, each a reading.
+    runs: Vec<Reading>,
+    screening: Experiment,
+    /// Trials of the screening, and (estimated) of the confirmation.
+    screen_size: usize,
+    confirm_size: usize,
+}
+
+impl Plans {
+    fn new(s: &Search) -> Result<Plans, ReproduceError> {
+        let trials = s.overrides.trials.unwrap_or(30) as usize;
+        let alone = union(
+            "readings-alone",
+            &one_at_a_time(),
+            &["sweep-k"],
+            &s.overrides,
+            one_at_a_time_point,
+        )?;
+        let design = Design::mixed(SCREENED.len()).map_err(spec_error)?;
+        let runs = screening(&design);
+        let screen = union(
+            "readings-screening",
+            &runs,
+            &["dilemma", "sweep-k"],
+            &s.overrides,
+            |_| true,
+        )?;
+        // The confirmation's readings are chosen later; its size, for the time left
+        // overall, is taken as that many copies of the literal reading's four experiments.
+        let literal = union("size", &[Reading::literal()], &four(), &s.overrides, |_| {
+            true
+        })?;
+        Ok(Plans {
+            alone,
+            design,
+            runs,
+            screen_size: screen.plan.points.len() * trials,
+            confirm_size: literal.plan.points.len() * trials * (s.confirm + 1),
+            screening: screen,
+        })
+    }
+}
+
+/// The thesis's four experiments, which the confirmation runs.
+fn four() -> [&'static str; 4] {
+    BUILT_IN.map(|(n, _)| n)
+}
+
 /// Runs the search, stage by stage, writing each stage's tables as it finishes.
 pub fn readings(
     s: &Search,
@@ -88,71 +139,27 @@ pub fn readings(
     let dir = &s.run.out;
     std::fs::create_dir_all(dir).map_err(|source| io_error(dir, source))?;
     let claims = ClaimSet::thesis();
-    let trials = s.overrides.trials.unwrap_or(30) as usize;
-    let alone_exp = union(
-        "readings-alone",
-        &one_at_a_time(),
-        &["sweep-k"],
-        &s.overrides,
-        one_at_a_time_point,
-    )?;
-    let design = Design::mixed(SCREENED.len()).map_err(spec_error)?;
-    let runs = screening(&design);
-    let screen_exp = union(
-        "readings-screening",
-        &runs,
-        &["dilemma", "sweep-k"],
-        &s.overrides,
-        |_| true,
-    )?;
-    // The confirmation's readings are chosen later; its size, for the time left overall,
-    // is taken as that many copies of the literal reading's four experiments.
-    let four = BUILT_IN.map(|(n, _)| n);
-    let confirm_size = union("size", &[Reading::literal()], &four, &s.overrides, |_| true)?
-        .plan
-        .points
-        .len()
-        * trials
-        * (s.confirm + 1);
-    let screen_size = screen_exp.plan.points.len() * trials;
-
-    let Some(alone) = stage(
-        s,
-        (1, "alone", screen_size + confirm_size),
-        alone_exp,
-        out,
-        err,
-    )?
-    else {
+    let plans = Plans::new(s)?;
+    let sizes = (plans.screen_size + plans.confirm_size, plans.confirm_size);
+    let Some(alone) = stage(s, (1, "alone", sizes.0), plans.alone, out, err)? else {
         return Ok(());
     };
     write_rows(&dir.join("alone.csv"), &alone_rows(&alone))?;
 
-    let Some(screen) = stage(s, (2, "screening", confirm_size), screen_exp, out, err)? else {
+    let Some(screen) = stage(s, (2, "screening", sizes.1), plans.screening, out, err)? else {
         return Ok(());
     };
-    let screened = screen.score(&runs, &claims, &[Held::Calibration]);
-    let effects = main_effects(&design, &screened, &claims);
+    let screened = screen.score(&plans.runs, &claims, &[Held::Calibration]);
+    let effects = main_effects(&plans.design, &screened, &claims);
     write_rows(&dir.join("effects.csv"), &effects)?;
     write_readings_csv(dir, &[("screening", &screened)])?;
 
-    // Chosen on the calibration claims of the screening alone (run 1, the literal
-    // reading, is confirmed anyway). The confirmation draws fresh trials, from the next
-    // base seed, so no screening trial is scored again.
-    let literal = Reading::literal();
-    let mut chosen = vec![literal.clone()];
-    chosen.extend(
-        ranked(&screened)
-            .into_iter()
-            .filter(|&i| runs[i].set != literal.set)
-            .take(s.confirm)
-            .map(|i| runs[i].clone()),
-    );
+    let chosen = chosen(&plans.runs, &screened, s.confirm);
     let fresh = Overrides {
         seed: Some(confirmation_seed(&s.overrides)),
         ..s.overrides.clone()
     };
-    let confirm_exp = union("readings-confirmation", &chosen, &four, &fresh, |_| true)?;
+    let confirm_exp = union("readings-confirmation", &chosen, &four(), &fresh, |_| true)?;
     let Some(confirmation) = stage(s, (3, "confirmation", 0), confirm_exp, out, err)? else {
         return Ok(());
     };
@@ -165,7 +172,7 @@ pub fn readings(
     let robust = robustness(&confirmed, &claims);
     let text = section(&Findings {
         trials: screen.exp.plan.trials,
-        design: &design,
+        design: &plans.design,
         screened: &screened,
         confirmed: &confirmed,
         effects: &effects,
@@ -184,6 +191,23 @@ pub fn readings(
         )?;
     }
     Ok(())
+}
+
+/// The readings to confirm: the literal one, and the `confirm` best screened ones,
+/// chosen on the calibration claims of the screening alone (run 1, the literal reading,
+/// is confirmed anyway). The confirmation draws fresh trials, from the next base seed,
+/// so no screening trial is scored again.
+fn chosen(runs: &[Reading], screened: &[Scored], confirm: usize) -> Vec<Reading> {
+    let literal = Reading::literal();
+    let mut chosen = vec![literal.clone()];
+    chosen.extend(
+        ranked(screened)
+            .into_iter()
+            .filter(|&i| runs[i].set != literal.set)
+            .take(confirm)
+            .map(|i| runs[i].clone()),
+    );
+    chosen
 }
 
 /// Runs one stage into its subfolder (or, for a shard, into `<stage>.shard-I-of-N`) and
@@ -375,240 +399,6 @@ fn spec_error(message: String) -> ReproduceError {
         key: None,
         message,
     })
-}
-
-/// What the section reports.
-struct Findings<'a> {
-    trials: u32,
-    design: &'a Design,
-    screened: &'a [Scored],
-    confirmed: &'a [Scored],
-    effects: &'a [Effect],
-    robust: &'a [Robustness],
-    claims: &'a ClaimSet,
-    alone: usize,
-    confirm_seed: u64,
-}
-
-/// The report section "Which reading reproduces the thesis?".
-fn section(f: &Findings<'_>) -> String {
-    let mut w = String::new();
-    let calibration = f
-        .claims
-        .claims
-        .iter()
-        .filter(|c| Held::of(c) == Held::Calibration)
-        .count();
-    let validation = f.claims.claims.len() - calibration;
-    let _ = writeln!(w, "## Which reading reproduces the thesis?\n");
-    let _ = writeln!(
-        w,
-        "`cooplearn readings`, {} trials per point. The {calibration} claims of Experiments 1 and 2 \
-         are the calibration set, the only claims a reading is chosen on; the {validation} claims \
-         of Experiments 3 and 4 are held out and only reported. Verdicts are family-wise (Holm).\n",
-        f.trials
-    );
-    let _ = writeln!(
-        w,
-        "**Readings tried: {}**, the runs of a fractional factorial design: M at three levels on \
-         base factors A and B, and {} two-level options on columns {} (resolution IV among \
-         them), each run on Experiments 1 and 2; run s01 is the literal reading. Then the \
-         literal reading and the {} best by calibration claims on all four experiments, with \
-         fresh trials (base seed {}), so no screening trial is scored again. (The \
-         one-at-a-time stage ran {} readings of Experiment 2 for docs/MODEL.md and chose \
-         nothing.)\n",
-        f.screened.len(),
-        f.design.factors(),
-        f.design.columns().join(", "),
-        f.confirmed.len() - 1,
-        f.confirm_seed,
-        f.alone
-    );
-    let _ = writeln!(
-        w,
-        "| reading | options off the literal reading | calibration | held out | censored trials |"
-    );
-    let _ = writeln!(w, "|---|---|---|---|---:|");
-    for s in f.confirmed {
-        let _ = writeln!(
-            w,
-            "| {} | {} | {} | {} | {} |",
-            s.reading.name,
-            s.reading.describe(),
-            tally_text(s.tally(Held::Calibration)),
-            tally_text(s.tally(Held::Validation)),
-            s.censored
-        );
-    }
-    let best_cal = f
-        .confirmed
-        .iter()
-        .map(|s| s.tally(Held::Calibration).reproduced)
-        .max()
-        .unwrap_or(0);
-    let best_val = f
-        .confirmed
-        .iter()
-        .map(|s| s.tally(Held::Validation).reproduced)
-        .max()
-        .unwrap_or(0);
-    let _ = writeln!(w);
-    // The counter prior is a remedy beyond the thesis, not a reading of it: say what the
-    // search gives without it.
-    let thesis_own = ranked(f.screened)
-        .into_iter()
-        .map(|i| &f.screened[i])
-        .find(|s| s.reading.value("counter_prior") == "0");
-    if let Some(s) = thesis_own {
-        let _ = writeln!(
-            w,
-            "`counter_prior` is beyond the thesis, whose counters are \"initially set to 0\" \
-             (§3.3.5). The best screened reading that keeps them at 0 is {} ({}): {} of the \
-             calibration claims.\n",
-            s.reading.name,
-            s.reading.describe(),
-            tally_text(s.tally(Held::Calibration))
-        );
-    }
-    if best_cal * 2 <= calibration || best_val * 2 <= validation {
-        let _ = writeln!(
-            w,
-            "No confirmed reading reproduces most claims of both sets (best: {best_cal} of \
-             {calibration} calibration, {best_val} of {validation} held out). That is a finding: \
-             no combination of the documented readings tried here reproduces most of chapter 4.\n"
-        );
-    }
-    let _ = writeln!(
-        w,
-        "### Robustness across the {} confirmed readings\n",
-        f.confirmed.len()
-    );
-    let all: Vec<String> = f
-        .robust
-        .iter()
-        .filter(|r| r.holds_under.len() == r.of)
-        .map(|r| r.claim.to_string())
-        .collect();
-    let none: Vec<String> = f
-        .robust
-        .iter()
-        .filter(|r| r.holds_under.is_empty())
-        .map(|r| r.claim.to_string())
-        .collect();
-    let _ = writeln!(
-        w,
-        "- Reproduced under every confirmed reading: {}.",
-        list(&all)
-    );
-    let _ = writeln!(w, "- Reproduced under none: {}.", list(&none));
-    let _ = writeln!(w, "- Reproduced under some:");
-    for r in f
-        .robust
-        .iter()
-        .filter(|r| !r.holds_under.is_empty() && r.holds_under.len() < r.of)
-    {
-        let by = if r.decided_by.is_empty() {
-            "no single option separates them".to_string()
-        } else {
-            format!(
-                "exactly those with {} (which may differ from the rest in other options too)",
-                r.decided_by.join(" or ")
-            )
-        };
-        let _ = writeln!(
-            w,
-            "  - claim {} ({}): under {}; {by}.",
-            r.claim,
-            r.held,
-            r.holds_under.join(", ")
-        );
-    }
-    let _ = writeln!(w, "\n### The screening\n");
-    let _ = writeln!(
-        w,
-        "| run | options off the literal reading | calibration | censored trials |"
-    );
-    let _ = writeln!(w, "|---|---|---|---:|");
-    for s in f.screened {
-        let _ = writeln!(
-            w,
-            "| {} | {} | {} | {} |",
-            s.reading.name,
-            s.reading.describe(),
-            tally_text(s.tally(Held::Calibration)),
-            s.censored
-        );
-    }
-    let _ = writeln!(w, "\n### Main effects in the screening\n");
-    let missing = without_effects(f.screened, f.claims);
-    if !missing.is_empty() {
-        let ids: Vec<String> = missing.iter().map(u32::to_string).collect();
-        let _ = writeln!(
-            w,
-            "For claims {} some runs have no statistic (every trial of one of their points \
-             censored): their effects are over the other runs, no longer a balanced design, \
-             and only approximate (`effects.csv` gives each effect's runs).\n",
-            ids.join(", ")
-        );
-    }
-    let _ = writeln!(
-        w,
-        "Each option's effect on each calibration claim's statistic (the mean over its checks of \
-         the estimate on the claim's side, in units of the claim's δ; positive is towards the \
-         claim), high level minus low, with a 95% interval; `effects.csv` has them all. For \
-         each claim, the two largest whose interval excludes 0:\n"
-    );
-    let _ = writeln!(w, "| claim | option | low → high | effect | 95% interval |");
-    let _ = writeln!(w, "|---:|---|---|---:|---|");
-    for c in f
-        .claims
-        .claims
-        .iter()
-        .filter(|c| Held::of(c) == Held::Calibration)
-    {
-        let mut clear: Vec<&Effect> = f
-            .effects
-            .iter()
-            .filter(|e| e.claim == c.id && (e.ci_low > 0.0 || e.ci_high < 0.0))
-            .collect();
-        clear.sort_by(|a, b| b.effect.abs().total_cmp(&a.effect.abs()));
-        for e in clear.iter().take(2) {
-            let _ = writeln!(
-                w,
-                "| {} | {} | {} → {} | {:+.2} | [{:+.2}, {:+.2}] |",
-                e.claim, e.option, e.low, e.high, e.effect, e.ci_low, e.ci_high
-            );
-        }
-    }
-    let _ = writeln!(
-        w,
-        "\nOptions, and the values the screening gave them: `{}` {}; {}.",
-        SCREENED_M.0,
-        SCREENED_M.1.join(" | "),
-        SCREENED
-            .iter()
-            .map(|(o, l, h)| format!("`{o}` {l} | {h}"))
-            .collect::<Vec<_>>()
-            .join("; ")
-    );
-    let _ = writeln!(
-        w,
-        "Every option of docs/MODEL.md: {}.",
-        CHOICES
-            .iter()
-            .map(|c| format!("`{}`", c.option))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    w
-}
-
-fn list(ids: &[String]) -> String {
-    if ids.is_empty() {
-        "none".to_string()
-    } else {
-        ids.join(", ")
-    }
 }
 
 /// The base seed of the confirmation's trials: the next after the search's.
