@@ -198,6 +198,22 @@ fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
         if extended { "files" } else { "file" },
         if extended { " and its subfolders" } else { "" }
     )?;
+    run_line(w, input)?;
+    if !input.left_out.is_empty() {
+        writeln!(
+            w,
+            "**Left out of this report**, as they belong to another run: {}.\n",
+            input.left_out.join("; ")
+        )?;
+    }
+    Ok(())
+}
+
+/// The header's account of the run: its trials, seed, threads, time, build, testbeds
+/// and censored trials.
+fn run_line(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
+    let m = input.thesis.manifest;
+    let extended = input.extensions().next().is_some();
     let testbeds: Vec<String> = m
         .testbeds
         .iter()
@@ -257,13 +273,6 @@ fn header(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
             " No trial was censored.".to_string()
         }
     )?;
-    if !input.left_out.is_empty() {
-        writeln!(
-            w,
-            "**Left out of this report**, as they belong to another run: {}.\n",
-            input.left_out.join("; ")
-        )?;
-    }
     Ok(())
 }
 

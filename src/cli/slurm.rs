@@ -120,6 +120,37 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
     }
 }
 
+/// Refuses an output folder that already holds results, unless `force`, which also removes
+/// the shard folders of an earlier job so its shards start over.
+fn clear_old(job: &SlurmJob, dir: &Path, force: bool) -> Result<(), CliError> {
+    if dir.join(MANIFEST).exists() && !force {
+        return Err(CliError::Flag {
+            flag: "out",
+            message: format!(
+                "{} already holds results; use --force to replace them (and start the \
+                 shards over)",
+                dir.display()
+            ),
+        });
+    }
+    if force {
+        for i in 1..=job.tasks {
+            let shard = job.shard_dir(i);
+            match std::fs::remove_dir_all(&shard) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(source) => {
+                    return Err(CliError::Read {
+                        path: shard,
+                        source,
+                    })
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Writes the job's scripts under its output folder and, with `--submit`, submits them.
 pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let tasks = a.tasks.ok_or_else(|| CliError::Flag {
@@ -153,31 +184,7 @@ pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
         cpus_per_task: a.cpus_per_task,
     };
     job.check()?;
-    if dir.join(MANIFEST).exists() && !args.force {
-        return Err(CliError::Flag {
-            flag: "out",
-            message: format!(
-                "{} already holds results; use --force to replace them (and start the \
-                 shards over)",
-                dir.display()
-            ),
-        });
-    }
-    if args.force {
-        for i in 1..=tasks {
-            let shard = job.shard_dir(i);
-            match std::fs::remove_dir_all(&shard) {
-                Ok(()) => {}
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(source) => {
-                    return Err(CliError::Read {
-                        path: shard,
-                        source,
-                    })
-                }
-            }
-        }
-    }
+    clear_old(&job, &dir, args.force)?;
     let scripts = job.write()?;
     writeln!(
         out,

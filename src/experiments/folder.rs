@@ -281,6 +281,14 @@ pub fn prepare(
             previous,
         })
     };
+    if let Some(m) = &manifest {
+        // A folder of another run is refused whatever the flags; resuming one of this
+        // run is refused only if another build wrote it.
+        let refused = mismatch(m, plan, shard).or_else(|| other_build(m).filter(|_| opts.resume));
+        if let Some(why) = refused {
+            return Err(folder(why));
+        }
+    }
     match (manifest, opts.resume) {
         (None, true) if has_trials => kept(None),
         (None, _) if has_trials && resumable => Err(folder(format!(
@@ -291,23 +299,6 @@ pub fn prepare(
             "holds a {TRIALS} without a {MANIFEST}; use --force to replace it"
         ))),
         (None, _) => Ok(Found::default()),
-        (Some(m), _) if m.fingerprint != plan.fingerprint() => Err(folder(format!(
-            "holds results of a different configuration (experiment '{}', fingerprint {}; this \
-             run is '{}', fingerprint {}); choose another --out or use --force to replace them",
-            m.plan.name,
-            m.fingerprint,
-            plan.name,
-            plan.fingerprint()
-        ))),
-        (Some(m), _) if m.shard != shard => Err(folder(format!(
-            "holds shard {} but this run is {}; use --force to replace it",
-            m.shard.map_or("none".to_string(), |s| s.to_string()),
-            shard.map_or("not a shard".to_string(), |s| format!("shard {s}"))
-        ))),
-        (Some(m), _) if m.plan.trials > plan.trials => Err(folder(format!(
-            "holds {} trials per point but this run asks for {}; use --force to replace them",
-            m.plan.trials, plan.trials
-        ))),
         (Some(_), false) if resumable => Err(folder(
             "already holds results of this run; use --resume to continue them or --force to replace them"
                 .to_string(),
@@ -315,25 +306,56 @@ pub fn prepare(
         (Some(_), false) => Err(folder(
             "already holds results; use --force to replace them".to_string(),
         )),
-        (Some(m), true)
-            if m.version != env!("CARGO_PKG_VERSION")
-                || m.git_commit.as_deref() != GIT_COMMIT =>
-        {
-            Err(folder(format!(
-                "was written by cooplearn {} ({}), and this is cooplearn {} ({}): resuming \
-                 would mix the trials of two programs; use --force to start over",
-                m.version,
-                m.git_commit.as_deref().unwrap_or("unknown commit"),
-                env!("CARGO_PKG_VERSION"),
-                GIT_COMMIT.unwrap_or("unknown commit")
-            )))
-        }
         (Some(m), true) if !has_trials => Ok(Found {
             previous: Some(m),
             ..Found::default()
         }),
         (Some(m), true) => kept(Some(m)),
     }
+}
+
+/// Why the folder's run is not this one, if it is not: another configuration, another
+/// shard, or more trials per point than this run asks for.
+fn mismatch(m: &Manifest, plan: &Plan, shard: Option<Shard>) -> Option<String> {
+    if m.fingerprint != plan.fingerprint() {
+        return Some(format!(
+            "holds results of a different configuration (experiment '{}', fingerprint {}; this \
+             run is '{}', fingerprint {}); choose another --out or use --force to replace them",
+            m.plan.name,
+            m.fingerprint,
+            plan.name,
+            plan.fingerprint()
+        ));
+    }
+    if m.shard != shard {
+        return Some(format!(
+            "holds shard {} but this run is {}; use --force to replace it",
+            m.shard.map_or("none".to_string(), |s| s.to_string()),
+            shard.map_or("not a shard".to_string(), |s| format!("shard {s}"))
+        ));
+    }
+    if m.plan.trials > plan.trials {
+        return Some(format!(
+            "holds {} trials per point but this run asks for {}; use --force to replace them",
+            m.plan.trials, plan.trials
+        ));
+    }
+    None
+}
+
+/// Why resuming the folder's run would mix two programs' trials, if it would.
+fn other_build(m: &Manifest) -> Option<String> {
+    if m.version == env!("CARGO_PKG_VERSION") && m.git_commit.as_deref() == GIT_COMMIT {
+        return None;
+    }
+    Some(format!(
+        "was written by cooplearn {} ({}), and this is cooplearn {} ({}): resuming \
+         would mix the trials of two programs; use --force to start over",
+        m.version,
+        m.git_commit.as_deref().unwrap_or("unknown commit"),
+        env!("CARGO_PKG_VERSION"),
+        GIT_COMMIT.unwrap_or("unknown commit")
+    ))
 }
 
 /// Whether `dir` holds every trial of `plan` (of its `shard`, if one), as this build

@@ -27,19 +27,7 @@ fn check_shards<'a>(
     dirs: &'a [PathBuf],
     out: &Path,
 ) -> Result<Vec<(&'a Path, Manifest)>, RunError> {
-    let mut parts = Vec::new();
-    for d in dirs {
-        if !d.is_dir() {
-            return Err(folder_error(d, "no such folder".to_string()));
-        }
-        let m = folder::read_manifest(&d.join(MANIFEST))?.ok_or_else(|| {
-            folder_error(
-                d,
-                format!("has no {MANIFEST}: not a cooplearn result folder"),
-            )
-        })?;
-        parts.push((d.as_path(), m));
-    }
+    let parts = read_manifests(dirs)?;
     let (first_dir, first) = parts
         .first()
         .ok_or_else(|| folder_error(out, "nothing to merge".to_string()))?;
@@ -54,69 +42,108 @@ fn check_shards<'a>(
         .count;
     let mut seen = vec![None; count as usize];
     for (d, m) in &parts {
-        if m.version != first.version || m.git_commit != first.git_commit {
-            return Err(folder_error(
-                d,
-                format!(
-                    "was written by another build than {} (cooplearn {} {} against {} {})",
-                    first_dir.display(),
-                    m.version,
-                    m.git_commit.as_deref().unwrap_or("unknown commit"),
-                    first.version,
-                    first.git_commit.as_deref().unwrap_or("unknown commit")
-                ),
-            ));
-        }
-        if m.fingerprint != first.fingerprint || m.plan != first.plan {
-            return Err(folder_error(
-                d,
-                format!("is from a different sweep than {}", first_dir.display()),
-            ));
-        }
-        let s = m
-            .shard
-            .ok_or_else(|| folder_error(d, "is not a shard".to_string()))?;
-        if s.count != count {
-            return Err(folder_error(
-                d,
-                format!("is shard {s} but {} is of {count}", first_dir.display()),
-            ));
-        }
-        if let Some(other) = seen[(s.index - 1) as usize].replace(d.display().to_string()) {
-            return Err(folder_error(d, format!("is shard {s}, as is {other}")));
-        }
-        if !m.complete {
-            // The manifest counts the trials at its last write; a killed run logged more
-            // since, and its trials.csv says how many.
-            let logged = trials::read(&d.join(TRIALS))
-                .map(|r| r.len())
-                .unwrap_or(m.trials_done);
-            return Err(folder_error(
-                d,
-                format!(
-                    "shard {s} is unfinished ({logged} of {} trials); resume it first",
-                    m.trials_planned
-                ),
-            ));
-        }
+        check_shard(d, m, first_dir, first, &mut seen)?;
     }
-    let missing: Vec<String> = (0..count)
-        .filter(|&i| seen[i as usize].is_none())
-        .map(|i| format!("{}/{count}", i + 1))
-        .collect();
-    if !missing.is_empty() {
-        let (shards, are) = if missing.len() == 1 {
-            ("shard", "is")
-        } else {
-            ("shards", "are")
-        };
-        return Err(RunError::MissingShards(format!(
-            "{shards} {} of the sweep in {} {are} missing: give every shard's folder",
-            missing.join(", "),
-            first_dir.display()
-        )));
+    check_none_missing(&seen, first_dir)?;
+    Ok(parts)
+}
+
+/// Each folder's manifest, refusing a folder that is not a result folder.
+fn read_manifests(dirs: &[PathBuf]) -> Result<Vec<(&Path, Manifest)>, RunError> {
+    let mut parts = Vec::new();
+    for d in dirs {
+        if !d.is_dir() {
+            return Err(folder_error(d, "no such folder".to_string()));
+        }
+        let m = folder::read_manifest(&d.join(MANIFEST))?.ok_or_else(|| {
+            folder_error(
+                d,
+                format!("has no {MANIFEST}: not a cooplearn result folder"),
+            )
+        })?;
+        parts.push((d.as_path(), m));
     }
     Ok(parts)
+}
+
+/// Checks one shard against the first: same build, same sweep, same split, not seen
+/// before, finished. `seen` holds, per shard index, the folder that gave it.
+fn check_shard(
+    d: &Path,
+    m: &Manifest,
+    first_dir: &Path,
+    first: &Manifest,
+    seen: &mut [Option<String>],
+) -> Result<(), RunError> {
+    if m.version != first.version || m.git_commit != first.git_commit {
+        return Err(folder_error(
+            d,
+            format!(
+                "was written by another build than {} (cooplearn {} {} against {} {})",
+                first_dir.display(),
+                m.version,
+                m.git_commit.as_deref().unwrap_or("unknown commit"),
+                first.version,
+                first.git_commit.as_deref().unwrap_or("unknown commit")
+            ),
+        ));
+    }
+    if m.fingerprint != first.fingerprint || m.plan != first.plan {
+        return Err(folder_error(
+            d,
+            format!("is from a different sweep than {}", first_dir.display()),
+        ));
+    }
+    let s = m
+        .shard
+        .ok_or_else(|| folder_error(d, "is not a shard".to_string()))?;
+    let count = seen.len();
+    if s.count as usize != count {
+        return Err(folder_error(
+            d,
+            format!("is shard {s} but {} is of {count}", first_dir.display()),
+        ));
+    }
+    if let Some(other) = seen[(s.index - 1) as usize].replace(d.display().to_string()) {
+        return Err(folder_error(d, format!("is shard {s}, as is {other}")));
+    }
+    if !m.complete {
+        // The manifest counts the trials at its last write; a killed run logged more
+        // since, and its trials.csv says how many.
+        let logged = trials::read(&d.join(TRIALS))
+            .map(|r| r.len())
+            .unwrap_or(m.trials_done);
+        return Err(folder_error(
+            d,
+            format!(
+                "shard {s} is unfinished ({logged} of {} trials); resume it first",
+                m.trials_planned
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a merge that lacks some shard, naming every one missing.
+fn check_none_missing(seen: &[Option<String>], first_dir: &Path) -> Result<(), RunError> {
+    let count = seen.len();
+    let missing: Vec<String> = (0..count)
+        .filter(|&i| seen[i].is_none())
+        .map(|i| format!("{}/{count}", i + 1))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let (shards, are) = if missing.len() == 1 {
+        ("shard", "is")
+    } else {
+        ("shards", "are")
+    };
+    Err(RunError::MissingShards(format!(
+        "{shards} {} of the sweep in {} {are} missing: give every shard's folder",
+        missing.join(", "),
+        first_dir.display()
+    )))
 }
 
 /// Combines the folders of every shard of one sweep into `out`: the same `trials.csv`

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::experiments::folder::{self, io_at, Manifest, TestbedInfo, MANIFEST, TRIALS};
+use crate::experiments::folder::{self, io_at, Found, Manifest, TestbedInfo, MANIFEST, TRIALS};
 use crate::experiments::inputs::{self};
 use crate::experiments::lock::FolderLock;
 use crate::experiments::outcome::Outcome;
@@ -77,17 +77,9 @@ pub fn run_locked(
     let plan = &exp.plan;
     let order = Order::of(plan);
     let found = folder::prepare(plan, &order, opts.shard, opts, true)?;
-    let mut notes = Vec::new();
-    if found.rebuilt && !found.records.is_empty() {
-        check_recomputed(exp, &order, &found.records[0], &opts.out)?;
-        notes.push(format!(
-            "{}: no {MANIFEST} beside {TRIALS}; rebuilt it from the spec, keeping the {} \
-             trials there (each a trial this run plans, with its seed; the first recomputed \
-             the same)",
-            opts.out.display(),
-            found.records.len()
-        ));
-    }
+    let notes = rebuilt_note(exp, &order, &found, &opts.out)?
+        .into_iter()
+        .collect();
     let kept = found.records;
 
     let all = units(plan, opts.shard);
@@ -146,6 +138,27 @@ pub fn run_locked(
         seconds_now,
         notes,
     })
+}
+
+/// The note a run gives when it kept the trials of a folder that had no manifest, once
+/// the first of them recomputes the same.
+fn rebuilt_note(
+    exp: &Experiment,
+    order: &Order,
+    found: &Found,
+    out: &Path,
+) -> Result<Option<String>, RunError> {
+    let Some(first) = found.records.first().filter(|_| found.rebuilt) else {
+        return Ok(None);
+    };
+    check_recomputed(exp, order, first, out)?;
+    Ok(Some(format!(
+        "{}: no {MANIFEST} beside {TRIALS}; rebuilt it from the spec, keeping the {} \
+         trials there (each a trial this run plans, with its seed; the first recomputed \
+         the same)",
+        out.display(),
+        found.records.len()
+    )))
 }
 
 /// Runs the trial of `kept` again and checks this build computes the same row: with no

@@ -251,35 +251,48 @@ pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<F
             test: None,
             note: String::new(),
         };
-        match baseline {
-            None => {
-                let s = stats::summarise(&values, figure.confidence);
-                row.mean = sig(s.mean);
-                row.sd = sig(s.sd);
-                row.ci_low = sig(s.interval.map(|i| i.low));
-                row.ci_high = sig(s.interval.map(|i| i.high));
-            }
-            Some(b) => {
-                let (base, base_excluded) = samples.values(b, figure.metric);
-                let c = stats::compare(&base, &values, figure.confidence, plan.test);
-                row.mean = sig(c.difference);
-                row.sd = sig(stats::sample_sd(&values));
-                row.ci_low = sig(c.interval.map(|i| i.low));
-                row.ci_high = sig(c.interval.map(|i| i.high));
-                row.baseline_mean = sig(c.baseline_mean);
-                row.treatment_mean = sig(c.treatment_mean);
-                row.n_baseline = Some(base.len());
-                row.p_value = sig(c.p_value);
-                row.significant = c.significant();
-                row.test = Some(plan.test.to_string());
-                row.n_excluded += base_excluded;
-            }
-        }
+        fill_stats(&mut row, &values, baseline, samples, figure, plan.test);
         row.note = note(row.n, row.n_excluded, row.n_baseline);
         rows.push((order, x, row));
     }
     rows.sort_by(|(a, xa, _), (b, xb, _)| a.cmp(b).then(xa.total_cmp(xb)));
     rows.into_iter().map(|(_, _, r)| r).collect()
+}
+
+/// A figure row's statistics: the summary of `values` at a means figure's point, or at an
+/// increase figure's its comparison with the point's baseline.
+fn fill_stats(
+    row: &mut FigureRow,
+    values: &[f64],
+    baseline: Option<&Point>,
+    samples: &Samples<'_>,
+    figure: &Figure,
+    test: TTest,
+) {
+    match baseline {
+        None => {
+            let s = stats::summarise(values, figure.confidence);
+            row.mean = sig(s.mean);
+            row.sd = sig(s.sd);
+            row.ci_low = sig(s.interval.map(|i| i.low));
+            row.ci_high = sig(s.interval.map(|i| i.high));
+        }
+        Some(b) => {
+            let (base, base_excluded) = samples.values(b, figure.metric);
+            let c = stats::compare(&base, values, figure.confidence, test);
+            row.mean = sig(c.difference);
+            row.sd = sig(stats::sample_sd(values));
+            row.ci_low = sig(c.interval.map(|i| i.low));
+            row.ci_high = sig(c.interval.map(|i| i.high));
+            row.baseline_mean = sig(c.baseline_mean);
+            row.treatment_mean = sig(c.treatment_mean);
+            row.n_baseline = Some(base.len());
+            row.p_value = sig(c.p_value);
+            row.significant = c.significant();
+            row.test = Some(test.to_string());
+            row.n_excluded += base_excluded;
+        }
+    }
 }
 
 /// Every measure at every point, at the plan's confidence.
@@ -338,93 +351,106 @@ pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Sampl
         trials
     );
     for (figure, rows) in tables {
-        let w = rows
-            .iter()
-            .map(|r| r.series.chars().count())
-            .max()
-            .unwrap_or(0)
-            .max(6);
         let _ = writeln!(out);
-        let level = format!("{:.0}%", figure.confidence * 100.0);
         match figure.kind {
-            FigureKind::Means => {
-                let _ = writeln!(
-                    out,
-                    "Figure {}: {} ({}, mean and {level} t interval)",
-                    figure.id,
-                    figure.caption,
-                    figure.metric.name()
-                );
-                let _ = writeln!(
-                    out,
-                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>5}",
-                    figure.x.name(),
-                    "series",
-                    "mean",
-                    "interval",
-                    "n"
-                );
-                for r in rows {
-                    let _ = writeln!(
-                        out,
-                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>5}",
-                        r.x,
-                        r.series,
-                        num(r.mean, false),
-                        num(r.ci_low, false),
-                        num(r.ci_high, false),
-                        r.n
-                    );
-                }
-            }
-            FigureKind::Increase => {
-                let test = match plan.test {
-                    TTest::Welch => "Welch",
-                    TTest::Pooled => "pooled",
-                };
-                let _ = writeln!(
-                    out,
-                    "Figure {}: {} ({}, treatment - baseline, {level} {test} interval)",
-                    figure.id,
-                    figure.caption,
-                    figure.metric.name()
-                );
-                let _ = writeln!(
-                    out,
-                    "  {:>8}  {:<w$} {:>10}  {:>23}  {:>8}  {:>4}  {:>7}",
-                    figure.x.name(),
-                    "series",
-                    "increase",
-                    "interval",
-                    "p",
-                    "sig",
-                    "n"
-                );
-                for r in rows {
-                    let sig = match r.significant {
-                        Some(true) => "yes",
-                        Some(false) => "no",
-                        None => "-",
-                    };
-                    let p = r.p_value.map_or("-".to_string(), |p| format!("{p:.4}"));
-                    let _ = writeln!(
-                        out,
-                        "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>8}  {:>4}  {:>3}/{:<3}",
-                        r.x,
-                        r.series,
-                        num(r.mean, true),
-                        num(r.ci_low, true),
-                        num(r.ci_high, true),
-                        p,
-                        sig,
-                        r.n,
-                        r.n_baseline.unwrap_or(0)
-                    );
-                }
-            }
+            FigureKind::Means => means_table(&mut out, figure, rows),
+            FigureKind::Increase => increase_table(&mut out, figure, rows, plan.test),
         }
     }
     out
+}
+
+/// The width of a summary table's series column: its longest series, at least 6.
+fn series_width(rows: &[FigureRow]) -> usize {
+    rows.iter()
+        .map(|r| r.series.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(6)
+}
+
+/// A means figure's table in the summary: each point's mean and t interval.
+fn means_table(out: &mut String, figure: &Figure, rows: &[FigureRow]) {
+    let w = series_width(rows);
+    let level = format!("{:.0}%", figure.confidence * 100.0);
+    let _ = writeln!(
+        out,
+        "Figure {}: {} ({}, mean and {level} t interval)",
+        figure.id,
+        figure.caption,
+        figure.metric.name()
+    );
+    let _ = writeln!(
+        out,
+        "  {:>8}  {:<w$} {:>10}  {:>23}  {:>5}",
+        figure.x.name(),
+        "series",
+        "mean",
+        "interval",
+        "n"
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>5}",
+            r.x,
+            r.series,
+            num(r.mean, false),
+            num(r.ci_low, false),
+            num(r.ci_high, false),
+            r.n
+        );
+    }
+}
+
+/// An increase figure's table in the summary: each point's difference from its baseline,
+/// with the interval, p and significance of `test`.
+fn increase_table(out: &mut String, figure: &Figure, rows: &[FigureRow], test: TTest) {
+    let w = series_width(rows);
+    let level = format!("{:.0}%", figure.confidence * 100.0);
+    let test = match test {
+        TTest::Welch => "Welch",
+        TTest::Pooled => "pooled",
+    };
+    let _ = writeln!(
+        out,
+        "Figure {}: {} ({}, treatment - baseline, {level} {test} interval)",
+        figure.id,
+        figure.caption,
+        figure.metric.name()
+    );
+    let _ = writeln!(
+        out,
+        "  {:>8}  {:<w$} {:>10}  {:>23}  {:>8}  {:>4}  {:>7}",
+        figure.x.name(),
+        "series",
+        "increase",
+        "interval",
+        "p",
+        "sig",
+        "n"
+    );
+    for r in rows {
+        let sig = match r.significant {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "-",
+        };
+        let p = r.p_value.map_or("-".to_string(), |p| format!("{p:.4}"));
+        let _ = writeln!(
+            out,
+            "  {:>8}  {:<w$} {:>10}  [{:>10}, {:>10}]  {:>8}  {:>4}  {:>3}/{:<3}",
+            r.x,
+            r.series,
+            num(r.mean, true),
+            num(r.ci_low, true),
+            num(r.ci_high, true),
+            p,
+            sig,
+            r.n,
+            r.n_baseline.unwrap_or(0)
+        );
+    }
 }
 
 /// A loud warning naming every point with censored trials, or `None` if there are none.

@@ -367,66 +367,8 @@ impl Validator<'_> {
             (Some(_), Some(_)) | (None, None) => {
                 return Err(self.err(key, "give either at (points) or steps (pairs of points)"))
             }
-            (Some(at), None) => {
-                let at = self.grid(&format!("{key}.at"), at)?;
-                if matches!(expect, Expectation::Grows) {
-                    return Err(self.err(
-                        &format!("{key}.expect"),
-                        "\"grows\" compares the effects at two points: give steps",
-                    ));
-                }
-                if let Expectation::RiseOnlyAt(only) = &expect {
-                    for (i, o) in only.iter().enumerate() {
-                        if !at.iter().any(|p| o.within(p)) {
-                            return Err(
-                                self.err(&format!("{key}.only[{i}]"), "matches no point of at")
-                            );
-                        }
-                    }
-                }
-                Shape::Points {
-                    at,
-                    named: against.is_some(),
-                    against: against.unwrap_or_else(|| vec![PointSpec::k(K::Infinite)]),
-                }
-            }
-            (None, Some(steps)) => {
-                if !matches!(
-                    expect,
-                    Expectation::Grows | Expectation::NoChange | Expectation::NoRise
-                ) {
-                    return Err(self.err(
-                        &format!("{key}.expect"),
-                        "steps compare two effects: expect grows, no change or no rise",
-                    ));
-                }
-                if steps.is_empty() {
-                    return Err(self.err(&format!("{key}.steps"), "lists no steps"));
-                }
-                let mut pairs = Vec::new();
-                for (i, s) in steps.iter().enumerate() {
-                    let from = self.point(&format!("{key}.steps[{i}].from"), &s.from)?;
-                    let to = self.point(&format!("{key}.steps[{i}].to"), &s.to)?;
-                    if from == to {
-                        return Err(self.err(
-                            &format!("{key}.steps[{i}]"),
-                            "from and to are the same point",
-                        ));
-                    }
-                    pairs.push((from, to));
-                }
-                let against = match against {
-                    None => PointSpec::k(K::Infinite),
-                    Some(mut one) if one.len() == 1 => one.remove(0),
-                    Some(_) => {
-                        return Err(self.err(&against_key, "steps take one baseline, not several"))
-                    }
-                };
-                Shape::Steps {
-                    steps: pairs,
-                    against,
-                }
-            }
+            (Some(at), None) => self.points_shape(key, at, &expect, against)?,
+            (None, Some(steps)) => self.steps_shape(key, steps, &expect, against)?,
         };
         let delta = match raw.delta {
             None => super::delta(raw.metric),
@@ -443,6 +385,80 @@ impl Validator<'_> {
             expect,
             delta,
             shape,
+        })
+    }
+
+    /// A test at points: its `at` grid, each compared with the baseline `against` names
+    /// (k = ∞ if none).
+    fn points_shape(
+        &self,
+        key: &str,
+        at: &RawAxes,
+        expect: &Expectation,
+        against: Option<Vec<PointSpec>>,
+    ) -> Result<Shape, ClaimsError> {
+        let at = self.grid(&format!("{key}.at"), at)?;
+        if matches!(expect, Expectation::Grows) {
+            return Err(self.err(
+                &format!("{key}.expect"),
+                "\"grows\" compares the effects at two points: give steps",
+            ));
+        }
+        if let Expectation::RiseOnlyAt(only) = expect {
+            for (i, o) in only.iter().enumerate() {
+                if !at.iter().any(|p| o.within(p)) {
+                    return Err(self.err(&format!("{key}.only[{i}]"), "matches no point of at"));
+                }
+            }
+        }
+        Ok(Shape::Points {
+            at,
+            named: against.is_some(),
+            against: against.unwrap_or_else(|| vec![PointSpec::k(K::Infinite)]),
+        })
+    }
+
+    /// A test of steps: pairs of points whose effects against one baseline are compared.
+    fn steps_shape(
+        &self,
+        key: &str,
+        steps: &[RawStep],
+        expect: &Expectation,
+        against: Option<Vec<PointSpec>>,
+    ) -> Result<Shape, ClaimsError> {
+        let against_key = format!("{key}.against");
+        if !matches!(
+            expect,
+            Expectation::Grows | Expectation::NoChange | Expectation::NoRise
+        ) {
+            return Err(self.err(
+                &format!("{key}.expect"),
+                "steps compare two effects: expect grows, no change or no rise",
+            ));
+        }
+        if steps.is_empty() {
+            return Err(self.err(&format!("{key}.steps"), "lists no steps"));
+        }
+        let mut pairs = Vec::new();
+        for (i, s) in steps.iter().enumerate() {
+            let from = self.point(&format!("{key}.steps[{i}].from"), &s.from)?;
+            let to = self.point(&format!("{key}.steps[{i}].to"), &s.to)?;
+            if from == to {
+                return Err(self.err(
+                    &format!("{key}.steps[{i}]"),
+                    "from and to are the same point",
+                ));
+            }
+            pairs.push((from, to));
+        }
+        let against = match against {
+            None => PointSpec::k(K::Infinite),
+            Some(mut one) if one.len() == 1 => one.remove(0),
+            Some(_) => return Err(self.err(&against_key, "steps take one baseline, not several")),
+        };
+        Ok(Shape::Steps {
+            steps: pairs,
+            against,
         })
     }
 

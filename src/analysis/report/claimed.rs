@@ -102,6 +102,43 @@ pub(super) fn verdicts(
 ) -> fmt::Result {
     let scored: Vec<&Assessment> = main.scored().map(|(_, a)| a).collect();
     writeln!(w, "## Verdicts\n")?;
+    opening(w, main, &scored, recheck)?;
+    in_short(w, &scored, recheck)?;
+    within_chance(w, &scored)?;
+    if let Some(missing) = without_data(main) {
+        writeln!(
+            w,
+            "Not scored, as this folder lacks trials they need: claims {missing}.\n"
+        )?;
+    }
+    let at2 = explanations(cx.samples(), &cx.point(15, 56, Some(kf(2.0))));
+    if at2.at_zero.is_some() {
+        writeln!(
+            w,
+            "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
+             still 0.{}\n",
+            pct(at2.at_zero),
+            if input.policies.is_some() {
+                " The options and policies in \"Co-operation policies\" below differ in that share."
+            } else {
+                ""
+            }
+        )?;
+    }
+    if scored.is_empty() {
+        return Ok(());
+    }
+    verdict_table(w, input, main, recheck)
+}
+
+/// The verdicts' opening: how many claims were scored, and the tallies per point and
+/// family-wise, at this folder's trials and at a recheck's.
+fn opening(
+    w: &mut String,
+    main: &Assessed<'_>,
+    scored: &[&Assessment],
+    recheck: Option<&Assessed<'_>>,
+) -> fmt::Result {
     let per_point = || scored.iter().map(|a| a.verdict);
     let family = || scored.iter().map(|a| a.family);
     writeln!(
@@ -127,7 +164,11 @@ pub(super) fn verdicts(
                 tally(s.iter().map(|a| a.family))
             )
         })
-    )?;
+    )
+}
+
+/// "In short": the claims of each verdict, and those a recheck moves.
+fn in_short(w: &mut String, scored: &[&Assessment], recheck: Option<&Assessed<'_>>) -> fmt::Result {
     let with = |v: Verdict| scored.iter().copied().filter(move |a| a.verdict == v);
     let changed = recheck.map(|r| {
         let moved: Vec<String> = scored
@@ -151,7 +192,11 @@ pub(super) fn verdicts(
         ids(with(Verdict::NotReproduced)),
         ids(with(Verdict::Inconclusive)),
         changed.unwrap_or_default()
-    )?;
+    )
+}
+
+/// The claims whose failures Holm's correction puts within chance, if any.
+fn within_chance(w: &mut String, scored: &[&Assessment]) -> fmt::Result {
     let within_chance: Vec<&Assessment> = scored
         .iter()
         .copied()
@@ -169,30 +214,7 @@ pub(super) fn verdicts(
             within_chance[0].family
         )?;
     }
-    if let Some(missing) = without_data(main) {
-        writeln!(
-            w,
-            "Not scored, as this folder lacks trials they need: claims {missing}.\n"
-        )?;
-    }
-    let at2 = explanations(cx.samples(), &cx.point(15, 56, Some(kf(2.0))));
-    if at2.at_zero.is_some() {
-        writeln!(
-            w,
-            "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
-             still 0.{}\n",
-            pct(at2.at_zero),
-            if input.policies.is_some() {
-                " The options and policies in \"Co-operation policies\" below differ in that share."
-            } else {
-                ""
-            }
-        )?;
-    }
-    if scored.is_empty() {
-        return Ok(());
-    }
-    verdict_table(w, input, main, recheck)
+    Ok(())
 }
 
 /// "0.70 (52%)": the checks expected to miss by chance, and the chance any does.
