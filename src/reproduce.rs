@@ -213,7 +213,7 @@ pub fn finish(
 pub fn thesis_design(o: &Overrides) -> Result<Experiment, SpecError> {
     let parts = BUILT_IN
         .iter()
-        .map(|(name, _)| Experiment::built_in(name, o))
+        .map(|b| Experiment::built_in(b.name, o))
         .collect::<Result<Vec<_>, _>>()?;
     Experiment::union(NAME, "Kirke (1998), chapter 4: Experiments 1-4", &parts).map_err(|message| {
         SpecError {

@@ -382,7 +382,7 @@ pub(crate) mod tests {
     pub(crate) fn thesis_plan() -> Plan {
         let parts: Vec<Experiment> = BUILT_IN
             .iter()
-            .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
+            .map(|b| Experiment::built_in(b.name, &Overrides::default()).unwrap())
             .collect();
         Experiment::union("reproduce", "t", &parts).unwrap().plan
     }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use super::built_in::BuiltInSweep;
 use super::run_args::{RunArgs, WatchArgs};
 use super::sweep_args::{ReadingsArgs, ReproduceArgs, SweepArgs};
 
@@ -22,14 +23,9 @@ pub enum Command {
     /// Run one mission and write a page that replays it in a browser: the robots on the
     /// testbed, their messages, each robot's goals and counters, charts over time.
     Watch(WatchArgs),
-    /// Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2).
-    Dilemma(SweepArgs),
-    /// Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4).
-    SweepK(SweepArgs),
-    /// Experiment 3 (§4.2.3): 8 to 56 goals for k = 0.5, 2, 3.5 against k = inf (Figures 1.5-1.10).
-    SweepGoals(SweepArgs),
-    /// Experiment 4 (§4.2.4): 3 to 15 robots for k = 0.5, 2, 3.5 against k = inf (Figures 1.11, 1.12).
-    SweepPopulation(SweepArgs),
+    /// The thesis's four experiments, one command each, from the catalog.
+    #[command(flatten)]
+    BuiltIn(BuiltInSweep<false>),
     /// All four experiments into one folder (shared configurations run once), then a
     /// recheck with more trials, the policy comparison, the sensitivity sweep and larger
     /// teams in its subfolders, and REPORT.md holding each claim of the thesis against the
@@ -210,12 +206,7 @@ pub enum SlurmCommand {
     },
     /// The whole reproduction, every stage sharded, and the report after the merge.
     Reproduce(ReproduceArgs),
-    /// Experiment 1 (§4.2).
-    Dilemma(SweepArgs),
-    /// Experiment 2 (§4.2.1).
-    SweepK(SweepArgs),
-    /// Experiment 3 (§4.2.3).
-    SweepGoals(SweepArgs),
-    /// Experiment 4 (§4.2.4).
-    SweepPopulation(SweepArgs),
+    /// The thesis's four experiments, one command each, from the catalog.
+    #[command(flatten)]
+    BuiltIn(BuiltInSweep<true>),
 }

@@ -10,6 +10,7 @@ use crate::search;
 use crate::stats::TTest;
 
 mod args;
+mod built_in;
 mod error;
 mod mission;
 mod options;
@@ -34,10 +35,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
     match cli.command {
         Command::Run(args) => mission::run_mission(&args, None, out, err),
         Command::Watch(a) => mission::run_mission(&a.run, Some(&a.out), out, err),
-        Command::Dilemma(a) => sweep::built_in_sweep("dilemma", &a, out, err),
-        Command::SweepK(a) => sweep::built_in_sweep("sweep-k", &a, out, err),
-        Command::SweepGoals(a) => sweep::built_in_sweep("sweep-goals", &a, out, err),
-        Command::SweepPopulation(a) => sweep::built_in_sweep("sweep-population", &a, out, err),
+        Command::BuiltIn(b) => sweep::built_in_sweep(b.experiment.name, &b.args, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
         Command::Readings(a) => Ok(search::readings(&a.search()?, out, err)?),
         Command::Report {

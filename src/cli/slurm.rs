@@ -113,10 +113,7 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             }
             Ok((words, exp, &r.sweep))
         }
-        SlurmCommand::Dilemma(a) => built_in("dilemma", a),
-        SlurmCommand::SweepK(a) => built_in("sweep-k", a),
-        SlurmCommand::SweepGoals(a) => built_in("sweep-goals", a),
-        SlurmCommand::SweepPopulation(a) => built_in("sweep-population", a),
+        SlurmCommand::BuiltIn(b) => built_in(b.experiment.name, &b.args),
     }
 }
 

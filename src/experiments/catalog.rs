@@ -1,39 +1,82 @@
 //! The experiments built into the program: the thesis's four and the sweeps beyond it, as the spec files in `experiments/`.
 
-/// The thesis's four experiments, built into the program (the files in `experiments/`).
-pub const BUILT_IN: [(&str, &str); 4] = [
-    ("dilemma", include_str!("../../experiments/dilemma.json")),
-    ("sweep-k", include_str!("../../experiments/sweep-k.json")),
-    (
-        "sweep-goals",
-        include_str!("../../experiments/sweep-goals.json"),
-    ),
-    (
-        "sweep-population",
-        include_str!("../../experiments/sweep-population.json"),
-    ),
+/// An experiment built into the program: its name (also its command), its spec, and what
+/// it is (a command's help).
+#[derive(Clone, Copy, Debug)]
+pub struct BuiltIn {
+    pub name: &'static str,
+    pub spec: &'static str,
+    /// One sentence: which experiment, where in the thesis, what it compares.
+    pub about: &'static str,
+}
+
+/// The thesis's four experiments, built into the program (the files in `experiments/`),
+/// each a command of its own.
+pub const BUILT_IN: [BuiltIn; 4] = [
+    BuiltIn {
+        name: "dilemma",
+        spec: include_str!("../../experiments/dilemma.json"),
+        about: "Experiment 1 (§4.2): no sharing vs plain sharing, 8 to 56 goals (Figures 1.1, 1.2)",
+    },
+    BuiltIn {
+        name: "sweep-k",
+        spec: include_str!("../../experiments/sweep-k.json"),
+        about: "Experiment 2 (§4.2.1): k = 0, 0.5, ..., 4 against k = inf (Figures 1.3, 1.4)",
+    },
+    BuiltIn {
+        name: "sweep-goals",
+        spec: include_str!("../../experiments/sweep-goals.json"),
+        about: "Experiment 3 (§4.2.3): 8 to 56 goals for k = 0.5, 2, 3.5 against k = inf \
+                (Figures 1.5-1.10)",
+    },
+    BuiltIn {
+        name: "sweep-population",
+        spec: include_str!("../../experiments/sweep-population.json"),
+        about: "Experiment 4 (§4.2.4): 3 to 15 robots for k = 0.5, 2, 3.5 against k = inf \
+                (Figures 1.11, 1.12)",
+    },
 ];
 
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [(&str, &str); 3] = [
-    ("policies", include_str!("../../experiments/policies.json")),
-    (
-        "sensitivity",
-        include_str!("../../experiments/sensitivity.json"),
-    ),
-    (
-        "large-teams",
-        include_str!("../../experiments/large-teams.json"),
-    ),
+pub const EXTENSIONS: [BuiltIn; 3] = [
+    BuiltIn {
+        name: "policies",
+        spec: include_str!("../../experiments/policies.json"),
+        about: "The thesis's local rule against its global rules (§3.1) and a probabilistic \
+                decision (§5.2), on Experiment 2",
+    },
+    BuiltIn {
+        name: "sensitivity",
+        spec: include_str!("../../experiments/sensitivity.json"),
+        about: "The effects of k under choices the thesis leaves open: the chunk limit M and \
+                the goal order",
+    },
+    BuiltIn {
+        name: "large-teams",
+        spec: include_str!("../../experiments/large-teams.json"),
+        about: "The effects of k for teams of 15 to 60 on a testbed of four times the area",
+    },
 ];
 
-/// The built-in spec named `name`.
-pub fn built_in(name: &str) -> Option<&'static str> {
+/// The built-in experiment named `name`.
+pub fn find(name: &str) -> Option<&'static BuiltIn> {
     BUILT_IN
         .iter()
         .chain(EXTENSIONS.iter())
-        .find(|(n, _)| *n == name)
-        .map(|(_, s)| *s)
+        .find(|b| b.name == name)
+}
+
+/// The spec of the built-in experiment named `name`.
+pub fn built_in(name: &str) -> Option<&'static str> {
+    find(name).map(|b| b.spec)
+}
+
+impl BuiltIn {
+    /// The experiment's heading alone, "Experiment 1 (§4.2)", for a list that only names
+    /// it (slurm's commands).
+    pub fn heading(&self) -> &'static str {
+        self.about.split(':').next().unwrap_or(self.about)
+    }
 }

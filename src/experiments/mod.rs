@@ -25,7 +25,7 @@ pub mod trials;
 pub mod units;
 pub mod values;
 
-pub use catalog::{built_in, BUILT_IN, EXTENSIONS};
+pub use catalog::{built_in, BuiltIn, BUILT_IN, EXTENSIONS};
 pub use metrics::Metric;
 pub use params::{Param, ParamValue, Point, PointId};
 pub use plan::{Baseline, Figure, FigureKind, Plan, DEFAULT_CONFIDENCE};

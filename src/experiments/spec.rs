@@ -826,8 +826,8 @@ mod tests {
     #[test]
     fn ids_agree_with_key_text() {
         let mut points = Vec::new();
-        for (name, _) in BUILT_IN.iter().chain(EXTENSIONS.iter()) {
-            let plan = Experiment::built_in(name, &Overrides::default())
+        for b in BUILT_IN.iter().chain(EXTENSIONS.iter()) {
+            let plan = Experiment::built_in(b.name, &Overrides::default())
                 .unwrap()
                 .plan;
             for p in &plan.points {

@@ -127,7 +127,7 @@ impl Plans {
 
 /// The thesis's four experiments, which the confirmation runs.
 fn four() -> [&'static str; 4] {
-    BUILT_IN.map(|(n, _)| n)
+    BUILT_IN.map(|b| b.name)
 }
 
 /// Runs the search, stage by stage, writing each stage's tables as it finishes.

@@ -539,7 +539,7 @@ mod tests {
     ) -> (Plan, Vec<TrialRecord>) {
         let parts: Vec<Experiment> = crate::experiments::BUILT_IN
             .iter()
-            .map(|(n, _)| Experiment::built_in(n, &Overrides::default()).unwrap())
+            .map(|b| Experiment::built_in(b.name, &Overrides::default()).unwrap())
             .collect();
         let plan = Experiment::union("reproduce", "t", &parts).unwrap().plan;
         let mut records = Vec::new();
