@@ -60,3 +60,33 @@ impl<const HEADING: bool> Subcommand for BuiltInSweep<HEADING> {
         BUILT_IN.iter().any(|b| b.name == name)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    use super::super::args::{Cli, Command, SlurmCommand};
+    use crate::experiments::BUILT_IN;
+
+    /// Every entry of the catalog is a command, at the top level and under slurm, and its
+    /// flags reach the sweep.
+    #[test]
+    fn every_built_in_experiment_is_a_command() {
+        for b in BUILT_IN {
+            let cli = Cli::try_parse_from(["cooplearn", b.name, "--trials", "3"]).unwrap();
+            let Command::BuiltIn(s) = cli.command else {
+                panic!("{} parsed as another command", b.name)
+            };
+            assert_eq!((s.experiment.name, s.args.trials), (b.name, Some(3)));
+            let cli = Cli::try_parse_from(["cooplearn", "slurm", "--tasks", "2", b.name]).unwrap();
+            let Command::Slurm(a) = cli.command else {
+                panic!("slurm {} parsed as another command", b.name)
+            };
+            let SlurmCommand::BuiltIn(s) = a.job else {
+                panic!("slurm {} parsed as another job", b.name)
+            };
+            assert_eq!(s.experiment.name, b.name);
+        }
+        assert!(Cli::try_parse_from(["cooplearn", "policies"]).is_err());
+    }
+}
