@@ -4,7 +4,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::claims::ClaimSet;
-use crate::analysis::report::{self, ReportInput, RunData};
+use crate::analysis::report::{self, ReportInput, RunData, STAGES};
 use crate::experiments::folder::{self, FinishedRun, MANIFEST};
 use crate::experiments::inputs;
 use crate::experiments::lock::FolderLock;
@@ -23,12 +23,6 @@ use crate::stats::TTest;
 
 /// The name of the thesis's four experiments run as one plan, and of its folder.
 pub const NAME: &str = "reproduce";
-
-/// The subfolders of a reproduce folder.
-pub const RECHECK: &str = "recheck";
-pub const POLICIES: &str = "policies";
-pub const SENSITIVITY: &str = "sensitivity";
-pub const LARGE_TEAMS: &str = "large-teams";
 
 /// The report `reproduce` writes into its folder.
 pub const REPORT: &str = "REPORT.md";
@@ -225,15 +219,11 @@ pub fn thesis_design(o: &Overrides) -> Result<Experiment, SpecError> {
     })
 }
 
-/// Trials per point of each run beyond the thesis's design; 0 skips a run, and the
-/// recheck runs only with more trials than the main run.
+/// Trials per point of each stage beyond the thesis's design, in the order of
+/// [`STAGES`]; 0 skips a stage, and the recheck runs only with more trials than the main
+/// run.
 #[derive(Clone, Copy, Debug)]
-pub struct Beyond {
-    pub recheck: u32,
-    pub policies: u32,
-    pub sensitivity: u32,
-    pub large_teams: u32,
-}
+pub struct Beyond(pub [u32; STAGES.len()]);
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]
@@ -393,7 +383,7 @@ pub fn merge_shards(
         (false, Some(name)) => Print::Brief(name),
     };
     finish(&outcome, dir, print(None), out, err)?;
-    for name in [RECHECK, POLICIES, SENSITIVITY, LARGE_TEAMS] {
+    for name in STAGES.map(|s| s.folder) {
         let parts: Vec<PathBuf> = dirs.iter().map(|d| d.join(name)).collect();
         if !parts.iter().any(|p| p.join(MANIFEST).exists()) {
             continue;
@@ -435,52 +425,38 @@ fn beyond_runs(
     beyond: Beyond,
     main_trials: u32,
 ) -> Result<Vec<Run>, ReproduceError> {
-    let dir = &r.run.out;
     let mut runs = Vec::new();
-    if beyond.recheck > main_trials {
-        let exp = thesis_design(&Overrides {
-            trials: Some(beyond.recheck),
+    for (stage, trials) in STAGES.iter().zip(beyond.0) {
+        let overrides = Overrides {
+            trials: Some(trials),
             ..r.overrides.clone()
-        })?;
-        // The recheck always resumes from the main run's trials (seeded into it).
+        };
         let opts = RunOptions {
-            out: dir.join(RECHECK),
-            resume: true,
-            force: false,
+            out: r.run.out.join(stage.folder),
             ..r.run.clone()
         };
-        runs.push(Run {
-            name: RECHECK,
-            exp,
-            opts,
-            trials: Some((main_trials, beyond.recheck)),
-        });
-    }
-    for (name, trials) in [
-        (POLICIES, beyond.policies),
-        (SENSITIVITY, beyond.sensitivity),
-        (LARGE_TEAMS, beyond.large_teams),
-    ] {
-        if trials == 0 {
-            continue;
-        }
-        let exp = Experiment::built_in(
-            name,
-            &Overrides {
-                trials: Some(trials),
-                ..r.overrides.clone()
+        let run = match stage.experiment {
+            // The recheck always resumes from the main run's trials (seeded into it), so
+            // it runs only with more of them.
+            None if trials > main_trials => Run {
+                name: stage.folder,
+                exp: thesis_design(&overrides)?,
+                opts: RunOptions {
+                    resume: true,
+                    force: false,
+                    ..opts
+                },
+                trials: Some((main_trials, trials)),
             },
-        )?;
-        let opts = RunOptions {
-            out: dir.join(name),
-            ..r.run.clone()
+            Some(name) if trials > 0 => Run {
+                name: stage.folder,
+                exp: Experiment::built_in(name, &overrides)?,
+                opts,
+                trials: None,
+            },
+            _ => continue,
         };
-        runs.push(Run {
-            name,
-            exp,
-            opts,
-            trials: None,
-        });
+        runs.push(run);
     }
     Ok(runs)
 }
@@ -488,10 +464,8 @@ fn beyond_runs(
 /// The runs of a reproduce folder that its report draws on.
 struct Runs {
     thesis: FinishedRun,
-    recheck: Option<FinishedRun>,
-    policies: Option<FinishedRun>,
-    sensitivity: Option<FinishedRun>,
-    large_teams: Option<FinishedRun>,
+    /// The stages' runs, in the order of [`STAGES`].
+    beyond: Vec<Option<FinishedRun>>,
     pictures: Vec<String>,
     left_out: Vec<String>,
 }
@@ -503,11 +477,12 @@ impl Runs {
         let thesis = folder::read_finished(dir)?
             .ok_or_else(|| ReproduceError::NothingToReport(dir.to_path_buf()))?;
         let mut left_out = Vec::new();
+        let recheck = report::Stage::Recheck.info().folder;
         let mut sub = |name: &str| -> Result<Option<FinishedRun>, ReproduceError> {
             let Some(run) = folder::read_finished(&dir.join(name))? else {
                 return Ok(None);
             };
-            let why = report::foreign(&thesis.manifest, &run.manifest, name == RECHECK);
+            let why = report::foreign(&thesis.manifest, &run.manifest, name == recheck);
             Ok(match why {
                 Some(why) => {
                     left_out.push(format!("`{name}/` {why}"));
@@ -516,10 +491,10 @@ impl Runs {
                 None => Some(run),
             })
         };
-        let recheck = sub(RECHECK)?;
-        let policies = sub(POLICIES)?;
-        let sensitivity = sub(SENSITIVITY)?;
-        let large_teams = sub(LARGE_TEAMS)?;
+        let beyond = STAGES
+            .iter()
+            .map(|stage| sub(stage.folder))
+            .collect::<Result<_, _>>()?;
         let io = |source| ReproduceError::Io {
             path: dir.to_path_buf(),
             source,
@@ -533,23 +508,13 @@ impl Runs {
         pictures.sort();
         Ok(Runs {
             thesis,
-            recheck,
-            policies,
-            sensitivity,
-            large_teams,
+            beyond,
             pictures,
             left_out,
         })
     }
 
     fn input<'a>(&'a self, claims: &'a ClaimSet) -> ReportInput<'a> {
-        fn data<'a>(run: &'a Option<FinishedRun>, folder: &'a str) -> Option<RunData<'a>> {
-            run.as_ref().map(|r| RunData {
-                manifest: &r.manifest,
-                records: &r.records,
-                folder,
-            })
-        }
         ReportInput {
             claims,
             reproduce_folder: self.thesis.manifest.plan.name == NAME,
@@ -558,10 +523,13 @@ impl Runs {
                 records: &self.thesis.records,
                 folder: ".",
             },
-            recheck: data(&self.recheck, RECHECK),
-            policies: data(&self.policies, POLICIES),
-            sensitivity: data(&self.sensitivity, SENSITIVITY),
-            large_teams: data(&self.large_teams, LARGE_TEAMS),
+            beyond: std::array::from_fn(|i| {
+                self.beyond[i].as_ref().map(|r| RunData {
+                    manifest: &r.manifest,
+                    records: &r.records,
+                    folder: STAGES[i].folder,
+                })
+            }),
             pictures: self.pictures.clone(),
             left_out: self.left_out.clone(),
         }

@@ -17,11 +17,12 @@ mod beyond;
 mod claimed;
 mod explained;
 mod numbers;
+mod stages;
 
-use beyond::{large_teams, policies, sensitivity};
 use claimed::{claim_by_claim, inventory, rules, verdicts, Assessed};
 use explained::explained;
 use numbers::thousands;
+pub use stages::{Section, Stage, StageInfo, STAGES};
 
 /// A finished run the report draws on: its manifest, trials and folder (relative to
 /// the report, for links to figures).
@@ -54,10 +55,8 @@ pub struct ReportInput<'a> {
     /// Whether `cooplearn reproduce` wrote the folder (else it holds some other run).
     pub reproduce_folder: bool,
     pub thesis: RunData<'a>,
-    pub recheck: Option<RunData<'a>>,
-    pub policies: Option<RunData<'a>>,
-    pub sensitivity: Option<RunData<'a>>,
-    pub large_teams: Option<RunData<'a>>,
+    /// The runs of the stages beyond it, in the order of [`STAGES`].
+    pub beyond: [Option<RunData<'a>>; STAGES.len()],
     /// Figure pictures that exist, as paths relative to the report.
     pub pictures: Vec<String>,
     /// Subfolders left out because they belong to another run, and why.
@@ -67,14 +66,12 @@ pub struct ReportInput<'a> {
 impl ReportInput<'_> {
     /// The runs beyond the thesis's design in this report.
     fn extensions(&self) -> impl Iterator<Item = &RunData<'_>> {
-        [
-            &self.recheck,
-            &self.policies,
-            &self.sensitivity,
-            &self.large_teams,
-        ]
-        .into_iter()
-        .flatten()
+        self.beyond.iter().flatten()
+    }
+
+    /// The run of `stage`, if the report has it.
+    pub fn run(&self, stage: Stage) -> Option<&RunData<'_>> {
+        self.beyond[stage as usize].as_ref()
     }
 }
 
@@ -148,8 +145,9 @@ fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
         trials: run.manifest.plan.trials,
         all: assess_all(&cx, set),
     };
-    let recheck_samples = input.recheck.as_ref().map(|r| r.samples());
-    let recheck: Option<Assessed<'_>> = match (&input.recheck, &recheck_samples) {
+    let recheck_run = input.run(Stage::Recheck);
+    let recheck_samples = recheck_run.map(|r| r.samples());
+    let recheck: Option<Assessed<'_>> = match (recheck_run, &recheck_samples) {
         (Some(r), Some(s)) => thesis_context(r, s, set).map(|c| Assessed {
             set,
             trials: r.manifest.plan.trials,
@@ -163,14 +161,10 @@ fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
     figures(w, input)?;
     claim_by_claim(w, &cx, &main, recheck.as_ref())?;
     explained(w, &cx)?;
-    if let Some(pr) = &input.policies {
-        policies(w, pr, set)?;
-    }
-    if let Some(sr) = &input.sensitivity {
-        sensitivity(w, sr)?;
-    }
-    if let Some(lr) = &input.large_teams {
-        large_teams(w, lr)?;
+    for (stage, run) in STAGES.iter().zip(&input.beyond) {
+        if let (Some(section), Some(run)) = (stage.section, run) {
+            section(w, run, set)?;
+        }
     }
     choices(w)?;
     reproduce(w, input)
@@ -353,15 +347,14 @@ fn reproduce(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
             input.thesis.manifest.plan.trials
         )?;
     }
-    let described: Vec<String> = [
-        (&input.recheck, "the thesis's design with more trials; each point's first trials are the very trials above, since a trial's seed depends on its index"),
-        (&input.policies, "`experiments/policies.json`"),
-        (&input.sensitivity, "`experiments/sensitivity.json`"),
-        (&input.large_teams, "`experiments/large-teams.json`"),
-    ]
-    .into_iter()
-    .filter_map(|(run, what)| run.as_ref().map(|r| format!("`{}/` ({what})", r.folder)))
-    .collect();
+    let described: Vec<String> = STAGES
+        .iter()
+        .zip(&input.beyond)
+        .filter_map(|(stage, run)| {
+            run.as_ref()
+                .map(|r| format!("`{}/` ({})", r.folder, stage.holds))
+        })
+        .collect();
     if !described.is_empty() {
         writeln!(
             w,
@@ -408,10 +401,7 @@ pub(crate) mod tests {
                 records: &[],
                 folder: ".",
             },
-            recheck: None,
-            policies: None,
-            sensitivity: None,
-            large_teams: None,
+            beyond: [None, None, None, None],
             pictures: Vec::new(),
             left_out,
         }

@@ -7,6 +7,7 @@ use super::args::{SlurmArgs, SlurmCommand};
 use super::error::CliError;
 use super::sweep::read_spec;
 use super::sweep_args::SweepArgs;
+use crate::analysis::report::STAGES;
 use crate::experiments::folder::MANIFEST;
 use crate::experiments::slurm::{self, SlurmJob};
 use crate::experiments::Experiment;
@@ -100,13 +101,8 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             let exp = reproduce::thesis_design(&r.sweep.overrides())?;
             let mut words = vec![reproduce::NAME.to_string()];
             words.extend(sweep_flags(&r.sweep)?);
-            for (flag, n) in [
-                ("--recheck-trials", r.recheck_trials),
-                ("--policy-trials", r.policy_trials),
-                ("--sensitivity-trials", r.sensitivity_trials),
-                ("--large-team-trials", r.large_team_trials),
-            ] {
-                words.extend([flag.to_string(), n.to_string()]);
+            for (stage, n) in STAGES.iter().zip(r.stage_trials()) {
+                words.extend([stage.trials_flag.to_string(), n.to_string()]);
             }
             if r.thesis_only {
                 words.push("--thesis-only".to_string());

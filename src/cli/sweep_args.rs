@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::error::CliError;
+use crate::analysis::report::STAGES;
 use crate::experiments::run_options::{self, RunOptions};
 use crate::experiments::shard::Shard;
 use crate::experiments::{Overrides, MAX_TRIALS};
@@ -113,18 +114,24 @@ pub struct ReproduceArgs {
 }
 
 impl ReproduceArgs {
+    /// The trials per point of each stage beyond the thesis's design, in the order of
+    /// [`STAGES`] (whose `trials_flag` names each flag; a test holds them together).
+    pub(super) fn stage_trials(&self) -> [u32; STAGES.len()] {
+        [
+            self.recheck_trials,
+            self.policy_trials,
+            self.sensitivity_trials,
+            self.large_team_trials,
+        ]
+    }
+
     /// What `reproduce` is to do, or why these flags cannot ask it.
     pub(super) fn reproduce(&self) -> Result<Reproduce, CliError> {
         Ok(Reproduce {
             overrides: self.sweep.overrides(),
             run: self.sweep.options(reproduce::NAME)?,
             quiet: self.sweep.quiet,
-            beyond: (!self.thesis_only).then_some(Beyond {
-                recheck: self.recheck_trials,
-                policies: self.policy_trials,
-                sensitivity: self.sensitivity_trials,
-                large_teams: self.large_team_trials,
-            }),
+            beyond: (!self.thesis_only).then_some(Beyond(self.stage_trials())),
             readings: self.readings.clone(),
         })
     }
@@ -204,4 +211,27 @@ fn threads_flag(threads: Option<u64>) -> Result<Option<usize>, CliError> {
             flag: "threads",
             message,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    use super::super::args::{Cli, Command};
+    use crate::analysis::report::STAGES;
+
+    /// Each stage's flag in the table is the flag that sets that stage's trials.
+    #[test]
+    fn each_stage_flag_sets_its_stage() {
+        for (i, stage) in STAGES.iter().enumerate() {
+            let cli = Cli::try_parse_from(["cooplearn", "reproduce", stage.trials_flag, "7"])
+                .unwrap_or_else(|e| panic!("{}: {e}", stage.trials_flag));
+            let Command::Reproduce(r) = cli.command else {
+                panic!("reproduce parsed as another command")
+            };
+            let trials = r.stage_trials();
+            assert_eq!(trials[i], 7, "{}", stage.trials_flag);
+            assert!(trials.iter().enumerate().all(|(j, &t)| j == i || t != 7));
+        }
+    }
 }

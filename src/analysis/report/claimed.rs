@@ -4,7 +4,7 @@ use std::fmt::{self, Write as _};
 
 use super::explained::{explanations, reason};
 use super::numbers::{fmt_check, fmt_p, pct, plural};
-use super::ReportInput;
+use super::{ReportInput, Stage};
 use crate::analysis::claims::family::chance;
 use crate::analysis::claims::{kf, Assessment, Check, Claim, ClaimSet, Context, Verdict};
 use crate::stats::TTest;
@@ -118,7 +118,7 @@ pub(super) fn verdicts(
             "At k = 2, {} of the refusals that withheld a route were of peers whose counter was \
              still 0.{}\n",
             pct(at2.at_zero),
-            if input.policies.is_some() {
+            if input.run(Stage::Policies).is_some() {
                 " The options and policies in \"Co-operation policies\" below differ in that share."
             } else {
                 ""
