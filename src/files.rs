@@ -16,6 +16,31 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
     write_all_atomically(&[(path.to_path_buf(), bytes.to_vec())]).map_err(|(_, e)| e)
 }
 
+/// Writes `path` as `write` streams it, through a temporary file and a rename as
+/// [`write_atomically`] does, for a file too long to hold in memory first (a sweep's
+/// trials). A failed write leaves no temporary file behind.
+pub fn stream_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut io::BufWriter<std::fs::File>) -> io::Result<()>,
+) -> io::Result<()> {
+    if path.is_dir() {
+        return Err(io::Error::other("is a folder"));
+    }
+    let tmp = temporary(path);
+    let written = std::fs::File::create(&tmp).and_then(|f| {
+        let mut w = io::BufWriter::new(f);
+        write(&mut w)?;
+        io::Write::flush(&mut w)
+    });
+    match written.and_then(|()| std::fs::rename(&tmp, path)) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
 /// Writes every file or none: each goes to its temporary file first, and only when all
 /// are written are they renamed into place. On failure, the path that failed and why.
 pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf, io::Error)> {
@@ -46,17 +71,41 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
     Ok(())
 }
 
+/// A fresh, empty folder for one unit test, removed with everything in it when the test
+/// drops it.
+#[cfg(test)]
+#[derive(Debug)]
+pub(crate) struct Scratch(tempfile::TempDir);
+
+#[cfg(test)]
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+#[cfg(test)]
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A [`Scratch`] folder whose name starts with `cooplearn-{name}-`.
+#[cfg(test)]
+pub(crate) fn scratch(name: &str) -> Scratch {
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("cooplearn-{name}-"))
+        .tempdir()
+        .expect("a scratch folder in the temporary folder");
+    Scratch(dir)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-files-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
 
     #[test]
     fn writes_and_leaves_no_temporary() {
@@ -80,5 +129,22 @@ mod tests {
         .unwrap_err();
         assert_eq!(err.0, folder);
         assert!(!file.exists() && !temporary(&file).exists());
+    }
+
+    #[test]
+    fn a_stream_that_fails_leaves_the_old_file_and_no_temporary() {
+        let dir = scratch("stream");
+        let path = dir.join("t.csv");
+        std::fs::write(&path, b"old").unwrap();
+        let err = stream_atomically(&path, |w| {
+            io::Write::write_all(w, b"half")?;
+            Err(io::Error::other("stopped"))
+        })
+        .unwrap_err();
+        assert_eq!(err.to_string(), "stopped");
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+        assert!(!temporary(&path).exists());
+        stream_atomically(&path, |w| io::Write::write_all(w, b"new")).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
     }
 }

@@ -1,10 +1,10 @@
 //! Drives the `cooplearn` binary as a user would: missions, determinism, the golden
 //! fixed-seed result, and every kind of bad input.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 mod common;
-use common::{cooplearn, manifest_dir, ok, stderr, stdout};
+use common::{cooplearn, manifest_dir, ok, scratch, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["run", "--json"];
@@ -585,9 +585,9 @@ fn larger_testbed_by_name() {
     );
 }
 
-/// A scratch file of `bytes`, named `name`, unique to this process.
-fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
-    let path = std::env::temp_dir().join(format!("cooplearn-cli-{}-{name}", std::process::id()));
+/// A file of `bytes` named `name` in the scratch folder `dir`.
+fn scratch_file(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+    let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
     path
 }
@@ -598,9 +598,10 @@ fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
 fn huge_testbeds_stop_at_the_first_limit() {
     let line_cap = cooplearn::model::testbed::MAX_LINE_BYTES;
     let long_line = format!("map:\nv{}\n", ".".repeat(line_cap + 10));
-    let long = scratch_file("long-line.txt", long_line.as_bytes());
+    let dir = scratch("huge-testbeds");
+    let long = scratch_file(&dir, "long-line.txt", long_line.as_bytes());
     // A sparse file as large as the issue's 600 MB map, which takes no disk.
-    let sparse = scratch_file("sparse.txt", b"map:\n");
+    let sparse = scratch_file(&dir, "sparse.txt", b"map:\n");
     std::fs::OpenOptions::new()
         .write(true)
         .open(&sparse)
@@ -631,9 +632,6 @@ fn huge_testbeds_stop_at_the_first_limit() {
         assert_eq!(o.status.code(), Some(1), "{path}");
         assert_eq!(stderr(&o), format!("error: {path}:{want}\n"));
     }
-    for p in [long, sparse] {
-        std::fs::remove_file(p).unwrap();
-    }
 }
 
 /// A byte-order mark and every kind of line ending read as the plain file does, and name
@@ -641,10 +639,10 @@ fn huge_testbeds_stop_at_the_first_limit() {
 #[test]
 fn bom_and_line_endings_read_alike() {
     let plain = "name: alike\nmap:\n#####\n#v.A#\n#####\ncolours:\n.....\n...r.\n.....\n";
+    let dir = scratch("line-endings");
     let check = |bytes: &[u8], name: &str| {
-        let path = scratch_file(name, bytes);
+        let path = scratch_file(&dir, name, bytes);
         let o = cooplearn(&["testbed", "check", "--json", path.to_str().unwrap()]);
-        std::fs::remove_file(&path).unwrap();
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         let p = path.display().to_string();
@@ -658,10 +656,12 @@ fn bom_and_line_endings_read_alike() {
             "--goals",
             "1",
         ]);
-        (v, r.status.code())
+        assert!(r.status.success(), "{name}: {}", stderr(&r));
+        let run: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+        (v, run)
     };
-    let (want, _) = check(plain.as_bytes(), "lf.txt");
-    assert_eq!(want["name"], "alike");
+    let want = check(plain.as_bytes(), "lf.txt");
+    assert_eq!(want.0["name"], "alike");
     let mut bom = b"\xEF\xBB\xBF".to_vec();
     bom.extend_from_slice(plain.as_bytes());
     for (bytes, name) in [
@@ -669,7 +669,7 @@ fn bom_and_line_endings_read_alike() {
         (plain.replace('\n', "\r\n").into_bytes(), "crlf.txt"),
         (plain.replace('\n', "\r").into_bytes(), "cr.txt"),
     ] {
-        assert_eq!(check(&bytes, name).0, want, "{name}");
+        assert_eq!(check(&bytes, name), want, "{name}");
     }
 }
 
@@ -781,9 +781,7 @@ fn options_without_effect_are_named() {
 /// with the same values as the row of the same mission and seed.
 #[test]
 fn run_json_has_the_trial_row_measures() {
-    let dir = std::env::temp_dir().join(format!("cooplearn-cli-{}-json-row", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("json-row");
     let spec = dir.join("one.json");
     std::fs::write(
         &spec,

@@ -6,7 +6,7 @@ mod common;
 use common::{cooplearn, ok, scratch, stderr};
 
 /// A sweep-k folder with 2 trials per point.
-fn sweep_k(name: &str) -> std::path::PathBuf {
+fn sweep_k(name: &str) -> common::Scratch {
     let out = scratch(name);
     let o = out.display().to_string();
     ok(&cooplearn(&[

@@ -142,14 +142,7 @@ pub fn read(dir: &Path) -> Result<Experiment, InputsError> {
 mod tests {
     use super::*;
     use crate::experiments::Overrides;
-
-    fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-inputs-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
+    use crate::files::scratch;
 
     #[test]
     fn a_folder_reads_back_the_experiment_it_ran() {
@@ -169,7 +162,6 @@ mod tests {
             let text = std::fs::read_to_string(testbed_path(&dir, hash)).unwrap();
             assert_eq!(text, t.text());
         }
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -195,6 +187,5 @@ mod tests {
             e.contains("no text of testbed mine.txt (0123456789abcdef)"),
             "{e}"
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

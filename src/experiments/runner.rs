@@ -192,6 +192,7 @@ fn check_recomputed(
 
 #[cfg(test)]
 pub(crate) mod tests {
+    pub(crate) use crate::files::scratch;
     use std::path::{Path, PathBuf};
 
     use super::*;
@@ -208,14 +209,6 @@ pub(crate) mod tests {
             ..Overrides::default()
         };
         Experiment::from_spec("small.json", text, Path::new(""), &o).unwrap()
-    }
-
-    /// A fresh, empty folder for one test.
-    pub(crate) fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("cooplearn-lib-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
     }
 
     pub(crate) fn options(out: &Path) -> RunOptions {

@@ -522,9 +522,7 @@ mod tests {
 
     #[test]
     fn writing_lays_out_the_scripts_and_logs_folder() {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-slurm-write-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = crate::files::scratch("slurm-write");
         let j = SlurmJob {
             out: dir.join("out"),
             ..job()

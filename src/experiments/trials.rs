@@ -332,15 +332,13 @@ fn check_row(r: &TrialRecord) -> Result<(), String> {
 /// Writes records to a CSV file through a temporary file and a rename, so a reader
 /// never sees a half-written table.
 pub fn write_atomically<T: Serialize>(path: &Path, rows: &[T]) -> io::Result<()> {
-    let tmp = path.with_extension("csv.tmp");
-    {
-        let mut w = csv::Writer::from_path(&tmp)?;
+    crate::files::stream_atomically(path, |out| {
+        let mut w = csv::Writer::from_writer(out);
         for r in rows {
             w.serialize(r)?;
         }
-        w.flush()?;
-    }
-    std::fs::rename(&tmp, path)
+        w.flush()
+    })
 }
 
 /// `trials.csv` while a sweep runs: each finished trial is appended and flushed at once,
@@ -388,6 +386,7 @@ impl TrialLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::files::{scratch, Scratch};
     use crate::model::mission::{GoalOrder, Mission, MissionConfig};
     use crate::model::policy::{Credit, PolicyKind, K};
     use crate::model::testbed::Testbed;
@@ -416,16 +415,10 @@ mod tests {
         TrialRecord::new(&point, trial, trial as u64, &r)
     }
 
-    fn temp(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-trials-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        dir.join("trials.csv")
-    }
-
     #[test]
     fn rows_round_trip_exactly() {
-        let path = temp("roundtrip");
+        let dir = scratch("trials-roundtrip");
+        let path = dir.join("trials.csv");
         let _ = std::fs::remove_file(&path);
         let rows = vec![record(0), record(1)];
         let mut log = TrialLog::open(&path).unwrap();
@@ -445,7 +438,8 @@ mod tests {
 
     #[test]
     fn a_row_cut_short_by_a_kill_is_dropped() {
-        let path = temp("cut");
+        let dir = scratch("trials-cut");
+        let path = dir.join("trials.csv");
         let _ = std::fs::remove_file(&path);
         let mut log = TrialLog::open(&path).unwrap();
         log.append(&record(0)).unwrap();
@@ -462,7 +456,8 @@ mod tests {
 
     #[test]
     fn a_malformed_row_names_its_line() {
-        let path = temp("bad");
+        let dir = scratch("trials-bad");
+        let path = dir.join("trials.csv");
         let _ = std::fs::remove_file(&path);
         let mut log = TrialLog::open(&path).unwrap();
         log.append(&record(0)).unwrap();
@@ -475,12 +470,14 @@ mod tests {
     }
 
     /// A trials file of two rows, with `edit` applied to its text.
-    fn tampered(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
-        let path = temp(name);
+    /// The scratch folder holding it goes with the first of the pair.
+    fn tampered(name: &str, edit: impl Fn(&str) -> String) -> (Scratch, PathBuf) {
+        let dir = scratch(&format!("trials-{name}"));
+        let path = dir.join("trials.csv");
         write_atomically(&path, &[record(0), record(1)]).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::write(&path, edit(&text)).unwrap();
-        path
+        (dir, path)
     }
 
     /// Swaps two cells of every line, the header's included.
@@ -502,7 +499,7 @@ mod tests {
         let steps = time + 1;
         assert_eq!(cols[steps], "steps_run");
         let text = {
-            let path = tampered("original", str::to_string);
+            let (_dir, path) = tampered("original", str::to_string);
             std::fs::read_to_string(path).unwrap()
         };
         let mut dropped = String::new();
@@ -548,7 +545,7 @@ mod tests {
             ),
         ];
         for (name, edited, want) in cases {
-            let path = tampered(name, |_| edited.clone());
+            let (_dir, path) = tampered(name, |_| edited.clone());
             let e = read(&path).unwrap_err();
             assert_eq!(
                 e.to_string(),
@@ -571,7 +568,7 @@ mod tests {
                 lines.join("\n") + "\n"
             }
         };
-        let path = tampered("empty-time", edit(time, ""));
+        let (_dir, path) = tampered("empty-time", edit(time, ""));
         assert_eq!(
             read(&path).unwrap_err().to_string(),
             format!(
@@ -579,7 +576,7 @@ mod tests {
                 path.display()
             )
         );
-        let path = tampered("censored-time", edit(censored, "true"));
+        let (_dir, path) = tampered("censored-time", edit(censored, "true"));
         let t = record(1).mission_time.unwrap();
         assert_eq!(
             read(&path).unwrap_err().to_string(),
@@ -590,7 +587,7 @@ mod tests {
             )
         );
         // A censored trial with no mission time is a row like any other.
-        let path = tampered("censored", |t: &str| {
+        let (_dir, path) = tampered("censored", |t: &str| {
             edit(time, "")(&edit(censored, "true")(t))
         });
         let rows = read(&path).unwrap();
@@ -599,7 +596,7 @@ mod tests {
 
     #[test]
     fn a_file_cut_before_its_header_ended_holds_no_trials() {
-        let path = tampered("no-header", |t: &str| t[..20].to_string());
+        let (_dir, path) = tampered("no-header", |t: &str| t[..20].to_string());
         assert_eq!(read(&path).unwrap(), Vec::new());
     }
 

@@ -157,15 +157,8 @@ fn trial_values(plan: &Plan, f: &Figure, samples: &Samples<'_>) -> Vec<(String, 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::files::scratch;
     use crate::pictures::figure::tests::rows;
-
-    fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-plot-unit-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
 
     fn write_csv(path: &Path, rows: &[FigureRow]) {
         crate::experiments::trials::write_atomically(path, rows).unwrap();
@@ -175,7 +168,7 @@ mod tests {
     fn a_folder_is_drawn_whole_or_not_at_all() {
         let dir = scratch("whole");
         let e = plot_dir(&dir).unwrap_err();
-        assert_eq!(e.path(), dir);
+        assert_eq!(e.path(), &*dir);
         assert!(e.to_string().contains("no figure tables"), "{e}");
 
         write_csv(&dir.join("figA.csv"), &rows("A", true));
@@ -208,6 +201,5 @@ mod tests {
             .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
             .collect();
         assert!(leftovers.is_empty());
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -421,8 +421,7 @@ colours:
     /// that file (`./kirke1998`) means the file.
     #[test]
     fn lookup_prefers_the_built_in_name() {
-        let dir = std::env::temp_dir().join(format!("cooplearn-lookup-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::files::scratch("lookup");
         std::fs::write(dir.join(KIRKE1998_NAME), SMALL).unwrap();
         let built_in = lookup_in(&dir, KIRKE1998_NAME).unwrap();
         assert_eq!(built_in.content_hash(), Testbed::kirke1998().content_hash());

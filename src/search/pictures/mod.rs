@@ -451,10 +451,7 @@ mod tests {
 
     #[test]
     fn the_four_pictures_are_written_together_or_not_at_all() {
-        let dir =
-            std::env::temp_dir().join(format!("cooplearn-readings-unit-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::files::scratch("readings-pictures");
         let written = write_readings_pictures(&dir, &cells(), &effects()).unwrap();
         let names: Vec<String> = written
             .iter()
@@ -464,7 +461,7 @@ mod tests {
             names,
             ["readings.svg", "readings.png", "effects.svg", "effects.png"]
         );
-        assert!(written.iter().all(|p| p.parent() == Some(dir.as_path())));
+        assert!(written.iter().all(|p| p.parent() == Some(&*dir)));
         assert_eq!(
             std::fs::read_to_string(&written[0]).unwrap(),
             heat_map_svg("Readings: each reading's verdict on every claim", &cells()).unwrap()
