@@ -9,10 +9,11 @@
 //!   folder (resumable, shardable, mergeable), tables of the figures;
 //! - [`analysis`]: the thesis's claims against the results, and the report;
 //! - [`pictures`]: the figures and the testbed drawn;
+//! - [`search`]: the readings search: which combination of the model's options
+//!   reproduces the thesis, chosen on calibration claims and judged on held-out ones;
 //! - [`reproduce`]: the pipeline above them: a run finished with its figures, the whole
 //!   `reproduce` from the thesis's design to `REPORT.md`, and the report rewritten;
-//! - [`cli`]: the command line: arguments, dispatch and printing; beside it [`audit`]:
-//!   a folder's rows replayed, and [`cluster`]: a run as a Slurm job array;
+//! - [`cli`]: the command line, one file per command, which nothing else imports;
 //! - [`stats`]: t intervals, the dependency-free bottom, and [`files`]: writing files
 //!   whole or not at all.
 //!

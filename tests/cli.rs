@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{cooplearn, manifest_dir, ok, scratch, stderr, stdout};
+use common::{check_golden, cooplearn, manifest_dir, ok, scratch, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["run", "--json"];
@@ -74,28 +74,6 @@ fn same_seed_gives_identical_output() {
     assert!(stdout(&h1).contains("mission time:"));
 }
 
-/// Compares `actual` with the golden file, or rewrites it when COOPLEARN_BLESS is set
-/// (a deliberate model change updates the golden file in the same commit, saying why).
-fn check_golden(name: &str, actual: &str) {
-    let path = manifest_dir().join("tests/golden").join(name);
-    if std::env::var_os("COOPLEARN_BLESS").is_some() {
-        std::fs::write(&path, actual).unwrap();
-        return;
-    }
-    let expected = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (run with COOPLEARN_BLESS=1 to create)",
-            path.display()
-        )
-    });
-    assert!(
-        expected == actual,
-        "output differs from {}; if the model changed on purpose, rerun with COOPLEARN_BLESS=1 \
-         and say why in the commit\n--- expected\n{expected}\n--- actual\n{actual}",
-        path.display()
-    );
-}
-
 /// The regression guard on the model: fixed seeds, byte-for-byte.
 #[test]
 fn golden_fixed_seed_missions() {
@@ -125,7 +103,7 @@ fn golden_fixed_seed_missions() {
         all.extend_from_slice(args);
         let o = cooplearn(&all);
         assert!(o.status.success(), "{}", stderr(&o));
-        check_golden(name, &stdout(&o));
+        check_golden(name, &o.stdout);
     }
 }
 

@@ -222,7 +222,8 @@ fn reproduce_as_a_slurm_array_ends_with_its_report() {
     let Some(cluster) = Cluster::start_or_skip(test) else {
         return;
     };
-    let out = scratch("slurm-reproduce").join("r");
+    let dir = scratch("slurm-reproduce");
+    let out = dir.join("r");
     let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
         .args(["slurm", "reproduce"])
         .args(common::SMALL_REPRODUCE)

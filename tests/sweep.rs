@@ -7,7 +7,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{cooplearn, manifest_dir, ok, run_small, scratch, small_spec, stderr};
+use common::{check_golden, cooplearn, manifest_dir, ok, run_small, scratch, small_spec, stderr};
 
 /// The files of a folder that `keep` keeps, by name, byte for byte.
 fn files(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<(String, Vec<u8>)> {
@@ -51,29 +51,13 @@ fn has_figure_tables(dir: &Path, prefix: &str, count: usize) {
 fn golden_small_sweep() {
     let out = scratch("golden");
     ok(&run_small(&out, &["--threads", "2"]));
-    let golden = manifest_dir().join("tests/golden/small-sweep");
     let got = tables(&out);
     assert_eq!(
         got.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
         ["figA.csv", "figB.csv", "points.csv", "trials.csv"]
     );
-    if std::env::var_os("COOPLEARN_BLESS").is_some() {
-        fs::create_dir_all(&golden).unwrap();
-        for (name, bytes) in &got {
-            fs::write(golden.join(name), bytes).unwrap();
-        }
-        return;
-    }
     for (name, bytes) in &got {
-        let want = fs::read(golden.join(name)).unwrap_or_else(|e| {
-            panic!("{name}: {e} (run with COOPLEARN_BLESS=1 to create the golden files)")
-        });
-        assert!(
-            *bytes == want,
-            "{name} differs from tests/golden/small-sweep/{name}; if the model changed on purpose, \
-             rerun with COOPLEARN_BLESS=1 and say why in the commit\n--- got\n{}",
-            String::from_utf8_lossy(bytes)
-        );
+        check_golden(&format!("small-sweep/{name}"), bytes);
     }
     // The manifest describes the run.
     let m: serde_json::Value =
@@ -100,12 +84,14 @@ fn shards_merged_equal_a_single_run() {
     let whole = scratch("whole");
     ok(&run_small(&whole, &[]));
     let mut dirs = Vec::new();
+    let mut shards = Vec::new();
     for i in 1..=4 {
         let d = scratch(&format!("shard{i}"));
         ok(&run_small(&d, &["--shard", &format!("{i}/4")]));
         // A shard holds only its own trials and no tables.
         assert_eq!(tables(&d).len(), 1, "only trials.csv");
         dirs.push(d.display().to_string());
+        shards.push(d);
     }
     let merged = scratch("merged");
     let m = merged.display().to_string();
@@ -439,7 +425,8 @@ fn malformed_specs_give_one_clear_error_and_no_output() {
         } else {
             format!("error: {shown}: {expect}\n")
         };
-        let out = scratch("badspec").join("out");
+        let tmp = scratch("badspec");
+        let out = tmp.join("out");
         let o = cooplearn(&[
             "sweep",
             "--spec",
@@ -456,7 +443,8 @@ fn malformed_specs_give_one_clear_error_and_no_output() {
 
 #[test]
 fn bad_flags_are_clear_errors_and_write_nothing() {
-    let out = scratch("badflags").join("out");
+    let dir = scratch("badflags");
+    let out = dir.join("out");
     let o = out.display().to_string();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = format!(
@@ -490,7 +478,8 @@ fn bad_flags_are_clear_errors_and_write_nothing() {
         assert!(!out.exists(), "{extra:?}: no output folder");
     }
     // An output folder that cannot be created.
-    let file = scratch("notadir").join("file");
+    let notadir = scratch("notadir");
+    let file = notadir.join("file");
     fs::write(&file, "x").unwrap();
     let under = file.join("out");
     let r = cooplearn(&[

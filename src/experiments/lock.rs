@@ -93,7 +93,8 @@ mod tests {
 
     #[test]
     fn a_second_lock_on_a_folder_is_refused_with_the_holders_pid_until_the_first_goes() {
-        let dir = scratch("lock").join("out");
+        let tmp = scratch("lock");
+        let dir = tmp.join("out");
         let first = FolderLock::take(&dir).unwrap();
         assert_eq!(first.dir(), dir);
         let text = std::fs::read_to_string(dir.join(LOCK)).unwrap();

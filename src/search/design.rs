@@ -25,7 +25,10 @@ pub struct Design {
 impl Design {
     /// The smallest resolution IV design for `factors` factors (at least 1): columns of
     /// weight 1 (the base factors), then 3, then 5, ..., each weight in increasing order.
-    pub fn resolution_iv(factors: usize) -> Result<Design, String> {
+    /// The search screens with [`Design::mixed`]; this plain design is the tests' check
+    /// of the column rule the two share.
+    #[cfg(test)]
+    fn resolution_iv(factors: usize) -> Result<Design, String> {
         if factors == 0 {
             return Err("a design needs at least one factor".to_string());
         }

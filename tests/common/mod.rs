@@ -65,6 +65,32 @@ pub fn scratch(name: &str) -> Scratch {
     Scratch(dir)
 }
 
+/// Compares `actual` with the golden file `tests/golden/{name}`, or writes it there when
+/// COOPLEARN_BLESS is set: a deliberate model change updates the golden files in the same
+/// commit, saying why.
+pub fn check_golden(name: &str, actual: &[u8]) {
+    let path = manifest_dir().join("tests/golden").join(name);
+    if std::env::var_os("COOPLEARN_BLESS").is_some() {
+        fs::create_dir_all(path.parent().unwrap()).unwrap();
+        fs::write(&path, actual).unwrap();
+        return;
+    }
+    let expected = fs::read(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (run with COOPLEARN_BLESS=1 to create it)",
+            path.display()
+        )
+    });
+    assert!(
+        expected == actual,
+        "output differs from {}; if the model changed on purpose, rerun with COOPLEARN_BLESS=1 \
+         and say why in the commit\n--- expected\n{}\n--- actual\n{}",
+        path.display(),
+        String::from_utf8_lossy(&expected),
+        String::from_utf8_lossy(actual)
+    );
+}
+
 /// The small fixed-seed sweep of `tests/fixtures/specs/small.json`.
 pub fn small_spec() -> String {
     manifest_dir()
