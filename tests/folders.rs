@@ -160,6 +160,26 @@ fn verify_audits_a_sample_and_fails_on_an_edited_row() {
         stdout(&o)
     );
     assert!(stderr(&o).contains("row 5: rgc"), "{}", stderr(&o));
+    // Without --sample a folder this small is checked whole, the edited row with it.
+    let rows = fs::read_to_string(dir.join("trials.csv")).unwrap().lines().count() - 1;
+    let o = cooplearn(&["verify", d]);
+    assert!(!o.status.success());
+    assert!(
+        stdout(&o).contains(&format!(
+            "{} of {rows} sampled rows agree with their replay (every row)",
+            rows - 1
+        )),
+        "{}",
+        stdout(&o)
+    );
+    // A sample of no rows would check nothing and say all is well.
+    let o = cooplearn(&["verify", d, "--sample", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("invalid value '0' for '--sample <K>'"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// REPORT.md without its run line, whose wall time and thread count are the run's own.

@@ -109,9 +109,14 @@ pub enum Command {
         /// The result folder.
         #[arg(value_name = "DIR")]
         dir: PathBuf,
-        /// Rows to replay (all of them if the folder has fewer).
-        #[arg(long, default_value_t = 20, value_name = "K")]
-        sample: usize,
+        /// Rows to replay, chosen by --seed (all of them if the folder has fewer; without
+        /// it, every row of a folder of up to 1,000 rows and 1,000 of a larger one).
+        #[arg(
+            long,
+            value_name = "K",
+            value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+        )]
+        sample: Option<usize>,
         /// Seed of the choice of rows.
         #[arg(long, default_value_t = 1, value_name = "S")]
         seed: u64,

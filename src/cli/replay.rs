@@ -90,17 +90,27 @@ pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result
     )))
 }
 
+/// The rows `verify` replays without `--sample`: every row of a folder of up to this
+/// many, a sample of this many beyond.
+pub const VERIFY_ALL_UP_TO: usize = 1000;
+
 /// `cooplearn verify DIR --sample K --seed S`: K rows chosen by S replayed, in
-/// parallel; how many agree, and an error naming each row that does not.
+/// parallel (every row of a folder that has no more, or no more than
+/// [`VERIFY_ALL_UP_TO`] without K); how many agree, and an error naming each row that
+/// does not.
 pub fn verify(
     dir: &Path,
-    sample: usize,
+    sample: Option<usize>,
     seed: u64,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
     let folder = open(dir)?;
-    let chosen = replay::sample(folder.rows.len(), sample, seed);
+    let chosen = replay::sample(
+        folder.rows.len(),
+        sample.unwrap_or(VERIFY_ALL_UP_TO),
+        seed,
+    );
     let replays: Vec<Replayed> = chosen
         .par_iter()
         .map(|&i| folder.replay(i))
@@ -113,13 +123,17 @@ pub fn verify(
         }
     }
     let path = dir.join(folder::TRIALS);
+    let which = if chosen.len() == folder.rows.len() {
+        "every row".to_string()
+    } else {
+        format!("{} rows in all, sample seed {seed}", folder.rows.len())
+    };
     writeln!(
         out,
-        "{}: {} of {} sampled rows agree with their replay ({} rows in all, sample seed {seed})",
+        "{}: {} of {} sampled rows agree with their replay ({which})",
         path.display(),
         chosen.len() - differing,
         chosen.len(),
-        folder.rows.len()
     )?;
     if differing > 0 {
         return Err(CliError::Disagrees(format!(
