@@ -161,7 +161,11 @@ fn verify_audits_a_sample_and_fails_on_an_edited_row() {
     );
     assert!(stderr(&o).contains("row 5: rgc"), "{}", stderr(&o));
     // Without --sample a folder this small is checked whole, the edited row with it.
-    let rows = fs::read_to_string(dir.join("trials.csv")).unwrap().lines().count() - 1;
+    let rows = fs::read_to_string(dir.join("trials.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
     let o = cooplearn(&["verify", d]);
     assert!(!o.status.success());
     assert!(

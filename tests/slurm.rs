@@ -253,3 +253,44 @@ fn reproduce_as_a_slurm_array_ends_with_its_report() {
         assert_eq!(m["merged_from"].as_array().unwrap().len(), 2, "{sub}");
     }
 }
+
+/// More array tasks than trials is refused before anything is written (a task would find
+/// no trial to run); more than Slurm's default largest array is written with a warning.
+#[test]
+fn tasks_are_capped_at_the_trials_and_warned_above_slurms_default_array() {
+    let dir = scratch("slurm-tasks");
+    let bad = dir.join("bad");
+    let o = common::cooplearn(&[
+        "slurm",
+        "sweep-k",
+        "--trials",
+        "1",
+        "--tasks",
+        "11",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(
+        common::stderr(&o),
+        "error: --tasks: 11 tasks for 10 trials: at most one task per trial, so at most 10\n"
+    );
+    assert!(!bad.exists());
+    let many = dir.join("many");
+    let o = common::cooplearn(&[
+        "slurm",
+        "sweep-k",
+        "--trials",
+        "101",
+        "--tasks",
+        "1002",
+        "--out",
+        many.to_str().unwrap(),
+    ]);
+    ok(&o);
+    assert!(
+        common::stderr(&o).starts_with("warning: --tasks 1002 is above 1001,"),
+        "{}",
+        common::stderr(&o)
+    );
+}

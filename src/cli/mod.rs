@@ -48,7 +48,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         }
         Command::Replay { dir, row, json } => replay::replay(&dir, row, json, out),
         Command::Verify { dir, sample, seed } => replay::verify(&dir, sample, seed, out, err),
-        Command::Slurm(a) => slurm::slurm(&a, out),
+        Command::Slurm(a) => slurm::slurm(&a, out, err),
         Command::Merge {
             dirs,
             out: dir,

@@ -106,11 +106,7 @@ pub fn verify(
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
     let folder = open(dir)?;
-    let chosen = replay::sample(
-        folder.rows.len(),
-        sample.unwrap_or(VERIFY_ALL_UP_TO),
-        seed,
-    );
+    let chosen = replay::sample(folder.rows.len(), sample.unwrap_or(VERIFY_ALL_UP_TO), seed);
     let replays: Vec<Replayed> = chosen
         .par_iter()
         .map(|&i| folder.replay(i))

@@ -144,13 +144,42 @@ fn clear_old(job: &SlurmJob, dir: &Path, force: bool) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The largest job array Slurm accepts unless a cluster raises it (`MaxArraySize`'s
+/// default, 1001: indices 0 to 1000).
+const DEFAULT_MAX_ARRAY_SIZE: u32 = 1001;
+
+/// Refuses more array tasks than the run has trials (a task with none would only start,
+/// find nothing to do and leave an empty shard), and warns above Slurm's default largest
+/// array. For `reproduce`, the trials of the thesis's design, the first stage.
+fn check_tasks(tasks: u32, exp: &Experiment, err: &mut dyn Write) -> Result<(), CliError> {
+    let trials = exp.plan.points.len() as u64 * u64::from(exp.plan.trials);
+    if u64::from(tasks) > trials {
+        return Err(CliError::Flag {
+            flag: "tasks",
+            message: format!(
+                "{tasks} tasks for {trials} trials: at most one task per trial, so at most {trials}"
+            ),
+        });
+    }
+    if tasks > DEFAULT_MAX_ARRAY_SIZE {
+        writeln!(
+            err,
+            "warning: --tasks {tasks} is above {DEFAULT_MAX_ARRAY_SIZE}, the largest job array \
+             Slurm accepts by default (MaxArraySize); sbatch refuses it unless your cluster \
+             raised that limit"
+        )?;
+    }
+    Ok(())
+}
+
 /// Writes the job's scripts under its output folder and, with `--submit`, submits them.
-pub fn slurm(a: &SlurmArgs, out: &mut dyn Write) -> Result<(), CliError> {
+pub fn slurm(a: &SlurmArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     let tasks = a.tasks.ok_or_else(|| CliError::Flag {
         flag: "tasks",
         message: "how many array tasks (shards) to split the run into is required".to_string(),
     })?;
     let (words, exp, args) = command(&a.job)?;
+    check_tasks(tasks, &exp, err)?;
     let dir = absolute(
         &args
             .out
