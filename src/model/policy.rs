@@ -49,6 +49,12 @@ pub enum KError {
     /// is not taken for plain sharing.
     #[error("'{0}' is beyond the range of a number (about 1.8e308): write 'inf' for k = inf")]
     OutOfRange(String),
+    /// A number nearer 0 than the smallest normal float: k·c would lose its precision
+    /// (or round to 0), so a k that small is refused rather than silently changed.
+    #[error(
+        "'{0}' is nearer 0 than the smallest normal number (about 2.2e-308): write 0 for k = 0"
+    )]
+    TooSmall(String),
 }
 
 impl FromStr for K {
@@ -61,6 +67,10 @@ impl FromStr for K {
             _ => {}
         }
         match t.parse::<f64>() {
+            // A number written with a non-zero digit that is subnormal or underflows to 0.
+            Ok(k) if k.abs() < f64::MIN_POSITIVE && nonzero_mantissa(t) => {
+                Err(KError::TooSmall(s.to_string()))
+            }
             // −0 and 0 are the same k; one spelling keeps them one point with one seed.
             Ok(k) if k.is_finite() => Ok(K::Finite(if k == 0.0 { 0.0 } else { k })),
             // A number written with digits that overflows; "-inf" is no k at all.
@@ -70,6 +80,13 @@ impl FromStr for K {
             _ => Err(KError::NotK(s.to_string())),
         }
     }
+}
+
+/// Whether a number's digits before its exponent are not all 0 ("1e-400" is not 0).
+fn nonzero_mantissa(t: &str) -> bool {
+    t.split(['e', 'E'])
+        .next()
+        .is_some_and(|m| m.contains(|c: char| ('1'..='9').contains(&c)))
 }
 
 /// §3.3.5: "each robot j has a set of counters c_ji (i between 1 and P) which are
@@ -416,6 +433,16 @@ mod tests {
             );
         }
         assert_eq!(k("1.7e308"), K::Finite(1.7e308));
+        // Nor is a number too near 0 for k·c to keep its digits taken for another k.
+        for tiny in ["1e-310", "-4e-320", "1e-400", "0.00001e-305"] {
+            assert_eq!(
+                tiny.parse::<K>().unwrap_err().to_string(),
+                format!("'{tiny}' is nearer 0 than the smallest normal number (about 2.2e-308): write 0 for k = 0")
+            );
+        }
+        assert_eq!(k("0e-400"), K::Finite(0.0));
+        assert_eq!(k("-0.0"), K::Finite(0.0));
+        assert_eq!(k("2.3e-308"), K::Finite(2.3e-308));
         for bad in ["", "abc", "nan", "-inf", "0.5x"] {
             let e = bad.parse::<K>().unwrap_err();
             assert!(e.to_string().contains("is not a valid k"), "{e}");
