@@ -41,6 +41,18 @@ pub fn stream_atomically(
     }
 }
 
+/// Whether two paths name one file: the same absolute path, or, where both exist, the
+/// same file once links and `..` are resolved.
+pub fn same_path(a: &Path, b: &Path) -> bool {
+    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        return a == b;
+    }
+    match (std::path::absolute(a), std::path::absolute(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
 /// Writes every file or none: each goes to its temporary file first, and only when all
 /// are written are they renamed into place. On failure, the path that failed and why.
 pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf, io::Error)> {

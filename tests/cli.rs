@@ -868,3 +868,45 @@ fn help_shows_defaults_and_shared_flags() {
         }
     }
 }
+
+/// Two outputs on one path are refused before the mission runs, however the path is
+/// spelled, and nothing is written.
+#[test]
+fn two_outputs_on_one_path_are_refused() {
+    let dir = scratch("one-path");
+    let a = dir.join("a.out");
+    let same = dir.join(".").join("a.out");
+    let (a, same) = (a.display().to_string(), same.display().to_string());
+    for (args, flag, earlier, path) in [
+        (
+            vec!["run", "--goals", "1", "--trace", &a, "--series", &a],
+            "series",
+            "trace",
+            &a,
+        ),
+        (
+            vec!["run", "--goals", "1", "--trace", &a, "--series", &same],
+            "series",
+            "trace",
+            &same,
+        ),
+        (
+            vec!["watch", "--goals", "1", "--series", &a, "--out", &same],
+            "out",
+            "series",
+            &same,
+        ),
+    ] {
+        let o = cooplearn(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert_eq!(
+            stderr(&o),
+            format!(
+                "error: --{flag}: {path} is also the --{earlier} output; give each output a \
+                 path of its own\n"
+            ),
+            "{args:?}"
+        );
+        assert!(!dir.join("a.out").exists(), "{args:?}: nothing written");
+    }
+}

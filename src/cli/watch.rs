@@ -42,6 +42,12 @@ pub fn run(
     page: Option<&Path>,
 ) -> Result<(MissionResult, Vec<PathBuf>), CliError> {
     let rec = &args.record;
+    let outputs = [
+        ("trace", rec.trace.as_deref()),
+        ("series", rec.series.as_deref()),
+        ("out", page),
+    ];
+    check_distinct(&outputs)?;
     let config = point.config();
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
         return Ok((Mission::new(testbed, config, args.seed)?.run(), Vec::new()));
@@ -80,6 +86,27 @@ pub fn run(
     files::write_all_atomically(&out)
         .map_err(|(path, source)| CliError::Run(RunError::Io { path, source }))?;
     Ok((result, out.into_iter().map(|(p, _)| p).collect()))
+}
+
+/// Refuses two outputs on one path, which would keep only the last written: compared as
+/// absolute paths, and as the files they name where they exist (a link, `./x`, `a/../x`).
+fn check_distinct(outputs: &[(&'static str, Option<&Path>)]) -> Result<(), CliError> {
+    let given: Vec<(&'static str, &Path)> = outputs
+        .iter()
+        .filter_map(|&(flag, p)| p.map(|p| (flag, p)))
+        .collect();
+    for (i, &(flag, path)) in given.iter().enumerate() {
+        if let Some(&(earlier, _)) = given[..i].iter().find(|(_, q)| files::same_path(q, path)) {
+            return Err(CliError::Flag {
+                flag,
+                message: format!(
+                    "{} is also the --{earlier} output; give each output a path of its own",
+                    path.display()
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Says what was written: to `out` after a text summary, or to `err` beside JSON.
