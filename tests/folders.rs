@@ -72,6 +72,40 @@ fn a_folder_made_on_a_custom_testbed_reruns_from_itself() {
     assert!(!dir.join("third").exists(), "nothing written");
 }
 
+/// An edited spec.json is refused by --rerun, naming the file and what each plan is: it
+/// would rerun as the folder's what the folder never ran.
+#[test]
+fn a_rerun_refuses_an_edited_spec() {
+    let dir = scratch("rerun-edited");
+    let first = dir.join("first");
+    ok(&run_small(&first, &[]));
+    let spec_path = first.join("spec.json");
+    let mut spec: serde_json::Value =
+        serde_json::from_slice(&fs::read(&spec_path).unwrap()).unwrap();
+    let trials = spec["trials"].as_u64().unwrap();
+    spec["trials"] = serde_json::json!(trials + 1);
+    fs::write(&spec_path, serde_json::to_string_pretty(&spec).unwrap()).unwrap();
+    let again = dir.join("again");
+    let o = cooplearn(&[
+        "sweep",
+        "--rerun",
+        first.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with(&format!(
+            "error: {}: not the plan this folder's trials ran: it has ",
+            spec_path.display()
+        )) && err.contains(&format!(" x {} trials, seed ", trials + 1))
+            && err.contains(&format!(" x {trials} trials, seed ")),
+        "{err}"
+    );
+    assert!(!again.exists(), "nothing written");
+}
+
 /// Row `n` (1-based) of a trials.csv with `field` replaced by `value`.
 fn edit_row(path: &Path, n: usize, field: &str, value: &str) {
     let text = fs::read_to_string(path).unwrap();

@@ -64,11 +64,21 @@ pub fn spec_sweep(
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
     let exp = match (spec, rerun) {
-        (_, Some(dir)) => inputs::read(dir).map_err(RunError::from)?,
+        (_, Some(dir)) => rerun_of(dir)?,
         (Some(spec), None) => read_spec(spec, args)?,
         (None, None) => unreachable!("clap requires --spec or --rerun"),
     };
     sweep(&exp, args, out, err)
+}
+
+/// The experiment a folder ran, from its `spec.json`, refused if that is no longer the
+/// plan its manifest records (an edited spec would rerun as if the folder had run it).
+fn rerun_of(dir: &Path) -> Result<Experiment, CliError> {
+    let exp = inputs::read(dir).map_err(RunError::from)?;
+    if let Some(m) = folder::read_manifest(&dir.join(folder::MANIFEST))? {
+        inputs::check_ran(dir, &exp, &m.plan).map_err(RunError::from)?;
+    }
+    Ok(exp)
 }
 
 /// `cooplearn report`: REPORT.md rewritten from a folder, scoring the thesis's claims or

@@ -38,6 +38,17 @@ pub enum InputsError {
         want: String,
         got: String,
     },
+    /// `spec.json` no longer holds the plan the folder's manifest records.
+    #[error(
+        "{}: not the plan this folder's trials ran: it has {got}, its manifest.json {want}; \
+         the file was edited, and a rerun runs only what the folder ran",
+        path.display()
+    )]
+    Edited {
+        path: PathBuf,
+        want: String,
+        got: String,
+    },
     #[error(
         "{}: no text of testbed {name} ({hash}), which the folder's trials ran on, and it \
          is not built in",
@@ -121,6 +132,34 @@ pub fn read_testbeds(dir: &Path, plan: &Plan) -> Result<HashMap<String, Testbed>
         testbeds.insert(hash, testbed);
     }
     Ok(testbeds)
+}
+
+/// Refuses the experiment read from `dir`'s `spec.json` if its plan is not `ran`, the
+/// plan the folder's manifest records.
+pub fn check_ran(dir: &Path, exp: &Experiment, ran: &Plan) -> Result<(), InputsError> {
+    if exp.plan == *ran {
+        return Ok(());
+    }
+    let describe = |p: &Plan| {
+        format!(
+            "{} points x {} trials, seed {}, fingerprint {}",
+            p.points.len(),
+            p.trials,
+            p.seed,
+            p.fingerprint()
+        )
+    };
+    let (got, want) = (describe(&exp.plan), describe(ran));
+    let (got, want) = if got == want {
+        (format!("{got} with other figures or names"), want)
+    } else {
+        (got, want)
+    };
+    Err(InputsError::Edited {
+        path: dir.join(SPEC),
+        want,
+        got,
+    })
 }
 
 /// The experiment a folder ran, from its `spec.json` and testbeds.
