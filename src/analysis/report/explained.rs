@@ -296,7 +296,7 @@ pub(super) fn explained(w: &mut String, cx: &Context<'_>) -> fmt::Result {
          - **Requests for subgoals** (§5.2): the thesis explains the [1.5, 2] asymmetry by \
          \"robots spending the majority of the mission time requesting subgoals\". Under the \
          literal rule an RGC asks for the robot's first goal, which is always auto-rooted \
-         (docs/MODEL.md, \"What an RGC asks for\"), so RGCs for subgoals are 0 by \
+         (docs/MODEL.md, \"What an RGC asks for, and when\"), so RGCs for subgoals are 0 by \
          construction: routes from subgoals are asked for by CM instead. The literal model \
          cannot test this hypothesis as the thesis states it.\n"
     )?;

@@ -70,7 +70,7 @@ model_option! {
 
 model_option! {
     /// Which start cells a team smaller than the testbed's start line takes (the
-    /// `--start-cells` option; docs/MODEL.md "The start cells").
+    /// `--start-cells` option; docs/MODEL.md, "Start cells and initial heading").
     StartCells, "a start-cells rule", not_start_cells {
         /// The first P start cells in reading order.
         First,
