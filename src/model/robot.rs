@@ -81,9 +81,19 @@ impl Action {
     /// the three keep their thresholds' proportions exactly.
     #[inline]
     pub fn babble_except_forward<R: Rng + ?Sized>(rng: &mut R) -> Action {
+        Action::babble_facing(true, rng)
+    }
+
+    /// §3.3.2: [`Action::babble_except_forward`] if `blocked`, else [`Action::babble`],
+    /// from the one `u32` both draw. Whether a babbling robot is blocked is as random as
+    /// its walk, so the choice is a conditional move, not a branch mispredicted on every
+    /// few babbles under `--blocked cease`.
+    #[inline]
+    pub fn babble_facing<R: Rng + ?Sized>(blocked: bool, rng: &mut R) -> Action {
         const ABOVE_FORWARD: u64 = (1 << 32) - FORWARD as u64;
-        let u = u64::from(rng.next_u32());
-        Action::from_u32(FORWARD + ((u * ABOVE_FORWARD) >> 32) as u32)
+        let u = rng.next_u32();
+        let except_forward = FORWARD + ((u64::from(u) * ABOVE_FORWARD) >> 32) as u32;
+        Action::from_u32(std::hint::select_unpredictable(blocked, except_forward, u))
     }
 
     #[inline]
@@ -122,8 +132,7 @@ impl Blocked {
     pub fn babble<R: Rng + ?Sized>(self, pose: Pose, testbed: &Testbed, rng: &mut R) -> Action {
         match self {
             Blocked::Retry => Action::babble(rng),
-            Blocked::Cease if !pose.sense(testbed).is_free() => Action::babble_except_forward(rng),
-            Blocked::Cease => Action::babble(rng),
+            Blocked::Cease => Action::babble_facing(!pose.sense(testbed).is_free(), rng),
         }
     }
 }
@@ -158,12 +167,11 @@ impl Pose {
         let m = MOTION[(self.heading as usize) << 2 | action as usize];
         // A turn "moves" to the robot's own cell, which is free.
         let next = self.cell.wrapping_add(testbed.offset(m.towards));
+        // Whether the move is blocked is as random as the action: a plain `if` here was
+        // compiled as a branch once the step loop's inlining changed, and mispredicted
+        // a fifth of the steps; `select_unpredictable` keeps it a conditional move.
         Pose {
-            cell: if testbed.cell(next).is_free() {
-                next
-            } else {
-                self.cell
-            },
+            cell: std::hint::select_unpredictable(testbed.cell(next).is_free(), next, self.cell),
             heading: m.heading,
         }
     }

@@ -15,7 +15,7 @@ use crate::model::goals::{Goal, GoalList};
 use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{PeerCounters, Policy};
 use crate::model::record::{Event, NoRecorder, Recorder};
-use crate::model::robot::{Action, Pose};
+use crate::model::robot::{Action, Blocked, Pose};
 use crate::model::testbed::{CueId, Testbed};
 
 mod config;
@@ -211,9 +211,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// Steps until the mission is over, tells the recorder where every robot ended,
     /// and reports the mission with what the recorder kept.
     pub fn run_recorded(mut self) -> (MissionResult, R) {
-        while !self.is_over() {
-            self.step();
-        }
+        self.run_to_end();
         for r in 0..self.team.len() {
             self.tell(|m| {
                 let pose = m.team[r].pose;
@@ -292,42 +290,68 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// step"). §3.3.1: "If the robot achieves all its goals ... it stops searching and
     /// remains still".
     pub fn step(&mut self) {
-        self.time += 1;
-        for r in 0..self.team.len() {
-            if !self.team[r].goals.is_empty() {
-                // `take` notes when the robot achieves its last goal: goals go only on
-                // an arrival, so only an arrival needs the check.
-                self.act(r);
-                debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
-            }
+        match self.config.blocked {
+            Blocked::Retry => self.step_as::<false>(),
+            Blocked::Cease => self.step_as::<true>(),
         }
     }
 
     /// Steps until the mission is over, and reports it.
     pub fn run(mut self) -> MissionResult {
-        while !self.is_over() {
-            self.step();
-        }
+        self.run_to_end();
         self.result()
+    }
+
+    /// Steps until the mission is over. The `blocked` option is chosen here, once per
+    /// mission, not at every babble: each rule gets a step loop of its own, carrying only
+    /// the check that rule needs (docs/PERFORMANCE.md, "Options off the hot path").
+    fn run_to_end(&mut self) {
+        match self.config.blocked {
+            Blocked::Retry => {
+                while !self.is_over() {
+                    self.step_as::<false>();
+                }
+            }
+            Blocked::Cease => {
+                while !self.is_over() {
+                    self.step_as::<true>();
+                }
+            }
+        }
+    }
+
+    /// [`Mission::step`] under the `blocked` rule `CEASE` names (`cease` if true).
+    #[inline(always)]
+    fn step_as<const CEASE: bool>(&mut self) {
+        self.time += 1;
+        for r in 0..self.team.len() {
+            if !self.team[r].goals.is_empty() {
+                // `take` notes when the robot achieves its last goal: goals go only on
+                // an arrival, so only an arrival needs the check.
+                self.act::<CEASE>(r);
+                debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
+            }
+        }
     }
 
     /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
     /// the action. A babbling robot facing an obstacle draws as the `blocked` option
-    /// says ([`crate::model::robot::Blocked::babble`]).
-    fn act(&mut self, r: usize) {
+    /// says ([`Blocked::babble`]; `CEASE` is `cease`).
+    #[inline(always)]
+    fn act<const CEASE: bool>(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
             Some(a) => a,
-            None => self
-                .config
-                .blocked
-                .babble(self.team[r].pose, self.testbed, &mut self.rng),
+            None if CEASE => Blocked::Cease.babble(self.team[r].pose, self.testbed, &mut self.rng),
+            None => Action::babble(&mut self.rng),
         };
         self.take(r, action);
     }
 
     /// §3.3.1, §3.3.2: robot `r` takes `action`, senses the cell in front and records the
     /// SAP; on coming to face a cue (§3.3.2.1: the chunk ends, or is headed, there) it
-    /// tallies any route this completed and handles the arrival.
+    /// tallies any route this completed and handles the arrival. Inlined into the step
+    /// loop: a call per robot-step cost more than the step's own work.
+    #[inline(always)]
     fn take(&mut self, r: usize, action: Action) {
         let testbed = self.testbed;
         self.recorder.action(r, action);
@@ -339,19 +363,27 @@ impl<'t, R: Recorder> Mission<'t, R> {
         m.pose = after;
         m.tally.steps += 1;
         if let Recorded::AtCue { cue, learned, .. } = m.memory.record(action, sense) {
-            if let Some(id) = learned {
-                self.tally_route(r, id);
-            }
-            // A robot that bumps into the cue it already faces has not found it anew
-            // (docs/MODEL.md, "Arriving at a cue").
-            if self.team[r].pose != before {
-                let had_goals = !self.team[r].goals.is_empty();
-                self.arrive(r, cue);
-                if had_goals && self.team[r].goals.is_empty() {
-                    self.team[r].finished_at = Some(self.time);
-                    self.active -= 1;
-                    self.tell(|_| Event::Finish { robot: r });
-                }
+            self.at_cue(r, before, cue, learned);
+        }
+    }
+
+    /// Robot `r`, which was at `before`, now faces `cue`, having learned route `learned`
+    /// if any: it tallies the route and handles the arrival. Out of line: one step in
+    /// dozens comes here, and the step loop need not carry the exchange's code.
+    #[inline(never)]
+    fn at_cue(&mut self, r: usize, before: Pose, cue: CueId, learned: Option<ChunkId>) {
+        if let Some(id) = learned {
+            self.tally_route(r, id);
+        }
+        // A robot that bumps into the cue it already faces has not found it anew
+        // (docs/MODEL.md, "Arriving at a cue").
+        if self.team[r].pose != before {
+            let had_goals = !self.team[r].goals.is_empty();
+            self.arrive(r, cue);
+            if had_goals && self.team[r].goals.is_empty() {
+                self.team[r].finished_at = Some(self.time);
+                self.active -= 1;
+                self.tell(|_| Event::Finish { robot: r });
             }
         }
     }
