@@ -422,7 +422,43 @@ impl Memory {
     ///   reset with the cue at its head; either way learning goes on from its second SAP;
     /// - a chunk that holds M SAPs and has not reached a cue is emptied, head and all,
     ///   and learning goes on from where the robot is, storing from the chunk's start.
+    ///
+    /// Almost every step is one of two: a replayed SAP that matches and is not the
+    /// route's last, or a learned SAP that is neither a cue nor the M-th. Those two are
+    /// handled here, inlined into the mission's step; everything else (an arrival, a
+    /// mismatch, a reset, the guide) is [`Memory::record_rest`], out of line, so the
+    /// step loop carries none of its code (docs/PERFORMANCE.md).
+    #[inline(always)]
     pub fn record(&mut self, action: Action, sense: Cell) -> Recorded {
+        match self.replay {
+            Some((id, next)) => {
+                let saps = &self.chunks[id.0 as usize].saps;
+                if next + 1 < saps.len() && saps[next].sense == sense {
+                    self.replay = Some((id, next + 1));
+                    return Recorded::Stepped;
+                }
+            }
+            None => {
+                let working = &mut self.working;
+                if self.guide.is_empty()
+                    && sense.as_cue().is_none()
+                    && working.saps.len() + 1 < self.limit
+                {
+                    working.saps.push(Sap {
+                        action: Some(action),
+                        sense,
+                    });
+                    return Recorded::Stepped;
+                }
+            }
+        }
+        self.record_rest(action, sense)
+    }
+
+    /// [`Memory::record`] for the steps that end a replay, a chunk or a guide, or meet
+    /// a mismatch: the same rules, in full.
+    #[inline(never)]
+    fn record_rest(&mut self, action: Action, sense: Cell) -> Recorded {
         if let Some((id, next)) = self.replay {
             let route = &self.chunks[id.0 as usize];
             if route.saps[next].sense == sense {
