@@ -1,7 +1,5 @@
 //! A robot's sequence memory (§3.3.2, §3.3.2.1): sensory-action pairs in chunks, recalled one by one, relearned on novelty, stored as routes between cues.
 
-use std::collections::BTreeSet;
-
 use serde::Serialize;
 
 use crate::model::robot::Action;
@@ -150,6 +148,41 @@ pub enum Recorded {
     },
 }
 
+/// The routes one robot has stored between one pair of cues, (head, tail): the index
+/// behind [`Memory::best_route`], the route to the first goal and the offers. A robot
+/// keeps one for each pair it has ever stored a route for, not one for every pair of
+/// the testbed: a thesis mission's robot uses a few dozen of its testbed's 3,600 (10,816
+/// on kirke1998-x4), and a table of them all cost more to build and drop than the
+/// lookups it saved (docs/PERFORMANCE.md).
+#[derive(Clone, Debug)]
+struct Pair {
+    tail: CueId,
+    /// Its routes in id order (oldest first), each with its length.
+    routes: Vec<(ChunkId, usize)>,
+    /// The route [`Memory::best_route`] takes, (length, id): the shortest, the oldest on
+    /// ties; `None` while the pair has no route (a pair emptied by relearning keeps its
+    /// place).
+    best: Option<(usize, ChunkId)>,
+}
+
+/// A head that has routes to a tail, as [`Memory::heads_by_tail`] lists it for the tail:
+/// with its oldest such route, which places it in the list, and the length of its
+/// shortest, which is the offer it makes (kept here so that answering an RGC reads one
+/// short list and not the pairs).
+#[derive(Clone, Copy, Debug)]
+struct Head {
+    head: CueId,
+    oldest: ChunkId,
+    best_len: usize,
+}
+
+impl Pair {
+    /// The best of its routes, found by scanning them (after the best was taken out).
+    fn rescan(&mut self) {
+        self.best = self.routes.iter().map(|&(id, len)| (len, id)).min();
+    }
+}
+
 /// A robot's sequence memory: its stored routes, indexed by head and tail cue, and the
 /// sequence it is following now (§3.3.2: "a robot will *always* be following a
 /// sequence"): the chunk it is learning into, or, when `replay` is set, a stored route.
@@ -160,20 +193,16 @@ pub struct Memory {
     chunks: Vec<Chunk>,
     by_head: Vec<Vec<ChunkId>>,
     by_tail: Vec<Vec<ChunkId>>,
-    /// For each (head, tail), row by head, the route [`Memory::best_route`] takes: kept
-    /// up to date as routes are stored and taken out, so a robot heading for a root
-    /// does not scan every route from its cue at every step (a long mission stores
-    /// tens of thousands).
-    best: Vec<BTreeSet<(usize, ChunkId)>>,
-    /// For each (head, tail), the routes between them in id order (oldest first).
-    by_pair: Vec<Vec<ChunkId>>,
-    /// For each tail cue, the distinct heads of the routes ending in it with each head's
-    /// oldest such route, in that route's order: goal generation's heads without the
-    /// repeats.
-    heads_by_tail: Vec<Vec<(CueId, ChunkId)>>,
-    /// For each head cue, the tails it has routes to (in no set order): the pairs
-    /// [`Memory::route_to_first_goal`] looks at, not every cue.
-    tails_by_head: Vec<Vec<CueId>>,
+    /// For each head cue, the pairs from it that have ever held a route, in the order
+    /// they were first stored: kept up to date as routes are stored and taken out, so a
+    /// robot heading for a root does not scan every route from its cue at every step (a
+    /// long mission stores tens of thousands), and [`Memory::route_to_first_goal`] looks
+    /// only at the tails this head has routes to.
+    pairs: Vec<Vec<Pair>>,
+    /// For each tail cue, the distinct heads of the routes ending in it, in the order of
+    /// each head's oldest such route: goal generation's heads without the repeats, and
+    /// the offers.
+    heads_by_tail: Vec<Vec<Head>>,
     /// The chunk being learned into, unless `replay` is set. It keeps its buffer for the
     /// whole mission (emptied, never dropped), so learning does not allocate: only a
     /// route that is stored gets a buffer of its own, of its exact length.
@@ -202,10 +231,8 @@ impl Memory {
             chunks: Vec::new(),
             by_head: vec![Vec::new(); cues],
             by_tail: vec![Vec::new(); cues],
-            best: vec![BTreeSet::new(); cues * cues],
-            by_pair: vec![Vec::new(); cues * cues],
+            pairs: vec![Vec::new(); cues],
             heads_by_tail: vec![Vec::new(); cues],
-            tails_by_head: vec![Vec::new(); cues],
             working: Chunk {
                 saps: Vec::with_capacity(limit.min(256)),
                 origin: Origin::Experience,
@@ -270,26 +297,47 @@ impl Memory {
         let id = ChunkId(self.chunks.len() as u32);
         self.by_head[head.index()].push(id);
         self.by_tail[tail.index()].push(id);
-        let slot = self.pair(head, tail);
-        self.best[slot].insert((chunk.len(), id));
-        self.by_pair[slot].push(id);
-        if self.by_pair[slot].len() == 1 {
-            self.heads_by_tail[tail.index()].push((head, id));
-            self.tails_by_head[head.index()].push(tail);
+        let len = chunk.len();
+        let from = &mut self.pairs[head.index()];
+        let pair = match from.iter().position(|p| p.tail == tail) {
+            Some(slot) => &mut from[slot],
+            None => {
+                from.push(Pair {
+                    tail,
+                    routes: Vec::new(),
+                    best: None,
+                });
+                from.last_mut().expect("just pushed")
+            }
+        };
+        pair.routes.push((id, len));
+        let heads = &mut self.heads_by_tail[tail.index()];
+        if pair.routes.len() == 1 {
+            pair.best = Some((len, id));
+            heads.push(Head {
+                head,
+                oldest: id,
+                best_len: len,
+            });
+        } else if pair.best.is_some_and(|(best, _)| len < best) {
+            // A new route is the newest, so it is best only if strictly shorter.
+            pair.best = Some((len, id));
+            let listed = heads.iter_mut().find(|h| h.head == head);
+            listed.expect("a head with routes is listed").best_len = len;
         }
         self.chunks.push(chunk);
         id
     }
 
-    /// Where (head, tail) is in [`Memory::best`].
-    fn pair(&self, head: CueId, tail: CueId) -> usize {
-        head.index() * self.by_head.len() + tail.index()
+    /// The routes from `head` to `tail`, if this memory ever stored one.
+    fn pair(&self, head: CueId, tail: CueId) -> Option<&Pair> {
+        self.pairs[head.index()].iter().find(|p| p.tail == tail)
     }
 
     /// The distinct heads of the routes ending in `cue`, in the order of each head's
     /// oldest such route (the order of [`Memory::ending_in`] with repeats left out).
     pub fn heads_ending_in(&self, cue: CueId) -> impl Iterator<Item = CueId> + '_ {
-        self.heads_by_tail[cue.index()].iter().map(|&(h, _)| h)
+        self.heads_by_tail[cue.index()].iter().map(|h| h.head)
     }
 
     /// Takes a stored route out of memory and its indexes (to relearn it).
@@ -303,31 +351,50 @@ impl Memory {
         );
         let (head, tail) = (chunk.head().unwrap(), chunk.tail().unwrap());
         // Every list is in id order (routes are pushed as stored).
-        let slot = self.pair(head, tail);
         for list in [
             &mut self.by_head[head.index()],
             &mut self.by_tail[tail.index()],
-            &mut self.by_pair[slot],
         ] {
             if let Ok(i) = list.binary_search(&id) {
                 list.remove(i);
             }
         }
-        self.best[slot].remove(&(chunk.len(), id));
-        if self.by_pair[slot].is_empty() {
-            self.tails_by_head[head.index()].retain(|&t| t != tail);
+        let pair = self.pairs[head.index()]
+            .iter_mut()
+            .find(|p| p.tail == tail)
+            .expect("a stored route has its pair");
+        if let Ok(i) = pair.routes.binary_search_by_key(&id, |&(r, _)| r) {
+            pair.routes.remove(i);
         }
-        // The head keeps its place among the tail's heads unless this was its oldest
-        // route: then it moves to the place of its next oldest, or goes.
+        if pair.best.is_some_and(|(_, best)| best == id) {
+            pair.rescan();
+        }
         let heads = &mut self.heads_by_tail[tail.index()];
-        if let Some(at) = heads
+        let at = heads
             .iter()
-            .position(|&(h, oldest)| h == head && oldest == id)
-        {
-            heads.remove(at);
-            if let Some(&next) = self.by_pair[slot].first() {
-                let to = heads.partition_point(|&(_, oldest)| oldest < next);
-                heads.insert(to, (head, next));
+            .position(|h| h.head == head)
+            .expect("a head with routes is listed");
+        match (pair.routes.first(), pair.best) {
+            (Some(&(next, _)), Some((best_len, _))) => {
+                heads[at].best_len = best_len;
+                // The head keeps its place among the tail's heads unless this was its
+                // oldest route: then it moves to the place of its next oldest.
+                if heads[at].oldest == id {
+                    heads.remove(at);
+                    let to = heads.partition_point(|h| h.oldest < next);
+                    heads.insert(
+                        to,
+                        Head {
+                            head,
+                            oldest: next,
+                            best_len,
+                        },
+                    );
+                }
+            }
+            // Its last route to the tail: the head goes.
+            _ => {
+                heads.remove(at);
             }
         }
         chunk
@@ -354,7 +421,7 @@ impl Memory {
     /// The route to follow from `from` to `to`: the shortest stored one, the earliest
     /// stored on ties (docs/MODEL.md, "Which route a robot follows").
     pub fn best_route(&self, from: CueId, to: CueId) -> Option<ChunkId> {
-        self.best[self.pair(from, to)].first().map(|&(_, id)| id)
+        self.pair(from, to)?.best.map(|(_, id)| id)
     }
 
     /// §3.3.3: at cue `from`, try the goals in order for a route from here: the route to
@@ -367,11 +434,11 @@ impl Memory {
     ) -> Option<ChunkId> {
         // The best route of each (from, goal) pair, the earliest goal's winning: what
         // scanning every route from `from` by (rank, length, age) would pick.
-        self.tails_by_head[from.index()]
+        self.pairs[from.index()]
             .iter()
-            .filter_map(|&tail| {
-                let r = rank(tail)?;
-                let &(len, id) = self.best[self.pair(from, tail)].first()?;
+            .filter_map(|p| {
+                let r = rank(p.tail)?;
+                let (len, id) = p.best?;
                 Some((r, len, id))
             })
             .min()
@@ -382,12 +449,11 @@ impl Memory {
     /// cue with the length of the shortest route from it: the rRGCs (R, r, Q, q_i).
     pub fn offers(&self, goal: CueId, out: &mut Vec<(CueId, usize)>) {
         out.clear();
-        for head in self.heads_ending_in(goal) {
-            let &(len, _) = self.best[self.pair(head, goal)]
-                .first()
-                .expect("a head listed for a tail has a route to it");
-            out.push((head, len));
-        }
+        out.extend(
+            self.heads_by_tail[goal.index()]
+                .iter()
+                .map(|h| (h.head, h.best_len)),
+        );
     }
 
     /// §3.3.2: the action the SAP being recalled holds; `None` is the null action, on
