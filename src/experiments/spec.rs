@@ -4,22 +4,22 @@
 //! or a wrong type is reported at its line and column), and validation turns it into a
 //! [`Plan`], naming the key at fault (`axes.k[2]`, `figures[1].metric`) in every message.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use crate::experiments::catalog::built_in;
-use crate::experiments::metrics::Metric;
 use crate::experiments::params::{mission_params, set_param, Param, Point};
-use crate::experiments::plan::{
-    unique, Baseline, Figure, FigureKind, Plan, PointIndex, DEFAULT_CONFIDENCE,
-};
+use crate::experiments::plan::{unique, Baseline, Plan, PointIndex, DEFAULT_CONFIDENCE};
 use crate::experiments::spec_json;
 pub use crate::experiments::spec_json::SpecError;
 use crate::model::policy::{check_counter_prior, check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
+
+mod figure;
+use figure::RawFigure;
 
 /// The base seed of the built-in experiments.
 pub const DEFAULT_SEED: u64 = 1998;
@@ -169,29 +169,6 @@ macro_rules! spec_view {
 }
 
 mission_params!(spec_view);
-
-/// A figure's `series`: one parameter, or several whose values together name a series.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
-enum RawSeries {
-    One(String),
-    Many(Vec<String>),
-}
-
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawFigure {
-    id: String,
-    caption: String,
-    kind: FigureKind,
-    x: String,
-    metric: String,
-    series: Option<RawSeries>,
-    #[serde(default, rename = "where")]
-    filter: BTreeMap<String, serde_json::Value>,
-    label: Option<String>,
-    confidence: Option<f64>,
-}
 
 /// A spec file as written.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -609,143 +586,6 @@ impl Validator<'_> {
                 Err(self.err(key, e.to_string()))
             }
         }
-    }
-
-    fn figures(
-        &self,
-        raw: &[RawFigure],
-        confidence: f64,
-        points: &[Point],
-        baseline: Option<&Baseline>,
-    ) -> Result<Vec<Figure>, SpecError> {
-        let mut figures = Vec::with_capacity(raw.len());
-        for (i, f) in raw.iter().enumerate() {
-            figures.push(self.figure(i, f, confidence, points, baseline)?);
-        }
-        let mut files: Vec<String> = figures.iter().map(Figure::file_name).collect();
-        files.sort();
-        if let Some(w) = files.windows(2).find(|w| w[0] == w[1]) {
-            return Err(self.err("figures", format!("two figures would both write {}", w[0])));
-        }
-        Ok(figures)
-    }
-
-    fn figure(
-        &self,
-        i: usize,
-        f: &RawFigure,
-        confidence: f64,
-        points: &[Point],
-        baseline: Option<&Baseline>,
-    ) -> Result<Figure, SpecError> {
-        let key = |k: &str| format!("figures[{i}].{k}");
-        let param = |k: &str, name: &str| {
-            Param::from_name(name).ok_or_else(|| {
-                let known: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
-                self.err(
-                    key(k),
-                    format!("unknown parameter '{name}'; known: {}", known.join(", ")),
-                )
-            })
-        };
-        if f.id.trim().is_empty() {
-            return Err(self.err(key("id"), "must not be empty"));
-        }
-        let x = param("x", &f.x)?;
-        let metric = Metric::from_name(&f.metric).ok_or_else(|| {
-            let known: Vec<&str> = Metric::all().map(|m| m.name()).collect();
-            self.err(
-                key("metric"),
-                format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),
-            )
-        })?;
-        let series = match &f.series {
-            None => Vec::new(),
-            Some(RawSeries::One(s)) => vec![param("series", s)?],
-            Some(RawSeries::Many(v)) => v
-                .iter()
-                .enumerate()
-                .map(|(j, s)| param(&format!("series[{j}]"), s))
-                .collect::<Result<_, _>>()?,
-        };
-        let mut filter = Vec::new();
-        for (name, v) in &f.filter {
-            let p = param(&format!("where.{name}"), name)?;
-            let text = match v {
-                serde_json::Value::String(s) => s.clone(),
-                serde_json::Value::Number(n) => n.to_string(),
-                serde_json::Value::Bool(b) => b.to_string(),
-                _ => {
-                    return Err(self.err(
-                        key(&format!("where.{name}")),
-                        "must be a number, a string or true/false",
-                    ))
-                }
-            };
-            // Normalise numbers as the points print them (0.5, 2 not 2.0).
-            let where_key = key(&format!("where.{name}"));
-            let text = match p {
-                Param::K => self.k_value(&where_key, &RawK::Text(text))?.to_string(),
-                Param::Tau => match text.parse::<f64>() {
-                    Ok(t) => t.to_string(),
-                    Err(_) => return Err(self.err(where_key, "must be a number")),
-                },
-                _ => text,
-            };
-            filter.push((p, text));
-        }
-        if f.kind == FigureKind::Increase && baseline.is_none() {
-            return Err(self.err(
-                key("kind"),
-                "an increase figure needs the spec to have a baseline",
-            ));
-        }
-        let figure = Figure {
-            id: f.id.clone(),
-            caption: f.caption.clone(),
-            kind: f.kind,
-            x,
-            metric,
-            series,
-            filter,
-            label: f.label.clone().unwrap_or_else(|| f.metric.clone()),
-            confidence: self.confidence(&key("confidence"), f.confidence.unwrap_or(confidence))?,
-        };
-        // The points the figure plots: for an increase, the treatments (points that are
-        // not their own baseline).
-        let plotted: Vec<&Point> = points
-            .iter()
-            .filter(|p| figure.selects(p))
-            .filter(|p| match (figure.kind, baseline) {
-                (FigureKind::Increase, Some(b)) => b.apply(p).id() != p.id(),
-                _ => true,
-            })
-            .collect();
-        if plotted.is_empty() {
-            if figure.kind == FigureKind::Increase && points.iter().any(|p| figure.selects(p)) {
-                return Err(self.err(
-                    key("kind"),
-                    "every point this figure selects is its own baseline, so it has no \
-                     increase to draw; select points the baseline differs from",
-                ));
-            }
-            return Err(self.err(key("where"), "selects no point of the sweep"));
-        }
-        // A point whose x has no place on the axis (k = inf on a k axis) is left out of
-        // the table; a figure none of whose points has one is a mistake.
-        if let Some(p) = plotted.iter().find(|p| p.get(x).as_f64().is_none()) {
-            if plotted.iter().all(|p| p.get(x).as_f64().is_none()) {
-                return Err(self.err(
-                    key("x"),
-                    format!(
-                        "a figure's x must be numeric, but '{}' is {} here",
-                        f.x,
-                        p.get(x)
-                    ),
-                ));
-            }
-        }
-        Ok(figure)
     }
 }
 
