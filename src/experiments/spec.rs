@@ -29,6 +29,24 @@ pub const DEFAULT_TRIALS: u32 = 10;
 /// enough that the plan of every (point, trial) pair fits in memory.
 pub const MAX_TRIALS: u32 = 100_000;
 
+/// The most points a sweep's axes may make (their product, before the baselines): far
+/// beyond any sweep's need, and refused before a point is made, since every point is
+/// kept in memory as the plan is built (a product of 10^7 grew past 2.6 GB).
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// A count with its thousands separated by commas, as the size error prints it.
+fn grouped(n: u128) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() * 4 / 3);
+    for (i, ch) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    out
+}
+
 /// A value of k in a spec: a number or the text "inf".
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(untagged)]
@@ -396,6 +414,30 @@ impl Validator<'_> {
         }
     }
 
+    /// Refuses axes whose product is more than [`MAX_POINTS`], before any point is made,
+    /// naming each axis's length in nesting order and their product.
+    fn check_size(&self, axes: &RawAxes) -> Result<(), SpecError> {
+        let given = axes.lengths();
+        let lens: Vec<usize> = Param::ALL
+            .into_iter()
+            .filter_map(|p| given.iter().find(|(q, _)| *q == p).map(|&(_, n)| n))
+            .collect();
+        let product = lens.iter().fold(1u128, |n, &l| n.saturating_mul(l as u128));
+        if product <= MAX_POINTS as u128 {
+            return Ok(());
+        }
+        let factors: Vec<String> = lens.iter().map(usize::to_string).collect();
+        Err(self.err(
+            "axes",
+            format!(
+                "{} = {} points, more than the {} a sweep may have",
+                factors.join(" × "),
+                grouped(product),
+                grouped(MAX_POINTS as u128)
+            ),
+        ))
+    }
+
     /// Each point times each of an axis's values, set by the parameter's rule, first
     /// point slowest.
     fn product<R>(
@@ -419,11 +461,12 @@ impl Validator<'_> {
                 next.push(p);
             }
             // Two values that make one point (0.5 and "0.5", two names of one testbed)
-            // would plan the same trials twice over.
+            // would plan the same trials twice over. Each point's id is looked up once
+            // (a search of the values before it made a long axis quadratic).
             if n == 0 {
-                let made = &next[..values.len()];
-                for (i, p) in made.iter().enumerate() {
-                    if let Some(j) = made[..i].iter().position(|q| q.id() == p.id()) {
+                let mut first = HashMap::with_capacity(values.len());
+                for (i, p) in next.iter().enumerate() {
+                    if let Some(j) = first.insert(p.id(), i) {
                         return Err(self.err(
                             format!("axes.{name}[{i}]"),
                             format!("repeats axes.{name}[{j}]: each value of an axis must differ"),
@@ -465,6 +508,7 @@ impl Validator<'_> {
         self.set("base", &raw.base, &mut base)?;
 
         // The axes' product, first axis slowest, then the baselines not in it.
+        self.check_size(&raw.axes)?;
         let mut points = vec![base.clone()];
         for param in Param::ALL {
             points = self.axis(param, &raw.axes, points)?;
