@@ -10,7 +10,10 @@ use std::hint::black_box;
 
 use cooplearn::model::goals::{Goal, GoalList};
 use cooplearn::model::memory::Memory;
-use cooplearn::model::mission::{Mission, MissionConfig, DEFAULT_CHUNK_LIMIT};
+use cooplearn::model::mission::{
+    CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, Mission, MissionConfig, OwnRoute,
+    Regenerate, RgcGoal, RgcWhen, DEFAULT_CHUNK_LIMIT,
+};
 use cooplearn::model::policy::{Policy, K};
 use cooplearn::model::robot::{Action, Pose};
 use cooplearn::model::testbed::CueId;
@@ -26,22 +29,40 @@ fn main() {
     divan::main();
 }
 
-/// The three settings of the throughput target.
-const SETTINGS: [&str; 3] = ["k=inf", "k=0.5", "no-sharing"];
+/// The three settings of the throughput target, and k = 0.5 under a reading with every
+/// option of the exchange off its default (the options must cost no more per
+/// robot-step than the literal reading does).
+const SETTINGS: [&str; 4] = ["k=inf", "k=0.5", "no-sharing", "k=0.5,options"];
 
 fn policy(setting: &str) -> Policy {
     match setting {
         "k=inf" => Policy::Local { k: K::Infinite },
-        "k=0.5" => Policy::Local { k: K::Finite(0.5) },
+        "k=0.5" | "k=0.5,options" => Policy::Local { k: K::Finite(0.5) },
         "no-sharing" => Policy::NoSharing,
         _ => unreachable!("unknown setting {setting}"),
     }
 }
 
+/// Every option of the exchange at a value other than its default.
+const OFF_DEFAULT: ExchangeOptions = ExchangeOptions {
+    rgc_goal: RgcGoal::Newest,
+    rgc_when: RgcWhen::NewCue,
+    own_route: OwnRoute::Asked,
+    credit_for: CreditFor::Route,
+    finished_answer: FinishedAnswer::No,
+    known_offer: KnownOffer::Remember,
+    regenerate: Regenerate::Learn,
+};
+
 /// The thesis's Experiment 2 mission (15 robots, 56 goals, M = 150) under `setting`.
 fn config(setting: &str) -> MissionConfig {
+    let exchange = match setting {
+        "k=0.5,options" => OFF_DEFAULT,
+        _ => ExchangeOptions::default(),
+    };
     MissionConfig {
         policy: policy(setting),
+        exchange,
         ..MissionConfig::default()
     }
 }
