@@ -4,22 +4,22 @@
 //! or a wrong type is reported at its line and column), and validation turns it into a
 //! [`Plan`], naming the key at fault (`axes.k[2]`, `figures[1].metric`) in every message.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use crate::experiments::catalog::built_in;
-use crate::experiments::metrics::Metric;
 use crate::experiments::params::{mission_params, set_param, Param, Point};
-use crate::experiments::plan::{
-    unique, Baseline, Figure, FigureKind, Plan, PointIndex, DEFAULT_CONFIDENCE,
-};
+use crate::experiments::plan::{unique, Baseline, Plan, PointIndex, DEFAULT_CONFIDENCE};
 use crate::experiments::spec_json;
 pub use crate::experiments::spec_json::SpecError;
 use crate::model::policy::{check_counter_prior, check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
+
+mod figure;
+use figure::RawFigure;
 
 /// The base seed of the built-in experiments.
 pub const DEFAULT_SEED: u64 = 1998;
@@ -28,6 +28,24 @@ pub const DEFAULT_TRIALS: u32 = 10;
 /// The most trials per point a sweep may plan: far beyond any interval's need, and small
 /// enough that the plan of every (point, trial) pair fits in memory.
 pub const MAX_TRIALS: u32 = 100_000;
+
+/// The most points a sweep's axes may make (their product, before the baselines): far
+/// beyond any sweep's need, and refused before a point is made, since every point is
+/// kept in memory as the plan is built (a product of 10^7 grew past 2.6 GB).
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// A count with its thousands separated by commas, as the size error prints it.
+fn grouped(n: u128) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() * 4 / 3);
+    for (i, ch) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    out
+}
 
 /// A value of k in a spec: a number or the text "inf".
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -169,29 +187,6 @@ macro_rules! spec_view {
 }
 
 mission_params!(spec_view);
-
-/// A figure's `series`: one parameter, or several whose values together name a series.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
-enum RawSeries {
-    One(String),
-    Many(Vec<String>),
-}
-
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawFigure {
-    id: String,
-    caption: String,
-    kind: FigureKind,
-    x: String,
-    metric: String,
-    series: Option<RawSeries>,
-    #[serde(default, rename = "where")]
-    filter: BTreeMap<String, serde_json::Value>,
-    label: Option<String>,
-    confidence: Option<f64>,
-}
 
 /// A spec file as written.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -419,6 +414,30 @@ impl Validator<'_> {
         }
     }
 
+    /// Refuses axes whose product is more than [`MAX_POINTS`], before any point is made,
+    /// naming each axis's length in nesting order and their product.
+    fn check_size(&self, axes: &RawAxes) -> Result<(), SpecError> {
+        let given = axes.lengths();
+        let lens: Vec<usize> = Param::ALL
+            .into_iter()
+            .filter_map(|p| given.iter().find(|(q, _)| *q == p).map(|&(_, n)| n))
+            .collect();
+        let product = lens.iter().fold(1u128, |n, &l| n.saturating_mul(l as u128));
+        if product <= MAX_POINTS as u128 {
+            return Ok(());
+        }
+        let factors: Vec<String> = lens.iter().map(usize::to_string).collect();
+        Err(self.err(
+            "axes",
+            format!(
+                "{} = {} points, more than the {} a sweep may have",
+                factors.join(" × "),
+                grouped(product),
+                grouped(MAX_POINTS as u128)
+            ),
+        ))
+    }
+
     /// Each point times each of an axis's values, set by the parameter's rule, first
     /// point slowest.
     fn product<R>(
@@ -442,11 +461,12 @@ impl Validator<'_> {
                 next.push(p);
             }
             // Two values that make one point (0.5 and "0.5", two names of one testbed)
-            // would plan the same trials twice over.
+            // would plan the same trials twice over. Each point's id is looked up once
+            // (a search of the values before it made a long axis quadratic).
             if n == 0 {
-                let made = &next[..values.len()];
-                for (i, p) in made.iter().enumerate() {
-                    if let Some(j) = made[..i].iter().position(|q| q.id() == p.id()) {
+                let mut first = HashMap::with_capacity(values.len());
+                for (i, p) in next.iter().enumerate() {
+                    if let Some(j) = first.insert(p.id(), i) {
                         return Err(self.err(
                             format!("axes.{name}[{i}]"),
                             format!("repeats axes.{name}[{j}]: each value of an axis must differ"),
@@ -488,6 +508,7 @@ impl Validator<'_> {
         self.set("base", &raw.base, &mut base)?;
 
         // The axes' product, first axis slowest, then the baselines not in it.
+        self.check_size(&raw.axes)?;
         let mut points = vec![base.clone()];
         for param in Param::ALL {
             points = self.axis(param, &raw.axes, points)?;
@@ -609,143 +630,6 @@ impl Validator<'_> {
                 Err(self.err(key, e.to_string()))
             }
         }
-    }
-
-    fn figures(
-        &self,
-        raw: &[RawFigure],
-        confidence: f64,
-        points: &[Point],
-        baseline: Option<&Baseline>,
-    ) -> Result<Vec<Figure>, SpecError> {
-        let mut figures = Vec::with_capacity(raw.len());
-        for (i, f) in raw.iter().enumerate() {
-            figures.push(self.figure(i, f, confidence, points, baseline)?);
-        }
-        let mut files: Vec<String> = figures.iter().map(Figure::file_name).collect();
-        files.sort();
-        if let Some(w) = files.windows(2).find(|w| w[0] == w[1]) {
-            return Err(self.err("figures", format!("two figures would both write {}", w[0])));
-        }
-        Ok(figures)
-    }
-
-    fn figure(
-        &self,
-        i: usize,
-        f: &RawFigure,
-        confidence: f64,
-        points: &[Point],
-        baseline: Option<&Baseline>,
-    ) -> Result<Figure, SpecError> {
-        let key = |k: &str| format!("figures[{i}].{k}");
-        let param = |k: &str, name: &str| {
-            Param::from_name(name).ok_or_else(|| {
-                let known: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
-                self.err(
-                    key(k),
-                    format!("unknown parameter '{name}'; known: {}", known.join(", ")),
-                )
-            })
-        };
-        if f.id.trim().is_empty() {
-            return Err(self.err(key("id"), "must not be empty"));
-        }
-        let x = param("x", &f.x)?;
-        let metric = Metric::from_name(&f.metric).ok_or_else(|| {
-            let known: Vec<&str> = Metric::all().map(|m| m.name()).collect();
-            self.err(
-                key("metric"),
-                format!("unknown metric '{}'; known: {}", f.metric, known.join(", ")),
-            )
-        })?;
-        let series = match &f.series {
-            None => Vec::new(),
-            Some(RawSeries::One(s)) => vec![param("series", s)?],
-            Some(RawSeries::Many(v)) => v
-                .iter()
-                .enumerate()
-                .map(|(j, s)| param(&format!("series[{j}]"), s))
-                .collect::<Result<_, _>>()?,
-        };
-        let mut filter = Vec::new();
-        for (name, v) in &f.filter {
-            let p = param(&format!("where.{name}"), name)?;
-            let text = match v {
-                serde_json::Value::String(s) => s.clone(),
-                serde_json::Value::Number(n) => n.to_string(),
-                serde_json::Value::Bool(b) => b.to_string(),
-                _ => {
-                    return Err(self.err(
-                        key(&format!("where.{name}")),
-                        "must be a number, a string or true/false",
-                    ))
-                }
-            };
-            // Normalise numbers as the points print them (0.5, 2 not 2.0).
-            let where_key = key(&format!("where.{name}"));
-            let text = match p {
-                Param::K => self.k_value(&where_key, &RawK::Text(text))?.to_string(),
-                Param::Tau => match text.parse::<f64>() {
-                    Ok(t) => t.to_string(),
-                    Err(_) => return Err(self.err(where_key, "must be a number")),
-                },
-                _ => text,
-            };
-            filter.push((p, text));
-        }
-        if f.kind == FigureKind::Increase && baseline.is_none() {
-            return Err(self.err(
-                key("kind"),
-                "an increase figure needs the spec to have a baseline",
-            ));
-        }
-        let figure = Figure {
-            id: f.id.clone(),
-            caption: f.caption.clone(),
-            kind: f.kind,
-            x,
-            metric,
-            series,
-            filter,
-            label: f.label.clone().unwrap_or_else(|| f.metric.clone()),
-            confidence: self.confidence(&key("confidence"), f.confidence.unwrap_or(confidence))?,
-        };
-        // The points the figure plots: for an increase, the treatments (points that are
-        // not their own baseline).
-        let plotted: Vec<&Point> = points
-            .iter()
-            .filter(|p| figure.selects(p))
-            .filter(|p| match (figure.kind, baseline) {
-                (FigureKind::Increase, Some(b)) => b.apply(p).id() != p.id(),
-                _ => true,
-            })
-            .collect();
-        if plotted.is_empty() {
-            if figure.kind == FigureKind::Increase && points.iter().any(|p| figure.selects(p)) {
-                return Err(self.err(
-                    key("kind"),
-                    "every point this figure selects is its own baseline, so it has no \
-                     increase to draw; select points the baseline differs from",
-                ));
-            }
-            return Err(self.err(key("where"), "selects no point of the sweep"));
-        }
-        // A point whose x has no place on the axis (k = inf on a k axis) is left out of
-        // the table; a figure none of whose points has one is a mistake.
-        if let Some(p) = plotted.iter().find(|p| p.get(x).as_f64().is_none()) {
-            if plotted.iter().all(|p| p.get(x).as_f64().is_none()) {
-                return Err(self.err(
-                    key("x"),
-                    format!(
-                        "a figure's x must be numeric, but '{}' is {} here",
-                        f.x,
-                        p.get(x)
-                    ),
-                ));
-            }
-        }
-        Ok(figure)
     }
 }
 
