@@ -116,8 +116,8 @@ impl Chunk {
 
 model_option! {
     /// What a robot replaying a route does after a mismatch (the `--mismatch` option;
-    /// §3.3.2 gives a general rule and a worked example that differ, docs/MODEL.md "After a
-    /// mismatch").
+    /// §3.3.2 gives a general rule and a worked example that differ; docs/MODEL.md,
+    /// "Options of the robot and the set-up", `mismatch`).
     Mismatch, "a mismatch rule", not_a_mismatch {
         /// "It will thus start relearning, ignoring all stored actions from this point -
         /// but keeping the earlier actions in the sequence - and just motor babbling."

@@ -112,7 +112,7 @@ impl Action {
 model_option! {
     /// What a babbling robot does when the cell in front is an obstacle or a cue (the
     /// `--blocked` option; §3.3.2 says only that it "will then cease trying to move into the
-    /// obstacle", docs/MODEL.md "A robot facing an obstacle").
+    /// obstacle"; docs/MODEL.md, "Options of the robot and the set-up", `blocked`).
     Blocked, "a blocked-robot rule", not_a_blocked {
         /// It draws from the §3.3.1 distribution as anywhere: forward, with probability
         /// 0.66, bumps and leaves it where it is.
