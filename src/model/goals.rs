@@ -171,6 +171,17 @@ impl GoalList {
     /// One pass in list order suffices for "until none": every root stands before its
     /// subgoals, so by the time a goal is checked its root's fate is already settled.
     pub fn achieve(&mut self, cue: CueId) -> Option<Goal> {
+        self.achieve_telling(cue, |_| {})
+    }
+
+    /// [`GoalList::achieve`], handing `redundant` each goal the cascade removes, in list
+    /// order, so that a recorder hears the list's changes from the rule itself rather
+    /// than working the cascade out again (the watch page replays these).
+    pub fn achieve_telling(
+        &mut self,
+        cue: CueId,
+        mut redundant: impl FnMut(&Goal),
+    ) -> Option<Goal> {
         self.rank[cue.index()]?;
         let pos = self.goals.iter().position(|g| g.cue == cue).unwrap();
         let achieved = self.goals.remove(pos);
@@ -180,6 +191,7 @@ impl GoalList {
             let keep = g.is_auto_rooted() || rank[g.root.index()].is_some();
             if !keep {
                 rank[g.cue.index()] = None;
+                redundant(g);
             }
             keep
         });
@@ -260,6 +272,27 @@ mod tests {
         let a = g.achieve(A).unwrap();
         assert!(a.is_auto_rooted());
         assert_eq!(g.pairs(), vec![(B, B), (E, B), (F, B)]);
+    }
+
+    /// The cascade tells each goal it removes, in list order, and only those: what is
+    /// left is the list before, less the achieved goal and the told ones.
+    #[test]
+    fn the_cascade_tells_what_it_removes() {
+        let m = thesis_memory();
+        let mut g = GoalList::new(CUES);
+        g.add_and_generate([Goal::auto_rooted(A), Goal::auto_rooted(B)], &m);
+        let mut told = Vec::new();
+        let d = g.achieve_telling(D, |x| told.push((x.cue, x.root)));
+        assert_eq!(d.map(|x| x.cue), Some(D));
+        assert_eq!(told, [(X, D), (Z, D)]);
+        told.clear();
+        g.achieve_telling(A, |x| told.push((x.cue, x.root)));
+        assert!(told.is_empty(), "A's subgoal D is gone already: {told:?}");
+        assert_eq!(g.pairs(), vec![(B, B), (E, B), (F, B)]);
+        g.achieve_telling(B, |x| told.push((x.cue, x.root)));
+        assert_eq!(told, [(E, B), (F, B)]);
+        assert!(g.is_empty());
+        assert_eq!(g.achieve_telling(B, |_| panic!("nothing to remove")), None);
     }
 
     /// Removing a goal deletes its subgoals and their subgoals in turn.
