@@ -1,11 +1,16 @@
 //! `cooplearn watch`, `run --trace` and `run --series` as a user meets them: the page is
 //! self-contained and reproducible, a real browser (headless Chromium, when installed)
-//! replays it to what `run --json` reports, and the trace and series hold the run's counts.
+//! replays it to what `run --json` reports and to the engine's own final counters and
+//! goal lists, and the trace and series hold the run's counts.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+
+use cooplearn::experiments::Point;
+use cooplearn::model::mission::Mission;
+use cooplearn::model::testbed::Testbed;
 
 mod common;
 use common::{cooplearn, ok, scratch, stderr, stdout};
@@ -300,13 +305,94 @@ fn reference(dir: &Path, args: &[&str]) -> (serde_json::Value, Vec<serde_json::V
     (run, ends)
 }
 
-/// Replays the page to its end in Chromium and checks every robot against `run` and
-/// the poses the mission ended with.
+/// A goal as (cue, root, the robot that offered it).
+type Listed = (String, String, Option<usize>);
+/// A robot's counters c[r][j] of its peers as (credits, value), `None` for itself.
+type Counters = Vec<Option<(u32, f64)>>;
+
+/// The engine's own state at the end of the mission `run --json` printed, read through
+/// the library: each robot's goal list and counters.
+struct EngineEnd {
+    goal_lists: Vec<Vec<Listed>>,
+    counters: Vec<Counters>,
+}
+
+/// Runs the mission of `run`'s printed point and seed through the library, with no
+/// recorder, and reads its final state. It must be the mission `run` ran: its per-robot
+/// report is what `run --json` printed.
+fn engine_end(run: &serde_json::Value) -> EngineEnd {
+    let point: Point = serde_json::from_value(run["config"].clone()).unwrap();
+    let testbed = Testbed::built_in(&point.testbed).expect("a built-in testbed");
+    let seed = run["seed"].as_u64().unwrap();
+    let mut m = Mission::new(&testbed, point.config(), seed).unwrap();
+    while !m.is_over() {
+        m.step();
+    }
+    assert_eq!(
+        serde_json::to_value(&m.result().robots).unwrap(),
+        run["robots"],
+        "the library's mission is the one run reported"
+    );
+    let n = m.team().len();
+    let c = m.counters();
+    let cue = |id| testbed.cue(id).to_string();
+    EngineEnd {
+        goal_lists: m
+            .team()
+            .iter()
+            .map(|x| {
+                x.goals()
+                    .iter()
+                    .map(|g| (cue(g.cue), cue(g.root), g.offered_by))
+                    .collect()
+            })
+            .collect(),
+        counters: (0..n)
+            .map(|r| {
+                (0..n)
+                    .map(|j| (j != r).then(|| (c.get(r, j), c.value(r, j))))
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+/// The page's goal list and counters of robot `page` (its `data-final` entry), read as
+/// [`EngineEnd`] holds them.
+fn page_end(page: &serde_json::Value) -> (Vec<Listed>, Counters) {
+    let goals = page["goal_list"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| {
+            (
+                g[0].as_str().unwrap().to_string(),
+                g[1].as_str().unwrap().to_string(),
+                g[2].as_u64().map(|r| r as usize),
+            )
+        })
+        .collect();
+    let values = page["counters"].as_array().unwrap();
+    let credits = page["credits"].as_array().unwrap();
+    let counters = values
+        .iter()
+        .zip(credits)
+        .map(|(v, k)| {
+            v.as_f64()
+                .map(|v| (k.as_u64().expect("credits beside a value") as u32, v))
+        })
+        .collect();
+    (goals, counters)
+}
+
+/// Replays the page to its end in Chromium and checks every robot against `run`, the
+/// poses the mission ended with, and the engine's final goal lists and counters.
 fn check_in_browser(
     dir: &Path,
     page: &Path,
     (run, ends): &(serde_json::Value, Vec<serde_json::Value>),
 ) {
+    let engine = engine_end(run);
     let url = format!("file://{}#t=end", page.display());
     let (dom, log) = chromium(dir, "end", &url, &["--dump-dom"]);
     assert_eq!(
@@ -353,14 +439,14 @@ fn check_in_browser(
         for key in keys {
             assert_eq!(page[key], rust[key], "robot {}: {key}", rust["robot"]);
         }
-        // §3.3.5 under the requester's own credit: the page's counters c[j][r], summed
-        // over j, are the RGCs robot r answered.
-        // Under the overheard reading each of the n - 1 others credits it instead.
-        let answered = rust["rgc_answered"].as_u64().unwrap();
-        let peers = robots.len() as u64 - 1;
-        match run["config"]["credit"].as_str() {
-            Some("overheard") => assert_eq!(page["credit_from_peers"], answered * peers),
-            _ => assert_eq!(page["credit_from_peers"], answered),
+    }
+    // The goal lists and counters are the engine's, value for value (a JSON number
+    // carries an f64 exactly).
+    for (r, page) in f["robots"].as_array().unwrap().iter().enumerate() {
+        let (goals, counters) = page_end(page);
+        assert_eq!(goals, engine.goal_lists[r], "robot {r}'s goal list");
+        for (j, (page, engine)) in counters.iter().zip(&engine.counters[r]).enumerate() {
+            assert_eq!(page, engine, "c[{r}][{j}]: the page's, then the engine's");
         }
     }
 }

@@ -32,8 +32,10 @@ pub enum Event {
     },
     /// The robot achieved its last goal; §3.3.1: it "remains still" from now on.
     Finish { robot: usize },
-    /// §3.3.3: a goal put on the robot's list (at step 0 its mission goals), with its
-    /// root and the robot that offered it in an rRGC, if one did.
+    /// §3.3.3: a goal put at the end of the robot's list (at step 0 its mission goals),
+    /// with its root and the robot that offered it in an rRGC, if one did; `subgoal`: one
+    /// added during the mission (offered or generated), which the robot's
+    /// `subgoals_added` counts.
     Goal {
         robot: usize,
         #[serde(serialize_with = "named")]
@@ -41,6 +43,18 @@ pub enum Event {
         #[serde(serialize_with = "named")]
         root: Cue,
         offered_by: Option<usize>,
+        subgoal: bool,
+    },
+    /// §3.3.3: a goal taken off the robot's list after an achievement because its root
+    /// is no longer a goal ("which are redundant"), told by the removal itself
+    /// ([`crate::model::goals::GoalList::achieve_telling`]). The achieved goal leaves
+    /// the list with its `achieve` event.
+    Redundant {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        cue: Cue,
+        #[serde(serialize_with = "named")]
+        root: Cue,
     },
     /// §3.3.2.1: a route learned by experience, `len` sensory-action pairs from `head` to
     /// `tail`; whether its tail was then one of the robot's auto-rooted goals (map
@@ -65,8 +79,9 @@ pub enum Event {
         subgoal: bool,
     },
     /// §3.3.4.1: rRGC(R, r, Q, q): the robot offers `to` its route from `head` to `goal`.
-    /// §3.3.5: under `credit_for: answer` (the default) a robot's first rRGC to an RGC is
-    /// the one its helper credits it for.
+    /// `first`: the first rRGC of the robot's answer to this RGC, the one that counts the
+    /// answer in its `rgc_answered` (§3.1's c_i). Who credits it, and for what, is told by
+    /// the `counter` events that follow.
     #[strum_discriminants(strum(serialize = "rrgc"))]
     #[serde(rename = "rrgc")]
     RRgc {
@@ -77,6 +92,18 @@ pub enum Event {
         #[serde(serialize_with = "named")]
         head: Cue,
         len: usize,
+        first: bool,
+    },
+    /// §3.3.5: the robot's counter c[robot][peer] of a peer now holds `credits` credits
+    /// and stands at `value`, the number the co-operation rule compares (the credits plus
+    /// `counter_prior`). Told for every counter at step 0, and after every credit, from
+    /// where the mission credits, so every reading of who credits and for what is told
+    /// as it was applied.
+    Counter {
+        robot: usize,
+        peer: usize,
+        credits: u32,
+        value: f64,
     },
     /// §3.3.5: the robot ignored `to`'s RGC while holding a route it could have offered;
     /// whether its counter of `to` was then 0, and whether it had finished its own goals.
@@ -130,9 +157,11 @@ impl Event {
             | Event::Achieve { robot, .. }
             | Event::Finish { robot }
             | Event::Goal { robot, .. }
+            | Event::Redundant { robot, .. }
             | Event::Learn { robot, .. }
             | Event::Rgc { robot, .. }
             | Event::RRgc { robot, .. }
+            | Event::Counter { robot, .. }
             | Event::Refuse { robot, .. }
             | Event::Cm { robot, .. }
             | Event::Sas { robot, .. }
@@ -347,7 +376,7 @@ impl SeriesRow {
             Event::Achieve { subgoal: false, .. } => self.goals_achieved += 1,
             Event::Achieve { subgoal: true, .. } => self.subgoals_achieved += 1,
             Event::Finish { .. } => self.robots_finished += 1,
-            Event::Goal { .. } => {}
+            Event::Goal { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
             Event::Learn {
                 map_contribution, ..
             } => {
@@ -415,70 +444,50 @@ mod tests {
     use crate::model::policy::{Credit, Policy, K};
     use strum::IntoEnumIterator;
 
-    /// Each robot's tally and messages sent, rebuilt from the events and the actions.
-    fn tallies(rec: &Recording, robots: usize) -> Vec<(Tally, MessageCounts)> {
-        let mut out = vec![(Tally::default(), MessageCounts::default()); robots];
-        // A responder's answers (`rgc_answered`) count once per RGC, at its first rRGC.
-        let mut answered = vec![false; robots];
+    /// A goal as the page lists it: its cue, its root and who offered it.
+    type Listed = (Cue, Cue, Option<usize>);
+
+    /// What the watch page holds once it has applied a whole recording, applied as
+    /// watch.js's `apply` does: simple counts of the events it is given, the goal lists
+    /// from `goal`, `achieve` and `redundant` events, the counters from `counter` events.
+    struct Replayed {
+        /// Each robot's tally and messages sent.
+        tallies: Vec<(Tally, MessageCounts)>,
+        goals: Vec<Vec<Listed>>,
+        /// c[j][i] at `j * robots + i`: credits and value, `None` if never told.
+        counters: Vec<Option<(u32, f64)>>,
+    }
+
+    fn replay(rec: &Recording, robots: usize) -> Replayed {
+        let mut page = Replayed {
+            tallies: vec![(Tally::default(), MessageCounts::default()); robots],
+            goals: vec![Vec::new(); robots],
+            counters: vec![None; robots * robots],
+        };
+        let remove = |list: &mut Vec<Listed>, cue: Cue| {
+            let at = list.iter().position(|g| g.0 == cue);
+            list.remove(at.expect("a goal removed was in the list"));
+        };
         for &(step, e) in rec.events() {
-            let (t, m) = &mut out[e.robot()];
+            count(&mut page.tallies, step, e);
             match e {
-                Event::Arrive { .. } => t.cues_found += 1,
-                Event::Achieve { subgoal, .. } => {
-                    if subgoal {
-                        t.subgoals_achieved += 1
-                    } else {
-                        t.goals_achieved += 1
-                    }
+                Event::Achieve { robot, cue, .. } | Event::Redundant { robot, cue, .. } => {
+                    remove(&mut page.goals[robot], cue)
                 }
-                Event::Finish { .. } => {}
-                Event::Goal { .. } => t.subgoals_added += (step > 0) as u64,
-                Event::Learn {
-                    map_contribution,
-                    subgoal,
-                    mission_goal,
+                Event::Goal {
+                    robot,
+                    cue,
+                    root,
+                    offered_by,
                     ..
-                } => {
-                    t.routes_by_experience += 1;
-                    t.map_contribution += map_contribution as u64;
-                    t.subgoal_routes_by_experience += subgoal as u64;
-                    t.routes_to_mission_goals += mission_goal as u64;
-                }
-                Event::Rgc { subgoal, .. } => {
-                    m.rgc += 1;
-                    if subgoal {
-                        t.rgc_subgoal += 1
-                    } else {
-                        t.rgc_auto_rooted += 1
-                    }
-                    answered.iter_mut().for_each(|a| *a = false);
-                }
-                Event::RRgc { robot, .. } => {
-                    m.rrgc += 1;
-                    if !answered[robot] {
-                        answered[robot] = true;
-                        t.rgc_answered += 1;
-                    }
-                }
-                Event::Refuse {
-                    at_zero, finished, ..
-                } => {
-                    if at_zero {
-                        t.refusals_at_zero += 1
-                    } else {
-                        t.refusals_above_zero += 1
-                    }
-                    t.refusals_when_finished += finished as u64;
-                    t.first_refusal.get_or_insert(step);
-                }
-                Event::Cm { .. } => m.cm += 1,
-                Event::Sas { to, .. } => {
-                    m.sas += 1;
-                    out[to].0.routes_received += 1;
-                }
-                Event::Abstain { .. } => t.abstentions += 1,
-                Event::Count { .. } => m.count += 1,
-                Event::End { .. } => {}
+                } => page.goals[robot].push((cue, root, offered_by)),
+                Event::Counter {
+                    robot,
+                    peer,
+                    credits,
+                    value,
+                } => page.counters[robot * robots + peer] = Some((credits, value)),
+                _ => {}
             }
         }
         let finished = rec.finished_at(robots);
@@ -490,12 +499,99 @@ mod tests {
             }
             for (r, done) in finished.iter().enumerate() {
                 if done.is_none_or(|f| step <= f) {
-                    out[r].0.steps += 1;
+                    page.tallies[r].0.steps += 1;
                     next += 1;
                 }
             }
         }
-        out
+        page
+    }
+
+    /// What one event adds to the tallies and messages counted so far, as watch.js
+    /// counts it: by its kind and flags alone.
+    fn count(out: &mut [(Tally, MessageCounts)], step: u64, e: Event) {
+        let (t, m) = &mut out[e.robot()];
+        match e {
+            Event::Arrive { .. } => t.cues_found += 1,
+            Event::Achieve { subgoal: true, .. } => t.subgoals_achieved += 1,
+            Event::Achieve { subgoal: false, .. } => t.goals_achieved += 1,
+            Event::Goal { subgoal, .. } => t.subgoals_added += subgoal as u64,
+            Event::Learn {
+                map_contribution,
+                subgoal,
+                mission_goal,
+                ..
+            } => {
+                t.routes_by_experience += 1;
+                t.map_contribution += map_contribution as u64;
+                t.subgoal_routes_by_experience += subgoal as u64;
+                t.routes_to_mission_goals += mission_goal as u64;
+            }
+            Event::Rgc { subgoal, .. } => {
+                m.rgc += 1;
+                if subgoal {
+                    t.rgc_subgoal += 1
+                } else {
+                    t.rgc_auto_rooted += 1
+                }
+            }
+            Event::RRgc { first, .. } => {
+                m.rrgc += 1;
+                t.rgc_answered += first as u64;
+            }
+            Event::Refuse {
+                at_zero, finished, ..
+            } => {
+                if at_zero {
+                    t.refusals_at_zero += 1
+                } else {
+                    t.refusals_above_zero += 1
+                }
+                t.refusals_when_finished += finished as u64;
+                t.first_refusal.get_or_insert(step);
+            }
+            Event::Cm { .. } => m.cm += 1,
+            Event::Sas { to, .. } => {
+                m.sas += 1;
+                out[to].0.routes_received += 1;
+            }
+            Event::Abstain { .. } => t.abstentions += 1,
+            Event::Count { .. } => m.count += 1,
+            Event::Finish { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
+            Event::End { .. } => {}
+        }
+    }
+
+    /// The engine's own state at the end of the mission, read through the library from a
+    /// mission nobody records: each robot's goal list, and every counter c[j][i] (j ≠ i)
+    /// as credits and value, `None` on the diagonal.
+    type EngineEnd = (Vec<Vec<Listed>>, Vec<Option<(u32, f64)>>);
+
+    fn engine_end(testbed: &Testbed, config: MissionConfig, seed: u64) -> EngineEnd {
+        let mut m = Mission::new(testbed, config, seed).unwrap();
+        while !m.is_over() {
+            m.step();
+        }
+        let cue = |id| testbed.cue(id);
+        let goals = m
+            .team()
+            .iter()
+            .map(|x| {
+                x.goals()
+                    .iter()
+                    .map(|g| (cue(g.cue), cue(g.root), g.offered_by))
+                    .collect()
+            })
+            .collect();
+        let n = config.robots;
+        let c = m.counters();
+        let counters = (0..n * n)
+            .map(|at| {
+                let (j, i) = (at / n, at % n);
+                (j != i).then(|| (c.get(j, i), c.value(j, i)))
+            })
+            .collect();
+        (goals, counters)
     }
 
     fn check(testbed: &Testbed, config: MissionConfig, seed: u64) -> (MissionResult, Recording) {
@@ -529,9 +625,26 @@ mod tests {
             )
         };
         assert_eq!(ends, poses.iter().map(at).collect::<Vec<_>>());
-        for (x, (tally, sent)) in result.robots.iter().zip(tallies(&rec, config.robots)) {
-            assert_eq!(x.tally, tally, "robot {}", x.robot);
-            assert_eq!(x.messages_sent, sent, "robot {}", x.robot);
+        let page = replay(&rec, config.robots);
+        for (x, (tally, sent)) in result.robots.iter().zip(&page.tallies) {
+            assert_eq!(x.tally, *tally, "robot {}", x.robot);
+            assert_eq!(x.messages_sent, *sent, "robot {}", x.robot);
+        }
+        let (goals, counters) = engine_end(testbed, config, seed);
+        for (r, (page, engine)) in page.goals.iter().zip(&goals).enumerate() {
+            assert_eq!(page, engine, "robot {r}'s goal list");
+        }
+        // Values by their bits: the page must show the number the rule compared.
+        let n = config.robots;
+        for (at, (page, engine)) in page.counters.iter().zip(&counters).enumerate() {
+            let bits = |c: &Option<(u32, f64)>| c.map(|(k, v)| (k, v.to_bits()));
+            assert_eq!(
+                bits(page),
+                bits(engine),
+                "c[{}][{}]: the page has {page:?}, the engine {engine:?}",
+                at / n,
+                at % n
+            );
         }
         assert_eq!(
             rec.finished_at(config.robots),
@@ -545,6 +658,155 @@ mod tests {
         assert_eq!(last.step, result.steps_run);
         assert_eq!(last.messages(), result.messages);
         (result, rec)
+    }
+
+    /// A case of [`every_option_value_replays_to_the_engine`]: its label, testbed and
+    /// configuration.
+    type Case<'t> = (String, &'t Testbed, MissionConfig);
+
+    /// The base mission of [`every_option_value_replays_to_the_engine`], small, at k = 1,
+    /// so that it credits and refuses.
+    fn option_base() -> MissionConfig {
+        MissionConfig {
+            robots: 6,
+            goals: 16,
+            policy: Policy::Local { k: K::Finite(1.0) },
+            max_steps: 400_000,
+            ..MissionConfig::default()
+        }
+    }
+
+    /// Every value of every two- or three-valued option, on the base: each taken from the
+    /// option's own list of names, so a value added later is covered too. The mismatch
+    /// option runs on the dotted testbed, where routes can mismatch at all.
+    fn enum_cases<'t>(kirke: &'t Testbed, dotted: &'t Testbed) -> Vec<Case<'t>> {
+        use crate::model::memory::Mismatch;
+        use crate::model::mission::{
+            CreditFor, FinishedAnswer, GoalSequence, KnownOffer, OwnRoute, Regenerate, RgcGoal,
+            RgcWhen, StartCells,
+        };
+        use crate::model::robot::Blocked;
+        use strum::VariantNames;
+
+        let base = option_base();
+        let mut cases: Vec<Case<'t>> = Vec::new();
+        macro_rules! every {
+            ($ty:ty, $name:literal, |$c:ident, $v:ident| $set:expr) => {
+                for name in <$ty as VariantNames>::VARIANTS {
+                    let $v: $ty = name.parse().unwrap();
+                    let mut $c = base;
+                    $set;
+                    cases.push((format!("{} {name}", $name), kirke, $c));
+                }
+            };
+        }
+        every!(Credit, "credit", |c, v| c.credit = v);
+        every!(CreditFor, "credit_for", |c, v| c.exchange.credit_for = v);
+        every!(RgcGoal, "rgc_goal", |c, v| c.exchange.rgc_goal = v);
+        every!(RgcWhen, "rgc_when", |c, v| c.exchange.rgc_when = v);
+        every!(OwnRoute, "own_route", |c, v| c.exchange.own_route = v);
+        every!(FinishedAnswer, "finished_answer", |c, v| c
+            .exchange
+            .finished_answer =
+            v);
+        every!(KnownOffer, "known_offer", |c, v| c.exchange.known_offer = v);
+        every!(Regenerate, "regenerate", |c, v| c.exchange.regenerate = v);
+        every!(Blocked, "blocked", |c, v| c.blocked = v);
+        every!(StartCells, "start_cells", |c, v| c.start_cells = v);
+        every!(GoalSequence, "goal_list", |c, v| c.goal_list = v);
+        every!(GoalOrder, "goal_order", |c, v| c.goal_order = v);
+        for name in <Mismatch as VariantNames>::VARIANTS {
+            let mismatch = name.parse().unwrap();
+            let c = MissionConfig { mismatch, ..base };
+            cases.push((format!("mismatch {name} (dotted)"), dotted, c));
+        }
+        cases
+    }
+
+    /// The policies, k from ∞ to below 0, counter priors, and what decides the counters
+    /// crossed: who credits, for what, under which rule, from which start.
+    fn counter_cases(kirke: &Testbed) -> Vec<Case<'_>> {
+        use crate::model::mission::CreditFor;
+        use crate::model::policy::PolicyKind;
+
+        let base = option_base();
+        let mut cases: Vec<Case<'_>> = Vec::new();
+        for &kind in PolicyKind::ALL {
+            let policy = Policy::new(kind, K::Finite(1.0), 1.0);
+            let c = MissionConfig { policy, ..base };
+            cases.push((format!("policy {}", kind.name()), kirke, c));
+        }
+        for k in ["inf", "2", "0.5", "0", "-1"] {
+            let k: K = k.parse().unwrap();
+            for kind in [PolicyKind::Local, PolicyKind::Probabilistic] {
+                let policy = Policy::new(kind, k, 1.0);
+                let c = MissionConfig { policy, ..base };
+                cases.push((format!("{} k {k}", kind.name()), kirke, c));
+            }
+        }
+        for counter_prior in [1.0, 0.5, 2.5] {
+            let c = MissionConfig {
+                counter_prior,
+                ..base
+            };
+            cases.push((format!("counter_prior {counter_prior}"), kirke, c));
+        }
+        for credit in [Credit::Own, Credit::Overheard] {
+            for credit_for in [CreditFor::Answer, CreditFor::Route, CreditFor::Offer] {
+                for kind in [PolicyKind::Local, PolicyKind::Probabilistic] {
+                    for prior in [0.0, 1.0] {
+                        let mut c = MissionConfig {
+                            credit,
+                            policy: Policy::new(kind, K::Finite(1.0), 1.0),
+                            counter_prior: prior,
+                            ..base
+                        };
+                        c.exchange.credit_for = credit_for;
+                        let (credit, credit_for) = (credit.name(), credit_for.name());
+                        let label = format!(
+                            "{credit} credit, for {credit_for}, {}, prior {prior}",
+                            kind.name()
+                        );
+                        cases.push((label, kirke, c));
+                    }
+                }
+            }
+        }
+        cases
+    }
+
+    /// Every value of every option of the model (the readings, the policies, k and the
+    /// counter prior), one at a time from a base that credits and refuses, and the
+    /// options that decide the counters crossed: the counters, goal lists and tallies a
+    /// page applies from the recording are the engine's (tests/watch.rs does the same
+    /// through the page itself, in Chromium).
+    #[test]
+    fn every_option_value_replays_to_the_engine() {
+        let kirke = Testbed::kirke1998();
+        let dotted = Testbed::built_in("kirke1998-dotted").unwrap();
+        let mut cases = enum_cases(&kirke, &dotted);
+        cases.extend(counter_cases(&kirke));
+        let mut ends = std::collections::HashMap::new();
+        for (label, testbed, config) in &cases {
+            let seed = 7;
+            // Shown with a failure: which case it was.
+            eprintln!("{label}, seed {seed}");
+            let (result, _) = check(testbed, *config, seed);
+            assert!(result.robot_steps > 0, "{label}");
+            ends.insert(label.clone(), engine_end(testbed, *config, seed).1);
+        }
+        // The options that change the counters did change them here, so the comparison
+        // above had something to catch.
+        let base_counters = &ends["credit own"];
+        for label in [
+            "credit overheard",
+            "credit_for route",
+            "credit_for offer",
+            "counter_prior 1",
+            "policy probabilistic",
+        ] {
+            assert_ne!(&ends[label], base_counters, "{label} changed no counter");
+        }
     }
 
     /// The recorded actions and events give back exactly what the mission reports,
@@ -654,13 +916,24 @@ mod tests {
         let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
         assert_eq!(
             first,
-            serde_json::json!({"step": 0, "kind": "goal", "robot": 0, "cue": "[A,red]", "root": "[A,red]", "offered_by": null})
+            serde_json::json!({"step": 0, "kind": "goal", "robot": 0, "cue": "[A,red]", "root": "[A,red]", "offered_by": null, "subgoal": false})
         );
         let rrgc = text.lines().find(|l| l.contains("\"rrgc\"")).unwrap();
         let v: serde_json::Value = serde_json::from_str(rrgc).unwrap();
-        for key in ["step", "robot", "to", "goal", "head", "len"] {
+        for key in ["step", "robot", "to", "goal", "head", "len", "first"] {
             assert!(v.get(key).is_some(), "{key} in {rrgc}");
         }
+        // The counters' start, after the goals of step 0: 3 robots, 6 counters.
+        let start: Vec<serde_json::Value> = text
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .filter(|v: &serde_json::Value| v["kind"] == "counter" && v["step"] == 0)
+            .collect();
+        assert_eq!(start.len(), 6);
+        assert_eq!(
+            start[0],
+            serde_json::json!({"step": 0, "kind": "counter", "robot": 0, "peer": 1, "credits": 0, "value": 0.0})
+        );
         let kinds: Vec<&str> = EventKind::iter().map(|k| k.name()).collect();
         assert!(
             kinds.contains(&"rrgc") && kinds.contains(&"refuse"),

@@ -102,11 +102,11 @@ impl<R: Recorder> Mission<'_, R> {
         let credit_for = self.config.exchange.credit_for;
         for i in 0..self.offers.len() {
             let Offer { from, head, len } = self.offers[i];
-            if i == 0 || self.offers[i - 1].from != from {
+            // The first rRGC of `from`'s answer: the answer is counted, and credited
+            // under `answer`, once.
+            let first = i == 0 || self.offers[i - 1].from != from;
+            if first {
                 self.count_answer(from);
-                if credit_for == CreditFor::Answer {
-                    self.credit(r, from);
-                }
             }
             self.bus.send(Message::RRgc {
                 from,
@@ -121,8 +121,16 @@ impl<R: Recorder> Mission<'_, R> {
                 goal: m.testbed.cue(goal),
                 head: m.testbed.cue(head),
                 len,
+                first,
             });
-            if credit_for == CreditFor::Offer {
+            // Credited after its rRGC is sent, so that a recorder hears the answer, then
+            // the counters it moved.
+            let credited = match credit_for {
+                CreditFor::Answer => first,
+                CreditFor::Offer => true,
+                CreditFor::Route => false,
+            };
+            if credited {
                 self.credit(r, from);
             }
         }
@@ -163,7 +171,7 @@ impl<R: Recorder> Mission<'_, R> {
         let m = &mut self.team[r];
         let before = m.goals.len();
         m.tally.subgoals_added += m.goals.add_and_generate(new_goals, &m.memory) as u64;
-        self.tell_goals(r, before);
+        self.tell_goals(r, before, true);
     }
 
     /// §3.3.4.1, §3.3.5: robot `r` at `head` sends CM(R, r, Q, head) to `from`, which
@@ -223,7 +231,7 @@ impl<R: Recorder> Mission<'_, R> {
             let m = &mut self.team[r];
             let before = m.goals.len();
             m.tally.subgoals_added += m.goals.regenerate(goal, &m.memory) as u64;
-            self.tell_goals(r, before);
+            self.tell_goals(r, before, true);
         }
     }
 
@@ -232,13 +240,45 @@ impl<R: Recorder> Mission<'_, R> {
     /// it; under the "overheard" rule every robot that hears the broadcast does.
     fn credit(&mut self, requester: usize, responder: usize) {
         match self.config.credit {
-            Credit::Own => self.counters.credit(requester, responder),
+            Credit::Own => self.credit_counter(requester, responder),
             Credit::Overheard => {
                 for j in (0..self.team.len()).filter(|&j| j != responder) {
-                    self.counters.credit(j, responder);
+                    self.credit_counter(j, responder);
                 }
             }
         }
+    }
+
+    /// Robot `j` credits robot `i`: c[j][i] += 1, told with the value the counter now
+    /// has, so what a recorder hears is what the rule will compare.
+    fn credit_counter(&mut self, j: usize, i: usize) {
+        self.counters.credit(j, i);
+        self.tell_counter(j, i);
+    }
+
+    /// Tells the recorder where every counter c[j][i] (j ≠ i) stands at the start, so
+    /// that a trace or the watch page has each counter's value from the mission, the
+    /// prior included, and never adds the prior itself.
+    pub(super) fn tell_counters(&mut self) {
+        if R::ON {
+            let n = self.team.len();
+            for j in 0..n {
+                for i in (0..n).filter(|&i| i != j) {
+                    self.tell_counter(j, i);
+                }
+            }
+        }
+    }
+
+    /// Tells the recorder where counter c[j][i] stands now: its credits, and its value
+    /// as §3.3.5's rule compares it.
+    fn tell_counter(&mut self, j: usize, i: usize) {
+        self.tell(|m| Event::Counter {
+            robot: j,
+            peer: i,
+            credits: m.counters.get(j, i),
+            value: m.counters.value(j, i),
+        });
     }
 
     /// Robot `responder` has answered an RGC with at least one rRGC: the team count c_i

@@ -169,8 +169,9 @@ impl<'t, R: Recorder> Mission<'t, R> {
             recorder,
         };
         for r in 0..mission.team.len() {
-            mission.tell_goals(r, 0);
+            mission.tell_goals(r, 0, false);
         }
+        mission.tell_counters();
         Ok(mission)
     }
 
@@ -183,8 +184,9 @@ impl<'t, R: Recorder> Mission<'t, R> {
         }
     }
 
-    /// Tells the recorder of robot `r`'s goals from position `from` of its list on.
-    fn tell_goals(&mut self, r: usize, from: usize) {
+    /// Tells the recorder of robot `r`'s goals from position `from` of its list on (new
+    /// goals go to the end, §3.3.3), as subgoals added during the mission if `subgoal`.
+    fn tell_goals(&mut self, r: usize, from: usize, subgoal: bool) {
         if R::ON {
             let cue = |id: CueId| self.testbed.cue(id);
             let added: Vec<Event> = self.team[r]
@@ -196,6 +198,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
                     cue: cue(g.cue),
                     root: cue(g.root),
                     offered_by: g.offered_by,
+                    subgoal,
                 })
                 .collect();
             for e in added {
@@ -531,7 +534,17 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// §3.3.3: if `here` is one of robot `r`'s goals it is achieved; a subgoal leads on
     /// to its root. Returns whether the robot now follows a route to that root.
     fn achieve(&mut self, r: usize, here: CueId) -> bool {
-        let Some(goal) = self.team[r].goals.achieve(here) else {
+        // The goals the removal cascade takes with it, kept only for a recorder: a
+        // mission nobody records makes the plain call.
+        let mut redundant = Vec::new();
+        let achieved = if R::ON {
+            self.team[r]
+                .goals
+                .achieve_telling(here, |g| redundant.push(*g))
+        } else {
+            self.team[r].goals.achieve(here)
+        };
+        let Some(goal) = achieved else {
             return false;
         };
         self.tell(|m| Event::Achieve {
@@ -540,6 +553,13 @@ impl<'t, R: Recorder> Mission<'t, R> {
             root: m.testbed.cue(goal.root),
             subgoal: !goal.is_auto_rooted(),
         });
+        for g in redundant {
+            self.tell(|m| Event::Redundant {
+                robot: r,
+                cue: m.testbed.cue(g.cue),
+                root: m.testbed.cue(g.root),
+            });
+        }
         if goal.is_auto_rooted() {
             self.team[r].tally.goals_achieved += 1;
             false

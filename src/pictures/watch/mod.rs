@@ -34,7 +34,8 @@ pub struct MapPicture {
 /// One recorded mission, as the page needs it.
 pub struct Watched<'a, C: Serialize> {
     pub testbed: &'a Testbed,
-    /// The run's configuration (shown, and read for the credit option and the goals).
+    /// The run's configuration (shown, and read for the number of goals a chart's axis
+    /// needs; what the model did is read from the recording alone).
     pub config: &'a C,
     pub seed: u64,
     pub result: &'a MissionResult,
@@ -64,6 +65,9 @@ struct PageData<'a, C: Serialize> {
     /// Event kinds by code (their order in [`EventKind`]), and each kind's fields in the order they follow the robot.
     kinds: Vec<&'static str>,
     fields: BTreeMap<&'static str, Vec<&'static str>>,
+    /// The fields, by kind, whose numbers index `reals`, and the table itself.
+    real_fields: BTreeMap<&'static str, Vec<&'static str>>,
+    reals: Vec<f64>,
     actions_count: u64,
     /// base64 of the packed actions (see [`crate::model::record::ActionLog`]).
     actions: String,
@@ -94,8 +98,13 @@ struct MapGeometry {
 }
 
 /// An event as the page's numbers: its kind, then its fields by name. Cues are ids,
-/// "no robot" is -1 and flags are bits.
-fn encode(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
+/// "no robot" is -1 and flags are bits; a real number (a counter's value) is the index
+/// of its entry in the page's table of reals, and is listed in `reals`.
+fn encode(
+    e: &Event,
+    cue: &impl Fn(Cue) -> i64,
+    real: &mut impl FnMut(f64) -> i64,
+) -> Vec<(&'static str, i64)> {
     let bit = |b: bool, v: i64| if b { v } else { 0 };
     match *e {
         Event::Arrive { cue: c, .. } => vec![("cue", cue(c))],
@@ -114,12 +123,15 @@ fn encode(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
             cue: c,
             root,
             offered_by,
+            subgoal,
             ..
         } => vec![
             ("cue", cue(c)),
             ("root", cue(root)),
             ("offered_by", offered_by.map_or(-1, |r| r as i64)),
+            ("subgoal", subgoal as i64),
         ],
+        Event::Redundant { cue: c, root, .. } => vec![("cue", cue(c)), ("root", cue(root))],
         Event::Learn {
             head,
             tail,
@@ -137,9 +149,39 @@ fn encode(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
                 bit(map_contribution, 1) | bit(subgoal, 2) | bit(mission_goal, 4),
             ),
         ],
+        Event::Counter {
+            peer,
+            credits,
+            value,
+            ..
+        } => vec![
+            ("peer", peer as i64),
+            ("credits", credits as i64),
+            ("value", real(value)),
+        ],
+        Event::End { x, y, heading, .. } => vec![
+            ("x", x as i64),
+            ("y", y as i64),
+            ("heading", heading as i64),
+        ],
+        _ => encode_message(e, cue),
+    }
+}
+
+/// A message on the bus (and a refusal to send one) as the page's numbers, as
+/// [`encode`] does a robot's own events.
+fn encode_message(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
+    let bit = |b: bool, v: i64| if b { v } else { 0 };
+    match *e {
         Event::Rgc { goal, subgoal, .. } => vec![("goal", cue(goal)), ("subgoal", subgoal as i64)],
         // An rRGC answers the RGC just before it: the page takes `to` and `goal` from it.
-        Event::RRgc { head, len, .. } => vec![("head", cue(head)), ("len", len as i64)],
+        Event::RRgc {
+            head, len, first, ..
+        } => vec![
+            ("head", cue(head)),
+            ("len", len as i64),
+            ("first", first as i64),
+        ],
         Event::Sas {
             to,
             goal,
@@ -165,11 +207,10 @@ fn encode(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i64)> {
             vec![("to", to as i64), ("goal", cue(goal)), ("head", cue(head))]
         }
         Event::Count { value, .. } => vec![("value", value as i64)],
-        Event::End { x, y, heading, .. } => vec![
-            ("x", x as i64),
-            ("y", y as i64),
-            ("heading", heading as i64),
-        ],
+        _ => unreachable!(
+            "{:?} is a robot's own event, which encode() writes",
+            e.kind()
+        ),
     }
 }
 
@@ -183,11 +224,22 @@ fn varint(out: &mut Vec<u8>, v: i64) {
     out.push(z as u8);
 }
 
+/// The fields, by event kind, that are indexes into the page's table of reals.
+const REAL_FIELDS: &[(&str, &str)] = &[("counter", "value")];
+
+/// The events as numbers, as the page reads them.
+struct EncodedEvents {
+    bytes: Vec<u8>,
+    /// Each kind's field names in the order they follow the robot.
+    fields: BTreeMap<&'static str, Vec<&'static str>>,
+    /// The fields, by kind, that are indexes into `reals`.
+    real_fields: BTreeMap<&'static str, Vec<&'static str>>,
+    /// The real numbers the events name, each once, in order of first use.
+    reals: Vec<f64>,
+}
+
 /// The events as varints, and each kind's field names in the order they follow.
-fn encode_events(
-    testbed: &Testbed,
-    events: &[(u64, Event)],
-) -> (Vec<u8>, BTreeMap<&'static str, Vec<&'static str>>) {
+fn encode_events(testbed: &Testbed, events: &[(u64, Event)]) -> EncodedEvents {
     let ids: HashMap<Cue, i64> = testbed
         .cues()
         .iter()
@@ -195,6 +247,16 @@ fn encode_events(
         .map(|(i, &c)| (c, i as i64))
         .collect();
     let cue = |c: Cue| ids[&c];
+    let mut reals = Vec::new();
+    // By bits, so each value the mission had is told exactly (JSON numbers round-trip
+    // an f64 in JavaScript).
+    let mut real_ids: HashMap<u64, i64> = HashMap::new();
+    let mut real = |x: f64| {
+        *real_ids.entry(x.to_bits()).or_insert_with(|| {
+            reals.push(x);
+            reals.len() as i64 - 1
+        })
+    };
     let mut fields = BTreeMap::new();
     let mut bytes = Vec::with_capacity(events.len() * 6);
     let mut last = 0;
@@ -210,7 +272,7 @@ fn encode_events(
             _ => {}
         }
         let kind = e.kind();
-        let values = encode(e, &cue);
+        let values = encode(e, &cue, &mut real);
         fields
             .entry(kind.name())
             .or_insert_with(|| values.iter().map(|(name, _)| *name).collect());
@@ -222,7 +284,16 @@ fn encode_events(
         }
         last = *step;
     }
-    (bytes, fields)
+    let mut real_fields: BTreeMap<&'static str, Vec<&'static str>> = BTreeMap::new();
+    for &(kind, field) in REAL_FIELDS {
+        real_fields.entry(kind).or_default().push(field);
+    }
+    EncodedEvents {
+        bytes,
+        fields,
+        real_fields,
+        reals,
+    }
 }
 
 const BASE64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -335,10 +406,8 @@ fn thousands(n: u64) -> String {
     out
 }
 
-/// The watch page of a recorded mission, with the testbed drawn as `map`.
-pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String, WatchError> {
-    let log = w.recording.actions().ok_or(WatchError::NoActions)?;
-    let t = w.testbed;
+/// The testbed as the page draws and moves robots on it.
+fn testbed_data(t: &Testbed) -> TestbedData<'_> {
     let mut free = String::with_capacity(t.width() * t.height());
     for y in 0..t.height() {
         for x in 0..t.width() {
@@ -358,16 +427,24 @@ pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String
             }
         }
     }
-    let (events, fields) = encode_events(t, w.recording.events());
+    TestbedData {
+        name: t.name(),
+        width: t.width(),
+        height: t.height(),
+        free,
+        cues,
+    }
+}
+
+/// The watch page of a recorded mission, with the testbed drawn as `map`.
+pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String, WatchError> {
+    let log = w.recording.actions().ok_or(WatchError::NoActions)?;
+    let t = w.testbed;
+    let encoded = encode_events(t, w.recording.events());
     let data = PageData {
-        format: 1,
-        testbed: TestbedData {
-            name: t.name(),
-            width: t.width(),
-            height: t.height(),
-            free,
-            cues,
-        },
+        // 2: the model's own counters, goal-list removals and answers are recorded.
+        format: 2,
+        testbed: testbed_data(t),
         map: MapGeometry {
             width: map.width,
             height: map.height,
@@ -384,10 +461,12 @@ pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String
         seed: w.seed,
         config: w.config,
         kinds: EventKind::iter().map(|k| k.name()).collect(),
-        fields,
+        fields: encoded.fields,
+        real_fields: encoded.real_fields,
+        reals: encoded.reals,
         actions_count: log.len(),
         actions: base64(log.bytes()),
-        events: base64(&events),
+        events: base64(&encoded.bytes),
         events_count: w.recording.events().len(),
     };
     // `<` only occurs inside JSON strings, where \u003c reads the same, so no `</script>`

@@ -1,6 +1,10 @@
 // The watch page's replay: robots moved from their recorded actions on the testbed grid,
-// the team's state rebuilt from the recorded events, drawn on the map, the charts and
+// the team's state applied from the recorded events, drawn on the map, the charts and
 // the panels. Everything comes from the JSON in #mission-data; nothing is fetched.
+//
+// No rule of the model is worked out here: goal lists, peer counters and the counts of
+// answers come as the mission recorded them (a goal added or found redundant, a counter's
+// new value, an rRGC marked as an answer's first), and the page applies and counts them.
 "use strict";
 
 // Errors are written into the page, so a headless browser's DOM dump shows them.
@@ -56,9 +60,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
 
   // ---------------------------------------------------------------- events
   const FIELDS = D.fields;
+  const REAL_FIELDS = D.real_fields;
   // Zigzag LEB128 varints: per event the steps since the last one, the kind, the robot
-  // and the kind's fields. An rRGC answers the RGC just before it, whose requester and
-  // goal it takes.
+  // and the kind's fields; a real field is an index into D.reals. An rRGC answers the
+  // RGC just before it, whose requester and goal it takes.
   const events = [];
   {
     const b = Uint8Array.from(atob(D.events), (c) => c.charCodeAt(0));
@@ -81,6 +86,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       const kind = D.kinds[next()];
       const e = { step, kind, robot: next(), i: events.length };
       for (const f of FIELDS[kind]) e[f] = next();
+      for (const f of REAL_FIELDS[kind] || []) e[f] = D.reals[e[f]];
       if (kind === "rgc") rgc = e;
       if (kind === "rrgc") {
         e.to = rgc.robot;
@@ -161,7 +167,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   }
 
   // ---------------------------------------------------------------- the team's state
-  // Rebuilt from the events: goal lists (§3.3.3), peer counters (§3.3.5), routes and
+  // Applied from the events: goal lists (§3.3.3), peer counters (§3.3.5), routes and
   // counts. Moving forward applies the new events; moving back starts again from 0.
   function freshState() {
     return {
@@ -170,9 +176,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       found: Array.from({ length: N }, () => new Set()),
       achieved: Array.from({ length: N }, () => new Set()),
       routes: Array.from({ length: N }, () => []),
-      counters: new Uint32Array(N * N),
-      rgcOf: -1,
-      credited: new Set(),
+      // c[j][i] at j * N + i: its value as the rule compares it, and its credits.
+      counters: new Float64Array(N * N),
+      credits: new Uint32Array(N * N),
       robot: Array.from({ length: N }, () => ({
         goals_achieved: 0, subgoals_achieved: 0, cues_found: 0, routes_by_experience: 0,
         map_contribution: 0, routes_to_mission_goals: 0, subgoal_routes_by_experience: 0,
@@ -187,6 +193,14 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   let state = freshState();
   let initialGoals = 0;
 
+  // Takes goal `cue` off robot r's list, as an achievement or a redundant-goal event says.
+  function removeGoal(s, r, cue) {
+    const list = s.goals[r];
+    const at = list.findIndex((g) => g.cue === cue);
+    if (at < 0) throw new Error("robot " + r + " has no goal (cue " + cue + ") to remove");
+    list.splice(at, 1);
+  }
+
   function apply(s, e) {
     const me = s.robot[e.robot];
     // Messages, counted by kind for the team and for their sender.
@@ -199,31 +213,24 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         me.cues_found++;
         s.found[e.robot].add(e.cue);
         break;
-      case "achieve": {
-        // §3.3.3: remove the goal, then every goal whose root is no longer a goal, in
-        // one pass in list order (every root stands before its subgoals).
-        const list = s.goals[e.robot];
-        const inList = new Set(list.map((g) => g.cue));
-        inList.delete(e.cue);
-        s.goals[e.robot] = list.filter((g) => {
-          if (g.cue === e.cue) return false;
-          const keep = g.cue === g.root || inList.has(g.root);
-          if (!keep) inList.delete(g.cue);
-          return keep;
-        });
+      case "achieve":
+        // The goals the removal takes with it follow as "redundant" events.
+        removeGoal(s, e.robot, e.cue);
         if (e.subgoal) me.subgoals_achieved++;
         else {
           me.goals_achieved++;
           s.achieved[e.robot].add(e.cue);
         }
         break;
-      }
+      case "redundant":
+        removeGoal(s, e.robot, e.cue);
+        break;
       case "finish":
         me.finished_at = e.step;
         break;
       case "goal":
         s.goals[e.robot].push({ cue: e.cue, root: e.root, by: e.offered_by });
-        if (e.step > 0) me.subgoals_added++;
+        if (e.subgoal) me.subgoals_added++;
         break;
       case "learn":
         me.routes_by_experience++;
@@ -235,19 +242,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "rgc":
         if (e.subgoal) me.rgc_subgoal++;
         else me.rgc_auto_rooted++;
-        s.rgcOf = e.i;
-        s.credited = new Set();
         break;
       case "rrgc":
-        // §3.3.5: a peer that answers is credited once per RGC, by the requester (own)
-        // or by every robot that hears it (overheard).
-        if (!s.credited.has(e.robot)) {
-          s.credited.add(e.robot);
-          me.rgc_answered++;
-          if (D.config.credit === "overheard") {
-            for (let j = 0; j < N; j++) if (j !== e.robot) s.counters[j * N + e.robot]++;
-          } else s.counters[e.to * N + e.robot]++;
-        }
+        if (e.first) me.rgc_answered++;
+        break;
+      case "counter":
+        s.counters[e.robot * N + e.peer] = e.value;
+        s.credits[e.robot * N + e.peer] = e.credits;
         break;
       case "refuse":
         if (me.first_refusal === null) me.first_refusal = e.step;
@@ -285,7 +286,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   const KIND_COLOUR = {
     rgc: "#0072b2", rrgc: "#009e73", cm: "#cc79a7", sas: "#e69f00", refuse: "#d55e00",
     achieve: "#1d1d1f", finish: "#1d1d1f", learn: "#6a4c93", arrive: "#8a8a8a",
-    goal: "#8a8a8a", abstain: "#999999", count: "#56b4e9",
+    goal: "#8a8a8a", redundant: "#8a8a8a", abstain: "#999999", count: "#56b4e9", counter: "#009e73",
   };
   const cueName = (c) => "[" + CUES[c].letter + "," + CUES[c].colour + "]";
   const cueHtml = (c) => '<span class="cue ' + CUES[c].colour + '">' + cueName(c) + "</span>";
@@ -695,6 +696,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "goal":
         return R(e.robot) + " adds goal " + cueHtml(e.cue) + (e.root !== e.cue ? " &#x2190; " + cueHtml(e.root) : "") +
           (e.offered_by >= 0 ? " (offered by R" + e.offered_by + ")" : "");
+      case "redundant":
+        return R(e.robot) + " drops goal " + cueHtml(e.cue) + ": its root " + cueHtml(e.root) + " is no longer a goal";
       case "learn":
         return R(e.robot) + " learns route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.tail) + " (" + e.len + " SAPs" +
           (e.flags & 1 ? ", map contribution" : "") + ")";
@@ -706,6 +709,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "sas": return R(e.robot) + " &#x2192; " + R(e.to) + " SAS: route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.goal) + " (" + e.len + " SAPs)";
       case "abstain": return R(e.robot) + " holds back its RGC (global rule)";
       case "count": return R(e.robot) + " announces its count " + e.value;
+      case "counter":
+        return R(e.robot) + "'s counter of R" + e.peer + ": c[" + e.robot + "][" + e.peer + "] = " + fmt(e.value) +
+          " (" + e.credits + (e.credits === 1 ? " credit)" : " credits)");
       default: return e.kind;
     }
   }
@@ -713,6 +719,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["rgc", "RGC", true], ["rrgc", "rRGC", true], ["cm", "CM", true], ["sas", "SAS", true],
     ["refuse", "refusal", true], ["achieve", "goal", true], ["finish", "finish", true],
     ["learn", "route learned", false], ["arrive", "cue found", false], ["goal", "goal added", false],
+    ["redundant", "goal dropped", false], ["counter", "credit", false],
     ["abstain", "abstention", true], ["count", "count", true],
   ];
   const logOn = {};
@@ -796,7 +803,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const h = canvas.height;
     g.clearRect(0, 0, w, h);
     let max = 1;
-    for (let j = 0; j < N; j++) max = Math.max(max, s.counters[r * N + j]);
+    for (let j = 0; j < N; j++) if (j !== r) max = Math.max(max, s.counters[r * N + j]);
     const slot = (w - 30) / N;
     g.font = "10px DejaVu Sans, sans-serif";
     g.textAlign = "center";
@@ -804,12 +811,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     g.textAlign = "right";
     g.fillText(fmt(max), 26, 10);
     g.fillText("0", 26, h - 16);
-    if (s.counters.slice(r * N, r * N + N).every((v) => v === 0)) {
+    if (s.credits.slice(r * N, r * N + N).every((v) => v === 0)) {
       g.textAlign = "left";
-      g.fillText("all 0: no peer has helped robot " + r + " yet", 40, h / 2);
+      const start = N > 1 ? s.counters[r * N + (r === 0 ? 1 : 0)] : 0;
+      g.fillText("no credits: no peer has helped robot " + r + " yet" + (start ? " (every counter at " + fmt(start) + ")" : ""), 40, h / 2);
     }
     for (let j = 0; j < N; j++) {
-      const v = s.counters[r * N + j];
+      const v = j === r ? 0 : s.counters[r * N + j];
       const bh = ((h - 30) * v) / max;
       g.fillStyle = j === r ? "#ddd" : robotColour(j);
       g.fillRect(30 + j * slot + 1, h - 16 - bh, Math.max(1, slot - 2), bh);
@@ -821,17 +829,20 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     }
   }
 
-  // The summary a test reads back: every robot's pose and counts, once at the end.
+  // The summary a test reads back: every robot's pose, counts, goal list and counters
+  // c[r][·] of its peers (its own entry null), once at the end.
   function writeFinal(s, pose) {
+    const row = (a, r) => Array.from({ length: N }, (_, j) => (j === r ? null : a[r * N + j]));
     const robots = s.robot.map((me, r) => ({
       robot: r,
       x: pose[3 * r],
       y: pose[3 * r + 1],
       heading: HEADINGS[pose[3 * r + 2]],
       goals_left: s.goals[r].length,
+      goal_list: s.goals[r].map((g) => [cueName(g.cue), cueName(g.root), g.by >= 0 ? g.by : null]),
+      counters: row(s.counters, r),
+      credits: row(s.credits, r),
       steps: actionsTaken[r],
-      // Σ_j c[j][r]: the credit robot r has from its peers (§3.3.5).
-      credit_from_peers: Array.from({ length: N }, (_, j) => s.counters[j * N + r]).reduce((a, b) => a + b, 0),
       ...me,
     }));
     const final = { step: t, steps: T, robots, messages: s.messages, errors: pageErrors.length };
