@@ -1,5 +1,6 @@
 //! Sweeps as Slurm job arrays on a real one-node cluster that the test brings up
-//! (tests/common/slurm.rs): skipped, saying how to run it, where Slurm or root is missing.
+//! (tests/common/slurm.rs): built ignored, saying why, where Slurm or root is missing
+//! (except under CI, where they run and fail).
 
 use std::fs;
 use std::process::Command;
@@ -11,12 +12,12 @@ use common::{files, ok, run_small, same_files, scratch, small_spec, stdout};
 
 /// The cluster itself: an array job and a job that waits on it both run to the end.
 #[test]
+#[cfg_attr(
+    no_slurm,
+    ignore = "needs a Slurm cluster: slurm-wlm, munge and root (tests/common/tools.rs)"
+)]
 fn a_private_cluster_runs_an_array_and_its_dependent_job() {
-    let Some(cluster) =
-        Cluster::start_or_skip("a_private_cluster_runs_an_array_and_its_dependent_job")
-    else {
-        return;
-    };
+    let cluster = Cluster::start("a_private_cluster_runs_an_array_and_its_dependent_job");
     let out = cluster.dir.join("hello");
     let o = cluster.run(
         "sbatch",
@@ -72,12 +73,12 @@ fn job_ids(out: &str) -> (String, String) {
 /// --submit`: the merge job's folder is what one machine writes, and a resubmission
 /// after a task was cut short resumes that shard instead of starting it over.
 #[test]
+#[cfg_attr(
+    no_slurm,
+    ignore = "needs a Slurm cluster: slurm-wlm, munge and root (tests/common/tools.rs)"
+)]
 fn a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes() {
-    let Some(cluster) =
-        Cluster::start_or_skip("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes")
-    else {
-        return;
-    };
+    let cluster = Cluster::start("a_sweep_as_a_slurm_array_merges_to_what_one_machine_writes");
     let dir = scratch("slurm-sweep");
     let whole = dir.join("whole");
     ok(&run_small(&whole, &[]));
@@ -217,11 +218,12 @@ fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
 /// `reproduce` as a 2-task array: every stage sharded in the tasks, and the merge job
 /// leaves the folder one `reproduce` leaves, REPORT.md and the merged stages included.
 #[test]
+#[cfg_attr(
+    no_slurm,
+    ignore = "needs a Slurm cluster: slurm-wlm, munge and root (tests/common/tools.rs)"
+)]
 fn reproduce_as_a_slurm_array_ends_with_its_report() {
-    let test = "reproduce_as_a_slurm_array_ends_with_its_report";
-    let Some(cluster) = Cluster::start_or_skip(test) else {
-        return;
-    };
+    let cluster = Cluster::start("reproduce_as_a_slurm_array_ends_with_its_report");
     let dir = scratch("slurm-reproduce");
     let out = dir.join("r");
     let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))

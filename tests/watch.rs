@@ -1,7 +1,9 @@
 //! `cooplearn watch`, `run --trace` and `run --series` as a user meets them: the page is
-//! self-contained and reproducible, a real browser (headless Chromium, when installed)
-//! replays it to what `run --json` reports and to the engine's own final counters and
-//! goal lists, and the trace and series hold the run's counts.
+//! self-contained and reproducible, a real browser (headless Chromium) replays it to what
+//! `run --json` reports and to the engine's own final counters and goal lists, and the
+//! trace and series hold the run's counts. Where Chromium
+//! is missing the browser tests are built ignored (`cfg(no_chromium)`,
+//! tests/common/tools.rs).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -13,6 +15,7 @@ use cooplearn::model::mission::Mission;
 use cooplearn::model::testbed::Testbed;
 
 mod common;
+use common::tools::{self, CHROMIUM};
 use common::{cooplearn, ok, scratch, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
@@ -197,8 +200,6 @@ fn trace_and_series_hold_the_runs_counts() {
 
 // ---------------------------------------------------------------------------------
 // The real browser.
-
-const CHROMIUM: &str = "/usr/bin/chromium";
 
 /// Headless Chromium on `url` with `args`, in a fresh profile, killed after two minutes.
 /// Returns its standard output and its log (console messages included).
@@ -467,23 +468,28 @@ fn luminance(path: &Path) -> (f64, Vec<u8>) {
     (var, lum)
 }
 
-fn have_chromium() -> bool {
-    if Path::new(CHROMIUM).exists() {
-        return true;
+/// Fails the test, saying why, if Chromium is missing: built ignored then, it runs only
+/// under CI or when asked for (`--ignored`), and a browser test that cannot run must not
+/// pass.
+fn need_chromium() {
+    if let Some(why) = tools::chromium_missing() {
+        panic!(
+            "the browser test cannot run: {why}; {}",
+            tools::CHROMIUM_HOW
+        );
     }
-    println!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
-    eprintln!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
-    false
 }
 
 /// The "done when": `watch --seed 3` opens in a real browser, plays to the end
 /// to exactly what `run --json` reports, logs no error, and its screenshots at the
 /// start, middle and end show a drawn page that changes as the mission goes on.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_real_browser_replays_the_mission_to_what_run_reports() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser");
     let page = watch(&dir, "mission.html", &["--seed", "3"]);
     check_in_browser(&dir, &page, &reference(&dir, &["--seed", "3"]));
@@ -513,10 +519,12 @@ fn a_real_browser_replays_the_mission_to_what_run_reports() {
 
 /// A 60-robot mission on the large testbed still opens and replays exactly.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_large_team_on_the_large_testbed_still_opens() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser-large");
     let args = [
         "--testbed",
@@ -537,10 +545,12 @@ fn a_large_team_on_the_large_testbed_still_opens() {
 /// A mission cut off by its step limit, under a global rule (count messages,
 /// abstentions), the overheard credit and shuffled goals, replays exactly too.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_censored_mission_under_a_global_rule_replays_exactly() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser-censored");
     let args = [
         "--policy",

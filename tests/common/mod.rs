@@ -167,3 +167,4 @@ pub fn same_files(a: &[(PathBuf, Vec<u8>)], b: &[(PathBuf, Vec<u8>)]) {
 }
 
 pub mod slurm;
+pub mod tools;

@@ -3,8 +3,9 @@
 //! file in one temporary folder, and only the daemons it started stopped when dropped.
 //!
 //! It needs Slurm's daemons (Debian: `apt-get install slurm-wlm munge`) and root, as
-//! daemons that run jobs as their users do; [`Cluster::start_or_skip`] says so and lets
-//! the test pass elsewhere, except under CI, where a missing cluster fails the test.
+//! daemons that run jobs as their users do. Where either is missing the tests that start
+//! one are built ignored (`cfg(no_slurm)`, tests/common/tools.rs); one that runs anyway
+//! (under CI, or asked for with `--ignored`) fails in [`Cluster::start`], saying why.
 
 use std::fs;
 use std::net::TcpListener;
@@ -13,6 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
+
+use super::tools;
 
 /// The one node and partition of the cluster.
 pub const NODE: &str = "cooplearn1";
@@ -24,25 +27,6 @@ pub struct Cluster {
     conf: PathBuf,
     /// In start order; stopped in the reverse.
     daemons: Vec<(&'static str, Child)>,
-}
-
-/// The path of `program` on the PATH or in the sbin folders a non-login root shell may
-/// leave off it.
-fn find(program: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path)
-        .chain(["/usr/sbin", "/usr/local/sbin", "/sbin"].map(PathBuf::from))
-        .map(|d| d.join(program))
-        .find(|p| p.is_file())
-}
-
-fn is_root() -> bool {
-    fs::read_to_string("/proc/self/status").is_ok_and(|s| {
-        s.lines()
-            .find(|l| l.starts_with("Uid:"))
-            .and_then(|l| l.split_whitespace().nth(1).map(|uid| uid == "0"))
-            .unwrap_or(false)
-    })
 }
 
 /// The machine's short host name, which slurmctld must find in `SlurmctldHost`.
@@ -89,34 +73,19 @@ fn tail(path: &Path) -> String {
 }
 
 impl Cluster {
-    /// Starts a cluster, or returns `None` after printing why it cannot run here and how
-    /// to run it. Under CI (`CI` set) it panics instead: CI installs Slurm to run this.
-    pub fn start_or_skip(test: &str) -> Option<Cluster> {
-        let why = if !is_root() {
-            Some("it starts Slurm's daemons, which needs root".to_string())
-        } else {
-            ["sbatch", "munged", "slurmctld", "slurmd"]
-                .iter()
-                .find(|p| find(p).is_none())
-                .map(|p| format!("{p} is not installed"))
-        };
-        if let Some(why) = why {
-            let how = "install Debian's slurm-wlm and munge (apt-get install slurm-wlm munge) \
-                       and run `cargo test --test slurm` as root, as .ci/run does";
-            assert!(
-                std::env::var_os("CI").is_none(),
-                "{test}: cannot run under CI: {why}; {how}"
-            );
-            eprintln!("skipping {test}: {why}; to run it, {how}");
-            return None;
+    /// Starts a cluster for the test `test`, or fails it, saying what is missing and how
+    /// to get it: a test that cannot run must not pass.
+    pub fn start(test: &str) -> Cluster {
+        if let Some(why) = tools::slurm_missing() {
+            panic!("{test} cannot run here: {why}; {}", tools::SLURM_HOW);
         }
-        match Cluster::start(test) {
-            Ok(c) => Some(c),
+        match Cluster::start_in(test) {
+            Ok(c) => c,
             Err(e) => panic!("{test}: the one-node Slurm cluster did not come up: {e}"),
         }
     }
 
-    fn start(name: &str) -> Result<Cluster, String> {
+    fn start_in(name: &str) -> Result<Cluster, String> {
         // Short: slurmstepd's socket paths under it must fit in 108 bytes.
         static STARTED: AtomicUsize = AtomicUsize::new(0);
         let n = STARTED.fetch_add(1, Ordering::Relaxed);
@@ -142,9 +111,9 @@ impl Cluster {
         cluster.start_munge()?;
         cluster.write_conf()?;
         let conf = cluster.conf.display().to_string();
-        let slurmctld = find("slurmctld").expect("checked");
+        let slurmctld = tools::find("slurmctld").expect("checked");
         cluster.spawn("slurmctld", &slurmctld, &["-D", "-f", &conf])?;
-        let slurmd = find("slurmd").expect("checked");
+        let slurmd = tools::find("slurmd").expect("checked");
         cluster.spawn("slurmd", &slurmd, &["-D", "-N", NODE, "-f", &conf])?;
         cluster.wait_until("the node is idle", Duration::from_secs(60), |c| {
             let o = c.command("sinfo").args(["-h", "-N", "-o", "%T"]).output();
@@ -173,7 +142,7 @@ impl Cluster {
             format!("--seed-file={}", d("munge/seed")),
             format!("--log-file={}", d("log/munged.log")),
         ];
-        let munged = find("munged").expect("checked");
+        let munged = tools::find("munged").expect("checked");
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         self.spawn("munged", &munged, &args)?;
         let socket = self.dir.join("munge/socket");
@@ -185,7 +154,7 @@ impl Cluster {
     fn write_conf(&self) -> Result<(), String> {
         let d = |f: &str| self.dir.join(f).display().to_string();
         let host = host_name()?;
-        let hardware = node_hardware(&find("slurmd").expect("checked"))?;
+        let hardware = node_hardware(&tools::find("slurmd").expect("checked"))?;
         let conf = format!(
             "# A private one-node cluster for cooplearn's tests (tests/common/slurm.rs).\n\
              ClusterName=cooplearn-test\n\
@@ -280,7 +249,7 @@ impl Cluster {
 
     /// A Slurm client command (sbatch, squeue, scontrol...) talking to this cluster.
     pub fn command(&self, program: &str) -> Command {
-        let mut c = Command::new(find(program).unwrap_or_else(|| PathBuf::from(program)));
+        let mut c = Command::new(tools::find(program).unwrap_or_else(|| PathBuf::from(program)));
         c.env("SLURM_CONF", &self.conf);
         c
     }
