@@ -1,13 +1,15 @@
 //! `cooplearn watch`, `run --trace` and `run --series` as a user meets them: the page is
 //! self-contained and reproducible, a real browser (headless Chromium) replays it to what
-//! `run --json` reports and to the engine's own final counters and goal lists, and the
-//! trace and series hold the run's counts. Where Chromium
+//! `run --json` reports and to the engine's own final counters and goal lists under every
+//! value of every option, and the trace and series hold the run's counts. Where Chromium
 //! is missing the browser tests are built ignored (`cfg(no_chromium)`,
 //! tests/common/tools.rs).
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use cooplearn::experiments::Point;
@@ -572,5 +574,143 @@ fn a_censored_mission_under_a_global_rule_replays_exactly() {
     let reference = reference(&dir, &args);
     assert_eq!(reference.0["censored"], true);
     assert!(reference.0["messages"]["count"].as_u64().unwrap() > 0);
+    check_in_browser(&dir, &page, &reference);
+}
+
+/// A small mission at k = 1, where the counters decide who answers and who is refused.
+const BASE: [&str; 8] = ["--robots", "6", "--goals", "16", "--k", "1", "--seed", "7"];
+
+/// One mission of [`every_value_of_every_option_replays_to_the_engine`].
+struct Case {
+    name: String,
+    /// The flags it adds to [`BASE`]'s, replacing any of BASE's they name.
+    flags: Vec<String>,
+    /// A flag of BASE's it leaves out.
+    without: Option<&'static str>,
+    /// Whether it must move some counter off BASE's.
+    must_move: bool,
+}
+
+/// The missions of [`every_value_of_every_option_replays_to_the_engine`]: [`BASE`], then
+/// [`BASE`] with one flag changed, for each value off its default of every option a
+/// reading may set (the search's `CHOICES`, named from the option enums themselves, so
+/// an option added there is covered here), every policy and k from ∞ to below 0, and
+/// the options that decide the counters crossed.
+fn option_cases() -> Vec<Case> {
+    use cooplearn::model::policy::PolicyKind;
+    use cooplearn::search::choices::CHOICES;
+    let flag = |option: &str| format!("--{}", option.replace('_', "-"));
+    // Counters move with who credits, for what, from what start, and with the policy
+    // that answers by them (which answers, so credits, differently).
+    let moves = ["credit", "credit_for", "counter_prior"];
+    let case = |name: String, flags: Vec<String>, must_move| Case {
+        name,
+        flags,
+        without: None,
+        must_move,
+    };
+    let mut cases = vec![case("base".to_string(), Vec::new(), false)];
+    for c in &CHOICES {
+        for level in &c.levels[1..] {
+            let name = format!("{} {level}", c.option);
+            let must_move = moves.contains(&c.option);
+            cases.push(case(
+                name,
+                vec![flag(c.option), level.to_string()],
+                must_move,
+            ));
+        }
+    }
+    for kind in PolicyKind::ALL.iter().filter(|&&k| k != PolicyKind::Local) {
+        let must_move = *kind == PolicyKind::Probabilistic;
+        let name = format!("policy {}", kind.name());
+        let mut c = case(name, vec!["--policy".into(), kind.name().into()], must_move);
+        // Without sharing there is no k to give (`run` refuses one).
+        c.without = (*kind == PolicyKind::None).then_some("--k");
+        cases.push(c);
+    }
+    for k in ["inf", "2", "0", "-1"] {
+        cases.push(case(format!("k {k}"), vec!["--k".into(), k.into()], false));
+    }
+    for (credit, credit_for, policy, prior) in [
+        ("overheard", "route", "local", "0"),
+        ("overheard", "offer", "probabilistic", "1"),
+        ("own", "offer", "probabilistic", "0.5"),
+    ] {
+        let name = format!("{credit} credit for {credit_for}, {policy}, prior {prior}");
+        let flags = [
+            "--credit",
+            credit,
+            "--credit-for",
+            credit_for,
+            "--policy",
+            policy,
+            "--counter-prior",
+            prior,
+        ];
+        cases.push(case(name, flags.map(String::from).to_vec(), true));
+    }
+    cases
+}
+
+/// Issue 18's test of the page: under every value of every option the page, replayed to
+/// its end in Chromium, holds the engine's counters c[j][i] (credits and value, bit for
+/// bit), its goal lists and every robot's tallies, from what the mission recorded alone.
+/// The options that decide the counters do move them here, so a page that ignored one
+/// would fail. Two cases at a time, one per core.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn every_value_of_every_option_replays_to_the_engine() {
+    need_chromium();
+    let cases = option_cases();
+    let base_counters = engine_end(&run_json(&BASE)).counters;
+    let next = AtomicUsize::new(0);
+    let failed = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                while let Some(case) = cases.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    // Every case runs; the failures are named together at the end.
+                    let run = std::panic::catch_unwind(|| replay_case(case, &base_counters));
+                    if run.is_err() {
+                        failed.lock().unwrap().push(case.name.clone());
+                    }
+                }
+            });
+        }
+    });
+    let failed = failed.into_inner().unwrap();
+    assert!(
+        failed.is_empty(),
+        "the page is not the engine under: {failed:?}"
+    );
+}
+
+/// One case of [`every_value_of_every_option_replays_to_the_engine`].
+fn replay_case(case: &Case, base_counters: &[Counters]) {
+    let slug: String = case
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect();
+    let dir = scratch(&format!("browser-option-{slug}"));
+    // BASE's pairs, less those the case sets itself or leaves out.
+    let mut args: Vec<&str> = BASE
+        .chunks(2)
+        .filter(|pair| !case.flags.iter().any(|f| f == pair[0]) && case.without != Some(pair[0]))
+        .flatten()
+        .copied()
+        .collect();
+    args.extend(case.flags.iter().map(String::as_str));
+    eprintln!("{}: {args:?}", case.name);
+    let page = watch(&dir, "option.html", &args);
+    let reference = reference(&dir, &args);
+    if case.must_move {
+        let counters = engine_end(&reference.0).counters;
+        assert_ne!(counters, base_counters, "{} moved no counter", case.name);
+    }
     check_in_browser(&dir, &page, &reference);
 }
