@@ -28,8 +28,17 @@ fn main() {
     // Rebuild when the checked-out commit moves.
     if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
         println!("cargo:rerun-if-changed={dir}/HEAD");
+        // The branch's ref where git keeps it: in a worktree that is the main checkout's
+        // git folder, and a packed ref lives in packed-refs. A watched file that does
+        // not exist would rerun this script, and rebuild the crate, on every build.
         if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
-            println!("cargo:rerun-if-changed={dir}/{head}");
+            for path in [head.as_str(), "packed-refs"] {
+                if let Some(file) = git(&["rev-parse", "--git-path", path]) {
+                    if PathBuf::from(&file).exists() {
+                        println!("cargo:rerun-if-changed={file}");
+                    }
+                }
+            }
         }
         println!("cargo:rerun-if-changed={dir}/index");
     }
