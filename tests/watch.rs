@@ -1,13 +1,23 @@
 //! `cooplearn watch`, `run --trace` and `run --series` as a user meets them: the page is
-//! self-contained and reproducible, a real browser (headless Chromium, when installed)
-//! replays it to what `run --json` reports, and the trace and series hold the run's counts.
+//! self-contained and reproducible, a real browser (headless Chromium) replays it to what
+//! `run --json` reports and to the engine's own final counters and goal lists under every
+//! value of every option, and the trace and series hold the run's counts. Where Chromium
+//! is missing the browser tests are built ignored (`cfg(no_chromium)`,
+//! tests/common/tools.rs).
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use cooplearn::experiments::Point;
+use cooplearn::model::mission::Mission;
+use cooplearn::model::testbed::Testbed;
+
 mod common;
+use common::tools::{self, CHROMIUM};
 use common::{cooplearn, ok, scratch, stderr, stdout};
 
 fn run_json(args: &[&str]) -> serde_json::Value {
@@ -193,8 +203,6 @@ fn trace_and_series_hold_the_runs_counts() {
 // ---------------------------------------------------------------------------------
 // The real browser.
 
-const CHROMIUM: &str = "/usr/bin/chromium";
-
 /// Headless Chromium on `url` with `args`, in a fresh profile, killed after two minutes.
 /// Returns its standard output and its log (console messages included).
 fn chromium(dir: &Path, name: &str, url: &str, args: &[&str]) -> (String, String) {
@@ -300,13 +308,94 @@ fn reference(dir: &Path, args: &[&str]) -> (serde_json::Value, Vec<serde_json::V
     (run, ends)
 }
 
-/// Replays the page to its end in Chromium and checks every robot against `run` and
-/// the poses the mission ended with.
+/// A goal as (cue, root, the robot that offered it).
+type Listed = (String, String, Option<usize>);
+/// A robot's counters c[r][j] of its peers as (credits, value), `None` for itself.
+type Counters = Vec<Option<(u32, f64)>>;
+
+/// The engine's own state at the end of the mission `run --json` printed, read through
+/// the library: each robot's goal list and counters.
+struct EngineEnd {
+    goal_lists: Vec<Vec<Listed>>,
+    counters: Vec<Counters>,
+}
+
+/// Runs the mission of `run`'s printed point and seed through the library, with no
+/// recorder, and reads its final state. It must be the mission `run` ran: its per-robot
+/// report is what `run --json` printed.
+fn engine_end(run: &serde_json::Value) -> EngineEnd {
+    let point: Point = serde_json::from_value(run["config"].clone()).unwrap();
+    let testbed = Testbed::built_in(&point.testbed).expect("a built-in testbed");
+    let seed = run["seed"].as_u64().unwrap();
+    let mut m = Mission::new(&testbed, point.config(), seed).unwrap();
+    while !m.is_over() {
+        m.step();
+    }
+    assert_eq!(
+        serde_json::to_value(&m.result().robots).unwrap(),
+        run["robots"],
+        "the library's mission is the one run reported"
+    );
+    let n = m.team().len();
+    let c = m.counters();
+    let cue = |id| testbed.cue(id).to_string();
+    EngineEnd {
+        goal_lists: m
+            .team()
+            .iter()
+            .map(|x| {
+                x.goals()
+                    .iter()
+                    .map(|g| (cue(g.cue), cue(g.root), g.offered_by))
+                    .collect()
+            })
+            .collect(),
+        counters: (0..n)
+            .map(|r| {
+                (0..n)
+                    .map(|j| (j != r).then(|| (c.get(r, j), c.value(r, j))))
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+/// The page's goal list and counters of robot `page` (its `data-final` entry), read as
+/// [`EngineEnd`] holds them.
+fn page_end(page: &serde_json::Value) -> (Vec<Listed>, Counters) {
+    let goals = page["goal_list"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| {
+            (
+                g[0].as_str().unwrap().to_string(),
+                g[1].as_str().unwrap().to_string(),
+                g[2].as_u64().map(|r| r as usize),
+            )
+        })
+        .collect();
+    let values = page["counters"].as_array().unwrap();
+    let credits = page["credits"].as_array().unwrap();
+    let counters = values
+        .iter()
+        .zip(credits)
+        .map(|(v, k)| {
+            v.as_f64()
+                .map(|v| (k.as_u64().expect("credits beside a value") as u32, v))
+        })
+        .collect();
+    (goals, counters)
+}
+
+/// Replays the page to its end in Chromium and checks every robot against `run`, the
+/// poses the mission ended with, and the engine's final goal lists and counters.
 fn check_in_browser(
     dir: &Path,
     page: &Path,
     (run, ends): &(serde_json::Value, Vec<serde_json::Value>),
 ) {
+    let engine = engine_end(run);
     let url = format!("file://{}#t=end", page.display());
     let (dom, log) = chromium(dir, "end", &url, &["--dump-dom"]);
     assert_eq!(
@@ -353,14 +442,14 @@ fn check_in_browser(
         for key in keys {
             assert_eq!(page[key], rust[key], "robot {}: {key}", rust["robot"]);
         }
-        // §3.3.5 under the requester's own credit: the page's counters c[j][r], summed
-        // over j, are the RGCs robot r answered.
-        // Under the overheard reading each of the n - 1 others credits it instead.
-        let answered = rust["rgc_answered"].as_u64().unwrap();
-        let peers = robots.len() as u64 - 1;
-        match run["config"]["credit"].as_str() {
-            Some("overheard") => assert_eq!(page["credit_from_peers"], answered * peers),
-            _ => assert_eq!(page["credit_from_peers"], answered),
+    }
+    // The goal lists and counters are the engine's, value for value (a JSON number
+    // carries an f64 exactly).
+    for (r, page) in f["robots"].as_array().unwrap().iter().enumerate() {
+        let (goals, counters) = page_end(page);
+        assert_eq!(goals, engine.goal_lists[r], "robot {r}'s goal list");
+        for (j, (page, engine)) in counters.iter().zip(&engine.counters[r]).enumerate() {
+            assert_eq!(page, engine, "c[{r}][{j}]: the page's, then the engine's");
         }
     }
 }
@@ -381,23 +470,28 @@ fn luminance(path: &Path) -> (f64, Vec<u8>) {
     (var, lum)
 }
 
-fn have_chromium() -> bool {
-    if Path::new(CHROMIUM).exists() {
-        return true;
+/// Fails the test, saying why, if Chromium is missing: built ignored then, it runs only
+/// under CI or when asked for (`--ignored`), and a browser test that cannot run must not
+/// pass.
+fn need_chromium() {
+    if let Some(why) = tools::chromium_missing() {
+        panic!(
+            "the browser test cannot run: {why}; {}",
+            tools::CHROMIUM_HOW
+        );
     }
-    println!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
-    eprintln!("SKIPPED: the browser test needs Debian's chromium at {CHROMIUM} (`apt-get install -y chromium`; .ci/run installs it)");
-    false
 }
 
 /// The issue's "done when": `watch --seed 3` opens in a real browser, plays to the end
 /// to exactly what `run --json` reports, logs no error, and its screenshots at the
 /// start, middle and end show a drawn page that changes as the mission goes on.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_real_browser_replays_the_mission_to_what_run_reports() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser");
     let page = watch(&dir, "mission.html", &["--seed", "3"]);
     check_in_browser(&dir, &page, &reference(&dir, &["--seed", "3"]));
@@ -427,10 +521,12 @@ fn a_real_browser_replays_the_mission_to_what_run_reports() {
 
 /// A 60-robot mission on the large testbed still opens and replays exactly.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_large_team_on_the_large_testbed_still_opens() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser-large");
     let args = [
         "--testbed",
@@ -451,10 +547,12 @@ fn a_large_team_on_the_large_testbed_still_opens() {
 /// A mission cut off by its step limit, under a global rule (count messages,
 /// abstentions), the overheard credit and shuffled goals, replays exactly too.
 #[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
 fn a_censored_mission_under_a_global_rule_replays_exactly() {
-    if !have_chromium() {
-        return;
-    }
+    need_chromium();
     let dir = scratch("browser-censored");
     let args = [
         "--policy",
@@ -476,5 +574,143 @@ fn a_censored_mission_under_a_global_rule_replays_exactly() {
     let reference = reference(&dir, &args);
     assert_eq!(reference.0["censored"], true);
     assert!(reference.0["messages"]["count"].as_u64().unwrap() > 0);
+    check_in_browser(&dir, &page, &reference);
+}
+
+/// A small mission at k = 1, where the counters decide who answers and who is refused.
+const BASE: [&str; 8] = ["--robots", "6", "--goals", "16", "--k", "1", "--seed", "7"];
+
+/// One mission of [`every_value_of_every_option_replays_to_the_engine`].
+struct Case {
+    name: String,
+    /// The flags it adds to [`BASE`]'s, replacing any of BASE's they name.
+    flags: Vec<String>,
+    /// A flag of BASE's it leaves out.
+    without: Option<&'static str>,
+    /// Whether it must move some counter off BASE's.
+    must_move: bool,
+}
+
+/// The missions of [`every_value_of_every_option_replays_to_the_engine`]: [`BASE`], then
+/// [`BASE`] with one flag changed, for each value off its default of every option a
+/// reading may set (the search's `CHOICES`, named from the option enums themselves, so
+/// an option added there is covered here), every policy and k from ∞ to below 0, and
+/// the options that decide the counters crossed.
+fn option_cases() -> Vec<Case> {
+    use cooplearn::model::policy::PolicyKind;
+    use cooplearn::search::choices::CHOICES;
+    let flag = |option: &str| format!("--{}", option.replace('_', "-"));
+    // Counters move with who credits, for what, from what start, and with the policy
+    // that answers by them (which answers, so credits, differently).
+    let moves = ["credit", "credit_for", "counter_prior"];
+    let case = |name: String, flags: Vec<String>, must_move| Case {
+        name,
+        flags,
+        without: None,
+        must_move,
+    };
+    let mut cases = vec![case("base".to_string(), Vec::new(), false)];
+    for c in &CHOICES {
+        for level in &c.levels[1..] {
+            let name = format!("{} {level}", c.option);
+            let must_move = moves.contains(&c.option);
+            cases.push(case(
+                name,
+                vec![flag(c.option), level.to_string()],
+                must_move,
+            ));
+        }
+    }
+    for kind in PolicyKind::ALL.iter().filter(|&&k| k != PolicyKind::Local) {
+        let must_move = *kind == PolicyKind::Probabilistic;
+        let name = format!("policy {}", kind.name());
+        let mut c = case(name, vec!["--policy".into(), kind.name().into()], must_move);
+        // Without sharing there is no k to give (`run` refuses one).
+        c.without = (*kind == PolicyKind::None).then_some("--k");
+        cases.push(c);
+    }
+    for k in ["inf", "2", "0", "-1"] {
+        cases.push(case(format!("k {k}"), vec!["--k".into(), k.into()], false));
+    }
+    for (credit, credit_for, policy, prior) in [
+        ("overheard", "route", "local", "0"),
+        ("overheard", "offer", "probabilistic", "1"),
+        ("own", "offer", "probabilistic", "0.5"),
+    ] {
+        let name = format!("{credit} credit for {credit_for}, {policy}, prior {prior}");
+        let flags = [
+            "--credit",
+            credit,
+            "--credit-for",
+            credit_for,
+            "--policy",
+            policy,
+            "--counter-prior",
+            prior,
+        ];
+        cases.push(case(name, flags.map(String::from).to_vec(), true));
+    }
+    cases
+}
+
+/// Issue 18's test of the page: under every value of every option the page, replayed to
+/// its end in Chromium, holds the engine's counters c[j][i] (credits and value, bit for
+/// bit), its goal lists and every robot's tallies, from what the mission recorded alone.
+/// The options that decide the counters do move them here, so a page that ignored one
+/// would fail. Two cases at a time, one per core.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn every_value_of_every_option_replays_to_the_engine() {
+    need_chromium();
+    let cases = option_cases();
+    let base_counters = engine_end(&run_json(&BASE)).counters;
+    let next = AtomicUsize::new(0);
+    let failed = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                while let Some(case) = cases.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    // Every case runs; the failures are named together at the end.
+                    let run = std::panic::catch_unwind(|| replay_case(case, &base_counters));
+                    if run.is_err() {
+                        failed.lock().unwrap().push(case.name.clone());
+                    }
+                }
+            });
+        }
+    });
+    let failed = failed.into_inner().unwrap();
+    assert!(
+        failed.is_empty(),
+        "the page is not the engine under: {failed:?}"
+    );
+}
+
+/// One case of [`every_value_of_every_option_replays_to_the_engine`].
+fn replay_case(case: &Case, base_counters: &[Counters]) {
+    let slug: String = case
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect();
+    let dir = scratch(&format!("browser-option-{slug}"));
+    // BASE's pairs, less those the case sets itself or leaves out.
+    let mut args: Vec<&str> = BASE
+        .chunks(2)
+        .filter(|pair| !case.flags.iter().any(|f| f == pair[0]) && case.without != Some(pair[0]))
+        .flatten()
+        .copied()
+        .collect();
+    args.extend(case.flags.iter().map(String::as_str));
+    eprintln!("{}: {args:?}", case.name);
+    let page = watch(&dir, "option.html", &args);
+    let reference = reference(&dir, &args);
+    if case.must_move {
+        let counters = engine_end(&reference.0).counters;
+        assert_ne!(counters, base_counters, "{} moved no counter", case.name);
+    }
     check_in_browser(&dir, &page, &reference);
 }
