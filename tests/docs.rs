@@ -288,6 +288,73 @@ fn odd_cites_files_that_exist() {
     );
 }
 
+/// Every `docs/MODEL.md, "Heading"` a source file cites (a comment or a message, across
+/// line breaks) names a heading MODEL.md has, word for word.
+#[test]
+fn the_code_cites_headings_of_model_md_that_exist() {
+    let model: Vec<String> = headings(&read(&root().join("docs/MODEL.md")))
+        .into_iter()
+        .map(|(_, h)| h)
+        .collect();
+    let mut missing = Vec::new();
+    let mut cited = 0;
+    for path in rust_files(&root().join("src")) {
+        let text = read(&path);
+        // Comment lines and string continuations joined, escaped quotes plain.
+        let mut joined = String::new();
+        for line in text.lines() {
+            let t = line.trim_start();
+            let t = t
+                .strip_prefix("//!")
+                .or_else(|| t.strip_prefix("///"))
+                .or_else(|| t.strip_prefix("//"))
+                .unwrap_or(t);
+            joined.push_str(t.trim_end().trim_end_matches('\\').trim());
+            joined.push(' ');
+        }
+        let joined = joined.replace("\\\"", "\"");
+        let mut rest = joined.as_str();
+        while let Some(at) = rest.find("docs/MODEL.md") {
+            rest = &rest[at + "docs/MODEL.md".len()..];
+            let after = rest.trim_start_matches([',', ' ']);
+            let Some(quoted) = after.strip_prefix('"') else {
+                continue;
+            };
+            let Some(end) = quoted.find('"') else {
+                continue;
+            };
+            let heading = &quoted[..end];
+            cited += 1;
+            if !model.iter().any(|h| h == heading) {
+                missing.push(format!("{}: \"{heading}\"", path.display()));
+            }
+        }
+    }
+    assert!(
+        cited > 10,
+        "found only {cited} citations: is the pattern still right?"
+    );
+    assert!(
+        missing.is_empty(),
+        "no such heading in MODEL.md:\n{}",
+        missing.join("\n")
+    );
+}
+
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(rust_files(&p));
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
 #[test]
 fn anchors_are_githubs() {
     let text = "# The model\n## k = ∞ and negative k\n## Figure 1.2's \"percentage effects\"\n\

@@ -138,7 +138,9 @@ fn no_file_or_function_of_src_is_too_long() {
             ));
         }
         if !text.starts_with("//! ") {
-            problems.push(format!("{shown}: does not open with a one-line `//!` purpose"));
+            problems.push(format!(
+                "{shown}: does not open with a one-line `//!` purpose"
+            ));
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
@@ -151,7 +153,12 @@ fn the_measure_finds_a_long_function_and_only_it() {
     let mut text = vec!["pub(crate) fn long() {"];
     text.extend(std::iter::repeat_n("    let x = \"}\"; let c = '{';", 85));
     text.push("}");
-    text.extend(["fn short() -> u8 {", "    1", "}", "    fn declared(&self);"]);
+    text.extend([
+        "fn short() -> u8 {",
+        "    1",
+        "}",
+        "    fn declared(&self);",
+    ]);
     let found = long_functions(&text, MAX_FN_LINES);
     assert_eq!(found, [(1, "long".to_string(), 87)]);
 }

@@ -225,7 +225,7 @@ impl<R: Recorder> Mission<'_, R> {
     /// goal generation runs on `goal` again. Under `add` (the thesis's "goal generation
     /// only happens when an auto-rooted goal is added") nothing happens. A route learned
     /// by experience never gets here: it ends where the robot stands, and the arrival
-    /// achieves its tail at once (docs/MODEL.md, "When goal generation runs").
+    /// achieves its tail at once (docs/MODEL.md, "Options of the exchange", `regenerate`).
     fn regenerate_on(&mut self, r: usize, goal: CueId) {
         if self.config.exchange.regenerate == Regenerate::Learn {
             let m = &mut self.team[r];

@@ -290,8 +290,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
 
     /// One time step: each robot that has goals, in index order, takes one action, and
     /// any exchange it starts completes within its turn (docs/MODEL.md, "Order within a
-    /// step"). §3.3.1: "If the robot achieves all its goals ... it stops searching and
-    /// remains still".
+    /// step, and message delivery"). §3.3.1: "If the robot achieves all its goals ... it
+    /// stops searching and remains still".
     pub fn step(&mut self) {
         match self.config.blocked {
             Blocked::Retry => self.step_as::<false>(),
