@@ -270,8 +270,10 @@ impl Memory {
         &self.by_tail[cue.index()]
     }
 
-    /// Stored routes starting at `cue`, oldest first.
-    pub fn starting_at(&self, cue: CueId) -> &[ChunkId] {
+    /// Stored routes starting at `cue`, oldest first: the full scan the tests hold the
+    /// route index to.
+    #[cfg(test)]
+    fn starting_at(&self, cue: CueId) -> &[ChunkId] {
         &self.by_head[cue.index()]
     }
 

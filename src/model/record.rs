@@ -4,8 +4,8 @@ use serde::{Serialize, Serializer};
 use strum::{EnumDiscriminants, EnumIter, IntoStaticStr};
 
 use crate::model::bus::MessageCounts;
-use crate::model::robot::{Action, Pose};
-use crate::model::testbed::{Cue, Heading, Testbed};
+use crate::model::robot::Action;
+use crate::model::testbed::{Cue, Heading};
 
 /// Something that happened in a mission, at one step, told from `robot`'s side: the
 /// robot that acted, or that sent the message. Cues are named as in §3.3.2.
@@ -286,8 +286,15 @@ impl Recording {
 
     /// The team's poses after `steps` steps, replayed from the recorded actions on the
     /// testbed alone: every robot with goals takes its next action each step (§3.3.1),
-    /// as the mission did. `None` if the actions were not kept or do not fit.
-    pub fn replay_poses(&self, testbed: &Testbed, start: &[Pose], steps: u64) -> Option<Vec<Pose>> {
+    /// as the mission did. `None` if the actions were not kept or do not fit. The tests'
+    /// check that the recorded actions are the mission's.
+    #[cfg(test)]
+    fn replay_poses(
+        &self,
+        testbed: &crate::model::testbed::Testbed,
+        start: &[crate::model::robot::Pose],
+        steps: u64,
+    ) -> Option<Vec<crate::model::robot::Pose>> {
         let log = self.actions.as_ref()?;
         let finished = self.finished_at(start.len());
         let mut poses = start.to_vec();
@@ -442,6 +449,8 @@ mod tests {
     use super::*;
     use crate::model::mission::{GoalOrder, Mission, MissionConfig, MissionResult, Tally};
     use crate::model::policy::{Credit, Policy, K};
+    use crate::model::robot::Pose;
+    use crate::model::testbed::Testbed;
     use strum::IntoEnumIterator;
 
     /// A goal as the page lists it: its cue, its root and who offered it.

@@ -25,8 +25,9 @@ pub(crate) fn draw_svg(
     Ok(svg)
 }
 
-/// Escapes element text; quotes need no escape there, which keeps the JSON readable.
-fn xml_escape(text: &str) -> String {
+/// Escapes element text, of SVG and of HTML alike; quotes need no escape there, which
+/// keeps the JSON readable.
+pub(crate) fn escape_text(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -52,8 +53,8 @@ pub(crate) fn annotate_svg(svg: &str, title: &str, desc: &str) -> String {
     format!(
         "{}\n<title>{}</title>\n<desc id=\"{DATA_ID}\">{}</desc>{}",
         &svg[..insert],
-        xml_escape(title),
-        xml_escape(desc),
+        escape_text(title),
+        escape_text(desc),
         &svg[insert..]
     )
 }

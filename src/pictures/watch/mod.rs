@@ -14,6 +14,7 @@ use strum::IntoEnumIterator;
 use crate::model::mission::MissionResult;
 use crate::model::record::{Event, EventKind, Recording};
 use crate::model::testbed::{Cue, Testbed};
+use crate::pictures::svg::escape_text;
 
 const TEMPLATE: &str = include_str!("page.html");
 const STYLE: &str = include_str!("watch.css");
@@ -319,13 +320,6 @@ fn base64(bytes: &[u8]) -> String {
     out
 }
 
-fn html_escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// The template with each `{{NAME}}` replaced once, never looking inside what was put in.
 fn fill(template: &str, values: &[(&str, &str)]) -> String {
     let mut out =
@@ -474,13 +468,13 @@ pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String
     let json = serde_json::to_string(&data)
         .expect("the page data serialises")
         .replace('<', "\\u003c");
-    let title = html_escape(&format!(
+    let title = escape_text(&format!(
         "cooplearn watch: {} robots on {}, seed {}",
         w.result.robots.len(),
         t.name(),
         w.seed
     ));
-    let size = html_escape(&size_line(w, json.len()));
+    let size = escape_text(&size_line(w, json.len()));
     Ok(fill(
         TEMPLATE,
         &[
