@@ -910,3 +910,16 @@ fn two_outputs_on_one_path_are_refused() {
         assert!(!dir.join("a.out").exists(), "{args:?}: nothing written");
     }
 }
+
+/// A misspelled built-in testbed name says so and lists the built-in names, rather than
+/// only that no such file exists.
+#[test]
+fn a_misspelled_testbed_name_lists_the_built_in_ones() {
+    let o = cooplearn(&["run", "--testbed", "kirke1998x4"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(
+        stderr(&o),
+        "error: 'kirke1998x4' is neither a file nor a built-in testbed (kirke1998, \
+         kirke1998-dotted, kirke1998-x4)\n"
+    );
+}

@@ -151,6 +151,11 @@ fn replay_reruns_a_row_and_names_what_differs() {
     let text = cooplearn(&["replay", d, "--row", "3"]);
     ok(&text);
     assert!(stdout(&text).contains("mission time:"), "{}", stdout(&text));
+    assert!(
+        stdout(&text).ends_with("\nrow 3 agrees: every measure the same\n"),
+        "{}",
+        stdout(&text)
+    );
     // An edited measure fails the replay, naming the field and both values.
     let trials = dir.join("trials.csv");
     edit_row(&trials, 3, "robot_steps", "12345");

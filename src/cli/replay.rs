@@ -57,8 +57,8 @@ fn differences(r: &Replayed) -> String {
 }
 
 /// `cooplearn replay DIR --row N`: the trial of row N (1-based) of `DIR/trials.csv`
-/// run again and printed as `run` prints it; an error naming every differing field if
-/// any measure is not the row's.
+/// run again and printed as `run` prints it, then that it agrees; an error naming every
+/// differing field if any measure is not the row's.
 pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result<(), CliError> {
     let folder = open(dir)?;
     if row == 0 || row > folder.rows.len() {
@@ -81,6 +81,10 @@ pub fn replay(dir: &Path, row: usize, json: bool, out: &mut dyn Write) -> Result
         print_run(&record, out)?;
     }
     if r.differences.is_empty() {
+        // JSON stays one object, as `run --json` prints it; the text says the outcome.
+        if !json {
+            writeln!(out, "row {row} agrees: every measure the same")?;
+        }
         return Ok(());
     }
     Err(CliError::Disagrees(format!(

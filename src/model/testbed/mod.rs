@@ -207,6 +207,13 @@ pub enum TestbedError {
         #[source]
         source: io::Error,
     },
+    /// A bare name (no folder, no extension) that is no file and no built-in testbed: most
+    /// likely a misspelled built-in name, so the message lists them.
+    #[error(
+        "'{name}' is neither a file nor a built-in testbed ({})",
+        BUILT_IN.map(|(n, _)| n).join(", ")
+    )]
+    Unknown { name: String },
     #[error(transparent)]
     Parse(#[from] ParseError),
 }
@@ -233,7 +240,13 @@ pub fn lookup_in(dir: &Path, name_or_path: impl AsRef<Path>) -> Result<Testbed, 
         path: path.clone(),
         source,
     };
-    let file = std::fs::File::open(&path).map_err(read_error)?;
+    let bare = name_or_path.components().count() == 1 && name_or_path.extension().is_none();
+    let file = std::fs::File::open(&path).map_err(|source| match source.kind() {
+        io::ErrorKind::NotFound if bare => TestbedError::Unknown {
+            name: name_or_path.display().to_string(),
+        },
+        _ => read_error(source),
+    })?;
     // A regular file's size is known before reading: one too large is refused at once.
     let size = file.metadata().map_err(read_error)?.len();
     if size > MAX_FILE_BYTES {
@@ -430,6 +443,12 @@ colours:
         assert_eq!(lookup("kirke1998-x4").unwrap().starts().len(), 62);
         let e = lookup_in(&dir, "missing.txt").unwrap_err();
         assert!(matches!(e, TestbedError::Read { .. }), "{e:?}");
+        // A bare name that is neither is most likely a built-in's, misspelled.
+        assert_eq!(
+            lookup_in(&dir, "kirke1998x4").unwrap_err().to_string(),
+            "'kirke1998x4' is neither a file nor a built-in testbed (kirke1998, \
+             kirke1998-dotted, kirke1998-x4)"
+        );
         assert!(
             e.to_string()
                 .starts_with(&format!("{}: ", dir.join("missing.txt").display())),
