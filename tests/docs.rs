@@ -7,6 +7,8 @@ use std::collections::{BTreeSet, HashMap};
 use std::fs;
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// The ODD protocol's headings (second update, 2020), as docs/ODD.md writes them: the
 /// three overview elements (the second split into entities and scales, as issue 21
 /// lists them), the eleven design concepts by name, and the three details.
@@ -41,20 +43,28 @@ fn read(path: &Path) -> String {
     fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
 
+/// The lines of a Markdown text outside its fenced code blocks (and not their fences).
+fn unfenced(text: &str) -> impl Iterator<Item = &str> {
+    let mut fenced = false;
+    text.lines().filter(move |line| {
+        let trimmed = line.trim_start();
+        if trimmed.starts_with("```") || trimmed.starts_with("~~~") {
+            fenced = !fenced;
+            return false;
+        }
+        !fenced
+    })
+}
+
 /// The ATX headings of a Markdown text (`#` to `######`, outside fenced code), as
 /// (level, text).
 fn headings(text: &str) -> Vec<(usize, String)> {
     let mut out = Vec::new();
-    let mut fenced = false;
-    for line in text.lines() {
+    for line in unfenced(text) {
+        if line.starts_with("    ") {
+            continue;
+        }
         let trimmed = line.trim_start();
-        if trimmed.starts_with("```") || trimmed.starts_with("~~~") {
-            fenced = !fenced;
-            continue;
-        }
-        if fenced || line.starts_with("    ") {
-            continue;
-        }
         let level = trimmed.chars().take_while(|&c| c == '#').count();
         if (1..=6).contains(&level) {
             let rest = &trimmed[level..];
@@ -100,17 +110,9 @@ fn anchors(text: &str) -> HashMap<String, String> {
 /// or a code span may run over a line break.
 fn prose(text: &str) -> String {
     let mut out = String::new();
-    let mut fenced = false;
-    for line in text.lines() {
-        let trimmed = line.trim_start();
-        if trimmed.starts_with("```") || trimmed.starts_with("~~~") {
-            fenced = !fenced;
-            continue;
-        }
-        if !fenced {
-            out.push_str(line.trim());
-            out.push(' ');
-        }
+    for line in unfenced(text) {
+        out.push_str(line.trim());
+        out.push(' ');
     }
     out
 }
@@ -298,7 +300,7 @@ fn the_code_cites_headings_of_model_md_that_exist() {
         .collect();
     let mut missing = Vec::new();
     let mut cited = 0;
-    for path in rust_files(&root().join("src")) {
+    for path in common::rust_files(&root().join("src")) {
         let text = read(&path);
         // Comment lines and string continuations joined, escaped quotes plain.
         let mut joined = String::new();
@@ -339,20 +341,6 @@ fn the_code_cites_headings_of_model_md_that_exist() {
         "no such heading in MODEL.md:\n{}",
         missing.join("\n")
     );
-}
-
-fn rust_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for e in fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(rust_files(&p));
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
 }
 
 #[test]

@@ -1,30 +1,11 @@
 //! The house's sizes held: no file of src/ over 700 lines before its tests, no function over 80 lines, each module opening with its one-line purpose.
 
 use std::fs;
-use std::path::{Path, PathBuf};
 
 mod common;
 
 const MAX_FILE_LINES: usize = 700;
 const MAX_FN_LINES: usize = 80;
-
-/// Every Rust file under `dir`, in a stable order.
-fn rust_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut entries: Vec<PathBuf> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            out.extend(rust_files(&p));
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
-    out
-}
 
 /// The lines of a file before its unit tests (the first `#[cfg(test)]` at the margin).
 fn before_tests(text: &str) -> Vec<&str> {
@@ -122,7 +103,7 @@ fn long_functions(lines: &[&str], max: usize) -> Vec<(usize, String, usize)> {
 fn no_file_or_function_of_src_is_too_long() {
     let src = common::manifest_dir().join("src");
     let mut problems = Vec::new();
-    for path in rust_files(&src) {
+    for path in common::rust_files(&src) {
         let text = fs::read_to_string(&path).unwrap();
         let lines = before_tests(&text);
         let shown = path.strip_prefix(common::manifest_dir()).unwrap().display();

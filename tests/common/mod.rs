@@ -91,6 +91,24 @@ pub fn check_golden(name: &str, actual: &[u8]) {
     );
 }
 
+/// Every Rust file under `dir`, in a stable order.
+pub fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut entries: Vec<PathBuf> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            out.extend(rust_files(&p));
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+    out
+}
+
 /// The small fixed-seed sweep of `tests/fixtures/specs/small.json`.
 pub fn small_spec() -> String {
     manifest_dir()
