@@ -121,14 +121,23 @@ impl<'a> Samples<'a> {
 
     /// The values of `metric` at a point, and how many trials gave none.
     pub fn values(&self, p: &Point, metric: Metric) -> (Vec<f64>, usize) {
-        let trials = self.trials(p);
-        let values: Vec<f64> = trials
+        let values: Vec<f64> = self
+            .indexed(p, metric)
+            .into_iter()
+            .map(|(_, v)| v)
+            .collect();
+        let excluded = self.trials(p).len() - values.len();
+        (values, excluded)
+    }
+
+    /// The values of `metric` at a point with their trial indices, as [`Samples::values`]
+    /// keeps them.
+    pub fn indexed(&self, p: &Point, metric: Metric) -> Vec<(u32, f64)> {
+        self.trials(p)
             .iter()
             .filter(|r| self.include_censored || !r.censored)
-            .filter_map(|r| r.metric(metric, self.include_censored))
-            .collect();
-        let excluded = trials.len() - values.len();
-        (values, excluded)
+            .filter_map(|r| Some((r.trial, r.metric(metric, self.include_censored)?)))
+            .collect()
     }
 
     pub fn censored(&self, p: &Point) -> usize {

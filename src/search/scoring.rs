@@ -120,6 +120,7 @@ pub fn score(
                     confidence: c.confidence,
                     verdict: Verdict::NoData,
                     family: Verdict::NoData,
+                    thesis: Verdict::NoData,
                     checks: Vec::new(),
                 };
                 (Held::of(c), a)
@@ -413,6 +414,9 @@ mod tests {
             confidence: 0.9,
             n: (10, 10),
             verdict: Verdict::Inconclusive,
+            thesis: Verdict::NotReproduced,
+            at_half_delta: Verdict::Inconclusive,
+            at_double_delta: Verdict::Inconclusive,
             holm: None,
             compared: crate::analysis::claims::Compared::Difference {
                 treatment: Point::unset(),
@@ -427,6 +431,7 @@ mod tests {
             confidence: 0.9,
             verdict: family,
             family,
+            thesis: family,
             checks,
         }
     }

@@ -15,22 +15,37 @@ use crate::stats;
 /// significance level at which its interval would fail the claim (1 when the check holds,
 /// or when its estimate lies on the claim's side of every bound); `None` without data.
 pub fn failure_p(c: &Check) -> Option<f64> {
-    let (e, se, df) = (c.estimate?, c.se?, c.df?);
-    if c.verdict == Verdict::Reproduced {
-        return Some(1.0);
+    Some(failure_p_of(
+        c.judged,
+        c.verdict,
+        (c.estimate?, c.se?, c.df?),
+        c.delta,
+    ))
+}
+
+/// [`failure_p`] of an estimate, its standard error and degrees of freedom, judged
+/// `verdict` by the rule of `judged` with smallest effect `delta`.
+pub fn failure_p_of(
+    judged: Expect,
+    verdict: Verdict,
+    (e, se, df): (f64, f64, f64),
+    delta: f64,
+) -> f64 {
+    if verdict == Verdict::Reproduced {
+        return 1.0;
     }
     let p = |bound: f64| stats::p_at(e, se, df, bound);
     // Evidence that the true value lies below `bound` (above it, for `over`).
     let under = |bound: f64| if e < bound { p(bound) } else { 1.0 };
     let over = |bound: f64| if e > bound { p(bound) } else { 1.0 };
-    let small = under(c.delta).max(over(-c.delta));
-    Some(match c.judged {
+    let small = under(delta).max(over(-delta));
+    match judged {
         Expect::Rise => under(0.0).min(small),
         Expect::Fall => over(0.0).min(small),
-        Expect::NoChange => p(0.0),
-        Expect::NoRise => over(0.0),
+        Expect::NoChange => over(delta).min(under(-delta)),
+        Expect::NoRise => over(delta),
         Expect::AtLeast(v) => under(v),
-    })
+    }
 }
 
 /// Sets each check's Holm-adjusted failure p-value, among the checks with data, and
@@ -94,6 +109,9 @@ mod tests {
             confidence,
             n: (10, 10),
             verdict: judge(expect, interval, 1.0),
+            thesis: crate::analysis::claims::judge_thesis(expect, Some(e), interval),
+            at_half_delta: judge(expect, interval, 0.5),
+            at_double_delta: judge(expect, interval, 2.0),
             holm: None,
             compared: Compared::Difference {
                 treatment: point.clone(),
@@ -132,10 +150,10 @@ mod tests {
 
     #[test]
     fn a_failure_within_chance_is_inconclusive_family_wise() {
-        // Ten claimed absences of change at 90%; one fails with p = 0.05 by itself, which
-        // Holm's correction over ten checks (0.5) does not sustain.
+        // Ten claimed absences of change at 90% (δ = 1); one lies beyond δ with p = 0.05 by
+        // itself, which Holm's correction over ten checks (0.5) does not sustain.
         let se = 0.2;
-        let e = se * 2.262_157_162_8; // t_{0.975, 9}: p = 0.05 exactly
+        let e = 1.0 + se * 2.262_157_162_8; // t_{0.975, 9}: p = 0.05 exactly
         let mut checks: Vec<Check> = (0..9)
             .map(|_| check(Expect::NoChange, 0.0, se, 0.9))
             .collect();
@@ -149,7 +167,7 @@ mod tests {
             checks[9].holm
         );
         // A failure with p = 0.001 survives: 10 · 0.001 = 0.01 < 0.1.
-        let e = se * 4.780_912_585_9; // t_{0.9995, 9}
+        let e = 1.0 + se * 4.780_912_585_9; // t_{0.9995, 9}
         checks[9] = check(Expect::NoChange, e, se, 0.9);
         assert_eq!(holm(&mut checks, 0.9), Verdict::NotReproduced);
         assert!((checks[9].holm.unwrap() - 0.01).abs() < 1e-6);

@@ -2,31 +2,46 @@
 //!
 //! The claims are data ([`file`], `experiments/claims.json`); this module tests them on
 //! the raw trials, not on rounded tables, each at its own confidence level (99% for
-//! Experiment 1, 90% for the effects of k, as the thesis). The verdict rules:
+//! Experiment 1, 90% for the effects of k, as the thesis). Every check is judged by two
+//! rules ([`Rule`]).
+//!
+//! **The thesis's rule**, as Kirke read his figures (§4.1: a t-test at the figure's
+//! confidence): a claimed change is *reproduced* when the difference is significant on the
+//! claimed side; a claimed **absence of change** (or of rise) when the difference is not
+//! significant (or not a significant rise); a **rise of at least v** when the rise is
+//! significant and its estimate is at least v; anything else is *not reproduced*. There
+//! is no "inconclusive": at the thesis's 10 trials an effect may simply not show.
+//!
+//! **The strict rule** asks the interval to settle the question against δ, the smallest
+//! effect of interest:
 //!
 //! - a claimed **rise** (or fall) is *reproduced* when the interval excludes 0 on the
-//!   claimed side; *not reproduced* when it excludes 0 on the other side, or holds 0 and
-//!   lies within ±δ (any effect is smaller than the smallest that matters); otherwise
-//!   *inconclusive*;
-//! - a claimed **absence of change** is *reproduced* when the interval holds 0 and lies
-//!   within ±δ; *not reproduced* when the change is significant; otherwise
-//!   *inconclusive* (the interval is too wide to tell);
-//! - a claimed **absence of rise** is *reproduced* when the interval's top is below δ,
-//!   *not reproduced* when the rise is significant, otherwise *inconclusive*;
+//!   claimed side; *not reproduced* when it excludes 0 on the other side, or lies within
+//!   ±δ (any effect is smaller than the smallest that matters); otherwise *inconclusive*;
+//! - a claimed **absence of change** is *reproduced* when the interval lies within ±δ, as
+//!   an equivalence test (a significant but negligible change is no change); *not
+//!   reproduced* when the interval lies wholly beyond δ or −δ; otherwise *inconclusive*
+//!   (the interval is too wide to tell);
+//! - a claimed **absence of rise** is *reproduced* when the interval's top is at most δ,
+//!   *not reproduced* when its bottom is above δ, otherwise *inconclusive*;
 //! - a claimed **rise of at least v** is *reproduced* when the interval's bottom is at
-//!   least v, *not reproduced* when its top is below v, otherwise *inconclusive*;
-//! - a claimed **growth** from one point to another is a rise of the contrast
-//!   (T₂ − B₂) − (T₁ − B₁); a **rise only at** some points is a rise there and no rise at
-//!   the others.
+//!   least v, *not reproduced* when its top is below v, otherwise *inconclusive*.
+//!
+//! Under both, a claimed **growth** from one point to another is a rise of the contrast
+//! (T₂ − B₂) − (T₁ − B₁), and a **rise only at** some points is a rise there and no rise
+//! at the others.
 //!
 //! A claim made at several points (every goal count, every team) is reproduced when it
 //! holds at all of them, not reproduced when it fails at any, and inconclusive otherwise;
 //! a claim any of whose checks lacks trials has no verdict. Beside it, [`family`] gives the
-//! family-wise verdict, where a failure counts only if it survives Holm's correction for
-//! the claim's number of checks. δ, the smallest effect of interest, is by default a third
-//! of the smallest effect the thesis itself reports: 1 route per robot for map
-//! contribution (it reports rises "by at least 3"), 10,000 steps for mission time (rises
-//! "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
+//! strict rule's family-wise verdict, where a failure counts only if it survives Holm's
+//! correction for the claim's number of checks. δ, the smallest effect of interest, is by
+//! default a third of the smallest effect the thesis itself reports: 1 route per robot for
+//! map contribution (it reports rises "by at least 3"), 10,000 steps for mission time
+//! (rises "of at least 35,000"), and 2 percentage points for Figure 1.2's percentage.
+//! Every check also carries its strict verdicts at δ/2 and 2δ, to show how much hangs on
+//! that choice. [`power`] says how often each verdict comes out at the thesis's own sample
+//! size, and in a world exactly as the claims say.
 
 use crate::experiments::tables::Samples;
 use crate::experiments::{Baseline, Metric, Param, Plan, Point};
@@ -36,6 +51,7 @@ use crate::stats::{self, Interval, TTest};
 pub mod family;
 pub mod file;
 mod point;
+pub mod power;
 
 pub use file::{Claim, ClaimSet, ClaimsError, Expectation, LeftOut, PointSpec, Shape, Test};
 
@@ -85,7 +101,20 @@ pub enum Expect {
     AtLeast(f64),
 }
 
-/// The verdict of one estimate and its interval, by the rules at the top of this module.
+/// The two rules a check is judged by (see the module's documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, strum::Display)]
+#[serde(rename_all = "snake_case")]
+pub enum Rule {
+    /// Significance at the figure's confidence, as Kirke read his figures.
+    #[strum(to_string = "the thesis's rule")]
+    Thesis,
+    /// The interval against ±δ.
+    #[strum(to_string = "the strict rule")]
+    Strict,
+}
+
+/// The verdict of one estimate and its interval by the strict rule (the module's
+/// documentation).
 pub fn judge(expect: Expect, interval: Option<Interval>, delta: f64) -> Verdict {
     let Some(Interval { low, high }) = interval else {
         return Verdict::NoData;
@@ -96,13 +125,33 @@ pub fn judge(expect: Expect, interval: Option<Interval>, delta: f64) -> Verdict 
         Expect::Rise if high < 0.0 || small => Verdict::NotReproduced,
         Expect::Fall if high < 0.0 => Verdict::Reproduced,
         Expect::Fall if low > 0.0 || small => Verdict::NotReproduced,
-        Expect::NoChange if low > 0.0 || high < 0.0 => Verdict::NotReproduced,
         Expect::NoChange if small => Verdict::Reproduced,
-        Expect::NoRise if low > 0.0 => Verdict::NotReproduced,
+        Expect::NoChange if low > delta || high < -delta => Verdict::NotReproduced,
         Expect::NoRise if high <= delta => Verdict::Reproduced,
+        Expect::NoRise if low > delta => Verdict::NotReproduced,
         Expect::AtLeast(v) if low >= v => Verdict::Reproduced,
         Expect::AtLeast(v) if high < v => Verdict::NotReproduced,
         _ => Verdict::Inconclusive,
+    }
+}
+
+/// The verdict of one estimate and its interval by the thesis's rule: significance at
+/// the interval's confidence, and for "at least v" an estimate of at least v.
+pub fn judge_thesis(expect: Expect, estimate: Option<f64>, interval: Option<Interval>) -> Verdict {
+    let (Some(e), Some(Interval { low, high })) = (estimate, interval) else {
+        return Verdict::NoData;
+    };
+    let held = match expect {
+        Expect::Rise => low > 0.0,
+        Expect::Fall => high < 0.0,
+        Expect::NoChange => low <= 0.0 && high >= 0.0,
+        Expect::NoRise => low <= 0.0,
+        Expect::AtLeast(v) => low > 0.0 && e >= v,
+    };
+    if held {
+        Verdict::Reproduced
+    } else {
+        Verdict::NotReproduced
     }
 }
 
@@ -148,7 +197,13 @@ pub struct Check {
     pub confidence: f64,
     /// Trials of the treatment and of the baseline (or of each side of a contrast).
     pub n: (usize, usize),
+    /// By the strict rule.
     pub verdict: Verdict,
+    /// By the thesis's rule.
+    pub thesis: Verdict,
+    /// By the strict rule with δ halved, and doubled.
+    pub at_half_delta: Verdict,
+    pub at_double_delta: Verdict,
     /// The Holm-adjusted p-value of this check's failure, among its claim's checks.
     pub holm: Option<f64>,
     pub compared: Compared,
@@ -159,10 +214,13 @@ pub struct Check {
 pub struct Assessment {
     pub claim: u32,
     pub confidence: f64,
-    /// Per point: the claim fails if any check fails.
+    /// Per point, by the strict rule: the claim fails if any check fails.
     pub verdict: Verdict,
-    /// Family-wise: a failure counts only if it survives Holm's correction.
+    /// Family-wise, by the strict rule: a failure counts only if it survives Holm's
+    /// correction.
     pub family: Verdict,
+    /// Per point, by the thesis's rule.
+    pub thesis: Verdict,
     pub checks: Vec<Check>,
 }
 
@@ -289,6 +347,9 @@ impl<'a> Context<'a> {
             confidence,
             n: (t.len(), b.len()),
             verdict: judge(expect, c.interval, delta),
+            thesis: judge_thesis(expect, c.difference, c.interval),
+            at_half_delta: judge(expect, c.interval, delta / 2.0),
+            at_double_delta: judge(expect, c.interval, delta * 2.0),
             holm: None,
             compared: Compared::Difference {
                 treatment: treatment.clone(),
@@ -348,6 +409,9 @@ impl<'a> Context<'a> {
             confidence,
             n: (tm.len().min(bm.len()), tl.len().min(bl.len())),
             verdict: judge(expect, c.interval, delta),
+            thesis: judge_thesis(expect, c.estimate, c.interval),
+            at_half_delta: judge(expect, c.interval, delta / 2.0),
+            at_double_delta: judge(expect, c.interval, delta * 2.0),
             holm: None,
             compared: Compared::Growth {
                 to,
@@ -435,6 +499,7 @@ impl<'a> Context<'a> {
             confidence: claim.confidence,
             verdict: Verdict::all(checks.iter().map(|c| c.verdict)),
             family,
+            thesis: Verdict::all(checks.iter().map(|c| c.thesis)),
             checks,
         }
     }
@@ -493,8 +558,18 @@ mod tests {
         assert_eq!(judge(Expect::NoChange, iv(-0.5, 0.5), 1.0), Reproduced);
         assert_eq!(
             judge(Expect::NoChange, iv(0.1, 0.5), 1.0),
+            Reproduced,
+            "significant but negligible"
+        );
+        assert_eq!(
+            judge(Expect::NoChange, iv(1.5, 3.0), 1.0),
             NotReproduced,
-            "significant"
+            "a change that matters"
+        );
+        assert_eq!(
+            judge(Expect::NoChange, iv(0.5, 3.0), 1.0),
+            Inconclusive,
+            "significant, but maybe negligible"
         );
         assert_eq!(
             judge(Expect::NoChange, iv(-3.0, 3.0), 1.0),
@@ -507,7 +582,12 @@ mod tests {
             Reproduced,
             "a fall is no rise"
         );
-        assert_eq!(judge(Expect::NoRise, iv(0.2, 3.0), 1.0), NotReproduced);
+        assert_eq!(judge(Expect::NoRise, iv(1.2, 3.0), 1.0), NotReproduced);
+        assert_eq!(
+            judge(Expect::NoRise, iv(0.2, 3.0), 1.0),
+            Inconclusive,
+            "a rise, but maybe negligible"
+        );
         assert_eq!(judge(Expect::NoRise, iv(-1.0, 3.0), 1.0), Inconclusive);
         assert_eq!(judge(Expect::AtLeast(5.0), iv(5.0, 9.0), 1.0), Reproduced);
         assert_eq!(
@@ -516,6 +596,48 @@ mod tests {
         );
         assert_eq!(judge(Expect::AtLeast(5.0), iv(4.0, 6.0), 1.0), Inconclusive);
         assert_eq!(judge(Expect::Rise, None, 1.0), NoData);
+    }
+
+    #[test]
+    fn the_thesis_rule_is_significance() {
+        let iv = |low, high| Some(Interval { low, high });
+        let t = |expect, e: f64, low, high| judge_thesis(expect, Some(e), iv(low, high));
+        use Verdict::*;
+        assert_eq!(t(Expect::Rise, 1.0, 0.1, 2.0), Reproduced);
+        assert_eq!(
+            t(Expect::Rise, 1.0, -0.1, 2.0),
+            NotReproduced,
+            "not significant"
+        );
+        assert_eq!(t(Expect::Fall, -1.0, -2.0, -0.1), Reproduced);
+        assert_eq!(t(Expect::Fall, 1.0, 0.1, 2.0), NotReproduced);
+        assert_eq!(
+            t(Expect::NoChange, 1.0, -3.0, 5.0),
+            Reproduced,
+            "however wide"
+        );
+        assert_eq!(
+            t(Expect::NoChange, 0.3, 0.1, 0.5),
+            NotReproduced,
+            "however small"
+        );
+        assert_eq!(t(Expect::NoRise, -1.0, -2.0, -0.1), Reproduced, "a fall");
+        assert_eq!(t(Expect::NoRise, 1.0, 0.1, 2.0), NotReproduced);
+        assert_eq!(t(Expect::AtLeast(3.0), 3.5, 0.5, 6.5), Reproduced);
+        assert_eq!(
+            t(Expect::AtLeast(3.0), 2.5, 0.5, 4.5),
+            NotReproduced,
+            "too small"
+        );
+        assert_eq!(
+            t(Expect::AtLeast(3.0), 3.5, -0.5, 7.5),
+            NotReproduced,
+            "not significant"
+        );
+        assert_eq!(judge_thesis(Expect::Rise, None, None), NoData);
+        for expect in [Expect::Rise, Expect::NoChange, Expect::AtLeast(1.0)] {
+            assert_ne!(t(expect, 0.5, 0.1, 0.9), Inconclusive);
+        }
     }
 
     #[test]

@@ -487,6 +487,9 @@ mod tests {
             confidence: 0.9,
             n: (10, 10),
             verdict,
+            thesis: verdict,
+            at_half_delta: verdict,
+            at_double_delta: verdict,
             holm: None,
             compared: Compared::Difference {
                 treatment: p.clone(),
@@ -501,6 +504,7 @@ mod tests {
             confidence: 0.9,
             verdict,
             family,
+            thesis: verdict,
             checks,
         }
     }

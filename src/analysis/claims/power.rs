@@ -1,0 +1,502 @@
+//! How often a claim's stated result comes out: at the thesis's own sample size under a reading (its power), and in a world exactly as the claims say (the ceiling).
+//!
+//! A [`Pool`] holds, for every check of every claim, the values of each point it
+//! compares, by trial index. A *replication* draws trial indices once (the same indices
+//! for every point, as the thesis ran one set of trials per experiment) and judges every
+//! check on the drawn trials by both rules; a claim comes out when all its checks do
+//! (the thesis's rule) or family-wise (the strict rule, with Holm's correction).
+//!
+//! - **Power** ([`Pool::power`]): draws of n trials *without* replacement from a larger
+//!   pool, as if the thesis's design (10 trials per point) had been run again under this
+//!   reading. A claim's probability is the share of draws in which it comes out.
+//! - **Ceiling** ([`Pool::ceiling`]): draws of n trials *with* replacement (a bootstrap
+//!   of the reading's own trial-to-trial spread), each check's estimate and interval
+//!   moved by the same amount so that its centre is what the claim states: 0 for "no
+//!   change"; the reading's own effect for a change where it has the stated sign, else
+//!   the smallest effect that matters (δ, or v for "at least v"); for "no rise" the
+//!   reading's effect if it is a fall, else 0. Each check is moved by itself, so a point
+//!   two claims speak of in opposite directions is as each claim says, in turn. That is
+//!   the best any reading could score at that sample size, since its claims are then
+//!   true: the share of draws in which a claim still does not come out is the price of
+//!   the sample size and of the rule.
+//!
+//! Every replication's generator is ChaCha8 seeded from the caller's seed with the
+//! replication's index as its stream, so the result does not depend on the thread count.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use super::{family, judge, judge_thesis, Assessment, Claim, Compared, Context, Expect, Verdict};
+use crate::experiments::Point;
+use crate::stats::{self, Interval, TTest};
+
+/// One point's values of a check's metric, by trial index (`None`: censored or absent).
+type ByTrial = Vec<Option<f64>>;
+
+/// One check, ready to be judged on drawn trials.
+#[derive(Clone, Debug)]
+struct PooledCheck {
+    judged: Expect,
+    delta: f64,
+    confidence: f64,
+    /// Coefficient and values of each mean in the estimate: treatment and baseline, or
+    /// the four of a growth's contrast.
+    terms: Vec<(f64, ByTrial)>,
+    /// The estimate on every trial of the pool, where the ceiling's shift starts from.
+    full: Option<f64>,
+}
+
+/// One claim's checks.
+#[derive(Clone, Debug)]
+struct PooledClaim {
+    claim: u32,
+    confidence: f64,
+    checks: Vec<PooledCheck>,
+}
+
+/// How often one claim came out over the replications.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Odds {
+    pub claim: u32,
+    /// Share of replications reproducing it by the thesis's rule.
+    pub thesis: f64,
+    /// Share reproducing it family-wise by the strict rule.
+    pub strict: f64,
+    pub draws: usize,
+}
+
+impl Odds {
+    /// The thesis's-rule probability's 95% Wilson interval over the replications.
+    pub fn thesis_interval(&self) -> Interval {
+        wilson(self.thesis, self.draws)
+    }
+
+    /// The probability floored at 1/(B + 1), as the log-likelihood takes it.
+    pub fn floored(&self) -> f64 {
+        self.thesis.max(1.0 / (self.draws as f64 + 1.0))
+    }
+}
+
+/// The replications' results for a set of claims.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcomes {
+    /// Trials per point in each replication.
+    pub n: usize,
+    pub odds: Vec<Odds>,
+    /// `thesis_counts[c]`: replications in which exactly c claims came out by the
+    /// thesis's rule; `strict_counts` the same family-wise by the strict rule.
+    pub thesis_counts: Vec<usize>,
+    pub strict_counts: Vec<usize>,
+}
+
+impl Outcomes {
+    /// The expected number of claims reproduced by the thesis's rule, and by the strict
+    /// rule family-wise.
+    pub fn expected(&self) -> (f64, f64) {
+        (
+            self.odds.iter().map(|o| o.thesis).sum(),
+            self.odds.iter().map(|o| o.strict).sum(),
+        )
+    }
+
+    /// The log-likelihood of the thesis's pattern: Σ log p over the claims, by the
+    /// thesis's rule, p floored at 1/(B + 1).
+    pub fn log_likelihood(&self) -> f64 {
+        self.odds.iter().map(|o| o.floored().ln()).sum()
+    }
+
+    /// The odds of one claim, if it was pooled.
+    pub fn of(&self, claim: u32) -> Option<&Odds> {
+        self.odds.iter().find(|o| o.claim == claim)
+    }
+}
+
+/// The checks of a set of claims with their values by trial, from which replications are
+/// drawn.
+#[derive(Clone, Debug)]
+pub struct Pool {
+    claims: Vec<PooledClaim>,
+    /// Trial indices 0..trials exist at every point.
+    trials: usize,
+    test: TTest,
+}
+
+impl Pool {
+    /// The claims of `claims` that have data in `cx`'s trials (a claim lacking trials
+    /// at any point is left out), with `cx`'s t-test.
+    pub fn new<'c>(cx: &Context<'_>, claims: impl IntoIterator<Item = &'c Claim>) -> Pool {
+        let mut trials = 0;
+        let mut pooled = Vec::new();
+        for claim in claims {
+            let a: Assessment = cx.assess(claim);
+            if a.verdict == Verdict::NoData {
+                continue;
+            }
+            let checks = a
+                .checks
+                .iter()
+                .map(|c| {
+                    let terms: Vec<(f64, ByTrial)> = match &c.compared {
+                        Compared::Difference {
+                            treatment,
+                            baseline,
+                        } => vec![
+                            (1.0, by_trial(cx, treatment, c)),
+                            (-1.0, by_trial(cx, baseline, c)),
+                        ],
+                        Compared::Growth { to, from } => vec![
+                            (1.0, by_trial(cx, &to.0, c)),
+                            (-1.0, by_trial(cx, &to.1, c)),
+                            (-1.0, by_trial(cx, &from.0, c)),
+                            (1.0, by_trial(cx, &from.1, c)),
+                        ],
+                    };
+                    trials = terms.iter().map(|(_, v)| v.len()).fold(trials, usize::max);
+                    PooledCheck {
+                        judged: c.judged,
+                        delta: c.delta,
+                        confidence: c.confidence,
+                        terms,
+                        full: c.estimate,
+                    }
+                })
+                .collect();
+            pooled.push(PooledClaim {
+                claim: claim.id,
+                confidence: claim.confidence,
+                checks,
+            });
+        }
+        Pool {
+            claims: pooled,
+            trials,
+            test: cx.test,
+        }
+    }
+
+    /// Trials per point in the pool.
+    pub fn trials(&self) -> usize {
+        self.trials
+    }
+
+    /// Whether the pool holds any claim.
+    pub fn is_empty(&self) -> bool {
+        self.claims.is_empty()
+    }
+
+    /// The thesis's design run again `draws` times under the pool's reading: `n` trials
+    /// per point drawn without replacement (`None` when the pool has no more than `n`,
+    /// so every draw would be the pool itself).
+    pub fn power(&self, n: usize, draws: usize, seed: u64) -> Option<Outcomes> {
+        (n >= 2 && self.trials > n).then(|| self.replicate(n, draws, seed, Draw::Without))
+    }
+
+    /// A world exactly as the claims say, with the pool's spread: `n` trials per point
+    /// drawn with replacement, each check moved to the claim's value.
+    pub fn ceiling(&self, n: usize, draws: usize, seed: u64) -> Option<Outcomes> {
+        (n >= 2 && self.trials >= 2).then(|| self.replicate(n, draws, seed, Draw::Bootstrap))
+    }
+
+    fn replicate(&self, n: usize, draws: usize, seed: u64, how: Draw) -> Outcomes {
+        let results: Vec<Vec<(bool, bool)>> = (0..draws)
+            .into_par_iter()
+            .map(|r| {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                rng.set_stream(r as u64);
+                let picked: Vec<usize> = match how {
+                    Draw::Without => rand::seq::index::sample(&mut rng, self.trials, n).into_vec(),
+                    Draw::Bootstrap => (0..n).map(|_| rng.random_range(0..self.trials)).collect(),
+                };
+                let shift = how == Draw::Bootstrap;
+                self.claims
+                    .iter()
+                    .map(|c| c.outcome(&picked, self.test, shift))
+                    .collect()
+            })
+            .collect();
+        let m = self.claims.len();
+        let mut thesis_counts = vec![0; m + 1];
+        let mut strict_counts = vec![0; m + 1];
+        for r in &results {
+            thesis_counts[r.iter().filter(|o| o.0).count()] += 1;
+            strict_counts[r.iter().filter(|o| o.1).count()] += 1;
+        }
+        let odds = self
+            .claims
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let share = |f: fn(&(bool, bool)) -> bool| {
+                    results.iter().filter(|r| f(&r[i])).count() as f64 / draws.max(1) as f64
+                };
+                Odds {
+                    claim: c.claim,
+                    thesis: share(|o| o.0),
+                    strict: share(|o| o.1),
+                    draws,
+                }
+            })
+            .collect();
+        Outcomes {
+            n,
+            odds,
+            thesis_counts,
+            strict_counts,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Draw {
+    Without,
+    Bootstrap,
+}
+
+impl PooledClaim {
+    /// Whether the claim comes out on the picked trials: by the thesis's rule, and
+    /// family-wise by the strict rule.
+    fn outcome(&self, picked: &[usize], test: TTest, shift: bool) -> (bool, bool) {
+        let mut thesis = true;
+        let mut strict = Vec::with_capacity(self.checks.len());
+        for c in &self.checks {
+            let (verdict, failure) = c.judge(picked, test, shift);
+            thesis &= verdict.0 == Verdict::Reproduced;
+            strict.push((verdict.1, failure));
+        }
+        let alpha = 1.0 - self.confidence;
+        let (ps, index): (Vec<f64>, Vec<usize>) = strict
+            .iter()
+            .enumerate()
+            .filter_map(|(i, (_, p))| p.map(|p| (p, i)))
+            .unzip();
+        let mut held = vec![None; strict.len()];
+        for (i, adjusted) in index.into_iter().zip(stats::holm(&ps)) {
+            held[i] = Some(adjusted);
+        }
+        let family = Verdict::all(strict.iter().zip(&held).map(|((v, _), h)| match (v, h) {
+            (Verdict::NotReproduced, Some(h)) if *h >= alpha => Verdict::Inconclusive,
+            (v, _) => *v,
+        }));
+        (thesis, family == Verdict::Reproduced)
+    }
+}
+
+impl PooledCheck {
+    /// The check's verdicts on the picked trials ((thesis's rule, strict rule)) and the
+    /// p-value of its strict failure; moved to the claim's value when `shift`.
+    fn judge(
+        &self,
+        picked: &[usize],
+        test: TTest,
+        shift: bool,
+    ) -> ((Verdict, Verdict), Option<f64>) {
+        let samples: Vec<Vec<f64>> = self
+            .terms
+            .iter()
+            .map(|(_, v)| {
+                picked
+                    .iter()
+                    .filter_map(|&t| v.get(t).copied().flatten())
+                    .collect()
+            })
+            .collect();
+        let (estimate, interval, se, df) = if samples.len() == 2 {
+            let c = stats::compare(&samples[1], &samples[0], self.confidence, test);
+            (c.difference, c.interval, c.se, c.df)
+        } else {
+            let terms: Vec<(f64, &[f64])> = self
+                .terms
+                .iter()
+                .zip(&samples)
+                .map(|((k, _), xs)| (*k, xs.as_slice()))
+                .collect();
+            let c = stats::contrast(&terms, self.confidence);
+            (c.estimate, c.interval, c.se, c.df)
+        };
+        let by = match (shift, self.full) {
+            (true, Some(full)) => self.target(full) - full,
+            _ => 0.0,
+        };
+        let estimate = estimate.map(|e| e + by);
+        let interval = interval.map(|i| Interval {
+            low: i.low + by,
+            high: i.high + by,
+        });
+        let strict = judge(self.judged, interval, self.delta);
+        let failure = match (estimate, se, df) {
+            (Some(e), Some(se), Some(df)) => Some(family::failure_p_of(
+                self.judged,
+                strict,
+                (e, se, df),
+                self.delta,
+            )),
+            _ => None,
+        };
+        (
+            (judge_thesis(self.judged, estimate, interval), strict),
+            failure,
+        )
+    }
+
+    /// Where the ceiling's world puts this check's estimate (the module's documentation).
+    fn target(&self, full: f64) -> f64 {
+        match self.judged {
+            Expect::Rise if full > 0.0 => full,
+            Expect::Rise => self.delta,
+            Expect::Fall if full < 0.0 => full,
+            Expect::Fall => -self.delta,
+            Expect::NoChange => 0.0,
+            Expect::NoRise => full.min(0.0),
+            Expect::AtLeast(v) => full.max(v),
+        }
+    }
+}
+
+/// A point's values of the check's metric, by trial index.
+fn by_trial(cx: &Context<'_>, p: &Point, c: &super::Check) -> ByTrial {
+    let mut out = ByTrial::new();
+    for (trial, v) in cx.samples().indexed(p, c.metric) {
+        let t = trial as usize;
+        if out.len() <= t {
+            out.resize(t + 1, None);
+        }
+        out[t] = Some(v);
+    }
+    out
+}
+
+/// The 95% Wilson score interval of a share `p` of `n` draws.
+fn wilson(p: f64, n: usize) -> Interval {
+    let (n, z) = (n.max(1) as f64, 1.959_963_984_540_054);
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    Interval {
+        low: (centre - half).max(0.0),
+        high: (centre + half).min(1.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::claims::ClaimSet;
+    use crate::experiments::tables::Samples;
+    use crate::experiments::trials::TrialRecord;
+    use crate::experiments::{Experiment, Overrides};
+    use crate::model::policy::K;
+
+    /// Two claims at k = 2 against k = ∞: mission time rises, map contribution does not
+    /// change.
+    const CLAIMS: &str = r#"{"claims": [
+      {"id": 1, "experiment": 2, "section": "4.2.2", "summary": "rise", "quote": "q",
+       "confidence": 0.9, "tests": [{"metric": "mission_time", "expect": "rise", "at": {"k": [2]}}]},
+      {"id": 2, "experiment": 2, "section": "4.2.2", "summary": "none", "quote": "q",
+       "confidence": 0.9, "tests": [{"metric": "mean_map_contribution", "expect": "no change", "at": {"k": [2]}}]}
+    ]}"#;
+
+    /// `trials` trials of every sweep-k point: mission time 50,000 + `time_rise` at
+    /// k = 2 (sd 10,000), map contribution 10 + `mc_rise` at k = 2 (sd 1).
+    fn world(trials: u32, time_rise: f64, mc_rise: f64) -> (Experiment, Vec<TrialRecord>) {
+        let exp = Experiment::built_in("sweep-k", &Overrides::default()).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut normal = move || {
+            let (u, v): (f64, f64) = (rng.random(), rng.random());
+            (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        let mut records = Vec::new();
+        for p in &exp.plan.points {
+            let at2 = p.k == Some(K::Finite(2.0));
+            for trial in 0..trials {
+                let time = 50_000.0 + if at2 { time_rise } else { 0.0 } + 10_000.0 * normal();
+                let mc = 10.0 + if at2 { mc_rise } else { 0.0 } + normal();
+                records.push(TrialRecord {
+                    mission_time: Some(time as u64),
+                    steps_run: time as u64,
+                    mean_map_contribution: mc,
+                    ..TrialRecord::blank(p, trial, 0)
+                });
+            }
+        }
+        (exp, records)
+    }
+
+    fn pool(exp: &Experiment, records: &[TrialRecord]) -> Pool {
+        let samples = Samples::new(records, false);
+        let base = super::super::base_point(&exp.plan).unwrap();
+        let cx = Context::new(&samples, base, TTest::Welch);
+        let set = ClaimSet::parse("test", CLAIMS).unwrap();
+        Pool::new(&cx, &set.claims)
+    }
+
+    #[test]
+    fn power_is_the_share_of_thesis_sized_draws_that_show_the_claim() {
+        let (exp, records) = world(100, 30_000.0, 0.0);
+        let pool = pool(&exp, &records);
+        assert_eq!(pool.trials(), 100);
+        let out = pool.power(10, 2000, 7).unwrap();
+        let (rise, none) = (out.of(1).unwrap(), out.of(2).unwrap());
+        // A rise of 3 sd at 10 trials a side is significant almost always.
+        assert!(rise.thesis > 0.97, "{rise:?}");
+        // Under no effect, "not significant at 90%" comes out about 90% of the time.
+        assert!((none.thesis - 0.9).abs() < 0.04, "{none:?}");
+        let iv = none.thesis_interval();
+        assert!(iv.low < none.thesis && none.thesis < iv.high && iv.high - iv.low < 0.05);
+        assert_eq!(out.thesis_counts.iter().sum::<usize>(), 2000);
+        let (expected, _) = out.expected();
+        assert!((expected - rise.thesis - none.thesis).abs() < 1e-12);
+        let ll = out.log_likelihood();
+        assert!((ll - (rise.floored().ln() + none.floored().ln())).abs() < 1e-12);
+        // Reproducible, and the pool itself is not a draw.
+        assert_eq!(pool.power(10, 2000, 7), Some(out));
+        assert_eq!(pool.power(100, 10, 7), None);
+    }
+
+    #[test]
+    fn the_ceiling_is_the_world_the_claims_describe() {
+        // Map contribution rises by 5 sd at k = 2 and mission time falls: under this
+        // reading neither claim holds, but in the ceiling's world both do as often as the
+        // sample size allows.
+        let (exp, records) = world(30, -30_000.0, 5.0);
+        let pool = pool(&exp, &records);
+        let power = pool.power(10, 1000, 3).unwrap();
+        assert!(power.of(1).unwrap().thesis < 0.01);
+        assert!(power.of(2).unwrap().thesis < 0.01);
+        let ceiling = pool.ceiling(10, 1000, 3).unwrap();
+        let (rise, none) = (ceiling.of(1).unwrap(), ceiling.of(2).unwrap());
+        // The rise is put at δ = 10,000 steps, 1 sd: at 10 trials a side, a 90% test sees
+        // it about half the time (power of a one-sided test at d = 1 about 0.6-0.7).
+        assert!(rise.thesis > 0.4 && rise.thesis < 0.85, "{rise:?}");
+        // No change comes out about 90% of the time by the thesis's rule; the strict rule
+        // needs the interval inside ±1 route at 10 trials, which 1 sd rarely allows.
+        assert!((none.thesis - 0.9).abs() < 0.06, "{none:?}");
+        assert!(none.strict < none.thesis, "{none:?}");
+        // More trials, a higher ceiling.
+        let more = pool.ceiling(30, 1000, 3).unwrap();
+        assert!(more.of(1).unwrap().thesis > rise.thesis + 0.1);
+        assert!(more.of(2).unwrap().strict > none.strict);
+    }
+
+    #[test]
+    fn no_thread_count_changes_the_draws() {
+        let (exp, records) = world(40, 10_000.0, 0.5);
+        let pool = pool(&exp, &records);
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let a = one.install(|| pool.power(10, 300, 5));
+        let b = pool.power(10, 300, 5);
+        assert_eq!(a, b);
+        assert_ne!(pool.power(10, 300, 6), b, "another seed, other draws");
+    }
+
+    #[test]
+    fn wilson_intervals() {
+        let iv = wilson(0.5, 100);
+        assert!((iv.low - 0.4038).abs() < 1e-3 && (iv.high - 0.5962).abs() < 1e-3);
+        let iv = wilson(0.0, 50);
+        assert_eq!(iv.low, 0.0);
+        assert!(iv.high > 0.05 && iv.high < 0.08);
+    }
+}
