@@ -5,7 +5,7 @@
 
 use std::fmt::{self, Write as _};
 
-use crate::analysis::claims::{assess_all, ClaimSet, Context};
+use crate::analysis::claims::{ClaimSet, Context};
 use crate::experiments::folder::Manifest;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
@@ -140,19 +140,13 @@ fn sections(w: &mut String, input: &ReportInput<'_>) -> fmt::Result {
         )?;
         return Ok(());
     };
-    let main = Assessed {
-        set,
-        trials: run.manifest.plan.trials,
-        all: assess_all(&cx, set),
-    };
+    let main = Assessed::new(&cx, set, &run.manifest.plan);
     let recheck_run = input.run(Stage::Recheck);
     let recheck_samples = recheck_run.map(|r| r.samples());
     let recheck: Option<Assessed<'_>> = match (recheck_run, &recheck_samples) {
-        (Some(r), Some(s)) => thesis_context(r, s, set).map(|c| Assessed {
-            set,
-            trials: r.manifest.plan.trials,
-            all: assess_all(&c, set),
-        }),
+        (Some(r), Some(s)) => {
+            thesis_context(r, s, set).map(|c| Assessed::new(&c, set, &r.manifest.plan))
+        }
         _ => None,
     };
     verdicts(w, input, &cx, &main, recheck.as_ref())?;

@@ -35,6 +35,7 @@ use crate::stats::{self, TTest};
 
 pub mod choices;
 pub mod design;
+pub mod likelihood;
 pub mod pictures;
 pub mod scoring;
 mod section;
@@ -180,13 +181,14 @@ pub fn readings(
         claims: &claims,
         alone: alone.exp.plan.parts.len(),
         confirm_seed: confirmation_seed(&s.overrides),
+        revisited: scoring::revisited(&confirmed),
     });
     let path = dir.join(SECTION);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| io_error(&path, source))?;
     if !s.quiet {
         writeln!(
             out,
-            "wrote {} (readings.csv, effects.csv, alone.csv and {pictures} pictures beside it)",
+            "wrote {} (readings.csv, likelihood.csv, effects.csv, alone.csv and {pictures} pictures beside it)",
             path.display()
         )?;
     }
@@ -360,18 +362,21 @@ fn write_pictures(
     Ok(pictures::write_readings_pictures(dir, &cells, &effects)?.len())
 }
 
+/// `readings.csv` (each reading's verdict on each claim, with its power and ceiling) and
+/// `likelihood.csv` (each reading's odds per set of claims), for the stages so far.
 fn write_readings_csv(
     dir: &Path,
     stages: &[(&'static str, &[Scored])],
 ) -> Result<(), ReproduceError> {
-    let mut rows = vec![reading_columns()
-        .into_iter()
-        .map(String::from)
-        .collect::<Vec<_>>()];
+    let header = |h: Vec<&str>| vec![h.into_iter().map(String::from).collect::<Vec<_>>()];
+    let mut rows = header(reading_columns());
+    let mut odds = header(likelihood::likelihood_columns());
     for (stage, scored) in stages {
         rows.extend(reading_records(stage, scored));
+        odds.extend(likelihood::likelihood_records(stage, scored));
     }
-    write_rows(&dir.join("readings.csv"), &rows)
+    write_rows(&dir.join("readings.csv"), &rows)?;
+    write_rows(&dir.join("likelihood.csv"), &odds)
 }
 
 /// Writes `rows` as CSV, whole or not at all: a struct's fields give the header, a

@@ -10,7 +10,8 @@ use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::choices::{Reading, CHOICES, SCREENED, SCREENED_M};
 use super::design::Design;
-use crate::analysis::claims::{Assessment, Claim, ClaimSet, Context, Expect, Verdict};
+use super::likelihood::{self, SetOdds};
+use crate::analysis::claims::{Assessment, Claim, ClaimSet, Compared, Context, Expect, Verdict};
 use crate::experiments::tables::Samples;
 use crate::experiments::{Plan, Point};
 use crate::stats::TTest;
@@ -46,6 +47,8 @@ pub struct Scored {
     pub assessments: Vec<(Held, Assessment)>,
     /// Censored trials among the reading's, which the means leave out.
     pub censored: usize,
+    /// Each scored set's power at the thesis's design and its ceiling.
+    pub odds: Vec<SetOdds>,
 }
 
 /// How many of a set's claims came out each way, family-wise.
@@ -108,9 +111,11 @@ pub fn score(
         .collect();
     let censored = points.iter().map(|p| samples.censored(p)).sum();
     let wanted = claims.claims.iter().filter(|c| sets.contains(&Held::of(c)));
+    let mut odds = Vec::new();
     let assessments = match claims.base_point(&points) {
         Some(base) => {
             let cx = Context::new(samples, base.clone(), test).reading(reading.values());
+            odds = likelihood::odds(&cx, claims, sets, plan.trials as usize, plan.seed);
             wanted.map(|c| (Held::of(c), cx.assess(c))).collect()
         }
         None => wanted
@@ -131,21 +136,43 @@ pub fn score(
         reading: reading.clone(),
         assessments,
         censored,
+        odds,
     }
 }
 
-/// The order readings are chosen in by their calibration claims: most reproduced, then
-/// fewest not reproduced, then fewest censored trials, then the order they were run in.
+/// The order readings are chosen in, by their calibration claims alone: the highest
+/// log-likelihood of the thesis's calibration pattern at its own design
+/// ([`likelihood`]), then most reproduced family-wise, then fewest not reproduced, then
+/// fewest censored trials, then the order they were run in. A reading without a
+/// likelihood (its stage has no more than 10 trials a point) ranks after those with one.
+pub const RANKING_RULE: &str = "the highest log-likelihood of the thesis's calibration \
+     pattern at its own design (10 trials per point, its rule), then most calibration claims \
+     reproduced family-wise, then fewest not reproduced, then fewest censored trials, then \
+     the order the readings were run in";
+
 pub fn ranked(scored: &[Scored]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..scored.len()).collect();
-    order.sort_by_key(|&i| {
+    let key = |i: usize| {
         let t = scored[i].tally(Held::Calibration);
-        (
-            std::cmp::Reverse(t.reproduced),
-            t.not_reproduced,
-            scored[i].censored,
-            i,
-        )
+        (t.reproduced, t.not_reproduced, scored[i].censored, i)
+    };
+    order.sort_by(|&a, &b| {
+        let (la, lb) = (
+            scored[a].log_likelihood(Held::Calibration),
+            scored[b].log_likelihood(Held::Calibration),
+        );
+        let by_likelihood = match (la, lb) {
+            (Some(x), Some(y)) => y.total_cmp(&x),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => std::cmp::Ordering::Equal,
+        };
+        let (ka, kb) = (key(a), key(b));
+        by_likelihood
+            .then(kb.0.cmp(&ka.0))
+            .then(ka.1.cmp(&kb.1))
+            .then(ka.2.cmp(&kb.2))
+            .then(ka.3.cmp(&kb.3))
     });
     order
 }
@@ -291,6 +318,12 @@ pub fn reading_columns() -> Vec<&'static str> {
         "ci_high",
         "verdict",
         "family_verdict",
+        "thesis_verdict",
+        "p_thesis",
+        "p_thesis_low",
+        "p_thesis_high",
+        "ceiling_at_thesis",
+        "ceiling_here",
     ]);
     h
 }
@@ -318,6 +351,19 @@ pub fn reading_records(stage: &'static str, scored: &[Scored]) -> Vec<Vec<String
                 num(st.map(|(v, se)| v + z * se)),
                 a.verdict.to_string(),
                 a.family.to_string(),
+                a.thesis.to_string(),
+            ]);
+            let odds = s.odds_of(*held);
+            let of = |o: Option<&crate::analysis::claims::power::Outcomes>| {
+                o.and_then(|o| o.of(a.claim)).copied()
+            };
+            let power = of(odds.and_then(|o| o.power.as_ref()));
+            r.extend([
+                num(power.map(|p| p.thesis)),
+                num(power.map(|p| p.thesis_interval().low)),
+                num(power.map(|p| p.thesis_interval().high)),
+                num(of(odds.and_then(|o| o.ceiling_thesis.as_ref())).map(|p| p.thesis)),
+                num(of(odds.and_then(|o| o.ceiling_here.as_ref())).map(|p| p.thesis)),
             ]);
             rows.push(r);
         }
@@ -374,6 +420,36 @@ pub fn robustness(confirmed: &[Scored], claims: &ClaimSet) -> Vec<Robustness> {
                 decided_by,
             }
         })
+        .collect()
+}
+
+/// The held-out claims that compare a point some calibration claim compares too, in the
+/// first confirmed reading's checks (every confirmed reading has the same points).
+pub fn revisited(confirmed: &[Scored]) -> Vec<u32> {
+    let Some(s) = confirmed.first() else {
+        return Vec::new();
+    };
+    let points = |a: &Assessment| -> Vec<crate::experiments::PointId> {
+        a.checks
+            .iter()
+            .flat_map(|c| match &c.compared {
+                Compared::Difference { treatment, .. } => vec![treatment.id()],
+                Compared::Growth { to, from } => vec![to.0.id(), from.0.id()],
+            })
+            .collect()
+    };
+    let calibration: std::collections::HashSet<_> = s
+        .assessments
+        .iter()
+        .filter(|(h, _)| *h == Held::Calibration)
+        .flat_map(|(_, a)| points(a))
+        .collect();
+    s.assessments
+        .iter()
+        .filter(|(h, a)| {
+            *h == Held::Validation && points(a).iter().any(|p| calibration.contains(p))
+        })
+        .map(|(_, a)| a.claim)
         .collect()
 }
 
@@ -483,6 +559,7 @@ mod tests {
                     reading: Reading::literal(),
                     assessments: vec![(Held::Calibration, a)],
                     censored: 0,
+                    odds: Vec::new(),
                 }
             })
             .collect();
@@ -543,6 +620,7 @@ mod tests {
                 .map(|(i, &v)| (Held::Calibration, assessment(i as u32, v, vec![])))
                 .collect(),
             censored: 0,
+            odds: Vec::new(),
         };
         use Verdict::*;
         let scored = [
@@ -565,6 +643,7 @@ mod tests {
             reading: Reading::new(name, set),
             assessments: vec![(Held::Calibration, assessment(id, v, vec![]))],
             censored: 0,
+            odds: Vec::new(),
         };
         let confirmed = [
             s("literal", &[], Verdict::NotReproduced),

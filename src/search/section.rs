@@ -4,7 +4,9 @@ use std::fmt::{self, Write as _};
 
 use super::choices::{CHOICES, SCREENED, SCREENED_M};
 use super::design::Design;
-use super::scoring::{ranked, tally_text, without_effects, Effect, Held, Robustness, Scored};
+use super::scoring::{
+    ranked, tally_text, without_effects, Effect, Held, Robustness, Scored, RANKING_RULE,
+};
 use crate::analysis::claims::ClaimSet;
 
 /// What the section reports.
@@ -18,6 +20,8 @@ pub(super) struct Findings<'a> {
     pub(super) claims: &'a ClaimSet,
     pub(super) alone: usize,
     pub(super) confirm_seed: u64,
+    /// Held-out claims that compare a point some calibration claim also compares.
+    pub(super) revisited: Vec<u32>,
 }
 
 /// The report section "Which reading reproduces the thesis?".
@@ -72,24 +76,103 @@ fn overview(w: &mut String, f: &Findings<'_>) -> fmt::Result {
         f.confirm_seed,
         f.alone
     )?;
+    headline(w, f)?;
     writeln!(
         w,
-        "| reading | options off the literal reading | calibration | held out | censored trials |"
+        "Each tally stands beside its ceiling: what a world exactly as the claims say, with \
+         the reading's own trial-to-trial spread, would give at these trials (family-wise, \
+         the strict rule; `likelihood.csv` has it at 10 trials too). \"Likelihood\" is the \
+         log-likelihood of the thesis's pattern at its own design (10 trials per point, its \
+         rule; higher is likelier), with the expected number of claims that design would \
+         reproduce.\n"
     )?;
-    writeln!(w, "|---|---|---|---|---:|")?;
+    writeln!(
+        w,
+        "| reading | options off the literal reading | calibration | ceiling | likelihood \
+         (expected) | held out | ceiling | censored trials |"
+    )?;
+    writeln!(w, "|---|---|---|---:|---:|---|---:|---:|")?;
     for s in f.confirmed {
         writeln!(
             w,
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             s.reading.name,
             s.reading.describe(),
             tally_text(s.tally(Held::Calibration)),
+            ceiling(s, Held::Calibration),
+            likelihood(s, Held::Calibration),
             tally_text(s.tally(Held::Validation)),
+            ceiling(s, Held::Validation),
             s.censored
         )?;
     }
     writeln!(w)?;
     notes(w, f)
+}
+
+/// The reading chosen on the calibration claims alone, with its held-out result
+/// whatever it is.
+fn headline(w: &mut String, f: &Findings<'_>) -> fmt::Result {
+    let (calibration, validation) = sets(f.claims);
+    writeln!(
+        w,
+        "The screened readings are ranked by {RANKING_RULE}. That rule was fixed before any \
+         held-out claim was scored, and the held-out claims play no part in it.\n"
+    )?;
+    let Some(chosen) = f.confirmed.get(1) else {
+        return Ok(());
+    };
+    let (c, v) = (
+        chosen.tally(Held::Calibration),
+        chosen.tally(Held::Validation),
+    );
+    writeln!(
+        w,
+        "**The reading chosen: {}** ({}), first of the {} screened readings by that rule. \
+         On fresh trials it reproduces {} of {calibration} calibration claims (a world exactly \
+         as the thesis says would give {}) and, held out, **{} of {validation}** (that world: \
+         {}). The literal reading, s01: {} of {calibration} and {} of {validation}.\n",
+        chosen.reading.name,
+        chosen.reading.describe(),
+        f.screened.len(),
+        c.reproduced,
+        ceiling(chosen, Held::Calibration),
+        v.reproduced,
+        ceiling(chosen, Held::Validation),
+        f.confirmed[0].tally(Held::Calibration).reproduced,
+        f.confirmed[0].tally(Held::Validation).reproduced,
+    )?;
+    if !f.revisited.is_empty() {
+        writeln!(
+            w,
+            "Held-out claims {} re-measure a configuration that calibration claims also \
+             measure (15 robots, 56 goals): on the same trials, they are not wholly independent \
+             of the choice.\n",
+            f.revisited
+                .iter()
+                .map(u32::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+    }
+    Ok(())
+}
+
+/// A set's ceiling at the stage's trials, family-wise by the strict rule: "5.3".
+fn ceiling(s: &Scored, held: Held) -> String {
+    s.odds_of(held)
+        .and_then(|o| o.ceiling_here.as_ref())
+        .map_or("–".to_string(), |c| format!("{:.1}", c.expected().1))
+}
+
+/// A set's log-likelihood at the thesis's design and the claims it would reproduce on
+/// average: "−14.2 (4.1)".
+fn likelihood(s: &Scored, held: Held) -> String {
+    s.odds_of(held)
+        .and_then(|o| o.power.as_ref())
+        .map_or("–".to_string(), |p| {
+            format!("{:.1} ({:.1})", p.log_likelihood(), p.expected().0)
+        })
 }
 
 /// What the search gives without the counter prior, and whether any reading reproduces
@@ -128,9 +211,10 @@ fn notes(w: &mut String, f: &Findings<'_>) -> fmt::Result {
     if best_cal * 2 <= calibration || best_val * 2 <= validation {
         writeln!(
             w,
-            "No confirmed reading reproduces most claims of both sets (best: {best_cal} of \
-             {calibration} calibration, {best_val} of {validation} held out). That is a finding: \
-             no combination of the documented readings tried here reproduces most of chapter 4.\n"
+            "No confirmed reading reproduces most claims of both sets: the most any reproduces \
+             is {best_cal} of {calibration} calibration and {best_val} of {validation} held out. \
+             Those maxima are picked after seeing the held-out claims, so they describe the \
+             readings tried, not a result; the result is the chosen reading's above.\n"
         )?;
     }
     Ok(())

@@ -64,6 +64,9 @@ struct RawClaim {
     confidence: f64,
     #[serde(default)]
     see_also: Vec<u32>,
+    #[serde(default)]
+    conflicts: Vec<u32>,
+    note: Option<String>,
     tests: Vec<RawTest>,
 }
 
@@ -145,6 +148,13 @@ pub struct Claim {
     pub confidence: f64,
     /// Claims that read the same passage another way.
     pub see_also: Vec<u32>,
+    /// Claims that speak of the same configuration in the opposite direction, so that
+    /// on shared trials at most one of them can hold (listed on either side; the set
+    /// makes it mutual).
+    pub conflicts: Vec<u32>,
+    /// What a reader should know about how the claim was drawn from the text, or why it
+    /// cannot hold beside others.
+    pub note: Option<String>,
     pub tests: Vec<Test>,
 }
 
@@ -185,6 +195,25 @@ impl ClaimSet {
             message: serde_message(&e),
         })?;
         Validator { origin }.file(raw)
+    }
+
+    /// The claims that exclude each other on shared trials, each with the later ones it
+    /// conflicts with: "3 with 19; 6 with 11, 16, 21, 29, 33"; `None` when there are none.
+    pub fn conflicts(&self) -> Option<String> {
+        let groups: Vec<String> = self
+            .claims
+            .iter()
+            .filter_map(|c| {
+                let later: Vec<String> = c
+                    .conflicts
+                    .iter()
+                    .filter(|&&o| o > c.id)
+                    .map(u32::to_string)
+                    .collect();
+                (!later.is_empty()).then(|| format!("{} with {}", c.id, later.join(", ")))
+            })
+            .collect();
+        (!groups.is_empty()).then(|| groups.join("; "))
     }
 
     /// The claim with this id.
@@ -500,6 +529,8 @@ impl Validator<'_> {
             moved_by: raw.moved_by.clone(),
             confidence: raw.confidence,
             see_also: raw.see_also.clone(),
+            conflicts: raw.conflicts.clone(),
+            note: raw.note.clone(),
             tests,
         })
     }
@@ -525,13 +556,31 @@ impl Validator<'_> {
             claims.push(self.claim(&key, c)?);
         }
         for (i, c) in raw.claims.iter().enumerate() {
-            for (j, id) in c.see_also.iter().enumerate() {
-                if !seen.contains_key(id) {
-                    return Err(self.err(
-                        &format!("claims[{i}].see_also[{j}]"),
-                        format!("no claim has id {id}"),
-                    ));
+            for (list, ids) in [("see_also", &c.see_also), ("conflicts", &c.conflicts)] {
+                for (j, id) in ids.iter().enumerate() {
+                    let key = format!("claims[{i}].{list}[{j}]");
+                    if !seen.contains_key(id) {
+                        return Err(self.err(&key, format!("no claim has id {id}")));
+                    }
+                    if *id == c.id {
+                        return Err(self.err(&key, "names the claim itself"));
+                    }
                 }
+            }
+        }
+        // A conflict is mutual: each side lists the other.
+        let pairs: Vec<(u32, u32)> = claims
+            .iter()
+            .flat_map(|c: &Claim| c.conflicts.iter().map(move |&o| (o, c.id)))
+            .collect();
+        for (at, other) in pairs {
+            let c = claims
+                .iter_mut()
+                .find(|c| c.id == at)
+                .expect("checked above");
+            if !c.conflicts.contains(&other) {
+                c.conflicts.push(other);
+                c.conflicts.sort_unstable();
             }
         }
         let left_out = raw
@@ -733,6 +782,14 @@ mod tests {
             "t.json: claims[1].id: 1 is the id of claims[0] too"
         );
         assert_eq!(
+            file(&[claim(1, r#", "conflicts": [9]"#)]),
+            "t.json: claims[0].conflicts[0]: no claim has id 9"
+        );
+        assert_eq!(
+            file(&[claim(1, r#", "conflicts": [1]"#)]),
+            "t.json: claims[0].conflicts[0]: names the claim itself"
+        );
+        assert_eq!(
             file(&[claim(1, r#", "see_also": [7]"#)]),
             "t.json: claims[0].see_also[0]: no claim has id 7"
         );
@@ -745,5 +802,26 @@ mod tests {
             "t.json: claims[0].quote: is empty"
         );
         assert_eq!(file(&[]), "t.json: claims: lists no claims");
+        // Listed on one side, a conflict holds on both.
+        let text = format!(
+            r#"{{"claims": [{}, {}, {}]}}"#,
+            claim(1, r#", "conflicts": [3]"#),
+            claim(2, r#", "conflicts": [3], "note": "n""#),
+            claim(3, "")
+        );
+        let set = ClaimSet::parse("t.json", &text).unwrap();
+        assert_eq!(set.claim(3).unwrap().conflicts, [1, 2]);
+        assert_eq!(set.claim(1).unwrap().conflicts, [3]);
+        assert_eq!(set.claim(2).unwrap().note.as_deref(), Some("n"));
+        assert_eq!(set.conflicts().as_deref(), Some("1 with 3; 2 with 3"));
+    }
+
+    #[test]
+    fn the_thesis_claims_that_exclude_each_other_say_so() {
+        let set = ClaimSet::thesis();
+        assert_eq!(set.claim(6).unwrap().conflicts, [11, 16, 21, 29, 33]);
+        for id in [2, 19, 21] {
+            assert!(set.claim(id).unwrap().note.is_some(), "claim {id}");
+        }
     }
 }

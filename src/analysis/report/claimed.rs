@@ -6,17 +6,44 @@ use super::explained::{explanations, reason};
 use super::numbers::{fmt_check, fmt_p, pct, plural};
 use super::{ReportInput, Stage};
 use crate::analysis::claims::family::chance;
-use crate::analysis::claims::{kf, Assessment, Check, Claim, ClaimSet, Context, Verdict};
+use crate::analysis::claims::power::{Outcomes, Pool};
+use crate::analysis::claims::{
+    assess_all, kf, Assessment, Check, Claim, ClaimSet, Context, Verdict,
+};
+use crate::experiments::Plan;
 use crate::stats::TTest;
+
+/// Replications behind every probability the report gives (power and ceiling): a
+/// share's Monte Carlo standard error is then at most 1.1 points.
+pub const DRAWS: usize = 2000;
+
+/// The thesis's trials per point, at which its power is judged.
+pub const THESIS_TRIALS: usize = 10;
 
 /// A run's claims assessed, beside the claims they assess.
 pub(super) struct Assessed<'a> {
     pub(super) set: &'a ClaimSet,
     pub(super) trials: u32,
     pub(super) all: Vec<Assessment>,
+    /// A world exactly as the claims say, at this run's trials per point.
+    pub(super) ceiling: Option<Outcomes>,
+    /// Under this run's model, the thesis's design (10 trials per point) run again, when
+    /// the run has more trials than that.
+    pub(super) power: Option<Outcomes>,
 }
 
-impl Assessed<'_> {
+impl<'a> Assessed<'a> {
+    pub(super) fn new(cx: &Context<'_>, set: &'a ClaimSet, plan: &Plan) -> Assessed<'a> {
+        let pool = Pool::new(cx, &set.claims);
+        Assessed {
+            set,
+            trials: plan.trials,
+            all: assess_all(cx, set),
+            ceiling: pool.ceiling(plan.trials as usize, DRAWS, plan.seed),
+            power: pool.power(THESIS_TRIALS, DRAWS, plan.seed),
+        }
+    }
+
     /// The claims with the trials they need, and their assessments.
     fn scored(&self) -> impl Iterator<Item = (&Claim, &Assessment)> {
         self.set
@@ -105,6 +132,14 @@ pub(super) fn verdicts(
     opening(w, main, &scored, recheck)?;
     in_short(w, &scored, recheck)?;
     within_chance(w, &scored)?;
+    if let Some(groups) = main.set.conflicts() {
+        writeln!(
+            w,
+            "Some claims exclude each other: where they meet they expect opposite things of \
+             the same configuration, on the same trials, so at most one side can hold ({groups}; \
+             each claim's section says why). No reading can reproduce all of them.\n"
+        )?;
+    }
     if let Some(missing) = without_data(main) {
         writeln!(
             w,
@@ -141,10 +176,13 @@ fn opening(
 ) -> fmt::Result {
     let per_point = || scored.iter().map(|a| a.verdict);
     let family = || scored.iter().map(|a| a.family);
+    let thesis = || scored.iter().map(|a| a.thesis);
     writeln!(
         w,
         "Of the {} {} of `{}`, {} {} the trials {} {} in this folder. With {} trials per \
-         point: **{}**; family-wise (Holm), {}.{}\n",
+         point, by the strict rule: **{}**; family-wise (Holm), {}. By the thesis's rule \
+         (significance at the figure's confidence, as Kirke read his figures): **{} of \
+         {}** reproduced.{}{}\n",
         main.all.len(),
         plural(main.all.len(), "claim", "claims"),
         main.set.origin,
@@ -155,6 +193,9 @@ fn opening(
         main.trials,
         tally(per_point()),
         tally(family()),
+        thesis().filter(|&v| v == Verdict::Reproduced).count(),
+        scored.len(),
+        ceiling_sentence(main),
         recheck.map_or(String::new(), |r| {
             let s: Vec<&Assessment> = r.scored().map(|(_, a)| a).collect();
             format!(
@@ -165,6 +206,31 @@ fn opening(
             )
         })
     )
+}
+
+/// What a world exactly as the claims say would score at these trials, and what the
+/// thesis's own design would give under this run's model.
+fn ceiling_sentence(a: &Assessed<'_>) -> String {
+    let mut s = String::new();
+    if let Some(c) = &a.ceiling {
+        let (thesis, strict) = c.expected();
+        s.push_str(&format!(
+            " A world exactly as the claims say, with this run's trial-to-trial spread, \
+             would give {thesis:.1} by the thesis's rule and {strict:.1} family-wise by the \
+             strict rule at {} trials per point (the ceiling: {DRAWS} bootstrap draws, see \
+             \"How the verdicts are reached\").",
+            c.n
+        ));
+    }
+    if let Some(p) = &a.power {
+        let (thesis, _) = p.expected();
+        s.push_str(&format!(
+            " Under this run's model, the thesis's own design ({} trials per point) would \
+             reproduce {thesis:.1} claims by its rule on average.",
+            p.n
+        ));
+    }
+    s
 }
 
 /// "In short": the claims of each verdict, and those a recheck moves.
@@ -233,12 +299,12 @@ fn verdict_table(
     write!(
         w,
         "| # | § | Claim | Figure | Measured (treatment − baseline, interval) | Checks | \
-         Misses by chance (P ≥ 1) | Verdict | Family-wise (Holm) |"
+         Misses by chance (P ≥ 1) | Verdict | Family-wise (Holm) | Thesis's rule | Ceiling |"
     )?;
     if let Some(r) = recheck {
         write!(w, " {} trials |", r.trials)?;
     }
-    write!(w, "\n|---|---|---|---|---|---|---|---|---|")?;
+    write!(w, "\n|---|---|---|---|---|---|---|---|---|---|---|")?;
     if recheck.is_some() {
         write!(w, "---|")?;
     }
@@ -251,7 +317,7 @@ fn verdict_table(
         };
         write!(
             w,
-            "| {} | {} | {} | {figures} | {} | {} | {} | **{}** | {} |",
+            "| {} | {} | {} | {figures} | {} | {} | {} | **{}** | {} | {} | {} |",
             c.id,
             c.section,
             c.summary,
@@ -259,7 +325,12 @@ fn verdict_table(
             a.checks.len(),
             by_chance(a),
             a.verdict,
-            a.family
+            a.family,
+            a.thesis,
+            main.ceiling
+                .as_ref()
+                .and_then(|o| o.of(c.id))
+                .map_or("–".to_string(), |o| format!("{:.2}", o.thesis)),
         )?;
         if let Some(r) = recheck {
             let v = r.of(c.id).map_or(Verdict::NoData, |x| x.verdict);
@@ -307,16 +378,24 @@ pub(super) fn rules(w: &mut String) -> fmt::Result {
     writeln!(w, "## How the verdicts are reached\n")?;
     writeln!(
         w,
-        "Each claim is tested on the raw trials at its confidence level.\n\n\
+        "Each claim is tested on the raw trials at its confidence level, by two rules.\n\n\
+         **The thesis's rule** is how Kirke read his figures (§4.1, a t-test at the figure's \
+         confidence): a claimed change is *reproduced* when the difference is significant on \
+         the claimed side; a claimed absence of change (or of rise) when the difference is not \
+         significant (or not a significant rise); a rise of at least v when the rise is \
+         significant and its estimate is at least v. Anything else is *not reproduced*.\n\n\
+         **The strict rule** asks the interval to settle the question against δ, the \
+         smallest effect of interest:\n\n\
          - A claimed **rise** (or fall) is *reproduced* when the interval excludes 0 on the \
          claimed side. It is *not reproduced* when the interval excludes 0 on the other side, \
-         or holds 0 and lies within ±δ (any effect is smaller than the smallest that matters). \
+         or lies within ±δ (any effect is smaller than the smallest that matters). \
          Otherwise it is *inconclusive*.\n\
-         - A claimed **absence of change** is *reproduced* when the interval holds 0 and lies \
-         within ±δ. It is *not reproduced* when the change is significant, and *inconclusive* \
-         when the interval is too wide to tell.\n\
-         - A claimed **absence of rise** is reproduced when the interval's top is below δ and \
-         not reproduced when the rise is significant.\n\
+         - A claimed **absence of change** is *reproduced* when the interval lies within ±δ, \
+         an equivalence test: a significant but negligible change is no change. It is *not \
+         reproduced* when the interval lies wholly beyond δ or −δ, and *inconclusive* when it \
+         is too wide to tell.\n\
+         - A claimed **absence of rise** is reproduced when the interval's top is at most δ and \
+         not reproduced when its bottom is above δ.\n\
          - A claimed **rise of at least v** is reproduced when the interval's bottom is at least \
          v, and not reproduced when its top is below v.\n\
          - \"The rise grows\" compares two increases: (T₁ − B₁) − (T₂ − B₂), with a Welch \
@@ -334,7 +413,15 @@ pub(super) fn rules(w: &mut String) -> fmt::Result {
          δ, the smallest effect of interest, is a third of the smallest effect the thesis \
          itself reports: 1 route per robot for map contribution (it reports rises \"by at \
          least 3\"), 10,000 steps for mission time (rises \"of at least 35,000\"), and 2 \
-         percentage points for Figure 1.2's percentage.\n"
+         percentage points for Figure 1.2's percentage.\n\n\
+         **The ceiling.** A tally depends on the sample size: even a model whose true means \
+         are exactly what the claims say fails some claims at 10 trials. The ceiling is that \
+         model's score: {DRAWS} bootstrap draws of this run's trials (the same trial indices \
+         at every point), each check's estimate and interval moved so that its centre is what \
+         the claim states (0 for no change; this run's own effect for a change where it has \
+         the stated sign, else δ or v; for no rise, this run's effect if it is a fall, else \
+         0). The share of draws in which a claim comes out is its ceiling, and their sum the \
+         tally a world exactly as the thesis says would give.\n"
     )?;
     Ok(())
 }
@@ -450,6 +537,18 @@ pub(super) fn claim_by_claim(
                     other.section, other.quote, b.verdict
                 )?;
             }
+        }
+        if !c.conflicts.is_empty() {
+            let ids: Vec<String> = c.conflicts.iter().map(u32::to_string).collect();
+            writeln!(
+                w,
+                "\n*Excludes:* claims {}: where they meet, on the same trials, at most one \
+                 side can hold.",
+                ids.join(", ")
+            )?;
+        }
+        if let Some(note) = &c.note {
+            writeln!(w, "\n*Note:* {note}")?;
         }
         if a.verdict != Verdict::Reproduced {
             writeln!(w, "\n*Why it may differ:* {}", reason(a, cx))?;
@@ -593,20 +692,24 @@ mod tests {
                 ),
                 assessment(3, Verdict::NoData, Verdict::NoData, vec![ok, missing]),
             ],
+            ceiling: None,
+            power: None,
         };
         let mut w = String::new();
         verdicts(&mut w, &input, &cx, &main, None).unwrap();
         let expected = [
             "Of the 3 claims of `t.json`, 2 have the trials they need in this folder. With 10 \
-             trials per point: **1 reproduced, 1 not reproduced, 0 inconclusive**; family-wise \
-             (Holm), 1 reproduced, 0 not reproduced, 1 inconclusive.\n",
+             trials per point, by the strict rule: **1 reproduced, 1 not reproduced, 0 \
+             inconclusive**; family-wise (Holm), 1 reproduced, 0 not reproduced, 1 \
+             inconclusive. By the thesis's rule (significance at the figure's confidence, as \
+             Kirke read his figures): **1 of 2** reproduced.\n",
             "In short: reproduced, claims 1; not reproduced, claims 2; inconclusive, claims \
              none.\n",
             "The failures of claim 2 are within what chance alone gives for its number of \
              checks: after Holm's correction it is inconclusive.\n",
             "Not scored, as this folder lacks trials they need: claims 3 (1 of its 2 checks).\n",
             "| 1 | 4.2.1 | claim 1 | – | k=1: +3.00 [+1.00, +5.00] | 1 | 0.10 (10%) | \
-             **reproduced** | reproduced |\n",
+             **reproduced** | reproduced | reproduced | – |\n",
             "Each claim is tested at its own confidence level (90% for claims 1, 2), with \
              Welch's two-sample t intervals.\n",
         ];

@@ -180,19 +180,26 @@ fn plainly(c: &Check) -> String {
                 fmt_num(v, c.metric)
             )
         }
-        (Verdict::NotReproduced, _) => {
-            format!(
-                "the change is significant, where the claim expects {}",
-                c.expect
-            )
-        }
+        (Verdict::NotReproduced, Expect::NoRise) => format!(
+            "the rise exceeds δ = {delta} throughout its interval, where the claim expects {}",
+            c.expect
+        ),
+        (Verdict::NotReproduced, _) => format!(
+            "the change lies beyond ±δ = {delta} throughout its interval, where the claim \
+             expects {}",
+            c.expect
+        ),
         (_, Expect::AtLeast(v)) => format!(
             "the interval holds {}, so it is too wide to tell with {n}",
             fmt_num(v, c.metric)
         ),
         (_, Expect::NoRise) => format!(
-            "the interval reaches above δ = {delta} without excluding 0, so it is too wide to \
-             tell with {n}"
+            "the interval reaches above δ = {delta} without lying above it, so it is too wide \
+             to tell with {n}"
+        ),
+        (_, Expect::NoChange) => format!(
+            "the interval reaches beyond ±δ = {delta} without lying beyond it, so it is too \
+             wide to tell with {n}"
         ),
         _ => format!(
             "the interval holds 0 and reaches beyond ±δ = {delta}, so it is too wide to tell \
@@ -389,8 +396,9 @@ mod tests {
         ));
         assert_eq!(
             text,
-            "1 of 1 check does not hold: k=0.5 − k=2 +1.00 [+0.30, +1.70] (not reproduced). At \
-             k=0.5 − k=2, the change is significant, where the claim expects no change."
+            "1 of 1 check does not hold: k=0.5 − k=2 +1.00 [+0.30, +1.70] (inconclusive). At \
+             k=0.5 − k=2, the interval reaches beyond ±δ = 1.00 without lying beyond it, so it \
+             is too wide to tell with 10 trials a side."
         );
         // Two checks, one holding: singular verbs, and the failing one named.
         let text = reason_of(&claim(
