@@ -406,3 +406,30 @@ fn every_option_value_is_run() {
     let missing: Vec<&String> = expected.iter().filter(|e| !covered.contains(*e)).collect();
     assert!(missing.is_empty(), "never run: {missing:?}");
 }
+
+/// Experiment 2's own configuration (§4.2.1: 15 robots, 56 goals) at k = ∞ and at
+/// k = 2 under overheard credit, seed 1: the long mission whose tail docs/MODEL.md
+/// explains ("Long missions under overheard credit"), whole.
+#[test]
+fn kirke1998_experiment_2_agrees() {
+    let t = Testbed::kirke1998();
+    let mut seen = Seen::default();
+    for (k, credit) in [
+        (K::Infinite, Credit::Own),
+        (K::Finite(2.0), Credit::Overheard),
+    ] {
+        let c = MissionConfig {
+            policy: Policy::Local { k },
+            credit,
+            ..MissionConfig::default()
+        };
+        if let Err(e) = compare(&t, c, 1, &mut seen) {
+            panic!("kirke1998, seed 1, {c:?}:\n{e}");
+        }
+    }
+    println!(
+        "experiment 2: {} events, {} actions",
+        seen.events, seen.actions
+    );
+    assert_eq!(seen.missions, 2);
+}
