@@ -153,6 +153,11 @@ fn values(c: &MissionConfig) -> Vec<String> {
         format!("policy×k={}×{k}", c.policy.name()),
         format!("credit={}", c.credit.name()),
         format!("credit×k={}×{k}", c.credit.name()),
+        format!(
+            "credit×credit_for={}×{}",
+            c.credit.name(),
+            e.credit_for.name()
+        ),
         format!("credit_for={}", e.credit_for.name()),
         format!("rgc_goal={}", e.rgc_goal.name()),
         format!("rgc_when={}", e.rgc_when.name()),
@@ -332,11 +337,11 @@ fn dotted_agree() {
     assert!(seen.mismatches > 0);
 }
 
-/// The thesis's testbed (§4.1), up to 15 robots and 8 goals, so the file stays fast.
+/// The thesis's testbed (§4.1), up to 15 robots and 56 goals.
 #[test]
 fn kirke1998_agrees() {
     let t = Testbed::kirke1998();
-    let (seen, _) = run_cases(&t, KIRKE_CASES, 8, 200_000);
+    let (seen, _) = run_cases(&t, KIRKE_CASES, 56, 200_000);
     assert!(seen.kinds.get("sas").is_some_and(|&n| n > 0));
 }
 
@@ -394,6 +399,11 @@ fn every_option_value_is_run() {
         }
         for c in ["own", "overheard"] {
             expected.push(format!("credit×k={c}×{k}"));
+        }
+    }
+    for c in Credit::VARIANTS {
+        for f in CreditFor::VARIANTS {
+            expected.push(format!("credit×credit_for={c}×{f}"));
         }
     }
     expected.push("policy×k=none×none".to_string());
