@@ -226,6 +226,10 @@ fn compare(t: &Testbed, config: MissionConfig, seed: u64, seen: &mut Seen) -> Re
     if result != plain.result() {
         return Err(format!("results differ:\n{result:?}\n{:?}", plain.result()));
     }
+    // The engine unrecorded (what trials and golden files run) is the same mission.
+    if Mission::new(t, config, seed).unwrap().run() != result {
+        return Err("the unrecorded engine differs from the recorded one".to_string());
+    }
     seen.missions += 1;
     for (_, e) in engine {
         *seen.kinds.entry(e.kind().name()).or_default() += 1;
