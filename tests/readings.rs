@@ -40,7 +40,13 @@ fn a_search_writes_every_stage_and_resumes_to_the_same_bytes() {
         header.starts_with("stage,reading,testbed,chunk_limit,mismatch,"),
         "{header}"
     );
-    assert!(header.ends_with(",claim,set,checks,statistic,ci_low,ci_high,verdict,family_verdict"));
+    assert!(header.ends_with(
+        ",claim,set,checks,statistic,ci_low,ci_high,verdict,family_verdict,thesis_verdict,\
+         p_thesis,p_thesis_low,p_thesis_high,ceiling_at_thesis,ceiling_here"
+    ));
+    let likelihood = fs::read_to_string(dir.join("likelihood.csv")).unwrap();
+    // One row per reading and set: 32 screened on calibration, 2 confirmed on both.
+    assert_eq!(likelihood.lines().count(), 1 + 32 + 2 * 2, "{likelihood}");
     let rows: Vec<&str> = lines.collect();
     let screening = rows.iter().filter(|r| r.starts_with("screening,")).count();
     let confirmation = rows
