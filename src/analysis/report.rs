@@ -14,6 +14,7 @@ use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 
 mod beyond;
+mod chapter5;
 mod claimed;
 mod explained;
 mod numbers;
@@ -395,7 +396,7 @@ pub(crate) mod tests {
                 records: &[],
                 folder: ".",
             },
-            beyond: [None, None, None, None],
+            beyond: std::array::from_fn(|_| None),
             pictures: Vec::new(),
             left_out,
         }

@@ -103,8 +103,20 @@ pub struct ReproduceArgs {
     /// (experiments/large-teams.json); 0 to skip.
     #[arg(long, default_value_t = 10, value_name = "N")]
     pub large_team_trials: u32,
-    /// The thesis's design only: no recheck, policy comparison, sensitivity sweep or
-    /// larger teams.
+    /// Trials per point of Experiment 3 under the global rules
+    /// (experiments/global-goals.json); 0 to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub global_goals_trials: u32,
+    /// Trials per point of Experiment 4 under the global rules
+    /// (experiments/global-population.json); 0 to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub global_population_trials: u32,
+    /// Trials per point of the subgoal ratio across k (experiments/subgoals.json); 0 to
+    /// skip.
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub subgoal_trials: u32,
+    /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
+    /// larger teams, global rules or subgoal ratio.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -122,6 +134,9 @@ impl ReproduceArgs {
             self.policy_trials,
             self.sensitivity_trials,
             self.large_team_trials,
+            self.global_goals_trials,
+            self.global_population_trials,
+            self.subgoal_trials,
         ]
     }
 

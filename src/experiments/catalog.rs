@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 3] = [
+pub const EXTENSIONS: [BuiltIn; 6] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -57,6 +57,24 @@ pub const EXTENSIONS: [BuiltIn; 3] = [
         name: "large-teams",
         spec: include_str!("../../experiments/large-teams.json"),
         about: "The effects of k for teams of 15 to 60 on a testbed of four times the area",
+    },
+    BuiltIn {
+        name: "global-goals",
+        spec: include_str!("../../experiments/global-goals.json"),
+        about: "The local approximation (§5.2): Experiment 3 under the global rules of §3.1, \
+                against the local rule",
+    },
+    BuiltIn {
+        name: "global-population",
+        spec: include_str!("../../experiments/global-population.json"),
+        about: "The local approximation (§5.2): Experiment 4 under the global rules of §3.1, \
+                against the local rule",
+    },
+    BuiltIn {
+        name: "subgoals",
+        spec: include_str!("../../experiments/subgoals.json"),
+        about: "The subgoal ratio (§5.2): the share of RGCs asking for a subgoal across k, \
+                under each reading of which goal an RGC asks about",
     },
 ];
 

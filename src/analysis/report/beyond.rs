@@ -21,7 +21,7 @@ fn variants(points: &[Point]) -> Vec<(PolicyKind, Option<Credit>)> {
     out
 }
 
-fn links(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+pub(super) fn links(w: &mut String, run: &RunData<'_>) -> fmt::Result {
     for f in &run.manifest.plan.figures {
         writeln!(
             w,

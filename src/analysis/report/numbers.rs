@@ -46,14 +46,23 @@ fn fmt_signed(x: f64, metric: Metric) -> String {
 }
 
 pub(super) fn fmt_check(c: &Check) -> String {
-    match (c.estimate, c.interval) {
+    fmt_difference(c.estimate, c.interval, c.metric)
+}
+
+/// "+3.00 [+1.00, +5.00]": an estimate of `metric` with its interval.
+pub(super) fn fmt_difference(
+    estimate: Option<f64>,
+    interval: Option<crate::stats::Interval>,
+    metric: Metric,
+) -> String {
+    match (estimate, interval) {
         (Some(e), Some(i)) => format!(
             "{} [{}, {}]",
-            fmt_signed(e, c.metric),
-            fmt_signed(i.low, c.metric),
-            fmt_signed(i.high, c.metric)
+            fmt_signed(e, metric),
+            fmt_signed(i.low, metric),
+            fmt_signed(i.high, metric)
         ),
-        (Some(e), None) => format!("{} (no interval)", fmt_signed(e, c.metric)),
+        (Some(e), None) => format!("{} (no interval)", fmt_signed(e, metric)),
         _ => "no trials".to_string(),
     }
 }

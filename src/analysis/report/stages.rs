@@ -3,6 +3,7 @@
 use std::fmt;
 
 use super::beyond::{large_teams, policies, sensitivity};
+use super::chapter5::{local_approximation, subgoal_ratio};
 use super::RunData;
 use crate::analysis::claims::ClaimSet;
 
@@ -13,6 +14,9 @@ pub enum Stage {
     Policies,
     Sensitivity,
     LargeTeams,
+    GlobalGoals,
+    GlobalPopulation,
+    Subgoals,
 }
 
 /// A report section of its own, drawn from one stage's run.
@@ -37,7 +41,7 @@ pub struct StageInfo {
 }
 
 /// Every stage beyond the thesis's design, in the order they run and are reported.
-pub const STAGES: [StageInfo; 4] = [
+pub const STAGES: [StageInfo; 7] = [
     StageInfo {
         stage: Stage::Recheck,
         folder: "recheck",
@@ -70,6 +74,30 @@ pub const STAGES: [StageInfo; 4] = [
         trials_flag: "--large-team-trials",
         holds: "`experiments/large-teams.json`",
         section: Some(|w, run, _| large_teams(w, run)),
+    },
+    StageInfo {
+        stage: Stage::GlobalGoals,
+        folder: "global-goals",
+        experiment: Some("global-goals"),
+        trials_flag: "--global-goals-trials",
+        holds: "`experiments/global-goals.json`",
+        section: Some(|w, run, _| local_approximation(w, run)),
+    },
+    StageInfo {
+        stage: Stage::GlobalPopulation,
+        folder: "global-population",
+        experiment: Some("global-population"),
+        trials_flag: "--global-population-trials",
+        holds: "`experiments/global-population.json`",
+        section: Some(|w, run, _| local_approximation(w, run)),
+    },
+    StageInfo {
+        stage: Stage::Subgoals,
+        folder: "subgoals",
+        experiment: Some("subgoals"),
+        trials_flag: "--subgoal-trials",
+        holds: "`experiments/subgoals.json`",
+        section: Some(|w, run, _| subgoal_ratio(w, run)),
     },
 ];
 

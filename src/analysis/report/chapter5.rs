@@ -1,0 +1,155 @@
+//! The report's sections on chapter 5's questions that need no new model: the local approximation on Experiments 3 and 4, and the subgoal ratio.
+
+use std::fmt::{self, Write as _};
+
+use super::numbers::{fmt_difference, pct};
+use super::RunData;
+use crate::experiments::{Metric, Param, Point};
+use crate::model::policy::{PolicyKind, K};
+use crate::stats;
+
+const TIME: Metric = Metric::MissionTime;
+const MC: Metric = Metric::MeanMapContribution;
+
+/// The values of `param` among the points, in plan order, each once.
+fn distinct<T: PartialEq>(points: &[Point], value: impl Fn(&Point) -> T) -> Vec<T> {
+    let mut out = Vec::new();
+    for p in points {
+        let v = value(p);
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// §5.2's "Experiments 2, 3 and 4 ... could be run using the full global algorithm":
+/// each global rule minus the local rule at the same configuration, with the run's
+/// confidence interval (a `global-goals` or `global-population` run).
+pub(super) fn local_approximation(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+    let plan = &run.manifest.plan;
+    let samples = run.samples();
+    let axis = if distinct(&plan.points, |p| p.robots).len() > 1 {
+        Param::Robots
+    } else {
+        Param::Goals
+    };
+    let globals = distinct(&plan.points, |p| p.policy);
+    let globals: Vec<PolicyKind> = globals
+        .into_iter()
+        .filter(|&p| p != PolicyKind::Local)
+        .collect();
+    writeln!(
+        w,
+        "## The local approximation on Experiment {}\n",
+        if axis == Param::Robots { 4 } else { 3 }
+    )?;
+    writeln!(
+        w,
+        "§5.2: \"Experiments 2, 3 and 4 in chapter 4 could be run using the full global \
+         algorithm described at the beginning of chapter 3. This would quantify the actual \
+         effect of the local approximation.\" `{}` ({} trials per point, folder `{}`): each \
+         global rule minus the local rule at the same {} and k, with its {} interval \
+         (Experiment 2 is in \"Co-operation policies\").\n",
+        plan.name,
+        plan.trials,
+        run.folder,
+        axis.name(),
+        pct(Some(plan.confidence))
+    )?;
+    write!(w, "| {} | k |", axis.name())?;
+    for g in &globals {
+        write!(
+            w,
+            " {g} − local, mission time | {g} − local, map contribution |",
+            g = g.name()
+        )?;
+    }
+    write!(w, "\n|---|---|")?;
+    for _ in &globals {
+        write!(w, "---|---|")?;
+    }
+    writeln!(w)?;
+    for p in plan.points.iter().filter(|p| p.policy == PolicyKind::Local) {
+        write!(
+            w,
+            "| {} | {} |",
+            p.get(axis),
+            p.k.map_or("–".to_string(), |k| k.to_string())
+        )?;
+        for &g in &globals {
+            let q = plan.points.iter().find(|q| {
+                q.policy == g
+                    && Point {
+                        policy: PolicyKind::Local,
+                        ..(*q).clone()
+                    }
+                    .id()
+                        == p.id()
+            });
+            for metric in [TIME, MC] {
+                let cell = q.map_or("–".to_string(), |q| {
+                    let c = stats::compare(
+                        &samples.values(p, metric).0,
+                        &samples.values(q, metric).0,
+                        plan.confidence,
+                        plan.test,
+                    );
+                    fmt_difference(c.difference, c.interval, metric)
+                });
+                write!(w, " {cell} |")?;
+            }
+        }
+        writeln!(w)?;
+    }
+    writeln!(w)?;
+    super::beyond::links(w, run)
+}
+
+/// §5.2's subgoal ratio: the share of RGCs asking for a subgoal at each k under each
+/// reading of which goal an RGC asks about, beside the mission-time increase over k = ∞
+/// (a `subgoals` run).
+pub(super) fn subgoal_ratio(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+    let plan = &run.manifest.plan;
+    let samples = run.samples();
+    writeln!(w, "## The subgoal ratio\n")?;
+    writeln!(
+        w,
+        "§5.2: \"It was suggested that the asymmetric effect of k on exploration and \
+         exploitation was due to robots spending the majority of the mission time requesting \
+         subgoals. Experiments could be done examining the ratios of goals to subgoals for \
+         different values of k.\" `{}` ({} trials per point, folder `{}`): the share of RGCs \
+         that ask for a subgoal, and the increase in mission time over k = ∞ with its {} \
+         interval, under each reading of which goal an RGC asks about (`rgc_goal`).\n\n\
+         | rgc_goal | k | subgoal share of RGCs | mission time − k = ∞ |\n|---|---|---|---|",
+        plan.name,
+        plan.trials,
+        run.folder,
+        pct(Some(plan.confidence))
+    )?;
+    for p in plan.points.iter().filter(|p| p.k != Some(K::Infinite)) {
+        let base = plan
+            .points
+            .iter()
+            .find(|q| q.k == Some(K::Infinite) && q.rgc_goal == p.rgc_goal);
+        let share = stats::mean(&samples.values(p, Metric::RgcSubgoalShare).0);
+        let rise = base.map_or("–".to_string(), |b| {
+            let c = stats::compare(
+                &samples.values(b, TIME).0,
+                &samples.values(p, TIME).0,
+                plan.confidence,
+                plan.test,
+            );
+            fmt_difference(c.difference, c.interval, TIME)
+        });
+        writeln!(
+            w,
+            "| {} | {} | {} | {rise} |",
+            p.get(Param::RgcGoal),
+            p.k.map_or("–".to_string(), |k| k.to_string()),
+            pct(share)
+        )?;
+    }
+    writeln!(w)?;
+    super::beyond::links(w, run)
+}
