@@ -344,6 +344,49 @@ pub fn holm(ps: &[f64]) -> Vec<f64> {
 }
 
 /// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
+/// The two-sided p-value of the Wilcoxon–Mann–Whitney rank-sum test of two samples,
+/// by the normal approximation with the tie correction and a continuity correction of
+/// 1/2 (`None` when either sample is empty, or every value is tied). A rank test does not
+/// assume normal errors, so beside a t interval it shows whether a heavy tail (a few
+/// very long missions) carries a difference: the long missions under overheard credit at
+/// k = 2 (docs/MODEL.md, "Long missions under overheard credit") are such a tail.
+pub fn rank_sum_p(baseline: &[f64], treatment: &[f64]) -> Option<f64> {
+    let (n1, n2) = (baseline.len(), treatment.len());
+    if n1 == 0 || n2 == 0 {
+        return None;
+    }
+    let mut all: Vec<(f64, bool)> = baseline
+        .iter()
+        .map(|&x| (x, false))
+        .chain(treatment.iter().map(|&x| (x, true)))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let n = all.len();
+    // Mid-ranks of tied runs, and Σ(t³ − t) over them for the variance.
+    let (mut rank_sum, mut ties, mut i) = (0.0, 0.0, 0);
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && all[j + 1].0 == all[i].0 {
+            j += 1;
+        }
+        let mid = (i + j) as f64 / 2.0 + 1.0;
+        rank_sum += all[i..=j].iter().filter(|x| x.1).count() as f64 * mid;
+        let t = (j - i + 1) as f64;
+        ties += t * t * t - t;
+        i = j + 1;
+    }
+    let (n1, n2, n) = (n1 as f64, n2 as f64, n as f64);
+    let u = rank_sum - n2 * (n2 + 1.0) / 2.0;
+    let mean = n1 * n2 / 2.0;
+    let var = n1 * n2 / 12.0 * ((n + 1.0) - ties / (n * (n - 1.0)));
+    if var <= 0.0 {
+        return None;
+    }
+    let z = ((u - mean).abs() - 0.5).max(0.0) / var.sqrt();
+    let normal = statrs::distribution::Normal::new(0.0, 1.0).expect("the standard normal");
+    Some((2.0 * normal.sf(z)).clamp(0.0, 1.0))
+}
+
 fn t_dist(df: f64) -> StudentsT {
     StudentsT::new(0.0, 1.0, df).expect("degrees of freedom are positive and finite")
 }
@@ -374,6 +417,27 @@ fn assert_confidence(confidence: f64) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn rank_sum_against_a_reference() {
+        use super::rank_sum_p;
+        // By hand: U = 25 against a mean of 12.5 and a variance of 25·11/12, so
+        // z = (12.5 − 0.5)/4.7871 = 2.5067 and p = 2·(1 − Φ(z)) = 0.012186 (as R's
+        // wilcox.test(1:5, 6:10, exact = FALSE) gives it).
+        let p = rank_sum_p(&[1.0, 2.0, 3.0, 4.0, 5.0], &[6.0, 7.0, 8.0, 9.0, 10.0]).unwrap();
+        assert!((p - 0.012_186).abs() < 2e-6, "{p}");
+        // With ties: mid-ranks 1, 3, 3, 3, 5.5, 5.5, 7, 8 give the second sample 23.5, so
+        // U = 13.5 against 8; Σ(t³ − t) = 24 + 6 = 30, variance 16/12·(9 − 30/56) =
+        // 11.286, z = 5/3.3594 = 1.4884, p = 0.13665.
+        let p = rank_sum_p(&[1.0, 2.0, 2.0, 3.0], &[2.0, 3.0, 4.0, 5.0]).unwrap();
+        assert!((p - 0.136_65).abs() < 5e-5, "{p}");
+        // One long mission moves a mean, not a rank test.
+        let a = [10.0, 11.0, 12.0, 13.0, 14.0];
+        let b = [10.5, 11.5, 12.5, 13.5, 1000.0];
+        assert!(rank_sum_p(&a, &b).unwrap() > 0.5);
+        assert_eq!(rank_sum_p(&[], &b), None);
+        assert_eq!(rank_sum_p(&[1.0, 1.0], &[1.0]), None);
+    }
+
     use super::*;
 
     /// `|actual - expected| <= tol · max(1, |expected|)`.

@@ -484,6 +484,7 @@ mod tests {
             estimate: Some(estimate),
             interval: None,
             p_value: None,
+            rank_p: None,
             se: Some(se),
             df: Some(10.0),
             delta,

@@ -103,6 +103,7 @@ mod tests {
             estimate: Some(e),
             interval,
             p_value: Some(stats::p_at(e, se, 9.0, 0.0)),
+            rank_p: None,
             se: Some(se),
             df: Some(9.0),
             delta: 1.0,

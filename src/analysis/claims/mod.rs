@@ -190,6 +190,9 @@ pub struct Check {
     pub estimate: Option<f64>,
     pub interval: Option<Interval>,
     pub p_value: Option<f64>,
+    /// The two-sided p-value of the rank-sum test of the same two samples (none for a
+    /// growth's contrast): a heavy tail shows where it and the t-test disagree.
+    pub rank_p: Option<f64>,
     /// The estimate's standard error and degrees of freedom.
     pub se: Option<f64>,
     pub df: Option<f64>,
@@ -341,6 +344,7 @@ impl<'a> Context<'a> {
             estimate: c.difference,
             interval: c.interval,
             p_value: c.p_value,
+            rank_p: stats::rank_sum_p(&b, &t),
             se: c.se,
             df: c.df,
             delta,
@@ -403,6 +407,7 @@ impl<'a> Context<'a> {
             estimate: c.estimate,
             interval: c.interval,
             p_value: c.p_value,
+            rank_p: None,
             se: c.se,
             df: c.df,
             delta,

@@ -421,7 +421,13 @@ pub(super) fn rules(w: &mut String) -> fmt::Result {
          the claim states (0 for no change; this run's own effect for a change where it has \
          the stated sign, else δ or v; for no rise, this run's effect if it is a fall, else \
          0). The share of draws in which a claim comes out is its ceiling, and their sum the \
-         tally a world exactly as the thesis says would give.\n"
+         tally a world exactly as the thesis says would give.\n\n\
+         **Heavy tails.** Each check's table gives, beside the t-test's p, the two-sided p of \
+         the rank-sum (Wilcoxon–Mann–Whitney) test of the same samples, and the strict \
+         verdicts at δ/2 and 2δ. Where the two p-values disagree, a few very long missions \
+         carry the difference: under overheard credit at k = 2, for one, a robot the whole \
+         team refuses finishes alone (docs/MODEL.md, \"Long missions under overheard \
+         credit\"), and one such mission moves a 10-trial mean by about 7%.\n"
     )?;
     Ok(())
 }
@@ -448,21 +454,26 @@ pub(super) fn inventory(w: &mut String, set: &ClaimSet) -> fmt::Result {
 fn check_table(w: &mut String, checks: &[Check]) -> fmt::Result {
     writeln!(
         w,
-        "| where | measure | expected | estimate [interval] | p | n | verdict | failure p, Holm |\n\
-         |---|---|---|---|---|---|---|---|"
+        "| where | measure | expected | estimate [interval] | p | rank-sum p | n | verdict | \
+         at δ/2, 2δ | thesis's rule | failure p, Holm |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|"
     )?;
     for ch in checks {
         writeln!(
             w,
-            "| {} | {} | {} | {} | {} | {}/{} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {}/{} | {} | {}, {} | {} | {} |",
             ch.label,
             ch.metric.name(),
             ch.expect,
             fmt_check(ch),
             fmt_p(ch.p_value),
+            ch.rank_p.map_or("–".to_string(), |p| fmt_p(Some(p))),
             ch.n.0,
             ch.n.1,
             ch.verdict,
+            ch.at_half_delta,
+            ch.at_double_delta,
+            ch.thesis,
             // A check that holds has no failure to adjust.
             if ch.verdict == Verdict::Reproduced {
                 "–".to_string()
@@ -580,6 +591,7 @@ mod tests {
             estimate: Some(estimate),
             interval: Some(Interval { low, high }),
             p_value: None,
+            rank_p: None,
             se: None,
             df: None,
             delta: 1.0,
