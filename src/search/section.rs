@@ -275,16 +275,21 @@ fn screening(w: &mut String, f: &Findings<'_>) -> fmt::Result {
     writeln!(w, "\n### The screening\n")?;
     writeln!(
         w,
-        "| run | options off the literal reading | calibration | censored trials |"
+        "| run | rank | options off the literal reading | calibration | ceiling | likelihood \
+         (expected) | censored trials |"
     )?;
-    writeln!(w, "|---|---|---|---:|")?;
-    for s in f.screened {
+    writeln!(w, "|---|---:|---|---|---:|---:|---:|")?;
+    let order = ranked(f.screened);
+    for (i, s) in f.screened.iter().enumerate() {
+        let rank = order.iter().position(|&j| j == i).map_or(0, |r| r + 1);
         writeln!(
             w,
-            "| {} | {} | {} | {} |",
+            "| {} | {rank} | {} | {} | {} | {} | {} |",
             s.reading.name,
             s.reading.describe(),
             tally_text(s.tally(Held::Calibration)),
+            ceiling(s, Held::Calibration),
+            likelihood(s, Held::Calibration),
             s.censored
         )?;
     }

@@ -78,14 +78,10 @@ pub(super) fn local_approximation(w: &mut String, run: &RunData<'_>) -> fmt::Res
             p.k.map_or("–".to_string(), |k| k.to_string())
         )?;
         for &g in &globals {
+            // The global rules take no credit option, so a global point differs from its
+            // local baseline in more than the policy: match on what the axes vary.
             let q = plan.points.iter().find(|q| {
-                q.policy == g
-                    && Point {
-                        policy: PolicyKind::Local,
-                        ..(*q).clone()
-                    }
-                    .id()
-                        == p.id()
+                q.policy == g && q.k == p.k && q.goals == p.goals && q.robots == p.robots
             });
             for metric in [TIME, MC] {
                 let cell = q.map_or("–".to_string(), |q| {

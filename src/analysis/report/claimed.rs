@@ -199,10 +199,13 @@ fn opening(
         recheck.map_or(String::new(), |r| {
             let s: Vec<&Assessment> = r.scored().map(|(_, a)| a).collect();
             format!(
-                " With {} trials per point: {}; family-wise, {}.",
+                " With {} trials per point: {}; family-wise, {}; by the thesis's rule, {} \
+                 reproduced.{}",
                 r.trials,
                 tally(s.iter().map(|a| a.verdict)),
-                tally(s.iter().map(|a| a.family))
+                tally(s.iter().map(|a| a.family)),
+                s.iter().filter(|a| a.thesis == Verdict::Reproduced).count(),
+                ceiling_sentence(r)
             )
         })
     )
