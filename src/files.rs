@@ -1,7 +1,57 @@
-//! Writing files whole or not at all: through a temporary file beside each and a rename.
+//! Writing files whole or not at all: through a temporary file beside each and a rename, except onto what is not a regular file.
+//!
+//! A rename replaces whatever sits at the path, so only a regular file (or nothing) is
+//! replaced that way. A character device, a FIFO or a socket at an output path (such as
+//! `/dev/null`, or a pipe another program reads) is written to directly, as a stream, and
+//! stays what it was. A symbolic link is refused: writing through it would replace the
+//! file it names, or the link itself, and neither is what a user giving the link's path
+//! can be assumed to mean (docs: README's "Outputs").
 
 use std::io;
 use std::path::{Path, PathBuf};
+
+/// How an output path is written, from what sits there now.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Target {
+    /// Nothing, or a regular file: a temporary file beside it and a rename.
+    Replace,
+    /// A device, a FIFO or a socket: opened and written as it is, never replaced.
+    Stream,
+}
+
+/// What sits at `path` decides how it is written; a folder or a symbolic link there is
+/// refused before anything is written.
+fn target(path: &Path) -> io::Result<Target> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Ok(meta) => meta,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Target::Replace),
+        Err(e) => return Err(e),
+    };
+    let kind = meta.file_type();
+    if kind.is_symlink() {
+        Err(io::Error::other(
+            "is a symbolic link, which cooplearn does not write through (it would \
+             replace the link or the file it names); give the path of the file itself",
+        ))
+    } else if kind.is_dir() {
+        Err(io::Error::other("is a folder"))
+    } else if kind.is_file() {
+        Ok(Target::Replace)
+    } else {
+        Ok(Target::Stream)
+    }
+}
+
+/// Refuses an output path that cannot be written (a folder or a symbolic link there),
+/// for a command to check before the work whose output it is.
+pub fn check_output(path: &Path) -> io::Result<()> {
+    target(path).map(|_| ())
+}
+
+/// Opens a device or FIFO for writing as it is: no creating, no truncating, no rename.
+fn open_stream(path: &Path) -> io::Result<std::fs::File> {
+    std::fs::OpenOptions::new().write(true).open(path)
+}
 
 /// The temporary name a file is written under before it is renamed into place.
 pub fn temporary(path: &Path) -> PathBuf {
@@ -23,8 +73,10 @@ pub fn stream_atomically(
     path: &Path,
     write: impl FnOnce(&mut io::BufWriter<std::fs::File>) -> io::Result<()>,
 ) -> io::Result<()> {
-    if path.is_dir() {
-        return Err(io::Error::other("is a folder"));
+    if target(path)? == Target::Stream {
+        let mut w = io::BufWriter::new(open_stream(path)?);
+        write(&mut w)?;
+        return io::Write::flush(&mut w);
     }
     let tmp = temporary(path);
     let written = std::fs::File::create(&tmp).and_then(|f| {
@@ -55,10 +107,14 @@ pub fn same_path(a: &Path, b: &Path) -> bool {
 
 /// Writes every file or none: each goes to its temporary file first, and only when all
 /// are written are they renamed into place. On failure, the path that failed and why.
+///
+/// A device or FIFO among them is written directly once the temporary files are, and
+/// before any rename, so a failed stream (a full `/dev/full`) replaces no file.
 pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf, io::Error)> {
-    // A folder in a file's place would fail its rename after others had succeeded.
-    if let Some((path, _)) = files.iter().find(|(p, _)| p.is_dir()) {
-        return Err((path.clone(), io::Error::other("is a folder")));
+    // A folder or a link in a file's place is refused before anything is written.
+    let mut targets = Vec::with_capacity(files.len());
+    for (path, _) in files {
+        targets.push(target(path).map_err(|e| (path.clone(), e))?);
     }
     let mut written: Vec<PathBuf> = Vec::new();
     let cleanup = |written: &[PathBuf]| {
@@ -66,7 +122,8 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
             let _ = std::fs::remove_file(t);
         }
     };
-    for (path, bytes) in files {
+    let replaced = || files.iter().zip(&targets).filter(|(_, t)| **t == Target::Replace);
+    for ((path, bytes), _) in replaced() {
         let tmp = temporary(path);
         if let Err(e) = std::fs::write(&tmp, bytes) {
             cleanup(&written);
@@ -74,7 +131,13 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
         }
         written.push(tmp);
     }
-    for (path, _) in files {
+    for ((path, bytes), _) in files.iter().zip(&targets).filter(|(_, t)| **t == Target::Stream) {
+        if let Err(e) = open_stream(path).and_then(|mut f| io::Write::write_all(&mut f, bytes)) {
+            cleanup(&written);
+            return Err((path.clone(), e));
+        }
+    }
+    for ((path, _), _) in replaced() {
         if let Err(e) = std::fs::rename(temporary(path), path) {
             cleanup(&written);
             return Err((path.clone(), e));

@@ -90,12 +90,18 @@ pub fn run(
 
 /// Refuses two outputs on one path, which would keep only the last written: compared as
 /// absolute paths, and as the files they name where they exist (a link, `./x`, `a/../x`).
+/// A path that cannot be written (a folder, a link: see [`files::check_output`]) is
+/// refused here too, before the mission runs rather than after.
 fn check_distinct(outputs: &[(&'static str, Option<&Path>)]) -> Result<(), CliError> {
     let given: Vec<(&'static str, &Path)> = outputs
         .iter()
         .filter_map(|&(flag, p)| p.map(|p| (flag, p)))
         .collect();
     for (i, &(flag, path)) in given.iter().enumerate() {
+        files::check_output(path).map_err(|e| CliError::Flag {
+            flag,
+            message: format!("{}: {e}", path.display()),
+        })?;
         if let Some(&(earlier, _)) = given[..i].iter().find(|(_, q)| files::same_path(q, path)) {
             return Err(CliError::Flag {
                 flag,
@@ -112,8 +118,13 @@ fn check_distinct(outputs: &[(&'static str, Option<&Path>)]) -> Result<(), CliEr
 /// Says what was written: to `out` after a text summary, or to `err` beside JSON.
 pub fn tell_written(paths: &[PathBuf], to: &mut dyn Write) -> std::io::Result<()> {
     for p in paths {
-        let size = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
-        writeln!(to, "wrote {} ({} kB)", p.display(), size.div_ceil(1000))?;
+        // A device or FIFO written to has no size of its own to tell.
+        match std::fs::metadata(p) {
+            Ok(m) if m.is_file() => {
+                writeln!(to, "wrote {} ({} kB)", p.display(), m.len().div_ceil(1000))?
+            }
+            _ => writeln!(to, "wrote {}", p.display())?,
+        }
     }
     Ok(())
 }
