@@ -146,6 +146,64 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
     Ok(())
 }
 
+/// The largest spec file read, 1 MiB: the thesis's specs are 1 to 3 kB, and a plan
+/// of every point (a folder's `spec.json`) stays far below it (docs/spec-format.md).
+pub const MAX_SPEC_BYTES: u64 = 1 << 20;
+/// The largest claims file read, 1 MiB: the thesis's claims are 34 kB (docs/claims-format.md).
+pub const MAX_CLAIMS_BYTES: u64 = 1 << 20;
+/// The longest row of `trials.csv` read, 64 KiB: a row is under 1 kB.
+pub const MAX_TRIALS_ROW_BYTES: usize = 1 << 16;
+
+/// A size in the units a limit is stated in: whole MiB or KiB, else bytes.
+fn size(bytes: u64) -> String {
+    match bytes {
+        b if b >= 1 << 20 && b % (1 << 20) == 0 => format!("{} MiB", b >> 20),
+        b if b >= 1 << 10 && b % (1 << 10) == 0 => format!("{} KiB", b >> 10),
+        b => format!("{b} bytes"),
+    }
+}
+
+/// Reads a text file within bounds, as a testbed is read: at most `max_file` bytes in
+/// all and `max_line` in any one line, refused as soon as either is passed (a regular
+/// file's size at once, before reading), so `/dev/zero` or a huge file fails in
+/// milliseconds with the limit named. `what` names the kind of file in the message
+/// ("spec file"). The text must be UTF-8.
+pub fn read_bounded(path: &Path, max_file: u64, max_line: usize, what: &str) -> io::Result<String> {
+    use io::{BufRead, Read};
+    let too_large = || {
+        io::Error::other(format!(
+            "larger than {}, the most a {what} may be",
+            size(max_file)
+        ))
+    };
+    let file = std::fs::File::open(path)?;
+    if file.metadata().is_ok_and(|m| m.is_file() && m.len() > max_file) {
+        return Err(too_large());
+    }
+    let mut reader = io::BufReader::new(file).take(max_file + 1);
+    let mut bytes = Vec::new();
+    for line in 1.. {
+        let start = bytes.len();
+        let n = (&mut reader).take(max_line as u64 + 1).read_until(b'\n', &mut bytes)?;
+        if n == 0 {
+            break;
+        }
+        if bytes.len() as u64 > max_file {
+            return Err(too_large());
+        }
+        let ended = bytes.last() == Some(&b'\n');
+        if bytes.len() - start - usize::from(ended) > max_line {
+            return Err(io::Error::other(format!(
+                "line {line} is longer than {}, the most a line of a {what} may be",
+                size(max_line as u64)
+            )));
+        }
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        io::Error::new(io::ErrorKind::InvalidData, "stream did not contain valid UTF-8")
+    })
+}
+
 /// A fresh, empty folder for one unit test, removed with everything in it when the test
 /// drops it.
 #[cfg(test)]
@@ -181,6 +239,24 @@ pub(crate) fn scratch(name: &str) -> Scratch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bounded_read_stops_at_either_limit() {
+        let dir = scratch("bounded");
+        let path = dir.join("f.txt");
+        std::fs::write(&path, "ab\ncd\n").unwrap();
+        assert_eq!(read_bounded(&path, 6, 2, "test").unwrap(), "ab\ncd\n");
+        let err = read_bounded(&path, 5, 2, "test").unwrap_err();
+        assert_eq!(err.to_string(), "larger than 5 bytes, the most a test may be");
+        let err = read_bounded(&path, 100, 1, "test").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "line 1 is longer than 1 bytes, the most a line of a test may be"
+        );
+        // A device has no size to check first: the bound stops the read.
+        let err = read_bounded(Path::new("/dev/zero"), 1 << 20, 1 << 20, "spec").unwrap_err();
+        assert_eq!(err.to_string(), "larger than 1 MiB, the most a spec may be");
+    }
 
     #[test]
     fn writes_and_leaves_no_temporary() {

@@ -8,6 +8,7 @@ use super::sweep_args::SweepArgs;
 use crate::analysis::claims::ClaimSet;
 use crate::experiments::folder;
 use crate::experiments::inputs;
+use crate::files;
 use crate::experiments::merge;
 use crate::experiments::run_error::RunError;
 use crate::experiments::Experiment;
@@ -17,7 +18,8 @@ use crate::stats::TTest;
 
 /// Reads a spec file, with the command line's overrides.
 pub fn read_spec(spec: &Path, args: &SweepArgs) -> Result<Experiment, CliError> {
-    let text = std::fs::read_to_string(spec).map_err(|source| CliError::Read {
+    let max = files::MAX_SPEC_BYTES;
+    let text = files::read_bounded(spec, max, max as usize, "spec file").map_err(|source| CliError::Read {
         path: spec.to_path_buf(),
         source,
     })?;
@@ -92,7 +94,8 @@ pub fn report(
     let claims = match claims {
         None => ClaimSet::thesis(),
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+            let max = files::MAX_CLAIMS_BYTES;
+            let text = files::read_bounded(path, max, max as usize, "claims file").map_err(|source| CliError::Read {
                 path: path.to_path_buf(),
                 source,
             })?;

@@ -165,7 +165,8 @@ pub fn check_ran(dir: &Path, exp: &Experiment, ran: &Plan) -> Result<(), InputsE
 /// The experiment a folder ran, from its `spec.json` and testbeds.
 pub fn read(dir: &Path) -> Result<Experiment, InputsError> {
     let path = dir.join(SPEC);
-    let text = std::fs::read_to_string(&path).map_err(|source| InputsError::Io {
+    let max = crate::files::MAX_SPEC_BYTES;
+    let text = crate::files::read_bounded(&path, max, max as usize, "spec file").map_err(|source| InputsError::Io {
         path: path.clone(),
         source,
     })?;

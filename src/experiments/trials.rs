@@ -238,9 +238,10 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> TrialsError {
 /// other's data. Each row must agree with itself: a mission time exactly when the trial
 /// is not censored.
 pub fn read(path: &Path) -> Result<Vec<TrialRecord>, TrialsError> {
-    let mut text = String::new();
-    File::open(path)
-        .and_then(|mut f| f.read_to_string(&mut text))
+    // No bound on the file (a sweep's rows are as many as its plan's trials), but one on
+    // each row, so a file of one endless line is refused in milliseconds.
+    let max = crate::files::MAX_TRIALS_ROW_BYTES;
+    let text = crate::files::read_bounded(path, u64::MAX - 1, max, "trials file")
         .map_err(|e| io_error(path, e))?;
     let complete = match text.rfind('\n') {
         Some(i) => &text[..=i],
@@ -452,6 +453,24 @@ mod tests {
         log.append(&record(1)).unwrap();
         drop(log);
         assert_eq!(read(&path).unwrap(), vec![record(0), record(1)]);
+    }
+
+    #[test]
+    fn a_row_beyond_the_bound_is_refused_naming_its_line_and_the_limit() {
+        let dir = scratch("trials-long");
+        let path = dir.join("trials.csv");
+        write_atomically(&path, &[record(0)]).unwrap();
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        text.push_str(&"9".repeat(crate::files::MAX_TRIALS_ROW_BYTES + 1));
+        std::fs::write(&path, text).unwrap();
+        let err = read(&path).unwrap_err().to_string();
+        assert_eq!(
+            err,
+            format!(
+                "{}: line 3 is longer than 64 KiB, the most a line of a trials file may be",
+                path.display()
+            )
+        );
     }
 
     #[test]
