@@ -923,3 +923,40 @@ fn a_misspelled_testbed_name_lists_the_built_in_ones() {
          kirke1998-dotted, kirke1998-x4)\n"
     );
 }
+
+/// `watch` refuses a testbed too large to draw before it runs the mission (which on a
+/// 1001 × 1000 world with one robot would take many seconds), and writes nothing.
+#[test]
+fn watch_refuses_a_testbed_too_large_to_draw_before_running() {
+    let dir = scratch("huge-watch");
+    let (w, h) = (1001, 1000);
+    let mut map = vec!["#".repeat(w), format!("#v{}#", ".".repeat(w - 3))];
+    map.extend((0..h - 3).map(|_| format!("#{}#", ".".repeat(w - 2))));
+    map.push(format!("{}A{}", "#".repeat(w / 2), "#".repeat(w - w / 2 - 1)));
+    let mut colours: Vec<String> = (0..h - 1).map(|_| ".".repeat(w)).collect();
+    colours.push(format!("{}r{}", ".".repeat(w / 2), ".".repeat(w - w / 2 - 1)));
+    let text = format!("map:\n{}\ncolours:\n{}\n", map.join("\n"), colours.join("\n"));
+    let testbed = dir.join("huge.txt");
+    std::fs::write(&testbed, text).unwrap();
+    let page = dir.join("page.html");
+    let start = std::time::Instant::now();
+    let o = cooplearn(&[
+        "watch",
+        "--testbed",
+        &testbed.display().to_string(),
+        "--robots",
+        "1",
+        "--goals",
+        "1",
+        "--out",
+        &page.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("1001 x 1000 cells is too large to draw"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(start.elapsed() < std::time::Duration::from_secs(3), "refused before the mission");
+    assert!(!page.exists());
+}

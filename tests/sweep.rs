@@ -392,12 +392,22 @@ fn resume_refuses_a_tampered_trials_file_and_leaves_the_folder_as_it_was() {
     assert_eq!(tables(&out), before, "nothing lost");
 }
 
-/// More trials on resume extend the sweep: the first trials are the same ones.
+/// More trials on resume extend the sweep: the first trials are the same ones, and a
+/// note says the folder is extended (a mistyped --trials would otherwise pass unseen).
 #[test]
 fn resume_with_more_trials_extends_the_sweep() {
     let out = scratch("extend");
     ok(&run_small(&out, &["--trials", "1"]));
-    ok(&run_small(&out, &["--trials", "2", "--resume"]));
+    let o = run_small(&out, &["--trials", "2", "--resume"]);
+    ok(&o);
+    let note = format!(
+        "note: {} held 1 trials per point; --resume extends it to 2 (its trials kept, the \
+         new ones run)\n",
+        out.display()
+    );
+    assert!(stderr(&o).contains(&note), "{}", stderr(&o));
+    let again = run_small(&out, &["--trials", "2", "--resume"]);
+    assert!(!stderr(&again).contains("extends"), "no note once extended");
     let whole = scratch("extend-whole");
     ok(&run_small(&whole, &["--trials", "2"]));
     assert_eq!(tables(&out), tables(&whole));

@@ -52,6 +52,9 @@ pub fn run(
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
         return Ok((Mission::new(testbed, config, args.seed)?.run(), Vec::new()));
     }
+    // The page's map is drawn before the mission runs, so a testbed too large to draw
+    // is refused at once rather than after the whole mission.
+    let picture = page.map(|_| map_picture(testbed)).transpose()?;
     let recorder = Recording::new(page.is_some());
     let (result, recording) =
         Mission::recorded(testbed, config, args.seed, recorder)?.run_recorded();
@@ -69,7 +72,7 @@ pub fn run(
             .map_err(|e| CliError::Write(e.into_error()))?;
         out.push((path.clone(), bytes));
     }
-    if let Some(path) = page {
+    if let (Some(path), Some(picture)) = (page, &picture) {
         let watched = Watched {
             testbed,
             config: point,
@@ -77,7 +80,7 @@ pub fn run(
             result: &result,
             recording: &recording,
         };
-        let html = watch::page(&watched, &map_picture(testbed)?).map_err(|e| CliError::Flag {
+        let html = watch::page(&watched, picture).map_err(|e| CliError::Flag {
             flag: "out",
             message: e.to_string(),
         })?;

@@ -16,7 +16,7 @@ use crate::experiments::run_error::RunError;
 use crate::experiments::run_options::{threads, RunOptions};
 use crate::experiments::trials::{TrialLog, TrialRecord};
 use crate::experiments::units::{units, Order, Unit};
-use crate::experiments::{trial_seed, Experiment};
+use crate::experiments::{trial_seed, Experiment, Plan};
 use crate::model::mission::Mission;
 
 /// Runs `todo` on `threads` workers, appending each finished trial to `trials.csv` in
@@ -79,6 +79,7 @@ pub fn run_locked(
     let found = folder::prepare(plan, &order, opts.shard, opts, true)?;
     let notes = rebuilt_note(exp, &order, &found, &opts.out)?
         .into_iter()
+        .chain(extends_note(plan, &found, &opts.out))
         .collect();
     let kept = found.records;
 
@@ -159,6 +160,21 @@ fn rebuilt_note(
         out.display(),
         found.records.len()
     )))
+}
+
+/// Says so when `--resume` asks for more trials per point than the folder's run had:
+/// the folder is extended (its trials kept, the new ones run), which is useful but
+/// would otherwise pass unnoticed (a mistyped `--trials`).
+fn extends_note(plan: &Plan, found: &Found, out: &Path) -> Option<String> {
+    let had = found.previous.as_ref()?.plan.trials;
+    (had < plan.trials).then(|| {
+        format!(
+            "note: {} held {had} trials per point; --resume extends it to {} (its trials \
+             kept, the new ones run)",
+            out.display(),
+            plan.trials
+        )
+    })
 }
 
 /// Runs the trial of `kept` again and checks this build computes the same row: with no

@@ -19,6 +19,7 @@ use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
 
 mod figure;
+mod texts;
 use figure::RawFigure;
 
 /// The base seed of the built-in experiments.
@@ -478,15 +479,24 @@ impl Validator<'_> {
         Ok(next)
     }
 
+    /// The name and every text a picture may draw (see [`texts`]), by key.
+    fn check_texts(&self, raw: &RawSpec) -> Result<(), SpecError> {
+        if let Some(why) = texts::bad_name(&raw.name) {
+            return Err(self.err("name", why));
+        }
+        let mut given = vec![("title".to_string(), raw.title.as_deref().unwrap_or(""))];
+        for (i, f) in raw.figures.iter().enumerate() {
+            given.extend(f.texts().map(|(key, text)| (format!("figures[{i}].{key}"), text)));
+        }
+        match given.into_iter().find_map(|(k, t)| texts::bad_text(t).map(|why| (k, why))) {
+            Some((key, why)) => Err(self.err(key, why)),
+            None => Ok(()),
+        }
+    }
+
     fn validate(mut self, mut raw: RawSpec, o: &Overrides) -> Result<Experiment, SpecError> {
         self.override_with(&mut raw, o);
-        let name = raw.name.trim();
-        if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
-            return Err(self.err(
-                "name",
-                "must be a plain name, not '.', '..' or one with '/' (it names the output folder)",
-            ));
-        }
+        self.check_texts(&raw)?;
         let trials = raw.trials.unwrap_or(DEFAULT_TRIALS);
         if trials > MAX_TRIALS {
             return Err(self.err(
@@ -1132,13 +1142,15 @@ mod tests {
 
     #[test]
     fn names_trials_and_numbers_are_checked() {
-        for name in [".", "..", " ", "a/b"] {
+        for name in [".", "..", "a/b"] {
             let e = spec(&format!(r#"{{"name":"{name}"}}"#)).unwrap_err();
             assert!(
                 e.to_string().contains("name: must be a plain name"),
                 "{name}: {e}"
             );
         }
+        let e = spec(r#"{"name":" "}"#).unwrap_err();
+        assert!(e.to_string().contains("name: must not be empty"), "{e}");
         let e = spec(r#"{"name":"x","trials":100001}"#).unwrap_err();
         assert!(
             e.to_string().contains("trials: must be at most 100000"),

@@ -34,6 +34,14 @@ pub(super) struct RawFigure {
     confidence: Option<f64>,
 }
 
+impl RawFigure {
+    /// The texts a figure's picture draws, by key.
+    pub(super) fn texts(&self) -> [(&'static str, &str); 3] {
+        let label = self.label.as_deref().unwrap_or("");
+        [("id", &self.id), ("caption", &self.caption), ("label", label)]
+    }
+}
+
 /// The key of field `k` of figure `i`.
 fn key(i: usize, k: &str) -> String {
     format!("figures[{i}].{k}")
