@@ -916,3 +916,16 @@ fn report_needs_a_finished_run() {
     assert!(!r.status.success());
     assert!(!out.join("REPORT.md").exists());
 }
+
+/// A shard's summary counts the shard's own trials as its share of the plan, not as a
+/// product that is not one ("6 points x 2 trials = 6 trials").
+#[test]
+fn a_shards_summary_says_its_trials_are_the_shards() {
+    let out = scratch("shard-summary");
+    let spec = small_spec();
+    let shown = out.display().to_string();
+    let o = cooplearn(&["sweep", "--spec", &spec, "--out", &shown, "--shard", "1/2"]);
+    ok(&o);
+    let text = common::stdout(&o);
+    assert!(text.contains("6 points × 2 trials, this shard's 6 trials\n"), "{text}");
+}

@@ -29,6 +29,11 @@ impl Outcome {
 
     /// The summary to print: the figures' tables and any warning about censoring.
     pub fn summary(&self) -> String {
-        tables::summary(&self.manifest.plan, &self.tables, &self.samples())
+        tables::summary(
+            &self.manifest.plan,
+            &self.tables,
+            &self.samples(),
+            self.manifest.shard.is_some(),
+        )
     }
 }

@@ -346,18 +346,30 @@ fn num(x: Option<f64>, signed: bool) -> String {
     }
 }
 
-/// The summary printed after a sweep: each figure as a table, and a loud warning for
-/// any censored trial.
-pub fn summary(plan: &Plan, tables: &[(Figure, Vec<FigureRow>)], samples: &Samples<'_>) -> String {
+/// The summary printed after a sweep (or, with `shard`, one shard of it): each figure
+/// as a table, and a loud warning for any censored trial.
+pub fn summary(
+    plan: &Plan,
+    tables: &[(Figure, Vec<FigureRow>)],
+    samples: &Samples<'_>,
+    shard: bool,
+) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{}", plan.title);
     let trials: usize = plan.points.iter().map(|p| samples.trials(p).len()).sum();
     let _ = writeln!(
         out,
-        "{} points x {} trials = {} trials",
+        "{} points {} {} trials{}",
         plan.points.len(),
+        // A shard holds a share of the plan's trials: "× 4 trials, this shard's 10",
+        // not "x 4 trials = 10" (a product that is not one).
+        if shard { "×" } else { "x" },
         plan.trials,
-        trials
+        if shard {
+            format!(", this shard's {trials} trials")
+        } else {
+            format!(" = {trials} trials")
+        }
     );
     for (figure, rows) in tables {
         let _ = writeln!(out);
@@ -482,16 +494,20 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
     // A search over readings can censor at hundreds of points; trials.csv has them all.
     let shown = censored.len().min(MAX_LISTED);
     let more = censored.len() - shown;
-    for (p, c) in censored.into_iter().take(shown) {
-        let _ = writeln!(
-            out,
-            "  {} robots, {} goals, {}{}: {c} of {}",
+    let label = |p: &Point| {
+        format!(
+            "{} robots, {} goals, {}{}",
             p.robots,
             p.goals,
             p.describe(Param::K),
-            p.describe_options(),
-            samples.trials(p).len()
-        );
+            p.describe_options()
+        )
+    };
+    let labels: Vec<String> = censored.iter().map(|(p, _)| label(p)).collect();
+    let telling = telling_params(&censored, &labels);
+    for ((p, c), label) in censored.into_iter().zip(labels).take(shown) {
+        let more: String = telling.iter().map(|&q| format!(", {}", p.describe(q))).collect();
+        let _ = writeln!(out, "  {label}{more}: {c} of {}", samples.trials(p).len());
     }
     if more > 0 {
         let _ = writeln!(
@@ -500,6 +516,22 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
         );
     }
     Some(out)
+}
+
+/// The parameters that tell apart censored points whose short labels are the same (a
+/// sweep over max_steps or the testbed), so that no two lines of the warning read alike.
+fn telling_params(censored: &[(&Point, usize)], labels: &[String]) -> Vec<Param> {
+    Param::ALL
+        .into_iter()
+        .filter(|&q| {
+            (0..censored.len()).any(|i| {
+                (0..i).any(|j| {
+                    labels[i] == labels[j]
+                        && censored[i].0.describe(q) != censored[j].0.describe(q)
+                })
+            })
+        })
+        .collect()
 }
 
 /// The most points [`censored_warning`] lists one by one.
@@ -620,6 +652,18 @@ mod tests {
             ),
             "{text}"
         );
+        // Points alike but for a parameter the short label leaves out are told apart
+        // by it, on every line, so no two lines read the same.
+        let mut longer = half.clone();
+        longer.max_steps = half.max_steps + 1;
+        plan.points.push(longer.clone());
+        let two = vec![rec(&half, 1, 1.0, None), rec(&longer, 0, 1.0, None)];
+        let text = censored_warning(&plan, &Samples::new(&two, false)).unwrap();
+        let lines: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(lines.len(), 2, "{text}");
+        assert_ne!(lines[0], lines[1], "{text}");
+        assert!(lines[1].contains(&format!("max_steps={}", longer.max_steps)), "{text}");
+        plan.points.pop();
         // Past a dozen points the list stops and says how many more there are.
         let mut many = Vec::new();
         for prior in 2..22 {
