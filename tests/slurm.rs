@@ -296,3 +296,49 @@ fn tasks_are_capped_at_the_trials_and_warned_above_slurms_default_array() {
         common::stderr(&o)
     );
 }
+
+/// An array task's script, run by bash as Slurm would run it (no cluster needed), makes
+/// its shard's folder and resumes into it: `--resume` refuses a folder that does not
+/// exist, so the first run of a task must not depend on one being there.
+#[test]
+fn an_array_task_starts_its_shard_in_a_folder_it_makes() {
+    let dir = scratch("slurm-task");
+    let out = dir.join("job");
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(["slurm", "sweep", "--spec", small_spec().as_str()])
+        .args(["--tasks", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    ok(&o);
+    let task = || {
+        Command::new("bash")
+            .arg(out.join("slurm/array.sbatch"))
+            .env("SLURM_ARRAY_TASK_ID", "1")
+            .output()
+            .unwrap()
+    };
+    let first = task();
+    ok(&first);
+    assert!(out.join("slurm/shard-1-of-2/trials.csv").is_file());
+    ok(&task()); // resubmitted: continues the shard it made
+}
+
+/// Outside Slurm, `--resume` into a folder that does not exist is refused, naming it:
+/// a mistyped path would otherwise start a fresh run unnoticed.
+#[test]
+fn resume_into_a_missing_folder_is_refused() {
+    let dir = scratch("resume-missing");
+    let out = dir.join("typo");
+    let o = run_small(&out, &["--resume"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(
+        common::stderr(&o),
+        format!(
+            "error: --resume: nothing to resume in {}: no such folder (check the path, or \
+             leave out --resume to start a run there)\n",
+            out.display()
+        )
+    );
+    assert!(!out.exists());
+}

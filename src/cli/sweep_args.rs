@@ -68,11 +68,13 @@ impl SweepArgs {
 
     pub(super) fn options(&self, name: &str) -> Result<RunOptions, CliError> {
         let threads = threads_flag(self.threads)?;
+        let out = self
+            .out
+            .clone()
+            .unwrap_or_else(|| Path::new("results").join(name));
+        check_resumable(self.resume, &out)?;
         Ok(RunOptions {
-            out: self
-                .out
-                .clone()
-                .unwrap_or_else(|| Path::new("results").join(name)),
+            out,
             threads,
             resume: self.resume,
             force: self.force,
@@ -179,6 +181,7 @@ pub struct ReadingsArgs {
 impl ReadingsArgs {
     pub(super) fn search(&self) -> Result<Search, CliError> {
         let threads = threads_flag(self.threads)?;
+        check_resumable(self.resume, &self.out)?;
         Ok(Search {
             overrides: Overrides {
                 trials: Some(self.trials),
@@ -200,6 +203,23 @@ impl ReadingsArgs {
             quiet: self.quiet,
         })
     }
+}
+
+/// Refuses `--resume` into a folder that does not exist: a mistyped path would
+/// otherwise start a fresh run unnoticed. (Slurm's array tasks make their shard's
+/// folder before they resume it: see `experiments::slurm`.)
+fn check_resumable(resume: bool, out: &Path) -> Result<(), CliError> {
+    if resume && !out.is_dir() {
+        return Err(CliError::Flag {
+            flag: "resume",
+            message: format!(
+                "nothing to resume in {}: no such folder (check the path, or leave out \
+                 --resume to start a run there)",
+                out.display()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// `--threads`, checked against the most a run may use.

@@ -179,9 +179,13 @@ impl SlurmJob {
              {directives}\
              set -euo pipefail\n\
              shard=\"$SLURM_ARRAY_TASK_ID\"\n\
+             out={dir}\"/shard-$shard-of-{n}\"\n\
+             # --resume refuses a folder that does not exist, so the task makes its own:\n\
+             # a first run starts it, a resubmitted task continues it.\n\
+             mkdir -p \"$out\"\n\
              exec {command} \\\n    \
              --shard \"$shard/{n}\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --resume \\\n    \
-             --out {dir}\"/shard-$shard-of-{n}\"\n",
+             --out \"$out\"\n",
             name = self.name,
             script = self.slurm_dir().join(ARRAY_SCRIPT).display(),
             directives = self.directives(
@@ -337,7 +341,10 @@ mod tests {
     /// Runs `script` through bash with `vars` set and `exec` replaced by `echo`, and
     /// returns the command line it would have run.
     fn run_as_bash(script: &str, vars: &[(&str, &str)]) -> String {
-        let script = script.replace("exec ", "printf '%s\\n' ");
+        // Nor is the task's folder made: the paths are the fixture's, not this machine's.
+        let script = script
+            .replace("exec ", "printf '%s\\n' ")
+            .replace("mkdir -p ", ": ");
         let out = Command::new("bash")
             .arg("-c")
             .arg(script)
