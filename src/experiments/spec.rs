@@ -50,7 +50,8 @@ fn grouped(n: u128) -> String {
 
 /// A value of k in a spec: a number or the text "inf".
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+// Named for what a spec writes, not serde's "untagged enum RawK".
+#[serde(untagged, expecting = "k must be a number or \"inf\"")]
 pub(crate) enum RawK {
     Number(f64),
     Text(String),
@@ -245,6 +246,7 @@ impl Experiment {
             origin,
             dir,
             testbeds: HashMap::new(),
+            testbed_flag: false,
         }
         .validate(raw, overrides)
     }
@@ -308,6 +310,10 @@ struct Validator<'a> {
     dir: &'a Path,
     /// Loaded testbeds by the text that named them.
     testbeds: HashMap<String, Testbed>,
+    /// The testbed is `--testbed`'s, not the spec's: a fault in it is the flag's, so it
+    /// is not reported under a spec key the user never wrote (or a built-in spec's
+    /// path they may not have).
+    testbed_flag: bool,
 }
 
 impl<'a> Validator<'a> {
@@ -318,6 +324,7 @@ impl<'a> Validator<'a> {
             origin,
             dir: Path::new("."),
             testbeds: HashMap::new(),
+            testbed_flag: false,
         }
     }
 }
@@ -330,12 +337,22 @@ type Rule<R> = fn(&mut Validator<'_>, &str, &R, &mut Point) -> Result<(), SpecEr
 impl Validator<'_> {
     fn testbed(&mut self, key: &str, name: &String, p: &mut Point) -> Result<(), SpecError> {
         if !self.testbeds.contains_key(name) {
-            let t = testbed::lookup_in(self.dir, name).map_err(|e| match e {
-                TestbedError::Read { path, source } => self.err(
-                    key,
-                    format!("cannot read testbed {}: {source}", path.display()),
-                ),
-                e => self.err(key, e.to_string()),
+            let t = testbed::lookup_in(self.dir, name).map_err(|e| {
+                let message = match e {
+                    TestbedError::Read { path, source } => {
+                        format!("cannot read testbed {}: {source}", path.display())
+                    }
+                    e => e.to_string(),
+                };
+                match self.testbed_flag {
+                    true => SpecError {
+                        origin: "--testbed".to_string(),
+                        position: None,
+                        key: None,
+                        message,
+                    },
+                    false => self.err(key, message),
+                }
             })?;
             self.testbeds.insert(name.to_string(), t);
         }
@@ -584,6 +601,7 @@ impl Validator<'_> {
             raw.base.testbed = Some(t.display().to_string());
             raw.axes.testbed = None;
             self.dir = Path::new("");
+            self.testbed_flag = true;
         }
         if o.pooled {
             raw.test = Some(TTest::Pooled);

@@ -52,6 +52,21 @@ pub(crate) fn serde_message(e: &serde_json::Error) -> String {
 /// A spec whose JSON value is not an object (`[...]`, a number, a string), named as
 /// such rather than by serde's "invalid type".
 fn not_an_object(origin: &str, text: &str) -> Option<SpecError> {
+    let (position, what) = not_an_object_at(text)?;
+    Some(SpecError {
+        origin: origin.to_string(),
+        position: Some(position),
+        key: None,
+        message: format!(
+            "a spec must be a JSON object ({{\"name\": ..., \"axes\": ...}}), not {what}"
+        ),
+    })
+}
+
+/// Where a JSON text's value starts (line, column) and what it is, if it is not an
+/// object: for a file that must hold one (a spec, a claims file) to say so, rather
+/// than serde's "invalid type" or "invalid length 0, expected struct ...".
+pub(crate) fn not_an_object_at(text: &str) -> Option<((usize, usize), &'static str)> {
     let (before, first) = text.char_indices().find(|(_, c)| !c.is_whitespace())?;
     let what = match first {
         '{' => return None,
@@ -68,12 +83,5 @@ fn not_an_object(origin: &str, text: &str) -> Option<SpecError> {
         .next()
         .map_or(0, |l| l.chars().count())
         + 1;
-    Some(SpecError {
-        origin: origin.to_string(),
-        position: Some((line, column)),
-        key: None,
-        message: format!(
-            "a spec must be a JSON object ({{\"name\": ..., \"axes\": ...}}), not {what}"
-        ),
-    })
+    Some(((line, column), what))
 }

@@ -10,7 +10,7 @@ use serde::Deserialize;
 
 pub use super::point::PointSpec;
 use crate::experiments::spec::{read_axis, read_point, RawAxes, RawParams};
-use crate::experiments::spec_json::serde_message;
+use crate::experiments::spec_json::{not_an_object_at, serde_message};
 use crate::experiments::{Metric, Param, ParamValue, Point, SpecError};
 use crate::model::policy::K;
 
@@ -179,6 +179,15 @@ impl ClaimSet {
     /// Reads a claims file; `origin` names it in messages.
     pub fn parse(origin: &str, text: &str) -> Result<ClaimSet, ClaimsError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        if let Some(((line, column), what)) = not_an_object_at(text) {
+            return Err(ClaimsError {
+                origin: origin.to_string(),
+                place: format!(":{line}:{column}"),
+                message: format!(
+                    "a claims file must be a JSON object ({{\"claims\": [...], ...}}), not {what}"
+                ),
+            });
+        }
         let raw: RawFile = serde_json::from_str(text).map_err(|e| ClaimsError {
             origin: origin.to_string(),
             place: format!(":{}:{}", e.line(), e.column().max(1)),

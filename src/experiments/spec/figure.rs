@@ -12,7 +12,9 @@ use crate::experiments::spec_json::SpecError;
 
 /// A figure's `series`: one parameter, or several whose values together name a series.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+// Named for what a spec writes, not serde's "data did not match any variant of
+// untagged enum RawSeries".
+#[serde(untagged, expecting = "a figure's series must be a parameter's name or a list of names")]
 enum RawSeries {
     One(String),
     Many(Vec<String>),
