@@ -198,3 +198,33 @@ fn a_folder_of_another_reading_is_scored_under_it() {
         ["3", "4", "5", "6", "7", "18", "19", "20", "21", "22"]
     );
 }
+
+/// After a kill and `--resume`, REPORT.md's run line gives the wall time summed over
+/// every invocation, as the manifest does, not only the resumed one's (issue 21 item 7).
+#[test]
+fn the_run_line_sums_the_wall_time_of_every_invocation() {
+    let out = sweep_k("report-resumed");
+    let o = out.display().to_string();
+    // A kill after 19 of the 20 trials, the first invocation having taken 1000 s.
+    let trials = out.join("trials.csv");
+    let text = fs::read_to_string(&trials).unwrap();
+    let kept: Vec<&str> = text.lines().take(20).collect();
+    fs::write(&trials, kept.join("\n") + "\n").unwrap();
+    let path = out.join("manifest.json");
+    let mut m: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
+    m["wall_seconds"] = serde_json::json!(1000.0);
+    m["complete"] = serde_json::json!(false);
+    m["trials_done"] = serde_json::json!(19);
+    fs::write(&path, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
+    let resumed = cooplearn(&[
+        "sweep-k", "--trials", "2", "--quiet", "--resume", "--out", &o,
+    ]);
+    ok(&resumed);
+    let m: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
+    let total = m["wall_seconds"].as_f64().unwrap();
+    assert!(total >= 1000.0, "the manifest sums: {total}");
+    ok(&cooplearn(&["report", &o]));
+    let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let line = report.lines().find(|l| l.starts_with("**Run:**")).unwrap();
+    assert!(line.contains(&format!(" threads, {total:.1} s")), "{total:.1} s in {line}");
+}
