@@ -122,7 +122,12 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
             let _ = std::fs::remove_file(t);
         }
     };
-    let replaced = || files.iter().zip(&targets).filter(|(_, t)| **t == Target::Replace);
+    let replaced = || {
+        files
+            .iter()
+            .zip(&targets)
+            .filter(|(_, t)| **t == Target::Replace)
+    };
     for ((path, bytes), _) in replaced() {
         let tmp = temporary(path);
         if let Err(e) = std::fs::write(&tmp, bytes) {
@@ -131,7 +136,11 @@ pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<(), (PathBuf
         }
         written.push(tmp);
     }
-    for ((path, bytes), _) in files.iter().zip(&targets).filter(|(_, t)| **t == Target::Stream) {
+    for ((path, bytes), _) in files
+        .iter()
+        .zip(&targets)
+        .filter(|(_, t)| **t == Target::Stream)
+    {
         if let Err(e) = open_stream(path).and_then(|mut f| io::Write::write_all(&mut f, bytes)) {
             cleanup(&written);
             return Err((path.clone(), e));
@@ -177,14 +186,19 @@ pub fn read_bounded(path: &Path, max_file: u64, max_line: usize, what: &str) -> 
         ))
     };
     let file = std::fs::File::open(path)?;
-    if file.metadata().is_ok_and(|m| m.is_file() && m.len() > max_file) {
+    if file
+        .metadata()
+        .is_ok_and(|m| m.is_file() && m.len() > max_file)
+    {
         return Err(too_large());
     }
     let mut reader = io::BufReader::new(file).take(max_file + 1);
     let mut bytes = Vec::new();
     for line in 1.. {
         let start = bytes.len();
-        let n = (&mut reader).take(max_line as u64 + 1).read_until(b'\n', &mut bytes)?;
+        let n = (&mut reader)
+            .take(max_line as u64 + 1)
+            .read_until(b'\n', &mut bytes)?;
         if n == 0 {
             break;
         }
@@ -200,7 +214,10 @@ pub fn read_bounded(path: &Path, max_file: u64, max_line: usize, what: &str) -> 
         }
     }
     String::from_utf8(bytes).map_err(|_| {
-        io::Error::new(io::ErrorKind::InvalidData, "stream did not contain valid UTF-8")
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
     })
 }
 
@@ -247,7 +264,10 @@ mod tests {
         std::fs::write(&path, "ab\ncd\n").unwrap();
         assert_eq!(read_bounded(&path, 6, 2, "test").unwrap(), "ab\ncd\n");
         let err = read_bounded(&path, 5, 2, "test").unwrap_err();
-        assert_eq!(err.to_string(), "larger than 5 bytes, the most a test may be");
+        assert_eq!(
+            err.to_string(),
+            "larger than 5 bytes, the most a test may be"
+        );
         let err = read_bounded(&path, 100, 1, "test").unwrap_err();
         assert_eq!(
             err.to_string(),

@@ -932,10 +932,22 @@ fn watch_refuses_a_testbed_too_large_to_draw_before_running() {
     let (w, h) = (1001, 1000);
     let mut map = vec!["#".repeat(w), format!("#v{}#", ".".repeat(w - 3))];
     map.extend((0..h - 3).map(|_| format!("#{}#", ".".repeat(w - 2))));
-    map.push(format!("{}A{}", "#".repeat(w / 2), "#".repeat(w - w / 2 - 1)));
+    map.push(format!(
+        "{}A{}",
+        "#".repeat(w / 2),
+        "#".repeat(w - w / 2 - 1)
+    ));
     let mut colours: Vec<String> = (0..h - 1).map(|_| ".".repeat(w)).collect();
-    colours.push(format!("{}r{}", ".".repeat(w / 2), ".".repeat(w - w / 2 - 1)));
-    let text = format!("map:\n{}\ncolours:\n{}\n", map.join("\n"), colours.join("\n"));
+    colours.push(format!(
+        "{}r{}",
+        ".".repeat(w / 2),
+        ".".repeat(w - w / 2 - 1)
+    ));
+    let text = format!(
+        "map:\n{}\ncolours:\n{}\n",
+        map.join("\n"),
+        colours.join("\n")
+    );
     let testbed = dir.join("huge.txt");
     std::fs::write(&testbed, text).unwrap();
     let page = dir.join("page.html");
@@ -957,6 +969,9 @@ fn watch_refuses_a_testbed_too_large_to_draw_before_running() {
         "{}",
         stderr(&o)
     );
-    assert!(start.elapsed() < std::time::Duration::from_secs(3), "refused before the mission");
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(3),
+        "refused before the mission"
+    );
     assert!(!page.exists());
 }

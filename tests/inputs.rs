@@ -12,7 +12,10 @@ use common::{cooplearn, scratch, stderr};
 fn fails_fast(args: &[&str], message: &str) {
     let start = Instant::now();
     let o = cooplearn(args);
-    assert!(start.elapsed() < Duration::from_secs(20), "{args:?} took too long");
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "{args:?} took too long"
+    );
     assert_eq!(o.status.code(), Some(1), "{args:?}");
     assert_eq!(stderr(&o), message, "{args:?}");
 }

@@ -25,7 +25,10 @@ fn writers(path: &str) -> Vec<Vec<&str>> {
 
 /// Makes a FIFO with the system's `mkfifo` (no new dependency for one test).
 fn mkfifo(path: &Path) {
-    let made = Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    let made = Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("mkfifo runs");
     assert!(made.success(), "mkfifo {}", path.display());
 }
 
@@ -42,7 +45,10 @@ fn a_fifo_is_written_as_a_stream_and_stays_a_fifo() {
             let fifo = fifo.clone();
             std::thread::spawn(move || {
                 let mut bytes = Vec::new();
-                fs::File::open(&fifo).unwrap().read_to_end(&mut bytes).unwrap();
+                fs::File::open(&fifo)
+                    .unwrap()
+                    .read_to_end(&mut bytes)
+                    .unwrap();
                 bytes
             })
         };
@@ -52,7 +58,10 @@ fn a_fifo_is_written_as_a_stream_and_stays_a_fifo() {
         assert!(!read.is_empty(), "{args:?}: the reader got the output");
         let kind = fs::symlink_metadata(&fifo).unwrap().file_type();
         assert!(kind.is_fifo(), "{args:?}: still a FIFO");
-        assert!(!dir.join("pipe.tmp").exists(), "{args:?}: no temporary file");
+        assert!(
+            !dir.join("pipe.tmp").exists(),
+            "{args:?}: no temporary file"
+        );
     }
 }
 
@@ -74,7 +83,10 @@ fn a_symbolic_link_is_refused_and_left_as_it_was() {
             err.contains(&shown) && err.contains("is a symbolic link"),
             "{args:?}: {err}"
         );
-        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
         assert_eq!(fs::read_link(&link).unwrap(), target);
         assert_eq!(fs::read(&target).unwrap(), b"kept", "{args:?}");
         assert!(!dir.join("link.tmp").exists());
@@ -88,7 +100,11 @@ fn a_symbolic_link_is_refused_and_left_as_it_was() {
 fn a_character_device_is_written_to_and_stays_a_device() {
     let dir = scratch("device");
     let made = dir.join("null");
-    let device = match Command::new("mknod").arg(&made).args(["c", "1", "3"]).status() {
+    let device = match Command::new("mknod")
+        .arg(&made)
+        .args(["c", "1", "3"])
+        .status()
+    {
         Ok(s) if s.success() => made,
         _ => {
             eprintln!("mknod not permitted here: checking /dev/null itself");
@@ -98,7 +114,11 @@ fn a_character_device_is_written_to_and_stays_a_device() {
     let rdev = |p: &Path| {
         use std::os::unix::fs::MetadataExt;
         let m = fs::symlink_metadata(p).unwrap();
-        assert!(m.file_type().is_char_device(), "{} is a device", p.display());
+        assert!(
+            m.file_type().is_char_device(),
+            "{} is a device",
+            p.display()
+        );
         m.rdev()
     };
     let before = rdev(&device);
@@ -122,5 +142,8 @@ fn a_full_device_fails_naming_it() {
     let o = cooplearn(&["run", "--goals", "1", "--trace", "/dev/full"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("/dev/full"), "{}", stderr(&o));
-    assert!(fs::symlink_metadata(full).unwrap().file_type().is_char_device());
+    assert!(fs::symlink_metadata(full)
+        .unwrap()
+        .file_type()
+        .is_char_device());
 }

@@ -226,5 +226,8 @@ fn the_run_line_sums_the_wall_time_of_every_invocation() {
     ok(&cooplearn(&["report", &o]));
     let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
     let line = report.lines().find(|l| l.starts_with("**Run:**")).unwrap();
-    assert!(line.contains(&format!(" threads, {total:.1} s")), "{total:.1} s in {line}");
+    assert!(
+        line.contains(&format!(" threads, {total:.1} s")),
+        "{total:.1} s in {line}"
+    );
 }

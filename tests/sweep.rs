@@ -927,5 +927,8 @@ fn a_shards_summary_says_its_trials_are_the_shards() {
     let o = cooplearn(&["sweep", "--spec", &spec, "--out", &shown, "--shard", "1/2"]);
     ok(&o);
     let text = common::stdout(&o);
-    assert!(text.contains("6 points × 2 trials, this shard's 6 trials\n"), "{text}");
+    assert!(
+        text.contains("6 points × 2 trials, this shard's 6 trials\n"),
+        "{text}"
+    );
 }

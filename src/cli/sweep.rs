@@ -8,10 +8,10 @@ use super::sweep_args::SweepArgs;
 use crate::analysis::claims::ClaimSet;
 use crate::experiments::folder;
 use crate::experiments::inputs;
-use crate::files;
 use crate::experiments::merge;
 use crate::experiments::run_error::RunError;
 use crate::experiments::Experiment;
+use crate::files;
 use crate::pictures as plot;
 use crate::reproduce::{self, Print};
 use crate::stats::TTest;
@@ -19,9 +19,11 @@ use crate::stats::TTest;
 /// Reads a spec file, with the command line's overrides.
 pub fn read_spec(spec: &Path, args: &SweepArgs) -> Result<Experiment, CliError> {
     let max = files::MAX_SPEC_BYTES;
-    let text = files::read_bounded(spec, max, max as usize, "spec file").map_err(|source| CliError::Read {
-        path: spec.to_path_buf(),
-        source,
+    let text = files::read_bounded(spec, max, max as usize, "spec file").map_err(|source| {
+        CliError::Read {
+            path: spec.to_path_buf(),
+            source,
+        }
     })?;
     let dir = spec.parent().unwrap_or(Path::new(""));
     Ok(Experiment::from_spec(
@@ -95,10 +97,13 @@ pub fn report(
         None => ClaimSet::thesis(),
         Some(path) => {
             let max = files::MAX_CLAIMS_BYTES;
-            let text = files::read_bounded(path, max, max as usize, "claims file").map_err(|source| CliError::Read {
-                path: path.to_path_buf(),
-                source,
-            })?;
+            let text =
+                files::read_bounded(path, max, max as usize, "claims file").map_err(|source| {
+                    CliError::Read {
+                        path: path.to_path_buf(),
+                        source,
+                    }
+                })?;
             ClaimSet::parse(&path.display().to_string(), &text)?
         }
     };

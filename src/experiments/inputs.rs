@@ -166,10 +166,13 @@ pub fn check_ran(dir: &Path, exp: &Experiment, ran: &Plan) -> Result<(), InputsE
 pub fn read(dir: &Path) -> Result<Experiment, InputsError> {
     let path = dir.join(SPEC);
     let max = crate::files::MAX_SPEC_BYTES;
-    let text = crate::files::read_bounded(&path, max, max as usize, "spec file").map_err(|source| InputsError::Io {
-        path: path.clone(),
-        source,
-    })?;
+    let text =
+        crate::files::read_bounded(&path, max, max as usize, "spec file").map_err(|source| {
+            InputsError::Io {
+                path: path.clone(),
+                source,
+            }
+        })?;
     let plan: Plan = serde_json::from_str(&text).map_err(|e| InputsError::Spec {
         path: path.clone(),
         message: e.to_string(),

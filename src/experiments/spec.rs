@@ -503,9 +503,15 @@ impl Validator<'_> {
         }
         let mut given = vec![("title".to_string(), raw.title.as_deref().unwrap_or(""))];
         for (i, f) in raw.figures.iter().enumerate() {
-            given.extend(f.texts().map(|(key, text)| (format!("figures[{i}].{key}"), text)));
+            given.extend(
+                f.texts()
+                    .map(|(key, text)| (format!("figures[{i}].{key}"), text)),
+            );
         }
-        match given.into_iter().find_map(|(k, t)| texts::bad_text(t).map(|why| (k, why))) {
+        match given
+            .into_iter()
+            .find_map(|(k, t)| texts::bad_text(t).map(|why| (k, why)))
+        {
             Some((key, why)) => Err(self.err(key, why)),
             None => Ok(()),
         }

@@ -506,7 +506,10 @@ pub fn censored_warning(plan: &Plan, samples: &Samples<'_>) -> Option<String> {
     let labels: Vec<String> = censored.iter().map(|(p, _)| label(p)).collect();
     let telling = telling_params(&censored, &labels);
     for ((p, c), label) in censored.into_iter().zip(labels).take(shown) {
-        let more: String = telling.iter().map(|&q| format!(", {}", p.describe(q))).collect();
+        let more: String = telling
+            .iter()
+            .map(|&q| format!(", {}", p.describe(q)))
+            .collect();
         let _ = writeln!(out, "  {label}{more}: {c} of {}", samples.trials(p).len());
     }
     if more > 0 {
@@ -526,8 +529,7 @@ fn telling_params(censored: &[(&Point, usize)], labels: &[String]) -> Vec<Param>
         .filter(|&q| {
             (0..censored.len()).any(|i| {
                 (0..i).any(|j| {
-                    labels[i] == labels[j]
-                        && censored[i].0.describe(q) != censored[j].0.describe(q)
+                    labels[i] == labels[j] && censored[i].0.describe(q) != censored[j].0.describe(q)
                 })
             })
         })
@@ -662,7 +664,10 @@ mod tests {
         let lines: Vec<&str> = text.lines().skip(1).collect();
         assert_eq!(lines.len(), 2, "{text}");
         assert_ne!(lines[0], lines[1], "{text}");
-        assert!(lines[1].contains(&format!("max_steps={}", longer.max_steps)), "{text}");
+        assert!(
+            lines[1].contains(&format!("max_steps={}", longer.max_steps)),
+            "{text}"
+        );
         plan.points.pop();
         // Past a dozen points the list stops and says how many more there are.
         let mut many = Vec::new();

@@ -14,7 +14,10 @@ use crate::experiments::spec_json::SpecError;
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 // Named for what a spec writes, not serde's "data did not match any variant of
 // untagged enum RawSeries".
-#[serde(untagged, expecting = "a figure's series must be a parameter's name or a list of names")]
+#[serde(
+    untagged,
+    expecting = "a figure's series must be a parameter's name or a list of names"
+)]
 enum RawSeries {
     One(String),
     Many(Vec<String>),
@@ -40,7 +43,11 @@ impl RawFigure {
     /// The texts a figure's picture draws, by key.
     pub(super) fn texts(&self) -> [(&'static str, &str); 3] {
         let label = self.label.as_deref().unwrap_or("");
-        [("id", &self.id), ("caption", &self.caption), ("label", label)]
+        [
+            ("id", &self.id),
+            ("caption", &self.caption),
+            ("label", label),
+        ]
     }
 }
 
