@@ -165,10 +165,14 @@ pub fn check_ran(dir: &Path, exp: &Experiment, ran: &Plan) -> Result<(), InputsE
 /// The experiment a folder ran, from its `spec.json` and testbeds.
 pub fn read(dir: &Path) -> Result<Experiment, InputsError> {
     let path = dir.join(SPEC);
-    let text = std::fs::read_to_string(&path).map_err(|source| InputsError::Io {
-        path: path.clone(),
-        source,
-    })?;
+    let max = crate::files::MAX_SPEC_BYTES;
+    let text =
+        crate::files::read_bounded(&path, max, max as usize, "spec file").map_err(|source| {
+            InputsError::Io {
+                path: path.clone(),
+                source,
+            }
+        })?;
     let plan: Plan = serde_json::from_str(&text).map_err(|e| InputsError::Spec {
         path: path.clone(),
         message: e.to_string(),

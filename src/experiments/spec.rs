@@ -19,6 +19,7 @@ use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
 
 mod figure;
+mod texts;
 use figure::RawFigure;
 
 /// The base seed of the built-in experiments.
@@ -49,7 +50,8 @@ fn grouped(n: u128) -> String {
 
 /// A value of k in a spec: a number or the text "inf".
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+// Named for what a spec writes, not serde's "untagged enum RawK".
+#[serde(untagged, expecting = "k must be a number or \"inf\"")]
 pub(crate) enum RawK {
     Number(f64),
     Text(String),
@@ -244,6 +246,7 @@ impl Experiment {
             origin,
             dir,
             testbeds: HashMap::new(),
+            testbed_flag: false,
         }
         .validate(raw, overrides)
     }
@@ -307,6 +310,10 @@ struct Validator<'a> {
     dir: &'a Path,
     /// Loaded testbeds by the text that named them.
     testbeds: HashMap<String, Testbed>,
+    /// The testbed is `--testbed`'s, not the spec's: a fault in it is the flag's, so it
+    /// is not reported under a spec key the user never wrote (or a built-in spec's
+    /// path they may not have).
+    testbed_flag: bool,
 }
 
 impl<'a> Validator<'a> {
@@ -317,6 +324,7 @@ impl<'a> Validator<'a> {
             origin,
             dir: Path::new("."),
             testbeds: HashMap::new(),
+            testbed_flag: false,
         }
     }
 }
@@ -329,12 +337,22 @@ type Rule<R> = fn(&mut Validator<'_>, &str, &R, &mut Point) -> Result<(), SpecEr
 impl Validator<'_> {
     fn testbed(&mut self, key: &str, name: &String, p: &mut Point) -> Result<(), SpecError> {
         if !self.testbeds.contains_key(name) {
-            let t = testbed::lookup_in(self.dir, name).map_err(|e| match e {
-                TestbedError::Read { path, source } => self.err(
-                    key,
-                    format!("cannot read testbed {}: {source}", path.display()),
-                ),
-                e => self.err(key, e.to_string()),
+            let t = testbed::lookup_in(self.dir, name).map_err(|e| {
+                let message = match e {
+                    TestbedError::Read { path, source } => {
+                        format!("cannot read testbed {}: {source}", path.display())
+                    }
+                    e => e.to_string(),
+                };
+                match self.testbed_flag {
+                    true => SpecError {
+                        origin: "--testbed".to_string(),
+                        position: None,
+                        key: None,
+                        message,
+                    },
+                    false => self.err(key, message),
+                }
             })?;
             self.testbeds.insert(name.to_string(), t);
         }
@@ -478,15 +496,30 @@ impl Validator<'_> {
         Ok(next)
     }
 
+    /// The name and every text a picture may draw (see [`texts`]), by key.
+    fn check_texts(&self, raw: &RawSpec) -> Result<(), SpecError> {
+        if let Some(why) = texts::bad_name(&raw.name) {
+            return Err(self.err("name", why));
+        }
+        let mut given = vec![("title".to_string(), raw.title.as_deref().unwrap_or(""))];
+        for (i, f) in raw.figures.iter().enumerate() {
+            given.extend(
+                f.texts()
+                    .map(|(key, text)| (format!("figures[{i}].{key}"), text)),
+            );
+        }
+        match given
+            .into_iter()
+            .find_map(|(k, t)| texts::bad_text(t).map(|why| (k, why)))
+        {
+            Some((key, why)) => Err(self.err(key, why)),
+            None => Ok(()),
+        }
+    }
+
     fn validate(mut self, mut raw: RawSpec, o: &Overrides) -> Result<Experiment, SpecError> {
         self.override_with(&mut raw, o);
-        let name = raw.name.trim();
-        if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
-            return Err(self.err(
-                "name",
-                "must be a plain name, not '.', '..' or one with '/' (it names the output folder)",
-            ));
-        }
+        self.check_texts(&raw)?;
         let trials = raw.trials.unwrap_or(DEFAULT_TRIALS);
         if trials > MAX_TRIALS {
             return Err(self.err(
@@ -574,6 +607,7 @@ impl Validator<'_> {
             raw.base.testbed = Some(t.display().to_string());
             raw.axes.testbed = None;
             self.dir = Path::new("");
+            self.testbed_flag = true;
         }
         if o.pooled {
             raw.test = Some(TTest::Pooled);
@@ -1132,13 +1166,15 @@ mod tests {
 
     #[test]
     fn names_trials_and_numbers_are_checked() {
-        for name in [".", "..", " ", "a/b"] {
+        for name in [".", "..", "a/b"] {
             let e = spec(&format!(r#"{{"name":"{name}"}}"#)).unwrap_err();
             assert!(
                 e.to_string().contains("name: must be a plain name"),
                 "{name}: {e}"
             );
         }
+        let e = spec(r#"{"name":" "}"#).unwrap_err();
+        assert!(e.to_string().contains("name: must not be empty"), "{e}");
         let e = spec(r#"{"name":"x","trials":100001}"#).unwrap_err();
         assert!(
             e.to_string().contains("trials: must be at most 100000"),

@@ -12,7 +12,12 @@ use crate::experiments::spec_json::SpecError;
 
 /// A figure's `series`: one parameter, or several whose values together name a series.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+// Named for what a spec writes, not serde's "data did not match any variant of
+// untagged enum RawSeries".
+#[serde(
+    untagged,
+    expecting = "a figure's series must be a parameter's name or a list of names"
+)]
 enum RawSeries {
     One(String),
     Many(Vec<String>),
@@ -32,6 +37,18 @@ pub(super) struct RawFigure {
     filter: BTreeMap<String, serde_json::Value>,
     label: Option<String>,
     confidence: Option<f64>,
+}
+
+impl RawFigure {
+    /// The texts a figure's picture draws, by key.
+    pub(super) fn texts(&self) -> [(&'static str, &str); 3] {
+        let label = self.label.as_deref().unwrap_or("");
+        [
+            ("id", &self.id),
+            ("caption", &self.caption),
+            ("label", label),
+        ]
+    }
 }
 
 /// The key of field `k` of figure `i`.
