@@ -11,15 +11,8 @@
 //!   the reading's own spread, at 10 trials and at the stage's trials per point.
 
 use super::scoring::{Held, Scored};
-use crate::analysis::claims::power::{Outcomes, Pool};
+use crate::analysis::claims::power::{Outcomes, Pool, DRAWS, THESIS_TRIALS};
 use crate::analysis::claims::{ClaimSet, Context};
-
-/// Replications per estimate: a probability's Monte Carlo standard error is then at
-/// most 1.1 points.
-pub const DRAWS: usize = 2000;
-
-/// The thesis's trials per point (§4.1).
-pub const THESIS_TRIALS: usize = 10;
 
 /// One set's probabilities under one reading.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,6 +73,7 @@ pub fn likelihood_columns() -> Vec<&'static str> {
         "ceiling_at_thesis",
         "ceiling_trials",
         "ceiling_here",
+        "ceiling_here_strict",
     ]
 }
 
@@ -113,6 +107,7 @@ pub fn likelihood_records(stage: &str, scored: &[Scored]) -> Vec<Vec<String>> {
                     .as_ref()
                     .map_or(String::new(), |c| c.n.to_string()),
                 num(o.ceiling_here.as_ref().map(|c| c.expected().0)),
+                num(o.ceiling_here.as_ref().map(|c| c.expected().1)),
             ]);
         }
     }

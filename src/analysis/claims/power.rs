@@ -31,6 +31,13 @@ use super::{family, judge, judge_thesis, Assessment, Claim, Compared, Context, E
 use crate::experiments::Point;
 use crate::stats::{self, Interval, TTest};
 
+/// Replications behind every probability the report and the search give: a share's
+/// Monte Carlo standard error is then at most 1.1 points.
+pub const DRAWS: usize = 2000;
+
+/// The thesis's trials per point (§4.1), at which its power is judged.
+pub const THESIS_TRIALS: usize = 10;
+
 /// One point's values of a check's metric, by trial index (`None`: censored or absent).
 type ByTrial = Vec<Option<f64>>;
 

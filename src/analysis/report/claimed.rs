@@ -6,19 +6,12 @@ use super::explained::{explanations, reason};
 use super::numbers::{fmt_check, fmt_p, pct, plural};
 use super::{ReportInput, Stage};
 use crate::analysis::claims::family::chance;
-use crate::analysis::claims::power::{Outcomes, Pool};
+use crate::analysis::claims::power::{Outcomes, Pool, DRAWS, THESIS_TRIALS};
 use crate::analysis::claims::{
     assess_all, kf, Assessment, Check, Claim, ClaimSet, Context, Verdict,
 };
 use crate::experiments::Plan;
 use crate::stats::TTest;
-
-/// Replications behind every probability the report gives (power and ceiling): a
-/// share's Monte Carlo standard error is then at most 1.1 points.
-pub const DRAWS: usize = 2000;
-
-/// The thesis's trials per point, at which its power is judged.
-pub const THESIS_TRIALS: usize = 10;
 
 /// A run's claims assessed, beside the claims they assess.
 pub(super) struct Assessed<'a> {
