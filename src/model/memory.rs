@@ -105,6 +105,16 @@ impl Chunk {
         self.origin
     }
 
+    /// Replaces the action of each SAP after the head for which `draw` gives one, its
+    /// sense kept: the route a damaged memory gives (§5.2, docs/MODEL.md "Faults").
+    pub fn garble(&mut self, mut draw: impl FnMut() -> Option<Action>) {
+        for sap in self.saps.iter_mut().skip(1) {
+            if let Some(a) = draw() {
+                sap.action = Some(a);
+            }
+        }
+    }
+
     /// The same route as another robot stores it on receipt.
     pub fn received(&self) -> Chunk {
         Chunk {

@@ -153,6 +153,29 @@ impl PeerCounters {
         self.sums[j]
     }
 
+    /// §5.2: "The distributed model of a robot across the team can actually be thought
+    /// of as that robot's 'utility' to the team": robot i's utility u_i, the mean over
+    /// its peers j of c[j][i] (the prior included).
+    pub fn utility(&self, i: usize) -> f64 {
+        if self.robots < 2 {
+            return self.prior;
+        }
+        let credits: u64 = (0..self.robots)
+            .filter(|&j| j != i)
+            .map(|j| u64::from(self.get(j, i)))
+            .sum();
+        credits as f64 / (self.robots - 1) as f64 + self.prior
+    }
+
+    /// §5.2's "average utility" made relative: each robot's utility over the team's
+    /// mean utility; `None` while that mean is 0 (nobody has been credited, so no robot
+    /// stands below the others).
+    pub fn relative_utilities(&self) -> Option<Vec<f64>> {
+        let u: Vec<f64> = (0..self.robots).map(|i| self.utility(i)).collect();
+        let mean = u.iter().sum::<f64>() / u.len() as f64;
+        (mean > 0.0).then(|| u.into_iter().map(|x| x / mean).collect())
+    }
+
     /// E(c[j][·]): the mean of j's counters over the other P−1 robots (§3.3.5; the
     /// thesis's 8/14 example divides by the 14 peers of a 15-robot team).
     pub fn mean(&self, j: usize) -> f64 {

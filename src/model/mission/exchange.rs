@@ -58,7 +58,7 @@ impl<R: Recorder> Mission<'_, R> {
     fn collect_offers(&mut self, r: usize, goal: CueId) {
         self.offers.clear();
         for other in 0..self.team.len() {
-            if other == r || !self.hears(other) {
+            if other == r || !self.hears(other) || !self.transmits(other) {
                 continue;
             }
             // A peer with no route ending in Q has nothing to give or to withhold: the
@@ -180,6 +180,9 @@ impl<R: Recorder> Mission<'_, R> {
     /// `credit_for: route` the SAS earns `from` its credit; under `regenerate: learn` goal
     /// generation runs again on `goal`, which the new route ends in.
     pub(super) fn cue_match(&mut self, r: usize, from: usize, head: CueId, goal: CueId) -> bool {
+        if !self.transmits(r) {
+            return false;
+        }
         self.bus.send(Message::Cm {
             from: r,
             to: from,
@@ -195,7 +198,13 @@ impl<R: Recorder> Mission<'_, R> {
         let Some(id) = self.team[from].memory.best_route(head, goal) else {
             return false;
         };
-        let route = self.team[from].memory.chunk(id).received();
+        if !self.transmits(from) {
+            return false;
+        }
+        let mut route = self.team[from].memory.chunk(id).received();
+        if !self.team[from].faults.is_empty() {
+            self.garbled(from, &mut route);
+        }
         self.bus.send(Message::Sas {
             from,
             to: r,
@@ -217,6 +226,9 @@ impl<R: Recorder> Mission<'_, R> {
         let id = m.memory.store(route);
         m.memory.follow(id);
         m.tally.routes_received += 1;
+        if self.downgrades() {
+            self.team[r].given_by = Some(from);
+        }
         self.regenerate_on(r, goal);
         true
     }

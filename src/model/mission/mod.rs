@@ -20,6 +20,7 @@ use crate::model::testbed::{CueId, Testbed};
 
 mod config;
 mod exchange;
+mod faults;
 mod options;
 mod result;
 #[cfg(test)]
@@ -29,12 +30,17 @@ pub use config::{
     mission_goals, ConfigError, GoalOrder, GoalSequence, MissionConfig, StartCells,
     DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
+pub use faults::{
+    fault_rng, Alarm, AlarmRule, Fault, FaultKind, FaultOutcome, Malfunction, MalfunctionError,
+    ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
+};
 pub use options::{
     CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
 };
 pub use result::{MissionResult, RobotResult, Tally};
 
 use exchange::Offer;
+use faults::Trouble;
 
 /// The random generator of a mission: ChaCha with 8 rounds, portable and reproducible on
 /// every platform, seeded with `seed_from_u64`.
@@ -53,6 +59,10 @@ pub struct Member {
     /// Offers of heads that were already goals, kept under `known_offer: remember`: the
     /// head as `cue`, the goal asked about as `root`, and who offered it.
     remembered: Vec<Goal>,
+    /// Its faults (§5.2), none for a healthy robot.
+    faults: Vec<Fault>,
+    /// The peer whose route it is following, kept only under a downgrade (§5.2).
+    given_by: Option<usize>,
 }
 
 impl Member {
@@ -99,6 +109,10 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
     offers: Vec<Offer>,
     heads: Vec<(CueId, usize)>,
     recorder: R,
+    /// The seed every draw comes from (the faults' stream too, [`fault_rng`]).
+    seed: u64,
+    /// Faults, alarm and downgrade (§5.2), if any is set ([`Mission::set_malfunction`]).
+    trouble: Option<Box<Trouble>>,
 }
 
 impl<'t> Mission<'t> {
@@ -151,6 +165,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
                     finished_at: None,
                     last_arrival: None,
                     remembered: Vec::new(),
+                    faults: Vec::new(),
+                    given_by: None,
                 }
             })
             .collect();
@@ -167,6 +183,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
             offers: Vec::new(),
             heads: Vec::new(),
             recorder,
+            seed,
+            trouble: None,
         };
         for r in 0..mission.team.len() {
             mission.tell_goals(r, 0, false);
@@ -335,6 +353,9 @@ impl<'t, R: Recorder> Mission<'t, R> {
                 debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
             }
         }
+        if self.trouble.is_some() {
+            self.check_alarm();
+        }
     }
 
     /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
@@ -343,6 +364,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     #[inline(always)]
     fn act<const CEASE: bool>(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
+            Some(a) if !self.team[r].faults.is_empty() => self.recalled(r, a),
             Some(a) => a,
             None if CEASE => Blocked::Cease.babble(self.team[r].pose, self.testbed, &mut self.rng),
             None => Action::babble(&mut self.rng),
@@ -358,15 +380,35 @@ impl<'t, R: Recorder> Mission<'t, R> {
     fn take(&mut self, r: usize, action: Action) {
         let testbed = self.testbed;
         self.recorder.action(r, action);
-        let m = &mut self.team[r];
-        let before = m.pose;
+        let before = self.team[r].pose;
         // Move and sense before storing anything, so the testbed is read once.
-        let after = before.after(testbed, action);
-        let sense = after.sense(testbed);
+        let mut after = before.after(testbed, action);
+        let sense = if self.team[r].faults.is_empty() {
+            after.sense(testbed)
+        } else {
+            after = self.motor(r, before, after);
+            self.sensed(r, after.sense(testbed))
+        };
+        let m = &mut self.team[r];
         m.pose = after;
         m.tally.steps += 1;
-        if let Recorded::AtCue { cue, learned, .. } = m.memory.record(action, sense) {
+        let recorded = m.memory.record(action, sense);
+        if m.given_by.is_some() && m.memory.replaying().is_none() {
+            self.received_route_ended(r, recorded);
+        }
+        if let Recorded::AtCue { cue, learned, .. } = recorded {
             self.at_cue(r, before, cue, learned);
+        }
+    }
+
+    /// §5.2 under a downgrade: the route robot `r` received and was following has ended,
+    /// at its tail (the route was correct) or at a mismatch, where it "finds that the
+    /// route was incorrect" and downgrades the peer that gave it.
+    #[inline(never)]
+    fn received_route_ended(&mut self, r: usize, recorded: Recorded) {
+        let from = self.team[r].given_by.take().expect("checked by the caller");
+        if !matches!(recorded, Recorded::AtCue { replayed: true, .. }) {
+            self.downgrade(r, from);
         }
     }
 
@@ -462,6 +504,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
                 return;
             }
             if self.may_ask(here, previous)
+                && self.transmits(r)
                 && !self.holds_back(r)
                 && self.config.policy.shares()
                 && self.request(r, here, goal)

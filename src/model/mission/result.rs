@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::model::bus::MessageCounts;
 use crate::model::record::Recorder;
 
-use super::Mission;
+use super::{FaultOutcome, Mission};
 
 /// Counts kept for each robot over a mission: what `run --json` reports per robot.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -90,6 +90,7 @@ impl<R: Recorder> Mission<'_, R> {
             mean_routes_received: sum(|t| t.routes_received) as f64 / n,
             messages: self.bus.total(),
             robots,
+            faults: self.fault_outcome(),
         }
     }
 }
@@ -130,4 +131,7 @@ pub struct MissionResult {
     pub mean_routes_received: f64,
     pub messages: MessageCounts,
     pub robots: Vec<RobotResult>,
+    /// Faults, alarms and detection (§5.2), when the mission has a malfunction set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultOutcome>,
 }
