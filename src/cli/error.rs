@@ -7,7 +7,7 @@ use crate::analysis::claims::ClaimsError;
 use crate::experiments::run_error::RunError;
 use crate::experiments::slurm::SlurmError;
 use crate::experiments::SpecError;
-use crate::model::mission::ConfigError;
+use crate::model::mission::{ConfigError, MalfunctionError};
 use crate::model::testbed::TestbedError;
 use crate::pictures::PlotError;
 use crate::reproduce::ReproduceError;
@@ -19,6 +19,9 @@ pub enum CliError {
     Testbed(#[from] TestbedError),
     #[error("--{}: {}", .0.parameter(), .0)]
     Config(#[from] ConfigError),
+    /// A fault, alarm or downgrade that does not fit the mission.
+    #[error("--{}: {}", .0.flag(), .0)]
+    Malfunction(#[from] MalfunctionError),
     #[error(transparent)]
     Spec(#[from] SpecError),
     #[error(transparent)]

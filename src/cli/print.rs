@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::Point;
 use crate::model::bus::MessageCounts;
-use crate::model::mission::{MissionResult, RobotResult};
+use crate::model::mission::{FaultOutcome, MissionResult, RobotResult};
 
 /// The configuration and outcome of one `run`, as `--json` prints it: the mission as a
 /// sweep's point (the same fields as a row of `trials.csv`), its seed, the team-level
@@ -21,6 +21,9 @@ pub struct RunRecord<'a> {
     pub team: TeamMeasures,
     pub messages: MessageCounts,
     pub robots: &'a [RobotResult],
+    /// Faults, alarms and detection (§5.2), only when the run set any.
+    #[serde(flatten)]
+    pub faults: Option<&'a FaultOutcome>,
     #[serde(skip)]
     pub result: &'a MissionResult,
 }
@@ -34,6 +37,7 @@ impl<'a> RunRecord<'a> {
             team: TeamMeasures::of(result),
             messages: result.messages,
             robots: &result.robots,
+            faults: result.faults.as_ref(),
             result,
         }
     }
@@ -89,5 +93,31 @@ pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
         out,
         "messages:              {} RGC, {} rRGC, {} CM, {} SAS",
         m.rgc, m.rrgc, m.cm, m.sas
+    )?;
+    match &res.faults {
+        Some(f) => print_faults(f, out),
+        None => Ok(()),
+    }
+}
+
+/// The faults' lines of a run's printout: which, the alarms, and the detection.
+fn print_faults(f: &FaultOutcome, out: &mut dyn Write) -> io::Result<()> {
+    let faults: Vec<String> = f.faults.iter().map(|x| x.to_string()).collect();
+    let faults = if faults.is_empty() {
+        "none".to_string()
+    } else {
+        faults.join(", ")
+    };
+    writeln!(out, "faults:                {faults}")?;
+    let detected = match (f.detection_step, f.detection_delay) {
+        (Some(step), Some(delay)) => {
+            format!("detected at step {step}, {delay} steps after the fault")
+        }
+        _ => "no faulty robot alarmed".to_string(),
+    };
+    writeln!(
+        out,
+        "alarms:                {} ({} false), {detected}",
+        f.alarms, f.false_alarms
     )
 }

@@ -49,12 +49,16 @@ pub fn run(
     ];
     check_distinct(&outputs)?;
     let config = point.config();
+    let malfunction = args.malfunction.malfunction();
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
-        return Ok((Mission::new(testbed, config, args.seed)?.run(), Vec::new()));
+        let mut mission = Mission::new(testbed, config, args.seed)?;
+        mission.set_malfunction(malfunction)?;
+        return Ok((mission.run(), Vec::new()));
     }
     let recorder = Recording::new(page.is_some());
-    let (result, recording) =
-        Mission::recorded(testbed, config, args.seed, recorder)?.run_recorded();
+    let mut mission = Mission::recorded(testbed, config, args.seed, recorder)?;
+    mission.set_malfunction(malfunction)?;
+    let (result, recording) = mission.run_recorded();
     let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if let Some(path) = &rec.trace {
         out.push((path.clone(), trace_lines(recording.events()).into_bytes()));

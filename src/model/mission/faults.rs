@@ -214,6 +214,17 @@ pub enum MalfunctionError {
     Window,
 }
 
+impl MalfunctionError {
+    /// The `run` flag at fault.
+    pub fn flag(&self) -> &'static str {
+        match self {
+            MalfunctionError::NoSuchRobot { .. } | MalfunctionError::Severity { .. } => "fault",
+            MalfunctionError::Theta(_) => "alarm",
+            MalfunctionError::Window => "alarm-window",
+        }
+    }
+}
+
 impl Malfunction {
     /// Whether this is the thesis's mission (nothing to add).
     pub fn is_none(&self) -> bool {
