@@ -83,8 +83,8 @@ fn run_json_reports_faults_and_alarms() {
     assert_eq!(stdout(&a), stdout(&cooplearn(&args)), "deterministic");
     let v: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
     assert_eq!(v["faulty_robots"], 1);
-    assert_eq!(v["faults"][0]["kind"], "broken-motor");
-    assert_eq!(v["faults"][0]["from"], 5000);
+    assert_eq!(v["config"]["faults"], "3:broken-motor:1@5000");
+    assert_eq!(v["config"]["downgrade"], 1);
     let alarms = v["alarm_log"].as_array().unwrap();
     assert_eq!(v["alarms"].as_u64().unwrap() as usize, alarms.len());
     let detected = v["detection_step"]
@@ -103,7 +103,80 @@ fn run_json_reports_faults_and_alarms() {
     ]);
     ok(&plain);
     let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
-    for key in ["faulty_robots", "alarms", "faults", "detection_step"] {
+    for key in ["faulty_robots", "alarms", "alarm_log", "detection_step"] {
         assert!(v.get(key).is_none(), "{key}");
     }
+    assert!(v["config"].get("faults").is_none());
+}
+
+/// A sweep whose spec names faults has their columns in `trials.csv`, one row per
+/// trial with the fault as written; a fault on a robot the team lacks is refused by the
+/// spec's key.
+#[test]
+fn a_sweep_with_faults_has_their_columns() {
+    let dir = common::scratch("fault-sweep");
+    let spec = dir.join("faulty.json");
+    std::fs::write(
+        &spec,
+        r#"{"name": "faulty", "trials": 2,
+            "base": {"robots": 3, "goals": 4, "k": 0.5, "max_steps": 20000, "alarm": 0.5,
+                     "alarm_warmup": 1000},
+            "axes": {"faults": [[], [{"robot": 1, "kind": "broken-motor", "from": 2000}]]}}"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = cooplearn(&[
+        "sweep",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    ok(&o);
+    let mut rows = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    let faults: Vec<&str> = rows.iter().map(|r| &r[at("faults")]).collect();
+    assert_eq!(
+        faults,
+        [
+            "none",
+            "none",
+            "1:broken-motor:1@2000",
+            "1:broken-motor:1@2000"
+        ]
+    );
+    for r in &rows[2..] {
+        assert_eq!(&r[at("faulty_robots")], "1");
+        assert_eq!(&r[at("censored")], "true", "a broken robot never finishes");
+    }
+    for r in &rows[..2] {
+        assert_eq!(&r[at("faulty_robots")], "0");
+        assert_eq!(&r[at("detection_step")], "");
+    }
+    // The same seeds with and without the fault: faults draw no seed of their own.
+    assert_eq!(&rows[0][at("seed")], &rows[2][at("seed")]);
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"name": "bad", "base": {"robots": 3, "faults": [{"robot": 3, "kind": "slow-motor"}]}}"#,
+    )
+    .unwrap();
+    let o = cooplearn(&[
+        "sweep",
+        "--spec",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("base.faults[0]") && err.contains("robot 3 is not in a team of 3"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
 }

@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::experiments::trials::TeamMeasures;
 use crate::experiments::Point;
 use crate::model::bus::MessageCounts;
-use crate::model::mission::{FaultOutcome, MissionResult, RobotResult};
+use crate::model::mission::{Alarm, FaultOutcome, MissionResult, RobotResult};
 
 /// The configuration and outcome of one `run`, as `--json` prints it: the mission as a
 /// sweep's point (the same fields as a row of `trials.csv`), its seed, the team-level
@@ -21,9 +21,10 @@ pub struct RunRecord<'a> {
     pub team: TeamMeasures,
     pub messages: MessageCounts,
     pub robots: &'a [RobotResult],
-    /// Faults, alarms and detection (§5.2), only when the run set any.
-    #[serde(flatten)]
-    pub faults: Option<&'a FaultOutcome>,
+    /// The alarms raised (§5.2), only when the run names faults, an alarm or a
+    /// downgrade.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alarm_log: Option<&'a [Alarm]>,
     #[serde(skip)]
     pub result: &'a MissionResult,
 }
@@ -34,10 +35,10 @@ impl<'a> RunRecord<'a> {
         RunRecord {
             config,
             seed,
-            team: TeamMeasures::of(result),
+            team: TeamMeasures::of(result).with_fault_columns(config.has_fault_columns()),
             messages: result.messages,
             robots: &result.robots,
-            faults: result.faults.as_ref(),
+            alarm_log: result.faults.as_ref().map(|f| f.alarm_log.as_slice()),
             result,
         }
     }

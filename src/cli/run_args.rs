@@ -6,9 +6,7 @@ use clap::Args;
 
 use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::Point;
-use crate::model::mission::{
-    AlarmRule, Fault, Malfunction, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
-};
+use crate::model::mission::{Fault, FaultList};
 use crate::model::policy::PolicyKind;
 use crate::model::testbed::Testbed;
 
@@ -36,8 +34,6 @@ macro_rules! run_args_view {
             #[arg(long)]
             pub json: bool,
             #[command(flatten)]
-            pub malfunction: MalfunctionArgs,
-            #[command(flatten)]
             pub record: RecordArgs,
         }
 
@@ -48,6 +44,7 @@ macro_rules! run_args_view {
                 let mut p = Point::unset();
                 let flags = (self, testbed);
                 $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
+                p.fill_faults();
                 p
             }
         }
@@ -78,55 +75,10 @@ fn policy((a, _): Flags<'_>, policy: &PolicyKind, p: &mut Point) {
     };
 }
 
-/// Faults, the alarm and the downgrade (§5.2, beyond the thesis; docs/MODEL.md,
-/// "Faults, the utility alarm and the downgrade"). None of them draws from the mission's
-/// generator, so a run without them is the run it always was.
-#[derive(Debug, Args)]
-pub struct MalfunctionArgs {
-    /// A fault, ROBOT:KIND[:SEVERITY][@STEP]: robot ROBOT (from 0) has KIND (slow-motor,
-    /// broken-motor, broken-transmitter, damaged-memory or damaged-sensor) of SEVERITY (a
-    /// probability, default 1) from step STEP on (default 0). Repeatable.
-    #[arg(long = "fault", value_name = "ROBOT:KIND[:SEVERITY][@STEP]")]
-    pub faults: Vec<Fault>,
-    /// Raise an alarm on a robot whose relative utility (the mean of its peers' counters
-    /// of it over the team's mean, §5.2) stays below THETA for --alarm-window checks.
-    #[arg(long, value_name = "THETA", value_parser = alarm_flag, allow_hyphen_values = true)]
-    pub alarm: Option<f64>,
-    /// Checks in a row (one every 100 steps) below THETA that raise an alarm.
-    #[arg(long, default_value_t = DEFAULT_ALARM_WINDOW, value_name = "W",
-          value_parser = clap::value_parser!(u32).range(1..))]
-    pub alarm_window: u32,
-    /// Steps before the alarm's first check counts.
-    #[arg(long, default_value_t = DEFAULT_ALARM_WARMUP, value_name = "STEPS")]
-    pub alarm_warmup: u64,
-    /// How much a robot lowers its count of a peer whose route proved incorrect (a
-    /// mismatch on replaying it); 0, the thesis's rule, lowers nothing.
-    #[arg(long, default_value_t = 0, value_name = "D")]
-    pub downgrade: u32,
-}
-
-impl MalfunctionArgs {
-    /// The faults, alarm and downgrade the flags give.
-    pub fn malfunction(&self) -> Malfunction {
-        Malfunction {
-            faults: self.faults.clone(),
-            alarm: self.alarm.map(|theta| AlarmRule {
-                theta,
-                window: self.alarm_window,
-                warmup: self.alarm_warmup,
-            }),
-            downgrade: self.downgrade,
-        }
-    }
-}
-
-/// `--alarm`'s parser: a relative utility, a number of at least 0.
-fn alarm_flag(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(x) if x >= 0.0 && x.is_finite() => Ok(x),
-        _ => Err(format!(
-            "'{s}' is not a relative utility (a number of at least 0)"
-        )),
+/// `--fault`, repeated: the point's faults, if any is given.
+fn fault_flags(_: Flags<'_>, faults: &[Fault], p: &mut Point) {
+    if !faults.is_empty() {
+        p.faults = Some(FaultList(faults.to_vec()));
     }
 }
 

@@ -49,7 +49,7 @@ pub fn run(
     ];
     check_distinct(&outputs)?;
     let config = point.config();
-    let malfunction = args.malfunction.malfunction();
+    let malfunction = point.malfunction();
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
         let mut mission = Mission::new(testbed, config, args.seed)?;
         mission.set_malfunction(malfunction)?;

@@ -57,6 +57,16 @@ pub enum Metric {
     MeanSubgoalsAdded,
     #[strum(message = "RGCs held back under a global rule (team total)")]
     Abstentions,
+    /// §5.2's alarm: 1 for a trial whose faulty robot was alarmed after its fault, else
+    /// 0 (its mean is the detection rate); none where the point names no fault.
+    #[strum(message = "share of trials whose faulty robot was alarmed")]
+    Detected,
+    #[strum(message = "detection delay (steps from the fault to the first alarm)")]
+    DetectionDelay,
+    #[strum(message = "false alarms per mission")]
+    FalseAlarms,
+    #[strum(message = "alarms per mission")]
+    Alarms,
 }
 
 impl Metric {
@@ -71,6 +81,15 @@ impl Metric {
 
     pub fn from_name(s: &str) -> Option<Metric> {
         Metric::all().find(|m| m.name() == s)
+    }
+
+    /// Whether the metric is one of the alarm's (§5.2), which only a point naming faults,
+    /// an alarm or a downgrade has: `points.csv` lists it only there.
+    pub fn is_alarm_measure(self) -> bool {
+        matches!(
+            self,
+            Metric::Detected | Metric::DetectionDelay | Metric::FalseAlarms | Metric::Alarms
+        )
     }
 
     /// An axis label with units.
@@ -99,6 +118,6 @@ mod tests {
             Metric::MeanMapContribution.label(),
             "map contribution (routes per robot)"
         );
-        assert_eq!(Metric::all().count(), 18);
+        assert_eq!(Metric::all().count(), 22);
     }
 }

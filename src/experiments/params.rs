@@ -281,6 +281,70 @@ macro_rules! mission_params {
                           value_parser = $crate::experiments::params::counter_prior_flag)]
                     counter_prior: f64 => into,
             }
+            // Faults, the alarm and the downgrade (§5.2, issue 22; docs/MODEL.md, "Faults,
+            // the utility alarm and the downgrade"): unseeded, so a fault leaves the
+            // mission's own draws as they were; `None` in a sweep that names none of
+            // them, whose files then have none of their columns.
+            /// The faults, each ROBOT:KIND:SEVERITY@STEP; `none` for none.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            faults: Option<$crate::model::mission::FaultList> {
+                default: None,
+                param: Faults, "faults", nest 120,
+                spec: Vec<$crate::model::mission::Fault> => with(faults), baseline: no,
+                seed: unseeded,
+                flag: /// A fault, ROBOT:KIND[:SEVERITY][@STEP]: robot ROBOT (from 0) has KIND (slow-motor, broken-motor,
+                    /// broken-transmitter, damaged-memory or damaged-sensor) of SEVERITY (a probability, default 1)
+                    /// from step STEP on (default 0). Repeatable.
+                    #[arg(long = "fault", value_name = "ROBOT:KIND[:SEVERITY][@STEP]")]
+                    fault: Vec<$crate::model::mission::Fault> => with(fault_flags),
+            }
+            /// The alarm's θ on relative utility; 0, no alarm.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alarm: Option<f64> {
+                default: None,
+                param: Alarm, "alarm threshold (relative utility)", nest 121,
+                spec: f64 => with(alarm), baseline: no,
+                seed: unseeded,
+                flag: /// Alarm on a robot whose relative utility (its peers' mean counter of it over the team's mean, §5.2)
+                    /// stays below THETA for --alarm-window checks; 0, no alarm.
+                    #[arg(long, value_name = "THETA", allow_hyphen_values = true,
+                          value_parser = $crate::experiments::faults::alarm_flag)]
+                    alarm: Option<f64> => into,
+            }
+            /// Checks in a row below θ that raise an alarm.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alarm_window: Option<u64> {
+                default: None,
+                param: AlarmWindow, "alarm window (checks)", nest 122,
+                spec: u64 => with(alarm_window), baseline: no,
+                seed: unseeded,
+                flag: /// Checks in a row (one every 100 steps) below THETA that raise an alarm [default: 10].
+                    #[arg(long, value_name = "W", value_parser = clap::value_parser!(u64).range(1..u64::from(u32::MAX)))]
+                    alarm_window: Option<u64> => into,
+            }
+            /// Steps before the alarm's checks count.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alarm_warmup: Option<u64> {
+                default: None,
+                param: AlarmWarmup, "alarm warm-up (steps)", nest 123,
+                spec: u64 => into, baseline: no,
+                seed: unseeded,
+                flag: /// Steps before the alarm's first check counts [default: 5000].
+                    #[arg(long, value_name = "STEPS")]
+                    alarm_warmup: Option<u64> => into,
+            }
+            /// Credits a robot takes off a peer whose route proved incorrect.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            downgrade: Option<u64> {
+                default: None,
+                param: Downgrade, "downgrade D (credits)", nest 124,
+                spec: u64 => with(downgrade), baseline: no,
+                seed: unseeded,
+                flag: /// Credits a robot takes off its count of a peer whose route proved incorrect (a mismatch on
+                    /// replaying it), never below 0; 0, the thesis's rule [default: 0].
+                    #[arg(long, value_name = "D", value_parser = clap::value_parser!(u64).range(..u64::from(u32::MAX)))]
+                    downgrade: Option<u64> => into,
+            }
         }
     };
 }
@@ -465,27 +529,8 @@ macro_rules! option_set {
 mission_params!(point_view);
 
 /// The parameters sorted by their `nest`, at compile time.
-const fn by_nest<const N: usize>(mut a: [(Param, u32); N]) -> [Param; N] {
-    let mut i = 0;
-    while i < N {
-        let mut j = i + 1;
-        while j < N {
-            if a[j].1 < a[i].1 {
-                let t = a[i];
-                a[i] = a[j];
-                a[j] = t;
-            }
-            j += 1;
-        }
-        i += 1;
-    }
-    let mut out = [Param::Testbed; N];
-    let mut i = 0;
-    while i < N {
-        out[i] = a[i].0;
-        i += 1;
-    }
-    out
+const fn by_nest<const N: usize>(a: [(Param, u32); N]) -> [Param; N] {
+    crate::experiments::values::by_rank(a, Param::Testbed)
 }
 
 impl Param {
@@ -544,7 +589,12 @@ impl Point {
     /// What makes two points the same configuration, as text: the seed key and the step
     /// limit. Plan fingerprints are made of it; [`Point::id`] is the same identity, typed.
     pub fn key(&self) -> String {
-        format!("{};max_steps={}", self.seed_key(), self.max_steps)
+        format!(
+            "{};max_steps={}{}",
+            self.seed_key(),
+            self.max_steps,
+            self.fault_key()
+        )
     }
 
     /// A short human label: "k=0.5", "no sharing", "robots=6"; empty for a parameter
@@ -574,6 +624,7 @@ impl Point {
     /// the credit option to the policies that keep peer counters, and the counter
     /// prior to those at finite k. A policy of "none" is the same as no sharing.
     pub fn normalised(mut self) -> Point {
+        self.fill_faults();
         if self.policy == PolicyKind::None {
             self.sharing = false;
         }
@@ -676,7 +727,12 @@ mod tests {
                 "credit_for",
                 "counter_prior",
                 "tau",
-                "k"
+                "k",
+                "faults",
+                "alarm",
+                "alarm_window",
+                "alarm_warmup",
+                "downgrade"
             ],
             "the nesting of a sweep's axes, slowest first"
         );
@@ -687,9 +743,12 @@ mod tests {
             );
             assert_eq!(Param::from_name(p.name()), Some(p));
         }
-        // The point's fields, in the column order of trials.csv.
+        // The point's fields, in the column order of trials.csv (the faults' only where
+        // a point names them).
         let mut point = Point::unset();
         point.testbed_hash = "h".into();
+        point.faults = Some(Default::default());
+        point.fill_faults();
         let json = serde_json::to_value(&point).unwrap();
         let fields: Vec<&str> = json
             .as_object()

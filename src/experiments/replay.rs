@@ -3,9 +3,11 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::experiments::faults::run_point;
+use crate::experiments::run_error::RunError;
 use crate::experiments::trials::TrialRecord;
 use crate::experiments::{trial_seed, Point};
-use crate::model::mission::{ConfigError, Mission, MissionResult};
+use crate::model::mission::MissionResult;
 use crate::model::testbed::Testbed;
 
 /// A field whose value in the row is not what the replay gives.
@@ -59,9 +61,9 @@ pub fn replay(
     row: &TrialRecord,
     testbed: &Testbed,
     base_seed: Option<u64>,
-) -> Result<Replayed, ConfigError> {
+) -> Result<Replayed, RunError> {
     let point = row.point();
-    let result = Mission::new(testbed, point.config(), row.seed)?.run();
+    let result = run_point(testbed, &point, row.seed)?;
     let mut differences = Vec::new();
     if let Some(base) = base_seed {
         let seed = trial_seed(base, &point, row.trial);
@@ -97,7 +99,7 @@ pub fn sample(rows: usize, amount: usize, seed: u64) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mission::MissionConfig;
+    use crate::model::mission::{Mission, MissionConfig};
 
     fn trial() -> (Testbed, TrialRecord) {
         let testbed = Testbed::kirke1998();

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::experiments::inputs::InputsError;
 use crate::experiments::trials::TrialsError;
-use crate::model::mission::ConfigError;
+use crate::model::mission::{ConfigError, MalfunctionError};
 
 /// Why a run or merge could not be done.
 #[derive(Debug, thiserror::Error)]
@@ -19,6 +19,9 @@ pub enum RunError {
     Trials(#[from] TrialsError),
     #[error(transparent)]
     Config(ConfigError),
+    /// A point's faults do not fit its mission.
+    #[error(transparent)]
+    Malfunction(#[from] MalfunctionError),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
     #[error(transparent)]

@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::experiments::faults::run_point;
 use crate::experiments::folder::{self, io_at, Found, Manifest, TestbedInfo, MANIFEST, TRIALS};
 use crate::experiments::inputs::{self};
 use crate::experiments::lock::FolderLock;
@@ -17,7 +18,6 @@ use crate::experiments::run_options::{threads, RunOptions};
 use crate::experiments::trials::{TrialLog, TrialRecord};
 use crate::experiments::units::{units, Order, Unit};
 use crate::experiments::{trial_seed, Experiment};
-use crate::model::mission::Mission;
 
 /// Runs `todo` on `threads` workers, appending each finished trial to `trials.csv` in
 /// `opts.out` as it comes; returns the new trials in the order they finished.
@@ -40,9 +40,7 @@ fn run_units(
         todo.par_iter().with_max_len(1).try_for_each(|u| {
             let point = &plan.points[u.point];
             let seed = trial_seed(plan.seed, point, u.trial);
-            let result = Mission::new(exp.testbed(point), point.config(), seed)
-                .map_err(RunError::Config)?
-                .run();
+            let result = run_point(exp.testbed(point), point, seed)?;
             let record = TrialRecord::new(point, u.trial, seed, &result);
             log.lock()
                 .unwrap()
@@ -172,9 +170,7 @@ fn check_recomputed(
 ) -> Result<(), RunError> {
     let unit = order.position(kept).expect("checked against the plan");
     let point = &exp.plan.points[unit / exp.plan.trials as usize];
-    let result = Mission::new(exp.testbed(point), point.config(), kept.seed)
-        .map_err(RunError::Config)?
-        .run();
+    let result = run_point(exp.testbed(point), point, kept.seed)?;
     if TrialRecord::new(point, kept.trial, kept.seed, &result) != *kept {
         return Err(RunError::Folder {
             path: out.to_path_buf(),

@@ -299,7 +299,8 @@ fn fill_stats(
 pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
     let mut rows = Vec::new();
     for p in &plan.points {
-        for metric in Metric::all() {
+        let has_alarm = p.has_fault_columns();
+        for metric in Metric::all().filter(|m| has_alarm || !m.is_alarm_measure()) {
             let (values, excluded) = samples.values(p, metric);
             let s = stats::summarise(&values, plan.confidence);
             rows.push(PointRow {

@@ -52,6 +52,19 @@ macro_rules! team_measures {
             rgc_subgoal: u64,
             mean_subgoals_added: f64,
             abstentions: u64,
+            /// Faults and the alarm (§5.2), only where the point names them: robots with a
+            /// fault, alarms raised, false ones, and the first detection's step and delay
+            /// (empty when no faulty robot was alarmed).
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            faulty_robots: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alarms: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            false_alarms: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            detection_step: Option<Option<u64>>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            detection_delay: Option<Option<u64>>,
         } }
     };
 }
@@ -106,7 +119,7 @@ macro_rules! trial_record_view {
 
             /// The record of a trial at `point` whose mission gave `r`.
             pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
-                let m = TeamMeasures::of(r);
+                let m = TeamMeasures::of(r).with_fault_columns(point.has_fault_columns());
                 TrialRecord {
                     $( $measure: m.$measure, )*
                     ..TrialRecord::blank(point, trial, seed)
@@ -166,8 +179,43 @@ impl TeamMeasures {
             rgc_subgoal: total(|t| t.rgc_subgoal),
             mean_subgoals_added: mean(|t| t.subgoals_added),
             abstentions: total(|t| t.abstentions),
+            faulty_robots: r.faults.as_ref().map(|f| f.faulty_robots as u64),
+            alarms: r.faults.as_ref().map(|f| f.alarms as u64),
+            false_alarms: r.faults.as_ref().map(|f| f.false_alarms as u64),
+            detection_step: r.faults.as_ref().map(|f| f.detection_step),
+            detection_delay: r.faults.as_ref().map(|f| f.detection_delay),
         }
     }
+
+    /// The measures with the fault columns (§5.2) if `on` (zero where the mission had
+    /// nothing to count: a point naming no fault, no alarm and no downgrade), without
+    /// them otherwise.
+    pub fn with_fault_columns(mut self, on: bool) -> TeamMeasures {
+        if on {
+            self.faulty_robots.get_or_insert(0);
+            self.alarms.get_or_insert(0);
+            self.false_alarms.get_or_insert(0);
+            self.detection_step.get_or_insert(None);
+            self.detection_delay.get_or_insert(None);
+        } else {
+            self.faulty_robots = None;
+            self.alarms = None;
+            self.false_alarms = None;
+            self.detection_step = None;
+            self.detection_delay = None;
+        }
+        self
+    }
+}
+
+/// A column that is there, read as `Some` even when its cell is empty: the fault
+/// measures' `detection_step` and `detection_delay`, whose empty cell means "none".
+fn present<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    T::deserialize(d).map(Some)
 }
 
 impl TrialRecord {
@@ -201,6 +249,13 @@ impl TrialRecord {
             Metric::RgcSubgoalShare => share(self.rgc_subgoal, self.rgc)?,
             Metric::MeanSubgoalsAdded => self.mean_subgoals_added,
             Metric::Abstentions => self.abstentions as f64,
+            Metric::Detected => match (self.faulty_robots?, self.detection_step?) {
+                (0, _) => return None,
+                (_, step) => f64::from(u8::from(step.is_some())),
+            },
+            Metric::DetectionDelay => self.detection_delay?? as f64,
+            Metric::FalseAlarms => self.false_alarms? as f64,
+            Metric::Alarms => self.alarms? as f64,
         })
     }
 
@@ -289,10 +344,39 @@ pub fn columns() -> Vec<String> {
         .collect()
 }
 
-/// Checks a trials file's header against [`columns`]; the message names the first
-/// column that is not where it belongs.
+/// The columns of `trials.csv` in a sweep that names faults, an alarm or a downgrade:
+/// [`columns`] with the points' and the measures' fault columns.
+pub fn fault_columns() -> Vec<String> {
+    let point = Point {
+        faults: Some(Default::default()),
+        ..Point::unset()
+    }
+    .normalised();
+    let record = TrialRecord {
+        faulty_robots: Some(0),
+        alarms: Some(0),
+        false_alarms: Some(0),
+        detection_step: Some(None),
+        detection_delay: Some(None),
+        ..TrialRecord::blank(&point, 0, 0)
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(record).expect("a record serialises");
+    let bytes = w.into_inner().expect("writing to memory cannot fail");
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    let header = r.headers().expect("the header just written");
+    header.iter().map(str::to_string).collect()
+}
+
+/// Checks a trials file's header against [`columns`] (or [`fault_columns`], for a file
+/// with a `faults` column); the message names the first column that is not where it
+/// belongs.
 fn check_header(header: &csv::StringRecord) -> Result<(), String> {
-    let columns = columns();
+    let columns = if header.iter().any(|c| c == "faults") {
+        fault_columns()
+    } else {
+        columns()
+    };
     let want: Vec<&str> = columns.iter().map(String::as_str).collect();
     let got: Vec<&str> = header.iter().collect();
     let Some(i) = (0..want.len().max(got.len())).find(|&i| got.get(i) != want.get(i)) else {

@@ -4,8 +4,8 @@ use std::fmt;
 
 use crate::model::memory::Mismatch;
 use crate::model::mission::{
-    CreditFor, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute, Regenerate, RgcGoal,
-    RgcWhen, StartCells,
+    CreditFor, FaultList, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute,
+    Regenerate, RgcGoal, RgcWhen, StartCells,
 };
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::model::robot::Blocked;
@@ -139,6 +139,54 @@ impl ParamType for Option<K> {
             K::Infinite => None,
         })
     }
+}
+
+/// A count that a sweep without faults leaves out (`None`): the alarm's window and
+/// warm-up, the downgrade.
+impl ParamType for Option<u64> {
+    type Key = Option<u64>;
+    fn value(&self) -> ParamValue {
+        ParamValue::Float(self.map(|x| x as f64))
+    }
+    fn key(&self) -> Option<u64> {
+        *self
+    }
+}
+
+/// A mission's faults, by their text; `None` in a sweep without faults.
+impl ParamType for Option<FaultList> {
+    type Key = Option<String>;
+    fn value(&self) -> ParamValue {
+        ParamValue::Text(self.as_ref().map(FaultList::to_string))
+    }
+    fn key(&self) -> Option<String> {
+        self.as_ref().map(FaultList::to_string)
+    }
+}
+
+/// The `(value, rank)` pairs of `a` sorted by rank, at compile time; `fill` only pads
+/// the output before it is written.
+pub(crate) const fn by_rank<T: Copy, const N: usize>(mut a: [(T, u32); N], fill: T) -> [T; N] {
+    let mut i = 0;
+    while i < N {
+        let mut j = i + 1;
+        while j < N {
+            if a[j].1 < a[i].1 {
+                let t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    let mut out = [fill; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = a[i].0;
+        i += 1;
+    }
+    out
 }
 
 /// An option parameter's enum: shown and keyed by its name, default by `Default`.

@@ -113,7 +113,8 @@ pub enum Shape {
     /// Whether the effect (a point against `against`) changes from `from` to `to`.
     Steps {
         steps: Vec<(PointSpec, PointSpec)>,
-        against: PointSpec,
+        /// Boxed: a point of the parameter table is large.
+        against: Box<PointSpec>,
     },
 }
 
@@ -458,7 +459,7 @@ impl Validator<'_> {
         };
         Ok(Shape::Steps {
             steps: pairs,
-            against,
+            against: Box::new(against),
         })
     }
 

@@ -162,6 +162,49 @@ impl fmt::Display for Fault {
     }
 }
 
+/// The faults of a mission as one value, a sweep's parameter: each fault as `--fault`
+/// writes it, joined by spaces, `none` for no fault.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FaultList(pub Vec<Fault>);
+
+impl fmt::Display for FaultList {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.0.is_empty() {
+            return f.write_str("none");
+        }
+        let text: Vec<String> = self.0.iter().map(Fault::to_string).collect();
+        f.write_str(&text.join(" "))
+    }
+}
+
+impl FromStr for FaultList {
+    type Err = String;
+    fn from_str(s: &str) -> Result<FaultList, String> {
+        if s.trim() == "none" {
+            return Ok(FaultList::default());
+        }
+        s.split_whitespace()
+            .map(str::parse)
+            .collect::<Result<_, _>>()
+            .map(FaultList)
+    }
+}
+
+/// Written as its text, so that a `trials.csv` cell holds it.
+impl Serialize for FaultList {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for FaultList {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<FaultList, D::Error> {
+        String::deserialize(d)?
+            .parse()
+            .map_err(serde::de::Error::custom)
+    }
+}
+
 /// A severity is a probability.
 pub fn check_severity(x: f64) -> Result<f64, String> {
     if (0.0..=1.0).contains(&x) {

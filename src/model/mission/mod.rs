@@ -31,8 +31,8 @@ pub use config::{
     DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 pub use faults::{
-    fault_rng, Alarm, AlarmRule, Fault, FaultKind, FaultOutcome, Malfunction, MalfunctionError,
-    ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
+    check_severity, fault_rng, Alarm, AlarmRule, Fault, FaultKind, FaultList, FaultOutcome,
+    Malfunction, MalfunctionError, ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
 };
 pub use options::{
     CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
