@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 3] = [
+pub const EXTENSIONS: [BuiltIn; 4] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -57,6 +57,13 @@ pub const EXTENSIONS: [BuiltIn; 3] = [
         name: "large-teams",
         spec: include_str!("../../experiments/large-teams.json"),
         about: "The effects of k for teams of 15 to 60 on a testbed of four times the area",
+    },
+    BuiltIn {
+        name: "malfunction",
+        spec: include_str!("../../experiments/malfunction.json"),
+        about: "§5.2's utility alarm and downgrade: whether the peers' counters single out a \
+                robot with a broken motor, transmitter, memory or sensor, how fast, and at what \
+                false-alarm rate",
     },
 ];
 

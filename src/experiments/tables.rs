@@ -124,7 +124,9 @@ impl<'a> Samples<'a> {
         let trials = self.trials(p);
         let values: Vec<f64> = trials
             .iter()
-            .filter(|r| self.include_censored || !r.censored)
+            // The alarm's measures do not depend on the mission finishing: a broken
+            // motor's missions are all censored, and their alarms count all the same.
+            .filter(|r| self.include_censored || !r.censored || metric.is_alarm_measure())
             .filter_map(|r| r.metric(metric, self.include_censored))
             .collect();
         let excluded = trials.len() - values.len();
