@@ -118,6 +118,43 @@ mod tests {
         assert_eq!(off.malfunction().alarm, None, "an alarm of 0 is none");
     }
 
+    /// A broken motor's missions never finish; their alarms count all the same, while
+    /// the measures of a finished mission still leave them out.
+    #[test]
+    fn alarm_metrics_keep_censored_trials() {
+        use crate::experiments::tables::Samples;
+        use crate::experiments::Metric;
+        let point = Point {
+            faults: Some("0:broken-motor@10000".parse().unwrap()),
+            ..Point::unset()
+        }
+        .normalised();
+        let trial = |i: u32, step: Option<u64>| TrialRecord {
+            censored: true,
+            faulty_robots: Some(1),
+            alarms: Some(3),
+            false_alarms: Some(2),
+            detection_step: Some(step),
+            detection_delay: Some(step.map(|s| s - 10_000)),
+            ..TrialRecord::blank(&point, i, u64::from(i))
+        };
+        let records = [trial(0, Some(10_900)), trial(1, None)];
+        let samples = Samples::new(&records, false);
+        assert_eq!(
+            samples.values(&point, Metric::DetectionDelay),
+            (vec![900.0], 1)
+        );
+        assert_eq!(
+            samples.values(&point, Metric::Detected),
+            (vec![1.0, 0.0], 0)
+        );
+        assert_eq!(
+            samples.values(&point, Metric::FalseAlarms),
+            (vec![2.0, 2.0], 0)
+        );
+        assert_eq!(samples.values(&point, Metric::MissionTime), (vec![], 2));
+    }
+
     /// The fault columns come after the parameters' and the measures', and a row with
     /// them reads back as it was written.
     #[test]

@@ -364,7 +364,10 @@ impl<'t, R: Recorder> Mission<'t, R> {
     #[inline(always)]
     fn act<const CEASE: bool>(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
-            Some(a) if !self.team[r].faults.is_empty() => self.recalled(r, a),
+            // One test of the mission, not of the robot, on the fault-free path.
+            Some(a) if self.trouble.is_some() && !self.team[r].faults.is_empty() => {
+                self.recalled(r, a)
+            }
             Some(a) => a,
             None if CEASE => Blocked::Cease.babble(self.team[r].pose, self.testbed, &mut self.rng),
             None => Action::babble(&mut self.rng),
@@ -383,7 +386,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
         let before = self.team[r].pose;
         // Move and sense before storing anything, so the testbed is read once.
         let mut after = before.after(testbed, action);
-        let sense = if self.team[r].faults.is_empty() {
+        let troubled = self.trouble.is_some();
+        let sense = if !troubled || self.team[r].faults.is_empty() {
             after.sense(testbed)
         } else {
             after = self.motor(r, before, after);
@@ -393,7 +397,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
         m.pose = after;
         m.tally.steps += 1;
         let recorded = m.memory.record(action, sense);
-        if m.given_by.is_some() && m.memory.replaying().is_none() {
+        if troubled && m.given_by.is_some() && m.memory.replaying().is_none() {
             self.received_route_ended(r, recorded);
         }
         if let Recorded::AtCue { cue, learned, .. } = recorded {
