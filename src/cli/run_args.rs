@@ -6,6 +6,7 @@ use clap::Args;
 
 use crate::experiments::params::{mission_params, set_param};
 use crate::experiments::Point;
+use crate::model::mission::{Fault, FaultList};
 use crate::model::policy::PolicyKind;
 use crate::model::testbed::Testbed;
 
@@ -43,6 +44,7 @@ macro_rules! run_args_view {
                 let mut p = Point::unset();
                 let flags = (self, testbed);
                 $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
+                p.fill_faults();
                 p
             }
         }
@@ -71,6 +73,13 @@ fn policy((a, _): Flags<'_>, policy: &PolicyKind, p: &mut Point) {
     } else {
         *policy
     };
+}
+
+/// `--fault`, repeated: the point's faults, if any is given.
+fn fault_flags(_: Flags<'_>, faults: &[Fault], p: &mut Point) {
+    if !faults.is_empty() {
+        p.faults = Some(FaultList(faults.to_vec()));
+    }
 }
 
 /// What a run records for analysis, besides its result.

@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 6] = [
+pub const EXTENSIONS: [BuiltIn; 7] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -75,6 +75,13 @@ pub const EXTENSIONS: [BuiltIn; 6] = [
         spec: include_str!("../../experiments/subgoals.json"),
         about: "The subgoal ratio (§5.2): the share of RGCs asking for a subgoal across k, \
                 under each reading of which goal an RGC asks about",
+    },
+    BuiltIn {
+        name: "malfunction",
+        spec: include_str!("../../experiments/malfunction.json"),
+        about: "§5.2's utility alarm and downgrade: whether the peers' counters single out a \
+                robot with a broken motor, transmitter, memory or sensor, how fast, and at what \
+                false-alarm rate",
     },
 ];
 

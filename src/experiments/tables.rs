@@ -135,7 +135,9 @@ impl<'a> Samples<'a> {
     pub fn indexed(&self, p: &Point, metric: Metric) -> Vec<(u32, f64)> {
         self.trials(p)
             .iter()
-            .filter(|r| self.include_censored || !r.censored)
+            // The alarm's measures do not depend on the mission finishing: a broken
+            // motor's missions are all censored, and their alarms count all the same.
+            .filter(|r| self.include_censored || !r.censored || metric.is_alarm_measure())
             .filter_map(|r| Some((r.trial, r.metric(metric, self.include_censored)?)))
             .collect()
     }
@@ -308,7 +310,8 @@ fn fill_stats(
 pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
     let mut rows = Vec::new();
     for p in &plan.points {
-        for metric in Metric::all() {
+        let has_alarm = p.has_fault_columns();
+        for metric in Metric::all().filter(|m| has_alarm || !m.is_alarm_measure()) {
             let (values, excluded) = samples.values(p, metric);
             let s = stats::summarise(&values, plan.confidence);
             rows.push(PointRow {
