@@ -564,6 +564,9 @@ impl<'t> Plain<'t> {
             mean_routes_received: sum(|t| t.routes_received) as f64 / n,
             messages,
             robots,
+            // The plain engine is the thesis's model and has no faults (§5.2's are
+            // beyond it); a mission without faults records none.
+            faults: None,
         }
     }
 }
