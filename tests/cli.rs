@@ -847,8 +847,10 @@ fn help_shows_defaults_and_shared_flags() {
     for command in ["sweep-k", "reproduce", "sweep"] {
         let text = help(&[command]);
         let line = text.lines().find(|l| l.contains("--seed")).unwrap();
+        // clap wraps a flag's help to the widest flag's column: read it as one line.
+        let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
         assert!(
-            text.contains(&format!("{seed} for the thesis's experiments")),
+            flat.contains(&format!("{seed} for the thesis's experiments")),
             "{line}"
         );
     }

@@ -547,6 +547,12 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--large-team-trials",
         "1",
+        "--global-goals-trials",
+        "1",
+        "--global-population-trials",
+        "1",
+        "--subgoal-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -557,9 +563,10 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 5: thesis design: 0/114 trials\n",
-        "stage 2 of 5: recheck: 0/57 trials\n",
-        "stage 5 of 5: large-teams: 0/",
+        "stage 1 of 8: thesis design: 0/114 trials\n",
+        "stage 2 of 8: recheck: 0/57 trials\n",
+        "stage 5 of 8: large-teams: 0/",
+        "stage 8 of 8: subgoals: 0/",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -600,7 +607,14 @@ fn reproduce_writes_every_figure_and_the_report() {
         main, again,
         "the first trials of each point are the same trials"
     );
-    for sub in ["policies", "sensitivity", "large-teams"] {
+    for sub in [
+        "policies",
+        "sensitivity",
+        "large-teams",
+        "global-goals",
+        "global-population",
+        "subgoals",
+    ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
     let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
@@ -613,6 +627,11 @@ fn reproduce_writes_every_figure_and_the_report() {
         "## Co-operation policies",
         "## Sensitivity to the chunk limit and the goal order",
         "## Larger teams on a larger testbed",
+        "## The local approximation on Experiment 3",
+        "## The local approximation on Experiment 4",
+        "## The subgoal ratio",
+        "| 16 | 2 | ",
+        "| newest | 2 | ",
         "![Figure 1.1: ",
         "(fig1_1.png)",
         "(testbed.png)",
