@@ -22,6 +22,7 @@ pub(crate) mod heading;
 mod legend;
 mod markers;
 pub(crate) mod png;
+mod stroke;
 pub(crate) mod style;
 pub(crate) mod svg;
 mod testbed;

@@ -7,16 +7,18 @@ use plotters::prelude::*;
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 
 use super::err;
+use super::stroke::stroke_pixels;
 use super::text::{faces, register_fonts, Faces, Line};
 
 /// How many PNG pixels one SVG pixel becomes.
 pub const PNG_SCALE: u32 = 2;
 
-/// The bitmap backend with text laid out here. plotters 0.3.7's ab_glyph path drops each
-/// glyph's side bearing, which spaces letters unevenly ("in f" for "inf"), and sizes
-/// text unlike its own SVG backend; this one places glyphs by their bearings and
-/// kerning at the SVG's size and anchors, so the PNG matches the SVG. Every other call
-/// goes to the bitmap backend unchanged.
+/// The bitmap backend with text laid out here and thick lines drawn by [`stroke_pixels`].
+/// plotters 0.3.7's ab_glyph path drops each glyph's side bearing, which spaces letters
+/// unevenly ("in f" for "inf"), and sizes text unlike its own SVG backend; this one
+/// places glyphs by their bearings and kerning at the SVG's size and anchors, so the PNG
+/// matches the SVG. A path wider than a pixel keeps one width along its length, as the
+/// SVG's polyline does. Every other call goes to the bitmap backend unchanged.
 pub(crate) struct PngBackend<'a> {
     inner: BitMapBackend<'a>,
     faces: &'static Faces,
@@ -30,6 +32,14 @@ pub(crate) fn draw_png(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<PngBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<Vec<u8>, String> {
+    encode_png(&draw_rgb(size, draw)?, size)
+}
+
+/// The picture `draw_png` encodes, as rows of RGB bytes.
+pub(crate) fn draw_rgb(
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<PngBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<Vec<u8>, String> {
     register_fonts()?;
     let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
@@ -40,7 +50,7 @@ pub(crate) fn draw_png(
         let root = backend.into_drawing_area();
         draw(&root)?;
     }
-    encode_png(&buf, size)
+    Ok(buf)
 }
 
 fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
@@ -99,7 +109,21 @@ impl DrawingBackend for PngBackend<'_> {
         path: I,
         style: &S,
     ) -> PngResult {
-        self.inner.draw_path(path, style)
+        let colour = style.color();
+        if style.stroke_width() <= 1 || colour.alpha == 0.0 {
+            return self.inner.draw_path(path, style);
+        }
+        // plotters' own thick path changes width from segment to segment (see `stroke`).
+        let points: Vec<BackendCoord> = path.into_iter().collect();
+        let size = self.inner.get_size();
+        for (p, share) in stroke_pixels(&points, style.stroke_width(), size) {
+            let c = BackendColor {
+                alpha: colour.alpha * share,
+                rgb: colour.rgb,
+            };
+            self.inner.draw_pixel(p, c)?;
+        }
+        Ok(())
     }
 
     fn draw_circle<S: plotters_backend::BackendStyle>(
