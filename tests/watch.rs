@@ -390,11 +390,12 @@ fn page_end(page: &serde_json::Value) -> (Vec<Listed>, Counters) {
 
 /// Replays the page to its end in Chromium and checks every robot against `run`, the
 /// poses the mission ended with, and the engine's final goal lists and counters.
+/// Returns the page's DOM at the end, for a test to read more of.
 fn check_in_browser(
     dir: &Path,
     page: &Path,
     (run, ends): &(serde_json::Value, Vec<serde_json::Value>),
-) {
+) -> String {
     let engine = engine_end(run);
     let url = format!("file://{}#t=end", page.display());
     let (dom, log) = chromium(dir, "end", &url, &["--dump-dom"]);
@@ -452,6 +453,7 @@ fn check_in_browser(
             assert_eq!(page, engine, "c[{r}][{j}]: the page's, then the engine's");
         }
     }
+    dom
 }
 
 /// The luminance variance of a PNG screenshot, and its pixels.
@@ -541,7 +543,61 @@ fn a_large_team_on_the_large_testbed_still_opens() {
         "2",
     ];
     let page = watch(&dir, "large.html", &args);
-    check_in_browser(&dir, &page, &reference(&dir, &args));
+    let dom = check_in_browser(&dir, &page, &reference(&dir, &args));
+    charts_are_labelled(&dom);
+}
+
+/// Whether `v` is 1, 2 or 5 times a power of ten.
+fn round(v: u64) -> bool {
+    let mut m = v;
+    while m >= 10 && m % 10 == 0 {
+        m /= 10;
+    }
+    matches!(m, 1 | 2 | 5)
+}
+
+/// Each chart's axes as the page drew them (its `data-axes`): y labels that fit the
+/// margin, round steps on both axes, the x axis named "step", and the legend explaining
+/// the selected robot's marks on the map.
+fn charts_are_labelled(dom: &str) {
+    for id in ["chart-goals", "chart-messages", "chart-refusals"] {
+        let at = dom.find(&format!("id=\"{id}\"")).expect(id);
+        let attr = "data-axes=\"";
+        let start = at + dom[at..].find(attr).expect("the chart wrote data-axes") + attr.len();
+        let end = start + dom[start..].find('"').unwrap();
+        let axes: serde_json::Value = serde_json::from_str(&unescape(&dom[start..end])).unwrap();
+        let (left, widest) = (
+            axes["left"].as_f64().unwrap(),
+            axes["widest_y"].as_f64().unwrap(),
+        );
+        assert!(
+            widest > 0.0 && widest + 4.0 <= left,
+            "{id}: a y label is clipped: {axes}"
+        );
+        assert_eq!(axes["x_label"], "step", "{id}");
+        for key in ["y_ticks", "x_ticks"] {
+            let ticks: Vec<u64> = axes[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_u64().unwrap())
+                .collect();
+            assert!(ticks.len() >= 3 && ticks[0] == 0, "{id}: {key} {ticks:?}");
+            assert!(
+                round(ticks[1]),
+                "{id}: {key} step {} is not round",
+                ticks[1]
+            );
+            assert!(
+                ticks.windows(2).all(|p| p[1] - p[0] == ticks[1]),
+                "{id}: {key} {ticks:?}"
+            );
+        }
+    }
+    assert!(
+        dom.contains("id=\"legend-selection\"") && dom.contains("selected robot: grey ring"),
+        "the legend does not explain the selected robot's marks"
+    );
 }
 
 /// A mission cut off by its step limit, under a global rule (count messages,

@@ -34,7 +34,7 @@ pub(crate) fn stroke_pixels(
     let half = f64::from(width) / 2.0;
     // A line of even width has its centre on a pixel boundary and one of odd width on a
     // pixel's centre, so a level line covers exactly `width` whole rows either way.
-    let centre = if width % 2 == 0 { 0.5 } else { 0.0 };
+    let centre = if width.is_multiple_of(2) { 0.5 } else { 0.0 };
     let Some(bounds) = Bounds::of(&pts, half, size) else {
         return Vec::new();
     };

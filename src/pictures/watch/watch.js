@@ -464,7 +464,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const c = MAP.cell;
     ctx.clearRect(0, 0, MAP.width, MAP.height);
     // The selected robot's cues: found (grey ring), mission goals achieved (black tick),
-    // and its first goal now (dashed ring in its colour).
+    // and its first goal now (dashed ring in its colour), as the legend says.
     if (selected >= 0) {
       for (const q of s.found[selected]) ring(cx(CUES[q].x), cy(CUES[q].y), c * 0.85, "#555", 1.5, 0.9);
       for (const q of s.achieved[selected]) {
@@ -587,26 +587,38 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ([k]) => k !== "count" || series.messages.count[BUCKETS] > 0,
   );
 
+  // The smallest round step between ticks, 1, 2 or 5 times a power of ten, that splits
+  // 0 to `top` into at most n + 1 parts (so n or so ticks, never just two).
+  function roundStep(top, n) {
+    const raw = Math.max(1, top) / (n + 1);
+    const p10 = Math.pow(10, Math.floor(Math.log10(raw)));
+    return Math.max(1, [1, 2, 5, 10].map((m) => m * p10).find((v) => v >= raw));
+  }
+  // Each chart's left margin, as wide as its widest y label (the clicks read it too).
+  const chartLeft = {};
+
   function drawChart(id, lines, yMax) {
     const canvas = el(id);
     const g = canvas.getContext("2d");
     const w = canvas.width;
     const h = canvas.height;
-    const L = 46;
     const R = 8;
     const TOP = 8;
-    const B = 22;
+    const B = 34;
     g.clearRect(0, 0, w, h);
     g.font = "11px DejaVu Sans, sans-serif";
     g.fillStyle = "#5a5a60";
     g.strokeStyle = "#e4e1da";
     g.lineWidth = 1;
-    // Round ticks: 1, 2 or 5 times a power of ten, about four of them.
-    const raw = Math.max(1, yMax) / 4;
-    const p10 = Math.pow(10, Math.floor(Math.log10(raw)));
-    const tick = Math.max(1, [1, 2, 5, 10].map((m) => m * p10).find((v) => v >= raw));
+    const tick = roundStep(yMax, 4);
     const max = Math.max(1, Math.ceil(Math.max(1, yMax) / tick) * tick);
-    for (let v = 0; v <= max; v += tick) {
+    const yTicks = [];
+    for (let v = 0; v <= max; v += tick) yTicks.push(v);
+    // The margin fits the widest label ("1,000,000" is not clipped to "000,000").
+    const widest = Math.max(...yTicks.map((v) => g.measureText(fmt(v)).width));
+    const L = Math.max(30, Math.ceil(widest) + 8);
+    chartLeft[id] = L;
+    for (const v of yTicks) {
       const y = TOP + (h - TOP - B) * (1 - v / max);
       g.beginPath();
       g.moveTo(L, y);
@@ -617,10 +629,24 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       g.fillText(fmt(v), L - 4, y);
     }
     g.textBaseline = "top";
-    for (let k = 0; k <= 4; k++) {
-      g.textAlign = k === 0 ? "left" : k === 4 ? "right" : "center";
-      g.fillText(fmt(Math.round((T * k) / 4)), L + ((w - L - R) * k) / 4, h - B + 5);
+    g.textAlign = "left";
+    const xStep = roundStep(T, 4);
+    const xTicks = [];
+    for (let v = 0; v <= T; v += xStep) {
+      xTicks.push(v);
+      // Centred under its step, but kept inside the canvas at either end.
+      const tw = g.measureText(fmt(v)).width;
+      const x = L + ((w - L - R) * v) / Math.max(1, T);
+      g.fillText(fmt(v), Math.min(w - tw, Math.max(0, x - tw / 2)), h - B + 5);
     }
+    g.textAlign = "center";
+    g.textBaseline = "bottom";
+    g.fillText("step", L + (w - L - R) / 2, h - 2);
+    // What a test reads back: the labels drawn and whether each fits its margin.
+    canvas.setAttribute(
+      "data-axes",
+      JSON.stringify({ left: L, widest_y: widest, y_ticks: yTicks, x_ticks: xTicks, x_label: "step", width: w }),
+    );
     const X = (i) => L + ((w - L - R) * i) / BUCKETS;
     const Y = (v) => TOP + (h - TOP - B) * (1 - v / max);
     const xt = L + ((w - L - R) * t) / Math.max(1, T);
@@ -650,7 +676,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   for (const id of ["chart-goals", "chart-messages", "chart-refusals"]) {
     el(id).addEventListener("click", (e) => {
       const box = e.target.getBoundingClientRect();
-      const L = (46 / e.target.width) * box.width;
+      const L = (chartLeft[id] / e.target.width) * box.width;
       const R = (8 / e.target.width) * box.width;
       seek(((e.clientX - box.left - L) / (box.width - L - R)) * T);
     });
@@ -873,7 +899,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["ring", "#111", "goal achieved"],
   ]
     .map(([cls, c, text]) => '<span class="' + cls + '" style="--c:' + c + '">' + text + "</span>")
-    .join("") + "<span>disc: a robot (pointer: its heading; tail: its last " + TRAIL + " steps; hollow: finished)</span>";
+    .join("") + "<span>disc: a robot (pointer: its heading; tail: its last " + TRAIL + " steps; hollow: finished)</span>" +
+    '<span id="legend-selection">selected robot: grey ring, a cue it has found; black tick, a goal it has achieved; ' +
+    "dashed ring in its colour, its first goal now</span>";
 
   // #t=STEP, #t=mid or #t=end opens the page at that step (paused); #robot=R selects a
   // robot. Without a step the replay starts playing at once.
