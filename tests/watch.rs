@@ -550,7 +550,7 @@ fn a_large_team_on_the_large_testbed_still_opens() {
 /// Whether `v` is 1, 2 or 5 times a power of ten.
 fn round(v: u64) -> bool {
     let mut m = v;
-    while m >= 10 && m % 10 == 0 {
+    while m >= 10 && m.is_multiple_of(10) {
         m /= 10;
     }
     matches!(m, 1 | 2 | 5)
