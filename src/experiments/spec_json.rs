@@ -46,7 +46,19 @@ pub(crate) fn read<T: DeserializeOwned>(origin: &str, text: &str) -> Result<T, S
 /// `:L:C` after the file's name instead.
 pub(crate) fn serde_message(e: &serde_json::Error) -> String {
     let text = e.to_string();
-    text.split(" at line ").next().unwrap_or("").to_string()
+    let text = text.split(" at line ").next().unwrap_or("");
+    // serde names our raw structs where a list stands for an object ("invalid length 0,
+    // expected struct RawFile with 5 elements"): say what the user wrote instead.
+    if text.contains("expected struct Raw") {
+        if let Some(rest) = text.strip_prefix("invalid length ") {
+            let n = rest.split(',').next().unwrap_or("");
+            return format!("expected an object with named keys here, not a list of {n}");
+        }
+        if text.starts_with("invalid type: sequence") {
+            return "expected an object with named keys here, not a list".to_string();
+        }
+    }
+    text.to_string()
 }
 
 /// A spec whose JSON value is not an object (`[...]`, a number, a string), named as
@@ -84,4 +96,23 @@ pub(crate) fn not_an_object_at(text: &str) -> Option<((usize, usize), &'static s
         .map_or(0, |l| l.chars().count())
         + 1;
     Some(((line, column), what))
+}
+
+#[cfg(test)]
+mod tests {
+    /// A list where the file wants an object is named as the user wrote it, not by the
+    /// raw struct serde reads it into.
+    #[test]
+    fn a_list_where_an_object_belongs_is_named_as_such() {
+        use crate::analysis::claims::ClaimSet;
+        let e = ClaimSet::parse("t.json", r#"{"claims": [[]]}"#).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.ends_with(": expected an object with named keys here, not a list of 0"),
+            "{text}"
+        );
+        assert!(!text.contains("Raw"), "{text}");
+        let e = ClaimSet::parse("t.json", r#"{"claims": [[1, 2]]}"#).unwrap_err();
+        assert!(!e.to_string().contains("Raw"), "{e}");
+    }
 }

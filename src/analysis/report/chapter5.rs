@@ -4,7 +4,8 @@ use std::fmt::{self, Write as _};
 
 use super::numbers::{fmt_difference, pct};
 use super::RunData;
-use crate::experiments::{Metric, Param, Point};
+use crate::experiments::tables::Samples;
+use crate::experiments::{Metric, Param, Plan, Point};
 use crate::model::policy::{PolicyKind, K};
 use crate::stats;
 
@@ -21,6 +22,23 @@ fn distinct<T: PartialEq>(points: &[Point], value: impl Fn(&Point) -> T) -> Vec<
         }
     }
     out
+}
+
+/// "+1,234 [+100, +2,000]": `treatment` minus `baseline` in `metric`, with the plan's
+/// interval.
+fn difference(
+    plan: &Plan,
+    samples: &Samples<'_>,
+    (baseline, treatment): (&Point, &Point),
+    metric: Metric,
+) -> String {
+    let c = stats::compare(
+        &samples.values(baseline, metric).0,
+        &samples.values(treatment, metric).0,
+        plan.confidence,
+        plan.test,
+    );
+    fmt_difference(c.difference, c.interval, metric)
 }
 
 /// §5.2's "Experiments 2, 3 and 4 ... could be run using the full global algorithm":
@@ -85,13 +103,7 @@ pub(super) fn local_approximation(w: &mut String, run: &RunData<'_>) -> fmt::Res
             });
             for metric in [TIME, MC] {
                 let cell = q.map_or("–".to_string(), |q| {
-                    let c = stats::compare(
-                        &samples.values(p, metric).0,
-                        &samples.values(q, metric).0,
-                        plan.confidence,
-                        plan.test,
-                    );
-                    fmt_difference(c.difference, c.interval, metric)
+                    difference(plan, &samples, (p, q), metric)
                 });
                 write!(w, " {cell} |")?;
             }
@@ -130,13 +142,7 @@ pub(super) fn subgoal_ratio(w: &mut String, run: &RunData<'_>) -> fmt::Result {
             .find(|q| q.k == Some(K::Infinite) && q.rgc_goal == p.rgc_goal);
         let share = stats::mean(&samples.values(p, Metric::RgcSubgoalShare).0);
         let rise = base.map_or("–".to_string(), |b| {
-            let c = stats::compare(
-                &samples.values(b, TIME).0,
-                &samples.values(p, TIME).0,
-                plan.confidence,
-                plan.test,
-            );
-            fmt_difference(c.difference, c.interval, TIME)
+            difference(plan, &samples, (b, p), TIME)
         });
         writeln!(
             w,
