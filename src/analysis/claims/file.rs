@@ -450,11 +450,28 @@ impl Validator<'_> {
                 }
             }
         }
-        Ok(Shape::Points {
-            at,
-            named: against.is_some(),
-            against: against.unwrap_or_else(|| vec![PointSpec::k(K::Infinite)]),
-        })
+        let named = against.is_some();
+        let against = against.unwrap_or_else(|| vec![PointSpec::k(K::Infinite)]);
+        // A baseline every parameter of which the point already has is the point itself:
+        // such a check would compare a sample with itself.
+        for p in &at {
+            if let Some(j) = against.iter().position(|b| b.within(p)) {
+                let place = if named {
+                    format!("{key}.against[{j}]")
+                } else {
+                    format!("{key}.at")
+                };
+                return Err(self.err(
+                    &place,
+                    format!(
+                        "compares {} with itself: the baseline (k = inf unless `against` \
+                         names one) must differ from each point of at",
+                        p.label()
+                    ),
+                ));
+            }
+        }
+        Ok(Shape::Points { at, named, against })
     }
 
     /// A test of steps: pairs of points whose effects against one baseline are compared.
@@ -824,6 +841,39 @@ mod tests {
         assert_eq!(set.claim(1).unwrap().conflicts, [3]);
         assert_eq!(set.claim(2).unwrap().note.as_deref(), Some("n"));
         assert_eq!(set.conflicts().as_deref(), Some("1 with 3; 2 with 3"));
+    }
+
+    #[test]
+    fn a_point_compared_with_itself_is_refused() {
+        let test = |t: &str| {
+            ClaimSet::parse(
+                "t.json",
+                &format!(
+                    r#"{{"claims": [{{"id": 1, "experiment": 2, "section": "4.2.1",
+                    "summary": "s", "quote": "q", "confidence": 0.9, "tests": [{t}]}}]}}"#
+                ),
+            )
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+        };
+        let err = test(
+            r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [2]},
+            "against": {"k": [2]}}"#,
+        )
+        .unwrap_err();
+        assert!(
+            err.starts_with("t.json: claims[0].tests[0].against[0]: compares k=2 with itself"),
+            "{err}"
+        );
+        let err = test(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": ["inf"]}}"#)
+            .unwrap_err();
+        assert!(
+            err.starts_with("t.json: claims[0].tests[0].at: compares"),
+            "{err}"
+        );
+        // A baseline that differs in one parameter is a comparison.
+        test(r#"{"metric": "mission_time", "expect": "rise", "at": {"k": [2], "goals": [8]}, "against": {"k": [3.5]}}"#)
+            .unwrap();
     }
 
     #[test]
