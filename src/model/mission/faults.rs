@@ -16,6 +16,7 @@ use std::str::FromStr;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use crate::model::memory::Recorded;
 use crate::model::record::Recorder;
 use crate::model::robot::{Action, Pose};
 use crate::model::testbed::{Cell, CueId};
@@ -308,6 +309,10 @@ impl Malfunction {
 pub(super) struct Trouble {
     pub(super) malfunction: Malfunction,
     rng: MissionRng,
+    /// By robot: its faults, none for a healthy robot.
+    faults: Vec<Vec<Fault>>,
+    /// By robot: the peer whose route it is following, kept only under a downgrade.
+    given_by: Vec<Option<usize>>,
     /// By robot: checks in a row below θ, and whether an alarm on it stands.
     below: Vec<u32>,
     raised: Vec<bool>,
@@ -316,9 +321,15 @@ pub(super) struct Trouble {
 
 impl Trouble {
     pub(super) fn new(malfunction: Malfunction, robots: usize, seed: u64) -> Trouble {
+        let mut faults = vec![Vec::new(); robots];
+        for f in &malfunction.faults {
+            faults[f.robot].push(*f);
+        }
         Trouble {
             malfunction,
             rng: fault_rng(seed),
+            faults,
+            given_by: vec![None; robots],
             below: vec![0; robots],
             raised: vec![false; robots],
             alarms: Vec::new(),
@@ -380,12 +391,6 @@ impl<R: Recorder> Mission<'_, R> {
     /// Gives the mission its faults, alarm and downgrade, before its first step.
     pub fn set_malfunction(&mut self, m: Malfunction) -> Result<(), MalfunctionError> {
         m.check(self.team.len())?;
-        for member in &mut self.team {
-            member.faults.clear();
-        }
-        for f in &m.faults {
-            self.team[f.robot].faults.push(*f);
-        }
         self.trouble =
             (!m.is_none()).then(|| Box::new(Trouble::new(m, self.team.len(), self.seed)));
         Ok(())
@@ -397,10 +402,19 @@ impl<R: Recorder> Mission<'_, R> {
         Some(FaultOutcome::of(&t.malfunction, &t.alarms))
     }
 
+    /// Robot `r`'s faults, none for a healthy robot or mission.
+    fn faults_of(&self, r: usize) -> &[Fault] {
+        self.trouble.as_ref().map_or(&[], |t| &t.faults[r])
+    }
+
+    /// Whether robot `r` has a fault, in force now or from a later step.
+    pub(super) fn has_fault(&self, r: usize) -> bool {
+        !self.faults_of(r).is_empty()
+    }
+
     /// The severity of robot `r`'s fault of `kind`, if it has one in force now.
     fn fault(&self, r: usize, kind: FaultKind) -> Option<f64> {
-        self.team[r]
-            .faults
+        self.faults_of(r)
             .iter()
             .find(|f| f.kind == kind && self.time >= f.from)
             .map(|f| f.severity)
@@ -463,7 +477,7 @@ impl<R: Recorder> Mission<'_, R> {
 
     /// Whether robot `r` can send now: not with a broken transmitter (§5.2).
     pub(super) fn transmits(&self, r: usize) -> bool {
-        self.team[r].faults.is_empty() || self.fault(r, FaultKind::BrokenTransmitter).is_none()
+        self.fault(r, FaultKind::BrokenTransmitter).is_none()
     }
 
     /// §5.2, a "damaged memory" giving a route: each SAP's action of the route robot
@@ -489,12 +503,37 @@ impl<R: Recorder> Mission<'_, R> {
         self.counters.set(r, from, c.saturating_sub(d));
     }
 
-    /// The downgrade, if the mission has one: what [`Mission::cue_match`] needs to know
-    /// whether to remember who gave a route.
-    pub(super) fn downgrades(&self) -> bool {
+    /// Under a downgrade, notes that robot `r` now follows the route robot `from` gave
+    /// it ([`Mission::cue_match`]), so that the route's end can judge it.
+    pub(super) fn note_giver(&mut self, r: usize, from: usize) {
+        if let Some(t) = self.trouble.as_mut() {
+            if t.malfunction.downgrade > 0 {
+                t.given_by[r] = Some(from);
+            }
+        }
+    }
+
+    /// Whether robot `r` follows a route a peer gave it, under a downgrade.
+    #[inline(always)]
+    pub(super) fn follows_given(&self, r: usize) -> bool {
         self.trouble
             .as_ref()
-            .is_some_and(|t| t.malfunction.downgrade > 0)
+            .is_some_and(|t| t.given_by[r].is_some())
+    }
+
+    /// §5.2 under a downgrade: the route robot `r` received and was following has ended,
+    /// at its tail (the route was correct) or at a mismatch, where it "finds that the
+    /// route was incorrect" and downgrades the peer that gave it.
+    #[inline(never)]
+    pub(super) fn received_route_ended(&mut self, r: usize, recorded: Recorded) {
+        let from = self
+            .trouble
+            .as_mut()
+            .and_then(|t| t.given_by[r].take())
+            .expect("checked by the caller");
+        if !matches!(recorded, Recorded::AtCue { replayed: true, .. }) {
+            self.downgrade(r, from);
+        }
     }
 
     /// §5.2's alarm, checked every [`ALARM_CHECK_EVERY`] steps after the warm-up: a
@@ -762,7 +801,7 @@ mod tests {
                 if m.team()[0].memory().replaying().is_none() {
                     break;
                 }
-                m.act::<false>(0);
+                m.act::<false, true>(0);
             }
             assert_eq!(
                 m.team()[0].memory().mismatches(),

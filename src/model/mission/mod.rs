@@ -59,10 +59,6 @@ pub struct Member {
     /// Offers of heads that were already goals, kept under `known_offer: remember`: the
     /// head as `cue`, the goal asked about as `root`, and who offered it.
     remembered: Vec<Goal>,
-    /// Its faults (§5.2), none for a healthy robot.
-    faults: Vec<Fault>,
-    /// The peer whose route it is following, kept only under a downgrade (§5.2).
-    given_by: Option<usize>,
 }
 
 impl Member {
@@ -165,8 +161,6 @@ impl<'t, R: Recorder> Mission<'t, R> {
                     finished_at: None,
                     last_arrival: None,
                     remembered: Vec::new(),
-                    faults: Vec::new(),
-                    given_by: None,
                 }
             })
             .collect();
@@ -287,7 +281,11 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// Robot `r` takes `action` now, for a scripted scenario: as if it had recalled or
     /// babbled it, with everything that follows (learning, arrival, exchange).
     pub fn act_as(&mut self, r: usize, action: Action) {
-        self.take(r, action);
+        if self.trouble.is_some() {
+            self.take::<true>(r, action);
+        } else {
+            self.take::<false>(r, action);
+        }
     }
 
     /// Stores `route` in robot `r`'s memory, for a scripted scenario: as if the robot had
@@ -311,9 +309,11 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// step, and message delivery"). §3.3.1: "If the robot achieves all its goals ... it
     /// stops searching and remains still".
     pub fn step(&mut self) {
-        match self.config.blocked {
-            Blocked::Retry => self.step_as::<false>(),
-            Blocked::Cease => self.step_as::<true>(),
+        match (self.config.blocked, self.trouble.is_some()) {
+            (Blocked::Retry, false) => self.step_as::<false, false>(),
+            (Blocked::Retry, true) => self.step_as::<false, true>(),
+            (Blocked::Cease, false) => self.step_as::<true, false>(),
+            (Blocked::Cease, true) => self.step_as::<true, true>(),
         }
     }
 
@@ -323,37 +323,41 @@ impl<'t, R: Recorder> Mission<'t, R> {
         self.result()
     }
 
-    /// Steps until the mission is over. The `blocked` option is chosen here, once per
-    /// mission, not at every babble: each rule gets a step loop of its own, carrying only
-    /// the check that rule needs (docs/PERFORMANCE.md, "Options off the hot path").
+    /// Steps until the mission is over. The `blocked` option and whether the mission has
+    /// a malfunction (§5.2) are chosen here, once per mission, not at every babble or
+    /// step: each pair gets a step loop of its own, carrying only the checks it needs, so
+    /// a healthy mission tests no fault (docs/PERFORMANCE.md, "Options off the hot
+    /// path").
     fn run_to_end(&mut self) {
-        match self.config.blocked {
-            Blocked::Retry => {
-                while !self.is_over() {
-                    self.step_as::<false>();
-                }
-            }
-            Blocked::Cease => {
-                while !self.is_over() {
-                    self.step_as::<true>();
-                }
-            }
+        match (self.config.blocked, self.trouble.is_some()) {
+            (Blocked::Retry, false) => self.run_as::<false, false>(),
+            (Blocked::Retry, true) => self.run_as::<false, true>(),
+            (Blocked::Cease, false) => self.run_as::<true, false>(),
+            (Blocked::Cease, true) => self.run_as::<true, true>(),
         }
     }
 
-    /// [`Mission::step`] under the `blocked` rule `CEASE` names (`cease` if true).
+    #[inline(never)]
+    fn run_as<const CEASE: bool, const TROUBLED: bool>(&mut self) {
+        while !self.is_over() {
+            self.step_as::<CEASE, TROUBLED>();
+        }
+    }
+
+    /// [`Mission::step`] under the `blocked` rule `CEASE` names (`cease` if true), with
+    /// the malfunction's faults, alarm and downgrade if `TROUBLED`.
     #[inline(always)]
-    fn step_as<const CEASE: bool>(&mut self) {
+    fn step_as<const CEASE: bool, const TROUBLED: bool>(&mut self) {
         self.time += 1;
         for r in 0..self.team.len() {
             if !self.team[r].goals.is_empty() {
                 // `take` notes when the robot achieves its last goal: goals go only on
                 // an arrival, so only an arrival needs the check.
-                self.act::<CEASE>(r);
+                self.act::<CEASE, TROUBLED>(r);
                 debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
             }
         }
-        if self.trouble.is_some() {
+        if TROUBLED {
             self.check_alarm();
         }
     }
@@ -362,17 +366,14 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// the action. A babbling robot facing an obstacle draws as the `blocked` option
     /// says ([`Blocked::babble`]; `CEASE` is `cease`).
     #[inline(always)]
-    fn act<const CEASE: bool>(&mut self, r: usize) {
+    fn act<const CEASE: bool, const TROUBLED: bool>(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
-            // One test of the mission, not of the robot, on the fault-free path.
-            Some(a) if self.trouble.is_some() && !self.team[r].faults.is_empty() => {
-                self.recalled(r, a)
-            }
+            Some(a) if TROUBLED && self.has_fault(r) => self.recalled(r, a),
             Some(a) => a,
             None if CEASE => Blocked::Cease.babble(self.team[r].pose, self.testbed, &mut self.rng),
             None => Action::babble(&mut self.rng),
         };
-        self.take(r, action);
+        self.take::<TROUBLED>(r, action);
     }
 
     /// §3.3.1, §3.3.2: robot `r` takes `action`, senses the cell in front and records the
@@ -380,39 +381,27 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// tallies any route this completed and handles the arrival. Inlined into the step
     /// loop: a call per robot-step cost more than the step's own work.
     #[inline(always)]
-    fn take(&mut self, r: usize, action: Action) {
+    fn take<const TROUBLED: bool>(&mut self, r: usize, action: Action) {
         let testbed = self.testbed;
         self.recorder.action(r, action);
         let before = self.team[r].pose;
         // Move and sense before storing anything, so the testbed is read once.
         let mut after = before.after(testbed, action);
-        let troubled = self.trouble.is_some();
-        let sense = if !troubled || self.team[r].faults.is_empty() {
-            after.sense(testbed)
-        } else {
+        let sense = if TROUBLED && self.has_fault(r) {
             after = self.motor(r, before, after);
             self.sensed(r, after.sense(testbed))
+        } else {
+            after.sense(testbed)
         };
         let m = &mut self.team[r];
         m.pose = after;
         m.tally.steps += 1;
         let recorded = m.memory.record(action, sense);
-        if troubled && m.given_by.is_some() && m.memory.replaying().is_none() {
+        if TROUBLED && self.follows_given(r) && self.team[r].memory.replaying().is_none() {
             self.received_route_ended(r, recorded);
         }
         if let Recorded::AtCue { cue, learned, .. } = recorded {
             self.at_cue(r, before, cue, learned);
-        }
-    }
-
-    /// §5.2 under a downgrade: the route robot `r` received and was following has ended,
-    /// at its tail (the route was correct) or at a mismatch, where it "finds that the
-    /// route was incorrect" and downgrades the peer that gave it.
-    #[inline(never)]
-    fn received_route_ended(&mut self, r: usize, recorded: Recorded) {
-        let from = self.team[r].given_by.take().expect("checked by the caller");
-        if !matches!(recorded, Recorded::AtCue { replayed: true, .. }) {
-            self.downgrade(r, from);
         }
     }
 
@@ -875,9 +864,9 @@ colours:
             },
         );
         assert_eq!(m.team()[0].pose().sense(&t), Cell::FREE);
-        m.take(0, Action::Forward);
+        m.act_as(0, Action::Forward);
         assert_eq!(m.team()[0].pose().cell, m.team()[1].pose().cell);
-        m.take(0, Action::Forward);
+        m.act_as(0, Action::Forward);
         assert_eq!(m.team()[0].pose().cell, t.index(4, 1));
     }
 
@@ -915,7 +904,7 @@ colours:
         let c = red(&t, 'C');
         let mut m = scripted(&t, Policy::Local { k: K::Infinite }, FACING_C);
         m.team[0].memory.record(Action::Forward, Cell::cue(c)); // a chunk headed C
-        m.take(0, Action::Forward);
+        m.act_as(0, Action::Forward);
         assert_eq!(m.team()[0].pose().heading, Heading::North);
         assert_eq!(m.team()[0].tally().cues_found, 0);
         assert!(m.bus().trace().is_empty());
@@ -923,8 +912,8 @@ colours:
             m.team()[0].memory().working().unwrap().saps(),
             &[Sap::head(c)]
         );
-        m.take(0, Action::Right);
-        m.take(0, Action::Left);
+        m.act_as(0, Action::Right);
+        m.act_as(0, Action::Left);
         assert_eq!(m.team()[0].tally().cues_found, 1);
         assert_eq!(
             m.bus().trace()[0],
@@ -944,12 +933,12 @@ colours:
         let t = corridor();
         let mut m = scripted(&t, Policy::NoSharing, FACING_C);
         // Turn away from C and back: an arrival at C heads the chunk.
-        m.take(0, Right);
-        m.take(0, Left);
+        m.act_as(0, Right);
+        m.act_as(0, Left);
         assert_eq!(m.team()[0].tally().cues_found, 1);
         // Walk from C to face B, which is not a goal.
         for a in [Right, Forward, Forward, Right, Forward, Forward, Left] {
-            m.take(0, a);
+            m.act_as(0, a);
         }
         let tally = *m.team()[0].tally();
         assert_eq!(tally.cues_found, 2);
@@ -963,7 +952,7 @@ colours:
         );
         // From B to A, the goal: a contribution.
         for a in [Right, Right, Forward, Forward, Forward, Forward] {
-            m.take(0, a);
+            m.act_as(0, a);
         }
         let tally = *m.team()[0].tally();
         assert_eq!(
@@ -998,11 +987,11 @@ colours:
         ] {
             let mut m = scripted(&t, policy, FACING_B);
             m.team[1].memory = Memory::new(t.cues().len(), 50); // nobody to ask
-            m.take(0, Left);
-            m.take(0, Right); // an arrival at B heads the chunk
+            m.act_as(0, Left);
+            m.act_as(0, Right); // an arrival at B heads the chunk
             let before = m.bus().total().count;
             for a in [Right, Right, Forward, Forward, Forward, Forward] {
-                m.take(0, a);
+                m.act_as(0, a);
             }
             assert_eq!(m.team()[0].tally().map_contribution, 1);
             assert_eq!(m.bus().total().count - before, broadcasts, "{policy:?}");
