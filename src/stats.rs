@@ -343,7 +343,6 @@ pub fn holm(ps: &[f64]) -> Vec<f64> {
     adjusted
 }
 
-/// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
 /// The two-sided p-value of the Wilcoxon–Mann–Whitney rank-sum test of two samples,
 /// by the normal approximation with the tie correction and a continuity correction of
 /// 1/2 (`None` when either sample is empty, or every value is tied). A rank test does not
@@ -387,6 +386,68 @@ pub fn rank_sum_p(baseline: &[f64], treatment: &[f64]) -> Option<f64> {
     Some((2.0 * normal.sf(z)).clamp(0.0, 1.0))
 }
 
+/// Friedman's test of `k` treatments over `n` blocks, with the post-hoc comparison
+/// Conover gives (as irace uses them to race configurations).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Friedman {
+    /// Each treatment's sum of within-block ranks (mid-ranks for ties; rank 1 the lowest).
+    pub rank_sums: Vec<f64>,
+    /// The p-value of T = (k−1)·Σ(R_j − n(k+1)/2)² / (A − C) on χ² with k−1 degrees of
+    /// freedom (A = ΣR_ij², C = nk(k+1)²/4).
+    pub p: f64,
+    /// Conover's least significant difference of rank sums at level α:
+    /// t_{1−α/2, (n−1)(k−1)} · √(2(nA − ΣR_j²) / ((n−1)(k−1))).
+    pub critical: f64,
+}
+
+/// Friedman's test on `costs[j][i]`, treatment j's cost in block i (every treatment
+/// has every block); `None` with fewer than 2 treatments or blocks, or when every
+/// block ties every treatment.
+pub fn friedman(costs: &[Vec<f64>], alpha: f64) -> Option<Friedman> {
+    let k = costs.len();
+    let n = costs.first().map_or(0, Vec::len);
+    if k < 2 || n < 2 || costs.iter().any(|c| c.len() != n) {
+        return None;
+    }
+    let mut rank_sums = vec![0.0; k];
+    let mut a = 0.0;
+    for i in 0..n {
+        let block: Vec<f64> = costs.iter().map(|c| c[i]).collect();
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&x, &y| block[x].total_cmp(&block[y]));
+        let mut at = 0;
+        while at < k {
+            let mut end = at;
+            while end + 1 < k && block[order[end + 1]] == block[order[at]] {
+                end += 1;
+            }
+            let mid = (at + end) as f64 / 2.0 + 1.0;
+            for &j in &order[at..=end] {
+                rank_sums[j] += mid;
+                a += mid * mid;
+            }
+            at = end + 1;
+        }
+    }
+    let (kf, nf) = (k as f64, n as f64);
+    let c = nf * kf * (kf + 1.0).powi(2) / 4.0;
+    if a - c <= 0.0 {
+        return None;
+    }
+    let centre = nf * (kf + 1.0) / 2.0;
+    let t = (kf - 1.0) * rank_sums.iter().map(|r| (r - centre).powi(2)).sum::<f64>() / (a - c);
+    let chi = statrs::distribution::ChiSquared::new(kf - 1.0).expect("k ≥ 2");
+    let df = (nf - 1.0) * (kf - 1.0);
+    let spread = 2.0 * (nf * a - rank_sums.iter().map(|r| r * r).sum::<f64>()) / df;
+    let critical = -t_dist(df).inverse_cdf(alpha / 2.0) * spread.max(0.0).sqrt();
+    Some(Friedman {
+        rank_sums,
+        p: chi.sf(t).clamp(0.0, 1.0),
+        critical,
+    })
+}
+
+/// The Student's t distribution with location 0, scale 1 and `df > 0` degrees of freedom.
 fn t_dist(df: f64) -> StudentsT {
     StudentsT::new(0.0, 1.0, df).expect("degrees of freedom are positive and finite")
 }
@@ -439,6 +500,31 @@ mod tests {
     }
 
     use super::*;
+
+    /// Three treatments over three blocks, ranks as the costs: R = (3, 7, 8), so
+    /// T = 12/(nk(k+1))·ΣR² − 3n(k+1) = 4⅔, p = exp(−T/2) on χ²(2), and Conover's
+    /// difference t_{0.975, 4}·√(2(3·42 − 122)/4) = 2.7764·√2.
+    #[test]
+    fn friedman_matches_the_hand_computation() {
+        let costs = vec![
+            vec![1.0, 1.0, 1.0],
+            vec![2.0, 2.0, 3.0],
+            vec![3.0, 3.0, 2.0],
+        ];
+        let f = friedman(&costs, 0.05).unwrap();
+        assert_eq!(f.rank_sums, vec![3.0, 7.0, 8.0]);
+        assert!((f.p - (-14.0f64 / 6.0).exp()).abs() < 1e-9, "{}", f.p);
+        assert!(
+            (f.critical - 2.776_445 * 2f64.sqrt()).abs() < 1e-4,
+            "{}",
+            f.critical
+        );
+        // Ties take mid-ranks; a block where all tie adds nothing to the statistic.
+        let tied = vec![vec![1.0, 5.0], vec![1.0, 6.0]];
+        assert_eq!(friedman(&tied, 0.05).unwrap().rank_sums, vec![2.5, 3.5]);
+        assert!(friedman(&[vec![1.0, 1.0], vec![1.0, 1.0]], 0.05).is_none());
+        assert!(friedman(&[vec![1.0, 2.0]], 0.05).is_none());
+    }
 
     /// `|actual - expected| <= tol · max(1, |expected|)`.
     fn close(actual: f64, expected: f64, tol: f64) {

@@ -269,6 +269,7 @@ fn help_lists_every_subcommand() {
             "sweep-population",
             "reproduce",
             "readings",
+            "race",
             "report",
             "sweep",
             "merge",

@@ -163,3 +163,88 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     }
     files
 }
+
+/// The race at a small budget, missions cut at 1,000 steps (every trial censored, so
+/// every reading ties: this pins the pipeline, the seeds and the bytes; the racing
+/// itself is unit-tested in `search::race`).
+fn race(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let d = dir.to_str().unwrap();
+    let base = [
+        "race",
+        "--budget",
+        "30000",
+        "--max-steps",
+        "1000",
+        "--quiet",
+        "--out",
+        d,
+    ];
+    cooplearn(&[&base[..], extra].concat())
+}
+
+#[test]
+fn a_race_writes_race_csv_on_common_seeds_and_reruns_to_the_same_bytes() {
+    let dir = scratch("race");
+    ok(&race(&dir, &["--threads", "2"]));
+    let table = fs::read_to_string(dir.join("race.csv")).unwrap();
+    let mut lines = table.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("reading,iteration,parent,testbed,chunk_limit,mismatch,"),
+        "{header}"
+    );
+    assert!(header.ends_with(
+        ",blocks,trials_per_point,mean_reproduced,log_likelihood,dropped_iteration,\
+         dropped_after_block,elite"
+    ));
+    let rows: Vec<&str> = lines.collect();
+    // 30,000 trials: 5,000 for the first iteration, 7 readings at 3 blocks of 230.
+    assert!(rows.len() >= 7, "{table}");
+    assert!(
+        rows[0].starts_with("r000,1,,kirke1998,150,babble,retry,"),
+        "the literal reading first: {}",
+        rows[0]
+    );
+    // Common random numbers: in a block, trial t of a point has one seed under every
+    // reading that ran it.
+    let block = fs::read_to_string(dir.join("race/i1-b0/trials.csv")).unwrap();
+    let mut head = block.lines();
+    let cols: Vec<&str> = head.next().unwrap().split(',').collect();
+    let col = |n: &str| cols.iter().position(|c| *c == n).unwrap();
+    let (goals, k, sharing, trial, seed, testbed) = (
+        col("goals"),
+        col("k"),
+        col("sharing"),
+        col("trial"),
+        col("seed"),
+        col("testbed"),
+    );
+    let mut seeds = std::collections::HashMap::new();
+    let mut readings_at = std::collections::HashMap::new();
+    for row in head {
+        let f: Vec<&str> = row.split(',').collect();
+        let at = (f[goals], f[k], f[sharing], f[trial]);
+        let s = seeds.entry(at).or_insert(f[seed]);
+        assert_eq!(*s, f[seed], "{row}");
+        readings_at
+            .entry(at)
+            .or_insert_with(Vec::new)
+            .push(f[testbed]);
+    }
+    assert!(
+        readings_at.values().any(|v| v.len() > 1),
+        "some point ran under more than one reading"
+    );
+    // Again over the finished folder: every block is read back, nothing changes; on
+    // one thread into a new folder: the same bytes.
+    let before = fs::read(dir.join("race.csv")).unwrap();
+    ok(&race(&dir, &[]));
+    assert_eq!(fs::read(dir.join("race.csv")).unwrap(), before);
+    let one = scratch("race-1");
+    ok(&race(&one, &["--threads", "1"]));
+    assert_eq!(fs::read(one.join("race.csv")).unwrap(), before);
+    assert_eq!(
+        fs::read(one.join("race/i1-b0/trials.csv")).unwrap(),
+        block.into_bytes()
+    );
+}

@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use super::built_in::BuiltInSweep;
 use super::run_args::{RunArgs, WatchArgs};
-use super::sweep_args::{ReadingsArgs, ReproduceArgs, SweepArgs};
+use super::sweep_args::{RaceArgs, ReadingsArgs, ReproduceArgs, SweepArgs};
 
 /// cooplearn: learning and co-operation in a mobile multi-robot team, after Kirke (1998).
 #[derive(Debug, Parser)]
@@ -36,6 +36,11 @@ pub enum Command {
     /// claims chosen on), the best readings confirmed on all four, judged on the held-out
     /// claims of Experiments 3 and 4; READINGS.md, readings.csv, effects.csv, alone.csv.
     Readings(ReadingsArgs),
+    /// An iterated race over every reading (in the manner of irace): readings sampled
+    /// toward the best so far, raced on blocks of the thesis's design of Experiments 1
+    /// and 2 with common random numbers, dropped by Friedman's test on the calibration
+    /// claims; race.csv.
+    Race(RaceArgs),
     /// Rewrite REPORT.md from a result folder: a reproduce folder (and its subfolders)
     /// or any sweep's, scoring the claims that folder has the trials for.
     Report {

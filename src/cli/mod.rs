@@ -27,7 +27,7 @@ pub use args::{Cli, ColourChoice, Command, SlurmArgs, SlurmCommand, TestbedComma
 pub use error::CliError;
 pub use print::{print_run, RunRecord};
 pub use run_args::{RecordArgs, RunArgs, WatchArgs};
-pub use sweep_args::{ReadingsArgs, ReproduceArgs, SweepArgs};
+pub use sweep_args::{RaceArgs, ReadingsArgs, ReproduceArgs, SweepArgs};
 pub use testbed::load_testbed;
 
 /// Runs a parsed command line, writing results to `out` and warnings to `err`.
@@ -38,6 +38,10 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::BuiltIn(b) => sweep::built_in_sweep(b.experiment.name, &b.args, out, err),
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
         Command::Readings(a) => Ok(search::readings(&a.search()?, out, err)?),
+        Command::Race(a) => {
+            search::race::race(&a.race()?, out, err)?;
+            Ok(())
+        }
         Command::Report {
             dir,
             claims,

@@ -13,13 +13,14 @@ use crate::experiments::inputs;
 use crate::experiments::replay::{self, Replayed};
 use crate::experiments::run_error::RunError;
 use crate::experiments::trials::{self, TrialRecord};
+use crate::experiments::Seeding;
 use crate::model::testbed::Testbed;
 
 /// A folder's rows, the testbeds they ran on, and its base seed.
 struct Folder {
     rows: Vec<TrialRecord>,
     testbeds: HashMap<String, Testbed>,
-    seed: u64,
+    seed: (u64, Seeding),
 }
 
 fn open(dir: &Path) -> Result<Folder, CliError> {
@@ -34,7 +35,7 @@ fn open(dir: &Path) -> Result<Folder, CliError> {
     Ok(Folder {
         rows,
         testbeds,
-        seed: m.plan.seed,
+        seed: (m.plan.seed, m.plan.seeding),
     })
 }
 

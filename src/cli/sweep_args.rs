@@ -10,6 +10,7 @@ use crate::experiments::run_options::{self, RunOptions};
 use crate::experiments::shard::Shard;
 use crate::experiments::{Overrides, MAX_TRIALS};
 use crate::reproduce::{self, Beyond, Reproduce};
+use crate::search::race::Race;
 use crate::search::Search;
 
 /// The options every sweep command shares.
@@ -191,6 +192,64 @@ pub struct ReadingsArgs {
     /// on all four experiments beside the literal reading.
     #[arg(long, default_value_t = 5, value_name = "N")]
     pub confirm: usize,
+    /// Common random numbers: trial t of a point gets the same seed under every reading
+    /// (from the team, goals and sharing rule only), so readings are compared on the
+    /// same random streams.
+    #[arg(long)]
+    pub common_seeds: bool,
+}
+
+/// `cooplearn race`'s flags.
+#[derive(Debug, Args)]
+pub struct RaceArgs {
+    /// The race's total number of trials (a reading's block of Experiments 1 and 2 at
+    /// 10 trials a point is 230).
+    #[arg(long, default_value_t = 60_000, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    pub budget: u64,
+    /// Base seed of the blocks and of the race's own draws.
+    #[arg(long, default_value_t = crate::experiments::DEFAULT_SEED, value_name = "S")]
+    pub seed: u64,
+    /// Worker threads (default: all cores; at most 4 × the cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// The race's folder: race.csv, and each block a subfolder of race/.
+    #[arg(long, value_name = "DIR", default_value = "results/race")]
+    pub out: PathBuf,
+    /// Continue a block whose trials are partly there (after a kill, say).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace results already in the blocks' folders.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress and no summary lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Step limit per mission (default: the experiments', 2,000,000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+}
+
+impl RaceArgs {
+    pub(super) fn race(&self) -> Result<Race, CliError> {
+        let threads = threads_flag(self.threads)?;
+        check_resumable(self.resume, &self.out)?;
+        Ok(Race {
+            budget: self.budget as usize,
+            seed: self.seed,
+            max_steps: self.max_steps,
+            run: RunOptions {
+                out: self.out.clone(),
+                threads,
+                resume: self.resume,
+                force: self.force,
+                shard: None,
+                progress: !self.quiet,
+                stage: None,
+                include_censored: false,
+            },
+            quiet: self.quiet,
+        })
+    }
 }
 
 impl ReadingsArgs {
@@ -215,6 +274,7 @@ impl ReadingsArgs {
                 include_censored: false,
             },
             confirm: self.confirm,
+            common_seeds: self.common_seeds,
             quiet: self.quiet,
         })
     }

@@ -13,7 +13,7 @@ use crate::experiments::shard::Shard;
 use crate::experiments::tables::{self, FigureRow, Samples};
 use crate::experiments::trials::{self, TrialRecord};
 use crate::experiments::units::{units, Order};
-use crate::experiments::{trial_seed, Experiment, Figure, Plan};
+use crate::experiments::{Experiment, Figure, Plan};
 use crate::files;
 use crate::stats::TTest;
 
@@ -390,7 +390,7 @@ fn check_resumed(
                 point.key()
             ));
         }
-        let seed = trial_seed(plan.seed, &point, r.trial);
+        let seed = plan.trial_seed(&point, r.trial);
         if r.seed != seed {
             return Err(format!(
                 "{TRIALS} has trial {} at {} with seed {}, but its seed is {seed}; use --force \

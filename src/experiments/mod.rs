@@ -30,5 +30,5 @@ pub use catalog::{built_in, BuiltIn, BUILT_IN, EXTENSIONS};
 pub use metrics::Metric;
 pub use params::{Param, ParamValue, Point, PointId};
 pub use plan::{Baseline, Figure, FigureKind, Plan, DEFAULT_CONFIDENCE};
-pub use seeds::trial_seed;
+pub use seeds::{trial_seed, Seeding};
 pub use spec::{Experiment, Overrides, SpecError, DEFAULT_SEED, DEFAULT_TRIALS, MAX_TRIALS};

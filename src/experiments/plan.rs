@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::experiments::metrics::Metric;
 use crate::experiments::params::{mission_params, Param, Point, PointId};
+use crate::experiments::seeds::Seeding;
 use crate::model::testbed::fnv1a64;
 use crate::stats::TTest;
 
@@ -189,6 +190,10 @@ pub struct Plan {
     /// points, baseline and figures. Empty for a single experiment.
     #[serde(default)]
     pub parts: Vec<Plan>,
+    /// How its trials are seeded; by configuration unless a race asks for common
+    /// random numbers (written to the manifest only then).
+    #[serde(default, skip_serializing_if = "Seeding::is_configuration")]
+    pub seeding: Seeding,
     /// Where each point is, by its identity.
     #[serde(skip)]
     pub(crate) index: PointIndex,
@@ -309,14 +314,23 @@ impl Plan {
             baseline: None,
             figures: Vec::new(),
             parts: plans.to_vec(),
+            seeding: first.seeding,
             index: PointIndex::default(),
         })
+    }
+
+    /// The seed of trial `trial` of `point`, by the plan's base seed and seeding.
+    pub fn trial_seed(&self, point: &Point, trial: u32) -> u64 {
+        self.seeding.trial_seed(self.seed, point, trial)
     }
 
     /// A fingerprint of what the trials of this plan are: the base seed and the points.
     /// Two runs with the same fingerprint produce the same trial for the same index.
     pub fn fingerprint(&self) -> String {
         let mut text = format!("seed={}", self.seed);
+        if !self.seeding.is_configuration() {
+            text.push_str(";seeding=common");
+        }
         for p in &self.points {
             text.push('\n');
             text.push_str(&p.key());

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::experiments::faults::run_point;
 use crate::experiments::run_error::RunError;
 use crate::experiments::trials::TrialRecord;
-use crate::experiments::{trial_seed, Point};
+use crate::experiments::{Point, Seeding};
 use crate::model::mission::MissionResult;
 use crate::model::testbed::Testbed;
 
@@ -60,13 +60,13 @@ pub fn differences(row: &TrialRecord, replay: &TrialRecord) -> Vec<Difference> {
 pub fn replay(
     row: &TrialRecord,
     testbed: &Testbed,
-    base_seed: Option<u64>,
+    base_seed: Option<(u64, Seeding)>,
 ) -> Result<Replayed, RunError> {
     let point = row.point();
     let result = run_point(testbed, &point, row.seed)?;
     let mut differences = Vec::new();
-    if let Some(base) = base_seed {
-        let seed = trial_seed(base, &point, row.trial);
+    if let Some((base, seeding)) = base_seed {
+        let seed = seeding.trial_seed(base, &point, row.trial);
         if seed != row.seed {
             differences.push(Difference {
                 field: "seed".to_string(),
@@ -119,7 +119,7 @@ mod tests {
             ..Point::unset()
         }
         .normalised();
-        let seed = trial_seed(7, &point, 1);
+        let seed = crate::experiments::trial_seed(7, &point, 1);
         let result = Mission::new(&testbed, point.config(), seed).unwrap().run();
         (testbed, TrialRecord::new(&point, 1, seed, &result))
     }
@@ -127,7 +127,7 @@ mod tests {
     #[test]
     fn a_true_row_replays_to_itself() {
         let (testbed, row) = trial();
-        let r = replay(&row, &testbed, Some(7)).unwrap();
+        let r = replay(&row, &testbed, Some((7, Seeding::Configuration))).unwrap();
         assert_eq!(r.differences, []);
         assert_eq!(r.seed, row.seed);
     }
@@ -140,13 +140,13 @@ mod tests {
             rgc: row.rgc + 5,
             ..row.clone()
         };
-        let r = replay(&altered, &testbed, Some(7)).unwrap();
+        let r = replay(&altered, &testbed, Some((7, Seeding::Configuration))).unwrap();
         let fields: Vec<&str> = r.differences.iter().map(|d| d.field.as_str()).collect();
         assert_eq!(fields, ["robot_steps", "rgc"]);
         assert_eq!(r.differences[0].row, (row.robot_steps + 1).to_string());
         assert_eq!(r.differences[0].replay, row.robot_steps.to_string());
         // A row under another base seed is not its plan's trial.
-        let r = replay(&row, &testbed, Some(8)).unwrap();
+        let r = replay(&row, &testbed, Some((8, Seeding::Configuration))).unwrap();
         assert_eq!(r.differences[0].field, "seed");
     }
 

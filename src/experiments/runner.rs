@@ -17,7 +17,7 @@ use crate::experiments::run_error::RunError;
 use crate::experiments::run_options::{threads, RunOptions};
 use crate::experiments::trials::{TrialLog, TrialRecord};
 use crate::experiments::units::{units, Order, Unit};
-use crate::experiments::{trial_seed, Experiment, Plan};
+use crate::experiments::{Experiment, Plan};
 
 /// Runs `todo` on `threads` workers, appending each finished trial to `trials.csv` in
 /// `opts.out` as it comes; returns the new trials in the order they finished.
@@ -39,7 +39,7 @@ fn run_units(
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|u| {
             let point = &plan.points[u.point];
-            let seed = trial_seed(plan.seed, point, u.trial);
+            let seed = plan.trial_seed(point, u.trial);
             let result = run_point(exp.testbed(point), point, seed)?;
             let record = TrialRecord::new(point, u.trial, seed, &result);
             log.lock()

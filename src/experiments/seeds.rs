@@ -26,6 +26,53 @@ impl Point {
     }
 }
 
+/// How a plan seeds its trials.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Seeding {
+    /// By the whole configuration ([`Point::seed_key`]): every point its own stream.
+    #[default]
+    Configuration,
+    /// Common random numbers ([`Point::common_seed_key`]): trial t of a point gets the
+    /// same seed under every reading, so readings are compared on the same streams.
+    Common,
+}
+
+impl Seeding {
+    pub fn is_configuration(&self) -> bool {
+        *self == Seeding::Configuration
+    }
+
+    /// The seed of trial `trial` of `point` from the base seed `base`.
+    pub fn trial_seed(self, base: u64, point: &Point, trial: u32) -> u64 {
+        match self {
+            Seeding::Configuration => trial_seed(base, point, trial),
+            Seeding::Common => {
+                let text = format!(
+                    "cooplearn-common-v1\0{base}\0{}\0{trial}",
+                    point.common_seed_key()
+                );
+                splitmix64(fnv1a64(text.as_bytes()))
+            }
+        }
+    }
+}
+
+impl Point {
+    /// What decides a trial's random stream under common random numbers: the point of
+    /// the experiment (team, goals and sharing rule with its k and τ) and none of the
+    /// reading (testbed, M, the options), so every reading of a point meets the same
+    /// streams.
+    pub fn common_seed_key(&self) -> String {
+        format!(
+            "robots={};goals={};policy={}",
+            self.robots,
+            self.goals,
+            self.policy().key()
+        )
+    }
+}
+
 /// A trial's seed: from the base seed, the trial's configuration (its seed key) and
 /// its index, and nothing else, so a result does not depend on the thread count, the
 /// shard, the order of execution or which other points share the sweep. FNV-1a over
@@ -64,6 +111,29 @@ mod tests {
     /// Pinned: these seeds were read from the trials.csv of runs before the parameter
     /// table existed (sweep-k, dilemma, policies, sensitivity and the small fixture);
     /// every golden result depends on them.
+    /// Under common seeds a reading's options, M and testbed do not move a trial's
+    /// seed; the point of the experiment does.
+    #[test]
+    fn common_seeds_ignore_the_reading() {
+        let mut a = point(15, 56, PolicyKind::Local, Some(K::Finite(2.0)));
+        let mut b = a.clone();
+        b.chunk_limit = 100;
+        b.testbed_hash = "0123456789abcdef".into();
+        b.goal_order = GoalOrder::Shuffled;
+        let common = |p: &Point, t| Seeding::Common.trial_seed(1998, p, t);
+        assert_eq!(common(&a, 3), common(&b, 3));
+        assert_ne!(trial_seed(1998, &a, 3), trial_seed(1998, &b, 3));
+        assert_ne!(common(&a, 3), common(&a, 4));
+        a.goals = 48;
+        assert_ne!(common(&a, 3), common(&b, 3));
+        let c = point(15, 56, PolicyKind::Local, Some(K::Finite(2.5)));
+        assert_ne!(common(&c, 3), common(&b, 3));
+        assert_eq!(
+            Seeding::Configuration.trial_seed(1998, &b, 3),
+            trial_seed(1998, &b, 3)
+        );
+    }
+
     #[test]
     fn seeds_are_pinned() {
         let local = |k| point(15, 56, PolicyKind::Local, Some(k));

@@ -12,6 +12,7 @@ use serde::Deserialize;
 use crate::experiments::catalog::built_in;
 use crate::experiments::params::{mission_params, set_param, Param, Point};
 use crate::experiments::plan::{unique, Baseline, Plan, PointIndex, DEFAULT_CONFIDENCE};
+use crate::experiments::seeds::Seeding;
 use crate::experiments::spec_json;
 pub use crate::experiments::spec_json::SpecError;
 use crate::model::policy::{check_counter_prior, check_tau, K};
@@ -586,6 +587,7 @@ impl Validator<'_> {
                 baseline,
                 figures,
                 parts: Vec::new(),
+                seeding: Seeding::Configuration,
                 index: PointIndex::default(),
             },
             testbeds,

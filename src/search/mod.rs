@@ -28,7 +28,7 @@ use crate::experiments::progress::Stage;
 use crate::experiments::run_error::RunError;
 use crate::experiments::run_options::RunOptions;
 use crate::experiments::tables::Samples;
-use crate::experiments::{trials, Experiment, Metric, Overrides, BUILT_IN};
+use crate::experiments::{trials, Experiment, Metric, Overrides, Seeding, BUILT_IN};
 use crate::files;
 use crate::reproduce::{self, Print, ReproduceError};
 use crate::stats::{self, TTest};
@@ -37,6 +37,7 @@ pub mod choices;
 pub mod design;
 pub mod likelihood;
 pub mod pictures;
+pub mod race;
 pub mod scoring;
 mod section;
 
@@ -54,6 +55,9 @@ pub struct Search {
     pub run: RunOptions,
     /// How many screened readings beside the literal one are confirmed.
     pub confirm: usize,
+    /// Seed every stage by common random numbers ([`Seeding::Common`]): trial t of a
+    /// point has the same seed under every reading.
+    pub common_seeds: bool,
     pub quiet: bool,
 }
 
@@ -220,44 +224,61 @@ fn chosen(runs: &[Reading], screened: &[Scored], confirm: usize) -> Vec<Reading>
 fn stage(
     s: &Search,
     (index, name, trials_after): (usize, &'static str, usize),
+    mut exp: Experiment,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<Option<StageData>, ReproduceError> {
+    if s.common_seeds {
+        exp.plan.seeding = Seeding::Common;
+    }
+    let print = if s.quiet {
+        Print::Quiet
+    } else {
+        Print::Brief(name)
+    };
+    let stage = Stage {
+        index,
+        count: 3,
+        name: name.to_string(),
+        trials_after,
+    };
+    run_stage(&s.run, stage, print, exp, out, err)
+}
+
+/// [`stage`] for any search: runs `exp` into `run.out/<stage name>`, or reads it back
+/// when that folder already holds all its trials.
+fn run_stage(
+    run: &RunOptions,
+    stage: Stage,
+    print: Print,
     exp: Experiment,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<Option<StageData>, ReproduceError> {
-    let whole = s.run.out.join(name);
-    if s.run.force || !folder::holds_complete(&whole, &exp.plan, None)? {
-        let sub = match s.run.shard {
+    let name = stage.name.clone();
+    let whole = run.out.join(&name);
+    if run.force || !folder::holds_complete(&whole, &exp.plan, None)? {
+        let sub = match run.shard {
             None => whole.clone(),
-            Some(sh) => s
-                .run
+            Some(sh) => run
                 .out
                 .join(format!("{name}.shard-{}-of-{}", sh.index, sh.count)),
         };
         let opts = RunOptions {
             out: sub.clone(),
-            stage: Some(Stage {
-                index,
-                count: 3,
-                name: name.to_string(),
-                trials_after,
-            }),
-            ..s.run.clone()
+            stage: Some(stage),
+            ..run.clone()
         };
         let (opts, _) = reproduce::again(&exp, &opts)?;
-        let print = if s.quiet {
-            Print::Quiet
-        } else {
-            Print::Brief(name)
-        };
         reproduce::sweep(&exp, &opts, print, out, err)?;
-        if let Some(sh) = s.run.shard {
+        if let Some(sh) = run.shard {
             writeln!(
                 out,
                 "readings: shard {sh} of stage '{name}' is in {}; when every shard has run, \
                  `cooplearn merge {}/{name}.shard-*-of-{} --out {}` and run `cooplearn readings` \
                  again to go on",
                 sub.display(),
-                s.run.out.display(),
+                run.out.display(),
                 sh.count,
                 whole.display()
             )?;

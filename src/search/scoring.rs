@@ -92,6 +92,16 @@ impl Scored {
     }
 }
 
+/// The points `reading` ran, in a plan whose parts are named `<reading>/<experiment>`.
+pub fn points_of(reading: &Reading, plan: &Plan) -> Vec<Point> {
+    let prefix = format!("{}/", reading.name);
+    plan.parts
+        .iter()
+        .filter(|p| p.name.starts_with(&prefix))
+        .flat_map(|p| p.points.iter().cloned())
+        .collect()
+}
+
 /// Scores `reading` on the claims of the `sets` given, from the trials of a plan whose
 /// parts are named `<reading>/<experiment>`.
 pub fn score(
@@ -102,13 +112,7 @@ pub fn score(
     sets: &[Held],
     test: TTest,
 ) -> Scored {
-    let prefix = format!("{}/", reading.name);
-    let points: Vec<Point> = plan
-        .parts
-        .iter()
-        .filter(|p| p.name.starts_with(&prefix))
-        .flat_map(|p| p.points.iter().cloned())
-        .collect();
+    let points = points_of(reading, plan);
     let censored = points.iter().map(|p| samples.censored(p)).sum();
     let wanted = claims.claims.iter().filter(|c| sets.contains(&Held::of(c)));
     let mut odds = Vec::new();
