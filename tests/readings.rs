@@ -194,7 +194,7 @@ fn a_race_writes_race_csv_on_common_seeds_and_reruns_to_the_same_bytes() {
         "{header}"
     );
     assert!(header.ends_with(
-        ",blocks,trials_per_point,mean_reproduced,log_likelihood,dropped_iteration,\
+        ",blocks,trials_per_point,censored,mean_reproduced,log_likelihood,dropped_iteration,\
          dropped_after_block,elite"
     ));
     let rows: Vec<&str> = lines.collect();

@@ -39,7 +39,7 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
         Command::Reproduce(a) => Ok(reproduce::reproduce(&a.reproduce()?, out, err)?),
         Command::Readings(a) => Ok(search::readings(&a.search()?, out, err)?),
         Command::Race(a) => {
-            search::race::race(&a.race()?, out, err)?;
+            search::race::race(&a.race()?, out)?;
             Ok(())
         }
         Command::Report {

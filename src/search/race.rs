@@ -91,6 +91,8 @@ struct Candidate {
     parent: Option<usize>,
     /// By block: whether each calibration claim was reproduced there.
     blocks: BTreeMap<usize, Vec<bool>>,
+    /// Its censored trials over its blocks (left out of the claims' means).
+    censored: usize,
     /// The iteration and block after which it was dropped.
     dropped: Option<(usize, usize)>,
 }
@@ -109,6 +111,7 @@ impl Candidate {
             born,
             parent: None,
             blocks: BTreeMap::new(),
+            censored: 0,
             dropped: None,
         }
     }
@@ -147,11 +150,7 @@ impl Candidate {
 }
 
 /// Runs the race and writes `race.csv`; returns the winner's reading.
-pub fn race(
-    r: &Race,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> Result<Option<Reading>, ReproduceError> {
+pub fn race(r: &Race, out: &mut dyn Write) -> Result<Option<Reading>, ReproduceError> {
     std::fs::create_dir_all(&r.run.out).map_err(|source| super::io_error(&r.run.out, source))?;
     let claims = ClaimSet::thesis();
     let mut rng = ChaCha8Rng::seed_from_u64(r.seed ^ 0x7261_6365); // "race"
@@ -188,11 +187,12 @@ pub fn race(
                 .filter(|&i| !all[i].blocks.contains_key(&block))
                 .collect();
             if !todo.is_empty() {
-                let data = run_block(r, j, block, &all, &todo, out, err)?;
+                let data = run_block(r, j, block, &all, &todo, out)?;
                 spent += data.records.len();
                 for &i in &todo {
-                    let reproduced = reproduced(&data, &all[i].reading, &claims);
+                    let (reproduced, censored) = reproduced(&data, &all[i].reading, &claims);
                     all[i].blocks.insert(block, reproduced);
+                    all[i].censored += censored;
                 }
             }
             block += 1;
@@ -262,7 +262,6 @@ fn run_block(
     all: &[Candidate],
     todo: &[usize],
     out: &mut dyn Write,
-    err: &mut dyn Write,
 ) -> Result<StageData, ReproduceError> {
     let readings: Vec<Reading> = todo.iter().map(|&i| all[i].reading.clone()).collect();
     let name = format!("race/i{j}-b{block}");
@@ -280,7 +279,9 @@ fn run_block(
         shard: None,
         ..r.run.clone()
     };
-    let data = run_stage(&run, stage, Print::Quiet, exp, out, err)?.expect("a race runs no shards");
+    // A block's censored trials are counted in race.csv, not warned of block by block.
+    let data = run_stage(&run, stage, Print::Quiet, exp, out, &mut std::io::sink())?
+        .expect("a race runs no shards");
     if !r.quiet {
         writeln!(
             out,
@@ -294,15 +295,16 @@ fn run_block(
 }
 
 /// Whether each calibration claim was reproduced by `reading`'s trials of a block, by
-/// the thesis's rule (a claim with no data is not).
-fn reproduced(data: &StageData, reading: &Reading, claims: &ClaimSet) -> Vec<bool> {
+/// the thesis's rule (a claim with no data is not), and how many of them were censored.
+fn reproduced(data: &StageData, reading: &Reading, claims: &ClaimSet) -> (Vec<bool>, usize) {
     let samples = data.samples();
     let points = points_of(reading, &data.exp.plan);
+    let censored = points.iter().map(|p| samples.censored(p)).sum();
     let calibration = claims
         .claims
         .iter()
         .filter(|c| Held::of(c) == Held::Calibration);
-    match claims.base_point(&points) {
+    let reproduced = match claims.base_point(&points) {
         Some(base) => {
             let cx = Context::new(&samples, base.clone(), TTest::Welch).reading(reading.values());
             calibration
@@ -310,7 +312,8 @@ fn reproduced(data: &StageData, reading: &Reading, claims: &ClaimSet) -> Vec<boo
                 .collect()
         }
         None => calibration.map(|_| false).collect(),
-    }
+    };
+    (reproduced, censored)
 }
 
 /// Friedman's test over the blocks `0..blocks` of the readings `alive`; drops (marks
@@ -401,7 +404,7 @@ fn draw(p: &[f64], rng: &mut ChaCha8Rng) -> usize {
 }
 
 /// `race.csv`: every reading raced, its options, when it was made and from which, the
-/// blocks and trials it was given, its claims reproduced per block, its calibration
+/// blocks and trials it was given, its censored trials, its claims reproduced per block, its calibration
 /// log-likelihood, and when it was dropped (empty for a survivor; `elite` marks the
 /// current elites, the first the best).
 fn write_race_csv(dir: &Path, all: &[Candidate], elites: &[usize]) -> Result<(), ReproduceError> {
@@ -413,6 +416,7 @@ fn write_race_csv(dir: &Path, all: &[Candidate], elites: &[usize]) -> Result<(),
         [
             "blocks",
             "trials_per_point",
+            "censored",
             "mean_reproduced",
             "log_likelihood",
             "dropped_iteration",
@@ -439,6 +443,7 @@ fn write_race_csv(dir: &Path, all: &[Candidate], elites: &[usize]) -> Result<(),
         row.extend([
             c.blocks.len().to_string(),
             (c.blocks.len() * BLOCK_TRIALS as usize).to_string(),
+            c.censored.to_string(),
             num(c.mean_reproduced()),
             num(c.log_likelihood()),
             c.dropped.map_or(String::new(), |d| d.0.to_string()),
