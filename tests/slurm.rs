@@ -342,3 +342,87 @@ fn resume_into_a_missing_folder_is_refused() {
     );
     assert!(!out.exists());
 }
+
+/// `cooplearn slurm readings`: the search stage by stage, each stage's array tasks and
+/// merge, then the finishing job, run by bash in the order submit.sh chains them (no
+/// cluster needed), leaves the tables one `readings` on one machine leaves; the shards
+/// and the tasks' thread counts change no byte. A folder already holding a stage is
+/// refused without --force.
+#[test]
+fn the_readings_search_as_a_slurm_chain_ends_where_one_machine_does() {
+    let dir = scratch("slurm-readings");
+    let out = dir.join("job");
+    let flags = [
+        "--trials",
+        "2",
+        "--max-steps",
+        "20000",
+        "--confirm",
+        "1",
+        "--quiet",
+    ];
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(["slurm", "readings", "--tasks", "2"])
+        .args(flags)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    ok(&o);
+    let submit = fs::read_to_string(out.join("slurm/submit.sh")).unwrap();
+    let chain: Vec<&str> = submit
+        .lines()
+        .filter_map(|l| l.strip_prefix("submit '"))
+        .map(|l| l.split('\'').next().unwrap())
+        .collect();
+    assert_eq!(chain.len(), 7, "{submit}");
+    for script in chain {
+        let tasks: &[&str] = if script.ends_with("array.sbatch") {
+            &["1", "2"]
+        } else {
+            &[""]
+        };
+        for task in tasks {
+            let o = Command::new("bash")
+                .arg(script)
+                .env("SLURM_ARRAY_TASK_ID", task)
+                .env("SLURM_CPUS_PER_TASK", "2")
+                .output()
+                .unwrap();
+            ok(&o);
+        }
+    }
+    let one = dir.join("one");
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .arg("readings")
+        .args(flags)
+        .args(["--threads", "1", "--out"])
+        .arg(&one)
+        .output()
+        .unwrap();
+    ok(&o);
+    for f in [
+        "READINGS.md",
+        "readings.csv",
+        "likelihood.csv",
+        "effects.csv",
+        "alone.csv",
+        "alone/trials.csv",
+        "screening/trials.csv",
+        "confirmation/trials.csv",
+    ] {
+        assert_eq!(
+            fs::read(out.join(f)).unwrap(),
+            fs::read(one.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let again = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args(["slurm", "readings", "--tasks", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!again.status.success());
+    let err = common::stderr(&again);
+    assert!(err.contains("already holds results; use --force"), "{err}");
+}

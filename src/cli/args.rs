@@ -216,6 +216,9 @@ pub enum SlurmCommand {
     },
     /// The whole reproduction, every stage sharded, and the report after the merge.
     Reproduce(ReproduceArgs),
+    /// The readings search, stage by stage: each stage an array job and a merge, then a
+    /// job that writes READINGS.md.
+    Readings(ReadingsArgs),
     /// The thesis's four experiments, one command each, from the catalog.
     #[command(flatten)]
     BuiltIn(BuiltInSweep<true>),

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 use super::args::{SlurmArgs, SlurmCommand};
 use super::error::CliError;
 use super::sweep::read_spec;
-use super::sweep_args::SweepArgs;
+use super::sweep_args::{ReadingsArgs, SweepArgs};
 use crate::analysis::report::STAGES;
 use crate::experiments::folder::MANIFEST;
-use crate::experiments::slurm::{self, SlurmJob};
+use crate::experiments::slurm::{self, SlurmJob, StagedJob};
 use crate::experiments::Experiment;
 use crate::reproduce;
+use crate::search;
 
 /// `path` made absolute against the working folder, as a job that starts elsewhere
 /// needs it.
@@ -110,6 +111,138 @@ fn command(job: &SlurmCommand) -> Result<(Vec<String>, Experiment, &SweepArgs), 
             Ok((words, exp, &r.sweep))
         }
         SlurmCommand::BuiltIn(b) => built_in(b.experiment.name, &b.args),
+        SlurmCommand::Readings(_) => {
+            unreachable!("`slurm` writes the readings search as a staged job")
+        }
+    }
+}
+
+/// `cooplearn slurm readings`: the search's stages as a chain of array and merge jobs,
+/// then the job that writes READINGS.md.
+fn readings(
+    a: &SlurmArgs,
+    r: &ReadingsArgs,
+    tasks: u32,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    if r.shard.is_some() {
+        return Err(CliError::Flag {
+            flag: "shard",
+            message: "cooplearn slurm sets it: each array task runs one shard of --tasks"
+                .to_string(),
+        });
+    }
+    if r.threads.is_some() {
+        return Err(CliError::Flag {
+            flag: "threads",
+            message: "cooplearn slurm sets it: each task runs --cpus-per-task threads".to_string(),
+        });
+    }
+    let search = r.search()?;
+    check_tasks(tasks, &search::first_stage(&search)?, err)?;
+    let words = readings_words(r);
+    let dir = absolute(&r.out)?;
+    let program = std::env::current_exe().map_err(|source| CliError::Read {
+        path: PathBuf::from("the cooplearn binary"),
+        source,
+    })?;
+    let job = StagedJob {
+        job: SlurmJob {
+            name: search::NAME.to_string(),
+            program,
+            command: words,
+            merge_flags: Vec::new(),
+            tasks,
+            out: dir.clone(),
+            partition: a.partition.clone(),
+            time: a.time.clone(),
+            cpus_per_task: a.cpus_per_task,
+        },
+        stages: search::STAGES.map(String::from).to_vec(),
+    };
+    job.job.check()?;
+    clear_stages(&job, r.force)?;
+    let scripts = job.write()?;
+    writeln!(
+        out,
+        "wrote {} ({tasks} array tasks, submitted once per stage), a merge job for each of \
+         the {} stages, {} and {} in {}",
+        slurm::ARRAY_SCRIPT,
+        job.stages.len(),
+        slurm::FINISH_SCRIPT,
+        slurm::SUBMIT_SCRIPT,
+        job.job.slurm_dir().display()
+    )?;
+    if a.submit {
+        let ids = slurm::submit_staged(&scripts)?;
+        writeln!(
+            out,
+            "submitted jobs {} (each after the one before succeeds); the search goes to {}",
+            ids.join(", "),
+            dir.display()
+        )?;
+    } else {
+        writeln!(out, "submit them with: bash {}", scripts.submit.display())?;
+    }
+    Ok(())
+}
+
+/// The readings search's command line, as each job passes it on.
+fn readings_words(r: &ReadingsArgs) -> Vec<String> {
+    let mut words = vec![
+        search::NAME.to_string(),
+        "--trials".to_string(),
+        r.trials.to_string(),
+        "--seed".to_string(),
+        r.seed.to_string(),
+        "--confirm".to_string(),
+        r.confirm.to_string(),
+    ];
+    if let Some(m) = r.max_steps {
+        words.extend(["--max-steps".to_string(), m.to_string()]);
+    }
+    for (on, flag) in [(r.common_seeds, "--common-seeds"), (r.quiet, "--quiet")] {
+        if on {
+            words.push(flag.to_string());
+        }
+    }
+    words
+}
+
+/// Refuses a search folder that already holds a stage, unless `force`, which removes
+/// every stage and shard folder so the job starts over.
+fn clear_stages(job: &StagedJob, force: bool) -> Result<(), CliError> {
+    let dir = &job.job.out;
+    let mut folders: Vec<PathBuf> = Vec::new();
+    for stage in &job.stages {
+        folders.push(dir.join(stage));
+        folders.extend(
+            (1..=job.job.tasks)
+                .map(|i| dir.join(format!("{stage}.shard-{i}-of-{}", job.job.tasks))),
+        );
+    }
+    let held = folders.iter().find(|f| f.join(MANIFEST).exists());
+    match held {
+        Some(f) if !force => Err(CliError::Flag {
+            flag: "out",
+            message: format!(
+                "{} already holds results; use --force to replace them (and start the \
+                 stages over)",
+                f.display()
+            ),
+        }),
+        _ if force => {
+            for f in folders {
+                match std::fs::remove_dir_all(&f) {
+                    Ok(()) => {}
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                    Err(source) => return Err(CliError::Read { path: f, source }),
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
     }
 }
 
@@ -178,6 +311,9 @@ pub fn slurm(a: &SlurmArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<
         flag: "tasks",
         message: "how many array tasks (shards) to split the run into is required".to_string(),
     })?;
+    if let SlurmCommand::Readings(r) = &a.job {
+        return readings(a, r, tasks, out, err);
+    }
     let (words, exp, args) = command(&a.job)?;
     check_tasks(tasks, &exp, err)?;
     let dir = absolute(

@@ -312,6 +312,212 @@ pub fn submit(scripts: &Scripts) -> Result<Submitted, SlurmError> {
     Ok(Submitted { array, merge })
 }
 
+/// A run in stages, each needing the one before (`readings`: its confirmation reads
+/// the screening), as a chain of Slurm jobs under `DIR/slurm/`:
+/// - `array.sbatch`: tasks 1 to N, task I running the command with `--shard I/N
+///   --resume --out DIR`, which runs shard I of the first stage not yet complete into
+///   `DIR/<stage>.shard-I-of-N`; submitted once per stage;
+/// - `merge-<stage>.sbatch`: that stage's N shards merged into `DIR/<stage>`;
+/// - `finish.sbatch`: the command once more, unsharded, which reads every stage back and
+///   writes what follows from them;
+/// - `submit.sh`: the chain, each job held until the one before succeeds (`afterok`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StagedJob {
+    /// The job's name, program, command, tasks, folder and resources; its
+    /// `merge_flags` are passed to every merge.
+    pub job: SlurmJob,
+    /// The stages in order, each the name of its folder in `DIR`.
+    pub stages: Vec<String>,
+}
+
+/// The scripts of a [`StagedJob`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StagedScripts {
+    pub array: PathBuf,
+    /// By stage, in order.
+    pub merges: Vec<PathBuf>,
+    pub finish: PathBuf,
+    pub submit: PathBuf,
+}
+
+/// The script that finishes a staged run.
+pub const FINISH_SCRIPT: &str = "finish.sbatch";
+
+impl StagedJob {
+    fn merge_name(stage: &str) -> String {
+        format!("merge-{stage}.sbatch")
+    }
+
+    /// The array job: task I runs its shard of the first stage not yet complete.
+    pub fn array_script(&self) -> String {
+        let j = &self.job;
+        let n = j.tasks;
+        let mut words = vec![j.program.display().to_string()];
+        words.extend(j.command.iter().cloned());
+        format!(
+            "#!/bin/bash\n\
+             # cooplearn {name}: {n} array tasks, task I running shard I/{n} of the first\n\
+             # stage not yet complete (written by `cooplearn slurm`); submitted once per\n\
+             # stage by submit.sh. Resubmit one task I with\n\
+             #   sbatch --array=I {script}\n\
+             # to resume what did not finish.\n\
+             #SBATCH --array=1-{n}\n\
+             {directives}\
+             set -euo pipefail\n\
+             shard=\"$SLURM_ARRAY_TASK_ID\"\n\
+             # --resume refuses a folder that does not exist, so the task makes it.\n\
+             mkdir -p {out}\n\
+             exec {command} \\\n    \
+             --shard \"$shard/{n}\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --resume \\\n    \
+             --out {out}\n",
+            name = j.name,
+            script = j.slurm_dir().join(ARRAY_SCRIPT).display(),
+            directives = j.directives(
+                &format!("cooplearn-{}", j.name),
+                j.cpus_per_task,
+                "shard-%a-%A.log"
+            ),
+            command = command_line(&words),
+            out = quote(&j.out.display().to_string()),
+        )
+    }
+
+    /// The merge job of `stage`: its shards merged into `DIR/<stage>`.
+    pub fn merge_script(&self, stage: &str) -> String {
+        let j = &self.job;
+        let mut words = vec![
+            j.program.display().to_string(),
+            "merge".to_string(),
+            "--force".to_string(),
+        ];
+        words.extend(j.merge_flags.iter().cloned());
+        words.push("--out".to_string());
+        words.push(j.out.join(stage).display().to_string());
+        words.extend((1..=j.tasks).map(|i| {
+            j.out
+                .join(format!("{stage}.shard-{i}-of-{}", j.tasks))
+                .display()
+                .to_string()
+        }));
+        format!(
+            "#!/bin/bash\n\
+             # cooplearn {name}: merges the {n} shards of stage {stage} into {out}.\n\
+             #SBATCH --kill-on-invalid-dep=yes\n\
+             {directives}\
+             set -euo pipefail\n\
+             exec {command}\n",
+            name = j.name,
+            n = j.tasks,
+            out = j.out.join(stage).display(),
+            directives = j.directives(
+                &format!("cooplearn-{}-merge-{stage}", j.name),
+                1,
+                &format!("merge-{stage}.log")
+            ),
+            command = command_line(&words),
+        )
+    }
+
+    /// The last job: the command unsharded over the complete stages.
+    pub fn finish_script(&self) -> String {
+        let j = &self.job;
+        let mut words = vec![j.program.display().to_string()];
+        words.extend(j.command.iter().cloned());
+        format!(
+            "#!/bin/bash\n\
+             # cooplearn {name}: every stage is merged; reads them back and finishes.\n\
+             #SBATCH --kill-on-invalid-dep=yes\n\
+             {directives}\
+             set -euo pipefail\n\
+             exec {command} \\\n    \
+             --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --out {out}\n",
+            name = j.name,
+            directives = j.directives(
+                &format!("cooplearn-{}-finish", j.name),
+                j.cpus_per_task,
+                "finish.log"
+            ),
+            command = command_line(&words),
+            out = quote(&j.out.display().to_string()),
+        )
+    }
+
+    /// Every submission by hand, each job after the one before succeeds.
+    pub fn submit_script(&self) -> String {
+        let dir = self.job.slurm_dir();
+        let script = |name: &str| quote(&dir.join(name).display().to_string());
+        let mut s = format!(
+            "#!/bin/bash\n\
+             # Submits cooplearn {name} stage by stage: the array, then the stage's merge,\n\
+             # for each of its {count} stages, then the job that finishes it.\n\
+             set -euo pipefail\n\
+             after=\"\"\n\
+             submit() {{ local id; id=$(sbatch --parsable $after \"$1\"); id=\"${{id%%;*}}\"; after=\"--dependency=afterok:$id\"; echo \"$2 $id\"; }}\n",
+            name = self.job.name,
+            count = self.stages.len(),
+        );
+        for stage in &self.stages {
+            s.push_str(&format!(
+                "submit {} 'array job ({stage})'\nsubmit {} 'merge job ({stage})'\n",
+                script(ARRAY_SCRIPT),
+                script(&Self::merge_name(stage)),
+            ));
+        }
+        s.push_str(&format!("submit {} 'finish job'\n", script(FINISH_SCRIPT)));
+        s
+    }
+
+    /// Writes every script (and makes the logs folder).
+    pub fn write(&self) -> Result<StagedScripts, SlurmError> {
+        self.job.check()?;
+        let logs = self.job.logs();
+        std::fs::create_dir_all(&logs).map_err(|source| SlurmError::Io {
+            path: logs.clone(),
+            source,
+        })?;
+        let dir = self.job.slurm_dir();
+        let scripts = StagedScripts {
+            array: dir.join(ARRAY_SCRIPT),
+            merges: self
+                .stages
+                .iter()
+                .map(|s| dir.join(Self::merge_name(s)))
+                .collect(),
+            finish: dir.join(FINISH_SCRIPT),
+            submit: dir.join(SUBMIT_SCRIPT),
+        };
+        let mut files = vec![(scripts.array.clone(), self.array_script().into_bytes())];
+        for (stage, path) in self.stages.iter().zip(&scripts.merges) {
+            files.push((path.clone(), self.merge_script(stage).into_bytes()));
+        }
+        files.push((scripts.finish.clone(), self.finish_script().into_bytes()));
+        files.push((scripts.submit.clone(), self.submit_script().into_bytes()));
+        crate::files::write_all_atomically(&files)
+            .map_err(|(path, source)| SlurmError::Io { path, source })?;
+        Ok(scripts)
+    }
+}
+
+/// Submits a staged run's chain: for each stage its array and then its merge, then the
+/// finishing job, each held until the one before succeeds. The ids, in that order.
+pub fn submit_staged(scripts: &StagedScripts) -> Result<Vec<String>, SlurmError> {
+    let mut chain: Vec<&Path> = Vec::new();
+    for merge in &scripts.merges {
+        chain.extend([scripts.array.as_path(), merge.as_path()]);
+    }
+    chain.push(&scripts.finish);
+    let mut ids: Vec<String> = Vec::new();
+    for script in chain {
+        let after: Vec<String> = ids
+            .last()
+            .map(|id| format!("--dependency=afterok:{id}"))
+            .into_iter()
+            .collect();
+        ids.push(sbatch(&after, script)?);
+    }
+    Ok(ids)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -41,6 +41,15 @@ pub mod race;
 pub mod scoring;
 mod section;
 
+/// The search's stages, in order, each the name of its folder.
+pub const STAGES: [&str; 3] = ["alone", "screening", "confirmation"];
+
+/// The search's first stage, planned as `readings` plans it: what a cluster job's
+/// tasks first split.
+pub fn first_stage(s: &Search) -> Result<Experiment, ReproduceError> {
+    Ok(Plans::new(s)?.alone)
+}
+
 /// The search's name, and its folder's under `results/`.
 pub const NAME: &str = "readings";
 /// The section the search writes, which a report includes with `--readings DIR`.
@@ -146,12 +155,12 @@ pub fn readings(
     let claims = ClaimSet::thesis();
     let plans = Plans::new(s)?;
     let sizes = (plans.screen_size + plans.confirm_size, plans.confirm_size);
-    let Some(alone) = stage(s, (1, "alone", sizes.0), plans.alone, out, err)? else {
+    let Some(alone) = stage(s, (1, STAGES[0], sizes.0), plans.alone, out, err)? else {
         return Ok(());
     };
     write_rows(&dir.join("alone.csv"), &alone_rows(&alone))?;
 
-    let Some(screen) = stage(s, (2, "screening", sizes.1), plans.screening, out, err)? else {
+    let Some(screen) = stage(s, (2, STAGES[1], sizes.1), plans.screening, out, err)? else {
         return Ok(());
     };
     let screened = screen.score(&plans.runs, &claims, &[Held::Calibration]);
@@ -165,7 +174,7 @@ pub fn readings(
         ..s.overrides.clone()
     };
     let confirm_exp = union("readings-confirmation", &chosen, &four(), &fresh, |_| true)?;
-    let Some(confirmation) = stage(s, (3, "confirmation", 0), confirm_exp, out, err)? else {
+    let Some(confirmation) = stage(s, (3, STAGES[2], 0), confirm_exp, out, err)? else {
         return Ok(());
     };
     let confirmed = confirmation.score(&chosen, &claims, &[Held::Calibration, Held::Validation]);

@@ -116,6 +116,17 @@ impl Candidate {
         }
     }
 
+    /// irace's update after iteration `j`: each option's distribution moves
+    /// j/[`ITERATIONS`] of the way toward the reading's own level.
+    fn move_model(&mut self, j: usize) {
+        let w = j as f64 / ITERATIONS as f64;
+        for (p, &level) in self.model.iter_mut().zip(&self.levels) {
+            for (l, q) in p.iter_mut().enumerate() {
+                *q = *q * (1.0 - w) + if l == level { w } else { 0.0 };
+            }
+        }
+    }
+
     fn cost(&self, block: usize) -> f64 {
         self.blocks[&block].iter().filter(|&&r| !r).count() as f64
     }
@@ -209,13 +220,7 @@ pub fn race(r: &Race, out: &mut dyn Write) -> Result<Option<Reading>, ReproduceE
         alive.truncate(SURVIVORS);
         elites = alive;
         for &e in &elites {
-            let c = &mut all[e];
-            let w = j as f64 / ITERATIONS as f64;
-            for (p, &level) in c.model.iter_mut().zip(&c.levels) {
-                for (l, q) in p.iter_mut().enumerate() {
-                    *q = *q * (1.0 - w) + if l == level { w } else { 0.0 };
-                }
-            }
+            all[e].move_model(j);
         }
     }
     write_race_csv(&r.run.out, &all, &elites)?;
