@@ -426,3 +426,75 @@ fn the_readings_search_as_a_slurm_chain_ends_where_one_machine_does() {
     let err = common::stderr(&again);
     assert!(err.contains("already holds results; use --force"), "{err}");
 }
+
+/// `cooplearn slurm readings --submit` on the real cluster: seven jobs chained by
+/// `afterok`, each stage's array and merge after the stage before, and the finishing job
+/// leaves the READINGS.md and tables one machine writes.
+#[test]
+#[cfg_attr(
+    no_slurm,
+    ignore = "needs a Slurm cluster: slurm-wlm, munge and root (tests/common/tools.rs)"
+)]
+fn the_readings_search_runs_as_a_chain_on_the_cluster() {
+    let cluster = Cluster::start("the_readings_search_runs_as_a_chain_on_the_cluster");
+    let dir = scratch("slurm-readings-cluster");
+    let flags = [
+        "--trials",
+        "2",
+        "--max-steps",
+        "20000",
+        "--confirm",
+        "1",
+        "--quiet",
+    ];
+    let out = dir.join("chain");
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .args([
+            "slurm",
+            "readings",
+            "--tasks",
+            "2",
+            "--partition",
+            PARTITION,
+        ])
+        .args(flags)
+        .arg("--out")
+        .arg(&out)
+        .arg("--submit")
+        .env("SLURM_CONF", cluster.conf())
+        .output()
+        .unwrap();
+    ok(&o);
+    let text = stdout(&o);
+    let ids: Vec<&str> = text
+        .split("submitted jobs ")
+        .nth(1)
+        .and_then(|s| s.split(" (").next())
+        .unwrap_or_else(|| panic!("no job ids in {text}"))
+        .split(", ")
+        .collect();
+    assert_eq!(ids.len(), 7, "{text}");
+    assert_eq!(
+        cluster.wait_for(ids[6], Duration::from_secs(600)),
+        "COMPLETED"
+    );
+    for array in [ids[0], ids[2], ids[4]] {
+        assert_eq!(cluster.job_states(array), "COMPLETED\nCOMPLETED");
+    }
+    let one = dir.join("one");
+    let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
+        .arg("readings")
+        .args(flags)
+        .arg("--out")
+        .arg(&one)
+        .output()
+        .unwrap();
+    ok(&o);
+    for f in ["READINGS.md", "readings.csv", "confirmation/trials.csv"] {
+        assert_eq!(
+            fs::read(out.join(f)).unwrap(),
+            fs::read(one.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
