@@ -1,9 +1,9 @@
-//! Scripted scenes for the options of §3.3.2, §4.1, §4.2.3 and the counter prior: each shows at mission level that its option changes what its rule says happens.
+//! Scripted scenes for the options of §3.3.2, §4.1, §4.2.3, the counter prior and the credit rule: each shows at mission level that its option changes what its rule says happens.
 
 use super::tests::{config, corridor, pose, red, route_b_to_a, FACING_B};
 use super::*;
 use crate::model::memory::{Mismatch, Origin};
-use crate::model::policy::K;
+use crate::model::policy::{Credit, K};
 use crate::model::robot::Blocked;
 use crate::model::testbed::{Cell, Heading};
 
@@ -224,4 +224,57 @@ fn dotted_cues_make_missions_relearn() {
         let plain = Mission::new(&kirke, c, 1).unwrap().run();
         assert!(plain.robots.iter().all(|r| r.mismatches == 0));
     }
+}
+
+/// docs/MODEL.md, "Long missions under overheard credit": under `credit: overheard`
+/// every robot's counter of robot i holds a_i, the RGCs i has answered, so §3.3.5's
+/// local rule becomes one rule of the team. Three robots at k = 2; robots 1 and 2 hold
+/// B→A, robot 0 faces B and wants A. With the counters as overheard credit leaves them
+/// after robot 0 answered one RGC and the others six each (c[j][i] = a_i, a = 1, 6, 6),
+/// each holder weighs 2 · 1 against the mean of its counters, (1 + 6)/2, and refuses:
+/// no rRGC, no route, two refusals. Under own credit, where robot 0 had answered robot
+/// 1 once and robot 2 credited only robot 1, robot 2 refuses (2 · 0 against 3) but
+/// robot 1 weighs 2 · 1 against (1 + 0)/2 and answers: no single count shuts robot 0
+/// out of the team.
+#[test]
+fn overheard_credit_locks_a_robot_out_of_the_whole_team() {
+    let t = corridor();
+    let ask = |credit: Credit, counts: &dyn Fn(usize, usize) -> u32| {
+        let c = MissionConfig {
+            credit,
+            ..config(3, 1, Policy::Local { k: K::Finite(2.0) })
+        };
+        let mut m = Mission::new(&t, c, 5).unwrap();
+        m.trace_messages();
+        for j in 0..3 {
+            for i in (0..3).filter(|&i| i != j) {
+                m.counters.set(j, i, counts(j, i));
+            }
+        }
+        for holder in 1..3 {
+            m.learn(holder, route_b_to_a(&t));
+        }
+        m.place(0, pose(&t, FACING_B));
+        m.arrive(0, red(&t, 'B'));
+        m
+    };
+    let answered = [1, 6, 6];
+    let heard = ask(Credit::Overheard, &|_, i| answered[i]);
+    assert_eq!(heard.bus().trace().len(), 1, "the RGC alone");
+    assert_eq!(heard.team()[0].tally().routes_received, 0);
+    let refusals: u64 = (1..3)
+        .map(|j| heard.team()[j].tally().refusals_above_zero)
+        .sum();
+    assert_eq!(refusals, 2);
+    let own = ask(Credit::Own, &|j, i| match (j, i) {
+        (1, 0) => 1,
+        (2, 1) => 6,
+        _ => 0,
+    });
+    assert_eq!(own.team()[0].tally().routes_received, 1);
+    assert_eq!(
+        own.team()[2].tally().refusals_at_zero,
+        1,
+        "it never credited robot 0"
+    );
 }
