@@ -11,19 +11,8 @@ use common::{cooplearn, ok, scratch, stdout};
 /// is censored and most claims have no data: this pins the pipeline, not the science).
 fn search(dir: &Path, extra: &[&str]) -> std::process::Output {
     let d = dir.to_str().unwrap();
-    let base = [
-        "readings",
-        "--trials",
-        "2",
-        "--max-steps",
-        "20000",
-        "--confirm",
-        "1",
-        "--quiet",
-        "--out",
-        d,
-    ];
-    cooplearn(&[&base[..], extra].concat())
+    let base = ["readings", "--out", d];
+    cooplearn(&[&base[..], &common::SMALL_READINGS[..], extra].concat())
 }
 
 #[test]

@@ -352,15 +352,7 @@ fn resume_into_a_missing_folder_is_refused() {
 fn the_readings_search_as_a_slurm_chain_ends_where_one_machine_does() {
     let dir = scratch("slurm-readings");
     let out = dir.join("job");
-    let flags = [
-        "--trials",
-        "2",
-        "--max-steps",
-        "20000",
-        "--confirm",
-        "1",
-        "--quiet",
-    ];
+    let flags = common::SMALL_READINGS;
     let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
         .args(["slurm", "readings", "--tasks", "2"])
         .args(flags)
@@ -438,15 +430,7 @@ fn the_readings_search_as_a_slurm_chain_ends_where_one_machine_does() {
 fn the_readings_search_runs_as_a_chain_on_the_cluster() {
     let cluster = Cluster::start("the_readings_search_runs_as_a_chain_on_the_cluster");
     let dir = scratch("slurm-readings-cluster");
-    let flags = [
-        "--trials",
-        "2",
-        "--max-steps",
-        "20000",
-        "--confirm",
-        "1",
-        "--quiet",
-    ];
+    let flags = common::SMALL_READINGS;
     let out = dir.join("chain");
     let o = Command::new(env!("CARGO_BIN_EXE_cooplearn"))
         .args([

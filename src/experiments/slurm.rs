@@ -166,41 +166,65 @@ impl SlurmJob {
     /// folder so that a task that failed or ran out of time continues when resubmitted.
     pub fn array_script(&self) -> String {
         let n = self.tasks;
+        let comment = format!(
+            "# cooplearn {name}: {n} array tasks, task I running shard I/{n} (written by\n\
+             # `cooplearn slurm`). Resubmit the array, or one task I with\n",
+            name = self.name
+        );
+        let setup = format!(
+            "out={dir}\"/shard-$shard-of-{n}\"\n\
+             # --resume refuses a folder that does not exist, so the task makes its own:\n\
+             # a first run starts it, a resubmitted task continues it.\n\
+             mkdir -p \"$out\"\n",
+            dir = quote(&self.slurm_dir().display().to_string()),
+        );
+        self.array_job(&comment, "shard-%a.log", &setup, "\"$out\"")
+    }
+
+    /// An array job of the command: task I runs it with `--shard I/N`, `--resume` and
+    /// `--out OUT` after `setup`; `comment` heads the script.
+    fn array_job(&self, comment: &str, log: &str, setup: &str, out: &str) -> String {
+        let n = self.tasks;
         let mut words = vec![self.program.display().to_string()];
         words.extend(self.command.iter().cloned());
-        let shard_dir = self.slurm_dir().display().to_string();
         format!(
             "#!/bin/bash\n\
-             # cooplearn {name}: {n} array tasks, task I running shard I/{n} (written by\n\
-             # `cooplearn slurm`). Resubmit the array, or one task I with\n\
+             {comment}\
              #   sbatch --array=I {script}\n\
              # to resume what did not finish.\n\
              #SBATCH --array=1-{n}\n\
              {directives}\
              set -euo pipefail\n\
              shard=\"$SLURM_ARRAY_TASK_ID\"\n\
-             out={dir}\"/shard-$shard-of-{n}\"\n\
-             # --resume refuses a folder that does not exist, so the task makes its own:\n\
-             # a first run starts it, a resubmitted task continues it.\n\
-             mkdir -p \"$out\"\n\
+             {setup}\
              exec {command} \\\n    \
              --shard \"$shard/{n}\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --resume \\\n    \
-             --out \"$out\"\n",
-            name = self.name,
+             --out {out}\n",
             script = self.slurm_dir().join(ARRAY_SCRIPT).display(),
-            directives = self.directives(
-                &format!("cooplearn-{}", self.name),
-                self.cpus_per_task,
-                "shard-%a.log"
-            ),
+            directives =
+                self.directives(&format!("cooplearn-{}", self.name), self.cpus_per_task, log),
             command = command_line(&words),
-            dir = quote(&shard_dir),
         )
     }
 
     /// The merge job: every shard folder merged into the output folder. `--force`, so a
     /// job resubmitted after it once finished merges again to the same bytes.
     pub fn merge_script(&self) -> String {
+        let comment = format!(
+            "# cooplearn {name}: merges the {n} shards of {array} into {out}.\n\
+             # Submitted with --dependency=afterok on the array job; cancelled if a task fails.\n",
+            name = self.name,
+            n = self.tasks,
+            array = ARRAY_SCRIPT,
+            out = self.out.display(),
+        );
+        let shards = (1..=self.tasks).map(|i| self.shard_dir(i)).collect();
+        self.merge_job(&comment, "merge", &self.out, shards)
+    }
+
+    /// A job merging `shards` into `out` (`cooplearn merge --force`), named
+    /// `cooplearn-NAME-<job>` and logging to `<job>.log`; `comment` heads the script.
+    fn merge_job(&self, comment: &str, job: &str, out: &Path, shards: Vec<PathBuf>) -> String {
         let mut words = vec![
             self.program.display().to_string(),
             "merge".to_string(),
@@ -208,21 +232,20 @@ impl SlurmJob {
         ];
         words.extend(self.merge_flags.iter().cloned());
         words.push("--out".to_string());
-        words.push(self.out.display().to_string());
-        words.extend((1..=self.tasks).map(|i| self.shard_dir(i).display().to_string()));
+        words.push(out.display().to_string());
+        words.extend(shards.iter().map(|p| p.display().to_string()));
         format!(
             "#!/bin/bash\n\
-             # cooplearn {name}: merges the {n} shards of {array} into {out}.\n\
-             # Submitted with --dependency=afterok on the array job; cancelled if a task fails.\n\
+             {comment}\
              #SBATCH --kill-on-invalid-dep=yes\n\
              {directives}\
              set -euo pipefail\n\
              exec {command}\n",
-            name = self.name,
-            n = self.tasks,
-            array = ARRAY_SCRIPT,
-            out = self.out.display(),
-            directives = self.directives(&format!("cooplearn-{}-merge", self.name), 1, "merge.log"),
+            directives = self.directives(
+                &format!("cooplearn-{}-{job}", self.name),
+                1,
+                &format!("{job}.log")
+            ),
             command = command_line(&words),
         )
     }
@@ -352,70 +375,34 @@ impl StagedJob {
     pub fn array_script(&self) -> String {
         let j = &self.job;
         let n = j.tasks;
-        let mut words = vec![j.program.display().to_string()];
-        words.extend(j.command.iter().cloned());
-        format!(
-            "#!/bin/bash\n\
-             # cooplearn {name}: {n} array tasks, task I running shard I/{n} of the first\n\
+        let out = quote(&j.out.display().to_string());
+        let comment = format!(
+            "# cooplearn {name}: {n} array tasks, task I running shard I/{n} of the first\n\
              # stage not yet complete (written by `cooplearn slurm`); submitted once per\n\
-             # stage by submit.sh. Resubmit one task I with\n\
-             #   sbatch --array=I {script}\n\
-             # to resume what did not finish.\n\
-             #SBATCH --array=1-{n}\n\
-             {directives}\
-             set -euo pipefail\n\
-             shard=\"$SLURM_ARRAY_TASK_ID\"\n\
-             # --resume refuses a folder that does not exist, so the task makes it.\n\
-             mkdir -p {out}\n\
-             exec {command} \\\n    \
-             --shard \"$shard/{n}\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --resume \\\n    \
-             --out {out}\n",
-            name = j.name,
-            script = j.slurm_dir().join(ARRAY_SCRIPT).display(),
-            directives = j.directives(
-                &format!("cooplearn-{}", j.name),
-                j.cpus_per_task,
-                "shard-%a-%A.log"
-            ),
-            command = command_line(&words),
-            out = quote(&j.out.display().to_string()),
-        )
+             # stage by submit.sh. Resubmit one task I with\n",
+            name = j.name
+        );
+        let setup = format!(
+            "# --resume refuses a folder that does not exist, so the task makes it.\n\
+             mkdir -p {out}\n"
+        );
+        j.array_job(&comment, "shard-%a-%A.log", &setup, &out)
     }
 
     /// The merge job of `stage`: its shards merged into `DIR/<stage>`.
     pub fn merge_script(&self, stage: &str) -> String {
         let j = &self.job;
-        let mut words = vec![
-            j.program.display().to_string(),
-            "merge".to_string(),
-            "--force".to_string(),
-        ];
-        words.extend(j.merge_flags.iter().cloned());
-        words.push("--out".to_string());
-        words.push(j.out.join(stage).display().to_string());
-        words.extend((1..=j.tasks).map(|i| {
-            j.out
-                .join(format!("{stage}.shard-{i}-of-{}", j.tasks))
-                .display()
-                .to_string()
-        }));
-        format!(
-            "#!/bin/bash\n\
-             # cooplearn {name}: merges the {n} shards of stage {stage} into {out}.\n\
-             #SBATCH --kill-on-invalid-dep=yes\n\
-             {directives}\
-             set -euo pipefail\n\
-             exec {command}\n",
+        let out = j.out.join(stage);
+        let comment = format!(
+            "# cooplearn {name}: merges the {n} shards of stage {stage} into {out}.\n",
             name = j.name,
             n = j.tasks,
-            out = j.out.join(stage).display(),
-            directives = j.directives(
-                &format!("cooplearn-{}-merge-{stage}", j.name),
-                1,
-                &format!("merge-{stage}.log")
-            ),
-            command = command_line(&words),
-        )
+            out = out.display(),
+        );
+        let shards = (1..=j.tasks)
+            .map(|i| j.out.join(format!("{stage}.shard-{i}-of-{}", j.tasks)))
+            .collect();
+        j.merge_job(&comment, &format!("merge-{stage}"), &out, shards)
     }
 
     /// The last job: the command unsharded over the complete stages.

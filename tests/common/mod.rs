@@ -133,6 +133,19 @@ pub fn run_small(out: &Path, extra: &[&str]) -> Output {
     cooplearn(&args)
 }
 
+/// `readings` at 2 trials per point, missions cut at 20,000 steps and one screened
+/// reading confirmed: the whole search in seconds (nearly every trial censored, so this
+/// pins the pipeline, not the science).
+pub const SMALL_READINGS: [&str; 7] = [
+    "--trials",
+    "2",
+    "--max-steps",
+    "20000",
+    "--confirm",
+    "1",
+    "--quiet",
+];
+
 /// The options that keep `reproduce` small enough for a test: one trial per point, and
 /// the stages beyond the thesis at one or two.
 pub const SMALL_REPRODUCE: [&str; 11] = [
