@@ -140,6 +140,8 @@ fn config(i: usize, starts: usize, goals: usize, max_steps: u64) -> MissionConfi
         start_cells: [StartCells::First, StartCells::Spread][pick(i, 17, 2)],
         goal_list: [GoalSequence::Letters, GoalSequence::Colours][pick(i, 18, 2)],
         counter_prior: [0.0, 0.5, 1.0, 2.0][pick(i, 19, 4)],
+        // The plain engine babbles as the thesis's robots do (§3.3.2).
+        ..MissionConfig::default()
     }
 }
 

@@ -45,6 +45,7 @@ macro_rules! run_args_view {
                 let flags = (self, testbed);
                 $( set_param!(function flags, &self.$flag, &mut p, $field, $fhow $(($frule))?); )*
                 p.fill_faults();
+                p.fill_search();
                 p
             }
         }

@@ -345,6 +345,34 @@ macro_rules! mission_params {
                     #[arg(long, value_name = "D", value_parser = clap::value_parser!(u64).range(..u64::from(u32::MAX)))]
                     downgrade: Option<u64> => into,
             }
+            // Directed search (§5.2, issue 23; docs/MODEL.md, "Directed search"):
+            // unseeded, so a directed point runs its random twin's seeds; `None` in a
+            // sweep that names neither, whose files then have neither column.
+            /// How a robot with nothing to recall moves: random (motor babble) or directed.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            search: Option<$crate::model::exploration::Exploration> {
+                default: None,
+                param: Search, "search", nest 130,
+                spec: $crate::model::exploration::Exploration => into, baseline: no,
+                seed: unseeded,
+                flag: /// How a robot with nothing to recall moves: random (motor babble, §3.3.2) or
+                    /// directed (towards a goal in view within --sense-radius, §5.2) [default: random].
+                    #[arg(long, value_name = "SEARCH")]
+                    search: Option<$crate::model::exploration::Exploration> => into,
+            }
+            /// How far a directed robot sees, in cells; 0 under random search.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            sense_radius: Option<u64> {
+                default: None,
+                param: SenseRadius, "sense radius (cells)", nest 131,
+                spec: u64 => with(sense_radius), baseline: no,
+                seed: unseeded,
+                flag: /// How far, in cells, a directed robot sees along its four lines of sight (at
+                    /// least 1) [default: 10].
+                    #[arg(long, value_name = "R", requires = "search",
+                          value_parser = $crate::experiments::directed::sense_radius_flag)]
+                    sense_radius: Option<u64> => into,
+            }
         }
     };
 }
@@ -583,6 +611,8 @@ impl Point {
             start_cells: self.start_cells,
             goal_list: self.goal_list,
             counter_prior: self.counter_prior,
+            exploration: self.search.unwrap_or_default(),
+            sense_radius: self.sense_radius.map_or(0, |r| r as u32),
         }
     }
 
@@ -590,10 +620,11 @@ impl Point {
     /// limit. Plan fingerprints are made of it; [`Point::id`] is the same identity, typed.
     pub fn key(&self) -> String {
         format!(
-            "{};max_steps={}{}",
+            "{};max_steps={}{}{}",
             self.seed_key(),
             self.max_steps,
-            self.fault_key()
+            self.fault_key(),
+            self.search_key()
         )
     }
 
@@ -625,6 +656,7 @@ impl Point {
     /// prior to those at finite k. A policy of "none" is the same as no sharing.
     pub fn normalised(mut self) -> Point {
         self.fill_faults();
+        self.fill_search();
         if self.policy == PolicyKind::None {
             self.sharing = false;
         }
@@ -732,7 +764,9 @@ mod tests {
                 "alarm",
                 "alarm_window",
                 "alarm_warmup",
-                "downgrade"
+                "downgrade",
+                "search",
+                "sense_radius"
             ],
             "the nesting of a sweep's axes, slowest first"
         );
@@ -749,6 +783,8 @@ mod tests {
         point.testbed_hash = "h".into();
         point.faults = Some(Default::default());
         point.fill_faults();
+        point.search = Some(Default::default());
+        point.fill_search();
         let json = serde_json::to_value(&point).unwrap();
         let fields: Vec<&str> = json
             .as_object()

@@ -18,6 +18,7 @@ use crate::model::policy::{check_counter_prior, check_tau, K};
 use crate::model::testbed::{self, Testbed, TestbedError, KIRKE1998_NAME};
 use crate::stats::TTest;
 
+mod directed;
 mod faults;
 mod figure;
 mod texts;

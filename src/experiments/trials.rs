@@ -348,17 +348,26 @@ pub fn columns() -> Vec<String> {
 /// The columns of `trials.csv` in a sweep that names faults, an alarm or a downgrade:
 /// [`columns`] with the points' and the measures' fault columns.
 pub fn fault_columns() -> Vec<String> {
+    columns_of(true, false)
+}
+
+/// The columns of `trials.csv` in a sweep that names faults (or an alarm or a
+/// downgrade) if `faults`, and a search or a sense radius if `search`: [`columns`] with
+/// those parameters' columns, and the fault measures with the faults.
+pub fn columns_of(faults: bool, search: bool) -> Vec<String> {
     let point = Point {
-        faults: Some(Default::default()),
+        faults: faults.then(Default::default),
+        search: search.then(Default::default),
         ..Point::unset()
     }
     .normalised();
+    let m = TeamMeasures::default().with_fault_columns(faults);
     let record = TrialRecord {
-        faulty_robots: Some(0),
-        alarms: Some(0),
-        false_alarms: Some(0),
-        detection_step: Some(None),
-        detection_delay: Some(None),
+        faulty_robots: m.faulty_robots,
+        alarms: m.alarms,
+        false_alarms: m.false_alarms,
+        detection_step: m.detection_step,
+        detection_delay: m.detection_delay,
         ..TrialRecord::blank(&point, 0, 0)
     };
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -369,15 +378,12 @@ pub fn fault_columns() -> Vec<String> {
     header.iter().map(str::to_string).collect()
 }
 
-/// Checks a trials file's header against [`columns`] (or [`fault_columns`], for a file
-/// with a `faults` column); the message names the first column that is not where it
-/// belongs.
+/// Checks a trials file's header against [`columns_of`] the parameters it names (a
+/// `faults` column for faults, a `search` column for a search); the message names the
+/// first column that is not where it belongs.
 fn check_header(header: &csv::StringRecord) -> Result<(), String> {
-    let columns = if header.iter().any(|c| c == "faults") {
-        fault_columns()
-    } else {
-        columns()
-    };
+    let names = |c: &str| header.iter().any(|h| h == c);
+    let columns = columns_of(names("faults"), names("search"));
     let want: Vec<&str> = columns.iter().map(String::as_str).collect();
     let got: Vec<&str> = header.iter().collect();
     let Some(i) = (0..want.len().max(got.len())).find(|&i| got.get(i) != want.get(i)) else {

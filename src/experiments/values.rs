@@ -2,6 +2,7 @@
 
 use std::fmt;
 
+use crate::model::exploration::Exploration;
 use crate::model::memory::Mismatch;
 use crate::model::mission::{
     CreditFor, FaultList, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute,
@@ -242,5 +243,6 @@ enum_param!(
     Mismatch,
     Blocked,
     StartCells,
-    GoalSequence
+    GoalSequence,
+    Exploration
 );

@@ -68,6 +68,7 @@ pub(crate) fn not_one_of(s: &str, noun: &str, names: &[&str]) -> String {
 }
 
 pub mod bus;
+pub mod exploration;
 pub mod goals;
 pub mod memory;
 pub mod mission;

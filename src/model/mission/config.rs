@@ -1,5 +1,6 @@
 //! What a mission is (§4.1, §4.2.3): its team, goals, co-operation and limits, and the one check that it fits its testbed.
 
+use crate::model::exploration::Exploration;
 use crate::model::memory::Mismatch;
 use crate::model::policy::{check_counter_prior, Credit, Policy, K};
 use crate::model::robot::Blocked;
@@ -36,6 +37,10 @@ pub struct MissionConfig {
     pub goal_list: GoalSequence,
     /// The value every peer counter c[j][i] starts at (§3.3.5: 0); beyond the thesis.
     pub counter_prior: f64,
+    /// How a robot with nothing to recall moves: babbling (§3.3.2) or directed (§5.2).
+    pub exploration: Exploration,
+    /// How far, in cells, a directed robot sees (unused by random search).
+    pub sense_radius: u32,
 }
 
 impl Default for MissionConfig {
@@ -54,6 +59,8 @@ impl Default for MissionConfig {
             start_cells: StartCells::First,
             goal_list: GoalSequence::Letters,
             counter_prior: 0.0,
+            exploration: Exploration::Random,
+            sense_radius: 0,
         }
     }
 }

@@ -415,7 +415,7 @@ mod tests {
         assert_eq!(m.team()[0].tally().routes_received, 1);
         assert!(m.team()[0].memory().replaying().is_some());
         for _ in 0..6 {
-            m.act::<false, false>(0); // the scene's `blocked` is `retry`
+            m.act::<false, false, false>(0); // the scene's `blocked` is `retry`
         }
         assert!(
             m.team()[0].goals().is_empty(),
@@ -640,12 +640,12 @@ mod tests {
         m.act_as(0, Right); // faces B again: B is reached, and leads on to C
         assert_eq!(m.team()[0].tally().subgoals_achieved, 1);
         for _ in 0..walk_b_to_c.len() {
-            m.act::<false, false>(0); // the scene's `blocked` is `retry`
+            m.act::<false, false, false>(0); // the scene's `blocked` is `retry`
         }
         assert_eq!(m.team()[0].tally().subgoals_achieved, 2, "C reached");
         assert_eq!(m.bus().total().cm, 1);
         for _ in 0..route_c_to_a(&t).len() {
-            m.act::<false, false>(0); // the scene's `blocked` is `retry`
+            m.act::<false, false, false>(0); // the scene's `blocked` is `retry`
         }
         assert!(m.team()[0].goals().is_empty(), "A reached");
         assert_eq!(m.team()[0].memory().mismatches(), 0);

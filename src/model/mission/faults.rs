@@ -801,7 +801,7 @@ mod tests {
                 if m.team()[0].memory().replaying().is_none() {
                     break;
                 }
-                m.act::<false, true>(0);
+                m.act::<false, true, false>(0);
             }
             assert_eq!(
                 m.team()[0].memory().mismatches(),

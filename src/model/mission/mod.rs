@@ -11,6 +11,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::model::bus::{Bus, Message};
+use crate::model::exploration::{self, Exploration};
 use crate::model::goals::{Goal, GoalList};
 use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{PeerCounters, Policy};
@@ -109,6 +110,28 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
     seed: u64,
     /// Faults, alarm and downgrade (§5.2), if any is set ([`Mission::set_malfunction`]).
     trouble: Option<Box<Trouble>>,
+}
+
+/// Calls `$self.$f::<CEASE, TROUBLED, DIRECTED>()` with the mission's `blocked` rule,
+/// whether it has a malfunction and whether its search is directed: the one place these
+/// are looked at ([`Mission::step`], the run loop).
+macro_rules! by_kind {
+    ($self:ident, $f:ident) => {
+        match (
+            $self.config.blocked,
+            $self.trouble.is_some(),
+            $self.config.exploration,
+        ) {
+            (Blocked::Retry, false, Exploration::Random) => $self.$f::<false, false, false>(),
+            (Blocked::Retry, true, Exploration::Random) => $self.$f::<false, true, false>(),
+            (Blocked::Cease, false, Exploration::Random) => $self.$f::<true, false, false>(),
+            (Blocked::Cease, true, Exploration::Random) => $self.$f::<true, true, false>(),
+            (Blocked::Retry, false, Exploration::Directed) => $self.$f::<false, false, true>(),
+            (Blocked::Retry, true, Exploration::Directed) => $self.$f::<false, true, true>(),
+            (Blocked::Cease, false, Exploration::Directed) => $self.$f::<true, false, true>(),
+            (Blocked::Cease, true, Exploration::Directed) => $self.$f::<true, true, true>(),
+        }
+    };
 }
 
 impl<'t> Mission<'t> {
@@ -309,12 +332,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// step, and message delivery"). §3.3.1: "If the robot achieves all its goals ... it
     /// stops searching and remains still".
     pub fn step(&mut self) {
-        match (self.config.blocked, self.trouble.is_some()) {
-            (Blocked::Retry, false) => self.step_as::<false, false>(),
-            (Blocked::Retry, true) => self.step_as::<false, true>(),
-            (Blocked::Cease, false) => self.step_as::<true, false>(),
-            (Blocked::Cease, true) => self.step_as::<true, true>(),
-        }
+        by_kind!(self, step_as)
     }
 
     /// Steps until the mission is over, and reports it.
@@ -323,37 +341,34 @@ impl<'t, R: Recorder> Mission<'t, R> {
         self.result()
     }
 
-    /// Steps until the mission is over. The `blocked` option and whether the mission has
-    /// a malfunction (§5.2) are chosen here, once per mission, not at every babble or
-    /// step: each pair gets a step loop of its own, carrying only the checks it needs, so
-    /// a healthy mission tests no fault (docs/PERFORMANCE.md, "Options off the hot
-    /// path").
+    /// Steps until the mission is over. The `blocked` option, whether the mission has
+    /// a malfunction (§5.2) and its exploration (random or directed search, §5.2) are
+    /// chosen here, once per mission, not at every babble or step: each combination gets
+    /// a step loop of its own, carrying only the checks it needs, so a healthy mission
+    /// tests no fault and a babbling one looks at no distant cue (docs/PERFORMANCE.md,
+    /// "Options off the hot path").
     fn run_to_end(&mut self) {
-        match (self.config.blocked, self.trouble.is_some()) {
-            (Blocked::Retry, false) => self.run_as::<false, false>(),
-            (Blocked::Retry, true) => self.run_as::<false, true>(),
-            (Blocked::Cease, false) => self.run_as::<true, false>(),
-            (Blocked::Cease, true) => self.run_as::<true, true>(),
-        }
+        by_kind!(self, run_as)
     }
 
     #[inline(never)]
-    fn run_as<const CEASE: bool, const TROUBLED: bool>(&mut self) {
+    fn run_as<const CEASE: bool, const TROUBLED: bool, const DIRECTED: bool>(&mut self) {
         while !self.is_over() {
-            self.step_as::<CEASE, TROUBLED>();
+            self.step_as::<CEASE, TROUBLED, DIRECTED>();
         }
     }
 
     /// [`Mission::step`] under the `blocked` rule `CEASE` names (`cease` if true), with
-    /// the malfunction's faults, alarm and downgrade if `TROUBLED`.
+    /// the malfunction's faults, alarm and downgrade if `TROUBLED`, and directed search
+    /// if `DIRECTED`.
     #[inline(always)]
-    fn step_as<const CEASE: bool, const TROUBLED: bool>(&mut self) {
+    fn step_as<const CEASE: bool, const TROUBLED: bool, const DIRECTED: bool>(&mut self) {
         self.time += 1;
         for r in 0..self.team.len() {
             if !self.team[r].goals.is_empty() {
                 // `take` notes when the robot achieves its last goal: goals go only on
                 // an arrival, so only an arrival needs the check.
-                self.act::<CEASE, TROUBLED>(r);
+                self.act::<CEASE, TROUBLED, DIRECTED>(r);
                 debug_assert!(!self.team[r].goals.is_empty() || self.team[r].finished_at.is_some());
             }
         }
@@ -364,16 +379,36 @@ impl<'t, R: Recorder> Mission<'t, R> {
 
     /// §3.3.2: recall the next SAP, babbling ("motor babble") on a null action, and take
     /// the action. A babbling robot facing an obstacle draws as the `blocked` option
-    /// says ([`Blocked::babble`]; `CEASE` is `cease`).
+    /// says ([`Blocked::babble`]; `CEASE` is `cease`). Under directed search (§5.2,
+    /// `DIRECTED`) a robot with nothing to recall first looks for a goal in view
+    /// ([`Mission::directed`]); recalling comes first either way.
     #[inline(always)]
-    fn act<const CEASE: bool, const TROUBLED: bool>(&mut self, r: usize) {
+    fn act<const CEASE: bool, const TROUBLED: bool, const DIRECTED: bool>(&mut self, r: usize) {
         let action = match self.team[r].memory.recalled_action() {
             Some(a) if TROUBLED && self.has_fault(r) => self.recalled(r, a),
             Some(a) => a,
+            None if DIRECTED => self.directed(r),
             None if CEASE => Blocked::Cease.babble(self.team[r].pose, self.testbed, &mut self.rng),
             None => Action::babble(&mut self.rng),
         };
         self.take::<TROUBLED>(r, action);
+    }
+
+    /// §5.2, "more deterministic search algorithms ... which can detect goals at a
+    /// distance and move towards them": robot `r`, with nothing to recall, steps towards
+    /// the nearest of its goals in view ([`exploration::toward_goal`], drawing nothing),
+    /// or babbles as a random robot does, with the same one draw, if it sees none
+    /// (docs/MODEL.md, "Directed search"). Out of line: only directed missions call it.
+    #[inline(never)]
+    fn directed(&mut self, r: usize) -> Action {
+        let m = &self.team[r];
+        let radius = self.config.sense_radius;
+        exploration::toward_goal(m.pose, self.testbed, radius, |c| m.goals.contains(c))
+            .unwrap_or_else(|| {
+                self.config
+                    .blocked
+                    .babble(m.pose, self.testbed, &mut self.rng)
+            })
     }
 
     /// §3.3.1, §3.3.2: robot `r` takes `action`, senses the cell in front and records the
