@@ -358,6 +358,72 @@ fn reading_flags() {
     }
 }
 
+/// §5.2's directed search is `--search directed` with `--sense-radius R`: without either
+/// flag the JSON has neither key and the mission is today's; `--search random` is the
+/// same mission, naming both keys (the radius 0, as it has no effect); directed search
+/// changes the mission and the text says so; a bad value is one message naming the
+/// flag, with no output.
+#[test]
+fn search_flags() {
+    let base = [
+        "--goals", "16", "--robots", "6", "--k", "0.5", "--seed", "3",
+    ];
+    let plain = run_json(&base);
+    assert!(plain["config"].get("search").is_none(), "{plain}");
+    assert!(plain["config"].get("sense_radius").is_none());
+    let with = |extra: &[&'static str]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        run_json(&args)
+    };
+    let random = with(&["--search", "random"]);
+    assert_eq!(random["config"]["search"], "random");
+    assert_eq!(random["config"]["sense_radius"], 0);
+    assert_eq!(random["robots"], plain["robots"], "the same mission");
+    assert_eq!(random["robot_steps"], plain["robot_steps"]);
+    let directed = with(&["--search", "directed"]);
+    assert_eq!(directed["config"]["sense_radius"], 10, "the default radius");
+    assert_ne!(directed["robot_steps"], plain["robot_steps"]);
+    let near = with(&["--search", "directed", "--sense-radius", "2"]);
+    assert_eq!(near["config"]["sense_radius"], 2);
+    assert_ne!(near["robot_steps"], directed["robot_steps"]);
+    let mut text = vec!["run"];
+    text.extend_from_slice(&base);
+    text.extend(["--search", "directed", "--sense-radius", "2"]);
+    let o = cooplearn(&text);
+    ok(&o);
+    assert!(
+        stdout(&o).contains(", directed search (sense radius 2),"),
+        "{}",
+        stdout(&o)
+    );
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--search", "foo"],
+            "invalid value 'foo' for '--search <SEARCH>': 'foo' is not a search: expected \
+             'random' or 'directed'",
+        ),
+        (
+            &["--search", "directed", "--sense-radius", "0"],
+            "invalid value '0' for '--sense-radius <R>': must be at least 1 cell",
+        ),
+        (
+            &["--search", "directed", "--sense-radius", "x"],
+            "invalid value 'x' for '--sense-radius <R>': 'x' is not a number of cells",
+        ),
+        (&["--sense-radius", "3"], "--search <SEARCH>"),
+    ];
+    for (args, want) in cases {
+        let mut all = vec!["run", "--json"];
+        all.extend_from_slice(args);
+        let o = cooplearn(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{args:?}: no output");
+        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+    }
+}
+
 /// The co-operation policies, credit readings and goal orders are flags of `run`, and the
 /// JSON names them.
 #[test]

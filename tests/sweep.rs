@@ -553,6 +553,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--subgoal-trials",
         "1",
+        "--directed-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -563,10 +565,11 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 8: thesis design: 0/114 trials\n",
-        "stage 2 of 8: recheck: 0/57 trials\n",
-        "stage 5 of 8: large-teams: 0/",
-        "stage 8 of 8: subgoals: 0/",
+        "stage 1 of 9: thesis design: 0/114 trials\n",
+        "stage 2 of 9: recheck: 0/57 trials\n",
+        "stage 5 of 9: large-teams: 0/",
+        "stage 8 of 9: subgoals: 0/",
+        "stage 9 of 9: directed: 0/20 trials\n",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -614,6 +617,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "global-goals",
         "global-population",
         "subgoals",
+        "directed",
     ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
@@ -630,6 +634,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "## The local approximation on Experiment 3",
         "## The local approximation on Experiment 4",
         "## The subgoal ratio",
+        "## Directed search",
+        "| directed | 2 | ",
         "| 16 | 2 | ",
         "| newest | 2 | ",
         "![Figure 1.1: ",

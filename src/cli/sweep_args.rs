@@ -117,8 +117,12 @@ pub struct ReproduceArgs {
     /// skip.
     #[arg(long, default_value_t = 30, value_name = "N")]
     pub subgoal_trials: u32,
+    /// Trials per point of Experiment 2 under random and directed search
+    /// (experiments/directed.json); 0 to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub directed_trials: u32,
     /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
-    /// larger teams, global rules or subgoal ratio.
+    /// larger teams, global rules, subgoal ratio or directed search.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -139,6 +143,7 @@ impl ReproduceArgs {
             self.global_goals_trials,
             self.global_population_trials,
             self.subgoal_trials,
+            self.directed_trials,
         ]
     }
 

@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 7] = [
+pub const EXTENSIONS: [BuiltIn; 8] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -75,6 +75,12 @@ pub const EXTENSIONS: [BuiltIn; 7] = [
         spec: include_str!("../../experiments/subgoals.json"),
         about: "The subgoal ratio (§5.2): the share of RGCs asking for a subgoal across k, \
                 under each reading of which goal an RGC asks about",
+    },
+    BuiltIn {
+        name: "directed",
+        spec: include_str!("../../experiments/directed.json"),
+        about: "Directed search (§5.2): Experiment 2's k sweep under random search and under \
+                robots that see their goals at a distance and walk to them",
     },
     BuiltIn {
         name: "malfunction",

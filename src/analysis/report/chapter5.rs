@@ -155,3 +155,110 @@ pub(super) fn subgoal_ratio(w: &mut String, run: &RunData<'_>) -> fmt::Result {
     writeln!(w)?;
     super::beyond::links(w, run)
 }
+
+/// What one search's points show about the effect of k on mission time: the mean
+/// coefficient of variation (spread), the mean standardised increase over k = ∞ (the
+/// increase over the root mean square of the two standard deviations) and how many
+/// increases are significant.
+#[derive(Default)]
+struct Clarity {
+    spread: Vec<f64>,
+    effects: Vec<f64>,
+    significant: usize,
+    points: usize,
+}
+
+/// §5.2's directed search: Experiment 2's k sweep under random and directed search,
+/// with the spread of mission time and the increase over k = ∞ at each k, and for each
+/// search how clear the effect of k is (a `directed` run).
+pub(super) fn directed_search(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+    let plan = &run.manifest.plan;
+    let samples = run.samples();
+    writeln!(w, "## Directed search\n")?;
+    writeln!(
+        w,
+        "§5.2: \"It would be helpful to test the effectiveness of co-operative learning with \
+         more deterministic search algorithms. … which can detect goals at a distance and move \
+         towards them. Such algorithms would give a clearer view of the effects of co-operative \
+         learning, instead of the “blurred” view given by a totally random algorithm.\" `{}` \
+         ({} trials per point, folder `{}`): Experiment 2 under random search (the thesis's \
+         motor babble) and directed search (docs/MODEL.md, \"Directed search\"). For each k: \
+         mean mission time, its coefficient of variation (sd over mean: the spread), and the \
+         increase over k = ∞ with its {} interval.\n\n\
+         | search | k | mission time | CV | mission time − k = ∞ | map contribution − k = ∞ |\n\
+         |---|---|---|---|---|---|",
+        plan.name,
+        plan.trials,
+        run.folder,
+        pct(Some(plan.confidence))
+    )?;
+    let searches = distinct(&plan.points, |p| p.search);
+    let mut clarity: Vec<Clarity> = searches.iter().map(|_| Clarity::default()).collect();
+    // Search by search, each over k in plan order.
+    let points = searches.iter().enumerate().flat_map(|(s, &search)| {
+        plan.points
+            .iter()
+            .filter(move |p| p.search == search && p.k != Some(K::Infinite))
+            .map(move |p| (s, p))
+    });
+    for (s, p) in points {
+        let base = plan
+            .points
+            .iter()
+            .find(|q| q.k == Some(K::Infinite) && q.search == p.search);
+        let times = samples.values(p, TIME).0;
+        let mean = stats::mean(&times);
+        let cv = mean.zip(stats::sample_sd(&times)).map(|(m, sd)| sd / m);
+        let c = &mut clarity[s];
+        c.points += 1;
+        c.spread.extend(cv);
+        if let Some(b) = base {
+            let base_times = samples.values(b, TIME).0;
+            let cmp = stats::compare(&base_times, &times, plan.confidence, plan.test);
+            let rms = stats::sample_sd(&base_times)
+                .zip(stats::sample_sd(&times))
+                .map(|(x, y)| ((x * x + y * y) / 2.0).sqrt())
+                .filter(|&r| r > 0.0);
+            c.effects
+                .extend(cmp.difference.zip(rms).map(|(d, r)| d.abs() / r));
+            c.significant += usize::from(cmp.significant() == Some(true));
+        }
+        let cell = |metric| {
+            base.map_or("–".to_string(), |b| {
+                difference(plan, &samples, (b, p), metric)
+            })
+        };
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} |",
+            p.get(Param::Search),
+            p.k.map_or("–".to_string(), |k| k.to_string()),
+            mean.map_or("–".to_string(), |m| super::numbers::thousands(m)),
+            super::numbers::two(cv),
+            cell(TIME),
+            cell(MC)
+        )?;
+    }
+    writeln!(
+        w,
+        "\nHow clear the effect of k on mission time is, by search: the mean CV over the \
+         finite k (smaller is a less blurred view), the mean standardised increase over k = ∞ \
+         (|increase| over the root mean square of the two sds; larger is a clearer effect) and \
+         the k whose increase is significant.\n\n\
+         | search | mean CV | mean standardised increase | significant increases |\n\
+         |---|---|---|---|"
+    )?;
+    for (s, c) in searches.iter().zip(&clarity) {
+        writeln!(
+            w,
+            "| {} | {} | {} | {} of {} |",
+            s.map_or("random", |s| s.name()),
+            super::numbers::two(stats::mean(&c.spread)),
+            super::numbers::two(stats::mean(&c.effects)),
+            c.significant,
+            c.points
+        )?;
+    }
+    writeln!(w)?;
+    super::beyond::links(w, run)
+}
