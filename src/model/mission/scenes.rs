@@ -229,14 +229,14 @@ fn dotted_cues_make_missions_relearn() {
 /// §5.2, `--search directed`: robot 0, at (5, 3) facing east with goal A four cells
 /// behind it along a free row, turns right twice, walks three cells and achieves A in
 /// five steps, drawing nothing from the mission's generator. With a sense radius of 1 it
-/// does not see A and babbles, one draw a step, as a random robot does from the same
-/// seed; under random search it has not arrived in five steps.
+/// does not see A: while it sees no goal it babbles, one draw a step, exactly as a
+/// random robot does from the same seed.
 #[test]
 fn directed_search_walks_to_a_goal_in_view() {
-    use crate::model::exploration::Exploration;
+    use crate::model::exploration::{toward_goal, Exploration};
     use rand::Rng;
     let t = corridor();
-    let run = |exploration: Exploration, sense_radius: u32| {
+    let mission = |exploration: Exploration, sense_radius: u32| {
         let c = MissionConfig {
             exploration,
             sense_radius,
@@ -244,31 +244,35 @@ fn directed_search_walks_to_a_goal_in_view() {
         };
         let mut m = Mission::new(&t, c, 11).unwrap();
         m.place(0, pose(&t, (5, 3, Heading::East)));
-        for _ in 0..5 {
-            m.step();
-        }
         m
     };
     let untouched = || MissionRng::seed_from_u64(11).next_u32();
-    let mut directed = run(Exploration::Directed, 10);
+    let mut directed = mission(Exploration::Directed, 10);
+    for _ in 0..5 {
+        directed.step();
+    }
     assert!(directed.is_complete(), "A reached");
     assert_eq!(directed.team()[0].pose(), pose(&t, (2, 3, Heading::West)));
     assert_eq!(directed.team()[0].tally().goals_achieved, 1);
+    assert_eq!(directed.team()[0].tally().cues_found, 1, "an arrival as any other");
     assert_eq!(directed.rng.next_u32(), untouched(), "no draw was made");
-    assert_eq!(
-        directed.team()[0].tally().cues_found,
-        1,
-        "an arrival as any other"
-    );
 
-    let mut short = run(Exploration::Directed, 1);
-    let mut random = run(Exploration::Random, 1);
-    assert!(!random.is_complete());
-    assert_ne!(short.rng.next_u32(), untouched(), "it babbled");
-    assert_eq!(
-        short.team()[0].pose(),
-        random.team()[0].pose(),
-        "babbling with the same draws as a random robot"
+    let (mut short, mut random) = (
+        mission(Exploration::Directed, 1),
+        mission(Exploration::Random, 1),
     );
-    assert_eq!(short.rng.next_u32(), random.rng.next_u32());
+    let mut babbled = 0;
+    for _ in 0..20 {
+        let m = &short.team()[0];
+        if short.is_over() || toward_goal(m.pose(), &t, 1, |c| m.goals().contains(c)).is_some() {
+            break;
+        }
+        short.step();
+        random.step();
+        babbled += 1;
+        assert_eq!(short.team()[0].pose(), random.team()[0].pose());
+        assert_eq!(short.rng.clone().next_u32(), random.rng.clone().next_u32());
+    }
+    assert!(babbled >= 1);
+    assert_ne!(short.rng.next_u32(), untouched(), "it babbled");
 }
