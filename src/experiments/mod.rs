@@ -9,6 +9,7 @@ pub mod inputs;
 pub mod lock;
 pub mod merge;
 pub mod metrics;
+pub mod normalise;
 pub mod outcome;
 pub mod params;
 pub mod plan;

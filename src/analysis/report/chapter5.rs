@@ -2,7 +2,7 @@
 
 use std::fmt::{self, Write as _};
 
-use super::numbers::{fmt_difference, pct};
+use super::numbers::{fmt_difference, pct, thousands, two};
 use super::RunData;
 use crate::experiments::tables::Samples;
 use crate::experiments::{Metric, Param, Plan, Point};
@@ -168,6 +168,51 @@ struct Clarity {
     points: usize,
 }
 
+/// One row of the directed-search table: point `p` against the k = ∞ point of its
+/// search, its numbers added to its search's `clarity`.
+fn directed_row(
+    w: &mut String,
+    (plan, samples): (&Plan, &Samples<'_>),
+    p: &Point,
+    c: &mut Clarity,
+) -> fmt::Result {
+    let base = plan
+        .points
+        .iter()
+        .find(|q| q.k == Some(K::Infinite) && q.search == p.search);
+    let times = samples.values(p, TIME).0;
+    let mean = stats::mean(&times);
+    let cv = mean.zip(stats::sample_sd(&times)).map(|(m, sd)| sd / m);
+    c.points += 1;
+    c.spread.extend(cv);
+    if let Some(b) = base {
+        let base_times = samples.values(b, TIME).0;
+        let cmp = stats::compare(&base_times, &times, plan.confidence, plan.test);
+        let rms = stats::sample_sd(&base_times)
+            .zip(stats::sample_sd(&times))
+            .map(|(x, y)| ((x * x + y * y) / 2.0).sqrt())
+            .filter(|&r| r > 0.0);
+        c.effects
+            .extend(cmp.difference.zip(rms).map(|(d, r)| d.abs() / r));
+        c.significant += usize::from(cmp.significant() == Some(true));
+    }
+    let cell = |metric| {
+        base.map_or("–".to_string(), |b| {
+            difference(plan, samples, (b, p), metric)
+        })
+    };
+    writeln!(
+        w,
+        "| {} | {} | {} | {} | {} | {} |",
+        p.get(Param::Search),
+        p.k.map_or("–".to_string(), |k| k.to_string()),
+        mean.map_or("–".to_string(), thousands),
+        two(cv),
+        cell(TIME),
+        cell(MC)
+    )
+}
+
 /// §5.2's directed search: Experiment 2's k sweep under random and directed search,
 /// with the spread of mission time and the increase over k = ∞ at each k, and for each
 /// search how clear the effect of k is (a `directed` run).
@@ -195,49 +240,12 @@ pub(super) fn directed_search(w: &mut String, run: &RunData<'_>) -> fmt::Result 
     let searches = distinct(&plan.points, |p| p.search);
     let mut clarity: Vec<Clarity> = searches.iter().map(|_| Clarity::default()).collect();
     // Search by search, each over k in plan order.
-    let points = searches.iter().enumerate().flat_map(|(s, &search)| {
-        plan.points
-            .iter()
-            .filter(move |p| p.search == search && p.k != Some(K::Infinite))
-            .map(move |p| (s, p))
-    });
-    for (s, p) in points {
-        let base = plan
-            .points
-            .iter()
-            .find(|q| q.k == Some(K::Infinite) && q.search == p.search);
-        let times = samples.values(p, TIME).0;
-        let mean = stats::mean(&times);
-        let cv = mean.zip(stats::sample_sd(&times)).map(|(m, sd)| sd / m);
-        let c = &mut clarity[s];
-        c.points += 1;
-        c.spread.extend(cv);
-        if let Some(b) = base {
-            let base_times = samples.values(b, TIME).0;
-            let cmp = stats::compare(&base_times, &times, plan.confidence, plan.test);
-            let rms = stats::sample_sd(&base_times)
-                .zip(stats::sample_sd(&times))
-                .map(|(x, y)| ((x * x + y * y) / 2.0).sqrt())
-                .filter(|&r| r > 0.0);
-            c.effects
-                .extend(cmp.difference.zip(rms).map(|(d, r)| d.abs() / r));
-            c.significant += usize::from(cmp.significant() == Some(true));
+    for (s, &search) in searches.iter().enumerate() {
+        for p in plan.points.iter().filter(|p| p.search == search) {
+            if p.k != Some(K::Infinite) {
+                directed_row(w, (plan, &samples), p, &mut clarity[s])?;
+            }
         }
-        let cell = |metric| {
-            base.map_or("–".to_string(), |b| {
-                difference(plan, &samples, (b, p), metric)
-            })
-        };
-        writeln!(
-            w,
-            "| {} | {} | {} | {} | {} | {} |",
-            p.get(Param::Search),
-            p.k.map_or("–".to_string(), |k| k.to_string()),
-            mean.map_or("–".to_string(), |m| super::numbers::thousands(m)),
-            super::numbers::two(cv),
-            cell(TIME),
-            cell(MC)
-        )?;
     }
     writeln!(
         w,
@@ -253,8 +261,8 @@ pub(super) fn directed_search(w: &mut String, run: &RunData<'_>) -> fmt::Result 
             w,
             "| {} | {} | {} | {} of {} |",
             s.map_or("random", |s| s.name()),
-            super::numbers::two(stats::mean(&c.spread)),
-            super::numbers::two(stats::mean(&c.effects)),
+            two(stats::mean(&c.spread)),
+            two(stats::mean(&c.effects)),
             c.significant,
             c.points
         )?;

@@ -254,7 +254,11 @@ fn directed_search_walks_to_a_goal_in_view() {
     assert!(directed.is_complete(), "A reached");
     assert_eq!(directed.team()[0].pose(), pose(&t, (2, 3, Heading::West)));
     assert_eq!(directed.team()[0].tally().goals_achieved, 1);
-    assert_eq!(directed.team()[0].tally().cues_found, 1, "an arrival as any other");
+    assert_eq!(
+        directed.team()[0].tally().cues_found,
+        1,
+        "an arrival as any other"
+    );
     assert_eq!(directed.rng.next_u32(), untouched(), "no draw was made");
 
     let (mut short, mut random) = (
