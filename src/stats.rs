@@ -96,6 +96,24 @@ pub fn sample_sd(xs: &[f64]) -> Option<f64> {
     finite((ss / (xs.len() - 1) as f64).sqrt())
 }
 
+/// Pearson's correlation of the pairs `(x, y)`; `None` with fewer than 3 pairs or when
+/// either coordinate is constant.
+pub fn correlation(pairs: &[(f64, f64)]) -> Option<f64> {
+    if pairs.len() < 3 {
+        return None;
+    }
+    let xs: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+    let ys: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+    let (mx, my) = (mean(&xs)?, mean(&ys)?);
+    let sxy: f64 = pairs.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let syy: f64 = ys.iter().map(|y| (y - my).powi(2)).sum();
+    (sxx > 0.0 && syy > 0.0)
+        .then(|| finite(sxy / (sxx * syy).sqrt()))
+        .flatten()
+        .map(|r| r.clamp(-1.0, 1.0))
+}
+
 /// Mean, standard deviation and two-sided Student's t interval for the mean.
 ///
 /// The interval is `mean ± t_{1-(1-c)/2, n-1} · sd/√n`. With `n == 0` everything is
@@ -687,6 +705,19 @@ mod tests {
             (c.baseline_mean, c.treatment_mean, c.difference),
             (None, None, None)
         );
+    }
+
+    #[test]
+    fn correlation_of_lines_and_of_nothing() {
+        let up = [(1.0, 2.0), (2.0, 4.0), (3.0, 6.0)];
+        assert!((correlation(&up).unwrap() - 1.0).abs() < 1e-12);
+        let down = [(1.0, 3.0), (2.0, 2.0), (3.0, 1.0)];
+        assert!((correlation(&down).unwrap() + 1.0).abs() < 1e-12);
+        // x = 1, 2, 3, 4 against y = 1, 3, 2, 4: r = 0.8 by hand (sxy 4, sxx 5, syy 5).
+        let some = [(1.0, 1.0), (2.0, 3.0), (3.0, 2.0), (4.0, 4.0)];
+        assert!((correlation(&some).unwrap() - 0.8).abs() < 1e-12);
+        assert_eq!(correlation(&up[..2]), None);
+        assert_eq!(correlation(&[(1.0, 1.0), (1.0, 2.0), (1.0, 3.0)]), None);
     }
 
     #[test]

@@ -634,6 +634,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "## The local approximation on Experiment 3",
         "## The local approximation on Experiment 4",
         "## The subgoal ratio",
+        "Would the subgoal share explain the asymmetry?",
+        "| newest | ",
         "## Directed search",
         "| directed | 2 | ",
         "| 16 | 2 | ",

@@ -153,7 +153,71 @@ pub(super) fn subgoal_ratio(w: &mut String, run: &RunData<'_>) -> fmt::Result {
         )?;
     }
     writeln!(w)?;
+    subgoal_verdict(w, plan, &samples)?;
     super::beyond::links(w, run)
+}
+
+/// §5.2's question of the subgoal ratio, answered from the table above: for each reading,
+/// the share of RGCs asking for a subgoal at the smallest k, at k = 1.5 and 2 (the
+/// asymmetry's two sides) and at the largest k, whether it grows as k falls, and its
+/// correlation across the finite k with the mission-time increase over k = ∞.
+fn subgoal_verdict(w: &mut String, plan: &Plan, samples: &Samples<'_>) -> fmt::Result {
+    writeln!(
+        w,
+        "Would the subgoal share explain the asymmetry? It would grow as k falls, and rise \
+         with the increase in mission time over k = ∞ (a correlation near +1 across the \
+         finite k). Means over the trials; the correlation is Pearson's over the points.\n\n\
+         | rgc_goal | share at the smallest k | at k = 1.5 | at k = 2 | at the largest k | as k \
+         falls | correlation with the mission-time increase |\n|---|---|---|---|---|---|---|"
+    )?;
+    for reading in distinct(&plan.points, |p| p.rgc_goal) {
+        // (k, mean share, mean increase) at each finite k, in plan order.
+        let rows: Vec<(f64, Option<f64>, Option<f64>)> = plan
+            .points
+            .iter()
+            .filter(|p| p.rgc_goal == reading)
+            .filter_map(|p| match p.k {
+                Some(K::Finite(k)) => Some((k, p)),
+                _ => None,
+            })
+            .map(|(k, p)| {
+                let share = stats::mean(&samples.values(p, Metric::RgcSubgoalShare).0);
+                let base = plan
+                    .points
+                    .iter()
+                    .find(|q| q.k == Some(K::Infinite) && q.rgc_goal == reading);
+                let rise = base.and_then(|b| {
+                    let (bt, t) = (samples.values(b, TIME).0, samples.values(p, TIME).0);
+                    stats::compare(&bt, &t, plan.confidence, plan.test).difference
+                });
+                (k, share, rise)
+            })
+            .collect();
+        let at = |k: f64| rows.iter().find(|r| r.0 == k).and_then(|r| r.1);
+        let smallest = rows.iter().min_by(|a, b| a.0.total_cmp(&b.0));
+        let largest = rows.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+        let (low, high) = (smallest.and_then(|r| r.1), largest.and_then(|r| r.1));
+        let trend = match (low, high) {
+            (Some(l), Some(h)) if (l - h).abs() < 0.005 => "about the same",
+            (Some(l), Some(h)) if l > h => "grows",
+            (Some(_), Some(_)) => "falls",
+            _ => "–",
+        };
+        let pairs: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.1.zip(r.2)).collect();
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {trend} | {} |",
+            reading.map_or("first", |r| r.name()),
+            pct(low),
+            pct(at(1.5)),
+            pct(at(2.0)),
+            pct(high),
+            stats::correlation(&pairs).map_or("–".to_string(), |r| {
+                format!("{}{:.2}", if r < 0.0 { "−" } else { "" }, r.abs())
+            })
+        )?;
+    }
+    writeln!(w)
 }
 
 /// What one search's points show about the effect of k on mission time: the mean
