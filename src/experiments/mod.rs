@@ -2,12 +2,14 @@
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
 pub mod catalog;
+pub mod directed;
 pub mod faults;
 pub mod folder;
 pub mod inputs;
 pub mod lock;
 pub mod merge;
 pub mod metrics;
+pub mod normalise;
 pub mod outcome;
 pub mod params;
 pub mod plan;

@@ -22,8 +22,8 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::experiments::values::{IsDefault, ParamType, ParamValue};
 
-use crate::model::mission::{CreditFor, ExchangeOptions, MissionConfig, OwnRoute, RgcGoal};
-use crate::model::policy::{check_counter_prior, Credit, Policy, PolicyKind, DEFAULT_TAU, K};
+use crate::model::mission::{ExchangeOptions, MissionConfig};
+use crate::model::policy::{check_counter_prior, Policy, DEFAULT_TAU, K};
 
 /// The table of the mission's parameters (see the module's documentation). `mission_params!(view
 /// args)` expands to `view! { (args) entries }`.
@@ -345,6 +345,34 @@ macro_rules! mission_params {
                     #[arg(long, value_name = "D", value_parser = clap::value_parser!(u64).range(..u64::from(u32::MAX)))]
                     downgrade: Option<u64> => into,
             }
+            // Directed search (§5.2, issue 23; docs/MODEL.md, "Directed search"):
+            // unseeded, so a directed point runs its random twin's seeds; `None` in a
+            // sweep that names neither, whose files then have neither column.
+            /// How a robot with nothing to recall moves: random (motor babble) or directed.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            search: Option<$crate::model::exploration::Exploration> {
+                default: None,
+                param: Search, "search", nest 130,
+                spec: $crate::model::exploration::Exploration => into, baseline: no,
+                seed: unseeded,
+                flag: /// How a robot with nothing to recall moves: random (motor babble, §3.3.2) or
+                    /// directed (towards a goal in view within --sense-radius, §5.2) [default: random].
+                    #[arg(long, value_name = "SEARCH")]
+                    search: Option<$crate::model::exploration::Exploration> => into,
+            }
+            /// How far a directed robot sees, in cells; 0 under random search.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            sense_radius: Option<u64> {
+                default: None,
+                param: SenseRadius, "sense radius (cells)", nest 131,
+                spec: u64 => with(sense_radius), baseline: no,
+                seed: unseeded,
+                flag: /// How far, in cells, a directed robot sees along its four lines of sight (at
+                    /// least 1) [default: 10].
+                    #[arg(long, value_name = "R", requires = "search",
+                          value_parser = $crate::experiments::directed::sense_radius_flag)]
+                    sense_radius: Option<u64> => into,
+            }
         }
     };
 }
@@ -583,6 +611,8 @@ impl Point {
             start_cells: self.start_cells,
             goal_list: self.goal_list,
             counter_prior: self.counter_prior,
+            exploration: self.search.unwrap_or_default(),
+            sense_radius: self.sense_radius.map_or(0, |r| r as u32),
         }
     }
 
@@ -590,10 +620,11 @@ impl Point {
     /// limit. Plan fingerprints are made of it; [`Point::id`] is the same identity, typed.
     pub fn key(&self) -> String {
         format!(
-            "{};max_steps={}{}",
+            "{};max_steps={}{}{}",
             self.seed_key(),
             self.max_steps,
-            self.fault_key()
+            self.fault_key(),
+            self.search_key()
         )
     }
 
@@ -617,86 +648,16 @@ impl Point {
             .map(|p| format!(", {} {}", self.get(p), p.noun().unwrap_or(p.name())))
             .collect()
     }
-
-    /// The point with what has no effect dropped, so equal missions have equal keys:
-    /// without sharing the policy is none and has no k; at k = ∞ every policy is plain
-    /// sharing (the local rule, own credit); τ belongs to the probabilistic policy and
-    /// the credit option to the policies that keep peer counters, and the counter
-    /// prior to those at finite k. A policy of "none" is the same as no sharing.
-    pub fn normalised(mut self) -> Point {
-        self.fill_faults();
-        if self.policy == PolicyKind::None {
-            self.sharing = false;
-        }
-        if !self.sharing {
-            self.policy = PolicyKind::None;
-            self.k = None;
-        }
-        // At k = ∞ every policy always answers and never abstains: plain map sharing, the
-        // thesis's k = ∞, whichever policy and credit rule are named.
-        if self.sharing && self.k == Some(K::Infinite) {
-            self.policy = PolicyKind::Local;
-            self.credit = Some(Credit::Own);
-        }
-        if self.policy == PolicyKind::Probabilistic {
-            self.tau.get_or_insert(DEFAULT_TAU);
-        } else {
-            self.tau = None;
-        }
-        if self.policy().uses_peer_counters() {
-            self.credit.get_or_insert(Credit::Own);
-        } else {
-            self.credit = None;
-        }
-        self.normalise_options();
-        // The counters start at the prior; only a finite k compares them.
-        if !self.policy().uses_peer_counters() || self.k == Some(K::Infinite) {
-            self.counter_prior = 0.0;
-        }
-        self
-    }
-
-    /// The options of the exchange where they have an effect (docs/MODEL.md, "Options
-    /// of the exchange"). What earns a credit matters where the credit option does (at
-    /// k = ∞ a credit is never looked at). Without sharing there is no RGC, rRGC or SAS,
-    /// so only the pick among a robot's own routes is left: `own_route: asked` prefers
-    /// the route to the goal it would ask about, which is the route `any` takes unless
-    /// that goal is the newest, so the two matter only as `newest` with `asked`.
-    fn normalise_options(&mut self) {
-        if self.sharing && self.k == Some(K::Infinite) {
-            self.credit_for = Some(CreditFor::Answer);
-        }
-        if self.credit.is_some() {
-            self.credit_for.get_or_insert_default();
-        } else {
-            self.credit_for = None;
-        }
-        if self.sharing {
-            self.rgc_goal.get_or_insert_default();
-            self.rgc_when.get_or_insert_default();
-            self.own_route.get_or_insert_default();
-            self.finished_answer.get_or_insert_default();
-            self.known_offer.get_or_insert_default();
-            self.regenerate.get_or_insert_default();
-            return;
-        }
-        self.rgc_when = None;
-        self.finished_answer = None;
-        self.known_offer = None;
-        self.regenerate = None;
-        let own_pick = (self.rgc_goal, self.own_route);
-        if own_pick != (Some(RgcGoal::Newest), Some(OwnRoute::Asked)) {
-            self.rgc_goal = None;
-            self.own_route = None;
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::memory::Mismatch;
-    use crate::model::mission::{GoalOrder, GoalSequence, RgcWhen, StartCells};
+    use crate::model::mission::{
+        CreditFor, GoalOrder, GoalSequence, OwnRoute, RgcGoal, RgcWhen, StartCells,
+    };
+    use crate::model::policy::{Credit, PolicyKind};
     use crate::model::robot::Blocked;
 
     #[test]
@@ -732,7 +693,9 @@ mod tests {
                 "alarm",
                 "alarm_window",
                 "alarm_warmup",
-                "downgrade"
+                "downgrade",
+                "search",
+                "sense_radius"
             ],
             "the nesting of a sweep's axes, slowest first"
         );
@@ -749,6 +712,8 @@ mod tests {
         point.testbed_hash = "h".into();
         point.faults = Some(Default::default());
         point.fill_faults();
+        point.search = Some(Default::default());
+        point.fill_search();
         let json = serde_json::to_value(&point).unwrap();
         let fields: Vec<&str> = json
             .as_object()
