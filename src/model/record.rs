@@ -316,7 +316,6 @@ impl Recording {
     /// The team's measures over time: a row at step 0, every `every` steps, and at the
     /// last step, `steps`.
     pub fn series(&self, steps: u64, every: u64) -> Vec<SeriesRow> {
-        let every = every.max(1);
         let mut rows = Vec::new();
         let mut now = SeriesRow::default();
         let mut events = self.events.iter().peekable();
@@ -331,12 +330,19 @@ impl Recording {
             }
             now.step = at;
             rows.push(now);
-            if at >= steps {
-                return rows;
+            match next_row(at, every, steps) {
+                Some(next) => at = next,
+                None => return rows,
             }
-            at = (at + every).min(steps);
         }
     }
+}
+
+/// The step of the series row after the one at `at` in a mission of `steps` steps, if
+/// any: rows fall at step 0, every `every` steps and at the last step, in `run --series`
+/// and in a sweep's `series.csv` alike.
+pub fn next_row(at: u64, every: u64, steps: u64) -> Option<u64> {
+    (at < steps).then(|| (at + every.max(1)).min(steps))
 }
 
 impl Recorder for Recording {

@@ -313,9 +313,7 @@ pub(super) struct Trouble {
     faults: Vec<Vec<Fault>>,
     /// By robot: the peer whose route it is following, kept only under a downgrade.
     given_by: Vec<Option<usize>>,
-    /// By robot: checks in a row below θ, and whether an alarm on it stands.
-    below: Vec<u32>,
-    raised: Vec<bool>,
+    watch: AlarmWatch,
     pub(super) alarms: Vec<Alarm>,
 }
 
@@ -330,8 +328,7 @@ impl Trouble {
             rng: fault_rng(seed),
             faults,
             given_by: vec![None; robots],
-            below: vec![0; robots],
-            raised: vec![false; robots],
+            watch: AlarmWatch::new(robots),
             alarms: Vec::new(),
         }
     }
@@ -356,15 +353,11 @@ pub struct FaultOutcome {
 }
 
 impl FaultOutcome {
-    fn of(m: &Malfunction, alarms: &[Alarm]) -> FaultOutcome {
-        let fault_of = |r: usize| {
-            m.faults
-                .iter()
-                .filter(|f| f.robot == r)
-                .map(|f| f.from)
-                .min()
-        };
-        let mut robots: Vec<usize> = m.faults.iter().map(|f| f.robot).collect();
+    /// What `alarms` say of a mission with `faults`: which were false, and when the
+    /// first faulty robot was detected.
+    pub fn of(faults: &[Fault], alarms: &[Alarm]) -> FaultOutcome {
+        let fault_of = |r: usize| faults.iter().filter(|f| f.robot == r).map(|f| f.from).min();
+        let mut robots: Vec<usize> = faults.iter().map(|f| f.robot).collect();
         robots.sort_unstable();
         robots.dedup();
         let detected = alarms.iter().find_map(|a| {
@@ -373,7 +366,7 @@ impl FaultOutcome {
                 .map(|from| (a.step, from))
         });
         FaultOutcome {
-            faults: m.faults.clone(),
+            faults: faults.to_vec(),
             alarm_log: alarms.to_vec(),
             faulty_robots: robots.len(),
             alarms: alarms.len(),
@@ -399,7 +392,7 @@ impl<R: Recorder> Mission<'_, R> {
     /// The faults, alarms and detection of the mission, if it has a malfunction set.
     pub fn fault_outcome(&self) -> Option<FaultOutcome> {
         let t = self.trouble.as_ref()?;
-        Some(FaultOutcome::of(&t.malfunction, &t.alarms))
+        Some(FaultOutcome::of(&t.malfunction.faults, &t.alarms))
     }
 
     /// Robot `r`'s faults, none for a healthy robot or mission.
@@ -410,6 +403,11 @@ impl<R: Recorder> Mission<'_, R> {
     /// Whether robot `r` has a fault, in force now or from a later step.
     pub(super) fn has_fault(&self, r: usize) -> bool {
         !self.faults_of(r).is_empty()
+    }
+
+    /// Whether robot `r` has a fault in force now.
+    pub fn is_faulty(&self, r: usize) -> bool {
+        self.faults_of(r).iter().any(|f| self.time >= f.from)
     }
 
     /// The severity of robot `r`'s fault of `kind`, if it has one in force now.
@@ -536,10 +534,8 @@ impl<R: Recorder> Mission<'_, R> {
         }
     }
 
-    /// §5.2's alarm, checked every [`ALARM_CHECK_EVERY`] steps after the warm-up: a
-    /// robot whose relative utility (its utility over the team's mean,
-    /// [`crate::model::policy::PeerCounters::relative_utilities`]) is below θ at
-    /// `window` checks in a row is reported, once until it comes back to θ or above.
+    /// §5.2's alarm, checked every [`ALARM_CHECK_EVERY`] steps after the warm-up
+    /// ([`AlarmWatch::check`]).
     pub(super) fn check_alarm(&mut self) {
         let time = self.time;
         let Some(t) = self.trouble.as_mut() else {
@@ -548,22 +544,64 @@ impl<R: Recorder> Mission<'_, R> {
         let Some(rule) = t.malfunction.alarm else {
             return;
         };
-        if !time.is_multiple_of(ALARM_CHECK_EVERY) || time < rule.warmup {
+        if !rule.checks_at(time, ALARM_CHECK_EVERY) {
             return;
         }
-        let Some(relative) = self.counters.relative_utilities() else {
-            return;
-        };
-        for (i, u) in relative.into_iter().enumerate() {
-            if u >= rule.theta {
-                t.below[i] = 0;
-                t.raised[i] = false;
+        if let Some(relative) = self.counters.relative_utilities() {
+            t.watch
+                .check(rule.theta, rule.window, time, &relative, &mut t.alarms);
+        }
+    }
+}
+
+impl AlarmRule {
+    /// Whether the alarm checks at step `time` when it checks every `every` steps:
+    /// at each multiple of `every` from the warm-up on.
+    pub fn checks_at(&self, time: u64, every: u64) -> bool {
+        time.is_multiple_of(every) && time >= self.warmup
+    }
+}
+
+/// §5.2's alarm as it watches a team, check by check: by robot, the checks in a row
+/// its relative utility has been below θ, and whether an alarm on it stands. The
+/// mission's alarm and the receiver-operating curve replayed from a sweep's series
+/// (`crate::analysis::roc`) are this one rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlarmWatch {
+    below: Vec<u32>,
+    raised: Vec<bool>,
+}
+
+impl AlarmWatch {
+    pub fn new(robots: usize) -> AlarmWatch {
+        AlarmWatch {
+            below: vec![0; robots],
+            raised: vec![false; robots],
+        }
+    }
+
+    /// One check at step `time` of the team's relative utilities (its utility over the
+    /// team's mean, [`crate::model::policy::PeerCounters::relative_utilities`]): a robot
+    /// below `theta` at `window` checks in a row is reported in `alarms`, once until it
+    /// comes back to `theta` or above.
+    pub fn check(
+        &mut self,
+        theta: f64,
+        window: u32,
+        time: u64,
+        relative: &[f64],
+        alarms: &mut Vec<Alarm>,
+    ) {
+        for (i, &u) in relative.iter().enumerate() {
+            if u >= theta {
+                self.below[i] = 0;
+                self.raised[i] = false;
                 continue;
             }
-            t.below[i] += 1;
-            if t.below[i] >= rule.window && !t.raised[i] {
-                t.raised[i] = true;
-                t.alarms.push(Alarm {
+            self.below[i] += 1;
+            if self.below[i] >= window && !self.raised[i] {
+                self.raised[i] = true;
+                alarms.push(Alarm {
                     robot: i,
                     step: time,
                 });
@@ -895,7 +933,7 @@ mod tests {
                 step: 1_700,
             },
         ];
-        let out = FaultOutcome::of(&m, &alarms);
+        let out = FaultOutcome::of(&m.faults, &alarms);
         assert_eq!((out.alarms, out.false_alarms), (3, 2));
         assert_eq!(out.detection_step, Some(1_700));
         assert_eq!(out.detection_delay, Some(700));

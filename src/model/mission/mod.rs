@@ -23,6 +23,7 @@ mod exchange;
 mod faults;
 mod options;
 mod result;
+mod sample;
 #[cfg(test)]
 mod scenes;
 
@@ -31,13 +32,15 @@ pub use config::{
     DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 pub use faults::{
-    check_severity, fault_rng, Alarm, AlarmRule, Fault, FaultKind, FaultList, FaultOutcome,
-    Malfunction, MalfunctionError, ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
+    check_severity, fault_rng, Alarm, AlarmRule, AlarmWatch, Fault, FaultKind, FaultList,
+    FaultOutcome, Malfunction, MalfunctionError, ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP,
+    DEFAULT_ALARM_WINDOW,
 };
 pub use options::{
     CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
 };
 pub use result::{MissionResult, RobotResult, Tally};
+pub use sample::RobotSample;
 
 use exchange::Offer;
 use faults::Trouble;
