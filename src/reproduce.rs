@@ -165,7 +165,16 @@ pub fn finish(
             threads(m.threads)
         )?;
     }
-    let drawn = if outcome.tables.is_empty() {
+    // A complete sweep with a series has its curve's tables to draw (roc.csv's two
+    // figures), even when its plan has none.
+    let roc = match m.series_every {
+        Some(every) if m.complete && m.shard.is_none() => {
+            crate::analysis::roc::write(&m.plan, every, dir)?;
+            true
+        }
+        _ => false,
+    };
+    let drawn = if outcome.tables.is_empty() && !roc {
         0
     } else {
         pictures::plot_dir(dir)?

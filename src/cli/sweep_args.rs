@@ -53,6 +53,9 @@ pub struct SweepArgs {
     /// Let censored trials into the means, with the step limit as their mission time.
     #[arg(long)]
     pub include_censored: bool,
+    /// Write series.csv (every robot's relative utility, credits and goals left every N steps of every trial) and the alarm's ROC from it (roc.csv).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..), conflicts_with = "shard")]
+    pub series_every: Option<u64>,
 }
 
 impl SweepArgs {
@@ -82,6 +85,7 @@ impl SweepArgs {
             progress: !self.quiet,
             stage: None,
             include_censored: self.include_censored,
+            series_every: self.series_every,
         })
     }
 }
@@ -213,6 +217,7 @@ impl ReadingsArgs {
                 progress: !self.quiet,
                 stage: None,
                 include_censored: false,
+                series_every: None,
             },
             confirm: self.confirm,
             quiet: self.quiet,

@@ -3,7 +3,7 @@
 use crate::experiments::run_error::RunError;
 use crate::experiments::Point;
 use crate::model::mission::{
-    AlarmRule, FaultList, Malfunction, Mission, MissionResult, DEFAULT_ALARM_WARMUP,
+    AlarmRule, FaultList, Malfunction, Mission, MissionResult, RobotSample, DEFAULT_ALARM_WARMUP,
     DEFAULT_ALARM_WINDOW,
 };
 use crate::model::testbed::Testbed;
@@ -14,6 +14,21 @@ pub fn run_point(testbed: &Testbed, point: &Point, seed: u64) -> Result<MissionR
     let mut mission = Mission::new(testbed, point.config(), seed).map_err(RunError::Config)?;
     mission.set_malfunction(point.malfunction())?;
     Ok(mission.run())
+}
+
+/// [`run_point`], sampling every robot every `every` steps ([`Mission::run_sampled`]):
+/// the same mission, and its samples in order.
+pub fn run_point_sampled(
+    testbed: &Testbed,
+    point: &Point,
+    seed: u64,
+    every: u64,
+) -> Result<(MissionResult, Vec<RobotSample>), RunError> {
+    let mut mission = Mission::new(testbed, point.config(), seed).map_err(RunError::Config)?;
+    mission.set_malfunction(point.malfunction())?;
+    let mut samples = Vec::new();
+    let result = mission.run_sampled(every, |s| samples.extend(s));
+    Ok((result, samples))
 }
 
 /// `--alarm`'s parser: a relative utility, a number of at least 0.
@@ -68,16 +83,26 @@ impl Point {
         }
     }
 
+    /// The point's alarm rule at threshold `theta`, its window and warm-up as the point
+    /// names them (the defaults if it names none): the rule a receiver-operating curve
+    /// replays at each θ (`crate::analysis::roc`).
+    pub fn alarm_at(&self, theta: f64) -> AlarmRule {
+        let window = self.alarm_window.unwrap_or(u64::from(DEFAULT_ALARM_WINDOW));
+        AlarmRule {
+            theta,
+            window: u32::try_from(window).unwrap_or(u32::MAX),
+            warmup: self.alarm_warmup.unwrap_or(DEFAULT_ALARM_WARMUP),
+        }
+    }
+
     /// The faults, alarm and downgrade of the point's missions: an alarm of 0 is none.
     pub fn malfunction(&self) -> Malfunction {
-        let window = self.alarm_window.unwrap_or(u64::from(DEFAULT_ALARM_WINDOW));
         Malfunction {
             faults: self.faults.clone().unwrap_or_default().0,
-            alarm: self.alarm.filter(|&t| t > 0.0).map(|theta| AlarmRule {
-                theta,
-                window: u32::try_from(window).unwrap_or(u32::MAX),
-                warmup: self.alarm_warmup.unwrap_or(DEFAULT_ALARM_WARMUP),
-            }),
+            alarm: self
+                .alarm
+                .filter(|&t| t > 0.0)
+                .map(|theta| self.alarm_at(theta)),
             downgrade: u32::try_from(self.downgrade.unwrap_or(0)).unwrap_or(u32::MAX),
         }
     }

@@ -46,6 +46,10 @@ pub struct Manifest {
     pub include_censored: bool,
     pub threads: usize,
     pub wall_seconds: f64,
+    /// `--series-every N`: the folder's trials are sampled into `series.csv`. Absent
+    /// when not asked for, so a manifest without it reads as it was.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub series_every: Option<u64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -104,6 +108,7 @@ impl Manifest {
             include_censored,
             threads,
             wall_seconds: 0.0,
+            series_every: None,
         }
     }
 
@@ -190,7 +195,13 @@ pub fn retest(dir: &Path, test: TTest) -> Result<(), RunError> {
 /// The files of a previous run, removed on `--force`: its tables and the figures drawn
 /// from them. Other files in the folder are left alone.
 fn result_files(out: &Path) -> Vec<PathBuf> {
-    let mut files = vec![out.join(MANIFEST), out.join(TRIALS), out.join(POINTS)];
+    let mut files = vec![
+        out.join(MANIFEST),
+        out.join(TRIALS),
+        out.join(POINTS),
+        out.join(crate::experiments::series::SERIES),
+        out.join(crate::experiments::series::ROC),
+    ];
     if let Ok(entries) = std::fs::read_dir(out) {
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().to_string();
@@ -235,6 +246,11 @@ pub fn seed_from(src: &Path, dst: &Path) -> Result<(), RunError> {
     clear(dst)?;
     let to = dst.join(TRIALS);
     std::fs::copy(src.join(TRIALS), &to).map_err(io_at(&to))?;
+    let series = src.join(crate::experiments::series::SERIES);
+    if m.series_every.is_some() && series.exists() {
+        let to = dst.join(crate::experiments::series::SERIES);
+        std::fs::copy(&series, &to).map_err(io_at(&to))?;
+    }
     m.wall_seconds = 0.0;
     m.write(dst)
 }

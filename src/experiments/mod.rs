@@ -17,6 +17,7 @@ pub mod run_error;
 pub mod run_options;
 pub mod runner;
 pub mod seeds;
+pub mod series;
 pub mod shard;
 pub mod slurm;
 pub mod spec;

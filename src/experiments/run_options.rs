@@ -24,6 +24,9 @@ pub struct RunOptions {
     pub stage: Option<Stage>,
     /// Let censored trials into the means, with their step limit as mission time.
     pub include_censored: bool,
+    /// Sample every robot every N steps of every trial into `series.csv` (§5.2, issue
+    /// 22 item 5).
+    pub series_every: Option<u64>,
 }
 
 /// How many worker threads per core a run may ask for: more only adds threads that wait.

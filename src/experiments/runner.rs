@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::experiments::faults::run_point;
+use crate::experiments::faults::{run_point, run_point_sampled};
 use crate::experiments::folder::{self, io_at, Found, Manifest, TestbedInfo, MANIFEST, TRIALS};
 use crate::experiments::inputs::{self};
 use crate::experiments::lock::FolderLock;
@@ -15,6 +15,7 @@ use crate::experiments::outcome::Outcome;
 use crate::experiments::progress::Progress;
 use crate::experiments::run_error::RunError;
 use crate::experiments::run_options::{threads, RunOptions};
+use crate::experiments::series::{self, SeriesRecord, SERIES};
 use crate::experiments::trials::{TrialLog, TrialRecord};
 use crate::experiments::units::{units, Order, Unit};
 use crate::experiments::{trial_seed, Experiment, Plan};
@@ -33,19 +34,36 @@ fn run_units(
         .build()
         .map_err(|e| RunError::Threads(e.to_string()))?;
     let trials_path = opts.out.join(TRIALS);
-    let log = Mutex::new(TrialLog::open(&trials_path)?);
+    let series_path = opts.out.join(SERIES);
+    let series_log = match opts.series_every {
+        Some(_) => Some(TrialLog::<SeriesRecord>::open(&series_path)?),
+        None => None,
+    };
+    // One lock for both logs: a trial's series rows are all written before its trial
+    // row, so a trial `trials.csv` holds has its whole series.
+    let log = Mutex::new((TrialLog::open(&trials_path)?, series_log));
     let progress = Progress::new(opts.progress, todo.len(), opts.stage.clone());
     let new: Mutex<Vec<TrialRecord>> = Mutex::new(Vec::with_capacity(todo.len()));
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|u| {
             let point = &plan.points[u.point];
             let seed = trial_seed(plan.seed, point, u.trial);
-            let result = run_point(exp.testbed(point), point, seed)?;
+            let testbed = exp.testbed(point);
+            let (result, samples) = match opts.series_every {
+                Some(every) => run_point_sampled(testbed, point, seed, every)?,
+                None => (run_point(testbed, point, seed)?, Vec::new()),
+            };
             let record = TrialRecord::new(point, u.trial, seed, &result);
-            log.lock()
-                .unwrap()
-                .append(&record)
-                .map_err(io_at(&trials_path))?;
+            let rows: Vec<SeriesRecord> = samples
+                .into_iter()
+                .map(|s| SeriesRecord::new(u.index(plan), u.trial, seed, s))
+                .collect();
+            let mut logs = log.lock().unwrap();
+            if let Some(s) = &mut logs.1 {
+                s.append_all(&rows).map_err(io_at(&series_path))?;
+            }
+            logs.0.append(&record).map_err(io_at(&trials_path))?;
+            drop(logs);
             new.lock().unwrap().push(record);
             progress.inc();
             Ok::<(), RunError>(())
@@ -79,6 +97,7 @@ pub fn run_locked(
         .into_iter()
         .chain(extends_note(plan, &found, &opts.out))
         .collect();
+    check_series(&found, opts)?;
     let kept = found.records;
 
     let all = units(plan, opts.shard);
@@ -94,6 +113,11 @@ pub fn run_locked(
     if opts.force {
         folder::clear(&opts.out)?;
     }
+    let series_path = opts.out.join(SERIES);
+    if opts.series_every.is_some() {
+        // A kill may have left the series of trials `trials.csv` does not hold.
+        series::rewrite(&series_path, Some(&done)).map_err(io_at(&series_path))?;
+    }
     let mut m = Manifest::new(
         plan,
         TestbedInfo::of(exp),
@@ -106,6 +130,7 @@ pub fn run_locked(
         },
     );
     let earlier = before.map_or(0.0, |b| b.wall_seconds);
+    m.series_every = opts.series_every;
     m.update(&kept, earlier);
     m.write(&opts.out)?;
     inputs::write(&opts.out, exp)?;
@@ -115,6 +140,9 @@ pub fn run_locked(
     records.extend(new);
     let records = order.sorted(records);
     folder::write_trials(&opts.out, &records)?;
+    if opts.series_every.is_some() {
+        series::rewrite(&series_path, None).map_err(io_at(&series_path))?;
+    }
     let complete_sweep = opts.shard.is_none() && records.len() == all.len();
     let tables = if complete_sweep {
         folder::write_tables(plan, &records, &opts.out, opts.include_censored)?
@@ -136,6 +164,43 @@ pub fn run_locked(
         ran: todo.len(),
         seconds_now,
         notes,
+    })
+}
+
+/// Refuses to resume a folder whose trials were sampled into `series.csv` under
+/// another `--series-every` (or not at all), which would leave a series with trials
+/// missing or sampled at two intervals.
+fn check_series(found: &Found, opts: &RunOptions) -> Result<(), RunError> {
+    let had = match (&found.previous, found.records.is_empty()) {
+        (_, true) => return Ok(()),
+        (Some(m), false) => m.series_every,
+        (None, false) if opts.series_every.is_none() => return Ok(()),
+        (None, false) => {
+            return Err(RunError::Folder {
+                path: opts.out.clone(),
+                message: format!(
+                    "--series-every: the trials kept here have no manifest to say they were \
+                     sampled into {SERIES}; use --force to run them again with the series"
+                ),
+            })
+        }
+    };
+    if had == opts.series_every {
+        return Ok(());
+    }
+    let said = |n: Option<u64>| {
+        n.map_or("no --series-every".to_string(), |n| {
+            format!("--series-every {n}")
+        })
+    };
+    Err(RunError::Folder {
+        path: opts.out.clone(),
+        message: format!(
+            "--series-every: its trials ran with {}, this run asks for {}; resume with the same, \
+             or use --force to replace them",
+            said(had),
+            said(opts.series_every)
+        ),
     })
 }
 

@@ -281,13 +281,7 @@ fn fill_stats(
     test: TTest,
 ) {
     match baseline {
-        None => {
-            let s = stats::summarise(values, figure.confidence);
-            row.mean = sig(s.mean);
-            row.sd = sig(s.sd);
-            row.ci_low = sig(s.interval.map(|i| i.low));
-            row.ci_high = sig(s.interval.map(|i| i.high));
-        }
+        None => fill_means(row, values, figure.confidence),
         Some(b) => {
             let (base, base_excluded) = samples.values(b, figure.metric);
             let c = stats::compare(&base, values, figure.confidence, test);
@@ -304,6 +298,45 @@ fn fill_stats(
             row.n_excluded += base_excluded;
         }
     }
+}
+
+/// A means row's statistics: the mean of `values`, their sd and t interval.
+fn fill_means(row: &mut FigureRow, values: &[f64], confidence: f64) {
+    let s = stats::summarise(values, confidence);
+    row.mean = sig(s.mean);
+    row.sd = sig(s.sd);
+    row.ci_low = sig(s.interval.map(|i| i.low));
+    row.ci_high = sig(s.interval.map(|i| i.high));
+}
+
+/// A means figure's row for values not drawn from a plan's points (a receiver-operating
+/// curve's, `crate::analysis::roc`): `figure`'s point at `x` of `x_name` in `series`,
+/// the mean of `values` of `metric` with its t interval at `confidence`.
+pub fn means_row(figure: &Figure, x: String, series: String, values: &[f64]) -> FigureRow {
+    let mut row = FigureRow {
+        figure: figure.id.clone(),
+        x_name: figure.x.name().to_string(),
+        x,
+        series,
+        metric: figure.metric.name().to_string(),
+        mean: None,
+        ci_low: None,
+        ci_high: None,
+        confidence: figure.confidence,
+        n: values.len(),
+        n_excluded: 0,
+        sd: None,
+        baseline_mean: None,
+        treatment_mean: None,
+        n_baseline: None,
+        p_value: None,
+        significant: None,
+        test: None,
+        note: String::new(),
+    };
+    fill_means(&mut row, values, figure.confidence);
+    row.note = note(row.n, 0, None);
+    row
 }
 
 /// Every measure at every point, at the plan's confidence.

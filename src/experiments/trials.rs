@@ -427,15 +427,17 @@ pub fn write_atomically<T: Serialize>(path: &Path, rows: &[T]) -> io::Result<()>
 }
 
 /// `trials.csv` while a sweep runs: each finished trial is appended and flushed at once,
-/// so a kill loses at most the trials still running.
-pub struct TrialLog {
+/// so a kill loses at most the trials still running. A sweep's `series.csv` is logged
+/// the same way, its rows `T`.
+pub struct TrialLog<T = TrialRecord> {
     writer: csv::Writer<File>,
+    rows: std::marker::PhantomData<T>,
 }
 
-impl TrialLog {
+impl<T: Serialize> TrialLog<T> {
     /// Opens the log for appending. A new or empty file gets the header; a file whose
     /// last row was cut short by a kill is cut back to its last complete row.
-    pub fn open(path: &Path) -> Result<TrialLog, TrialsError> {
+    pub fn open(path: &Path) -> Result<TrialLog<T>, TrialsError> {
         let mut file = OpenOptions::new()
             .read(true)
             .append(true)
@@ -457,13 +459,24 @@ impl TrialLog {
         let writer = csv::WriterBuilder::new()
             .has_headers(!has_header)
             .from_writer(file);
-        Ok(TrialLog { writer })
+        Ok(TrialLog {
+            writer,
+            rows: std::marker::PhantomData,
+        })
     }
 
     /// Appends one record and flushes it to the file (csv's flush passes through to
     /// the file).
-    pub fn append(&mut self, r: &TrialRecord) -> io::Result<()> {
+    pub fn append(&mut self, r: &T) -> io::Result<()> {
         self.writer.serialize(r)?;
+        self.writer.flush()
+    }
+
+    /// Appends several rows and flushes them together.
+    pub fn append_all(&mut self, rows: &[T]) -> io::Result<()> {
+        for r in rows {
+            self.writer.serialize(r)?;
+        }
         self.writer.flush()
     }
 }
