@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::alarm::{AlarmClaim, RawAlarmClaim};
 pub use super::point::PointSpec;
 use crate::experiments::spec::{read_axis, read_point, RawAxes, RawParams};
 use crate::experiments::spec_json::{not_an_object_at, serde_message};
@@ -87,6 +88,8 @@ struct RawFile {
     claims: Vec<RawClaim>,
     #[serde(default)]
     left_out: Vec<RawLeftOut>,
+    #[serde(default)]
+    alarm_claims: Vec<RawAlarmClaim>,
 }
 
 /// What a test expects of its estimates.
@@ -179,6 +182,9 @@ pub struct ClaimSet {
     pub base: PointSpec,
     pub claims: Vec<Claim>,
     pub left_out: Vec<LeftOut>,
+    /// §5.2's statements about the alarm (issue 22), scored on a malfunction run
+    /// (`super::alarm`).
+    pub alarm_claims: Vec<AlarmClaim>,
 }
 
 impl ClaimSet {
@@ -237,12 +243,12 @@ impl ClaimSet {
     }
 }
 
-struct Validator<'a> {
+pub(super) struct Validator<'a> {
     origin: &'a str,
 }
 
 impl Validator<'_> {
-    fn err(&self, key: &str, message: impl Into<String>) -> ClaimsError {
+    pub(super) fn err(&self, key: &str, message: impl Into<String>) -> ClaimsError {
         ClaimsError {
             origin: self.origin.to_string(),
             place: format!(": {key}"),
@@ -293,7 +299,7 @@ impl Validator<'_> {
 
     /// Every combination of a grid's values, k outermost, then in [`Param::ALL`] order
     /// (the last varies fastest); each value read by the parameter table's rule.
-    fn grid(&self, key: &str, raw: &RawAxes) -> Result<Vec<PointSpec>, ClaimsError> {
+    pub(super) fn grid(&self, key: &str, raw: &RawAxes) -> Result<Vec<PointSpec>, ClaimsError> {
         let mut axes = raw.lengths();
         if axes.is_empty() {
             return Err(self.err(key, "sets no parameter: name at least one"));
@@ -610,6 +616,18 @@ impl Validator<'_> {
                 c.conflicts.sort_unstable();
             }
         }
+        let mut alarm_claims = Vec::new();
+        for (i, c) in raw.alarm_claims.iter().enumerate() {
+            let key = format!("alarm_claims[{i}]");
+            let claim = self.alarm_claim(&key, c)?;
+            if seen.insert(claim.id, usize::MAX).is_some() {
+                return Err(self.err(
+                    &format!("{key}.id"),
+                    format!("{} is the id of another claim too", claim.id),
+                ));
+            }
+            alarm_claims.push(claim);
+        }
         let left_out = raw
             .left_out
             .into_iter()
@@ -626,6 +644,7 @@ impl Validator<'_> {
             base,
             claims,
             left_out,
+            alarm_claims,
         })
     }
 }
@@ -703,6 +722,11 @@ mod tests {
                 set.left_out
                     .iter()
                     .map(|l| (format!("left out from §{}", l.section), &l.quote)),
+            )
+            .chain(
+                set.alarm_claims
+                    .iter()
+                    .map(|c| (format!("alarm claim {}", c.id), &c.quote)),
             );
         for (what, quote) in quotes {
             assert!(

@@ -48,6 +48,7 @@ use crate::experiments::{Baseline, Metric, Param, Plan, Point};
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
+pub mod alarm;
 pub mod family;
 pub mod file;
 mod point;
