@@ -398,6 +398,26 @@ fn t_quantile(df: f64, confidence: f64) -> f64 {
 }
 
 /// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
+/// Wilson's score interval for a share of `successes` in `n` trials: within [0, 1] at
+/// any n, unlike a t interval of 0s and 1s (which at n = 2 runs far past both ends).
+/// `None` without trials.
+pub fn wilson(successes: usize, n: usize, confidence: f64) -> Option<Interval> {
+    assert_confidence(confidence);
+    if n == 0 {
+        return None;
+    }
+    let normal = statrs::distribution::Normal::new(0.0, 1.0).expect("a standard normal");
+    let z = normal.inverse_cdf(1.0 - (1.0 - confidence) / 2.0);
+    let (n, p) = (n as f64, successes as f64 / n as f64);
+    let z2 = z * z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    Some(Interval {
+        low: (centre - half).max(0.0),
+        high: (centre + half).min(1.0),
+    })
+}
+
 fn interval_around(centre: f64, se: f64, df: f64, confidence: f64) -> Option<Interval> {
     let half = t_quantile(df, confidence) * se;
     let (low, high) = (finite(centre - half)?, finite(centre + half)?);
@@ -967,5 +987,22 @@ mod tests {
         );
         assert_eq!(p_at(2.0, 0.0, 9.0, 2.0), 1.0);
         assert_eq!(p_at(2.0, 0.0, 9.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn wilson_stays_within_zero_and_one() {
+        assert_eq!(wilson(0, 0, 0.9), None);
+        let all = wilson(2, 2, 0.9).unwrap();
+        assert_eq!(all.high, 1.0);
+        assert!(all.low > 0.3 && all.low < 0.7, "{all:?}");
+        let none = wilson(0, 30, 0.9).unwrap();
+        assert_eq!(none.low, 0.0);
+        assert!(none.high < 0.1, "{none:?}");
+        // 15 of 30 at 95%: 0.5 ± about 0.17.
+        let half = wilson(15, 30, 0.95).unwrap();
+        assert!(
+            (half.low - 0.3315).abs() < 1e-3 && (half.high - 0.6685).abs() < 1e-3,
+            "{half:?}"
+        );
     }
 }

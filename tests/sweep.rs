@@ -553,6 +553,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--subgoal-trials",
         "1",
+        "--malfunction-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -563,10 +565,11 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 8: thesis design: 0/114 trials\n",
-        "stage 2 of 8: recheck: 0/57 trials\n",
-        "stage 5 of 8: large-teams: 0/",
-        "stage 8 of 8: subgoals: 0/",
+        "stage 1 of 9: thesis design: 0/114 trials\n",
+        "stage 2 of 9: recheck: 0/57 trials\n",
+        "stage 5 of 9: large-teams: 0/",
+        "stage 8 of 9: subgoals: 0/",
+        "stage 9 of 9: malfunction: 0/90 trials\n",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -614,6 +617,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "global-goals",
         "global-population",
         "subgoals",
+        "malfunction",
     ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
@@ -630,6 +634,10 @@ fn reproduce_writes_every_figure_and_the_report() {
         "## The local approximation on Experiment 3",
         "## The local approximation on Experiment 4",
         "## The subgoal ratio",
+        "## §5.2's alarm: detecting a broken robot",
+        "### Claim 36 (§5.2): ",
+        "### Claim 37 (§5.2): ",
+        "malfunction/figM1.png",
         "| 16 | 2 | ",
         "| newest | 2 | ",
         "![Figure 1.1: ",
@@ -909,6 +917,14 @@ fn reproduce_reports_only_its_own_subfolders() {
         "{report}"
     );
     assert!(!report.contains("## Co-operation policies"));
+    assert!(
+        !report.contains("## §5.2's alarm"),
+        "--thesis-only runs no malfunction stage"
+    );
+    assert!(
+        report.contains("`malfunction/` has base seed 1998, this run 5"),
+        "{report}"
+    );
     assert!(
         !report.contains("as in the thesis"),
         "1 trial per point is not the thesis's design"

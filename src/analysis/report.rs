@@ -17,6 +17,7 @@ mod beyond;
 mod chapter5;
 mod claimed;
 mod explained;
+mod malfunction;
 mod numbers;
 mod stages;
 

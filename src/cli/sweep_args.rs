@@ -121,8 +121,12 @@ pub struct ReproduceArgs {
     /// skip.
     #[arg(long, default_value_t = 30, value_name = "N")]
     pub subgoal_trials: u32,
+    /// Trials per point of §5.2's alarm on a faulty robot (experiments/malfunction.json,
+    /// 108 points); 0 to skip.
+    #[arg(long, default_value_t = 2, value_name = "N")]
+    pub malfunction_trials: u32,
     /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
-    /// larger teams, global rules or subgoal ratio.
+    /// larger teams, global rules, subgoal ratio or malfunction.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -143,6 +147,7 @@ impl ReproduceArgs {
             self.global_goals_trials,
             self.global_population_trials,
             self.subgoal_trials,
+            self.malfunction_trials,
         ]
     }
 

@@ -135,7 +135,7 @@ pub fn run_small(out: &Path, extra: &[&str]) -> Output {
 
 /// The options that keep `reproduce` small enough for a test: one trial per point, and
 /// the stages beyond the thesis at one or two.
-pub const SMALL_REPRODUCE: [&str; 11] = [
+pub const SMALL_REPRODUCE: [&str; 13] = [
     "--trials",
     "1",
     "--recheck-trials",
@@ -145,6 +145,8 @@ pub const SMALL_REPRODUCE: [&str; 11] = [
     "--sensitivity-trials",
     "1",
     "--large-team-trials",
+    "1",
+    "--malfunction-trials",
     "1",
     "--quiet",
 ];

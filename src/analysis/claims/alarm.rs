@@ -110,8 +110,8 @@ impl Validator<'_> {
 }
 
 /// One point of an alarm test, measured: its missions, the share of them whose faulty
-/// robot was alarmed within the test's steps, and their false alarms, each a mean with
-/// its t interval at the claim's confidence.
+/// robot was alarmed within the test's steps (with Wilson's interval, [`stats::wilson`]),
+/// and their false alarms per mission (with the t interval), at the claim's confidence.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AlarmCheck {
     pub label: String,
@@ -163,13 +163,16 @@ pub fn score(claim: &AlarmClaim, points: &[Point], samples: &Samples<'_>) -> Vec
                 .iter()
                 .map(|t| t.false_alarms.unwrap_or(0) as f64)
                 .collect();
+            let hits = detected.iter().filter(|&&d| d > 0.0).count();
+            let mut detected = stats::summarise(&detected, claim.confidence);
+            detected.interval = stats::wilson(hits, trials.len(), claim.confidence);
             checks.push(AlarmCheck {
                 label: spec.label(),
                 within: test.within,
                 share_needed: test.share,
                 false_alarms_allowed: test.false_alarms,
                 missions: trials.len(),
-                detected: stats::summarise(&detected, claim.confidence),
+                detected,
                 false_alarms: stats::summarise(&false_alarms, claim.confidence),
             });
         }

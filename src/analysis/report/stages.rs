@@ -4,6 +4,7 @@ use std::fmt;
 
 use super::beyond::{large_teams, policies, sensitivity};
 use super::chapter5::{local_approximation, subgoal_ratio};
+use super::malfunction::malfunction;
 use super::RunData;
 use crate::analysis::claims::ClaimSet;
 
@@ -17,6 +18,7 @@ pub enum Stage {
     GlobalGoals,
     GlobalPopulation,
     Subgoals,
+    Malfunction,
 }
 
 /// A report section of its own, drawn from one stage's run.
@@ -41,7 +43,7 @@ pub struct StageInfo {
 }
 
 /// Every stage beyond the thesis's design, in the order they run and are reported.
-pub const STAGES: [StageInfo; 7] = [
+pub const STAGES: [StageInfo; 8] = [
     StageInfo {
         stage: Stage::Recheck,
         folder: "recheck",
@@ -98,6 +100,14 @@ pub const STAGES: [StageInfo; 7] = [
         trials_flag: "--subgoal-trials",
         holds: "`experiments/subgoals.json`",
         section: Some(|w, run, _| subgoal_ratio(w, run)),
+    },
+    StageInfo {
+        stage: Stage::Malfunction,
+        folder: "malfunction",
+        experiment: Some("malfunction"),
+        trials_flag: "--malfunction-trials",
+        holds: "`experiments/malfunction.json`",
+        section: Some(malfunction),
     },
 ];
 
