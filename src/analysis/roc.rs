@@ -97,6 +97,10 @@ fn trial_outcomes(point: &Point, rows: &[SeriesRecord], every: u64) -> Vec<Fault
         .collect()
 }
 
+/// At one θ, pooled over the points with one fault: detected (1 or 0) of each faulty
+/// mission, and false alarms of each mission.
+pub type Pooled = (Vec<f64>, Vec<f64>);
+
 /// The curve of a sweep whose series is at `series` (sampled every `every` steps):
 /// `roc.csv`'s rows by point and θ, and by each point's faults and θ, each mission's
 /// detection (faulty missions only) and false alarms, for the figures.
@@ -104,9 +108,11 @@ pub struct Curve {
     pub rows: Vec<RocRow>,
     /// By faults (in plan order of first appearance), by θ: detected (1 or 0) of each
     /// faulty mission, and false alarms of each mission.
-    pub by_faults: Vec<(String, Vec<(Vec<f64>, Vec<f64>)>)>,
+    pub by_faults: Vec<(String, Vec<Pooled>)>,
 }
 
+/// Replays the alarm on every trial of `series` (a complete sweep of `plan`, sampled
+/// every `every` steps) at each θ of [`THETAS`].
 pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
     let trials = plan.trials as usize;
     let mut per_point: BTreeMap<usize, Vec<Vec<FaultOutcome>>> = BTreeMap::new();
@@ -123,7 +129,7 @@ pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
         Ok(())
     })?;
     let mut rows = Vec::new();
-    let mut by_faults: Vec<(String, Vec<(Vec<f64>, Vec<f64>)>)> = Vec::new();
+    let mut by_faults: Vec<(String, Vec<Pooled>)> = Vec::new();
     for (point, outcomes) in per_point {
         let faults = plan.points[point]
             .faults
