@@ -18,10 +18,10 @@ use serde::Serialize;
 
 use crate::experiments::folder::io_at;
 use crate::experiments::run_error::RunError;
-use crate::experiments::series::{each_trial, SeriesRecord, SERIES};
+use crate::experiments::series::{each_trial, roc_figures, SeriesRecord, SERIES};
 use crate::experiments::tables::{means_row, FigureRow};
 use crate::experiments::trials::write_atomically;
-use crate::experiments::{Figure, FigureKind, Metric, Param, Plan, Point};
+use crate::experiments::{Figure, Plan, Point};
 use crate::model::mission::{Alarm, AlarmRule, AlarmWatch, FaultOutcome, ALARM_CHECK_EVERY};
 
 pub use crate::experiments::series::ROC;
@@ -177,34 +177,6 @@ pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
     Ok(Curve { rows, by_faults })
 }
 
-/// The curve's two figures: detection rate, and false alarms per mission, over θ, one
-/// series per fault, pooled over the sweep's other parameters.
-pub fn figures(plan: &Plan) -> [Figure; 2] {
-    let figure = |id: &str, caption: &str, metric| Figure {
-        id: id.to_string(),
-        caption: caption.to_string(),
-        kind: FigureKind::Means,
-        x: Param::Alarm,
-        metric,
-        series: vec![Param::Faults],
-        filter: Vec::new(),
-        label: String::new(),
-        confidence: plan.confidence,
-    };
-    [
-        figure(
-            "ROC1",
-            "Share of faulty missions alarmed after the fault, over the alarm threshold (from series.csv)",
-            Metric::Detected,
-        ),
-        figure(
-            "ROC2",
-            "False alarms per mission over the alarm threshold (from series.csv)",
-            Metric::FalseAlarms,
-        ),
-    ]
-}
-
 /// Writes `roc.csv` and the two figure tables of a complete sweep's series (sampled
 /// every `every` steps) in `out`, and returns the tables.
 pub fn write(
@@ -220,7 +192,7 @@ pub fn write(
     let path = out.join(ROC);
     write_atomically(&path, &c.rows).map_err(io_at(&path))?;
     let mut tables = Vec::new();
-    for (i, f) in figures(plan).into_iter().enumerate() {
+    for (i, f) in roc_figures(plan).into_iter().enumerate() {
         let mut rows = Vec::new();
         for (faults, cells) in &c.by_faults {
             for (theta, cell) in THETAS.iter().zip(cells) {

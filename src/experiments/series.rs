@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::experiments::{Figure, FigureKind, Metric, Param, Plan};
 use crate::model::mission::RobotSample;
 
 /// The file a sweep run with `--series-every` writes beside `trials.csv`.
@@ -14,6 +15,34 @@ pub const SERIES: &str = "series.csv";
 
 /// The alarm's receiver-operating curve drawn from the series (`crate::analysis::roc`).
 pub const ROC: &str = "roc.csv";
+
+/// The alarm curve's two figures (`crate::analysis::roc`): detection rate, and false alarms per mission, over θ, one
+/// series per fault, pooled over the sweep's other parameters.
+pub fn roc_figures(plan: &Plan) -> [Figure; 2] {
+    let figure = |id: &str, caption: &str, metric| Figure {
+        id: id.to_string(),
+        caption: caption.to_string(),
+        kind: FigureKind::Means,
+        x: Param::Alarm,
+        metric,
+        series: vec![Param::Faults],
+        filter: Vec::new(),
+        label: String::new(),
+        confidence: plan.confidence,
+    };
+    [
+        figure(
+            "ROC1",
+            "Share of faulty missions alarmed after the fault, over the alarm threshold (from series.csv)",
+            Metric::Detected,
+        ),
+        figure(
+            "ROC2",
+            "False alarms per mission over the alarm threshold (from series.csv)",
+            Metric::FalseAlarms,
+        ),
+    ]
+}
 
 /// One robot of one trial at one step: a row of `series.csv`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

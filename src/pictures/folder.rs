@@ -67,6 +67,11 @@ fn manifest_figures(dir: &Path) -> Result<HashMap<String, Figure>, PlotError> {
             figures.insert(f.file_name(), f.clone());
         }
     }
+    if m.series_every.is_some() {
+        for f in crate::experiments::series::roc_figures(&m.plan) {
+            figures.insert(f.file_name(), f);
+        }
+    }
     Ok(figures)
 }
 
@@ -132,7 +137,11 @@ fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
             None => FigureInfo::from_rows(&rows, stem.trim_start_matches("fig")),
         };
         let trials = match (run, &samples, figure) {
-            (Some(r), Some(s), Some(f)) => trial_values(&r.manifest.plan, f, s),
+            // The alarm curve's figures pool missions over θ, not a plan's points:
+            // their trials are not the plan's to draw.
+            (Some(r), Some(s), Some(f)) if !is_roc(&r.manifest.plan, f) => {
+                trial_values(&r.manifest.plan, f, s)
+            }
             _ => Vec::new(),
         };
         let svg = figure_svg_with(&info, &rows, &trials).map_err(|m| PlotError::draw(table, m))?;
@@ -142,6 +151,13 @@ fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
     }
     write_pictures(&files)?;
     Ok(tables.len())
+}
+
+/// Whether `f` is one of the alarm curve's figures rather than the plan's own.
+fn is_roc(plan: &Plan, f: &Figure) -> bool {
+    crate::experiments::series::roc_figures(plan)
+        .iter()
+        .any(|g| g.file_name() == f.file_name())
 }
 
 /// The trials of the plan (or of whichever of its parts holds the figure).
