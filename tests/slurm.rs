@@ -174,7 +174,11 @@ fn the_job_is_written_with_absolute_paths_and_bad_input_is_refused() {
         assert!(array.contains(&want), "{want} in\n{array}");
     }
     assert!(!out.join("manifest.json").exists(), "nothing run yet");
-    let refused: [(&[&str], &str); 5] = [
+    let refused: [(&[&str], &str); 6] = [
+        (
+            &["sweep-k", "--series-every", "100"],
+            "--series-every: a series is not sharded",
+        ),
         (
             &["reproduce", "--readings", "results/readings"],
             "--readings: the merge job writes the report without it",

@@ -37,6 +37,14 @@ fn sweep_flags(a: &SweepArgs) -> Result<Vec<String>, CliError> {
     if a.threads.is_some() {
         return refuse("threads", "each task runs --cpus-per-task threads");
     }
+    if a.series_every.is_some() {
+        return Err(CliError::Flag {
+            flag: "series-every",
+            message: "a series is not sharded (merge has no series.csv to join): run the \
+                      sweep itself, not as a Slurm array"
+                .to_string(),
+        });
+    }
     let mut flags = Vec::new();
     let mut value = |flag: &str, v: Option<String>| {
         if let Some(v) = v {
