@@ -234,3 +234,18 @@ fn a_series_is_resumed_only_as_it_was_run() {
         assert!(fs::read_dir(&out).map_or(true, |mut d| d.next().is_none()));
     }
 }
+
+/// `--resume` with more trials per point keeps each trial's series where plan order puts
+/// it: the same bytes as a sweep run with that many trials at once.
+#[test]
+fn more_trials_extend_the_series_in_plan_order() {
+    let grown = scratch("series-grown");
+    ok(&sweep(&grown, &["--trials", "2", "--series-every", "500"]));
+    ok(&sweep(
+        &grown,
+        &["--trials", "3", "--series-every", "500", "--resume"],
+    ));
+    let whole = scratch("series-three");
+    ok(&sweep(&whole, &["--trials", "3", "--series-every", "500"]));
+    assert_eq!(tables(&whole), tables(&grown));
+}

@@ -114,14 +114,13 @@ pub struct Curve {
 /// Replays the alarm on every trial of `series` (a complete sweep of `plan`, sampled
 /// every `every` steps) at each θ of [`THETAS`].
 pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
-    let trials = plan.trials as usize;
     let mut per_point: BTreeMap<usize, Vec<Vec<FaultOutcome>>> = BTreeMap::new();
     each_trial(series, |rows| {
-        let point = rows[0].trial_row / trials;
+        let point = rows[0].point;
         let p = plan
             .points
             .get(point)
-            .ok_or_else(|| format!("trial row {} is not in the plan", rows[0].trial_row))?;
+            .ok_or_else(|| format!("point {point} of the series is not in the plan"))?;
         per_point
             .entry(point)
             .or_default()
@@ -220,7 +219,7 @@ mod tests {
             .enumerate()
             .flat_map(|(i, us)| {
                 us.iter().enumerate().map(move |(robot, &u)| SeriesRecord {
-                    trial_row: 0,
+                    point: 0,
                     trial: 0,
                     seed: 1,
                     step: i as u64 * every,

@@ -56,7 +56,7 @@ fn run_units(
             let record = TrialRecord::new(point, u.trial, seed, &result);
             let rows: Vec<SeriesRecord> = samples
                 .into_iter()
-                .map(|s| SeriesRecord::new(u.index(plan), u.trial, seed, s))
+                .map(|s| SeriesRecord::new(u.point, u.trial, seed, s))
                 .collect();
             let mut logs = log.lock().unwrap();
             if let Some(s) = &mut logs.1 {
@@ -113,11 +113,7 @@ pub fn run_locked(
     if opts.force {
         folder::clear(&opts.out)?;
     }
-    let series_path = opts.out.join(SERIES);
-    if opts.series_every.is_some() {
-        // A kill may have left the series of trials `trials.csv` does not hold.
-        series::rewrite(&series_path, Some(&done)).map_err(io_at(&series_path))?;
-    }
+    rewrite_series(plan, opts, Some(&done))?;
     let mut m = Manifest::new(
         plan,
         TestbedInfo::of(exp),
@@ -140,9 +136,7 @@ pub fn run_locked(
     records.extend(new);
     let records = order.sorted(records);
     folder::write_trials(&opts.out, &records)?;
-    if opts.series_every.is_some() {
-        series::rewrite(&series_path, None).map_err(io_at(&series_path))?;
-    }
+    rewrite_series(plan, opts, None)?;
     let complete_sweep = opts.shard.is_none() && records.len() == all.len();
     let tables = if complete_sweep {
         folder::write_tables(plan, &records, &opts.out, opts.include_censored)?
@@ -165,6 +159,27 @@ pub fn run_locked(
         seconds_now,
         notes,
     })
+}
+
+/// Under `--series-every`, rewrites `series.csv` in plan order: before the trials run,
+/// with only the trials of plan positions `done` (a kill may have left the series of
+/// trials `trials.csv` does not hold); at the end, all of it.
+fn rewrite_series(
+    plan: &Plan,
+    opts: &RunOptions,
+    done: Option<&HashSet<usize>>,
+) -> Result<(), RunError> {
+    if opts.series_every.is_none() {
+        return Ok(());
+    }
+    let path = opts.out.join(SERIES);
+    let trials = plan.trials as usize;
+    let held: Option<HashSet<(usize, u32)>> = done.map(|d| {
+        d.iter()
+            .map(|&i| (i / trials, (i % trials) as u32))
+            .collect()
+    });
+    series::rewrite(&path, held.as_ref()).map_err(io_at(&path))
 }
 
 /// Refuses to resume a folder whose trials were sampled into `series.csv` under

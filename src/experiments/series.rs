@@ -47,9 +47,10 @@ pub fn roc_figures(plan: &Plan) -> [Figure; 2] {
 /// One robot of one trial at one step: a row of `series.csv`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRecord {
-    /// The trial's place in plan order from 0: its row in the sweep's `trials.csv`
-    /// after the header.
-    pub trial_row: usize,
+    /// The trial's point, by its place in plan order from 0 (its row of `points.csv`
+    /// per metric), and the trial's index there: together its place in plan order,
+    /// which more trials per point (`--resume --trials`) leave as it was.
+    pub point: usize,
     pub trial: u32,
     pub seed: u64,
     pub step: u64,
@@ -62,9 +63,9 @@ pub struct SeriesRecord {
 }
 
 impl SeriesRecord {
-    pub fn new(trial_row: usize, trial: u32, seed: u64, s: RobotSample) -> SeriesRecord {
+    pub fn new(point: usize, trial: u32, seed: u64, s: RobotSample) -> SeriesRecord {
         SeriesRecord {
-            trial_row,
+            point,
             trial,
             seed,
             step: s.step,
@@ -105,32 +106,37 @@ fn header() -> String {
         + "\n"
 }
 
-/// Where each trial's rows are in a series file: by trial row, the byte range of its
-/// block (a trial's rows are appended together). A last line cut short by a kill ends
-/// no block; a trial logged twice keeps its first block.
-fn blocks(file: &mut File) -> io::Result<BTreeMap<usize, (u64, u64)>> {
+/// A trial as a series file names it: its point and its index there.
+pub type TrialKey = (usize, u32);
+
+/// The trial a series line belongs to: its first two fields.
+fn key_of(line: &[u8]) -> Option<TrialKey> {
+    let mut fields = line.split(|&b| b == b',');
+    let mut next = || std::str::from_utf8(fields.next()?).ok();
+    Some((next()?.parse().ok()?, next()?.parse().ok()?))
+}
+
+/// Where each trial's rows are in a series file: by trial, the byte range of its block
+/// (a trial's rows are appended together). A last line cut short by a kill ends no
+/// block; a trial logged twice keeps its first block.
+fn blocks(file: &mut File) -> io::Result<BTreeMap<TrialKey, (u64, u64)>> {
     let mut reader = BufReader::new(file);
     let mut line = Vec::new();
     let mut at = reader.read_until(b'\n', &mut line)? as u64;
-    let mut out: BTreeMap<usize, (u64, u64)> = BTreeMap::new();
-    let mut current: Option<(usize, u64)> = None;
+    let mut out: BTreeMap<TrialKey, (u64, u64)> = BTreeMap::new();
+    let mut current: Option<(TrialKey, u64)> = None;
     loop {
         line.clear();
         let n = reader.read_until(b'\n', &mut line)? as u64;
         if n == 0 || line.last() != Some(&b'\n') {
             break;
         }
-        let row = line
-            .split(|&b| b == b',')
-            .next()
-            .and_then(|f| std::str::from_utf8(f).ok())
-            .and_then(|f| f.parse::<usize>().ok())
-            .ok_or_else(|| {
-                io::Error::new(
-                    io::ErrorKind::InvalidData,
-                    format!("byte {at}: not a series row"),
-                )
-            })?;
+        let row = key_of(&line).ok_or_else(|| {
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("byte {at}: not a series row"),
+            )
+        })?;
         match current {
             Some((r, _)) if r == row => {}
             _ => {
@@ -152,7 +158,7 @@ fn blocks(file: &mut File) -> io::Result<BTreeMap<usize, (u64, u64)>> {
 /// (all if `None`): after a kill, before the resumed sweep appends, only the trials
 /// `trials.csv` kept (whose rows were all written before their trial row was); at the
 /// end, every trial, in order. A missing file is written with its header alone.
-pub fn rewrite(path: &Path, keep: Option<&HashSet<usize>>) -> io::Result<()> {
+pub fn rewrite(path: &Path, keep: Option<&HashSet<TrialKey>>) -> io::Result<()> {
     let mut file = match File::open(path) {
         Ok(f) => Some(f),
         Err(e) if e.kind() == io::ErrorKind::NotFound => None,
@@ -189,7 +195,10 @@ pub fn each_trial(
     let mut rows: Vec<SeriesRecord> = Vec::new();
     for r in reader.deserialize::<SeriesRecord>() {
         let r = r.map_err(|e| format!("{name}: not a series row: {e}"))?;
-        if rows.last().is_some_and(|l| l.trial_row != r.trial_row) {
+        if rows
+            .last()
+            .is_some_and(|l| (l.point, l.trial) != (r.point, r.trial))
+        {
             trial(&rows)?;
             rows.clear();
         }
@@ -206,10 +215,10 @@ mod tests {
     use super::*;
     use crate::experiments::trials::TrialLog;
 
-    fn row(trial_row: usize, step: u64, robot: usize) -> SeriesRecord {
+    fn row(point: usize, step: u64, robot: usize) -> SeriesRecord {
         SeriesRecord {
-            trial_row,
-            trial: trial_row as u32,
+            point,
+            trial: 1,
             seed: 7,
             step,
             robot,
@@ -221,9 +230,9 @@ mod tests {
         }
     }
 
-    fn block(trial_row: usize) -> Vec<SeriesRecord> {
+    fn block(point: usize) -> Vec<SeriesRecord> {
         (0..2)
-            .flat_map(|step| (0..2).map(move |robot| row(trial_row, step * 100, robot)))
+            .flat_map(|step| (0..2).map(move |robot| row(point, step * 100, robot)))
             .collect()
     }
 
@@ -239,9 +248,9 @@ mod tests {
         }
         drop(log);
         let mut text = std::fs::read_to_string(&path).unwrap();
-        text.push_str("3,3,7,0,0,fal");
+        text.push_str("3,1,7,0,0,fal");
         std::fs::write(&path, &text).unwrap();
-        rewrite(&path, Some(&HashSet::from([0, 2]))).unwrap();
+        rewrite(&path, Some(&HashSet::from([(0, 1), (2, 1)]))).unwrap();
         let mut log = TrialLog::<SeriesRecord>::open(&path).unwrap();
         log.append_all(&block(1)).unwrap();
         drop(log);
@@ -262,7 +271,7 @@ mod tests {
             .starts_with(&header()));
         let mut seen = Vec::new();
         each_trial(&path, |rows| {
-            seen.push((rows[0].trial_row, rows.len()));
+            seen.push((rows[0].point, rows.len()));
             Ok(())
         })
         .unwrap();
