@@ -54,6 +54,9 @@ pub struct SweepArgs {
     /// Let censored trials into the means, with the step limit as their mission time.
     #[arg(long)]
     pub include_censored: bool,
+    /// Write series.csv (every robot's relative utility, credits and goals left every N steps of every trial) and the alarm's ROC from it (roc.csv).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..), conflicts_with = "shard")]
+    pub series_every: Option<u64>,
 }
 
 impl SweepArgs {
@@ -83,6 +86,7 @@ impl SweepArgs {
             progress: !self.quiet,
             stage: None,
             include_censored: self.include_censored,
+            series_every: self.series_every,
         })
     }
 }
@@ -122,8 +126,12 @@ pub struct ReproduceArgs {
     /// (experiments/directed.json); 0 to skip.
     #[arg(long, default_value_t = 10, value_name = "N")]
     pub directed_trials: u32,
+    /// Trials per point of §5.2's alarm on a faulty robot (experiments/malfunction.json,
+    /// 108 points); 0 to skip.
+    #[arg(long, default_value_t = 2, value_name = "N")]
+    pub malfunction_trials: u32,
     /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
-    /// larger teams, global rules, subgoal ratio or directed search.
+    /// larger teams, global rules, subgoal ratio, directed search or malfunction.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -145,6 +153,7 @@ impl ReproduceArgs {
             self.global_population_trials,
             self.subgoal_trials,
             self.directed_trials,
+            self.malfunction_trials,
         ]
     }
 
@@ -251,6 +260,7 @@ impl RaceArgs {
                 progress: !self.quiet,
                 stage: None,
                 include_censored: false,
+                series_every: None,
             },
             quiet: self.quiet,
         })
@@ -277,6 +287,7 @@ impl ReadingsArgs {
                 progress: !self.quiet,
                 stage: None,
                 include_censored: false,
+                series_every: None,
             },
             confirm: self.confirm,
             common_seeds: self.common_seeds,

@@ -4,6 +4,7 @@ use std::fmt;
 
 use super::beyond::{large_teams, policies, sensitivity};
 use super::chapter5::{directed_search, local_approximation, subgoal_ratio};
+use super::malfunction::malfunction;
 use super::RunData;
 use crate::analysis::claims::ClaimSet;
 
@@ -18,6 +19,7 @@ pub enum Stage {
     GlobalPopulation,
     Subgoals,
     Directed,
+    Malfunction,
 }
 
 /// A report section of its own, drawn from one stage's run.
@@ -42,7 +44,7 @@ pub struct StageInfo {
 }
 
 /// Every stage beyond the thesis's design, in the order they run and are reported.
-pub const STAGES: [StageInfo; 8] = [
+pub const STAGES: [StageInfo; 9] = [
     StageInfo {
         stage: Stage::Recheck,
         folder: "recheck",
@@ -107,6 +109,14 @@ pub const STAGES: [StageInfo; 8] = [
         trials_flag: "--directed-trials",
         holds: "`experiments/directed.json`",
         section: Some(|w, run, _| directed_search(w, run)),
+    },
+    StageInfo {
+        stage: Stage::Malfunction,
+        folder: "malfunction",
+        experiment: Some("malfunction"),
+        trials_flag: "--malfunction-trials",
+        holds: "`experiments/malfunction.json`",
+        section: Some(malfunction),
     },
 ];
 

@@ -11,7 +11,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::model::bus::{Bus, Message};
-use crate::model::exploration::{self, Exploration};
+use crate::model::exploration;
 use crate::model::goals::{Goal, GoalList};
 use crate::model::memory::{Chunk, ChunkId, Memory, Recorded};
 use crate::model::policy::{PeerCounters, Policy};
@@ -19,11 +19,33 @@ use crate::model::record::{Event, NoRecorder, Recorder};
 use crate::model::robot::{Action, Blocked, Pose};
 use crate::model::testbed::{CueId, Testbed};
 
+/// Calls `$self.$f::<CEASE, TROUBLED, DIRECTED>(args)` with the mission's `blocked`
+/// rule, whether it has a malfunction and whether its search is directed: the one place
+/// these are looked at ([`Mission::step`], the run loops). Defined before the
+/// submodules so that they can use it.
+macro_rules! by_kind {
+    ($self:ident, $f:ident $(, $arg:expr)*) => {{
+        use $crate::model::exploration::Exploration::{Directed, Random};
+        use $crate::model::robot::Blocked::{Cease, Retry};
+        match ($self.config.blocked, $self.trouble.is_some(), $self.config.exploration) {
+            (Retry, false, Random) => $self.$f::<false, false, false>($($arg),*),
+            (Retry, true, Random) => $self.$f::<false, true, false>($($arg),*),
+            (Cease, false, Random) => $self.$f::<true, false, false>($($arg),*),
+            (Cease, true, Random) => $self.$f::<true, true, false>($($arg),*),
+            (Retry, false, Directed) => $self.$f::<false, false, true>($($arg),*),
+            (Retry, true, Directed) => $self.$f::<false, true, true>($($arg),*),
+            (Cease, false, Directed) => $self.$f::<true, false, true>($($arg),*),
+            (Cease, true, Directed) => $self.$f::<true, true, true>($($arg),*),
+        }
+    }};
+}
+
 mod config;
 mod exchange;
 mod faults;
 mod options;
 mod result;
+mod sample;
 #[cfg(test)]
 mod scenes;
 
@@ -32,13 +54,15 @@ pub use config::{
     DEFAULT_CHUNK_LIMIT, DEFAULT_MAX_STEPS,
 };
 pub use faults::{
-    check_severity, fault_rng, Alarm, AlarmRule, Fault, FaultKind, FaultList, FaultOutcome,
-    Malfunction, MalfunctionError, ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP, DEFAULT_ALARM_WINDOW,
+    check_severity, fault_rng, Alarm, AlarmRule, AlarmWatch, Fault, FaultKind, FaultList,
+    FaultOutcome, Malfunction, MalfunctionError, ALARM_CHECK_EVERY, DEFAULT_ALARM_WARMUP,
+    DEFAULT_ALARM_WINDOW,
 };
 pub use options::{
     CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
 };
 pub use result::{MissionResult, RobotResult, Tally};
+pub use sample::RobotSample;
 
 use exchange::Offer;
 use faults::Trouble;
@@ -110,28 +134,6 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
     seed: u64,
     /// Faults, alarm and downgrade (§5.2), if any is set ([`Mission::set_malfunction`]).
     trouble: Option<Box<Trouble>>,
-}
-
-/// Calls `$self.$f::<CEASE, TROUBLED, DIRECTED>()` with the mission's `blocked` rule,
-/// whether it has a malfunction and whether its search is directed: the one place these
-/// are looked at ([`Mission::step`], the run loop).
-macro_rules! by_kind {
-    ($self:ident, $f:ident) => {
-        match (
-            $self.config.blocked,
-            $self.trouble.is_some(),
-            $self.config.exploration,
-        ) {
-            (Blocked::Retry, false, Exploration::Random) => $self.$f::<false, false, false>(),
-            (Blocked::Retry, true, Exploration::Random) => $self.$f::<false, true, false>(),
-            (Blocked::Cease, false, Exploration::Random) => $self.$f::<true, false, false>(),
-            (Blocked::Cease, true, Exploration::Random) => $self.$f::<true, true, false>(),
-            (Blocked::Retry, false, Exploration::Directed) => $self.$f::<false, false, true>(),
-            (Blocked::Retry, true, Exploration::Directed) => $self.$f::<false, true, true>(),
-            (Blocked::Cease, false, Exploration::Directed) => $self.$f::<true, false, true>(),
-            (Blocked::Cease, true, Exploration::Directed) => $self.$f::<true, true, true>(),
-        }
-    };
 }
 
 impl<'t> Mission<'t> {
