@@ -241,27 +241,8 @@ pub fn figure_rows(plan: &Plan, figure: &Figure, samples: &Samples<'_>) -> Vec<F
             }
         };
         let (values, excluded) = samples.values(p, figure.metric);
-        let mut row = FigureRow {
-            figure: figure.id.clone(),
-            x_name: figure.x.name().to_string(),
-            x: value.to_string(),
-            series,
-            metric: figure.metric.name().to_string(),
-            mean: None,
-            ci_low: None,
-            ci_high: None,
-            confidence: figure.confidence,
-            n: values.len(),
-            n_excluded: excluded,
-            sd: None,
-            baseline_mean: None,
-            treatment_mean: None,
-            n_baseline: None,
-            p_value: None,
-            significant: None,
-            test: None,
-            note: String::new(),
-        };
+        let mut row =
+            FigureRow::unfilled(figure, value.to_string(), series, values.len(), excluded);
         fill_stats(&mut row, &values, baseline, samples, figure, plan.test);
         row.note = note(row.n, row.n_excluded, row.n_baseline);
         rows.push((order, x, row));
@@ -300,6 +281,40 @@ fn fill_stats(
     }
 }
 
+impl FigureRow {
+    /// `figure`'s row at `x` in `series` over `n` values (`n_excluded` left out), its
+    /// statistics not yet filled in.
+    fn unfilled(
+        figure: &Figure,
+        x: String,
+        series: String,
+        n: usize,
+        n_excluded: usize,
+    ) -> FigureRow {
+        FigureRow {
+            figure: figure.id.clone(),
+            x_name: figure.x.name().to_string(),
+            x,
+            series,
+            metric: figure.metric.name().to_string(),
+            mean: None,
+            ci_low: None,
+            ci_high: None,
+            confidence: figure.confidence,
+            n,
+            n_excluded,
+            sd: None,
+            baseline_mean: None,
+            treatment_mean: None,
+            n_baseline: None,
+            p_value: None,
+            significant: None,
+            test: None,
+            note: String::new(),
+        }
+    }
+}
+
 /// A means row's statistics: the mean of `values`, their sd and t interval.
 fn fill_means(row: &mut FigureRow, values: &[f64], confidence: f64) {
     let s = stats::summarise(values, confidence);
@@ -313,27 +328,7 @@ fn fill_means(row: &mut FigureRow, values: &[f64], confidence: f64) {
 /// curve's, `crate::analysis::roc`): `figure`'s point at `x` of `x_name` in `series`,
 /// the mean of `values` of `metric` with its t interval at `confidence`.
 pub fn means_row(figure: &Figure, x: String, series: String, values: &[f64]) -> FigureRow {
-    let mut row = FigureRow {
-        figure: figure.id.clone(),
-        x_name: figure.x.name().to_string(),
-        x,
-        series,
-        metric: figure.metric.name().to_string(),
-        mean: None,
-        ci_low: None,
-        ci_high: None,
-        confidence: figure.confidence,
-        n: values.len(),
-        n_excluded: 0,
-        sd: None,
-        baseline_mean: None,
-        treatment_mean: None,
-        n_baseline: None,
-        p_value: None,
-        significant: None,
-        test: None,
-        note: String::new(),
-    };
+    let mut row = FigureRow::unfilled(figure, x, series, values.len(), 0);
     fill_means(&mut row, values, figure.confidence);
     row.note = note(row.n, 0, None);
     row
