@@ -328,6 +328,7 @@ fn engine_end(run: &serde_json::Value) -> EngineEnd {
     let testbed = Testbed::built_in(&point.testbed).expect("a built-in testbed");
     let seed = run["seed"].as_u64().unwrap();
     let mut m = Mission::new(&testbed, point.config(), seed).unwrap();
+    m.set_malfunction(point.malfunction()).unwrap();
     while !m.is_over() {
         m.step();
     }
@@ -496,7 +497,11 @@ fn a_real_browser_replays_the_mission_to_what_run_reports() {
     need_chromium();
     let dir = scratch("browser");
     let page = watch(&dir, "mission.html", &["--seed", "3"]);
-    check_in_browser(&dir, &page, &reference(&dir, &["--seed", "3"]));
+    let dom = check_in_browser(&dir, &page, &reference(&dir, &["--seed", "3"]));
+    assert!(
+        dom.contains("<figure id=\"figure-utility\" hidden"),
+        "a mission without a malfunction has no utility chart"
+    );
     let mut shots = Vec::new();
     for at in ["0", "mid", "end"] {
         let png = dir.join(format!("at-{at}.png"));
@@ -631,6 +636,138 @@ fn a_censored_mission_under_a_global_rule_replays_exactly() {
     assert_eq!(reference.0["censored"], true);
     assert!(reference.0["messages"]["count"].as_u64().unwrap() > 0);
     check_in_browser(&dir, &page, &reference);
+}
+
+/// §5.2's malfunction on the page: a slowed and a broken motor (whose undone actions
+/// the page must skip to replay the robots to where they ended), a broken transmitter,
+/// and the alarm, whose raises the page lists robot by robot as `run` logged them,
+/// with each robot's faults and its last relative utility as the trace told it.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn a_faulty_mission_replays_with_its_stalls_faults_and_alarms() {
+    need_chromium();
+    let dir = scratch("browser-faults");
+    let args = [
+        "--robots",
+        "8",
+        "--goals",
+        "16",
+        "--fault",
+        "2:slow-motor:0.3@2000",
+        "--fault",
+        "4:broken-motor@6000",
+        "--fault",
+        "5:broken-transmitter",
+        "--alarm",
+        "0.3",
+        "--max-steps",
+        "40000",
+        "--seed",
+        "3",
+    ];
+    let page = watch(&dir, "faults.html", &args);
+    let reference = reference(&dir, &args);
+    let dom = check_in_browser(&dir, &page, &reference);
+    let f = final_summary(&dom);
+    let run = &reference.0;
+    let log = run["alarm_log"].as_array().unwrap();
+    assert!(!log.is_empty(), "the mission raised alarms");
+    let trace: Vec<serde_json::Value> = fs::read_to_string(dir.join("reference.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for (r, robot) in f["robots"].as_array().unwrap().iter().enumerate() {
+        let alarms: Vec<&serde_json::Value> = log
+            .iter()
+            .filter(|a| a["robot"] == r)
+            .map(|a| &a["step"])
+            .collect();
+        assert_eq!(robot["alarms"], alarms.len(), "robot {r}'s alarms");
+        assert_eq!(
+            robot["last_alarm"],
+            alarms
+                .last()
+                .map_or(serde_json::Value::Null, |s| (*s).clone()),
+            "robot {r}'s last alarm"
+        );
+        let utility = trace
+            .iter()
+            .rev()
+            .find(|e| e["kind"] == "utility" && e["robot"] == r)
+            .map(|e| e["relative"].as_f64().unwrap());
+        assert_eq!(robot["utility"].as_f64(), utility, "robot {r}'s utility");
+        let kinds: Vec<&str> = robot["faults"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["kind"].as_str().unwrap())
+            .collect();
+        let expected: &[&str] = match r {
+            2 => &["slow-motor"],
+            4 => &["broken-motor"],
+            5 => &["broken-transmitter"],
+            _ => &[],
+        };
+        assert_eq!(kinds, expected, "robot {r}'s faults");
+    }
+    let stalls = |r: usize| f["robots"][r]["stalls"].as_u64().unwrap();
+    assert!(stalls(2) > 0 && stalls(4) > 0, "both motors stalled");
+    assert_eq!(stalls(0) + stalls(5), 0, "healthy motors never stall");
+    assert!(
+        dom.contains("<figure id=\"figure-utility\">"),
+        "the utility chart is shown"
+    );
+}
+
+/// §5.2's directed search on the page: it replays exactly, and counts for each robot the
+/// steps it walked towards a goal in view as the trace told them, step by step.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn a_directed_mission_shows_each_step_towards_a_goal_in_view() {
+    need_chromium();
+    let dir = scratch("browser-directed");
+    let args = [
+        "--robots",
+        "6",
+        "--goals",
+        "16",
+        "--search",
+        "directed",
+        "--sense-radius",
+        "6",
+        "--seed",
+        "4",
+    ];
+    let page = watch(&dir, "directed.html", &args);
+    let reference = reference(&dir, &args);
+    let f = final_summary(&check_in_browser(&dir, &page, &reference));
+    let trace = fs::read_to_string(dir.join("reference.jsonl")).unwrap();
+    let mut seeks = [0u64; 6];
+    for e in trace
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+    {
+        if e["kind"] == "seek" {
+            seeks[e["robot"].as_u64().unwrap() as usize] += 1;
+        }
+    }
+    assert!(
+        seeks.iter().all(|&n| n > 0),
+        "every robot saw a goal: {seeks:?}"
+    );
+    for (r, n) in seeks.iter().enumerate() {
+        assert_eq!(
+            f["robots"][r]["seek_steps"], *n,
+            "robot {r}'s steps towards a goal"
+        );
+    }
 }
 
 /// A small mission at k = 1, where the counters decide who answers and who is refused.

@@ -61,12 +61,23 @@ pub fn toward_goal(
     radius: u32,
     is_goal: impl Fn(CueId) -> bool,
 ) -> Option<Action> {
-    let mut best: Option<(u32, Action)> = None;
+    goal_in_view(pose, testbed, radius, is_goal).map(|(_, action)| action)
+}
+
+/// [`toward_goal`], with the goal it steps towards: the nearest goal in view and the
+/// action that takes the robot towards it.
+pub fn goal_in_view(
+    pose: Pose,
+    testbed: &Testbed,
+    radius: u32,
+    is_goal: impl Fn(CueId) -> bool,
+) -> Option<(CueId, Action)> {
+    let mut best: Option<(u32, CueId, Action)> = None;
     for (quarters, action) in RAYS {
         let heading: Heading = pose.heading.turned(quarters);
         let mut cell = pose.cell;
         for distance in 1..=radius {
-            if best.is_some_and(|(d, _)| distance >= d) {
+            if best.is_some_and(|(d, ..)| distance >= d) {
                 break;
             }
             cell = testbed.neighbour(cell, heading);
@@ -77,13 +88,13 @@ pub fn toward_goal(
             let facing_it = quarters == 0 && distance == 1;
             if let Some(cue) = seen.as_cue() {
                 if is_goal(cue) && !facing_it {
-                    best = Some((distance, action));
+                    best = Some((distance, cue, action));
                 }
             }
             break;
         }
     }
-    best.map(|(_, action)| action)
+    best.map(|(_, cue, action)| (cue, action))
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ use serde::{Serialize, Serializer};
 use strum::{EnumDiscriminants, EnumIter, IntoStaticStr};
 
 use crate::model::bus::MessageCounts;
+use crate::model::mission::FaultKind;
 use crate::model::robot::Action;
 use crate::model::testbed::{Cue, Heading};
 
@@ -136,6 +137,33 @@ pub enum Event {
     Abstain { robot: usize },
     /// §3.1: under a global rule the robot broadcasts its new count.
     Count { robot: usize, value: u64 },
+    /// §5.2, directed search: the robot, with nothing to recall, steps towards `goal`, the
+    /// nearest of its goals in view (docs/MODEL.md, "Directed search").
+    Seek {
+        robot: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+    },
+    /// §5.2: the robot has a fault of kind `fault` and `severity` from step `from` on;
+    /// told while the mission is set up, for each fault it was given.
+    Fault {
+        robot: usize,
+        fault: FaultKind,
+        severity: f64,
+        from: u64,
+    },
+    /// §5.2, a "slowed-down or broken-down motor": the action the robot took this step
+    /// had no effect; it stands as it was.
+    Stall { robot: usize },
+    /// §5.2's utility, at one of the alarm's checks (every
+    /// [`crate::model::mission::ALARM_CHECK_EVERY`] steps): the robot's utility (the mean
+    /// of its peers' counters of it) over the team's mean. Told in a mission with a
+    /// malfunction (a fault, an alarm or a downgrade), warm-up or not, when it differs
+    /// from the value told last.
+    Utility { robot: usize, relative: f64 },
+    /// §5.2: "an operator is informed of a possible malfunction": the alarm is raised on
+    /// the robot.
+    Alarm { robot: usize },
     /// The mission is over and the robot stands at (`x`, `y`) facing `heading`.
     End {
         robot: usize,
@@ -167,6 +195,11 @@ impl Event {
             | Event::Sas { robot, .. }
             | Event::Abstain { robot }
             | Event::Count { robot, .. }
+            | Event::Seek { robot, .. }
+            | Event::Fault { robot, .. }
+            | Event::Stall { robot }
+            | Event::Utility { robot, .. }
+            | Event::Alarm { robot }
             | Event::End { robot, .. } => robot,
         }
     }
@@ -286,10 +319,11 @@ impl Recording {
 
     /// The team's poses after `steps` steps, replayed from the recorded actions on the
     /// testbed alone: every robot with goals takes its next action each step (§3.3.1),
-    /// as the mission did. `None` if the actions were not kept or do not fit. The tests'
-    /// check that the recorded actions are the mission's.
+    /// as the mission did, except where a `stall` event says a faulty motor undid it.
+    /// `None` if the actions were not kept or do not fit. The tests' check that the
+    /// recorded actions are the mission's.
     #[cfg(test)]
-    fn replay_poses(
+    pub(crate) fn replay_poses(
         &self,
         testbed: &crate::model::testbed::Testbed,
         start: &[crate::model::robot::Pose],
@@ -297,15 +331,23 @@ impl Recording {
     ) -> Option<Vec<crate::model::robot::Pose>> {
         let log = self.actions.as_ref()?;
         let finished = self.finished_at(start.len());
+        let stalls: std::collections::HashSet<(u64, usize)> = self
+            .events
+            .iter()
+            .filter(|(_, e)| matches!(e, Event::Stall { .. }))
+            .map(|&(step, e)| (step, e.robot()))
+            .collect();
         let mut poses = start.to_vec();
         let mut next = 0;
         for step in 1..=steps {
-            for (pose, done) in poses.iter_mut().zip(&finished) {
+            for (r, (pose, done)) in poses.iter_mut().zip(&finished).enumerate() {
                 if done.is_none_or(|f| step <= f) {
                     if next == log.len() {
                         return None;
                     }
-                    *pose = pose.after(testbed, log.get(next));
+                    if !stalls.contains(&(step, r)) {
+                        *pose = pose.after(testbed, log.get(next));
+                    }
                     next += 1;
                 }
             }
@@ -390,6 +432,13 @@ impl SeriesRow {
             Event::Achieve { subgoal: true, .. } => self.subgoals_achieved += 1,
             Event::Finish { .. } => self.robots_finished += 1,
             Event::Goal { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
+            // Directed search's and the malfunction's own events are not among `run
+            // --series`'s columns.
+            Event::Seek { .. }
+            | Event::Fault { .. }
+            | Event::Stall { .. }
+            | Event::Utility { .. }
+            | Event::Alarm { .. } => {}
             Event::Learn {
                 map_contribution, ..
             } => {
@@ -573,7 +622,12 @@ mod tests {
             Event::Abstain { .. } => t.abstentions += 1,
             Event::Count { .. } => m.count += 1,
             Event::Finish { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
-            Event::End { .. } => {}
+            Event::Seek { .. }
+            | Event::Fault { .. }
+            | Event::Stall { .. }
+            | Event::Utility { .. }
+            | Event::Alarm { .. }
+            | Event::End { .. } => {}
         }
     }
 
@@ -869,6 +923,23 @@ mod tests {
             },
             6,
         );
+        // Directed search (§5.2) tells each step towards a goal in view, of a goal the
+        // robot has.
+        let (r, rec) = check(
+            &t,
+            MissionConfig {
+                exploration: crate::model::exploration::Exploration::Directed,
+                sense_radius: 6,
+                ..base
+            },
+            7,
+        );
+        let seeks = rec
+            .events()
+            .iter()
+            .filter(|(_, e)| matches!(e, Event::Seek { .. }))
+            .count() as u64;
+        assert!(seeks > 0 && seeks < r.robot_steps, "{seeks} seeks");
     }
 
     #[test]

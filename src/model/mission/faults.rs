@@ -17,7 +17,7 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::model::memory::Recorded;
-use crate::model::record::Recorder;
+use crate::model::record::{Event, Recorder};
 use crate::model::robot::{Action, Pose};
 use crate::model::testbed::{Cell, CueId};
 
@@ -315,6 +315,9 @@ pub(super) struct Trouble {
     given_by: Vec<Option<usize>>,
     watch: AlarmWatch,
     pub(super) alarms: Vec<Alarm>,
+    /// By robot: the relative utility last told to the recorder (NaN before the first),
+    /// so a recorded mission tells a utility only when it has changed.
+    told: Vec<f64>,
 }
 
 impl Trouble {
@@ -330,6 +333,7 @@ impl Trouble {
             given_by: vec![None; robots],
             watch: AlarmWatch::new(robots),
             alarms: Vec::new(),
+            told: vec![f64::NAN; robots],
         }
     }
 }
@@ -384,6 +388,14 @@ impl<R: Recorder> Mission<'_, R> {
     /// Gives the mission its faults, alarm and downgrade, before its first step.
     pub fn set_malfunction(&mut self, m: Malfunction) -> Result<(), MalfunctionError> {
         m.check(self.team.len())?;
+        for f in &m.faults {
+            self.tell(|_| Event::Fault {
+                robot: f.robot,
+                fault: f.kind,
+                severity: f.severity,
+                from: f.from,
+            });
+        }
         self.trouble =
             (!m.is_none()).then(|| Box::new(Trouble::new(m, self.team.len(), self.seed)));
         Ok(())
@@ -535,21 +547,48 @@ impl<R: Recorder> Mission<'_, R> {
     }
 
     /// §5.2's alarm, checked every [`ALARM_CHECK_EVERY`] steps after the warm-up
-    /// ([`AlarmWatch::check`]).
+    /// ([`AlarmWatch::check`]). A recorded mission is told the team's relative
+    /// utilities at every such step, warm-up or not and alarm or not, and each alarm
+    /// as it is raised, for the watch page's chart.
     pub(super) fn check_alarm(&mut self) {
         let time = self.time;
-        let Some(t) = self.trouble.as_mut() else {
-            return;
-        };
-        let Some(rule) = t.malfunction.alarm else {
-            return;
-        };
-        if !rule.checks_at(time, ALARM_CHECK_EVERY) {
+        if !time.is_multiple_of(ALARM_CHECK_EVERY) {
             return;
         }
-        if let Some(relative) = self.counters.relative_utilities() {
-            t.watch
-                .check(rule.theta, rule.window, time, &relative, &mut t.alarms);
+        let Some(t) = self.trouble.as_ref() else {
+            return;
+        };
+        let rule = t
+            .malfunction
+            .alarm
+            .filter(|rule| rule.checks_at(time, ALARM_CHECK_EVERY));
+        if rule.is_none() && !R::ON {
+            return;
+        }
+        let Some(relative) = self.counters.relative_utilities() else {
+            return;
+        };
+        let t = self.trouble.as_mut().expect("checked above");
+        if R::ON {
+            for (robot, &u) in relative.iter().enumerate() {
+                if t.told[robot].to_bits() != u.to_bits() {
+                    t.told[robot] = u;
+                    self.recorder
+                        .event(time, Event::Utility { robot, relative: u });
+                }
+            }
+        }
+        let Some(rule) = rule else {
+            return;
+        };
+        let before = t.alarms.len();
+        t.watch
+            .check(rule.theta, rule.window, time, &relative, &mut t.alarms);
+        if R::ON {
+            let raised: Vec<usize> = t.alarms[before..].iter().map(|a| a.robot).collect();
+            for robot in raised {
+                self.tell(|_| Event::Alarm { robot });
+            }
         }
     }
 }
@@ -912,6 +951,90 @@ mod tests {
             "robot 2 has no fault"
         );
         assert_eq!((out.detection_step, out.detection_delay), (None, None));
+    }
+
+    /// A recorded mission with a malfunction tells it as it was: its faults at set-up,
+    /// a stall for every action a faulty motor undid (so the recorded poses replay to
+    /// where the robots ended), the utilities as they changed, and an alarm event for
+    /// every alarm the mission logged; and the recording changes nothing.
+    #[test]
+    fn a_recorded_malfunction_tells_its_faults_stalls_utilities_and_alarms() {
+        use crate::model::record::{Event, Recording};
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            robots: 6,
+            ..sixteen_goals()
+        };
+        let m = Malfunction {
+            faults: vec![
+                fault(1, FaultKind::SlowMotor, 0.4, 500),
+                fault(3, FaultKind::BrokenTransmitter, 1.0, 0),
+            ],
+            alarm: Some(AlarmRule {
+                theta: 0.5,
+                window: 3,
+                warmup: 1_000,
+            }),
+            downgrade: 0,
+        };
+        let mut plain_run = Mission::new(&t, c, 5).unwrap();
+        plain_run.set_malfunction(m.clone()).unwrap();
+        let unrecorded = plain_run.run();
+        let mut rec = Mission::recorded(&t, c, 5, Recording::new(true)).unwrap();
+        rec.set_malfunction(m).unwrap();
+        let start: Vec<_> = rec.team().iter().map(|x| x.pose).collect();
+        while !rec.is_over() {
+            rec.step();
+        }
+        let ends: Vec<_> = rec.team().iter().map(|x| x.pose).collect();
+        let (result, recording) = rec.run_recorded();
+        assert_eq!(result, unrecorded, "recording changes nothing");
+        let events = recording.events();
+        let told = |f: &dyn Fn(&Event) -> bool| events.iter().filter(|(_, e)| f(e)).count();
+        assert_eq!(told(&|e| matches!(e, Event::Fault { .. })), 2);
+        assert!(events.iter().any(|(s, e)| *s == 0
+            && *e
+                == Event::Fault {
+                    robot: 1,
+                    fault: FaultKind::SlowMotor,
+                    severity: 0.4,
+                    from: 500
+                }));
+        let stalls: Vec<u64> = events
+            .iter()
+            .filter(|(_, e)| matches!(e, Event::Stall { .. }))
+            .map(|(s, e)| {
+                assert_eq!(e.robot(), 1, "only the slow motor stalls");
+                *s
+            })
+            .collect();
+        assert!(
+            !stalls.is_empty() && stalls[0] >= 500,
+            "stalls from step 500"
+        );
+        let alarms: Vec<Alarm> = events
+            .iter()
+            .filter_map(|&(step, e)| match e {
+                Event::Alarm { robot } => Some(Alarm { robot, step }),
+                _ => None,
+            })
+            .collect();
+        let logged = result.faults.as_ref().unwrap().alarm_log.clone();
+        assert!(!logged.is_empty(), "the broken transmitter is alarmed");
+        assert_eq!(alarms, logged);
+        // Utilities fall on the checks, and each differs from the robot's last one.
+        let mut last = [f64::NAN; 6];
+        for &(step, e) in events {
+            if let Event::Utility { robot, relative } = e {
+                assert!(step % ALARM_CHECK_EVERY == 0);
+                assert_ne!(relative.to_bits(), last[robot].to_bits());
+                last[robot] = relative;
+            }
+        }
+        assert_eq!(last[3], 0.0, "no peer credits a robot that cannot answer");
+        // The actions and the stalls replay to where the robots ended.
+        let replayed = recording.replay_poses(&t, &start, result.steps_run);
+        assert_eq!(replayed, Some(ends));
     }
 
     /// A fault's detection: the first alarm on a faulty robot at or after its fault's

@@ -401,16 +401,24 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// the nearest of its goals in view ([`exploration::toward_goal`], drawing nothing),
     /// or babbles as a random robot does, with the same one draw, if it sees none
     /// (docs/MODEL.md, "Directed search"). Out of line: only directed missions call it.
+    /// A recorded mission is told of each step towards a goal in view (a `seek`).
     #[inline(never)]
     fn directed(&mut self, r: usize) -> Action {
         let m = &self.team[r];
         let radius = self.config.sense_radius;
-        exploration::toward_goal(m.pose, self.testbed, radius, |c| m.goals.contains(c))
-            .unwrap_or_else(|| {
-                self.config
-                    .blocked
-                    .babble(m.pose, self.testbed, &mut self.rng)
-            })
+        match exploration::goal_in_view(m.pose, self.testbed, radius, |c| m.goals.contains(c)) {
+            Some((goal, action)) => {
+                self.tell(|m| Event::Seek {
+                    robot: r,
+                    goal: m.testbed.cue(goal),
+                });
+                action
+            }
+            None => self
+                .config
+                .blocked
+                .babble(m.pose, self.testbed, &mut self.rng),
+        }
     }
 
     /// §3.3.1, §3.3.2: robot `r` takes `action`, senses the cell in front and records the
@@ -425,7 +433,11 @@ impl<'t, R: Recorder> Mission<'t, R> {
         // Move and sense before storing anything, so the testbed is read once.
         let mut after = before.after(testbed, action);
         let sense = if TROUBLED && self.has_fault(r) {
-            after = self.motor(r, before, after);
+            let moved = self.motor(r, before, after);
+            if moved != after {
+                self.tell(|_| Event::Stall { robot: r });
+                after = moved;
+            }
             self.sensed(r, after.sense(testbed))
         } else {
             after.sense(testbed)

@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 use strum::IntoEnumIterator;
 
-use crate::model::mission::MissionResult;
+use crate::model::mission::{FaultKind, MissionResult};
 use crate::model::record::{Event, EventKind, Recording};
 use crate::model::testbed::{Cue, Testbed};
 use crate::pictures::svg::escape_text;
@@ -65,6 +65,8 @@ struct PageData<'a, C: Serialize> {
     config: &'a C,
     /// Event kinds by code (their order in [`EventKind`]), and each kind's fields in the order they follow the robot.
     kinds: Vec<&'static str>,
+    /// Fault kinds by code (§5.2), as a `fault` event's `fault` names them.
+    fault_kinds: Vec<&'static str>,
     fields: BTreeMap<&'static str, Vec<&'static str>>,
     /// The fields, by kind, whose numbers index `reals`, and the table itself.
     real_fields: BTreeMap<&'static str, Vec<&'static str>>,
@@ -119,7 +121,24 @@ fn encode(
             ("root", cue(root)),
             ("subgoal", subgoal as i64),
         ],
-        Event::Finish { .. } | Event::Abstain { .. } => vec![],
+        Event::Finish { .. } | Event::Abstain { .. } | Event::Alarm { .. } => vec![],
+        // Its run follows ([`runs`]).
+        Event::Stall { .. } => vec![],
+        Event::Seek { goal, .. } => vec![("goal", cue(goal))],
+        Event::Fault {
+            fault,
+            severity,
+            from,
+            ..
+        } => vec![
+            (
+                "fault",
+                FaultKind::ALL.iter().position(|&k| k == fault).unwrap() as i64,
+            ),
+            ("severity", real(severity)),
+            ("from", from as i64),
+        ],
+        Event::Utility { relative, .. } => vec![("relative", real(relative))],
         Event::Goal {
             cue: c,
             root,
@@ -226,10 +245,16 @@ fn varint(out: &mut Vec<u8>, v: i64) {
 }
 
 /// The fields, by event kind, that are indexes into the page's table of reals.
-const REAL_FIELDS: &[(&str, &str)] = &[("counter", "value")];
+const REAL_FIELDS: &[(&str, &str)] = &[
+    ("counter", "value"),
+    ("fault", "severity"),
+    ("utility", "relative"),
+];
 
 /// The events as numbers, as the page reads them.
 struct EncodedEvents {
+    /// Events written (a run of stalls is one).
+    count: usize,
     bytes: Vec<u8>,
     /// Each kind's field names in the order they follow the robot.
     fields: BTreeMap<&'static str, Vec<&'static str>>,
@@ -237,6 +262,39 @@ struct EncodedEvents {
     real_fields: BTreeMap<&'static str, Vec<&'static str>>,
     /// The real numbers the events name, each once, in order of first use.
     reals: Vec<f64>,
+}
+
+/// Whether an event is one a robot may tell at every step for a while (§5.2: a stall
+/// while its motor is broken, a seek while it walks to a goal in view), which the page
+/// gets as runs.
+fn runs_of(e: &Event) -> bool {
+    matches!(e, Event::Stall { .. } | Event::Seek { .. })
+}
+
+/// The events as the page gets them: a robot's stalls, and its seeks of one goal, in
+/// consecutive steps as one run, at its first step with the number of steps it lasts;
+/// every other event as it is (with a run of 0).
+fn runs(events: &[(u64, Event)]) -> Vec<(u64, Event, u64)> {
+    let mut out: Vec<(u64, Event, u64)> = Vec::with_capacity(events.len());
+    // By robot and kind code: the open run's place in `out` and the step it last covered.
+    let mut open: HashMap<(usize, usize), (usize, u64)> = HashMap::new();
+    for &(step, e) in events {
+        if !runs_of(&e) {
+            out.push((step, e, 0));
+            continue;
+        }
+        let key = (e.robot(), e.kind() as usize);
+        if let Some((at, last)) = open.get_mut(&key) {
+            if *last + 1 == step && out[*at].1 == e {
+                out[*at].2 += 1;
+                *last = step;
+                continue;
+            }
+        }
+        open.insert(key, (out.len(), step));
+        out.push((step, e, 1));
+    }
+    out
 }
 
 /// The events as varints, and each kind's field names in the order they follow.
@@ -262,7 +320,8 @@ fn encode_events(testbed: &Testbed, events: &[(u64, Event)]) -> EncodedEvents {
     let mut bytes = Vec::with_capacity(events.len() * 6);
     let mut last = 0;
     let mut rgc = None;
-    for (step, e) in events {
+    let runs = runs(events);
+    for (step, e, run) in &runs {
         match *e {
             Event::Rgc { robot, goal, .. } => rgc = Some((*step, robot, goal)),
             Event::RRgc { to, goal, .. } => assert_eq!(
@@ -273,7 +332,10 @@ fn encode_events(testbed: &Testbed, events: &[(u64, Event)]) -> EncodedEvents {
             _ => {}
         }
         let kind = e.kind();
-        let values = encode(e, &cue, &mut real);
+        let mut values = encode(e, &cue, &mut real);
+        if runs_of(e) {
+            values.push(("run", *run as i64));
+        }
         fields
             .entry(kind.name())
             .or_insert_with(|| values.iter().map(|(name, _)| *name).collect());
@@ -290,6 +352,7 @@ fn encode_events(testbed: &Testbed, events: &[(u64, Event)]) -> EncodedEvents {
         real_fields.entry(kind).or_default().push(field);
     }
     EncodedEvents {
+        count: runs.len(),
         bytes,
         fields,
         real_fields,
@@ -438,13 +501,14 @@ pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String
         seed: w.seed,
         config: w.config,
         kinds: EventKind::iter().map(|k| k.name()).collect(),
+        fault_kinds: FaultKind::ALL.iter().map(|k| k.name()).collect(),
         fields: encoded.fields,
         real_fields: encoded.real_fields,
         reals: encoded.reals,
         actions_count: log.len(),
         actions: base64(log.bytes()),
         events: base64(&encoded.bytes),
-        events_count: w.recording.events().len(),
+        events_count: encoded.count,
     };
     // `<` only occurs inside JSON strings, where \u003c reads the same, so no `</script>`
     // in a testbed's name can end the data early.

@@ -87,6 +87,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       const e = { step, kind, robot: next(), i: events.length };
       for (const f of FIELDS[kind]) e[f] = next();
       for (const f of REAL_FIELDS[kind] || []) e[f] = D.reals[e[f]];
+      if (kind === "fault") e.fault = D.fault_kinds[e.fault];
       if (kind === "rgc") rgc = e;
       if (kind === "rrgc") {
         e.to = rgc.robot;
@@ -111,6 +112,31 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   // A robot acts in every step up to the one in which it achieved its last goal.
   const finishedAt = new Array(N).fill(Infinity);
   for (const e of events) if (e.kind === "finish") finishedAt[e.robot] = e.step;
+  // §5.2: the steps in which a faulty motor left a robot as it was, as the mission told
+  // them (a "stall" event, written as a run of `run` steps in a row): its action in each
+  // has no effect.
+  const stalls = new Set();
+  for (const e of events) if (e.kind === "stall") for (let k = 0; k < e.run; k++) stalls.add((e.step + k) * N + e.robot);
+  // §5.2's directed search: by robot, the runs of steps in which it walked towards a goal
+  // in view, as the mission told them ("seek" events), each [first step, last, goal].
+  const seeks = Array.from({ length: N }, () => []);
+  for (const e of events) if (e.kind === "seek") seeks[e.robot].push([e.step, e.step + e.run - 1, e.goal]);
+  // The goal robot r walked towards in step t, or -1.
+  function seekingAt(r, t) {
+    const list = seeks[r];
+    let lo = 0;
+    let hi = list.length;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (list[mid][0] <= t) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo > 0 && list[lo - 1][1] >= t ? list[lo - 1][2] : -1;
+  }
+  // Robot r takes its recorded action `action` in step `step` (1 for the first).
+  function act(pose, r, action, step) {
+    if (stalls.size === 0 || !stalls.has(step * N + r)) move(pose, r, action);
+  }
 
   // Poses at every KEYFRAME-th step, with where the next step's actions start.
   const keyPoses = [];
@@ -133,7 +159,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       if (t === T) break;
       for (let r = 0; r < N; r++) {
         if (t + 1 <= finishedAt[r]) {
-          move(pose, r, actionAt(bit++));
+          act(pose, r, actionAt(bit++), t + 1);
           actionsTaken[r]++;
         }
       }
@@ -160,7 +186,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const trails = trail ? Array.from({ length: N }, () => []) : null;
     for (let s = k * KEYFRAME; s < t; s++) {
       if (trails && s >= from) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
-      for (let r = 0; r < N; r++) if (s + 1 <= finishedAt[r]) move(pose, r, actionAt(bit++));
+      for (let r = 0; r < N; r++) if (s + 1 <= finishedAt[r]) act(pose, r, actionAt(bit++), s + 1);
     }
     if (trails) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
     return { pose, trails };
@@ -179,12 +205,16 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       // c[j][i] at j * N + i: its value as the rule compares it, and its credits.
       counters: new Float64Array(N * N),
       credits: new Uint32Array(N * N),
+      // §5.2: each robot's faults, and its relative utility at the last check (NaN
+      // before the first).
+      faults: Array.from({ length: N }, () => []),
+      utility: new Float64Array(N).fill(NaN),
       robot: Array.from({ length: N }, () => ({
         goals_achieved: 0, subgoals_achieved: 0, cues_found: 0, routes_by_experience: 0,
         map_contribution: 0, routes_to_mission_goals: 0, subgoal_routes_by_experience: 0,
         routes_received: 0, rgc_answered: 0, refusals_at_zero: 0, refusals_above_zero: 0,
         refusals_when_finished: 0, rgc_auto_rooted: 0, rgc_subgoal: 0, subgoals_added: 0,
-        abstentions: 0, finished_at: null, first_refusal: null,
+        abstentions: 0, finished_at: null, first_refusal: null, alarms: 0, last_alarm: null, stalls: 0, seek_steps: 0,
         messages_sent: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
       })),
       messages: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
@@ -263,6 +293,22 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "abstain":
         me.abstentions++;
         break;
+      case "fault":
+        s.faults[e.robot].push({ kind: e.fault, severity: e.severity, from: e.from });
+        break;
+      case "stall":
+        me.stalls += e.run;
+        break;
+      case "seek":
+        me.seek_steps += e.run;
+        break;
+      case "utility":
+        s.utility[e.robot] = e.relative;
+        break;
+      case "alarm":
+        me.alarms++;
+        me.last_alarm = e.step;
+        break;
       case "cm":
       case "count":
       case "end":
@@ -287,7 +333,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     rgc: "#0072b2", rrgc: "#009e73", cm: "#cc79a7", sas: "#e69f00", refuse: "#d55e00",
     achieve: "#1d1d1f", finish: "#1d1d1f", learn: "#6a4c93", arrive: "#8a8a8a",
     goal: "#8a8a8a", redundant: "#8a8a8a", abstain: "#999999", count: "#56b4e9", counter: "#009e73",
+    fault: "#b00020", alarm: "#b00020", stall: "#999999", utility: "#999999", seek: "#6a4c93",
   };
+  // §5.2's malfunction, if the mission had one: its faults (from the set-up's events),
+  // the alarm's threshold (from the configuration) and whether utilities were told.
+  const FAULTS = events.filter((e) => e.kind === "fault");
+  const THETA = D.config.alarm > 0 ? D.config.alarm : null;
+  const faultyAt = (r, step) => FAULTS.some((f) => f.robot === r && step >= f.from);
   const cueName = (c) => "[" + CUES[c].letter + "," + CUES[c].colour + "]";
   const cueHtml = (c) => '<span class="cue ' + CUES[c].colour + '">' + cueName(c) + "</span>";
   const fmt = (n) => Number(n).toLocaleString("en-GB");
@@ -329,6 +381,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["refuse", "refusal", () => true],
     ["refuse0", "refusal at counter 0", (e) => e.flags & 1],
     ["learn", "route learned", () => true],
+    ["alarm", "alarm raised (§5.2)", () => true],
   ];
   const jumpBox = el("jump-kind");
   for (const [key, label] of JUMPS) jumpBox.add(new Option(label, key));
@@ -523,10 +576,18 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         case "achieve":
           if (!e.subgoal) ring(cx(CUES[e.cue].x), cy(CUES[e.cue].y), c * 1.3, "#111", 3, alpha);
           break;
+        case "alarm":
+          ring(px(a), py(a), c * (1.6 + 1.6 * age), KIND_COLOUR.alarm, 3, alpha);
+          break;
         default:
           continue;
       }
       drawn++;
+    }
+    // Directed search: a dotted line from a robot to the goal in view it walks towards.
+    for (let r = 0; r < N; r++) {
+      const g = seekingAt(r, t);
+      if (g >= 0) line(px(r), py(r), cx(CUES[g].x), cy(CUES[g].y), robotColour(r), selected === r ? 2.5 : 1.5, true, selected < 0 || selected === r ? 0.9 : 0.35);
     }
     // Robots: a disc with a pointer for the heading, its number beside it; a robot
     // that has finished its goals is drawn hollow.
@@ -558,6 +619,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         ctx.fillText(String(r), x + rad * 0.7, y - rad * 0.5);
       }
       if (r === selected) ring(x, y, rad * 2.1, "#111", 2, 1);
+      // A robot with a fault in force: a dashed red ring.
+      if (FAULTS.length && faultyAt(r, t)) ring(x, y, rad * 1.55, KIND_COLOUR.fault, 2, 1, true);
     }
     ctx.globalAlpha = 1;
   }
@@ -577,6 +640,18 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     else if (e.kind in series.messages) series.messages[e.kind][b]++;
     else if (e.kind === "refuse") series.refusals[e.flags & 1 ? "at_zero" : "above_zero"][b]++;
   }
+  // §5.2: each robot's relative utility as last told by the end of each bucket (a level,
+  // not a running total), and the alarms as (step, robot).
+  const utilities = Array.from({ length: N }, () => new Float64Array(BUCKETS + 1).fill(NaN));
+  let utilityTold = false;
+  const alarmsTold = [];
+  for (const e of events) {
+    if (e.kind === "utility") {
+      utilities[e.robot][bucketOf(e.step) + 1] = e.relative;
+      utilityTold = true;
+    } else if (e.kind === "alarm") alarmsTold.push(e);
+  }
+  for (const u of utilities) for (let i = 1; i <= BUCKETS; i++) if (Number.isNaN(u[i])) u[i] = u[i - 1];
   const cumulate = (a) => {
     for (let i = 1; i < a.length; i++) a[i] += a[i - 1];
   };
@@ -597,7 +672,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   // Each chart's left margin, as wide as its widest y label (the clicks read it too).
   const chartLeft = {};
 
-  function drawChart(id, lines, yMax) {
+  // `marks`, if given, draws over the lines: it is called with the context, the x of a
+  // step, the y of a value, and the plot's top and bottom.
+  function drawChart(id, lines, yMax, marks) {
     const canvas = el(id);
     const g = canvas.getContext("2d");
     const w = canvas.width;
@@ -666,6 +743,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       }
       g.restore();
     }
+    if (marks) marks(g, (step) => L + ((w - L - R) * step) / Math.max(1, T), Y, TOP, h - B);
     g.strokeStyle = "#111";
     g.lineWidth = 1.5;
     g.beginPath();
@@ -673,7 +751,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     g.lineTo(xt, h - B);
     g.stroke();
   }
-  for (const id of ["chart-goals", "chart-messages", "chart-refusals"]) {
+  for (const id of ["chart-goals", "chart-messages", "chart-refusals", "chart-utility"]) {
     el(id).addEventListener("click", (e) => {
       const box = e.target.getBoundingClientRect();
       const L = (chartLeft[id] / e.target.width) * box.width;
@@ -707,6 +785,50 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     );
     el("key-refusals").innerHTML =
       keyItem(KIND_COLOUR.refuse, "at counter 0: " + fmt(z)) + " &#xB7; " + keyItem("#7f3c8d", "at counter &gt; 0: " + fmt(p));
+    if (utilityTold) drawUtility(s);
+  }
+  el("figure-utility").hidden = !utilityTold;
+
+  // §5.2's relative utility over time: a faulty robot's line bold, the fault's step a
+  // dashed red line, θ a dashed grey line, each alarm a red dot.
+  function drawUtility(s) {
+    const faulty = (r) => FAULTS.some((f) => f.robot === r);
+    const lines = utilities.map((v, r) => [v, robotColour(r), faulty(r) || r === selected ? 3 : 1]);
+    const order = lines.map((_, r) => r).sort((a, b) => (faulty(a) || a === selected) - (faulty(b) || b === selected));
+    let top = THETA || 0;
+    for (const u of utilities) for (const v of u) if (v > top) top = v;
+    drawChart("chart-utility", order.map((r) => lines[r]), top, (g, X, Y, y0, y1) => {
+      g.setLineDash([5, 4]);
+      g.lineWidth = 1.5;
+      g.strokeStyle = KIND_COLOUR.fault;
+      for (const f of FAULTS) {
+        g.beginPath();
+        g.moveTo(X(f.from), y0);
+        g.lineTo(X(f.from), y1);
+        g.stroke();
+      }
+      if (THETA !== null) {
+        g.strokeStyle = "#5a5a60";
+        g.beginPath();
+        g.moveTo(X(0), Y(THETA));
+        g.lineTo(X(T), Y(THETA));
+        g.stroke();
+      }
+      g.setLineDash([]);
+      g.fillStyle = KIND_COLOUR.alarm;
+      for (const a of alarmsTold) {
+        if (a.step > t) break;
+        const u = utilities[a.robot][bucketOf(a.step) + 1];
+        g.beginPath();
+        g.arc(X(a.step), Y(Number.isNaN(u) ? 0 : u), 3.5, 0, 2 * Math.PI);
+        g.fill();
+      }
+    });
+    const raised = s.robot.reduce((a, x) => a + x.alarms, 0);
+    const now = selected >= 0 && !Number.isNaN(s.utility[selected]) ? "; robot " + selected + " now " + s.utility[selected].toFixed(2) : "";
+    el("key-utility").innerHTML =
+      keyItem(KIND_COLOUR.fault, FAULTS.map((f) => "R" + f.robot + " " + f.kind + " from step " + fmt(f.from)).join(", ") || "no fault") +
+      " &#xB7; " + (THETA !== null ? "&#x3B8; = " + THETA + ", " + fmt(raised) + " alarms raised" : "no alarm set") + now;
   }
 
   // ---------------------------------------------------------------- panels
@@ -735,6 +857,12 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "sas": return R(e.robot) + " &#x2192; " + R(e.to) + " SAS: route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.goal) + " (" + e.len + " SAPs)";
       case "abstain": return R(e.robot) + " holds back its RGC (global rule)";
       case "count": return R(e.robot) + " announces its count " + e.value;
+      case "fault":
+        return R(e.robot) + " has a fault: " + e.fault + (e.severity < 1 ? " (severity " + e.severity + ")" : "") + " from step " + fmt(e.from);
+      case "seek": return R(e.robot) + " sees its goal " + cueHtml(e.goal) + " and walks towards it" + (e.run > 1 ? " (" + fmt(e.run) + " steps)" : "");
+      case "stall": return R(e.robot) + "'s motor fails: its action has no effect" + (e.run > 1 ? ", and in the " + fmt(e.run - 1) + " steps after" : "");
+      case "utility": return R(e.robot) + "'s relative utility is " + e.relative.toFixed(3);
+      case "alarm": return "Alarm: R" + e.robot + "'s relative utility has stayed below &#x3B8; (a possible malfunction, &#xA7;5.2)";
       case "counter":
         return R(e.robot) + "'s counter of R" + e.peer + ": c[" + e.robot + "][" + e.peer + "] = " + fmt(e.value) +
           " (" + e.credits + (e.credits === 1 ? " credit)" : " credits)");
@@ -747,10 +875,15 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["learn", "route learned", false], ["arrive", "cue found", false], ["goal", "goal added", false],
     ["redundant", "goal dropped", false], ["counter", "credit", false],
     ["abstain", "abstention", true], ["count", "count", true],
+    ["fault", "fault", true], ["alarm", "alarm", true], ["stall", "motor stall", false], ["utility", "utility", false],
+    ["seek", "goal in view", false],
   ];
   const logOn = {};
   const filter = el("log-filter");
+  // The malfunction's kinds are offered only in a mission that told them.
+  const told = new Set(events.map((e) => e.kind));
   for (const [k, label, on] of LOG_KINDS) {
+    if (["fault", "alarm", "stall", "utility", "seek"].includes(k) && !told.has(k)) continue;
     logOn[k] = on;
     const box = document.createElement("label");
     box.innerHTML = '<input type="checkbox"' + (on ? " checked" : "") + "> " + label;
@@ -799,7 +932,14 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       me.goals_achieved + " goals achieved, " + s.goals[r].length + " in the list · " +
       (me.finished_at !== null ? "finished at step " + fmt(me.finished_at) : "searching") + " · " +
       me.cues_found + " cues found · answered " + me.rgc_answered + " RGCs, refused " +
-      (me.refusals_at_zero + me.refusals_above_zero) + " (" + me.refusals_at_zero + " at counter 0)";
+      (me.refusals_at_zero + me.refusals_above_zero) + " (" + me.refusals_at_zero + " at counter 0)" +
+      s.faults[r].map((f) => " · fault: " + f.kind + (f.severity < 1 ? " " + f.severity : "") + " from step " + fmt(f.from) + (t >= f.from ? " (in force)" : "")).join("") +
+      (Number.isNaN(s.utility[r]) ? "" : " · relative utility " + s.utility[r].toFixed(2)) +
+      (D.config.search === "directed"
+        ? " · directed search, sense radius " + D.config.sense_radius + ": " + fmt(me.seek_steps) + " steps towards a goal in view" +
+          (seekingAt(r, t) >= 0 ? ", now towards " + cueName(seekingAt(r, t)) : "")
+        : "") +
+      (me.alarms ? " · " + me.alarms + (me.alarms === 1 ? " alarm" : " alarms") + ", the last at step " + fmt(me.last_alarm) : "");
     el("robot-goals").innerHTML = s.goals[r]
       .map((g, i) =>
         "<li" + (i === 0 ? ' class="first"' : "") + ">" + cueHtml(g.cue) +
@@ -869,6 +1009,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       counters: row(s.counters, r),
       credits: row(s.credits, r),
       steps: actionsTaken[r],
+      faults: s.faults[r],
+      utility: Number.isNaN(s.utility[r]) ? null : s.utility[r],
       ...me,
     }));
     const final = { step: t, steps: T, robots, messages: s.messages, errors: pageErrors.length };
@@ -897,6 +1039,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["dashed", KIND_COLOUR.refuse, "refusal, counter 0"],
     ["", KIND_COLOUR.refuse, "refusal, counter > 0"],
     ["ring", "#111", "goal achieved"],
+    ...(D.config.search === "directed" ? [["dashed", "#555", "directed search (§5.2): dashed in a robot's colour, to the goal in view it walks to"]] : []),
+    ...(FAULTS.length ? [["dashed ring", KIND_COLOUR.fault, "a robot with a fault in force (§5.2)"]] : []),
+    ...(alarmsTold.length || THETA !== null ? [["ring", KIND_COLOUR.alarm, "alarm raised on a robot"]] : []),
   ]
     .map(([cls, c, text]) => '<span class="' + cls + '" style="--c:' + c + '">' + text + "</span>")
     .join("") + "<span>disc: a robot (pointer: its heading; tail: its last " + TRAIL + " steps; hollow: finished)</span>" +
