@@ -303,10 +303,21 @@ const RULES: [&str; 11] = [
     "tie between offers drawn",
 ];
 
-/// Every kind of event the engine records is told, and compared, somewhere.
+/// Every kind of event the engine records is told, and compared, somewhere; but those of
+/// chapter 5's proposals beyond the thesis (§5.2: faults and the alarm, directed search),
+/// off in every plain mission, which the plain engine does not model: their rules are
+/// held by the unit tests of `model::mission::faults` and `model::exploration`.
 fn assert_every_kind(seen: &Seen) {
+    use cooplearn::model::record::EventKind;
     use strum::IntoEnumIterator;
-    for kind in cooplearn::model::record::EventKind::iter() {
+    let beyond = [
+        EventKind::Seek,
+        EventKind::Fault,
+        EventKind::Stall,
+        EventKind::Utility,
+        EventKind::Alarm,
+    ];
+    for kind in EventKind::iter().filter(|k| !beyond.contains(k)) {
         assert!(
             seen.kinds.contains_key(kind.name()),
             "no {} event",

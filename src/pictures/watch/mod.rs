@@ -121,24 +121,7 @@ fn encode(
             ("root", cue(root)),
             ("subgoal", subgoal as i64),
         ],
-        Event::Finish { .. } | Event::Abstain { .. } | Event::Alarm { .. } => vec![],
-        // Its run follows ([`runs`]).
-        Event::Stall { .. } => vec![],
-        Event::Seek { goal, .. } => vec![("goal", cue(goal))],
-        Event::Fault {
-            fault,
-            severity,
-            from,
-            ..
-        } => vec![
-            (
-                "fault",
-                FaultKind::ALL.iter().position(|&k| k == fault).unwrap() as i64,
-            ),
-            ("severity", real(severity)),
-            ("from", from as i64),
-        ],
-        Event::Utility { relative, .. } => vec![("relative", real(relative))],
+        Event::Finish { .. } | Event::Abstain { .. } => vec![],
         Event::Goal {
             cue: c,
             root,
@@ -184,7 +167,41 @@ fn encode(
             ("y", y as i64),
             ("heading", heading as i64),
         ],
+        Event::Seek { .. }
+        | Event::Fault { .. }
+        | Event::Stall { .. }
+        | Event::Utility { .. }
+        | Event::Alarm { .. } => encode_chapter5(e, cue, real),
         _ => encode_message(e, cue),
+    }
+}
+
+/// An event of chapter 5's proposals (§5.2: directed search, faults and the alarm) as
+/// the page's numbers, as [`encode`] does the thesis's own.
+fn encode_chapter5(
+    e: &Event,
+    cue: &impl Fn(Cue) -> i64,
+    real: &mut impl FnMut(f64) -> i64,
+) -> Vec<(&'static str, i64)> {
+    match *e {
+        // A stall's run follows ([`runs`]).
+        Event::Alarm { .. } | Event::Stall { .. } => vec![],
+        Event::Seek { goal, .. } => vec![("goal", cue(goal))],
+        Event::Fault {
+            fault,
+            severity,
+            from,
+            ..
+        } => {
+            let code = FaultKind::ALL.iter().position(|&k| k == fault);
+            vec![
+                ("fault", code.expect("every kind is in ALL") as i64),
+                ("severity", real(severity)),
+                ("from", from as i64),
+            ]
+        }
+        Event::Utility { relative, .. } => vec![("relative", real(relative))],
+        _ => unreachable!("{:?} is not one of chapter 5's events", e.kind()),
     }
 }
 
