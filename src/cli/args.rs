@@ -155,6 +155,11 @@ pub enum TestbedCommand {
         /// Print the summary as JSON.
         #[arg(long)]
         json: bool,
+        /// Also check every stage of a world that changes: a JSON file of changes, as
+        /// `run --changes` takes (docs/spec-format.md, "changes").
+        #[arg(long, value_name = "FILE",
+              value_parser = crate::experiments::changes::changes_file)]
+        changes: Option<crate::model::testbed::Changes>,
     },
     /// Draw a testbed in the terminal, cues in their colours (the default testbed if no
     /// file is given), or as a picture with --png or --svg.

@@ -10,6 +10,7 @@ use super::run_args::RunArgs;
 use super::testbed::load_testbed;
 use super::watch;
 use crate::model::policy::{check_tau, PolicyKind};
+use crate::model::testbed::{CuePlace, World};
 
 /// Runs one mission and prints it, writing the page to `page` and what `args` asks to
 /// record.
@@ -32,6 +33,15 @@ pub(super) fn run_mission(
     for note in options::no_effect(args, &testbed)? {
         writeln!(err, "warning: {note}")?;
     }
+    if let Ok(Some(world)) = point.world(&testbed) {
+        for (i, place) in world.cut_off() {
+            writeln!(
+                err,
+                "warning: --changes: {}",
+                cut_off_warning(i, &world, place)
+            )?;
+        }
+    }
     let (result, written) = watch::run(&testbed, &point, args, page)?;
     let record = RunRecord::new(&point, args.seed, &result);
     if args.json {
@@ -43,4 +53,13 @@ pub(super) fn run_mission(
         watch::tell_written(&written, out)?;
     }
     Ok(())
+}
+
+/// The warning for a cue that change `i` of `world` cuts off ([`World::cut_off`]).
+pub(super) fn cut_off_warning(i: usize, world: &World, place: CuePlace) -> String {
+    format!(
+        "changes[{i}] (step {}) leaves cue {place} with no free path from a start cell to a \
+         cell beside it; a mission with it among its goals then cannot finish",
+        world.stages()[i].step
+    )
 }

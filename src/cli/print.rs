@@ -54,6 +54,9 @@ pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
         sharing.push_str(&format!(", tau = {tau}"));
     }
     sharing.push_str(&c.describe_options());
+    if let Some(changes) = c.changes.as_ref().filter(|c| !c.0.is_empty()) {
+        sharing.push_str(&format!(", the world changing {changes}"));
+    }
     if c.search == Some(crate::model::exploration::Exploration::Directed) {
         let radius = c.sense_radius.unwrap_or(0);
         sharing.push_str(&format!(", directed search (sense radius {radius})"));

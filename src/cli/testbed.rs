@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::args::{ColourChoice, TestbedCommand};
 use super::error::CliError;
-use crate::model::testbed::{self, Testbed};
+use crate::model::testbed::{self, Changes, Testbed, World};
 use crate::pictures as plot;
 
 /// The testbed a `--testbed` names, by the one lookup every command and spec uses (a
@@ -25,7 +25,11 @@ pub fn testbed(
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
     match command {
-        TestbedCommand::Check { file, json } => check_testbed(&file, json, out, err),
+        TestbedCommand::Check {
+            file,
+            json,
+            changes,
+        } => check_testbed(&file, json, changes.as_ref(), out, err),
         TestbedCommand::Show {
             file,
             color,
@@ -39,10 +43,12 @@ pub fn testbed(
 fn check_testbed(
     file: &Path,
     json: bool,
+    changes: Option<&Changes>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let summary = load_testbed(Some(file))?.summary();
+    let testbed = load_testbed(Some(file))?;
+    let summary = testbed.summary();
     // §3.3.2: a goal is achieved by facing its cue, so a mission with such a
     // cue among its goals cannot finish (`run` and specs refuse one).
     for (places, why) in [
@@ -66,6 +72,40 @@ fn check_testbed(
         writeln!(out)?;
     } else {
         write!(out, "{summary}")?;
+    }
+    if let Some(changes) = changes {
+        check_stages(&testbed, changes, json, out, err)?;
+    }
+    Ok(())
+}
+
+/// Checks every stage of the world `changes` make of `testbed` (with no step limit:
+/// that is the mission's), warns of cues a stage cuts off, and, unless `json`, says
+/// what each stage holds.
+fn check_stages(
+    testbed: &Testbed,
+    changes: &Changes,
+    json: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let world = World::new(testbed, changes, u64::MAX).map_err(|e| CliError::Flag {
+        flag: "changes",
+        message: e.to_string(),
+    })?;
+    for (i, place) in world.cut_off() {
+        let why = super::mission::cut_off_warning(i, &world, place);
+        writeln!(err, "warning: --changes: {why}")?;
+    }
+    if !json {
+        for (i, stage) in world.stages().iter().enumerate() {
+            let s = stage.testbed.summary();
+            writeln!(
+                out,
+                "changes[{i}] at step {}: {} free cells, {} obstacle cells",
+                stage.step, s.free_cells, s.obstacle_cells
+            )?;
+        }
     }
     Ok(())
 }

@@ -50,9 +50,16 @@ pub fn run(
     check_distinct(&outputs)?;
     let config = point.config();
     let malfunction = point.malfunction();
+    let world = point.world(testbed).map_err(|e| CliError::Flag {
+        flag: "changes",
+        message: e.to_string(),
+    })?;
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
         let mut mission = Mission::new(testbed, config, args.seed)?;
         mission.set_malfunction(malfunction)?;
+        if let Some(w) = &world {
+            mission.set_world(w);
+        }
         return Ok((mission.run(), Vec::new()));
     }
     // The page's map is drawn before the mission runs, so a testbed too large to draw
@@ -61,6 +68,9 @@ pub fn run(
     let recorder = Recording::new(page.is_some());
     let mut mission = Mission::recorded(testbed, config, args.seed, recorder)?;
     mission.set_malfunction(malfunction)?;
+    if let Some(w) = &world {
+        mission.set_world(w);
+    }
     let (result, recording) = mission.run_recorded();
     let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if let Some(path) = &rec.trace {

@@ -9,10 +9,14 @@ use crate::model::mission::{
 use crate::model::testbed::Testbed;
 
 /// The mission of `point` with `seed` on `testbed`, run to its end: its configuration,
-/// and its faults, alarm and downgrade.
+/// its faults, alarm and downgrade, and its changes of the world.
 pub fn run_point(testbed: &Testbed, point: &Point, seed: u64) -> Result<MissionResult, RunError> {
+    let world = point.world(testbed)?;
     let mut mission = Mission::new(testbed, point.config(), seed).map_err(RunError::Config)?;
     mission.set_malfunction(point.malfunction())?;
+    if let Some(w) = &world {
+        mission.set_world(w);
+    }
     Ok(mission.run())
 }
 
@@ -24,8 +28,12 @@ pub fn run_point_sampled(
     seed: u64,
     every: u64,
 ) -> Result<(MissionResult, Vec<RobotSample>), RunError> {
+    let world = point.world(testbed)?;
     let mut mission = Mission::new(testbed, point.config(), seed).map_err(RunError::Config)?;
     mission.set_malfunction(point.malfunction())?;
+    if let Some(w) = &world {
+        mission.set_world(w);
+    }
     let mut samples = Vec::new();
     let result = mission.run_sampled(every, |s| samples.extend(s));
     Ok((result, samples))

@@ -2,6 +2,7 @@
 //! parallel into a results folder, shards merged, and the figures as tidy tables.
 
 pub mod catalog;
+pub mod changes;
 pub mod directed;
 pub mod faults;
 pub mod folder;

@@ -373,6 +373,23 @@ macro_rules! mission_params {
                           value_parser = $crate::experiments::directed::sense_radius_flag)]
                     sense_radius: Option<u64> => into,
             }
+            // Worlds that change (§2, §5.1, issue 22 item 4; docs/MODEL.md, "Worlds that
+            // change"): unseeded, as a change draws nothing, so a point with changes runs
+            // its unchanged twin's seeds; `None` in a sweep that names none, whose files
+            // then have no `changes` column.
+            /// The changes of the world, each @STEP then +X,Y,WxH made obstacle and -X,Y,WxH made free.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            changes: Option<$crate::model::testbed::Changes> {
+                default: None,
+                param: Changes, "changes of the world", nest 140,
+                spec: Vec<$crate::model::testbed::Change> => with(changes), baseline: no,
+                seed: unseeded,
+                flag: /// A JSON file holding the changes of the world: a list of {step, obstacle, free}, each
+                    /// rectangle {x, y, width, height} (docs/spec-format.md, "changes").
+                    #[arg(long, value_name = "FILE",
+                          value_parser = $crate::experiments::changes::changes_file)]
+                    changes: Option<$crate::model::testbed::Changes> => into,
+            }
         }
     };
 }
@@ -620,11 +637,12 @@ impl Point {
     /// limit. Plan fingerprints are made of it; [`Point::id`] is the same identity, typed.
     pub fn key(&self) -> String {
         format!(
-            "{};max_steps={}{}{}",
+            "{};max_steps={}{}{}{}",
             self.seed_key(),
             self.max_steps,
             self.fault_key(),
-            self.search_key()
+            self.search_key(),
+            self.changes_key()
         )
     }
 
@@ -695,7 +713,8 @@ mod tests {
                 "alarm_warmup",
                 "downgrade",
                 "search",
-                "sense_radius"
+                "sense_radius",
+                "changes"
             ],
             "the nesting of a sweep's axes, slowest first"
         );
@@ -714,6 +733,7 @@ mod tests {
         point.fill_faults();
         point.search = Some(Default::default());
         point.fill_search();
+        point.changes = Some(Default::default());
         let json = serde_json::to_value(&point).unwrap();
         let fields: Vec<&str> = json
             .as_object()

@@ -22,6 +22,9 @@ pub enum RunError {
     /// A point's faults do not fit its mission.
     #[error(transparent)]
     Malfunction(#[from] MalfunctionError),
+    /// A point's changes of the world do not fit its testbed or mission.
+    #[error(transparent)]
+    Change(#[from] crate::model::testbed::ChangeError),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
     #[error(transparent)]

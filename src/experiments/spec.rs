@@ -667,6 +667,26 @@ impl Validator<'_> {
                 let key = self.locate(param, spec, p);
                 Err(self.err(key, e.to_string()))
             }
+        }?;
+        self.check_changes(spec, points)
+    }
+
+    /// Every stage of every point's changing world must fit its testbed and step limit
+    /// ([`World::new`](crate::model::testbed::World::new)), its fault named by the key
+    /// of the change and rectangle (`base.changes[1].obstacle[0]`).
+    fn check_changes(&mut self, spec: &RawSpec, points: &[Point]) -> Result<(), SpecError> {
+        let testbeds: HashMap<String, &Testbed> =
+            self.testbeds.values().map(|t| (hash_of(t), t)).collect();
+        let failure = points
+            .iter()
+            .filter(|p| p.changes.is_some())
+            .find_map(|p| p.world(testbeds[&p.testbed_hash]).err().map(|e| (p, e)));
+        match failure {
+            None => Ok(()),
+            Some((p, e)) => {
+                let key = self.locate(Param::Changes, spec, p);
+                Err(self.err(format!("{key}[{}]{}", e.index, e.key), e.message))
+            }
         }
     }
 }

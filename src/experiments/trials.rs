@@ -348,16 +348,18 @@ pub fn columns() -> Vec<String> {
 /// The columns of `trials.csv` in a sweep that names faults, an alarm or a downgrade:
 /// [`columns`] with the points' and the measures' fault columns.
 pub fn fault_columns() -> Vec<String> {
-    columns_of(true, false)
+    columns_of(true, false, false)
 }
 
 /// The columns of `trials.csv` in a sweep that names faults (or an alarm or a
-/// downgrade) if `faults`, and a search or a sense radius if `search`: [`columns`] with
+/// downgrade) if `faults`, a search or a sense radius if `search`, and changes of the
+/// world if `changes`: [`columns`] with
 /// those parameters' columns, and the fault measures with the faults.
-pub fn columns_of(faults: bool, search: bool) -> Vec<String> {
+pub fn columns_of(faults: bool, search: bool, changes: bool) -> Vec<String> {
     let point = Point {
         faults: faults.then(Default::default),
         search: search.then(Default::default),
+        changes: changes.then(Default::default),
         ..Point::unset()
     }
     .normalised();
@@ -383,7 +385,7 @@ pub fn columns_of(faults: bool, search: bool) -> Vec<String> {
 /// first column that is not where it belongs.
 fn check_header(header: &csv::StringRecord) -> Result<(), String> {
     let names = |c: &str| header.iter().any(|h| h == c);
-    let columns = columns_of(names("faults"), names("search"));
+    let columns = columns_of(names("faults"), names("search"), names("changes"));
     let want: Vec<&str> = columns.iter().map(String::as_str).collect();
     let got: Vec<&str> = header.iter().collect();
     let Some(i) = (0..want.len().max(got.len())).find(|&i| got.get(i) != want.get(i)) else {

@@ -165,6 +165,17 @@ impl ParamType for Option<FaultList> {
     }
 }
 
+/// A mission's changes of the world, by their text; `None` in a sweep without changes.
+impl ParamType for Option<crate::model::testbed::Changes> {
+    type Key = Option<String>;
+    fn value(&self) -> ParamValue {
+        ParamValue::Text(self.as_ref().map(ToString::to_string))
+    }
+    fn key(&self) -> Option<String> {
+        self.as_ref().map(ToString::to_string)
+    }
+}
+
 /// The `(value, rank)` pairs of `a` sorted by rank, at compile time; `fill` only pads
 /// the output before it is written.
 pub(crate) const fn by_rank<T: Copy, const N: usize>(mut a: [(T, u32); N], fill: T) -> [T; N] {

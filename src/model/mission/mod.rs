@@ -40,6 +40,7 @@ macro_rules! by_kind {
     }};
 }
 
+mod changes;
 mod config;
 mod exchange;
 mod faults;
@@ -134,6 +135,8 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
     seed: u64,
     /// Faults, alarm and downgrade (§5.2), if any is set ([`Mission::set_malfunction`]).
     trouble: Option<Box<Trouble>>,
+    /// The changes of the world still to come, if it changes ([`Mission::set_world`]).
+    changing: Option<changes::Changing<'t>>,
 }
 
 impl<'t> Mission<'t> {
@@ -204,6 +207,7 @@ impl<'t, R: Recorder> Mission<'t, R> {
             recorder,
             seed,
             trouble: None,
+            changing: None,
         };
         for r in 0..mission.team.len() {
             mission.tell_goals(r, 0, false);
@@ -332,8 +336,10 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// One time step: each robot that has goals, in index order, takes one action, and
     /// any exchange it starts completes within its turn (docs/MODEL.md, "Order within a
     /// step, and message delivery"). §3.3.1: "If the robot achieves all its goals ... it
-    /// stops searching and remains still".
+    /// stops searching and remains still". A change of the world due at this step is
+    /// applied first ([`Mission::set_world`]).
     pub fn step(&mut self) {
+        self.apply_due_change();
         by_kind!(self, step_as)
     }
 
@@ -350,6 +356,9 @@ impl<'t, R: Recorder> Mission<'t, R> {
     /// tests no fault and a babbling one looks at no distant cue (docs/PERFORMANCE.md,
     /// "Options off the hot path").
     fn run_to_end(&mut self) {
+        if self.changing.is_some() {
+            return self.run_changing_until(u64::MAX);
+        }
         by_kind!(self, run_as)
     }
 

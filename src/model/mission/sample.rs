@@ -60,7 +60,7 @@ impl<R: Recorder> Mission<'_, R> {
             if self.is_over() {
                 break;
             }
-            self.run_until(next);
+            self.run_through(next);
             at = next;
             sampled(self.samples());
         }
@@ -69,7 +69,7 @@ impl<R: Recorder> Mission<'_, R> {
 
     /// Steps until the mission is over or has taken `limit` steps, in the step loop
     /// [`Mission::run`] would choose.
-    fn run_until(&mut self, limit: u64) {
+    pub(super) fn run_until(&mut self, limit: u64) {
         by_kind!(self, run_as_until, limit)
     }
 

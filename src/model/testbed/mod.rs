@@ -11,11 +11,13 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+mod changes;
 mod lines;
 mod parse;
 mod reach;
 mod render;
 
+pub use changes::{Change, ChangeError, Changes, Rect, Stage, World};
 pub use lines::{MAX_FILE_BYTES, MAX_LINE_BYTES};
 
 pub use parse::{ParseError, Position};
