@@ -557,6 +557,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--malfunction-trials",
         "1",
+        "--changing-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -567,12 +569,13 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 10: thesis design: 0/114 trials\n",
-        "stage 2 of 10: recheck: 0/57 trials\n",
-        "stage 5 of 10: large-teams: 0/",
-        "stage 8 of 10: subgoals: 0/",
-        "stage 9 of 10: directed: 0/20 trials\n",
-        "stage 10 of 10: malfunction: 0/90 trials\n",
+        "stage 1 of 11: thesis design: 0/114 trials\n",
+        "stage 2 of 11: recheck: 0/57 trials\n",
+        "stage 5 of 11: large-teams: 0/",
+        "stage 8 of 11: subgoals: 0/",
+        "stage 9 of 11: directed: 0/20 trials\n",
+        "stage 10 of 11: malfunction: 0/90 trials\n",
+        "stage 11 of 11: changing: 0/16 trials\n",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -622,6 +625,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "subgoals",
         "directed",
         "malfunction",
+        "changing",
     ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
@@ -646,6 +650,9 @@ fn reproduce_writes_every_figure_and_the_report() {
         "### Claim 36 (§5.2): ",
         "### Claim 37 (§5.2): ",
         "malfunction/figM1.png",
+        "## A world that changes under the robots",
+        "| changing (@10000+47,4,1x28) | 0:damaged-memory:0.8@10000 | 2 | 1 | ",
+        "changing/figW1.png",
         "| 16 | 2 | ",
         "| newest | 2 | ",
         "![Figure 1.1: ",

@@ -14,6 +14,7 @@ use crate::model::policy::K;
 use crate::model::testbed::KIRKE1998_NAME;
 
 mod beyond;
+mod changing;
 mod chapter5;
 mod claimed;
 mod explained;
