@@ -167,3 +167,40 @@ fn run_json_reports_its_changes() {
         stdout(&o)
     );
 }
+
+/// The watch page replays moves on the testbed it was given, so a changing world is
+/// refused there rather than drawn wrong; its trace is written.
+#[test]
+fn the_watch_page_refuses_a_changing_world() {
+    let dir = common::scratch("changes-watch");
+    let page = dir.join("page.html");
+    let wall = fixture("wall.json");
+    let o = cooplearn(&[
+        "watch",
+        "--goals",
+        "4",
+        "--changes",
+        &wall,
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--changes: the watch page cannot show a world that changes yet"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!page.exists());
+    let trace = dir.join("trace.jsonl");
+    let o = cooplearn(&[
+        "run",
+        "--goals",
+        "4",
+        "--changes",
+        &wall,
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    ok(&o);
+    assert!(std::fs::metadata(&trace).unwrap().len() > 0);
+}
