@@ -156,7 +156,7 @@ pub enum TestbedCommand {
         #[arg(long)]
         json: bool,
         /// Also check every stage of a world that changes: a JSON file of changes, as
-        /// `run --changes` takes (docs/spec-format.md, "changes").
+        /// `run --changes` takes (docs/spec-format.md, "Changes of the world").
         #[arg(long, value_name = "FILE",
               value_parser = crate::experiments::changes::changes_file)]
         changes: Option<crate::model::testbed::Changes>,

@@ -385,7 +385,7 @@ macro_rules! mission_params {
                 spec: Vec<$crate::model::testbed::Change> => with(changes), baseline: no,
                 seed: unseeded,
                 flag: /// A JSON file holding the changes of the world: a list of {step, obstacle, free}, each
-                    /// rectangle {x, y, width, height} (docs/spec-format.md, "changes").
+                    /// rectangle {x, y, width, height} (docs/spec-format.md, "Changes of the world").
                     #[arg(long, value_name = "FILE",
                           value_parser = $crate::experiments::changes::changes_file)]
                     changes: Option<$crate::model::testbed::Changes> => into,
