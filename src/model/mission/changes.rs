@@ -227,4 +227,33 @@ mod tests {
             "the change falls inside the mission"
         );
     }
+
+    /// A sampled mission goes through the changes as a plain run does, so a sweep's
+    /// `--series-every` leaves its trials as they were.
+    #[test]
+    fn a_sampled_mission_changes_as_a_run_does() {
+        let t = Testbed::kirke1998();
+        let c = MissionConfig {
+            goals: 16,
+            policy: Policy::Local { k: K::Finite(0.5) },
+            ..MissionConfig::default()
+        };
+        let wall = Rect {
+            x: 47,
+            y: 4,
+            width: 1,
+            height: 28,
+        };
+        let world = wall_at(&t, 3_000, wall);
+        let mut plain = Mission::new(&t, c, 4).unwrap();
+        plain.set_world(&world);
+        let mut sampled = Mission::new(&t, c, 4).unwrap();
+        sampled.set_world(&world);
+        let mut rows = 0;
+        let result = sampled.run_sampled(1_000, |s| rows += s.len());
+        assert_eq!(result, plain.run());
+        assert!(rows > 0);
+        let unchanged = Mission::new(&t, c, 4).unwrap().run();
+        assert_ne!(result, unchanged, "the wall changes the mission");
+    }
 }
