@@ -168,39 +168,35 @@ fn run_json_reports_its_changes() {
     );
 }
 
-/// The watch page replays moves on the testbed it was given, so a changing world is
-/// refused there rather than drawn wrong; its trace is written.
+/// A changing world is told in the trace, at the step before the one it holds from, and
+/// the watch page is written (tests/watch.rs replays it in a browser).
 #[test]
-fn the_watch_page_refuses_a_changing_world() {
+fn a_changing_world_is_told_in_the_trace_and_drawn_on_the_page() {
     let dir = common::scratch("changes-watch");
     let page = dir.join("page.html");
     let wall = fixture("wall.json");
-    let o = cooplearn(&[
-        "watch",
-        "--goals",
-        "4",
-        "--changes",
-        &wall,
-        "--out",
-        page.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("--changes: the watch page cannot show a world that changes yet"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(!page.exists());
+    let o = cooplearn(&["watch", "--changes", &wall, "--out", page.to_str().unwrap()]);
+    ok(&o);
+    assert!(page.exists());
     let trace = dir.join("trace.jsonl");
     let o = cooplearn(&[
         "run",
-        "--goals",
-        "4",
         "--changes",
         &wall,
         "--trace",
         trace.to_str().unwrap(),
     ]);
     ok(&o);
-    assert!(std::fs::metadata(&trace).unwrap().len() > 0);
+    let changes: Vec<serde_json::Value> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|e| e["kind"] == "change")
+        .collect();
+    assert_eq!(changes.len(), 1, "one change");
+    assert_eq!(
+        changes[0]["step"], 9_999,
+        "told before step 10,000's actions"
+    );
+    assert_eq!(changes[0]["stage"], 1);
 }

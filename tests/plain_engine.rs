@@ -304,7 +304,8 @@ const RULES: [&str; 11] = [
 ];
 
 /// Every kind of event the engine records is told, and compared, somewhere; but those of
-/// chapter 5's proposals beyond the thesis (§5.2: faults and the alarm, directed search),
+/// chapter 5's proposals beyond the thesis (§5.2: faults and the alarm, directed search;
+/// §5.1: a world that changes),
 /// off in every plain mission, which the plain engine does not model: their rules are
 /// held by the unit tests of `model::mission::faults` and `model::exploration`.
 fn assert_every_kind(seen: &Seen) {
@@ -312,6 +313,8 @@ fn assert_every_kind(seen: &Seen) {
     use strum::IntoEnumIterator;
     let beyond = [
         EventKind::Seek,
+        EventKind::Change,
+        EventKind::Displace,
         EventKind::Fault,
         EventKind::Stall,
         EventKind::Utility,

@@ -329,6 +329,10 @@ fn engine_end(run: &serde_json::Value) -> EngineEnd {
     let seed = run["seed"].as_u64().unwrap();
     let mut m = Mission::new(&testbed, point.config(), seed).unwrap();
     m.set_malfunction(point.malfunction()).unwrap();
+    let world = point.world(&testbed).unwrap();
+    if let Some(w) = &world {
+        m.set_world(w);
+    }
     while !m.is_over() {
         m.step();
     }
@@ -768,6 +772,37 @@ fn a_directed_mission_shows_each_step_towards_a_goal_in_view() {
             "robot {r}'s steps towards a goal"
         );
     }
+}
+
+/// §5.1's changing world on the page: a block dropped on robot 0's start cell at step 1
+/// (so it is moved out of it), taken away at step 10,000 when a wall is put across
+/// kirke1998. The page switches its grid and moves the buried robot where the mission
+/// did, so it replays to where the robots ended; a page that kept the old grid would
+/// walk them through the wall.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn a_changing_world_replays_through_its_changes() {
+    need_chromium();
+    let dir = scratch("browser-changes");
+    let changes = dir.join("changes.json");
+    fs::write(
+        &changes,
+        r#"[{"step": 1, "obstacle": [{"x": 2, "y": 1, "width": 3, "height": 1}]},
+            {"step": 10000, "obstacle": [{"x": 47, "y": 4, "width": 1, "height": 28}],
+             "free": [{"x": 2, "y": 1, "width": 3, "height": 1}]}]"#,
+    )
+    .unwrap();
+    let file = changes.display().to_string();
+    let args = ["--changes", file.as_str(), "--seed", "3"];
+    let page = watch(&dir, "changes.html", &args);
+    let reference = reference(&dir, &args);
+    check_in_browser(&dir, &page, &reference);
+    let trace = fs::read_to_string(dir.join("reference.jsonl")).unwrap();
+    assert_eq!(trace.matches(r#""kind":"change""#).count(), 2);
+    assert!(trace.contains(r#"{"step":0,"kind":"displace","robot":0,"x":3,"y":2}"#));
 }
 
 /// A small mission at k = 1, where the counters decide who answers and who is refused.

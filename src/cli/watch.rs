@@ -54,16 +54,6 @@ pub fn run(
         flag: "changes",
         message: e.to_string(),
     })?;
-    // The page replays the robots' moves on the testbed it was given; it cannot yet
-    // redraw a world that changes, so it is refused rather than drawn wrong.
-    if page.is_some() && world.is_some() {
-        return Err(CliError::Flag {
-            flag: "changes",
-            message: "the watch page cannot show a world that changes yet; record it with \
-                      `run --trace` or `run --series` instead"
-                .to_string(),
-        });
-    }
     if page.is_none() && rec.trace.is_none() && rec.series.is_none() {
         let mut mission = Mission::new(testbed, config, args.seed)?;
         mission.set_malfunction(malfunction)?;
@@ -103,6 +93,7 @@ pub fn run(
             seed: args.seed,
             result: &result,
             recording: &recording,
+            world: world.as_ref(),
         };
         let html = watch::page(&watched, picture).map_err(|e| CliError::Flag {
             flag: "out",

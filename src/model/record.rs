@@ -137,6 +137,13 @@ pub enum Event {
     Abstain { robot: usize },
     /// §3.1: under a global rule the robot broadcasts its new count.
     Count { robot: usize, value: u64 },
+    /// §1.2.2, §5.1, "the world is constantly changing": before this step's actions the
+    /// testbed became the world's stage `stage` (1 for its first change; docs/MODEL.md,
+    /// "Worlds that change"). Told as robot 0's.
+    Change { robot: usize, stage: usize },
+    /// The change left the robot in a new obstacle, and it was moved to the nearest
+    /// free cell, (`x`, `y`).
+    Displace { robot: usize, x: usize, y: usize },
     /// §5.2, directed search: the robot, with nothing to recall, steps towards `goal`, the
     /// nearest of its goals in view (docs/MODEL.md, "Directed search").
     Seek {
@@ -196,6 +203,8 @@ impl Event {
             | Event::Abstain { robot }
             | Event::Count { robot, .. }
             | Event::Seek { robot, .. }
+            | Event::Change { robot, .. }
+            | Event::Displace { robot, .. }
             | Event::Fault { robot, .. }
             | Event::Stall { robot }
             | Event::Utility { robot, .. }
@@ -435,6 +444,8 @@ impl SeriesRow {
             // Directed search's and the malfunction's own events are not among `run
             // --series`'s columns.
             Event::Seek { .. }
+            | Event::Change { .. }
+            | Event::Displace { .. }
             | Event::Fault { .. }
             | Event::Stall { .. }
             | Event::Utility { .. }
@@ -623,6 +634,8 @@ mod tests {
             Event::Count { .. } => m.count += 1,
             Event::Finish { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
             Event::Seek { .. }
+            | Event::Change { .. }
+            | Event::Displace { .. }
             | Event::Fault { .. }
             | Event::Stall { .. }
             | Event::Utility { .. }

@@ -7,7 +7,7 @@
 //! senses the new cells, so the replayed SAP mismatches (docs/MODEL.md, "Worlds that
 //! change").
 
-use crate::model::record::Recorder;
+use crate::model::record::{Event, Recorder};
 use crate::model::testbed::{Stage, Testbed, World};
 
 use super::Mission;
@@ -71,12 +71,20 @@ impl<'t, R: Recorder> Mission<'t, R> {
         let c = self.changing.as_mut().expect("a change to apply");
         let stage: &'t Stage = &c.stages[c.next];
         c.next += 1;
+        let index = c.next;
         self.testbed = &stage.testbed;
         let testbed: &Testbed = self.testbed;
-        for m in &mut self.team {
+        self.tell(|_| Event::Change {
+            robot: 0,
+            stage: index,
+        });
+        for r in 0..self.team.len() {
+            let m = &mut self.team[r];
             if !testbed.cell(m.pose.cell).is_free() {
                 if let Some(free) = testbed.nearest_free(m.pose.cell) {
                     m.pose.cell = free;
+                    let (x, y) = testbed.coords(free);
+                    self.tell(|_| Event::Displace { robot: r, x, y });
                 }
             }
         }

@@ -13,7 +13,7 @@ use strum::IntoEnumIterator;
 
 use crate::model::mission::{FaultKind, MissionResult};
 use crate::model::record::{Event, EventKind, Recording};
-use crate::model::testbed::{Cue, Testbed};
+use crate::model::testbed::{Cue, Testbed, World};
 use crate::pictures::svg::escape_text;
 
 const TEMPLATE: &str = include_str!("page.html");
@@ -42,6 +42,8 @@ pub struct Watched<'a, C: Serialize> {
     pub result: &'a MissionResult,
     /// A recording with its actions.
     pub recording: &'a Recording,
+    /// The world's changes, if it changes (§5.1).
+    pub world: Option<&'a World>,
 }
 
 /// A page that cannot be made.
@@ -78,6 +80,9 @@ struct PageData<'a, C: Serialize> {
     /// since the previous event, the kind's code, the robot, then its fields.
     events: String,
     events_count: usize,
+    /// A changing world's stages after the first (§5.1), in order: the free cells of
+    /// each, as `testbed.free` has the first's; a `change` event names its stage.
+    stages: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -168,6 +173,8 @@ fn encode(
             ("heading", heading as i64),
         ],
         Event::Seek { .. }
+        | Event::Change { .. }
+        | Event::Displace { .. }
         | Event::Fault { .. }
         | Event::Stall { .. }
         | Event::Utility { .. }
@@ -176,7 +183,8 @@ fn encode(
     }
 }
 
-/// An event of chapter 5's proposals (§5.2: directed search, faults and the alarm) as
+/// An event of chapter 5's proposals (§5.2: directed search, faults and the alarm; §5.1:
+/// a world that changes) as
 /// the page's numbers, as [`encode`] does the thesis's own.
 fn encode_chapter5(
     e: &Event,
@@ -187,6 +195,8 @@ fn encode_chapter5(
         // A stall's run follows ([`runs`]).
         Event::Alarm { .. } | Event::Stall { .. } => vec![],
         Event::Seek { goal, .. } => vec![("goal", cue(goal))],
+        Event::Change { stage, .. } => vec![("stage", stage as i64)],
+        Event::Displace { x, y, .. } => vec![("x", x as i64), ("y", y as i64)],
         Event::Fault {
             fault,
             severity,
@@ -464,7 +474,8 @@ fn thousands(n: u64) -> String {
 }
 
 /// The testbed as the page draws and moves robots on it.
-fn testbed_data(t: &Testbed) -> TestbedData<'_> {
+/// Row by row, `.` where a robot may stand on `t`, `#` elsewhere.
+fn free_cells(t: &Testbed) -> String {
     let mut free = String::with_capacity(t.width() * t.height());
     for y in 0..t.height() {
         for x in 0..t.width() {
@@ -475,6 +486,11 @@ fn testbed_data(t: &Testbed) -> TestbedData<'_> {
             });
         }
     }
+    free
+}
+
+fn testbed_data(t: &Testbed) -> TestbedData<'_> {
+    let free = free_cells(t);
     let mut cues = vec![(' ', "", 0, 0); t.cues().len()];
     for y in 0..t.height() {
         for x in 0..t.width() {
@@ -526,6 +542,16 @@ pub fn page<C: Serialize>(w: &Watched<'_, C>, map: &MapPicture) -> Result<String
         actions: base64(log.bytes()),
         events: base64(&encoded.bytes),
         events_count: encoded.count,
+        stages: w
+            .world
+            .map(|world| {
+                world
+                    .stages()
+                    .iter()
+                    .map(|s| free_cells(&s.testbed))
+                    .collect()
+            })
+            .unwrap_or_default(),
     };
     // `<` only occurs inside JSON strings, where \u003c reads the same, so no `</script>`
     // in a testbed's name can end the data early.

@@ -35,8 +35,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   // ---------------------------------------------------------------- motion (§3.3.1)
   // The grid: true where a robot may stand. A move into an obstacle, a cue or off the
   // world leaves the robot where it is; turns never move it.
-  const free = new Uint8Array(W * H);
-  for (let i = 0; i < W * H; i++) free[i] = D.testbed.free.charCodeAt(i) === 46 ? 1 : 0;
+  // A changing world (§5.1) has a grid for each of its stages: `free` is the one in force.
+  const grid = (cells) => Uint8Array.from(cells, (c) => (c === "." ? 1 : 0));
+  const grids = [grid(D.testbed.free), ...D.stages.map(grid)];
+  let free = grids[0];
   const isFree = (x, y) => x >= 0 && y >= 0 && x < W && y < H && free[y * W + x] === 1;
 
   // Actions: forward 0, right 1, left 2, back 3, four to a byte, lowest bits first.
@@ -133,6 +135,27 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     }
     return lo > 0 && list[lo - 1][1] >= t ? list[lo - 1][2] : -1;
   }
+  // The world's changes as the mission told them: at the recorded step t (after step t's
+  // actions, before step t + 1's) the grid becomes the change's stage, and each robot a
+  // new obstacle buried moves where the mission moved it.
+  const changes = new Map();
+  for (const e of events) {
+    if (e.kind !== "change" && e.kind !== "displace") continue;
+    if (!changes.has(e.step)) changes.set(e.step, { stage: 0, moved: [] });
+    if (e.kind === "change") changes.get(e.step).stage = e.stage;
+    else changes.get(e.step).moved.push(e);
+  }
+  let stageNow = 0;
+  function changeAfter(pose, t) {
+    const c = changes.size ? changes.get(t) : undefined;
+    if (!c) return;
+    stageNow = c.stage;
+    free = grids[stageNow];
+    for (const m of c.moved) {
+      pose[3 * m.robot] = m.x;
+      pose[3 * m.robot + 1] = m.y;
+    }
+  }
   // Robot r takes its recorded action `action` in step `step` (1 for the first).
   function act(pose, r, action, step) {
     if (stalls.size === 0 || !stalls.has(step * N + r)) move(pose, r, action);
@@ -141,6 +164,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   // Poses at every KEYFRAME-th step, with where the next step's actions start.
   const keyPoses = [];
   const keyBits = [];
+  const keyStages = [];
   const startPose = new Int32Array(3 * N);
   D.starts.forEach(([x, y, h], r) => {
     startPose[3 * r] = x;
@@ -155,8 +179,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       if (t % KEYFRAME === 0) {
         keyPoses.push(pose.slice());
         keyBits.push(bit);
+        keyStages.push(stageNow);
       }
       if (t === T) break;
+      changeAfter(pose, t);
       for (let r = 0; r < N; r++) {
         if (t + 1 <= finishedAt[r]) {
           act(pose, r, actionAt(bit++), t + 1);
@@ -183,9 +209,12 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const k = Math.floor(from / KEYFRAME);
     const pose = keyPoses[k].slice();
     let bit = keyBits[k];
+    stageNow = keyStages[k];
+    free = grids[stageNow];
     const trails = trail ? Array.from({ length: N }, () => []) : null;
     for (let s = k * KEYFRAME; s < t; s++) {
       if (trails && s >= from) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
+      changeAfter(pose, s);
       for (let r = 0; r < N; r++) if (s + 1 <= finishedAt[r]) act(pose, r, actionAt(bit++), s + 1);
     }
     if (trails) for (let r = 0; r < N; r++) trails[r].push([pose[3 * r], pose[3 * r + 1]]);
@@ -299,6 +328,9 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "stall":
         me.stalls += e.run;
         break;
+      case "change":
+      case "displace":
+        break;
       case "seek":
         me.seek_steps += e.run;
         break;
@@ -334,6 +366,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     achieve: "#1d1d1f", finish: "#1d1d1f", learn: "#6a4c93", arrive: "#8a8a8a",
     goal: "#8a8a8a", redundant: "#8a8a8a", abstain: "#999999", count: "#56b4e9", counter: "#009e73",
     fault: "#b00020", alarm: "#b00020", stall: "#999999", utility: "#999999", seek: "#6a4c93",
+    change: "#1d1d1f", displace: "#8a8a8a",
   };
   // §5.2's malfunction, if the mission had one: its faults (from the set-up's events),
   // the alarm's threshold (from the configuration) and whether utilities were told.
@@ -382,6 +415,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["refuse0", "refusal at counter 0", (e) => e.flags & 1],
     ["learn", "route learned", () => true],
     ["alarm", "alarm raised (§5.2)", () => true],
+    ["change", "world change (§5.1)", () => true],
   ];
   const jumpBox = el("jump-kind");
   for (const [key, label] of JUMPS) jumpBox.add(new Option(label, key));
@@ -516,6 +550,23 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
   function drawMap(s, pose, trails) {
     const c = MAP.cell;
     ctx.clearRect(0, 0, MAP.width, MAP.height);
+    // A changed world: the cells of the stage in force that differ from the testbed's,
+    // a new obstacle dark with a red edge, a cell made free pale.
+    if (stageNow > 0) {
+      for (let i = 0; i < W * H; i++) {
+        if (free[i] === grids[0][i]) continue;
+        const x = MAP.x0 + (i % W) * c;
+        const y = MAP.y0 + Math.floor(i / W) * c;
+        ctx.globalAlpha = 1;
+        ctx.fillStyle = free[i] ? "#f6f1e7" : "#3a3a3c";
+        ctx.fillRect(x, y, c, c);
+        if (!free[i]) {
+          ctx.strokeStyle = KIND_COLOUR.fault;
+          ctx.lineWidth = 1;
+          ctx.strokeRect(x + 0.5, y + 0.5, c - 1, c - 1);
+        }
+      }
+    }
     // The selected robot's cues: found (grey ring), mission goals achieved (black tick),
     // and its first goal now (dashed ring in its colour), as the legend says.
     if (selected >= 0) {
@@ -859,6 +910,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "count": return R(e.robot) + " announces its count " + e.value;
       case "fault":
         return R(e.robot) + " has a fault: " + e.fault + (e.severity < 1 ? " (severity " + e.severity + ")" : "") + " from step " + fmt(e.from);
+      case "change": return "The world changes: its stage " + e.stage + " holds from the next step on (&#xA7;5.1)";
+      case "displace": return R(e.robot) + " stood in a new obstacle and is moved to (" + e.x + ", " + e.y + ")";
       case "seek": return R(e.robot) + " sees its goal " + cueHtml(e.goal) + " and walks towards it" + (e.run > 1 ? " (" + fmt(e.run) + " steps)" : "");
       case "stall": return R(e.robot) + "'s motor fails: its action has no effect" + (e.run > 1 ? ", and in the " + fmt(e.run - 1) + " steps after" : "");
       case "utility": return R(e.robot) + "'s relative utility is " + e.relative.toFixed(3);
@@ -876,14 +929,14 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["redundant", "goal dropped", false], ["counter", "credit", false],
     ["abstain", "abstention", true], ["count", "count", true],
     ["fault", "fault", true], ["alarm", "alarm", true], ["stall", "motor stall", false], ["utility", "utility", false],
-    ["seek", "goal in view", false],
+    ["seek", "goal in view", false], ["change", "world change", true], ["displace", "moved by a change", true],
   ];
   const logOn = {};
   const filter = el("log-filter");
   // The malfunction's kinds are offered only in a mission that told them.
   const told = new Set(events.map((e) => e.kind));
   for (const [k, label, on] of LOG_KINDS) {
-    if (["fault", "alarm", "stall", "utility", "seek"].includes(k) && !told.has(k)) continue;
+    if (["fault", "alarm", "stall", "utility", "seek", "change", "displace"].includes(k) && !told.has(k)) continue;
     logOn[k] = on;
     const box = document.createElement("label");
     box.innerHTML = '<input type="checkbox"' + (on ? " checked" : "") + "> " + label;
@@ -1040,6 +1093,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["", KIND_COLOUR.refuse, "refusal, counter > 0"],
     ["ring", "#111", "goal achieved"],
     ...(D.config.search === "directed" ? [["dashed", "#555", "directed search (§5.2): dashed in a robot's colour, to the goal in view it walks to"]] : []),
+    ...(D.stages.length ? [["", KIND_COLOUR.fault, "a cell the world's change made an obstacle (§5.1)"]] : []),
     ...(FAULTS.length ? [["dashed ring", KIND_COLOUR.fault, "a robot with a fault in force (§5.2)"]] : []),
     ...(alarmsTold.length || THETA !== null ? [["ring", KIND_COLOUR.alarm, "alarm raised on a robot"]] : []),
   ]
