@@ -85,6 +85,25 @@ pub fn mean(xs: &[f64]) -> Option<f64> {
     finite(xs.iter().sum::<f64>() / xs.len() as f64).map(|m| m.clamp(lo, hi))
 }
 
+/// The Gini coefficient of `xs` (counts of at least 0): Σ_i Σ_j |x_i − x_j| over
+/// 2·n²·mean, 0 when every count is equal (all zero included), towards 1 when one holds
+/// everything. `None` for no counts.
+pub fn gini(xs: &[u64]) -> Option<f64> {
+    let n = xs.len() as f64;
+    let total: u64 = xs.iter().sum();
+    if xs.is_empty() {
+        return None;
+    }
+    if total == 0 {
+        return Some(0.0);
+    }
+    let diffs: u64 = xs
+        .iter()
+        .flat_map(|&a| xs.iter().map(move |&b| a.abs_diff(b)))
+        .sum();
+    Some(diffs as f64 / (2.0 * n * total as f64))
+}
+
 /// The sample standard deviation, with the `n - 1` denominator; `None` when `n < 2` (or
 /// on overflow).
 pub fn sample_sd(xs: &[f64]) -> Option<f64> {
@@ -1121,5 +1140,16 @@ mod tests {
             (half.low - 0.3315).abs() < 1e-3 && (half.high - 0.6685).abs() < 1e-3,
             "{half:?}"
         );
+    }
+
+    /// Gini: equal counts give 0, one robot holding all of n gives (n−1)/n, and a known
+    /// case: (1, 2, 3, 4) gives Σ|xi−xj| = 20 over 2·16·2.5 = 0.25.
+    #[test]
+    fn gini_of_counts() {
+        assert_eq!(gini(&[]), None);
+        assert_eq!(gini(&[0, 0, 0]), Some(0.0));
+        assert_eq!(gini(&[56; 15]), Some(0.0));
+        assert!((gini(&[0, 0, 0, 9]).unwrap() - 0.75).abs() < 1e-12);
+        assert!((gini(&[1, 2, 3, 4]).unwrap() - 0.25).abs() < 1e-12);
     }
 }

@@ -425,6 +425,79 @@ fn search_flags() {
     }
 }
 
+/// `--rtc` (§5.2's task co-operation): not named, `run --json` has no RTC field; under
+/// `hierarchy` goals move, the measures and each robot's goals taken on and handed over
+/// agree with each other, and a transferred goal is not counted as achieved by the robot
+/// that handed it over; a bad rule names the flag.
+#[test]
+fn rtc_flags() {
+    let base = ["--goals", "24", "--robots", "8", "--k", "1", "--seed", "4"];
+    let plain = run_json(&base);
+    assert!(plain["config"].get("rtc").is_none(), "{plain}");
+    assert!(plain.get("tasks_transferred").is_none());
+    assert!(plain["messages"].get("rtc").is_none());
+    let with = |rule: &'static str| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(&["--rtc", rule]);
+        run_json(&args)
+    };
+    let off = with("off");
+    assert_eq!(off["config"]["rtc"], "off");
+    assert_eq!(
+        off["robots"], plain["robots"],
+        "off is the mission without RTC"
+    );
+    assert_eq!(off["tasks_transferred"], 0);
+    assert_eq!(off["goal_gini"], 0.0, "every robot achieved every goal");
+    let h = with("hierarchy");
+    let moved = h["tasks_transferred"].as_u64().unwrap();
+    assert!(moved > 0, "{h}");
+    assert_eq!(
+        h["rrtc_messages"].as_u64().unwrap(),
+        moved,
+        "one rRTC per transfer"
+    );
+    assert!(h["rtc_messages"].as_u64().unwrap() >= moved);
+    assert_eq!(h["messages"]["rtc"], h["rtc_messages"]);
+    let sum = |key: &str| -> u64 {
+        h["tasks"][key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .sum()
+    };
+    assert_eq!((sum("taken"), sum("given")), (moved, moved));
+    let leader = h["leader"].as_u64().unwrap() as usize;
+    let taken = h["tasks"]["taken"].as_array().unwrap();
+    assert_eq!(
+        taken[leader].as_u64(),
+        taken.iter().map(|x| x.as_u64().unwrap()).max(),
+        "the leader took on the most"
+    );
+    assert!(h["goal_gini"].as_f64().unwrap() > 0.0);
+    for (r, robot) in h["robots"].as_array().unwrap().iter().enumerate() {
+        let given = h["tasks"]["given"][r].as_u64().unwrap();
+        if given > 0 && taken[r].as_u64() == Some(0) {
+            assert!(
+                robot["goals_achieved"].as_u64().unwrap() <= 24 - given,
+                "robot {r}"
+            );
+        }
+    }
+    let o = cooplearn(&["run", "--json", "--rtc", "sideways"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "invalid value 'sideways' for '--rtc <RULE>': 'sideways' is not an RTC rule: \
+             expected 'off', 'helpful' or 'hierarchy'"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty() && !stderr(&o).contains("panicked"));
+}
+
 /// The co-operation policies, credit readings and goal orders are flags of `run`, and the
 /// JSON names them.
 #[test]

@@ -303,10 +303,20 @@ const RULES: [&str; 11] = [
     "tie between offers drawn",
 ];
 
-/// Every kind of event the engine records is told, and compared, somewhere.
+/// Every kind of event the engine records is told, and compared, somewhere; but task
+/// co-operation's (§5.2's RTC, beyond the thesis and off in every plain mission), which
+/// the plain engine does not model: those rules are held by the unit tests of
+/// `model::mission::tasks`.
 fn assert_every_kind(seen: &Seen) {
+    use cooplearn::model::record::EventKind;
     use strum::IntoEnumIterator;
-    for kind in cooplearn::model::record::EventKind::iter() {
+    let rtc = [
+        EventKind::Rtc,
+        EventKind::RRtc,
+        EventKind::Transfer,
+        EventKind::Leader,
+    ];
+    for kind in EventKind::iter().filter(|k| !rtc.contains(k)) {
         assert!(
             seen.kinds.contains_key(kind.name()),
             "no {} event",

@@ -25,6 +25,10 @@ pub struct RunRecord<'a> {
     /// downgrade.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub alarm_log: Option<&'a [Alarm]>,
+    /// What task co-operation did (§5.2's RTC), only when the run names an RTC rule other
+    /// than off: each robot's goals taken on and handed over.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<&'a crate::model::mission::TaskOutcome>,
     #[serde(skip)]
     pub result: &'a MissionResult,
 }
@@ -35,10 +39,13 @@ impl<'a> RunRecord<'a> {
         RunRecord {
             config,
             seed,
-            team: TeamMeasures::of(result).with_fault_columns(config.has_fault_columns()),
+            team: TeamMeasures::of(result)
+                .with_fault_columns(config.has_fault_columns())
+                .with_rtc_columns(config.rtc.is_some()),
             messages: result.messages,
             robots: &result.robots,
             alarm_log: result.faults.as_ref().map(|f| f.alarm_log.as_slice()),
+            tasks: result.tasks.as_ref(),
             result,
         }
     }
@@ -54,6 +61,9 @@ pub fn print_run(r: &RunRecord<'_>, out: &mut dyn Write) -> io::Result<()> {
         sharing.push_str(&format!(", tau = {tau}"));
     }
     sharing.push_str(&c.describe_options());
+    if let Some(rule) = c.rtc.filter(|&r| r != crate::model::mission::Rtc::Off) {
+        sharing.push_str(&format!(", RTC {}", rule.name()));
+    }
     if c.search == Some(crate::model::exploration::Exploration::Directed) {
         let radius = c.sense_radius.unwrap_or(0);
         sharing.push_str(&format!(", directed search (sense radius {radius})"));

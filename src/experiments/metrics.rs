@@ -67,6 +67,19 @@ pub enum Metric {
     FalseAlarms,
     #[strum(message = "alarms per mission")]
     Alarms,
+    /// Task co-operation (§5.2's RTC), only where the point names an RTC rule.
+    #[strum(message = "RTCs sent per mission")]
+    RtcMessages,
+    #[strum(message = "goals transferred by RTC per mission")]
+    TasksTransferred,
+    #[strum(message = "Gini coefficient of the robots' goals achieved")]
+    GoalGini,
+    #[strum(message = "changes of leader per mission")]
+    LeaderChanges,
+    #[strum(
+        message = "succession delay (steps from the leader's fault until another robot leads)"
+    )]
+    SuccessionDelay,
 }
 
 impl Metric {
@@ -89,6 +102,20 @@ impl Metric {
         matches!(
             self,
             Metric::Detected | Metric::DetectionDelay | Metric::FalseAlarms | Metric::Alarms
+        )
+    }
+
+    /// Whether the metric is one of task co-operation's (§5.2's RTC), which only a point
+    /// naming an RTC rule has: `points.csv` lists it only there. Like the alarm's, they
+    /// keep censored trials (a robot with a broken motor never finishes).
+    pub fn is_rtc_measure(self) -> bool {
+        matches!(
+            self,
+            Metric::RtcMessages
+                | Metric::TasksTransferred
+                | Metric::GoalGini
+                | Metric::LeaderChanges
+                | Metric::SuccessionDelay
         )
     }
 
@@ -118,6 +145,6 @@ mod tests {
             Metric::MeanMapContribution.label(),
             "map contribution (routes per robot)"
         );
-        assert_eq!(Metric::all().count(), 22);
+        assert_eq!(Metric::all().count(), 27);
     }
 }

@@ -373,6 +373,21 @@ macro_rules! mission_params {
                           value_parser = $crate::experiments::directed::sense_radius_flag)]
                     sense_radius: Option<u64> => into,
             }
+            // Task co-operation (§5.2's RTC, issue 23; docs/MODEL.md, "Task co-operation"):
+            // unseeded, so an RTC point runs its twin's seeds; `None` in a sweep that
+            // names no RTC rule, whose files then have no RTC column.
+            /// Whether robots hand each other goals by RTC, and by which rule a peer accepts.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            rtc: Option<$crate::model::mission::Rtc> {
+                default: None,
+                param: Rtc, "RTC rule", nest 132,
+                spec: $crate::model::mission::Rtc => into, baseline: yes,
+                seed: unseeded,
+                flag: /// Task co-operation (§5.2's RTC): off, helpful (a peer takes on a goal when
+                    /// k·c reaches its mean) or hierarchy (when c is twice its mean) [default: off].
+                    #[arg(long, value_name = "RULE")]
+                    rtc: Option<$crate::model::mission::Rtc> => into,
+            }
         }
     };
 }
@@ -613,6 +628,7 @@ impl Point {
             counter_prior: self.counter_prior,
             exploration: self.search.unwrap_or_default(),
             sense_radius: self.sense_radius.map_or(0, |r| r as u32),
+            rtc: self.rtc.unwrap_or_default(),
         }
     }
 
@@ -620,11 +636,13 @@ impl Point {
     /// limit. Plan fingerprints are made of it; [`Point::id`] is the same identity, typed.
     pub fn key(&self) -> String {
         format!(
-            "{};max_steps={}{}{}",
+            "{};max_steps={}{}{}{}",
             self.seed_key(),
             self.max_steps,
             self.fault_key(),
-            self.search_key()
+            self.search_key(),
+            self.rtc
+                .map_or(String::new(), |r| format!(";rtc={}", r.name()))
         )
     }
 
@@ -695,7 +713,8 @@ mod tests {
                 "alarm_warmup",
                 "downgrade",
                 "search",
-                "sense_radius"
+                "sense_radius",
+                "rtc"
             ],
             "the nesting of a sweep's axes, slowest first"
         );
@@ -714,6 +733,7 @@ mod tests {
         point.fill_faults();
         point.search = Some(Default::default());
         point.fill_search();
+        point.rtc = Some(Default::default());
         let json = serde_json::to_value(&point).unwrap();
         let fields: Vec<&str> = json
             .as_object()

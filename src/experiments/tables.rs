@@ -135,9 +135,15 @@ impl<'a> Samples<'a> {
     pub fn indexed(&self, p: &Point, metric: Metric) -> Vec<(u32, f64)> {
         self.trials(p)
             .iter()
-            // The alarm's measures do not depend on the mission finishing: a broken
-            // motor's missions are all censored, and their alarms count all the same.
-            .filter(|r| self.include_censored || !r.censored || metric.is_alarm_measure())
+            // The alarm's and RTC's measures do not depend on the mission finishing: a
+            // broken motor's missions are all censored, and their alarms and successions
+            // count all the same.
+            .filter(|r| {
+                self.include_censored
+                    || !r.censored
+                    || metric.is_alarm_measure()
+                    || metric.is_rtc_measure()
+            })
             .filter_map(|r| Some((r.trial, r.metric(metric, self.include_censored)?)))
             .collect()
     }
@@ -339,7 +345,10 @@ pub fn point_rows(plan: &Plan, samples: &Samples<'_>) -> Vec<PointRow> {
     let mut rows = Vec::new();
     for p in &plan.points {
         let has_alarm = p.has_fault_columns();
-        for metric in Metric::all().filter(|m| has_alarm || !m.is_alarm_measure()) {
+        let has_rtc = p.rtc.is_some();
+        let listed =
+            |m: &Metric| (has_alarm || !m.is_alarm_measure()) && (has_rtc || !m.is_rtc_measure());
+        for metric in Metric::all().filter(listed) {
             let (values, excluded) = samples.values(p, metric);
             let s = stats::summarise(&values, plan.confidence);
             rows.push(PointRow {

@@ -65,6 +65,27 @@ macro_rules! team_measures {
             detection_step: Option<Option<u64>>,
             #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
             detection_delay: Option<Option<u64>>,
+            /// Task co-operation (§5.2's RTC), only where the point names an RTC rule: RTCs
+            /// and rRTCs sent, goals transferred, the Gini of the robots' goals achieved,
+            /// the robot that took on most (empty if none did), how often the lead changed
+            /// hands, and with a fault (the first) the leader at the fault and the steps until
+            /// another robot led (empty unless the faulty robot led and was succeeded).
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            rtc_messages: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            rrtc_messages: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            tasks_transferred: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            goal_gini: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            leader: Option<Option<usize>>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            leader_changes: Option<u64>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            leader_at_fault: Option<Option<usize>>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            succession_delay: Option<Option<u64>>,
         } }
     };
 }
@@ -119,7 +140,9 @@ macro_rules! trial_record_view {
 
             /// The record of a trial at `point` whose mission gave `r`.
             pub fn new(point: &Point, trial: u32, seed: u64, r: &MissionResult) -> TrialRecord {
-                let m = TeamMeasures::of(r).with_fault_columns(point.has_fault_columns());
+                let m = TeamMeasures::of(r)
+                    .with_fault_columns(point.has_fault_columns())
+                    .with_rtc_columns(point.rtc.is_some());
                 TrialRecord {
                     $( $measure: m.$measure, )*
                     ..TrialRecord::blank(point, trial, seed)
@@ -143,6 +166,7 @@ impl TeamMeasures {
         let n = r.robots.len() as f64;
         let total = |f: fn(&Tally) -> u64| r.robots.iter().map(|x| f(&x.tally)).sum::<u64>();
         let mean = |f: fn(&Tally) -> u64| total(f) as f64 / n;
+        let achieved: Vec<u64> = r.robots.iter().map(|x| x.tally.goals_achieved).collect();
         let firsts: Vec<u64> = r
             .robots
             .iter()
@@ -184,7 +208,41 @@ impl TeamMeasures {
             false_alarms: r.faults.as_ref().map(|f| f.false_alarms as u64),
             detection_step: r.faults.as_ref().map(|f| f.detection_step),
             detection_delay: r.faults.as_ref().map(|f| f.detection_delay),
+            rtc_messages: r.tasks.as_ref().map(|_| r.messages.rtc),
+            rrtc_messages: r.tasks.as_ref().map(|_| r.messages.rrtc),
+            tasks_transferred: r.tasks.as_ref().map(|t| t.tasks_transferred),
+            goal_gini: crate::stats::gini(&achieved),
+            leader: r.tasks.as_ref().map(|t| t.leader),
+            leader_changes: r.tasks.as_ref().map(|t| t.leader_changes),
+            leader_at_fault: r.tasks.as_ref().map(|t| t.leader_at_fault),
+            succession_delay: r.tasks.as_ref().map(|t| t.succession_delay),
         }
+    }
+
+    /// The measures with the RTC columns (§5.2) if `on` (a mission under `rtc: off` has
+    /// no message and no transfer to count, and the Gini of its goals achieved as any
+    /// mission has), without them otherwise.
+    pub fn with_rtc_columns(mut self, on: bool) -> TeamMeasures {
+        if on {
+            self.rtc_messages.get_or_insert(0);
+            self.rrtc_messages.get_or_insert(0);
+            self.tasks_transferred.get_or_insert(0);
+            self.goal_gini.get_or_insert(0.0);
+            self.leader.get_or_insert(None);
+            self.leader_changes.get_or_insert(0);
+            self.leader_at_fault.get_or_insert(None);
+            self.succession_delay.get_or_insert(None);
+        } else {
+            self.rtc_messages = None;
+            self.rrtc_messages = None;
+            self.tasks_transferred = None;
+            self.goal_gini = None;
+            self.leader = None;
+            self.leader_changes = None;
+            self.leader_at_fault = None;
+            self.succession_delay = None;
+        }
+        self
     }
 
     /// The measures with the fault columns (§5.2) if `on` (zero where the mission had
@@ -256,6 +314,11 @@ impl TrialRecord {
             Metric::DetectionDelay => self.detection_delay?? as f64,
             Metric::FalseAlarms => self.false_alarms? as f64,
             Metric::Alarms => self.alarms? as f64,
+            Metric::RtcMessages => self.rtc_messages? as f64,
+            Metric::TasksTransferred => self.tasks_transferred? as f64,
+            Metric::GoalGini => self.goal_gini?,
+            Metric::LeaderChanges => self.leader_changes? as f64,
+            Metric::SuccessionDelay => self.succession_delay?? as f64,
         })
     }
 
@@ -348,26 +411,38 @@ pub fn columns() -> Vec<String> {
 /// The columns of `trials.csv` in a sweep that names faults, an alarm or a downgrade:
 /// [`columns`] with the points' and the measures' fault columns.
 pub fn fault_columns() -> Vec<String> {
-    columns_of(true, false)
+    columns_of(true, false, false)
 }
 
 /// The columns of `trials.csv` in a sweep that names faults (or an alarm or a
-/// downgrade) if `faults`, and a search or a sense radius if `search`: [`columns`] with
-/// those parameters' columns, and the fault measures with the faults.
-pub fn columns_of(faults: bool, search: bool) -> Vec<String> {
+/// downgrade) if `faults`, a search or a sense radius if `search`, and an RTC rule if
+/// `rtc`: [`columns`] with those parameters' columns, the fault measures with the faults
+/// and the RTC measures with the RTC rule.
+pub fn columns_of(faults: bool, search: bool, rtc: bool) -> Vec<String> {
     let point = Point {
         faults: faults.then(Default::default),
         search: search.then(Default::default),
+        rtc: rtc.then(Default::default),
         ..Point::unset()
     }
     .normalised();
-    let m = TeamMeasures::default().with_fault_columns(faults);
+    let m = TeamMeasures::default()
+        .with_fault_columns(faults)
+        .with_rtc_columns(rtc);
     let record = TrialRecord {
         faulty_robots: m.faulty_robots,
         alarms: m.alarms,
         false_alarms: m.false_alarms,
         detection_step: m.detection_step,
         detection_delay: m.detection_delay,
+        rtc_messages: m.rtc_messages,
+        rrtc_messages: m.rrtc_messages,
+        tasks_transferred: m.tasks_transferred,
+        goal_gini: m.goal_gini,
+        leader: m.leader,
+        leader_changes: m.leader_changes,
+        leader_at_fault: m.leader_at_fault,
+        succession_delay: m.succession_delay,
         ..TrialRecord::blank(&point, 0, 0)
     };
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -383,7 +458,7 @@ pub fn columns_of(faults: bool, search: bool) -> Vec<String> {
 /// first column that is not where it belongs.
 fn check_header(header: &csv::StringRecord) -> Result<(), String> {
     let names = |c: &str| header.iter().any(|h| h == c);
-    let columns = columns_of(names("faults"), names("search"));
+    let columns = columns_of(names("faults"), names("search"), names("rtc"));
     let want: Vec<&str> = columns.iter().map(String::as_str).collect();
     let got: Vec<&str> = header.iter().collect();
     let Some(i) = (0..want.len().max(got.len())).find(|&i| got.get(i) != want.get(i)) else {

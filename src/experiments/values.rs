@@ -6,7 +6,7 @@ use crate::model::exploration::Exploration;
 use crate::model::memory::Mismatch;
 use crate::model::mission::{
     CreditFor, FaultList, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute,
-    Regenerate, RgcGoal, RgcWhen, StartCells,
+    Regenerate, RgcGoal, RgcWhen, Rtc, StartCells,
 };
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::model::robot::Blocked;
@@ -244,5 +244,6 @@ enum_param!(
     Blocked,
     StartCells,
     GoalSequence,
-    Exploration
+    Exploration,
+    Rtc
 );

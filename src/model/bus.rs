@@ -41,6 +41,11 @@ pub enum Message {
     /// (c_i or rg_i) by broadcast, and `from` announces its new `value`. Not part of the
     /// thesis's local model, which needs none.
     Count { from: usize, value: u64 },
+    /// RTC(r, R, A): §5.2's "request for task co-operation": `from` asks `to` to take on
+    /// its goal `goal`. Sent only under `--rtc helpful|hierarchy`.
+    Rtc { from: usize, to: usize, goal: CueId },
+    /// rRTC(R, r, A): `from` tells `to` it takes on `goal`.
+    RRtc { from: usize, to: usize, goal: CueId },
 }
 
 impl Message {
@@ -50,7 +55,9 @@ impl Message {
             | Message::RRgc { from, .. }
             | Message::Cm { from, .. }
             | Message::Sas { from, .. }
-            | Message::Count { from, .. } => from,
+            | Message::Count { from, .. }
+            | Message::Rtc { from, .. }
+            | Message::RRtc { from, .. } => from,
         }
     }
 }
@@ -64,11 +71,21 @@ pub struct MessageCounts {
     pub sas: u64,
     /// Count updates of the global rules (none under the thesis's local rule).
     pub count: u64,
+    /// RTCs and their acceptances (§5.2), written only when some were sent, so that a
+    /// mission without task co-operation reports what it did before RTC existed.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub rtc: u64,
+    #[serde(skip_serializing_if = "is_zero")]
+    pub rrtc: u64,
+}
+
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }
 
 impl MessageCounts {
     pub fn total(&self) -> u64 {
-        self.rgc + self.rrgc + self.cm + self.sas + self.count
+        self.rgc + self.rrgc + self.cm + self.sas + self.count + self.rtc + self.rrtc
     }
 
     fn count(&mut self, m: &Message) {
@@ -78,6 +95,8 @@ impl MessageCounts {
             Message::Cm { .. } => self.cm += 1,
             Message::Sas { .. } => self.sas += 1,
             Message::Count { .. } => self.count += 1,
+            Message::Rtc { .. } => self.rtc += 1,
+            Message::RRtc { .. } => self.rrtc += 1,
         }
     }
 }
@@ -89,6 +108,8 @@ impl AddAssign for MessageCounts {
         self.cm += o.cm;
         self.sas += o.sas;
         self.count += o.count;
+        self.rtc += o.rtc;
+        self.rrtc += o.rrtc;
     }
 }
 
@@ -185,6 +206,7 @@ mod tests {
             cm,
             sas,
             count,
+            ..MessageCounts::default()
         };
         assert_eq!(bus.sent_by(0), counts(1, 0, 1, 0, 0));
         assert_eq!(bus.sent_by(1), counts(0, 1, 0, 1, 0));

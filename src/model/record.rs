@@ -136,6 +136,34 @@ pub enum Event {
     Abstain { robot: usize },
     /// §3.1: under a global rule the robot broadcasts its new count.
     Count { robot: usize, value: u64 },
+    /// §5.2: RTC(r, R, A): the robot asks `to` to take on its goal `goal`.
+    Rtc {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+    },
+    /// §5.2: rRTC(R, r, A): the robot accepts `to`'s RTC for `goal`.
+    #[strum_discriminants(strum(serialize = "rrtc"))]
+    #[serde(rename = "rrtc")]
+    RRtc {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+    },
+    /// §5.2: "robot 1 views itself as having achieved the goal, and robot 2 views itself
+    /// as having a new goal": `goal` leaves the robot's list (with the subgoals rooted in
+    /// it, told as `redundant`) for `to`'s, where `goal` events follow if it is new there.
+    Transfer {
+        robot: usize,
+        to: usize,
+        #[serde(serialize_with = "named")]
+        goal: Cue,
+    },
+    /// The robot now leads: it has taken on the most goals in the trailing window
+    /// (docs/MODEL.md, "Task co-operation"); told when the leader changes.
+    Leader { robot: usize },
     /// The mission is over and the robot stands at (`x`, `y`) facing `heading`.
     End {
         robot: usize,
@@ -167,6 +195,10 @@ impl Event {
             | Event::Sas { robot, .. }
             | Event::Abstain { robot }
             | Event::Count { robot, .. }
+            | Event::Rtc { robot, .. }
+            | Event::RRtc { robot, .. }
+            | Event::Transfer { robot, .. }
+            | Event::Leader { robot }
             | Event::End { robot, .. } => robot,
         }
     }
@@ -415,7 +447,13 @@ impl SeriesRow {
             }
             Event::Abstain { .. } => self.abstentions += 1,
             Event::Count { .. } => self.count += 1,
-            Event::End { .. } => {}
+            // Task co-operation (§5.2) has no series columns: a series keeps the columns
+            // it had before RTC existed.
+            Event::Rtc { .. }
+            | Event::RRtc { .. }
+            | Event::Transfer { .. }
+            | Event::Leader { .. }
+            | Event::End { .. } => {}
         }
     }
 
@@ -427,6 +465,7 @@ impl SeriesRow {
             cm: self.cm,
             sas: self.sas,
             count: self.count,
+            ..MessageCounts::default()
         }
     }
 }
@@ -486,9 +525,11 @@ mod tests {
         for &(step, e) in rec.events() {
             count(&mut page.tallies, step, e);
             match e {
-                Event::Achieve { robot, cue, .. } | Event::Redundant { robot, cue, .. } => {
-                    remove(&mut page.goals[robot], cue)
-                }
+                Event::Achieve { robot, cue, .. }
+                | Event::Redundant { robot, cue, .. }
+                | Event::Transfer {
+                    robot, goal: cue, ..
+                } => remove(&mut page.goals[robot], cue),
                 Event::Goal {
                     robot,
                     cue,
@@ -572,6 +613,9 @@ mod tests {
             }
             Event::Abstain { .. } => t.abstentions += 1,
             Event::Count { .. } => m.count += 1,
+            Event::Rtc { .. } => m.rtc += 1,
+            Event::RRtc { .. } => m.rrtc += 1,
+            Event::Transfer { .. } | Event::Leader { .. } => {}
             Event::Finish { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
             Event::End { .. } => {}
         }

@@ -567,6 +567,8 @@ impl<'t> Plain<'t> {
             // The plain engine is the thesis's model and has no faults (§5.2's are
             // beyond it); a mission without faults records none.
             faults: None,
+            // Nor task co-operation (§5.2's RTC), which is off in every plain mission.
+            tasks: None,
         }
     }
 }

@@ -6,7 +6,7 @@ use crate::model::policy::{check_counter_prior, Credit, Policy, K};
 use crate::model::robot::Blocked;
 use crate::model::testbed::{Colour, Cue, CueId, Start, Testbed};
 
-use super::options::ExchangeOptions;
+use super::options::{ExchangeOptions, Rtc};
 
 /// The default chunk limit M. The reason for the value is in docs/MODEL.md, "The chunk limit M".
 pub const DEFAULT_CHUNK_LIMIT: usize = 150;
@@ -41,6 +41,9 @@ pub struct MissionConfig {
     pub exploration: Exploration,
     /// How far, in cells, a directed robot sees (unused by random search).
     pub sense_radius: u32,
+    /// Task co-operation (§5.2's RTC): off, as in the thesis, or by which rule a peer
+    /// takes on a goal.
+    pub rtc: Rtc,
 }
 
 impl Default for MissionConfig {
@@ -61,6 +64,7 @@ impl Default for MissionConfig {
             counter_prior: 0.0,
             exploration: Exploration::Random,
             sense_radius: 0,
+            rtc: Rtc::Off,
         }
     }
 }

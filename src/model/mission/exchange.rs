@@ -41,6 +41,9 @@ impl<R: Recorder> Mission<'_, R> {
             self.team[r].tally.rgc_subgoal += 1;
         }
         self.collect_offers(r, goal.cue);
+        if let Some(t) = self.tasks.as_deref_mut() {
+            t.note_rgc(r, !self.offers.is_empty());
+        }
         self.send_offers(r, goal.cue);
         if let Some(offer) = self.shortest_offer(|o| o.head == here) {
             return self.cue_match(r, offer.from, here, goal.cue);
@@ -87,7 +90,7 @@ impl<R: Recorder> Mission<'_, R> {
     /// §3.3.1, §4.2.1, by the `finished_answer` option: whether robot `other` takes part
     /// in answering RGCs: always (`yes`: a robot that has achieved all its goals stands
     /// still but still listens), or only while it has goals (`no`).
-    fn hears(&self, other: usize) -> bool {
+    pub(super) fn hears(&self, other: usize) -> bool {
         match self.config.exchange.finished_answer {
             FinishedAnswer::Yes => true,
             FinishedAnswer::No => !self.team[other].goals.is_empty(),

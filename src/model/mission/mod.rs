@@ -48,6 +48,7 @@ mod result;
 mod sample;
 #[cfg(test)]
 mod scenes;
+mod tasks;
 
 pub use config::{
     mission_goals, ConfigError, GoalOrder, GoalSequence, MissionConfig, StartCells,
@@ -60,12 +61,15 @@ pub use faults::{
 };
 pub use options::{
     CreditFor, ExchangeOptions, FinishedAnswer, KnownOffer, OwnRoute, Regenerate, RgcGoal, RgcWhen,
+    Rtc,
 };
 pub use result::{MissionResult, RobotResult, Tally};
 pub use sample::RobotSample;
+pub use tasks::{accepts, own_utility, peer_to_ask, TaskOutcome, LEADER_WINDOW};
 
 use exchange::Offer;
 use faults::Trouble;
+use tasks::Tasks;
 
 /// The random generator of a mission: ChaCha with 8 rounds, portable and reproducible on
 /// every platform, seeded with `seed_from_u64`.
@@ -134,6 +138,8 @@ pub struct Mission<'t, R: Recorder = NoRecorder> {
     seed: u64,
     /// Faults, alarm and downgrade (§5.2), if any is set ([`Mission::set_malfunction`]).
     trouble: Option<Box<Trouble>>,
+    /// Task co-operation (§5.2's RTC), under `rtc: helpful|hierarchy` only.
+    tasks: Option<Box<Tasks>>,
 }
 
 impl<'t> Mission<'t> {
@@ -204,6 +210,8 @@ impl<'t, R: Recorder> Mission<'t, R> {
             recorder,
             seed,
             trouble: None,
+            tasks: (config.rtc != Rtc::Off)
+                .then(|| Box::new(Tasks::new(config.rtc, config.robots))),
         };
         for r in 0..mission.team.len() {
             mission.tell_goals(r, 0, false);
@@ -635,6 +643,9 @@ impl<'t, R: Recorder> Mission<'t, R> {
         }
         if goal.is_auto_rooted() {
             self.team[r].tally.goals_achieved += 1;
+            if self.tasks.is_some() {
+                self.offer_task(r);
+            }
             false
         } else {
             self.team[r].tally.subgoals_achieved += 1;

@@ -95,6 +95,21 @@ model_option! {
     }
 }
 
+model_option! {
+    /// Whether and how robots hand each other goals (§5.2's RTC, "request for task
+    /// co-operation"; the rule is `Mission::offer_task`, docs/MODEL.md "Task co-operation").
+    Rtc, "an RTC rule", not_an_rtc {
+        /// No RTC: the thesis's model, where every robot keeps its own goals.
+        Off,
+        /// A peer takes on a goal when the requester "has been helpful to it in the past":
+        /// k·c[peer][requester] reaches the peer's mean, the co-operative-learning rule.
+        Helpful,
+        /// A peer takes on a goal only if its route count for the requester is "*twice*
+        /// the average route count" (the emerging hierarchies of §5.2).
+        Hierarchy,
+    }
+}
+
 /// The options of the exchange a mission runs under. The default is the literal
 /// reading of every rule.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::model::bus::MessageCounts;
 use crate::model::record::Recorder;
 
-use super::{FaultOutcome, Mission};
+use super::{FaultOutcome, Mission, TaskOutcome};
 
 /// Counts kept for each robot over a mission: what `run --json` reports per robot.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -91,6 +91,7 @@ impl<R: Recorder> Mission<'_, R> {
             messages: self.bus.total(),
             robots,
             faults: self.fault_outcome(),
+            tasks: self.task_outcome(),
         }
     }
 }
@@ -134,4 +135,7 @@ pub struct MissionResult {
     /// Faults, alarms and detection (§5.2), when the mission has a malfunction set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub faults: Option<FaultOutcome>,
+    /// Task co-operation (§5.2's RTC), when the mission has it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<TaskOutcome>,
 }
