@@ -41,9 +41,6 @@ impl<R: Recorder> Mission<'_, R> {
             self.team[r].tally.rgc_subgoal += 1;
         }
         self.collect_offers(r, goal.cue);
-        if let Some(t) = self.tasks.as_deref_mut() {
-            t.note_rgc(r, !self.offers.is_empty());
-        }
         self.send_offers(r, goal.cue);
         if let Some(offer) = self.shortest_offer(|o| o.head == here) {
             return self.cue_match(r, offer.from, here, goal.cue);

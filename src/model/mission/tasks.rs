@@ -34,10 +34,8 @@ pub(super) struct Transfer {
 #[derive(Clone, Debug)]
 pub(super) struct Tasks {
     rule: Rtc,
-    /// By robot: its RGCs that drew at least one rRGC (requests successfully made).
-    rgc_helped: Vec<u64>,
-    /// By robot: RTCs it accepted (requests successfully answered, with its
-    /// `rgc_answered`).
+    /// By robot: RTCs it accepted (requests successfully answered, with the routes it
+    /// sent by SAS).
     taken: Vec<u64>,
     /// By robot: its RTCs a peer accepted (requests successfully made).
     given: Vec<u64>,
@@ -131,18 +129,12 @@ impl Tasks {
     pub(super) fn new(rule: Rtc, robots: usize) -> Tasks {
         Tasks {
             rule,
-            rgc_helped: vec![0; robots],
             taken: vec![0; robots],
             given: vec![0; robots],
             transfers: Vec::new(),
             leader: None,
             leader_changes: 0,
         }
-    }
-
-    /// Robot `r` sent an RGC, which drew an rRGC if `helped`.
-    pub(super) fn note_rgc(&mut self, r: usize, helped: bool) {
-        self.rgc_helped[r] += u64::from(helped);
     }
 
     /// The leader at each transfer, in order: (step, leader).
@@ -191,8 +183,10 @@ impl<R: Recorder> Mission<'_, R> {
             return;
         };
         let n = self.team.len();
-        let answered = self.team[r].tally.rgc_answered + tasks.taken[r];
-        let requested = tasks.rgc_helped[r] + tasks.given[r];
+        // A request of route co-operation succeeds when the route is sent: the SASes the
+        // robot sent and received (docs/MODEL.md, "Task co-operation").
+        let answered = self.bus.sent_by(r).sas + tasks.taken[r];
+        let requested = self.team[r].tally.routes_received + tasks.given[r];
         let own = own_utility(answered, requested);
         let Some(goal) = self.team[r]
             .goals
