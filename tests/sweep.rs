@@ -557,6 +557,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--malfunction-trials",
         "1",
+        "--rtc-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -567,12 +569,13 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 10: thesis design: 0/114 trials\n",
-        "stage 2 of 10: recheck: 0/57 trials\n",
-        "stage 5 of 10: large-teams: 0/",
-        "stage 8 of 10: subgoals: 0/",
-        "stage 9 of 10: directed: 0/20 trials\n",
-        "stage 10 of 10: malfunction: 0/90 trials\n",
+        "stage 1 of 11: thesis design: 0/114 trials\n",
+        "stage 2 of 11: recheck: 0/57 trials\n",
+        "stage 5 of 11: large-teams: 0/",
+        "stage 8 of 11: subgoals: 0/",
+        "stage 9 of 11: directed: 0/20 trials\n",
+        "stage 10 of 11: malfunction: 0/90 trials\n",
+        "stage 11 of 11: rtc: 0/27 trials\n",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -622,6 +625,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "subgoals",
         "directed",
         "malfunction",
+        "rtc",
     ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
@@ -642,6 +646,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "| newest | ",
         "## Directed search",
         "| directed | 2 | ",
+        "## Task co-operation",
+        "| hierarchy | 2 | robot 0 broken-motor @10000 | 1 | 1 | ",
         "## §5.2's alarm: detecting a broken robot",
         "### Claim 36 (§5.2): ",
         "### Claim 37 (§5.2): ",

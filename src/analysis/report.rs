@@ -20,6 +20,7 @@ mod explained;
 mod malfunction;
 mod numbers;
 mod stages;
+mod tasks;
 
 use claimed::{claim_by_claim, inventory, rules, verdicts, Assessed};
 use explained::explained;

@@ -130,8 +130,13 @@ pub struct ReproduceArgs {
     /// 108 points); 0 to skip.
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub malfunction_trials: u32,
+    /// Trials per point of §5.2's task co-operation (experiments/rtc.json, 27 points); 0
+    /// to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub rtc_trials: u32,
     /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
-    /// larger teams, global rules, subgoal ratio, directed search or malfunction.
+    /// larger teams, global rules, subgoal ratio, directed search, malfunction or task
+    /// co-operation.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -154,6 +159,7 @@ impl ReproduceArgs {
             self.subgoal_trials,
             self.directed_trials,
             self.malfunction_trials,
+            self.rtc_trials,
         ]
     }
 

@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 8] = [
+pub const EXTENSIONS: [BuiltIn; 9] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -88,6 +88,12 @@ pub const EXTENSIONS: [BuiltIn; 8] = [
         about: "§5.2's utility alarm and downgrade: whether the peers' counters single out a \
                 robot with a broken motor, transmitter, memory or sensor, how fast, and at what \
                 false-alarm rate",
+    },
+    BuiltIn {
+        name: "rtc",
+        spec: include_str!("../../experiments/rtc.json"),
+        about: "Task co-operation (§5.2): robots hand each other goals by RTC, off, helpful or \
+                hierarchy, and whether the leader's failure is survived",
     },
 ];
 

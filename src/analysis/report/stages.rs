@@ -5,6 +5,7 @@ use std::fmt;
 use super::beyond::{large_teams, policies, sensitivity};
 use super::chapter5::{directed_search, local_approximation, subgoal_ratio};
 use super::malfunction::malfunction;
+use super::tasks::task_cooperation;
 use super::RunData;
 use crate::analysis::claims::ClaimSet;
 
@@ -20,6 +21,7 @@ pub enum Stage {
     Subgoals,
     Directed,
     Malfunction,
+    Rtc,
 }
 
 /// A report section of its own, drawn from one stage's run.
@@ -44,7 +46,7 @@ pub struct StageInfo {
 }
 
 /// Every stage beyond the thesis's design, in the order they run and are reported.
-pub const STAGES: [StageInfo; 9] = [
+pub const STAGES: [StageInfo; 10] = [
     StageInfo {
         stage: Stage::Recheck,
         folder: "recheck",
@@ -117,6 +119,14 @@ pub const STAGES: [StageInfo; 9] = [
         trials_flag: "--malfunction-trials",
         holds: "`experiments/malfunction.json`",
         section: Some(malfunction),
+    },
+    StageInfo {
+        stage: Stage::Rtc,
+        folder: "rtc",
+        experiment: Some("rtc"),
+        trials_flag: "--rtc-trials",
+        holds: "`experiments/rtc.json`",
+        section: Some(|w, run, _| task_cooperation(w, run)),
     },
 ];
 
