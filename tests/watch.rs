@@ -633,6 +633,44 @@ fn a_censored_mission_under_a_global_rule_replays_exactly() {
     check_in_browser(&dir, &page, &reference);
 }
 
+/// A mission under `--rtc hierarchy` (§5.2's task co-operation) replays to the engine:
+/// the transfers leave the goal lists the engine's, the RTC messages are counted as the
+/// engine counts them, and the page's leader and transfers are those `run --json` reports.
+#[test]
+#[cfg_attr(
+    no_chromium,
+    ignore = "needs headless Chromium at /usr/bin/chromium (tests/common/tools.rs)"
+)]
+fn a_mission_with_task_cooperation_replays_exactly() {
+    need_chromium();
+    let dir = scratch("browser-rtc");
+    let args = [
+        "--rtc",
+        "hierarchy",
+        "--robots",
+        "8",
+        "--goals",
+        "24",
+        "--k",
+        "1",
+        "--seed",
+        "4",
+    ];
+    let page = watch(&dir, "rtc.html", &args);
+    let reference = reference(&dir, &args);
+    let moved = reference.0["tasks_transferred"].as_u64().unwrap();
+    assert!(moved > 0, "goals moved");
+    let dom = check_in_browser(&dir, &page, &reference);
+    let f = final_summary(&dom);
+    assert_eq!(f["rtc"]["transferred"].as_u64(), Some(moved));
+    assert_eq!(f["rtc"]["sent"], reference.0["rtc_messages"]);
+    // The page's leader is the trailing window's; the run's `leader` the mission's. Both
+    // must be robots that took goals on.
+    let taken = &reference.0["tasks"]["taken"];
+    let leader = f["rtc"]["leader"].as_u64().unwrap() as usize;
+    assert!(taken[leader].as_u64().unwrap() > 0, "robot {leader} leads");
+}
+
 /// A small mission at k = 1, where the counters decide who answers and who is refused.
 const BASE: [&str; 8] = ["--robots", "6", "--goals", "16", "--k", "1", "--seed", "7"];
 

@@ -208,6 +208,12 @@ fn encode_message(e: &Event, cue: &impl Fn(Cue) -> i64) -> Vec<(&'static str, i6
             vec![("to", to as i64), ("goal", cue(goal)), ("head", cue(head))]
         }
         Event::Count { value, .. } => vec![("value", value as i64)],
+        // Task co-operation (§5.2's RTC): the RTC, its acceptance and the transfer name
+        // the other robot and the goal; a new leader is its robot alone.
+        Event::Rtc { to, goal, .. }
+        | Event::RRtc { to, goal, .. }
+        | Event::Transfer { to, goal, .. } => vec![("to", to as i64), ("goal", cue(goal))],
+        Event::Leader { .. } => vec![],
         _ => unreachable!(
             "{:?} is a robot's own event, which encode() writes",
             e.kind()

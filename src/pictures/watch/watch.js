@@ -188,6 +188,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         messages_sent: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
       })),
       messages: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
+      // Task co-operation (§5.2's RTC), from its events only; leader -1: none yet.
+      rtc: { sent: 0, accepted: 0, transferred: 0, leader: -1 },
     };
   }
   let state = freshState();
@@ -203,8 +205,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
 
   function apply(s, e) {
     const me = s.robot[e.robot];
-    // Messages, counted by kind for the team and for their sender.
-    if (e.kind in s.messages) {
+    // Messages, counted by kind for the team and for their sender; RTC's (§5.2) as the
+    // engine counts them, each count appearing with its first message (a mission
+    // without RTC reports none).
+    if (e.kind === "rtc" || e.kind === "rrtc") {
+      s.messages[e.kind] = (s.messages[e.kind] || 0) + 1;
+      me.messages_sent[e.kind] = (me.messages_sent[e.kind] || 0) + 1;
+    } else if (e.kind in s.messages) {
       s.messages[e.kind]++;
       me.messages_sent[e.kind]++;
     }
@@ -224,6 +231,22 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         break;
       case "redundant":
         removeGoal(s, e.robot, e.cue);
+        break;
+      // Task co-operation (§5.2's RTC): counted apart from the thesis's messages; a
+      // transfer takes the goal off the sender's list (the receiver's "goal" events
+      // follow); the leader is whom the last "leader" event names.
+      case "rtc":
+        s.rtc.sent++;
+        break;
+      case "rrtc":
+        s.rtc.accepted++;
+        break;
+      case "transfer":
+        removeGoal(s, e.robot, e.goal);
+        s.rtc.transferred++;
+        break;
+      case "leader":
+        s.rtc.leader = e.robot;
         break;
       case "finish":
         me.finished_at = e.step;
@@ -287,6 +310,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     rgc: "#0072b2", rrgc: "#009e73", cm: "#cc79a7", sas: "#e69f00", refuse: "#d55e00",
     achieve: "#1d1d1f", finish: "#1d1d1f", learn: "#6a4c93", arrive: "#8a8a8a",
     goal: "#8a8a8a", redundant: "#8a8a8a", abstain: "#999999", count: "#56b4e9", counter: "#009e73",
+    rtc: "#b8860b", rrtc: "#8b4513", transfer: "#8b0000", leader: "#8b0000",
   };
   const cueName = (c) => "[" + CUES[c].letter + "," + CUES[c].colour + "]";
   const cueHtml = (c) => '<span class="cue ' + CUES[c].colour + '">' + cueName(c) + "</span>";
@@ -523,6 +547,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         case "achieve":
           if (!e.subgoal) ring(cx(CUES[e.cue].x), cy(CUES[e.cue].y), c * 1.3, "#111", 3, alpha);
           break;
+        case "rtc":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.rtc, 2, true, alpha);
+          break;
+        case "transfer":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.transfer, 4, false, alpha);
+          ring(cx(CUES[e.goal].x), cy(CUES[e.goal].y), c * 1.3, KIND_COLOUR.transfer, 3, alpha, true);
+          break;
         default:
           continue;
       }
@@ -558,6 +589,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         ctx.fillText(String(r), x + rad * 0.7, y - rad * 0.5);
       }
       if (r === selected) ring(x, y, rad * 2.1, "#111", 2, 1);
+      // The current leader (§5.2's RTC), as the last "leader" event named it.
+      if (r === s.rtc.leader) ring(x, y, rad * 2.6, KIND_COLOUR.leader, 3, 1);
     }
     ctx.globalAlpha = 1;
   }
@@ -735,6 +768,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "sas": return R(e.robot) + " &#x2192; " + R(e.to) + " SAS: route " + cueHtml(e.head) + "&#x2192;" + cueHtml(e.goal) + " (" + e.len + " SAPs)";
       case "abstain": return R(e.robot) + " holds back its RGC (global rule)";
       case "count": return R(e.robot) + " announces its count " + e.value;
+      case "rtc": return R(e.robot) + " &#x2192; " + R(e.to) + " RTC: will you take on " + cueHtml(e.goal) + "?";
+      case "rrtc": return R(e.robot) + " &#x2192; " + R(e.to) + " rRTC: I take on " + cueHtml(e.goal);
+      case "transfer": return R(e.robot) + " hands goal " + cueHtml(e.goal) + " to " + R(e.to);
+      case "leader": return R(e.robot) + " now leads (took on the most goals lately)";
       case "counter":
         return R(e.robot) + "'s counter of R" + e.peer + ": c[" + e.robot + "][" + e.peer + "] = " + fmt(e.value) +
           " (" + e.credits + (e.credits === 1 ? " credit)" : " credits)");
@@ -747,6 +784,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["learn", "route learned", false], ["arrive", "cue found", false], ["goal", "goal added", false],
     ["redundant", "goal dropped", false], ["counter", "credit", false],
     ["abstain", "abstention", true], ["count", "count", true],
+    ["rtc", "RTC", true], ["rrtc", "rRTC", true], ["transfer", "transfer", true], ["leader", "leader", true],
   ];
   const logOn = {};
   const filter = el("log-filter");
@@ -872,6 +910,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       ...me,
     }));
     const final = { step: t, steps: T, robots, messages: s.messages, errors: pageErrors.length };
+    // Only an RTC mission's final state names RTC, so a mission without it is what it was.
+    if (s.rtc.sent > 0) final.rtc = s.rtc;
     el("final").setAttribute("data-final", JSON.stringify(final));
   }
 
@@ -880,7 +920,12 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const s = stateAt(t);
     const { pose, trails } = posesAt(t, TRAIL);
     timeline.value = String(t);
-    el("clock").textContent = "step " + fmt(t) + " of " + fmt(T);
+    el("clock").textContent =
+      "step " + fmt(t) + " of " + fmt(T) +
+      (s.rtc.sent > 0
+        ? " · RTC " + fmt(s.rtc.sent) + ", transferred " + fmt(s.rtc.transferred) +
+          (s.rtc.leader >= 0 ? ", leader R" + s.rtc.leader : "")
+        : "");
     drawMap(s, pose, trails);
     drawCharts(s);
     drawLog();
