@@ -304,10 +304,11 @@ const RULES: [&str; 11] = [
 ];
 
 /// Every kind of event the engine records is told, and compared, somewhere; but those of
-/// chapter 5's proposals beyond the thesis (§5.2: faults and the alarm, directed search;
-/// §5.1: a world that changes),
-/// off in every plain mission, which the plain engine does not model: their rules are
-/// held by the unit tests of `model::mission::faults` and `model::exploration`.
+/// chapter 5's proposals beyond the thesis (§5.2: faults and the alarm, directed search,
+/// task co-operation; §5.1: a world that changes), off in every plain mission, which the
+/// plain engine does not model: their rules are held by the unit tests of
+/// `model::mission::faults`, `model::exploration`, `model::mission::tasks` and
+/// `model::mission::changes`.
 fn assert_every_kind(seen: &Seen) {
     use cooplearn::model::record::EventKind;
     use strum::IntoEnumIterator;
@@ -319,6 +320,10 @@ fn assert_every_kind(seen: &Seen) {
         EventKind::Stall,
         EventKind::Utility,
         EventKind::Alarm,
+        EventKind::Rtc,
+        EventKind::RRtc,
+        EventKind::Transfer,
+        EventKind::Leader,
     ];
     for kind in EventKind::iter().filter(|k| !beyond.contains(k)) {
         assert!(

@@ -559,6 +559,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "1",
         "--changing-trials",
         "1",
+        "--rtc-trials",
+        "1",
         "--out",
         o.as_str(),
     ];
@@ -569,13 +571,14 @@ fn reproduce_writes_every_figure_and_the_report() {
     // naming itself.
     let err = String::from_utf8_lossy(&r.stderr);
     for line in [
-        "stage 1 of 11: thesis design: 0/114 trials\n",
-        "stage 2 of 11: recheck: 0/57 trials\n",
-        "stage 5 of 11: large-teams: 0/",
-        "stage 8 of 11: subgoals: 0/",
-        "stage 9 of 11: directed: 0/20 trials\n",
-        "stage 10 of 11: malfunction: 0/90 trials\n",
-        "stage 11 of 11: changing: 0/16 trials\n",
+        "stage 1 of 12: thesis design: 0/114 trials\n",
+        "stage 2 of 12: recheck: 0/57 trials\n",
+        "stage 5 of 12: large-teams: 0/",
+        "stage 8 of 12: subgoals: 0/",
+        "stage 9 of 12: directed: 0/20 trials\n",
+        "stage 10 of 12: malfunction: 0/90 trials\n",
+        "stage 11 of 12: changing: 0/16 trials\n",
+        "stage 12 of 12: rtc: 0/27 trials\n",
     ] {
         assert!(err.contains(line), "{line}\n{err}");
     }
@@ -626,6 +629,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "directed",
         "malfunction",
         "changing",
+        "rtc",
     ] {
         assert!(out.join(sub).join("manifest.json").exists(), "{sub}");
     }
@@ -646,6 +650,8 @@ fn reproduce_writes_every_figure_and_the_report() {
         "| newest | ",
         "## Directed search",
         "| directed | 2 | ",
+        "## Task co-operation",
+        "| hierarchy | 2 | robot 0 broken-motor @10000 | 1 | 1 | ",
         "## §5.2's alarm: detecting a broken robot",
         "### Claim 36 (§5.2): ",
         "### Claim 37 (§5.2): ",

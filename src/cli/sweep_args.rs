@@ -134,9 +134,13 @@ pub struct ReproduceArgs {
     /// (experiments/changing.json, 16 points); 0 to skip.
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub changing_trials: u32,
+    /// Trials per point of §5.2's task co-operation (experiments/rtc.json, 27 points); 0
+    /// to skip.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub rtc_trials: u32,
     /// The thesis's design only: no recheck, policy comparison, sensitivity sweep,
-    /// larger teams, global rules, subgoal ratio, directed search, malfunction or
-    /// changing world.
+    /// larger teams, global rules, subgoal ratio, directed search, malfunction, changing
+    /// world or task co-operation.
     #[arg(long)]
     pub thesis_only: bool,
     /// End REPORT.md with the section of the readings search in this folder (its
@@ -160,6 +164,7 @@ impl ReproduceArgs {
             self.directed_trials,
             self.malfunction_trials,
             self.changing_trials,
+            self.rtc_trials,
         ]
     }
 

@@ -40,7 +40,7 @@ pub const BUILT_IN: [BuiltIn; 4] = [
 /// The sweeps that go beyond the thesis, built in for `reproduce`'s report: the policy
 /// comparison (chapter 5's open questions), the sensitivity to open choices, and larger
 /// teams on a larger testbed.
-pub const EXTENSIONS: [BuiltIn; 9] = [
+pub const EXTENSIONS: [BuiltIn; 10] = [
     BuiltIn {
         name: "policies",
         spec: include_str!("../../experiments/policies.json"),
@@ -94,6 +94,12 @@ pub const EXTENSIONS: [BuiltIn; 9] = [
         spec: include_str!("../../experiments/changing.json"),
         about: "A world that changes under the robots (§1.2.2, §5.1) and §5.2's alarm: whether \
                 a wall that breaks learnt routes raises false alarms, with and without downgrade",
+    },
+    BuiltIn {
+        name: "rtc",
+        spec: include_str!("../../experiments/rtc.json"),
+        about: "Task co-operation (§5.2): robots hand each other goals by RTC, off, helpful or \
+                hierarchy, and whether the leader's failure is survived",
     },
 ];
 

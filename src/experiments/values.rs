@@ -6,7 +6,7 @@ use crate::model::exploration::Exploration;
 use crate::model::memory::Mismatch;
 use crate::model::mission::{
     CreditFor, FaultList, FinishedAnswer, GoalOrder, GoalSequence, KnownOffer, OwnRoute,
-    Regenerate, RgcGoal, RgcWhen, StartCells,
+    Regenerate, RgcGoal, RgcWhen, Rtc, StartCells,
 };
 use crate::model::policy::{Credit, PolicyKind, K};
 use crate::model::robot::Blocked;
@@ -255,5 +255,6 @@ enum_param!(
     Blocked,
     StartCells,
     GoalSequence,
-    Exploration
+    Exploration,
+    Rtc
 );

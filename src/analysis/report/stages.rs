@@ -6,6 +6,7 @@ use super::beyond::{large_teams, policies, sensitivity};
 use super::changing::changing_world;
 use super::chapter5::{directed_search, local_approximation, subgoal_ratio};
 use super::malfunction::malfunction;
+use super::tasks::task_cooperation;
 use super::RunData;
 use crate::analysis::claims::ClaimSet;
 
@@ -22,6 +23,7 @@ pub enum Stage {
     Directed,
     Malfunction,
     Changing,
+    Rtc,
 }
 
 /// A report section of its own, drawn from one stage's run.
@@ -46,7 +48,7 @@ pub struct StageInfo {
 }
 
 /// Every stage beyond the thesis's design, in the order they run and are reported.
-pub const STAGES: [StageInfo; 10] = [
+pub const STAGES: [StageInfo; 11] = [
     StageInfo {
         stage: Stage::Recheck,
         folder: "recheck",
@@ -127,6 +129,14 @@ pub const STAGES: [StageInfo; 10] = [
         trials_flag: "--changing-trials",
         holds: "`experiments/changing.json`",
         section: Some(|w, run, _| changing_world(w, run)),
+    },
+    StageInfo {
+        stage: Stage::Rtc,
+        folder: "rtc",
+        experiment: Some("rtc"),
+        trials_flag: "--rtc-trials",
+        holds: "`experiments/rtc.json`",
+        section: Some(|w, run, _| task_cooperation(w, run)),
     },
 ];
 

@@ -247,6 +247,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         messages_sent: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
       })),
       messages: { rgc: 0, rrgc: 0, cm: 0, sas: 0, count: 0 },
+      // Task co-operation (§5.2's RTC), from its events only; leader -1: none yet.
+      rtc: { sent: 0, accepted: 0, transferred: 0, leader: -1 },
     };
   }
   let state = freshState();
@@ -262,8 +264,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
 
   function apply(s, e) {
     const me = s.robot[e.robot];
-    // Messages, counted by kind for the team and for their sender.
-    if (e.kind in s.messages) {
+    // Messages, counted by kind for the team and for their sender; RTC's (§5.2) as the
+    // engine counts them, each count appearing with its first message (a mission
+    // without RTC reports none).
+    if (e.kind === "rtc" || e.kind === "rrtc") {
+      s.messages[e.kind] = (s.messages[e.kind] || 0) + 1;
+      me.messages_sent[e.kind] = (me.messages_sent[e.kind] || 0) + 1;
+    } else if (e.kind in s.messages) {
       s.messages[e.kind]++;
       me.messages_sent[e.kind]++;
     }
@@ -283,6 +290,22 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         break;
       case "redundant":
         removeGoal(s, e.robot, e.cue);
+        break;
+      // Task co-operation (§5.2's RTC): counted apart from the thesis's messages; a
+      // transfer takes the goal off the sender's list (the receiver's "goal" events
+      // follow); the leader is whom the last "leader" event names.
+      case "rtc":
+        s.rtc.sent++;
+        break;
+      case "rrtc":
+        s.rtc.accepted++;
+        break;
+      case "transfer":
+        removeGoal(s, e.robot, e.goal);
+        s.rtc.transferred++;
+        break;
+      case "leader":
+        s.rtc.leader = e.robot;
         break;
       case "finish":
         me.finished_at = e.step;
@@ -367,6 +390,7 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     goal: "#8a8a8a", redundant: "#8a8a8a", abstain: "#999999", count: "#56b4e9", counter: "#009e73",
     fault: "#b00020", alarm: "#b00020", stall: "#999999", utility: "#999999", seek: "#6a4c93",
     change: "#1d1d1f", displace: "#8a8a8a",
+    rtc: "#b8860b", rrtc: "#8b4513", transfer: "#8b0000", leader: "#8b0000",
   };
   // §5.2's malfunction, if the mission had one: its faults (from the set-up's events),
   // the alarm's threshold (from the configuration) and whether utilities were told.
@@ -630,6 +654,13 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
         case "alarm":
           ring(px(a), py(a), c * (1.6 + 1.6 * age), KIND_COLOUR.alarm, 3, alpha);
           break;
+        case "rtc":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.rtc, 2, true, alpha);
+          break;
+        case "transfer":
+          line(px(a), py(a), px(e.to), py(e.to), KIND_COLOUR.transfer, 4, false, alpha);
+          ring(cx(CUES[e.goal].x), cy(CUES[e.goal].y), c * 1.3, KIND_COLOUR.transfer, 3, alpha, true);
+          break;
         default:
           continue;
       }
@@ -672,6 +703,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       if (r === selected) ring(x, y, rad * 2.1, "#111", 2, 1);
       // A robot with a fault in force: a dashed red ring.
       if (FAULTS.length && faultyAt(r, t)) ring(x, y, rad * 1.55, KIND_COLOUR.fault, 2, 1, true);
+      // The current leader (§5.2's RTC), as the last "leader" event named it.
+      if (r === s.rtc.leader) ring(x, y, rad * 2.6, KIND_COLOUR.leader, 3, 1);
     }
     ctx.globalAlpha = 1;
   }
@@ -916,6 +949,10 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       case "stall": return R(e.robot) + "'s motor fails: its action has no effect" + (e.run > 1 ? ", and in the " + fmt(e.run - 1) + " steps after" : "");
       case "utility": return R(e.robot) + "'s relative utility is " + e.relative.toFixed(3);
       case "alarm": return "Alarm: R" + e.robot + "'s relative utility has stayed below &#x3B8; (a possible malfunction, &#xA7;5.2)";
+      case "rtc": return R(e.robot) + " &#x2192; " + R(e.to) + " RTC: will you take on " + cueHtml(e.goal) + "?";
+      case "rrtc": return R(e.robot) + " &#x2192; " + R(e.to) + " rRTC: I take on " + cueHtml(e.goal);
+      case "transfer": return R(e.robot) + " hands goal " + cueHtml(e.goal) + " to " + R(e.to);
+      case "leader": return R(e.robot) + " now leads (took on the most goals lately)";
       case "counter":
         return R(e.robot) + "'s counter of R" + e.peer + ": c[" + e.robot + "][" + e.peer + "] = " + fmt(e.value) +
           " (" + e.credits + (e.credits === 1 ? " credit)" : " credits)");
@@ -930,13 +967,15 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     ["abstain", "abstention", true], ["count", "count", true],
     ["fault", "fault", true], ["alarm", "alarm", true], ["stall", "motor stall", false], ["utility", "utility", false],
     ["seek", "goal in view", false], ["change", "world change", true], ["displace", "moved by a change", true],
+    ["rtc", "RTC", true], ["rrtc", "rRTC", true], ["transfer", "transfer", true], ["leader", "leader", true],
   ];
   const logOn = {};
   const filter = el("log-filter");
-  // The malfunction's kinds are offered only in a mission that told them.
+  // Chapter 5's kinds are offered only in a mission that told them.
   const told = new Set(events.map((e) => e.kind));
   for (const [k, label, on] of LOG_KINDS) {
-    if (["fault", "alarm", "stall", "utility", "seek", "change", "displace"].includes(k) && !told.has(k)) continue;
+    const beyond = ["fault", "alarm", "stall", "utility", "seek", "change", "displace", "rtc", "rrtc", "transfer", "leader"];
+    if (beyond.includes(k) && !told.has(k)) continue;
     logOn[k] = on;
     const box = document.createElement("label");
     box.innerHTML = '<input type="checkbox"' + (on ? " checked" : "") + "> " + label;
@@ -1067,6 +1106,8 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
       ...me,
     }));
     const final = { step: t, steps: T, robots, messages: s.messages, errors: pageErrors.length };
+    // Only an RTC mission's final state names RTC, so a mission without it is what it was.
+    if (s.rtc.sent > 0) final.rtc = s.rtc;
     el("final").setAttribute("data-final", JSON.stringify(final));
   }
 
@@ -1075,7 +1116,12 @@ window.addEventListener("unhandledrejection", (e) => reportError("unhandled reje
     const s = stateAt(t);
     const { pose, trails } = posesAt(t, TRAIL);
     timeline.value = String(t);
-    el("clock").textContent = "step " + fmt(t) + " of " + fmt(T);
+    el("clock").textContent =
+      "step " + fmt(t) + " of " + fmt(T) +
+      (s.rtc.sent > 0
+        ? " · RTC " + fmt(s.rtc.sent) + ", transferred " + fmt(s.rtc.transferred) +
+          (s.rtc.leader >= 0 ? ", leader R" + s.rtc.leader : "")
+        : "");
     drawMap(s, pose, trails);
     drawCharts(s);
     drawLog();
