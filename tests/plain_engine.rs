@@ -312,20 +312,7 @@ const RULES: [&str; 11] = [
 fn assert_every_kind(seen: &Seen) {
     use cooplearn::model::record::EventKind;
     use strum::IntoEnumIterator;
-    let beyond = [
-        EventKind::Seek,
-        EventKind::Change,
-        EventKind::Displace,
-        EventKind::Fault,
-        EventKind::Stall,
-        EventKind::Utility,
-        EventKind::Alarm,
-        EventKind::Rtc,
-        EventKind::RRtc,
-        EventKind::Transfer,
-        EventKind::Leader,
-    ];
-    for kind in EventKind::iter().filter(|k| !beyond.contains(k)) {
+    for kind in EventKind::iter().filter(|k| !k.is_beyond_thesis()) {
         assert!(
             seen.kinds.contains_key(kind.name()),
             "no {} event",

@@ -251,8 +251,30 @@ impl Event {
 }
 
 impl EventKind {
+    /// The kinds only chapter 5's proposals beyond the thesis tell (§5.1's changing world;
+    /// §5.2's directed search, faults and alarm, and task co-operation): a mission of the
+    /// thesis's own model tells none of them.
+    pub const BEYOND_THESIS: [EventKind; 11] = [
+        EventKind::Change,
+        EventKind::Displace,
+        EventKind::Seek,
+        EventKind::Fault,
+        EventKind::Stall,
+        EventKind::Utility,
+        EventKind::Alarm,
+        EventKind::Rtc,
+        EventKind::RRtc,
+        EventKind::Transfer,
+        EventKind::Leader,
+    ];
+
     pub fn name(self) -> &'static str {
         self.into()
+    }
+
+    /// Whether it is one of [`EventKind::BEYOND_THESIS`].
+    pub fn is_beyond_thesis(self) -> bool {
+        EventKind::BEYOND_THESIS.contains(&self)
     }
 }
 
@@ -473,15 +495,6 @@ impl SeriesRow {
             Event::Achieve { subgoal: true, .. } => self.subgoals_achieved += 1,
             Event::Finish { .. } => self.robots_finished += 1,
             Event::Goal { .. } | Event::Redundant { .. } | Event::Counter { .. } => {}
-            // Directed search's and the malfunction's own events are not among `run
-            // --series`'s columns.
-            Event::Seek { .. }
-            | Event::Change { .. }
-            | Event::Displace { .. }
-            | Event::Fault { .. }
-            | Event::Stall { .. }
-            | Event::Utility { .. }
-            | Event::Alarm { .. } => {}
             Event::Learn {
                 map_contribution, ..
             } => {
@@ -507,13 +520,9 @@ impl SeriesRow {
             }
             Event::Abstain { .. } => self.abstentions += 1,
             Event::Count { .. } => self.count += 1,
-            // Task co-operation (§5.2) has no series columns: a series keeps the columns
-            // it had before RTC existed.
-            Event::Rtc { .. }
-            | Event::RRtc { .. }
-            | Event::Transfer { .. }
-            | Event::Leader { .. }
-            | Event::End { .. } => {}
+            // The end, and chapter 5's events, which have no columns: a series keeps the
+            // columns it had before they existed.
+            e => debug_assert!(matches!(e, Event::End { .. }) || e.kind().is_beyond_thesis()),
         }
     }
 

@@ -96,7 +96,7 @@ mod tests {
     use super::super::tests::{config, corridor, pose, red, route_b_to_a, FACING_B};
     use super::super::{Mission, MissionConfig};
     use crate::model::policy::{Policy, K};
-    use crate::model::record::Recording;
+    use crate::model::record::{Event, Recording};
     use crate::model::testbed::{Change, Changes, Heading, Rect, Testbed, World};
 
     /// A world whose cells in `rect` become obstacles at `step`.
@@ -224,10 +224,17 @@ mod tests {
             height: 1,
         };
         let nothing = wall_at(&t, 2_000, border);
-        for world in [&empty, &nothing] {
+        for (world, told) in [(&empty, 0), (&nothing, 1)] {
             let (result, again) = run(Some(world));
             assert_eq!(result, plain);
-            assert_eq!(again.events(), rec.events());
+            // The mission tells each change it applies, and nothing else differs.
+            type Told<'a> = Vec<&'a (u64, Event)>;
+            let (changes, events): (Told, Told) = again
+                .events()
+                .iter()
+                .partition(|(_, e)| matches!(e, Event::Change { .. }));
+            assert_eq!(changes.len(), told);
+            assert_eq!(events, rec.events().iter().collect::<Vec<_>>());
             assert_eq!(again.actions(), rec.actions());
         }
         assert!(
