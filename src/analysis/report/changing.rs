@@ -2,7 +2,7 @@
 
 use std::fmt::{self, Write as _};
 
-use super::numbers::two;
+use super::numbers::{mean_with_interval, two};
 use super::RunData;
 use crate::experiments::tables::Samples;
 use crate::experiments::{Metric, Point};
@@ -14,16 +14,7 @@ fn mean_of(samples: &Samples<'_>, p: &Point, metric: Metric, confidence: f64) ->
     if values.is_empty() {
         return "–".to_string();
     }
-    let s = stats::summarise(&values, confidence);
-    match s.interval {
-        Some(i) => format!(
-            "{} [{}, {}]",
-            two(s.mean),
-            two(Some(i.low)),
-            two(Some(i.high))
-        ),
-        None => two(s.mean),
-    }
+    mean_with_interval(&stats::summarise(&values, confidence), two)
 }
 
 /// The run of `experiments/changing.json`: for each point, the world (fixed or

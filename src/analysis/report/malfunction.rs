@@ -2,39 +2,12 @@
 
 use std::fmt::{self, Write as _};
 
-use super::numbers::{count, pct, thousands, two};
+use super::numbers::{count, mean_with_interval, pct, thousands, two};
 use super::RunData;
 use crate::analysis::claims::alarm::{score, AlarmCheck};
 use crate::analysis::claims::ClaimSet;
 use crate::experiments::tables::Samples;
 use crate::experiments::{Plan, Point};
-use crate::stats;
-
-/// "80% [61%, 99%]", or the mean alone without an interval.
-fn share(s: &stats::Summary) -> String {
-    match s.interval {
-        Some(i) => format!(
-            "{} [{}, {}]",
-            pct(s.mean),
-            pct(Some(i.low)),
-            pct(Some(i.high))
-        ),
-        None => pct(s.mean),
-    }
-}
-
-/// "1.20 [0.40, 2.00]", or the mean alone.
-fn per_mission(s: &stats::Summary) -> String {
-    match s.interval {
-        Some(i) => format!(
-            "{} [{}, {}]",
-            two(s.mean),
-            two(Some(i.low)),
-            two(Some(i.high))
-        ),
-        None => two(s.mean),
-    }
-}
 
 fn yes(x: Option<bool>) -> &'static str {
     match x {
@@ -164,8 +137,8 @@ fn claim_table(w: &mut String, checks: &[AlarmCheck], confidence: f64) -> fmt::R
             "| {} | {} | {} | {} | {} | {} |",
             k.label,
             k.missions,
-            share(&k.detected),
-            per_mission(&k.false_alarms),
+            mean_with_interval(&k.detected, pct),
+            mean_with_interval(&k.false_alarms, two),
             yes(k.holds()),
             yes(k.holds_strictly())
         )?;

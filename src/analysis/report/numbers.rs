@@ -75,6 +75,23 @@ pub(super) fn fmt_p(p: Option<f64>) -> String {
     }
 }
 
+/// "1.20 [0.40, 2.00]": a summary's mean with its interval, each number as `show`
+/// prints it (`two`, `pct`), or the mean alone without an interval.
+pub(super) fn mean_with_interval(
+    s: &crate::stats::Summary,
+    show: fn(Option<f64>) -> String,
+) -> String {
+    match s.interval {
+        Some(i) => format!(
+            "{} [{}, {}]",
+            show(s.mean),
+            show(Some(i.low)),
+            show(Some(i.high))
+        ),
+        None => show(s.mean),
+    }
+}
+
 pub(super) fn pct(x: Option<f64>) -> String {
     x.map_or("–".to_string(), |v| format!("{:.0}%", 100.0 * v))
 }
