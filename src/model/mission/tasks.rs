@@ -40,9 +40,9 @@ pub(super) struct Tasks {
     /// By robot: its RTCs a peer accepted (requests successfully made).
     given: Vec<u64>,
     transfers: Vec<Transfer>,
-    /// The leader after the last transfer, and how often it has changed hands.
-    leader: Option<usize>,
-    leader_changes: u64,
+    /// Each time the lead passed to a robot: (step, new leader), oldest first. Once a
+    /// goal has moved there is always a leader (the window holds the last transfer).
+    lead: Vec<(u64, usize)>,
 }
 
 /// §5.2: "Robot 1's concept of its own utility may be calculated as a function of how
@@ -132,21 +132,13 @@ impl Tasks {
             taken: vec![0; robots],
             given: vec![0; robots],
             transfers: Vec::new(),
-            leader: None,
-            leader_changes: 0,
+            lead: Vec::new(),
         }
     }
 
-    /// The leader at each transfer, in order: (step, leader).
-    fn leaders(&self, robots: usize) -> Vec<(u64, usize)> {
-        let mut current = None;
-        let mut out = Vec::new();
-        for (i, t) in self.transfers.iter().enumerate() {
-            let window = self.transfers[..=i].iter().map(|x| (x.step, x.to));
-            current = most_taken(window, window_start(t.step), robots, current);
-            out.extend(current.map(|l| (t.step, l)));
-        }
-        out
+    /// The leader after the last transfer.
+    fn leader(&self) -> Option<usize> {
+        self.lead.last().map(|&(_, robot)| robot)
     }
 }
 
@@ -291,15 +283,10 @@ impl<R: Recorder> Mission<'_, R> {
         t.given[from] += 1;
         t.transfers.push(Transfer { step, to });
         let window = t.transfers.iter().map(|x| (x.step, x.to));
-        let leader = most_taken(window, window_start(step), n, t.leader);
-        if leader != t.leader {
-            if t.leader.is_some() {
-                t.leader_changes += 1;
-            }
-            t.leader = leader;
-            if let Some(robot) = leader {
-                self.tell(|_| Event::Leader { robot });
-            }
+        let leader = most_taken(window, window_start(step), n, t.leader());
+        if let Some(robot) = leader.filter(|&l| t.leader() != Some(l)) {
+            t.lead.push((step, robot));
+            self.tell(|_| Event::Leader { robot });
         }
     }
 
@@ -313,17 +300,16 @@ impl<R: Recorder> Mission<'_, R> {
             taken: t.taken.clone(),
             given: t.given.clone(),
             leader: most_taken(all, 0, n, None),
-            leader_changes: t.leader_changes,
+            // The first lead is taken, not changed hands.
+            leader_changes: t.lead.len().saturating_sub(1) as u64,
             ..TaskOutcome::default()
         };
         if let Some((robot, from)) = self.first_fault() {
-            let leaders = t.leaders(n);
-            out.leader_at_fault = leaders.iter().rev().find(|l| l.0 <= from).map(|l| l.1);
+            out.leader_at_fault = t.lead.iter().rev().find(|l| l.0 <= from).map(|l| l.1);
             if out.leader_at_fault == Some(robot) {
-                out.succession_delay = leaders
-                    .iter()
-                    .find(|l| l.0 > from && l.1 != robot)
-                    .map(|l| l.0 - from);
+                // The lead changes only when it passes to another robot, so the first
+                // change after the fault is the succession.
+                out.succession_delay = t.lead.iter().find(|l| l.0 > from).map(|l| l.0 - from);
             }
         }
         Some(out)
@@ -571,9 +557,11 @@ mod tests {
             }],
             ..Malfunction::default()
         };
-        let steps = [(10, 1), (50, 1), (150, 2), (160, 2), (170, 2)];
-        m.tasks.as_deref_mut().unwrap().transfers =
-            steps.map(|(step, to)| Transfer { step, to }).to_vec();
+        // Robot 0 hands goals to robot 1 at steps 10 and 50, then to robot 2.
+        for (step, to) in [(10, 1), (50, 1), (150, 2), (160, 2), (170, 2)] {
+            m.time = step;
+            m.note_transfer(0, to);
+        }
         m.set_malfunction(broken(1)).unwrap();
         let out = m.task_outcome().unwrap();
         assert_eq!(out.leader_at_fault, Some(1));
