@@ -101,9 +101,10 @@ fn the_series_and_its_curve_agree_with_the_trials() {
         assert_eq!(r[fa].parse::<usize>().unwrap(), sum, "point {p}");
         assert_eq!(r[detected].parse::<usize>().unwrap(), found, "point {p}");
     }
+    utility_agrees_with_the_series(&dir);
     let plain = scratch("series-none");
     ok(&sweep(&plain, &[]));
-    for f in ["series.csv", "roc.csv", "figROC1.csv"] {
+    for f in ["series.csv", "roc.csv", "figROC1.csv", "figU1.csv"] {
         assert!(!plain.join(f).exists(), "{f}");
     }
     let m = fs::read_to_string(plain.join("manifest.json")).unwrap();
@@ -113,6 +114,59 @@ fn the_series_and_its_curve_agree_with_the_trials() {
         fs::read(plain.join("trials.csv")).unwrap(),
         fs::read(dir.join("trials.csv")).unwrap()
     );
+}
+
+/// Figure U1 (relative utility over time): at each step of its grid, each fault's row
+/// is the mean over every trial of that fault of the struck robot's relative utility in
+/// series.csv (robot 0 in the healthy team too), and the drawing marks the fault's step.
+fn utility_agrees_with_the_series(dir: &Path) {
+    let series = dir.join("series.csv");
+    let (point, step, robot, relative) = (
+        column(&series, "point"),
+        column(&series, "step"),
+        column(&series, "robot"),
+        column(&series, "relative_utility"),
+    );
+    // points.csv has a row per point and measure, the point's parameters before
+    // `metric`: each run of equal parameters is one point, in plan order.
+    let (faults_at, metric_at) = (
+        column(&dir.join("points.csv"), "faults"),
+        column(&dir.join("points.csv"), "metric"),
+    );
+    let mut points: Vec<Vec<String>> = Vec::new();
+    for r in rows(&dir.join("points.csv")) {
+        let params: Vec<String> = r.iter().take(metric_at).map(str::to_string).collect();
+        if points.last() != Some(&params) {
+            points.push(params);
+        }
+    }
+    let fault_of = |p: &str| points[p.parse::<usize>().unwrap()][faults_at].clone();
+    let figure = dir.join("figU1.csv");
+    let (x, s, mean, n) = (
+        column(&figure, "x"),
+        column(&figure, "series"),
+        column(&figure, "mean"),
+        column(&figure, "n"),
+    );
+    let table = rows(&figure);
+    assert!(table.len() > 4, "{}", table.len());
+    for r in &table {
+        let values: Vec<f64> = rows(&series)
+            .iter()
+            .filter(|q| q[step] == r[x] && &q[robot] == "0" && fault_of(&q[point]) == r[s])
+            .filter_map(|q| q[relative].parse().ok())
+            .collect();
+        assert_eq!(r[n].parse::<usize>().unwrap(), values.len(), "{r:?}");
+        let want = values.iter().sum::<f64>() / values.len() as f64;
+        let got: f64 = r[mean].parse().unwrap();
+        assert!(
+            (got - want).abs() < 1e-9 * want.abs().max(1.0),
+            "{r:?}: {want}"
+        );
+    }
+    assert!(table.iter().any(|r| &r[s] == "none") && table.iter().any(|r| &r[s] != "none"));
+    let svg = fs::read_to_string(dir.join("figU1.svg")).unwrap();
+    assert!(svg.contains("dashed red lines: the step each fault strikes"));
 }
 
 /// A crash leaves trials.csv cut mid-row and series.csv with the rows of trials that

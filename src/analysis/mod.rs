@@ -3,3 +3,4 @@
 pub mod claims;
 pub mod report;
 pub mod roc;
+pub mod utility;

@@ -16,9 +16,12 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::analysis::utility::UtilityOverTime;
 use crate::experiments::folder::io_at;
 use crate::experiments::run_error::RunError;
-use crate::experiments::series::{each_trial, roc_figures, SeriesRecord, SERIES};
+use crate::experiments::series::{
+    each_trial, roc_figures, utility_file_name, SeriesRecord, SERIES,
+};
 use crate::experiments::tables::{means_row, FigureRow};
 use crate::experiments::trials::write_atomically;
 use crate::experiments::{Figure, Plan, Point};
@@ -109,12 +112,15 @@ pub struct Curve {
     /// By faults (in plan order of first appearance), by θ: detected (1 or 0) of each
     /// faulty mission, and false alarms of each mission.
     pub by_faults: Vec<(String, Vec<Pooled>)>,
+    /// The struck robot's relative utility over time, read in the same pass.
+    pub utility: UtilityOverTime,
 }
 
 /// Replays the alarm on every trial of `series` (a complete sweep of `plan`, sampled
 /// every `every` steps) at each θ of [`THETAS`].
 pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
     let mut per_point: BTreeMap<usize, Vec<Vec<FaultOutcome>>> = BTreeMap::new();
+    let mut utility = UtilityOverTime::new(plan, every);
     each_trial(series, |rows| {
         let point = rows[0].point;
         let p = plan
@@ -125,6 +131,7 @@ pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
             .entry(point)
             .or_default()
             .push(trial_outcomes(p, rows, every));
+        utility.add(p, rows);
         Ok(())
     })?;
     let mut rows = Vec::new();
@@ -173,11 +180,16 @@ pub fn curve(plan: &Plan, series: &Path, every: u64) -> Result<Curve, String> {
             });
         }
     }
-    Ok(Curve { rows, by_faults })
+    Ok(Curve {
+        rows,
+        by_faults,
+        utility,
+    })
 }
 
-/// Writes `roc.csv` and the two figure tables of a complete sweep's series (sampled
-/// every `every` steps) in `out`, and returns the tables.
+/// Writes `roc.csv`, the curve's two figure tables and the table of relative utility
+/// over time (`figU1.csv`, [`crate::analysis::utility`]) of a complete sweep's series
+/// (sampled every `every` steps) in `out`, and returns the curve's tables.
 pub fn write(
     plan: &Plan,
     every: u64,
@@ -206,6 +218,8 @@ pub fn write(
         write_atomically(&path, &rows).map_err(io_at(&path))?;
         tables.push((f, rows));
     }
+    let path = out.join(utility_file_name());
+    write_atomically(&path, &c.utility.rows(plan.confidence)).map_err(io_at(&path))?;
     Ok(tables)
 }
 

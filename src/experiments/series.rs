@@ -44,6 +44,31 @@ pub fn roc_figures(plan: &Plan) -> [Figure; 2] {
     ]
 }
 
+/// The figure of relative utility over time drawn from the series
+/// (`crate::analysis::utility`): its id (its table is `figU1.csv`) and caption.
+pub const UTILITY: &str = "U1";
+pub const UTILITY_CAPTION: &str = "Relative utility over time of the robot each fault \
+     strikes (robot 0 in a healthy team), mean over trials (from series.csv)";
+
+/// The utility figure's table in a result folder.
+pub fn utility_file_name() -> String {
+    format!("fig{UTILITY}.csv")
+}
+
+/// Every step at which a fault of `plan` strikes, once each, in order: the utility
+/// figure's marks.
+pub fn fault_steps(plan: &Plan) -> Vec<u64> {
+    let mut steps: Vec<u64> = plan
+        .points
+        .iter()
+        .flat_map(|p| p.malfunction().faults)
+        .map(|f| f.from)
+        .collect();
+    steps.sort_unstable();
+    steps.dedup();
+    steps
+}
+
 /// One robot of one trial at one step: a row of `series.csv`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRecord {

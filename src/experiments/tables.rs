@@ -298,17 +298,34 @@ impl FigureRow {
         n_excluded: usize,
     ) -> FigureRow {
         FigureRow {
-            figure: figure.id.clone(),
-            x_name: figure.x.name().to_string(),
             x,
             series,
-            metric: figure.metric.name().to_string(),
+            n,
+            n_excluded,
+            ..FigureRow::blank(
+                &figure.id,
+                figure.x.name(),
+                figure.metric.name(),
+                figure.confidence,
+            )
+        }
+    }
+
+    /// A row of figure `id` of `metric` over `x_name` at `confidence`, with nothing in
+    /// it yet.
+    fn blank(id: &str, x_name: &str, metric: &str, confidence: f64) -> FigureRow {
+        FigureRow {
+            figure: id.to_string(),
+            x_name: x_name.to_string(),
+            x: String::new(),
+            series: String::new(),
+            metric: metric.to_string(),
             mean: None,
             ci_low: None,
             ci_high: None,
-            confidence: figure.confidence,
-            n,
-            n_excluded,
+            confidence,
+            n: 0,
+            n_excluded: 0,
             sd: None,
             baseline_mean: None,
             treatment_mean: None,
@@ -336,6 +353,26 @@ fn fill_means(row: &mut FigureRow, values: &[f64], confidence: f64) {
 pub fn means_row(figure: &Figure, x: String, series: String, values: &[f64]) -> FigureRow {
     let mut row = FigureRow::unfilled(figure, x, series, values.len(), 0);
     fill_means(&mut row, values, figure.confidence);
+    row.note = note(row.n, 0, None);
+    row
+}
+
+/// A means row of a figure that is no figure of the plan, over an x that is no
+/// parameter (a series' step, `crate::analysis::utility`): figure `id`'s point at `x`
+/// of `x_name` in `series`, the mean of `values` of `metric` with its t interval.
+pub fn series_means_row(
+    (id, confidence): (&str, f64),
+    (x_name, x): (&str, String),
+    (metric, series): (&str, String),
+    values: &[f64],
+) -> FigureRow {
+    let mut row = FigureRow {
+        x,
+        series,
+        n: values.len(),
+        ..FigureRow::blank(id, x_name, metric, confidence)
+    };
+    fill_means(&mut row, values, confidence);
     row.note = note(row.n, 0, None);
     row
 }

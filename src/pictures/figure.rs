@@ -28,6 +28,16 @@ pub struct FigureInfo {
     pub kind: FigureKind,
     pub x_label: String,
     pub y_label: String,
+    /// Dashed vertical lines across the chart, and what they mark.
+    pub marks: Option<Marks>,
+}
+
+/// x values a figure marks with a dashed vertical line (the step a fault strikes), and
+/// what they are, for the subtitle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Marks {
+    pub at: Vec<f64>,
+    pub meaning: String,
 }
 
 fn y_label(kind: FigureKind, metric: &str) -> String {
@@ -46,6 +56,7 @@ impl FigureInfo {
             kind: f.kind,
             x_label: f.x.label().to_string(),
             y_label: y_label(f.kind, f.metric.label()),
+            marks: None,
         }
     }
 
@@ -78,6 +89,7 @@ impl FigureInfo {
             kind,
             x_label,
             y_label: y_label(kind, &metric),
+            marks: None,
         }
     }
 }
@@ -149,6 +161,9 @@ fn subtitle(info: &FigureInfo, rows: &[FigureRow], points: &[DataPoint]) -> Vec<
         FigureKind::Means => "points: mean over the trials".to_string(),
         FigureKind::Increase => "points: treatment mean \u{2212} baseline mean".to_string(),
     });
+    if let Some(m) = &info.marks {
+        parts.push(format!("dashed red lines: {}", m.meaning));
+    }
     if let Some(first) = rows.first() {
         let level = format!("{}%", plain(first.confidence * 100.0));
         let test = rows
@@ -263,6 +278,11 @@ fn draw_figure<DB: DrawingBackend>(
                 zero_style(sc),
             )))
             .map_err(err)?;
+    }
+    if let Some(m) = &info.marks {
+        for &x in m.at.iter().filter(|&&x| x >= xa.lo && x <= xa.hi) {
+            draw_mark(root, &chart, x, sc)?;
+        }
     }
     draw_series(root, &chart, points, &series, sc)?;
     legend.draw(root, legend_top)?;
@@ -458,15 +478,45 @@ fn draw_level<DB: DrawingBackend>(
         chart.backend_coord(&(x1, mean)),
     );
     let style = colour.mix(0.8).stroke_width(sc.stroke(1.5));
+    draw_dashed(root, a, (b.0, a.1), style, sc)
+}
+
+/// A dashed line from `a` to `b` along one axis (right or down), the figures' one dash.
+fn draw_dashed<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: (i32, i32),
+    b: (i32, i32),
+    style: ShapeStyle,
+    sc: Scale,
+) -> Result<(), String> {
+    let (dx, dy) = ((b.0 - a.0).signum(), (b.1 - a.1).signum());
+    let length = (b.0 - a.0).abs() + (b.1 - a.1).abs();
+    let at = |t: i32| (a.0 + dx * t, a.1 + dy * t);
     let (dash, gap) = (sc.px(8.0), sc.px(5.0));
-    let mut x = a.0;
-    while x < b.0 {
-        let end = (x + dash).min(b.0);
-        root.draw(&PathElement::new(vec![(x, a.1), (end, a.1)], style))
+    let mut t = 0;
+    while t < length {
+        let end = (t + dash).min(length);
+        root.draw(&PathElement::new(vec![at(t), at(end)], style))
             .map_err(err)?;
-        x = end + gap;
+        t = end + gap;
     }
     Ok(())
+}
+
+/// A marked x (a fault's step) as a dashed red line from the chart's bottom to its top.
+fn draw_mark<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    x: f64,
+    sc: Scale,
+) -> Result<(), String> {
+    let range = chart.y_range();
+    let (bottom, top) = (
+        chart.backend_coord(&(x, range.start)),
+        chart.backend_coord(&(x, range.end)),
+    );
+    let style = RGBColor(200, 40, 40).mix(0.8).stroke_width(sc.stroke(1.5));
+    draw_dashed(root, top, (top.0, bottom.1), style, sc)
 }
 
 /// A series' error bars, capped, where a point has a mean and both interval ends.
@@ -611,6 +661,7 @@ pub(super) mod tests {
             kind,
             x_label: Param::Goals.label().to_string(),
             y_label: y_label(kind, Metric::MissionTime.label()),
+            marks: None,
         }
     }
 

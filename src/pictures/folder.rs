@@ -4,12 +4,13 @@ use std::collections::HashMap;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use super::figure::{figure_png_with, figure_svg_with, FigureInfo};
+use super::figure::{figure_png_with, figure_svg_with, FigureInfo, Marks};
 use super::{write_pictures, PlotError};
 use crate::experiments::folder::{self, FinishedRun, Manifest, MANIFEST};
+use crate::experiments::series;
 use crate::experiments::tables::FigureRow;
 use crate::experiments::tables::{self, Samples};
-use crate::experiments::{Figure, Plan};
+use crate::experiments::{Figure, FigureKind, Plan};
 
 /// Reads a figure table.
 pub fn read_rows(path: &Path) -> Result<Vec<FigureRow>, PlotError> {
@@ -50,11 +51,11 @@ fn csv_error(path: &Path, e: csv::Error) -> PlotError {
 /// The figures a result folder's manifest describes, by table file name. A folder
 /// without a manifest has none; a manifest that does not parse is an error, since
 /// drawing without it would silently lose every caption.
-fn manifest_figures(dir: &Path) -> Result<HashMap<String, Figure>, PlotError> {
+fn manifest_figures(dir: &Path) -> Result<Described, PlotError> {
     let path = dir.join(MANIFEST);
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(HashMap::new()),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Described::default()),
         Err(source) => return Err(PlotError::Read { path, source }),
     };
     let m: Manifest = match serde_json::from_str(&text) {
@@ -67,12 +68,40 @@ fn manifest_figures(dir: &Path) -> Result<HashMap<String, Figure>, PlotError> {
             figures.insert(f.file_name(), f.clone());
         }
     }
+    let mut others = HashMap::new();
     if m.series_every.is_some() {
-        for f in crate::experiments::series::roc_figures(&m.plan) {
+        for f in series::roc_figures(&m.plan) {
             figures.insert(f.file_name(), f);
         }
+        others.insert(series::utility_file_name(), utility_info(&m.plan));
     }
-    Ok(figures)
+    Ok(Described { figures, others })
+}
+
+/// What a folder's manifest says of its figure tables: the plan's figures (and the
+/// alarm curve's), and the words of tables drawn from a series over no parameter.
+#[derive(Default)]
+struct Described {
+    figures: HashMap<String, Figure>,
+    others: HashMap<String, FigureInfo>,
+}
+
+/// Figure U1's words: relative utility over the step, each fault's step marked.
+fn utility_info(plan: &Plan) -> FigureInfo {
+    FigureInfo {
+        id: series::UTILITY.to_string(),
+        title: series::UTILITY_CAPTION.to_string(),
+        kind: FigureKind::Means,
+        x_label: "step".to_string(),
+        y_label: "relative utility (u / team mean of u)".to_string(),
+        marks: Some(Marks {
+            at: series::fault_steps(plan)
+                .iter()
+                .map(|&s| s as f64)
+                .collect(),
+            meaning: "the step each fault strikes".to_string(),
+        }),
+    }
 }
 
 /// The figure tables in a folder (`fig*.csv`), by name.
@@ -124,7 +153,8 @@ fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
             path: dir.to_path_buf(),
         });
     }
-    let figures = manifest_figures(dir)?;
+    let described = manifest_figures(dir)?;
+    let figures = &described.figures;
     let samples = run.map(|r| Samples::new(&r.records, r.manifest.include_censored));
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     for table in &tables {
@@ -132,9 +162,10 @@ fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
         let name = table.file_name().unwrap_or_default().to_string_lossy();
         let stem = name.trim_end_matches(".csv").to_string();
         let figure = figures.get(name.as_ref());
-        let info = match figure {
-            Some(f) => FigureInfo::from_figure(f),
-            None => FigureInfo::from_rows(&rows, stem.trim_start_matches("fig")),
+        let info = match (figure, described.others.get(name.as_ref())) {
+            (Some(f), _) => FigureInfo::from_figure(f),
+            (None, Some(info)) => info.clone(),
+            (None, None) => FigureInfo::from_rows(&rows, stem.trim_start_matches("fig")),
         };
         let trials = match (run, &samples, figure) {
             // The alarm curve's figures pool missions over θ, not a plan's points:
@@ -155,7 +186,7 @@ fn draw_dir(dir: &Path, run: Option<&FinishedRun>) -> Result<usize, PlotError> {
 
 /// Whether `f` is one of the alarm curve's figures rather than the plan's own.
 fn is_roc(plan: &Plan, f: &Figure) -> bool {
-    crate::experiments::series::roc_figures(plan)
+    series::roc_figures(plan)
         .iter()
         .any(|g| g.file_name() == f.file_name())
 }
