@@ -17,20 +17,24 @@ fn yes(x: Option<bool>) -> &'static str {
     }
 }
 
-/// The points of `plan` with these faults and this downgrade, pooled: (missions,
-/// detected, the detection delays, false alarms per mission).
-fn pooled(
-    plan: &Plan,
-    samples: &Samples<'_>,
-    faults: &str,
-    downgrade: Option<u64>,
-) -> (usize, usize, Vec<f64>, f64) {
+/// A row of the section's table: a point's faults, downgrade and changes of the world.
+type Key = (String, Option<u64>, String);
+
+fn key(p: &Point) -> Key {
+    (
+        p.faults.clone().unwrap_or_default().to_string(),
+        p.downgrade,
+        p.changes.clone().unwrap_or_default().to_string(),
+    )
+}
+
+/// The points of `plan` with this key, pooled: (missions, detected, the detection
+/// delays, false alarms per mission).
+fn pooled(plan: &Plan, samples: &Samples<'_>, k: &Key) -> (usize, usize, Vec<f64>, f64) {
     let mut missions = 0;
     let mut delays = Vec::new();
     let mut false_alarms = 0;
-    let of = |p: &&Point| {
-        p.faults.clone().unwrap_or_default().to_string() == faults && p.downgrade == downgrade
-    };
+    let of = |p: &&Point| key(p) == *k;
     for p in plan.points.iter().filter(of) {
         for t in samples.trials(p) {
             missions += 1;
@@ -55,35 +59,35 @@ pub(super) fn malfunction(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> 
         "§5.2 proposes an alarm on each robot's utility, its peers' counters of it, and a \
          downgrade of a peer whose route proves incorrect, and never tries either \
          (docs/MODEL.md, \"Faults, the utility alarm and the downgrade\"). `{}` ({} trials \
-         per point, folder `{}`): by fault and downgrade, pooled over the credit rule and \
-         k, the missions, the share whose faulty robot was alarmed at or after its fault, \
-         the median steps from the fault to that alarm, and the false alarms per mission \
-         (alarms on a robot with no fault in force).\n",
+         per point, folder `{}`): by fault, downgrade and world (`none`: the testbed as it \
+         is; else each change's step and rectangles, docs/MODEL.md \"Worlds that \
+         change\"), pooled over the credit rule and k, the missions, the share whose faulty \
+         robot was alarmed at or after its fault, the median steps from the fault to that \
+         alarm, and the false alarms per mission (alarms on a robot with no fault in \
+         force).\n",
         plan.name, plan.trials, run.folder
     )?;
     writeln!(
         w,
-        "| faults | downgrade | missions | detected | median delay | false alarms per mission |\n\
-         |---|---|---|---|---|---|"
+        "| faults | downgrade | world changes | missions | detected | median delay | false \
+         alarms per mission |\n|---|---|---|---|---|---|---|"
     )?;
-    let mut seen: Vec<(String, Option<u64>)> = Vec::new();
+    let mut seen: Vec<Key> = Vec::new();
     for p in &plan.points {
-        let key = (
-            p.faults.clone().unwrap_or_default().to_string(),
-            p.downgrade,
-        );
+        let key = key(p);
         if seen.contains(&key) {
             continue;
         }
-        let (missions, detected, mut delays, per) = pooled(plan, &samples, &key.0, key.1);
+        let (missions, detected, mut delays, per) = pooled(plan, &samples, &key);
         delays.sort_by(f64::total_cmp);
         let median = (!delays.is_empty()).then(|| delays[delays.len() / 2]);
         let faulty = key.0 != "none";
         writeln!(
             w,
-            "| {} | {} | {missions} | {} | {} | {} |",
+            "| {} | {} | {} | {missions} | {} | {} | {} |",
             key.0,
             key.1.map_or("–".to_string(), |d| d.to_string()),
+            key.2,
             if faulty {
                 format!(
                     "{detected} ({})",
