@@ -576,7 +576,7 @@ fn reproduce_writes_every_figure_and_the_report() {
         "stage 5 of 12: large-teams: 0/",
         "stage 8 of 12: subgoals: 0/",
         "stage 9 of 12: directed: 0/20 trials\n",
-        "stage 10 of 12: malfunction: 0/90 trials\n",
+        "stage 10 of 12: malfunction: 0/180 trials\n",
         "stage 11 of 12: changing: 0/16 trials\n",
         "stage 12 of 12: rtc: 0/27 trials\n",
     ] {

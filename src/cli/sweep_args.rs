@@ -127,7 +127,7 @@ pub struct ReproduceArgs {
     #[arg(long, default_value_t = 10, value_name = "N")]
     pub directed_trials: u32,
     /// Trials per point of §5.2's alarm on a faulty robot (experiments/malfunction.json,
-    /// 108 points); 0 to skip.
+    /// 180 points); 0 to skip.
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub malfunction_trials: u32,
     /// Trials per point of the alarm in a world that changes under the robots
