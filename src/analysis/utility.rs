@@ -140,7 +140,7 @@ mod tests {
         let trial = |point, a: f64, b: f64| {
             let mut rows = Vec::new();
             for step in [0, 1000, 3000, 6000, 57_000] {
-                let first = (step == 0).then_some(None).unwrap_or(Some(a));
+                let first = if step == 0 { None } else { Some(a) };
                 rows.push(sample(point, step, 0, first));
                 rows.push(sample(point, step, 1, Some(b)));
             }
