@@ -167,7 +167,12 @@ fn readings(
             time: a.time.clone(),
             cpus_per_task: a.cpus_per_task,
         },
-        stages: search::STAGES.map(String::from).to_vec(),
+        stages: search::STAGES
+            .iter()
+            .copied()
+            .chain(r.interactions.then_some(search::FOLLOW_UP))
+            .map(String::from)
+            .collect(),
     };
     job.job.check()?;
     clear_stages(&job, r.force)?;
@@ -210,7 +215,11 @@ fn readings_words(r: &ReadingsArgs) -> Vec<String> {
     if let Some(m) = r.max_steps {
         words.extend(["--max-steps".to_string(), m.to_string()]);
     }
-    for (on, flag) in [(r.common_seeds, "--common-seeds"), (r.quiet, "--quiet")] {
+    for (on, flag) in [
+        (r.common_seeds, "--common-seeds"),
+        (r.interactions, "--interactions"),
+        (r.quiet, "--quiet"),
+    ] {
         if on {
             words.push(flag.to_string());
         }

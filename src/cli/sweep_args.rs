@@ -222,6 +222,12 @@ pub struct ReadingsArgs {
     /// same random streams.
     #[arg(long)]
     pub common_seeds: bool,
+    /// After the confirmation, a fourth stage: seven options (credit, credit_for,
+    /// counter_prior, rgc_goal, rgc_when, regenerate, M) in a 64-run design of
+    /// resolution VI on Experiments 1 and 2, for their two-factor interactions
+    /// (interactions.csv, figI1, figI2 and a READINGS.md section).
+    #[arg(long)]
+    pub interactions: bool,
 }
 
 /// `cooplearn race`'s flags.
@@ -302,6 +308,7 @@ impl ReadingsArgs {
             },
             confirm: self.confirm,
             common_seeds: self.common_seeds,
+            interactions: self.interactions,
             quiet: self.quiet,
         })
     }

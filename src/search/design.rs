@@ -1,4 +1,4 @@
-//! Two-level fractional factorial designs of resolution IV: which level each factor takes in each run of a screening.
+//! Two-level fractional factorial designs: which level each factor takes in each run of a screening (resolution IV) or of its follow-up (a half fraction of resolution V or more).
 //!
 //! A design in 2^b runs is built from b base factors run as a full factorial; every
 //! factor's column is the product of an odd number of base columns (a base factor is a
@@ -46,6 +46,31 @@ impl Design {
     /// them (AB·C = ABC), the price of a third level in as many runs.
     pub fn mixed(factors: usize) -> Result<Design, String> {
         Design::odd_columns(factors, true)
+    }
+
+    /// A half fraction for a follow-up of `factors` two-level factors (3 to 21): a full
+    /// factorial on the first `factors − 1` as base factors, and the last on the
+    /// product of the largest odd number of them (all when that number is odd, all but
+    /// the last when it is even), so that run 0 is every factor low, as in the
+    /// screening. The defining word has `factors` or `factors − 1` letters: resolution
+    /// VI for 7 factors in 64 runs, where every two-factor interaction is clear of every
+    /// main effect and of every other two-factor interaction (Box, Hunter & Hunter,
+    /// §6.7), which the screening's resolution IV is not.
+    pub fn half_fraction(factors: usize) -> Result<Design, String> {
+        if !(3..=21).contains(&factors) {
+            return Err(format!(
+                "a follow-up design takes 3 to 21 factors, not {factors}"
+            ));
+        }
+        let base = factors as u32 - 1;
+        let odd = if base % 2 == 1 { base } else { base - 1 };
+        let mut columns: Vec<u32> = (0..base).map(|i| 1 << i).collect();
+        columns.push((1 << odd) - 1);
+        Ok(Design {
+            base,
+            columns,
+            three_level: false,
+        })
     }
 
     /// The fewest base factors whose odd-weight columns (less A and B when they carry a
@@ -216,6 +241,48 @@ mod tests {
         }
         assert!(Design::mixed(15).unwrap().runs() == 64);
         assert_eq!(Design::resolution_iv(3).unwrap().level(3), 0);
+    }
+
+    /// The follow-up's 7 factors in 64 runs: every main effect and every two-factor
+    /// interaction is orthogonal to every other (resolution V or more), run 0 is all
+    /// low, and each factor is balanced.
+    #[test]
+    fn the_follow_up_separates_every_two_factor_interaction() {
+        let d = Design::half_fraction(7).unwrap();
+        assert_eq!((d.runs(), d.factors()), (64, 7));
+        assert_eq!(d.columns().last().unwrap(), "ABCDE");
+        let mut words: Vec<Vec<f64>> = (0..7).map(|f| column(&d, f)).collect();
+        for i in 0..7 {
+            for j in i + 1..7 {
+                let (a, b) = (column(&d, i), column(&d, j));
+                words.push(a.iter().zip(&b).map(|(x, y)| x * y).collect());
+            }
+        }
+        assert_eq!(words.len(), 7 + 21);
+        for (i, a) in words.iter().enumerate() {
+            assert_eq!(a.iter().sum::<f64>(), 0.0, "word {i} is balanced");
+            for b in &words[i + 1..] {
+                assert_eq!(dot(a, b), 0.0);
+            }
+        }
+        assert!((0..7).all(|f| !d.high(0, f)));
+        // Resolution IV would not do: in the screening's 16-run design for 8 factors
+        // some two-factor interactions are aliased with each other.
+        let iv = Design::resolution_iv(8).unwrap();
+        let ab: Vec<f64> = (0..16).map(|r| iv.sign(r, 0) * iv.sign(r, 1)).collect();
+        let aliased = (0..8)
+            .flat_map(|i| (i + 1..8).map(move |j| (i, j)))
+            .any(|(i, j)| {
+                (i, j) != (0, 1)
+                    && dot(
+                        &ab,
+                        &(0..16)
+                            .map(|r| iv.sign(r, i) * iv.sign(r, j))
+                            .collect::<Vec<_>>(),
+                    ) != 0.0
+            });
+        assert!(aliased);
+        assert!(Design::half_fraction(2).is_err() && Design::half_fraction(22).is_err());
     }
 
     #[test]

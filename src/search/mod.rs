@@ -35,6 +35,7 @@ use crate::stats::{self, TTest};
 
 pub mod choices;
 pub mod design;
+pub mod interactions;
 pub mod likelihood;
 pub mod pictures;
 pub mod race;
@@ -67,8 +68,14 @@ pub struct Search {
     /// Seed every stage by common random numbers ([`Seeding::Common`]): trial t of a
     /// point has the same seed under every reading.
     pub common_seeds: bool,
+    /// Run the follow-up of two-factor interactions ([`interactions`]) after the
+    /// confirmation, as a fourth stage.
+    pub interactions: bool,
     pub quiet: bool,
 }
+
+/// The follow-up's stage and folder.
+pub const FOLLOW_UP: &str = "interactions";
 
 /// One stage's trials, ready to score.
 struct StageData {
@@ -183,8 +190,16 @@ pub fn readings(
         &[("screening", &screened), ("confirmation", &confirmed)],
     )?;
     let pictures = write_pictures(dir, &screened, &confirmed, &effects)?;
+    let follow_up = if s.interactions {
+        match follow_up(s, &claims, out, err)? {
+            Some(text) => text,
+            None => return Ok(()),
+        }
+    } else {
+        String::new()
+    };
     let robust = robustness(&confirmed, &claims);
-    let text = section(&Findings {
+    let mut text = section(&Findings {
         trials: screen.exp.plan.trials,
         design: &plans.design,
         screened: &screened,
@@ -196,6 +211,7 @@ pub fn readings(
         confirm_seed: confirmation_seed(&s.overrides),
         revisited: scoring::revisited(&confirmed),
     });
+    text.push_str(&follow_up);
     let path = dir.join(SECTION);
     files::write_atomically(&path, text.as_bytes()).map_err(|source| io_error(&path, source))?;
     if !s.quiet {
@@ -206,6 +222,66 @@ pub fn readings(
         )?;
     }
     Ok(())
+}
+
+/// The follow-up of two-factor interactions, run as the fourth stage and scored on the
+/// calibration claims: writes `interactions.csv` and a picture of each interaction
+/// [`interactions::to_draw`] picks, and returns READINGS.md's paragraph; `None` when a
+/// shard has run its part.
+fn follow_up(
+    s: &Search,
+    claims: &ClaimSet,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<Option<String>, ReproduceError> {
+    let dir = &s.run.out;
+    let design = interactions::design();
+    let runs = interactions::readings(&design);
+    let exp = union(
+        "readings-interactions",
+        &runs,
+        &["dilemma", "sweep-k"],
+        &s.overrides,
+        |_| true,
+    )?;
+    let trials = exp.plan.trials;
+    let Some(data) = stage(s, (4, FOLLOW_UP, 0), exp, out, err)? else {
+        return Ok(None);
+    };
+    let scored = data.score(&runs, claims, &[Held::Calibration]);
+    let effects = interactions::effects(&design, &scored, claims);
+    write_rows(&dir.join("interactions.csv"), &effects)?;
+    let mut drawn = Vec::new();
+    for (n, (claim, (i, j))) in interactions::to_draw(&effects).into_iter().enumerate() {
+        let id = format!("I{}", n + 1);
+        let rows = interactions::picture_rows(&id, (&design, &scored), claim, (i, j));
+        let info = crate::pictures::FigureInfo {
+            id: id.clone(),
+            title: format!(
+                "{} × {} on claim {claim}: the follow-up's runs at each pair of levels",
+                interactions::FOLLOWED[i].0,
+                interactions::FOLLOWED[j].0
+            ),
+            kind: crate::experiments::FigureKind::Means,
+            x_label: interactions::x_label(j),
+            y_label: format!("claim {claim}'s statistic (towards the claim, in δ)"),
+            marks: None,
+        };
+        let file = |ext: &str| dir.join(format!("fig{id}.{ext}"));
+        let draw = |e: String| io_error(&file("svg"), std::io::Error::other(e));
+        write_rows(&file("csv"), &rows)?;
+        let svg = crate::pictures::figure_svg(&info, &rows).map_err(draw)?;
+        let png = crate::pictures::figure_png(&info, &rows).map_err(draw)?;
+        for (path, bytes) in [(file("svg"), svg.into_bytes()), (file("png"), png)] {
+            files::write_atomically(&path, &bytes).map_err(|source| io_error(&path, source))?;
+        }
+        drawn.push(format!(
+            "`fig{id}` ({} × {}, claim {claim})",
+            interactions::FOLLOWED[i].0,
+            interactions::FOLLOWED[j].0
+        ));
+    }
+    Ok(Some(interactions::text(&effects, trials, &drawn)))
 }
 
 /// The readings to confirm: the literal one, and the `confirm` best screened ones,
@@ -247,7 +323,7 @@ fn stage(
     };
     let stage = Stage {
         index,
-        count: 3,
+        count: 3 + usize::from(s.interactions),
         name: name.to_string(),
         trials_after,
     };

@@ -217,7 +217,8 @@ fn z(confidence: f64) -> f64 {
 /// One screened option's main effect on one claim's statistic.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Effect {
-    pub option: &'static str,
+    /// The option, or for an interaction of the follow-up the two joined by `×`.
+    pub option: String,
     pub low: &'static str,
     pub high: &'static str,
     pub claim: u32,
@@ -238,46 +239,17 @@ pub struct Effect {
 /// approximate and say over how many runs they are (see [`without_effects`]).
 pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<Effect> {
     let mut effects = Vec::new();
-    let z = z(0.95);
-    for c in claims
-        .claims
-        .iter()
-        .filter(|c| Held::of(c) == Held::Calibration)
-    {
-        let stats: Vec<(usize, f64, f64)> = runs
-            .iter()
-            .enumerate()
-            .filter_map(|(r, s)| s.of(c.id).and_then(statistic).map(|(v, se)| (r, v, se)))
-            .collect();
-        // The mean and its variance over the runs `at` picks.
-        let mean_of = |at: &dyn Fn(usize) -> bool| {
-            let chosen: Vec<&(usize, f64, f64)> = stats.iter().filter(|(r, _, _)| at(*r)).collect();
-            let n = chosen.len() as f64;
-            (n > 0.0).then(|| {
-                let mean = chosen.iter().map(|(_, v, _)| v).sum::<f64>() / n;
-                let var = chosen.iter().map(|(_, _, se)| se * se).sum::<f64>() / (n * n);
-                (mean, var)
-            })
-        };
+    for c in calibration(claims) {
+        let stats = run_statistics(runs, c.id);
         let mut push =
             |option, low, high, hi: &dyn Fn(usize) -> bool, lo: &dyn Fn(usize) -> bool| {
-                if let (Some((mh, vh)), Some((ml, vl))) = (mean_of(hi), mean_of(lo)) {
-                    let (effect, se) = (mh - ml, (vh + vl).sqrt());
-                    effects.push(Effect {
-                        option,
-                        low,
-                        high,
-                        claim: c.id,
-                        effect,
-                        ci_low: effect - z * se,
-                        ci_high: effect + z * se,
-                        runs: stats.len(),
-                    });
-                }
+                effects.extend(contrast(&stats, hi, lo).map(|(effect, se)| {
+                    Effect::new((option, low, high), c.id, (effect, se), stats.len())
+                }));
             };
         for level in 1..3 {
             push(
-                SCREENED_M.0,
+                SCREENED_M.0.to_string(),
                 SCREENED_M.1[0],
                 SCREENED_M.1[level],
                 &|r| design.level(r) == level,
@@ -285,12 +257,76 @@ pub fn main_effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<
             );
         }
         for (f, &(option, low, high)) in SCREENED.iter().enumerate() {
-            push(option, low, high, &|r| design.high(r, f), &|r| {
-                !design.high(r, f)
-            });
+            push(
+                option.to_string(),
+                low,
+                high,
+                &|r| design.high(r, f),
+                &|r| !design.high(r, f),
+            );
         }
     }
     effects
+}
+
+/// The calibration claims of `claims`, the ones a design's effects are on.
+pub(super) fn calibration(claims: &ClaimSet) -> impl Iterator<Item = &Claim> {
+    claims
+        .claims
+        .iter()
+        .filter(|c| Held::of(c) == Held::Calibration)
+}
+
+/// Each run's statistic for `claim` and its standard error, by run index; a run with
+/// none is left out.
+pub(super) fn run_statistics(runs: &[Scored], claim: u32) -> Vec<(usize, f64, f64)> {
+    runs.iter()
+        .enumerate()
+        .filter_map(|(r, s)| s.of(claim).and_then(statistic).map(|(v, se)| (r, v, se)))
+        .collect()
+}
+
+/// The mean statistic of the runs `hi` picks less that of the runs `lo` picks, with its
+/// standard error √(Σse²/n_hi² + Σse²/n_lo²); `None` when either picks no run.
+pub(super) fn contrast(
+    stats: &[(usize, f64, f64)],
+    hi: &dyn Fn(usize) -> bool,
+    lo: &dyn Fn(usize) -> bool,
+) -> Option<(f64, f64)> {
+    let mean_of = |at: &dyn Fn(usize) -> bool| {
+        let chosen: Vec<&(usize, f64, f64)> = stats.iter().filter(|(r, _, _)| at(*r)).collect();
+        let n = chosen.len() as f64;
+        (n > 0.0).then(|| {
+            let mean = chosen.iter().map(|(_, v, _)| v).sum::<f64>() / n;
+            let var = chosen.iter().map(|(_, _, se)| se * se).sum::<f64>() / (n * n);
+            (mean, var)
+        })
+    };
+    let ((mh, vh), (ml, vl)) = (mean_of(hi)?, mean_of(lo)?);
+    Some((mh - ml, (vh + vl).sqrt()))
+}
+
+impl Effect {
+    /// The effect of `option` from `low` to `high` on `claim`, with its 95% interval,
+    /// over `runs` runs.
+    pub(super) fn new(
+        (option, low, high): (String, &'static str, &'static str),
+        claim: u32,
+        (effect, se): (f64, f64),
+        runs: usize,
+    ) -> Effect {
+        let z = z(0.95);
+        Effect {
+            option,
+            low,
+            high,
+            claim,
+            effect,
+            ci_low: effect - z * se,
+            ci_high: effect + z * se,
+            runs,
+        }
+    }
 }
 
 /// The calibration claims whose main effects leave out some run: it has no statistic
@@ -475,11 +511,11 @@ pub fn tally_text(t: Tally) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::analysis::claims::Check;
 
-    fn check(judged: Expect, estimate: f64, se: f64, delta: f64) -> Check {
+    pub(crate) fn check(judged: Expect, estimate: f64, se: f64, delta: f64) -> Check {
         Check {
             label: String::new(),
             metric: crate::experiments::Metric::MissionTime,
@@ -506,7 +542,7 @@ mod tests {
         }
     }
 
-    fn assessment(claim: u32, family: Verdict, checks: Vec<Check>) -> Assessment {
+    pub(crate) fn assessment(claim: u32, family: Verdict, checks: Vec<Check>) -> Assessment {
         Assessment {
             claim,
             confidence: 0.9,
@@ -572,7 +608,7 @@ mod tests {
         assert_eq!(effects.len(), SCREENED.len() + 2);
         let z = 1.959963984540054;
         for e in &effects {
-            let (want, se) = match (e.option, e.high) {
+            let (want, se) = match (e.option.as_str(), e.high) {
                 ("chunk_limit", "100") => {
                     (-1.0, (8.0 * 0.25 / 64.0 + 16.0 * 0.25 / 256.0f64).sqrt())
                 }
