@@ -237,3 +237,56 @@ fn a_race_writes_race_csv_on_common_seeds_and_reruns_to_the_same_bytes() {
         block.into_bytes()
     );
 }
+
+/// `--interactions` runs a fourth stage of 64 readings and writes every main effect and
+/// two-factor interaction of its seven options on each calibration claim with a
+/// statistic, and READINGS.md's section on them; without the flag there is no such
+/// stage (the test above).
+#[test]
+fn the_follow_up_runs_a_fourth_stage_of_sixty_four_readings() {
+    let dir = scratch("readings-interactions");
+    // Missions long enough to finish on the thesis's testbed, so that claims have
+    // statistics (the dotted testbed's are censored, as in the search above).
+    let d = dir.to_str().unwrap();
+    ok(&cooplearn(&[
+        "readings",
+        "--out",
+        d,
+        "--trials",
+        "2",
+        "--max-steps",
+        "250000",
+        "--confirm",
+        "1",
+        "--quiet",
+        "--threads",
+        "2",
+        "--interactions",
+    ]));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(dir.join("interactions/manifest.json")).unwrap()).unwrap();
+    // 64 readings, each on Experiments 1 and 2.
+    assert_eq!(m["plan"]["parts"].as_array().unwrap().len(), 128);
+    let table = fs::read_to_string(dir.join("interactions.csv")).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "option,low,high,claim,effect,ci_low,ci_high,runs"
+    );
+    let rows: Vec<&str> = lines.collect();
+    // Each claim with a statistic has 7 main effects and 21 interactions, over the 64
+    // runs unless a run has none.
+    assert!(!rows.is_empty() && rows.len() % 28 == 0, "{table}");
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("credit×counter_prior,unlike,alike,") && r.ends_with(",64")),
+        "{table}"
+    );
+    let section = fs::read_to_string(dir.join("READINGS.md")).unwrap();
+    assert!(
+        section.contains("## The follow-up: two-factor interactions"),
+        "{section}"
+    );
+    assert!(section.contains("Drawn: `figI1`"), "{section}");
+    assert!(dir.join("figI1.svg").is_file() && dir.join("figI1.csv").is_file());
+}
