@@ -258,7 +258,8 @@ fn follow_up(
         let info = crate::pictures::FigureInfo {
             id: id.clone(),
             title: format!(
-                "{} × {} on claim {claim}: the follow-up's runs at each pair of levels",
+                "{} × {} on claim {claim}: the mean over the follow-up's runs at each pair \
+                 of levels (n counts runs)",
                 interactions::FOLLOWED[i].0,
                 interactions::FOLLOWED[j].0
             ),
