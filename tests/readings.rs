@@ -276,7 +276,7 @@ fn the_follow_up_runs_a_fourth_stage_of_sixty_four_readings() {
     let rows: Vec<&str> = lines.collect();
     // Each claim with a statistic has 7 main effects and 21 interactions, over the 64
     // runs unless a run has none.
-    assert!(!rows.is_empty() && rows.len() % 28 == 0, "{table}");
+    assert!(!rows.is_empty() && rows.len().is_multiple_of(28), "{table}");
     assert!(
         rows.iter()
             .any(|r| r.starts_with("credit×counter_prior,unlike,alike,") && r.ends_with(",64")),

@@ -72,6 +72,16 @@ pub fn readings(design: &Design) -> Vec<Reading> {
         .collect()
 }
 
+/// Every pair of the follow-up's options, by index, each once.
+fn pairs() -> impl Iterator<Item = (usize, usize)> {
+    (0..FOLLOWED.len()).flat_map(|i| (i + 1..FOLLOWED.len()).map(move |j| (i, j)))
+}
+
+/// An interaction's name in `interactions.csv`: `credit×counter_prior`.
+fn pair_name(i: usize, j: usize) -> String {
+    format!("{}×{}", FOLLOWED[i].0, FOLLOWED[j].0)
+}
+
 /// The two levels of an interaction's contrast: the runs whose two options are at the
 /// same level (both low or both high) against those where they differ.
 pub const UNLIKE: &str = "unlike";
@@ -94,13 +104,10 @@ pub fn effects(design: &Design, runs: &[Scored], claims: &ClaimSet) -> Vec<Effec
         for (f, &(option, low, high)) in FOLLOWED.iter().enumerate() {
             push(option.to_string(), low, high, &|r| design.high(r, f));
         }
-        for i in 0..FOLLOWED.len() {
-            for j in i + 1..FOLLOWED.len() {
-                let name = format!("{}×{}", FOLLOWED[i].0, FOLLOWED[j].0);
-                push(name, UNLIKE, ALIKE, &|r| {
-                    design.high(r, i) == design.high(r, j)
-                });
-            }
+        for (i, j) in pairs() {
+            push(pair_name(i, j), UNLIKE, ALIKE, &|r| {
+                design.high(r, i) == design.high(r, j)
+            });
         }
     }
     effects
@@ -151,11 +158,7 @@ pub fn x_label(j: usize) -> String {
 /// see), and the interaction of largest |effect| against its standard error on any
 /// claim, with the claim each is drawn for (the one where it is largest).
 pub fn to_draw(effects: &[Effect]) -> Vec<(u32, (usize, usize))> {
-    let pair_of = |name: &str| {
-        (0..FOLLOWED.len())
-            .flat_map(|i| (i + 1..FOLLOWED.len()).map(move |j| (i, j)))
-            .find(|&(i, j)| format!("{}×{}", FOLLOWED[i].0, FOLLOWED[j].0) == name)
-    };
+    let pair_of = |name: &str| pairs().find(|&(i, j)| pair_name(i, j) == name);
     let strength = |e: &Effect| {
         let se = (e.ci_high - e.ci_low) / 2.0;
         if se > 0.0 {
