@@ -17,6 +17,7 @@
 //! ```
 
 use std::fmt;
+use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -220,40 +221,80 @@ impl Comparison {
 /// If `confidence` is not strictly between 0 and 1 (callers validate user input first).
 pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest) -> Comparison {
     assert_confidence(confidence);
-    let (n1, n2) = (baseline.len(), treatment.len());
-    let baseline_mean = mean(baseline);
-    let treatment_mean = mean(treatment);
-    let mut cmp = Comparison {
+    let e = difference(baseline, treatment, test);
+    Comparison {
         test,
         confidence,
-        n_baseline: n1,
-        n_treatment: n2,
-        baseline_mean,
-        treatment_mean,
-        difference: None,
-        df: None,
+        n_baseline: baseline.len(),
+        n_treatment: treatment.len(),
+        baseline_mean: mean(baseline),
+        treatment_mean: mean(treatment),
+        difference: e.estimate,
+        df: e.df,
+        se: e.se,
+        interval: e.interval(confidence),
+        p_value: e.p_value(),
+    }
+}
+
+/// An estimate with its standard error and degrees of freedom: what [`compare`] and
+/// [`contrast`] compute before they give a p-value and an interval (a bootstrap judging
+/// thousands of intervals needs no p-value, see [`Criticals`]). `se` and `df` are both
+/// given or both `None`, and only beside an estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    pub estimate: Option<f64>,
+    pub se: Option<f64>,
+    pub df: Option<f64>,
+}
+
+impl Estimate {
+    const NONE: Estimate = Estimate {
+        estimate: None,
         se: None,
-        interval: None,
-        p_value: None,
+        df: None,
     };
-    let (Some(m1), Some(m2)) = (baseline_mean, treatment_mean) else {
-        return cmp;
+
+    /// (estimate, se, df) when all three are known.
+    pub fn parts(&self) -> Option<(f64, f64, f64)> {
+        Some((self.estimate?, self.se?, self.df?))
+    }
+
+    /// The two-sided p-value of "the true value is 0" (see [`p_at`]).
+    pub fn p_value(&self) -> Option<f64> {
+        self.parts().map(|(e, se, df)| p_at(e, se, df, 0.0))
+    }
+
+    /// `estimate ± t_{1-(1-c)/2, df} · se`; the point itself when `se == 0` (every
+    /// variance zero); `None` when an end overflows.
+    pub fn interval(&self, confidence: f64) -> Option<Interval> {
+        let (e, se, df) = self.parts()?;
+        if se == 0.0 {
+            return Some(Interval { low: e, high: e });
+        }
+        interval_around(e, se, df, confidence)
+    }
+}
+
+/// `mean(treatment) - mean(baseline)` with the standard error and degrees of freedom of
+/// `test`, as [`compare`] documents them (a zero `se` when both variances are zero).
+pub fn difference(baseline: &[f64], treatment: &[f64], test: TTest) -> Estimate {
+    let (Some(m1), Some(m2)) = (mean(baseline), mean(treatment)) else {
+        return Estimate::NONE;
     };
-    let d = m2 - m1;
-    cmp.difference = finite(d);
-    let (Some(s1), Some(s2)) = (sample_sd(baseline), sample_sd(treatment)) else {
-        return cmp;
+    let mut e = Estimate {
+        estimate: finite(m2 - m1),
+        ..Estimate::NONE
     };
-    let Some(d) = finite(d) else {
-        return cmp;
+    let (Some(s1), Some(s2), Some(_)) = (sample_sd(baseline), sample_sd(treatment), e.estimate)
+    else {
+        return e;
     };
-    let (n1, n2) = (n1 as f64, n2 as f64);
+    let (n1, n2) = (baseline.len() as f64, treatment.len() as f64);
     if s1 == 0.0 && s2 == 0.0 {
-        cmp.df = Some(n1 + n2 - 2.0);
-        cmp.se = Some(0.0);
-        cmp.interval = Some(Interval { low: d, high: d });
-        cmp.p_value = Some(if d == 0.0 { 1.0 } else { 0.0 });
-        return cmp;
+        e.df = Some(n1 + n2 - 2.0);
+        e.se = Some(0.0);
+        return e;
     }
     let (v1, v2) = (s1 * s1 / n1, s2 * s2 / n2);
     let (df, se) = match test {
@@ -267,14 +308,11 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
             (df, (sp2 * (1.0 / n1 + 1.0 / n2)).sqrt())
         }
     };
-    let (Some(df), Some(se)) = (finite(df), finite(se)) else {
-        return cmp;
-    };
-    cmp.df = Some(df);
-    cmp.se = Some(se);
-    cmp.p_value = Some((2.0 * t_dist(df).sf((d / se).abs())).clamp(0.0, 1.0));
-    cmp.interval = interval_around(d, se, df, confidence);
-    cmp
+    if let (Some(df), Some(se)) = (finite(df), finite(se)) {
+        e.df = Some(df);
+        e.se = Some(se);
+    }
+    e
 }
 
 /// An estimate of a linear contrast of sample means, with its Welch interval.
@@ -307,50 +345,54 @@ impl Contrast {
 /// If `confidence` is not strictly between 0 and 1.
 pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
     assert_confidence(confidence);
-    let mut c = Contrast {
-        estimate: None,
-        df: None,
-        se: None,
-        interval: None,
-        p_value: None,
+    let e = contrast_estimate(terms);
+    Contrast {
+        estimate: e.estimate,
+        df: e.df,
+        se: e.se,
+        interval: e.interval(confidence),
+        p_value: e.p_value(),
         confidence,
-    };
+    }
+}
+
+/// `Σ cᵢ · mean(xᵢ)` with its Welch standard error and degrees of freedom, as
+/// [`contrast`] documents them (a zero `se`, and `Σ(nᵢ − 1)` degrees of freedom, when
+/// every variance is zero).
+pub fn contrast_estimate(terms: &[(f64, &[f64])]) -> Estimate {
     let mut estimate = 0.0;
     for (coef, xs) in terms {
-        let Some(m) = mean(xs) else { return c };
+        let Some(m) = mean(xs) else {
+            return Estimate::NONE;
+        };
         estimate += coef * m;
     }
-    let Some(estimate) = finite(estimate) else {
-        return c;
+    let mut e = Estimate {
+        estimate: finite(estimate),
+        ..Estimate::NONE
     };
-    c.estimate = Some(estimate);
+    if e.estimate.is_none() {
+        return e;
+    }
     let mut var = 0.0;
     let mut denom = 0.0;
     for (coef, xs) in terms {
-        let Some(sd) = sample_sd(xs) else { return c };
+        let Some(sd) = sample_sd(xs) else { return e };
         let n = xs.len() as f64;
         let v = coef * coef * sd * sd / n;
         var += v;
         denom += v * v / (n - 1.0);
     }
     if var == 0.0 {
-        c.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
-        c.se = Some(0.0);
-        c.interval = Some(Interval {
-            low: estimate,
-            high: estimate,
-        });
-        c.p_value = Some(if estimate == 0.0 { 1.0 } else { 0.0 });
-        return c;
+        e.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
+        e.se = Some(0.0);
+        return e;
     }
-    let (Some(df), Some(se)) = (finite(var * var / denom), finite(var.sqrt())) else {
-        return c;
-    };
-    c.df = Some(df);
-    c.se = Some(se);
-    c.p_value = Some((2.0 * t_dist(df).sf((estimate / se).abs())).clamp(0.0, 1.0));
-    c.interval = interval_around(estimate, se, df, confidence);
-    c
+    if let (Some(df), Some(se)) = (finite(var * var / denom), finite(var.sqrt())) {
+        e.df = Some(df);
+        e.se = Some(se);
+    }
+    e
 }
 
 /// The two-sided p-value of "the true value is `bound`" for an estimate with standard
@@ -495,7 +537,6 @@ fn t_quantile(df: f64, confidence: f64) -> f64 {
     -t_dist(df).inverse_cdf((1.0 - confidence) / 2.0)
 }
 
-/// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
 /// Wilson's score interval for a share of `successes` in `n` trials: within [0, 1] at
 /// any n, unlike a t interval of 0s and 1s (which at n = 2 runs far past both ends).
 /// `None` without trials.
@@ -516,10 +557,106 @@ pub fn wilson(successes: usize, n: usize, confidence: f64) -> Option<Interval> {
     })
 }
 
+/// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
 fn interval_around(centre: f64, se: f64, df: f64, confidence: f64) -> Option<Interval> {
-    let half = t_quantile(df, confidence) * se;
+    around(centre, se, t_quantile(df, confidence))
+}
+
+/// `centre ± t · se`, or `None` if an end overflows. For `se ≥ 0` each end moves
+/// monotonically with `t` (rounding is monotone), so a larger `t` gives an interval
+/// holding the smaller one.
+fn around(centre: f64, se: f64, t: f64) -> Option<Interval> {
+    let half = t * se;
     let (low, high) = (finite(centre - half)?, finite(centre + half)?);
     Some(Interval { low, high })
+}
+
+/// The critical values `t_{1-(1-c)/2, df}` of one confidence on a grid of degrees of
+/// freedom, each computed the first time it is asked for, so that a bootstrap judging
+/// hundreds of thousands of intervals (the report's ceiling and power, docs/PERFORMANCE.md,
+/// "What the ceiling and the power cost") calls statrs's inverse t CDF (a Newton
+/// iteration over the incomplete beta, half of a replication's cost) a few hundred
+/// times instead of once per interval.
+///
+/// The quantile falls as df grows, so on a cell `[dfᵢ, dfᵢ + STEP]` it lies between the
+/// quantiles at the cell's two ends; widened by the relative `MARGIN` (statrs finds a
+/// quantile to about 1e-13, and `(df − 1)/STEP` may round across a cell's edge), they
+/// bracket what [`t_quantile`] gives at any df of the cell. An interval at the low end of
+/// the bracket lies inside the exact one, which lies inside the one at the high end.
+pub struct Criticals {
+    confidence: f64,
+    cells: Vec<OnceLock<f64>>,
+}
+
+impl Criticals {
+    /// The grid's spacing in degrees of freedom, from df = 1.
+    const STEP: f64 = 1.0 / 16.0;
+    /// The bracket's relative widening on either side.
+    const MARGIN: f64 = 1e-6;
+
+    /// The grid at `confidence` for degrees of freedom from 1 to `max_df`; others are
+    /// computed exactly each time.
+    ///
+    /// # Panics
+    ///
+    /// If `confidence` is not strictly between 0 and 1.
+    pub fn new(confidence: f64, max_df: f64) -> Criticals {
+        assert_confidence(confidence);
+        let cells = ((max_df - 1.0).max(0.0) / Self::STEP).ceil() as usize + 2;
+        Criticals {
+            confidence,
+            cells: (0..cells).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The confidence of the critical values.
+    pub fn confidence(&self) -> f64 {
+        self.confidence
+    }
+
+    /// The quantile at grid point `i`.
+    fn at(&self, i: usize) -> f64 {
+        *self.cells[i].get_or_init(|| t_quantile(1.0 + i as f64 * Self::STEP, self.confidence))
+    }
+
+    /// Critical values certainly below and above `t_quantile(df, confidence)`, or `None`
+    /// off the grid (df below 1, NaN, or beyond `max_df`).
+    fn bracket(&self, df: f64) -> Option<(f64, f64)> {
+        let x = (df - 1.0) / Self::STEP;
+        if !(x >= 0.0 && x < (self.cells.len() - 1) as f64) {
+            return None;
+        }
+        let i = x as usize;
+        Some((
+            self.at(i + 1) * (1.0 - Self::MARGIN),
+            self.at(i) * (1.0 + Self::MARGIN),
+        ))
+    }
+
+    /// `verdict(estimate.interval(confidence))`, mostly without computing the interval's
+    /// critical value: `verdict` is asked of the intervals at both ends of the bracket and,
+    /// when they agree, so does the exact one, which lies between them; otherwise (or off
+    /// the grid) the exact interval is computed. This needs `verdict` to be *convex* in
+    /// the interval: of three nested intervals, the middle one's verdict is the outer
+    /// ones' when they agree (true of every rule that asks whether an end lies beyond a
+    /// bound, or a combination of them taken in order, as the claims' rules do).
+    pub fn judge<V: PartialEq>(
+        &self,
+        estimate: &Estimate,
+        verdict: impl Fn(Option<Interval>) -> V,
+    ) -> V {
+        if let Some((e, se, df)) = estimate.parts().filter(|p| p.1 > 0.0) {
+            if let Some((low, high)) = self.bracket(df) {
+                if let (Some(inner), Some(outer)) = (around(e, se, low), around(e, se, high)) {
+                    let v = verdict(Some(inner));
+                    if v == verdict(Some(outer)) {
+                        return v;
+                    }
+                }
+            }
+        }
+        verdict(estimate.interval(self.confidence))
+    }
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -1151,5 +1288,124 @@ mod tests {
         assert_eq!(gini(&[56; 15]), Some(0.0));
         assert!((gini(&[0, 0, 0, 9]).unwrap() - 0.75).abs() < 1e-12);
         assert!((gini(&[1, 2, 3, 4]).unwrap() - 0.25).abs() < 1e-12);
+    }
+
+    /// A small deterministic generator of uniforms in [0, 1).
+    fn uniforms(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The grid's bracket holds statrs's quantile at every df of a cell, the grid points
+    /// and the df just beside them included.
+    #[test]
+    fn the_grid_brackets_the_exact_quantile() {
+        let mut next = uniforms(0x9E37_79B9_7F4A_7C15);
+        for confidence in [0.5, 0.8, 0.9, 0.95, 0.99, 0.999] {
+            let grid = Criticals::new(confidence, 120.0);
+            let mut dfs: Vec<f64> = (0..2000).map(|_| 1.0 + 119.0 * next()).collect();
+            for i in 0..200 {
+                let at = 1.0 + i as f64 * Criticals::STEP;
+                dfs.extend([at, at.next_down(), at.next_up()]);
+            }
+            for df in dfs {
+                let exact = t_quantile(df, confidence);
+                if let Some((low, high)) = grid.bracket(df) {
+                    assert!(
+                        low <= exact && exact <= high,
+                        "{confidence} {df}: {low} {exact} {high}"
+                    );
+                    if df >= 5.0 {
+                        assert!(high - low < 0.02 * exact, "{confidence} {df}: {low} {high}");
+                    }
+                } else {
+                    assert!(df < 1.0, "{df} is on the grid");
+                }
+            }
+            assert_eq!(grid.bracket(0.99), None);
+            assert_eq!(grid.bracket(f64::NAN), None);
+            assert_eq!(grid.bracket(500.0), None);
+        }
+    }
+
+    /// [`Criticals::judge`] gives the verdict of the exact interval, for a verdict that
+    /// asks on which side of a bound each end lies, with bounds exactly at the exact
+    /// interval's ends and just beside them, where the bracket cannot decide.
+    #[test]
+    fn the_grid_judges_as_the_exact_interval() {
+        let mut next = uniforms(0x2545_F491_4F6C_DD1D);
+        let mut fallbacks = [0usize; 2];
+        for round in 0..20_000 {
+            let confidence = [0.8, 0.9, 0.95, 0.99][round % 4];
+            let grid = Criticals::new(confidence, 40.0);
+            // Mostly on the grid; some below 1 and beyond 40 (exact every time).
+            let df = 0.5 + 45.0 * next();
+            let (centre, se) = (10.0 * next() - 5.0, 0.01 + 3.0 * next());
+            let est = Estimate {
+                estimate: Some(centre),
+                se: Some(se),
+                df: Some(df),
+            };
+            let exact = est.interval(confidence).unwrap();
+            let bound = match round % 6 {
+                0 => exact.low,
+                1 => exact.high,
+                2 => exact.low.next_up(),
+                3 => exact.high.next_down(),
+                4 => exact.low + se * 1e-4 * (next() - 0.5),
+                _ => 10.0 * next() - 5.0,
+            };
+            let sides = |i: Option<Interval>| {
+                i.map(|i| (i.low.partial_cmp(&bound), i.high.partial_cmp(&bound)))
+            };
+            let calls = std::cell::Cell::new(0);
+            let got = grid.judge(&est, |i| {
+                calls.set(calls.get() + 1);
+                sides(i)
+            });
+            assert_eq!(
+                got,
+                sides(Some(exact)),
+                "{confidence} df={df} {centre}±{se} at {bound}"
+            );
+            fallbacks[usize::from(calls.get() == 3)] += 1;
+        }
+        // Both paths are taken (bounds at or beside the ends mostly need the exact one).
+        assert!(fallbacks[0] > 3000 && fallbacks[1] > 3000, "{fallbacks:?}");
+        // No spread: the point, as the exact interval.
+        let point = Estimate {
+            estimate: Some(2.0),
+            se: Some(0.0),
+            df: Some(9.0),
+        };
+        let grid = Criticals::new(0.9, 40.0);
+        assert_eq!(grid.judge(&point, |i| i), point.interval(0.9));
+        assert_eq!(grid.judge(&Estimate::NONE, |i| i), None);
+    }
+
+    /// [`compare`] and [`contrast`] are [`difference`] and [`contrast_estimate`] with a
+    /// p-value and an interval.
+    #[test]
+    fn estimates_are_the_comparisons_parts() {
+        for test in [TTest::Welch, TTest::Pooled] {
+            let c = compare(&A, &B, 0.9, test);
+            let e = difference(&A, &B, test);
+            assert_eq!((e.estimate, e.se, e.df), (c.difference, c.se, c.df));
+            assert_eq!((e.interval(0.9), e.p_value()), (c.interval, c.p_value));
+        }
+        let terms = [
+            (1.0, &A[..]),
+            (-1.0, &B[..]),
+            (-1.0, &A[1..]),
+            (1.0, &B[2..]),
+        ];
+        let c = contrast(&terms, 0.95);
+        let e = contrast_estimate(&terms);
+        assert_eq!((e.estimate, e.se, e.df), (c.estimate, c.se, c.df));
+        assert_eq!((e.interval(0.95), e.p_value()), (c.interval, c.p_value));
     }
 }

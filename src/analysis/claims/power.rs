@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use super::{family, judge, judge_thesis, Assessment, Claim, Compared, Context, Expect, Verdict};
 use crate::experiments::Point;
-use crate::stats::{self, Interval, TTest};
+use crate::stats::{self, Criticals, Estimate, Interval, TTest};
 
 /// Replications behind every probability the report and the search give: a share's
 /// Monte Carlo standard error is then at most 1.1 points.
@@ -46,7 +46,8 @@ type ByTrial = Vec<Option<f64>>;
 struct PooledCheck {
     judged: Expect,
     delta: f64,
-    confidence: f64,
+    /// Index of the check's confidence in [`Pool::confidences`].
+    confidence: usize,
     /// Coefficient and values of each mean in the estimate: treatment and baseline, or
     /// the four of a growth's contrast.
     terms: Vec<(f64, ByTrial)>,
@@ -127,6 +128,8 @@ pub struct Pool {
     /// Trial indices 0..trials exist at every point.
     trials: usize,
     test: TTest,
+    /// The checks' distinct confidences, each with its own grid of critical values.
+    confidences: Vec<f64>,
 }
 
 impl Pool {
@@ -135,6 +138,7 @@ impl Pool {
     pub fn new<'c>(cx: &Context<'_>, claims: impl IntoIterator<Item = &'c Claim>) -> Pool {
         let mut trials = 0;
         let mut pooled = Vec::new();
+        let mut confidences: Vec<f64> = Vec::new();
         for claim in claims {
             let a: Assessment = cx.assess(claim);
             if a.verdict == Verdict::NoData {
@@ -160,10 +164,17 @@ impl Pool {
                         ],
                     };
                     trials = terms.iter().map(|(_, v)| v.len()).fold(trials, usize::max);
+                    let confidence = match confidences.iter().position(|&x| x == c.confidence) {
+                        Some(i) => i,
+                        None => {
+                            confidences.push(c.confidence);
+                            confidences.len() - 1
+                        }
+                    };
                     PooledCheck {
                         judged: c.judged,
                         delta: c.delta,
-                        confidence: c.confidence,
+                        confidence,
                         terms,
                         full: c.estimate,
                     }
@@ -179,6 +190,7 @@ impl Pool {
             claims: pooled,
             trials,
             test: cx.test,
+            confidences,
         }
     }
 
@@ -206,19 +218,36 @@ impl Pool {
     }
 
     fn replicate(&self, n: usize, draws: usize, seed: u64, how: Draw) -> Outcomes {
+        // A contrast of four means of n values has at most 4(n − 1) degrees of freedom, a
+        // difference of two 2(n − 1).
+        self.replicate_on(n, draws, seed, how, 4.0 * n as f64)
+    }
+
+    /// [`Pool::replicate`] with critical values on a grid up to `max_df` degrees of
+    /// freedom (beyond it each is computed exactly: the tests compare the two).
+    fn replicate_on(&self, n: usize, draws: usize, seed: u64, how: Draw, max_df: f64) -> Outcomes {
+        let criticals: Vec<Criticals> = self
+            .confidences
+            .iter()
+            .map(|&c| Criticals::new(c, max_df))
+            .collect();
+        let on = Drawn {
+            test: self.test,
+            shift: how == Draw::Bootstrap,
+            criticals: &criticals,
+        };
         let results: Vec<Vec<(bool, bool)>> = (0..draws)
             .into_par_iter()
-            .map(|r| {
+            .map_init(Vec::new, |values, r| {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(r as u64);
                 let picked: Vec<usize> = match how {
                     Draw::Without => rand::seq::index::sample(&mut rng, self.trials, n).into_vec(),
                     Draw::Bootstrap => (0..n).map(|_| rng.random_range(0..self.trials)).collect(),
                 };
-                let shift = how == Draw::Bootstrap;
                 self.claims
                     .iter()
-                    .map(|c| c.outcome(&picked, self.test, shift))
+                    .map(|c| c.outcome(&picked, &on, values))
                     .collect()
             })
             .collect();
@@ -260,90 +289,121 @@ enum Draw {
     Bootstrap,
 }
 
+/// What every check of a replication is judged with.
+struct Drawn<'a> {
+    test: TTest,
+    /// Whether each check is moved to the claim's value (the ceiling).
+    shift: bool,
+    /// The critical values of each of [`Pool::confidences`].
+    criticals: &'a [Criticals],
+}
+
+/// One check's verdicts on drawn trials.
+struct Judged {
+    /// By the thesis's rule.
+    thesis: Verdict,
+    /// By the strict rule.
+    strict: Verdict,
+    /// The (moved) estimate, its standard error and degrees of freedom, from which the
+    /// p-value of a strict failure comes.
+    parts: Option<(f64, f64, f64)>,
+}
+
 impl PooledClaim {
     /// Whether the claim comes out on the picked trials: by the thesis's rule, and
-    /// family-wise by the strict rule.
-    fn outcome(&self, picked: &[usize], test: TTest, shift: bool) -> (bool, bool) {
-        let mut thesis = true;
-        let mut strict = Vec::with_capacity(self.checks.len());
-        for c in &self.checks {
-            let (verdict, failure) = c.judge(picked, test, shift);
-            thesis &= verdict.0 == Verdict::Reproduced;
-            strict.push((verdict.1, failure));
+    /// family-wise by the strict rule. `values` is room for the checks' samples, reused.
+    fn outcome(
+        &self,
+        picked: &[usize],
+        on: &Drawn<'_>,
+        values: &mut Vec<Vec<f64>>,
+    ) -> (bool, bool) {
+        let judged: Vec<(Judged, &PooledCheck)> = self
+            .checks
+            .iter()
+            .map(|c| (c.judge(picked, on, values), c))
+            .collect();
+        let thesis = judged.iter().all(|(j, _)| j.thesis == Verdict::Reproduced);
+        let strict = judged.iter().map(|(j, _)| j.strict);
+        // Holm's correction only turns failures into inconclusives: without a failure the
+        // family's verdict is the checks' own, and no p-value (a t CDF each) is needed.
+        if !strict.clone().any(|v| v == Verdict::NotReproduced) {
+            return (thesis, Verdict::all(strict) == Verdict::Reproduced);
         }
         let alpha = 1.0 - self.confidence;
-        let (ps, index): (Vec<f64>, Vec<usize>) = strict
+        let (ps, index): (Vec<f64>, Vec<usize>) = judged
             .iter()
             .enumerate()
-            .filter_map(|(i, (_, p))| p.map(|p| (p, i)))
+            .filter_map(|(i, (j, c))| {
+                let p = family::failure_p_of(c.judged, j.strict, j.parts?, c.delta);
+                Some((p, i))
+            })
             .unzip();
-        let mut held = vec![None; strict.len()];
+        let mut held = vec![None; judged.len()];
         for (i, adjusted) in index.into_iter().zip(stats::holm(&ps)) {
             held[i] = Some(adjusted);
         }
-        let family = Verdict::all(strict.iter().zip(&held).map(|((v, _), h)| match (v, h) {
+        let family = Verdict::all(strict.zip(&held).map(|(v, h)| match (v, h) {
             (Verdict::NotReproduced, Some(h)) if *h >= alpha => Verdict::Inconclusive,
-            (v, _) => *v,
+            (v, _) => v,
         }));
         (thesis, family == Verdict::Reproduced)
     }
 }
 
 impl PooledCheck {
-    /// The check's verdicts on the picked trials ((thesis's rule, strict rule)) and the
-    /// p-value of its strict failure; moved to the claim's value when `shift`.
-    fn judge(
-        &self,
-        picked: &[usize],
-        test: TTest,
-        shift: bool,
-    ) -> ((Verdict, Verdict), Option<f64>) {
-        let samples: Vec<Vec<f64>> = self
-            .terms
-            .iter()
-            .map(|(_, v)| {
+    /// The check's verdicts on the picked trials, moved to the claim's value when
+    /// `on.shift`. The interval's critical value comes from `on`'s grid
+    /// ([`Criticals::judge`]: the same verdicts as the exact interval, mostly without it).
+    fn judge(&self, picked: &[usize], on: &Drawn<'_>, values: &mut Vec<Vec<f64>>) -> Judged {
+        let estimate = self.estimate(picked, on.test, values);
+        let by = match (on.shift, self.full) {
+            (true, Some(full)) => self.target(full) - full,
+            _ => 0.0,
+        };
+        let moved = estimate.estimate.map(|e| e + by);
+        let (thesis, strict) = on.criticals[self.confidence].judge(&estimate, |interval| {
+            let interval = interval.map(|i| Interval {
+                low: i.low + by,
+                high: i.high + by,
+            });
+            (
+                judge_thesis(self.judged, moved, interval),
+                judge(self.judged, interval, self.delta),
+            )
+        });
+        Judged {
+            thesis,
+            strict,
+            parts: estimate.parts().map(|(e, se, df)| (e + by, se, df)),
+        }
+    }
+
+    /// The check's estimate on the picked trials (unmoved), each mean's values gathered
+    /// into `values`.
+    fn estimate(&self, picked: &[usize], test: TTest, values: &mut Vec<Vec<f64>>) -> Estimate {
+        if values.len() < self.terms.len() {
+            values.resize(self.terms.len(), Vec::new());
+        }
+        for ((_, by_trial), xs) in self.terms.iter().zip(values.iter_mut()) {
+            xs.clear();
+            xs.extend(
                 picked
                     .iter()
-                    .filter_map(|&t| v.get(t).copied().flatten())
-                    .collect()
-            })
-            .collect();
-        let (estimate, interval, se, df) = if samples.len() == 2 {
-            let c = stats::compare(&samples[1], &samples[0], self.confidence, test);
-            (c.difference, c.interval, c.se, c.df)
+                    .filter_map(|&t| by_trial.get(t).copied().flatten()),
+            );
+        }
+        if self.terms.len() == 2 {
+            stats::difference(&values[1], &values[0], test)
         } else {
             let terms: Vec<(f64, &[f64])> = self
                 .terms
                 .iter()
-                .zip(&samples)
+                .zip(values.iter())
                 .map(|((k, _), xs)| (*k, xs.as_slice()))
                 .collect();
-            let c = stats::contrast(&terms, self.confidence);
-            (c.estimate, c.interval, c.se, c.df)
-        };
-        let by = match (shift, self.full) {
-            (true, Some(full)) => self.target(full) - full,
-            _ => 0.0,
-        };
-        let estimate = estimate.map(|e| e + by);
-        let interval = interval.map(|i| Interval {
-            low: i.low + by,
-            high: i.high + by,
-        });
-        let strict = judge(self.judged, interval, self.delta);
-        let failure = match (estimate, se, df) {
-            (Some(e), Some(se), Some(df)) => Some(family::failure_p_of(
-                self.judged,
-                strict,
-                (e, se, df),
-                self.delta,
-            )),
-            _ => None,
-        };
-        (
-            (judge_thesis(self.judged, estimate, interval), strict),
-            failure,
-        )
+            stats::contrast_estimate(&terms)
+        }
     }
 
     /// Where the ceiling's world puts this check's estimate (the module's documentation).
@@ -505,5 +565,70 @@ mod tests {
         let iv = wilson(0.0, 50);
         assert_eq!(iv.low, 0.0);
         assert!(iv.high > 0.05 && iv.high < 0.08);
+    }
+
+    /// The fast path ([`Criticals::judge`]) decides each interval as the exact one does:
+    /// replications with the grid and with every critical value computed exactly agree,
+    /// for the ceiling and the power, Welch's and the pooled test.
+    #[test]
+    fn the_grid_of_critical_values_changes_no_outcome() {
+        let (exp, records) = world(30, 8_000.0, 0.3);
+        let mut pool = pool(&exp, &records);
+        for test in [TTest::Welch, TTest::Pooled] {
+            pool.test = test;
+            for (n, how) in [
+                (10, Draw::Without),
+                (10, Draw::Bootstrap),
+                (30, Draw::Bootstrap),
+            ] {
+                let fast = pool.replicate(n, 400, 9, how);
+                let exact = pool.replicate_on(n, 400, 9, how, 0.0);
+                assert_eq!(fast, exact, "{test} n={n} {how:?}");
+            }
+        }
+    }
+
+    /// [`Criticals::judge`] needs each rule's verdicts convex in the interval: as an
+    /// interval widens about its centre, a verdict once left never comes back. Every rule,
+    /// strict and the thesis's, on centres and bounds at and beside the interval's ends.
+    #[test]
+    fn the_rules_are_convex_in_the_interval() {
+        let rules = [
+            Expect::Rise,
+            Expect::Fall,
+            Expect::NoChange,
+            Expect::NoRise,
+            Expect::AtLeast(0.5),
+            Expect::AtLeast(-0.5),
+        ];
+        let widths: Vec<f64> = (0..=60).map(|i| i as f64 * 0.05).collect();
+        for expect in rules {
+            for c in -40..=40 {
+                let centre = c as f64 * 0.05;
+                let verdicts: Vec<(Verdict, Verdict)> = widths
+                    .iter()
+                    .map(|&w| {
+                        let iv = Some(Interval {
+                            low: centre - w,
+                            high: centre + w,
+                        });
+                        (
+                            judge(expect, iv, 1.0),
+                            judge_thesis(expect, Some(centre), iv),
+                        )
+                    })
+                    .collect();
+                let mut left = Vec::new();
+                for pair in verdicts.windows(2) {
+                    if pair[0] != pair[1] {
+                        left.push(pair[0]);
+                        assert!(
+                            !left.contains(&pair[1]),
+                            "{expect} at {centre}: {verdicts:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
