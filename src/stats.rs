@@ -111,9 +111,36 @@ pub fn sample_sd(xs: &[f64]) -> Option<f64> {
     if xs.len() < 2 {
         return None;
     }
-    let m = mean(xs)?;
+    sd_about(xs, mean(xs)?)
+}
+
+/// The sample standard deviation of `xs` (at least 2 values) about their mean `m`.
+fn sd_about(xs: &[f64], m: f64) -> Option<f64> {
     let ss: f64 = xs.iter().map(|x| (x - m).powi(2)).sum();
     finite((ss / (xs.len() - 1) as f64).sqrt())
+}
+
+/// A sample's size, [`mean`] and [`sample_sd`]: all that a difference or a contrast of
+/// means asks of it, so a bootstrap comparing one point's drawn trials in many checks
+/// computes them once per draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Moments {
+    pub n: usize,
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+}
+
+impl Moments {
+    /// The moments of `xs`.
+    pub fn of(xs: &[f64]) -> Moments {
+        let mean = mean(xs);
+        let sd = mean.filter(|_| xs.len() >= 2).and_then(|m| sd_about(xs, m));
+        Moments {
+            n: xs.len(),
+            mean,
+            sd,
+        }
+    }
 }
 
 /// Pearson's correlation of the pairs `(x, y)`; `None` with fewer than 3 pairs or when
@@ -279,18 +306,22 @@ impl Estimate {
 /// `mean(treatment) - mean(baseline)` with the standard error and degrees of freedom of
 /// `test`, as [`compare`] documents them (a zero `se` when both variances are zero).
 pub fn difference(baseline: &[f64], treatment: &[f64], test: TTest) -> Estimate {
-    let (Some(m1), Some(m2)) = (mean(baseline), mean(treatment)) else {
+    difference_of(&Moments::of(baseline), &Moments::of(treatment), test)
+}
+
+/// [`difference`] of two samples' moments.
+pub fn difference_of(baseline: &Moments, treatment: &Moments, test: TTest) -> Estimate {
+    let (Some(m1), Some(m2)) = (baseline.mean, treatment.mean) else {
         return Estimate::NONE;
     };
     let mut e = Estimate {
         estimate: finite(m2 - m1),
         ..Estimate::NONE
     };
-    let (Some(s1), Some(s2), Some(_)) = (sample_sd(baseline), sample_sd(treatment), e.estimate)
-    else {
+    let (Some(s1), Some(s2), Some(_)) = (baseline.sd, treatment.sd, e.estimate) else {
         return e;
     };
-    let (n1, n2) = (baseline.len() as f64, treatment.len() as f64);
+    let (n1, n2) = (baseline.n as f64, treatment.n as f64);
     if s1 == 0.0 && s2 == 0.0 {
         e.df = Some(n1 + n2 - 2.0);
         e.se = Some(0.0);
@@ -360,9 +391,15 @@ pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
 /// [`contrast`] documents them (a zero `se`, and `Σ(nᵢ − 1)` degrees of freedom, when
 /// every variance is zero).
 pub fn contrast_estimate(terms: &[(f64, &[f64])]) -> Estimate {
+    let moments: Vec<(f64, Moments)> = terms.iter().map(|(k, xs)| (*k, Moments::of(xs))).collect();
+    contrast_of(&moments)
+}
+
+/// [`contrast_estimate`] of the samples' moments.
+pub fn contrast_of(terms: &[(f64, Moments)]) -> Estimate {
     let mut estimate = 0.0;
     for (coef, xs) in terms {
-        let Some(m) = mean(xs) else {
+        let Some(m) = xs.mean else {
             return Estimate::NONE;
         };
         estimate += coef * m;
@@ -377,14 +414,14 @@ pub fn contrast_estimate(terms: &[(f64, &[f64])]) -> Estimate {
     let mut var = 0.0;
     let mut denom = 0.0;
     for (coef, xs) in terms {
-        let Some(sd) = sample_sd(xs) else { return e };
-        let n = xs.len() as f64;
+        let Some(sd) = xs.sd else { return e };
+        let n = xs.n as f64;
         let v = coef * coef * sd * sd / n;
         var += v;
         denom += v * v / (n - 1.0);
     }
     if var == 0.0 {
-        e.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
+        e.df = Some(terms.iter().map(|(_, xs)| xs.n as f64 - 1.0).sum());
         e.se = Some(0.0);
         return e;
     }

@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use super::{family, judge, judge_thesis, Assessment, Claim, Compared, Context, Expect, Verdict};
 use crate::experiments::Point;
-use crate::stats::{self, Criticals, Estimate, Interval, TTest};
+use crate::stats::{self, Criticals, Estimate, Interval, Moments, TTest};
 
 /// Replications behind every probability the report and the search give: a share's
 /// Monte Carlo standard error is then at most 1.1 points.
@@ -48,9 +48,9 @@ struct PooledCheck {
     delta: f64,
     /// Index of the check's confidence in [`Pool::confidences`].
     confidence: usize,
-    /// Coefficient and values of each mean in the estimate: treatment and baseline, or
-    /// the four of a growth's contrast.
-    terms: Vec<(f64, ByTrial)>,
+    /// Coefficient and values (an index into [`Pool::series`]) of each mean in the
+    /// estimate: treatment and baseline, or the four of a growth's contrast.
+    terms: Vec<(f64, usize)>,
     /// The estimate on every trial of the pool, where the ceiling's shift starts from.
     full: Option<f64>,
 }
@@ -130,15 +130,18 @@ pub struct Pool {
     test: TTest,
     /// The checks' distinct confidences, each with its own grid of critical values.
     confidences: Vec<f64>,
+    /// The distinct values by trial that the checks compare (a baseline point's serves
+    /// many checks), so that a replication computes each one's moments once.
+    series: Vec<ByTrial>,
 }
 
 impl Pool {
     /// The claims of `claims` that have data in `cx`'s trials (a claim lacking trials
     /// at any point is left out), with `cx`'s t-test.
     pub fn new<'c>(cx: &Context<'_>, claims: impl IntoIterator<Item = &'c Claim>) -> Pool {
-        let mut trials = 0;
         let mut pooled = Vec::new();
-        let mut confidences: Vec<f64> = Vec::new();
+        let (mut confidences, mut series) = (Vec::new(), Vec::new());
+        let mut of = |p: &Point, c: &super::Check| index_of(&mut series, by_trial(cx, p, c));
         for claim in claims {
             let a: Assessment = cx.assess(claim);
             if a.verdict == Verdict::NoData {
@@ -148,33 +151,22 @@ impl Pool {
                 .checks
                 .iter()
                 .map(|c| {
-                    let terms: Vec<(f64, ByTrial)> = match &c.compared {
+                    let terms = match &c.compared {
                         Compared::Difference {
                             treatment,
                             baseline,
-                        } => vec![
-                            (1.0, by_trial(cx, treatment, c)),
-                            (-1.0, by_trial(cx, baseline, c)),
-                        ],
+                        } => vec![(1.0, of(treatment, c)), (-1.0, of(baseline, c))],
                         Compared::Growth { to, from } => vec![
-                            (1.0, by_trial(cx, &to.0, c)),
-                            (-1.0, by_trial(cx, &to.1, c)),
-                            (-1.0, by_trial(cx, &from.0, c)),
-                            (1.0, by_trial(cx, &from.1, c)),
+                            (1.0, of(&to.0, c)),
+                            (-1.0, of(&to.1, c)),
+                            (-1.0, of(&from.0, c)),
+                            (1.0, of(&from.1, c)),
                         ],
-                    };
-                    trials = terms.iter().map(|(_, v)| v.len()).fold(trials, usize::max);
-                    let confidence = match confidences.iter().position(|&x| x == c.confidence) {
-                        Some(i) => i,
-                        None => {
-                            confidences.push(c.confidence);
-                            confidences.len() - 1
-                        }
                     };
                     PooledCheck {
                         judged: c.judged,
                         delta: c.delta,
-                        confidence,
+                        confidence: index_of(&mut confidences, c.confidence),
                         terms,
                         full: c.estimate,
                     }
@@ -188,9 +180,10 @@ impl Pool {
         }
         Pool {
             claims: pooled,
-            trials,
+            trials: series.iter().map(Vec::len).max().unwrap_or(0),
             test: cx.test,
             confidences,
+            series,
         }
     }
 
@@ -238,16 +231,29 @@ impl Pool {
         };
         let results: Vec<Vec<(bool, bool)>> = (0..draws)
             .into_par_iter()
-            .map_init(Vec::new, |values, r| {
+            .map_init(Vec::new, |values: &mut Vec<f64>, r| {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(r as u64);
                 let picked: Vec<usize> = match how {
                     Draw::Without => rand::seq::index::sample(&mut rng, self.trials, n).into_vec(),
                     Draw::Bootstrap => (0..n).map(|_| rng.random_range(0..self.trials)).collect(),
                 };
+                let moments: Vec<Moments> = self
+                    .series
+                    .iter()
+                    .map(|by_trial| {
+                        values.clear();
+                        values.extend(
+                            picked
+                                .iter()
+                                .filter_map(|&t| by_trial.get(t).copied().flatten()),
+                        );
+                        Moments::of(values)
+                    })
+                    .collect();
                 self.claims
                     .iter()
-                    .map(|c| c.outcome(&picked, &on, values))
+                    .map(|c| c.outcome(&moments, &on))
                     .collect()
             })
             .collect();
@@ -310,18 +316,13 @@ struct Judged {
 }
 
 impl PooledClaim {
-    /// Whether the claim comes out on the picked trials: by the thesis's rule, and
-    /// family-wise by the strict rule. `values` is room for the checks' samples, reused.
-    fn outcome(
-        &self,
-        picked: &[usize],
-        on: &Drawn<'_>,
-        values: &mut Vec<Vec<f64>>,
-    ) -> (bool, bool) {
+    /// Whether the claim comes out on the drawn trials, given the moments of each of
+    /// [`Pool::series`] on them: by the thesis's rule, and family-wise by the strict rule.
+    fn outcome(&self, moments: &[Moments], on: &Drawn<'_>) -> (bool, bool) {
         let judged: Vec<(Judged, &PooledCheck)> = self
             .checks
             .iter()
-            .map(|c| (c.judge(picked, on, values), c))
+            .map(|c| (c.judge(moments, on), c))
             .collect();
         let thesis = judged.iter().all(|(j, _)| j.thesis == Verdict::Reproduced);
         let strict = judged.iter().map(|(j, _)| j.strict);
@@ -352,11 +353,11 @@ impl PooledClaim {
 }
 
 impl PooledCheck {
-    /// The check's verdicts on the picked trials, moved to the claim's value when
+    /// The check's verdicts on the drawn trials, moved to the claim's value when
     /// `on.shift`. The interval's critical value comes from `on`'s grid
     /// ([`Criticals::judge`]: the same verdicts as the exact interval, mostly without it).
-    fn judge(&self, picked: &[usize], on: &Drawn<'_>, values: &mut Vec<Vec<f64>>) -> Judged {
-        let estimate = self.estimate(picked, on.test, values);
+    fn judge(&self, moments: &[Moments], on: &Drawn<'_>) -> Judged {
+        let estimate = self.estimate(moments, on.test);
         let by = match (on.shift, self.full) {
             (true, Some(full)) => self.target(full) - full,
             _ => 0.0,
@@ -379,30 +380,18 @@ impl PooledCheck {
         }
     }
 
-    /// The check's estimate on the picked trials (unmoved), each mean's values gathered
-    /// into `values`.
-    fn estimate(&self, picked: &[usize], test: TTest, values: &mut Vec<Vec<f64>>) -> Estimate {
-        if values.len() < self.terms.len() {
-            values.resize(self.terms.len(), Vec::new());
-        }
-        for ((_, by_trial), xs) in self.terms.iter().zip(values.iter_mut()) {
-            xs.clear();
-            xs.extend(
-                picked
-                    .iter()
-                    .filter_map(|&t| by_trial.get(t).copied().flatten()),
-            );
-        }
-        if self.terms.len() == 2 {
-            stats::difference(&values[1], &values[0], test)
-        } else {
-            let terms: Vec<(f64, &[f64])> = self
-                .terms
-                .iter()
-                .zip(values.iter())
-                .map(|((k, _), xs)| (*k, xs.as_slice()))
-                .collect();
-            stats::contrast_estimate(&terms)
+    /// The check's estimate on the drawn trials (unmoved), from the moments of each of
+    /// [`Pool::series`] on them.
+    fn estimate(&self, moments: &[Moments], test: TTest) -> Estimate {
+        match self.terms[..] {
+            [(_, treatment), (_, baseline)] => {
+                stats::difference_of(&moments[baseline], &moments[treatment], test)
+            }
+            _ => {
+                let terms: Vec<(f64, Moments)> =
+                    self.terms.iter().map(|&(k, i)| (k, moments[i])).collect();
+                stats::contrast_of(&terms)
+            }
         }
     }
 
@@ -418,6 +407,14 @@ impl PooledCheck {
             Expect::AtLeast(v) => full.max(v),
         }
     }
+}
+
+/// The index of `x` in `list`, where it is put if it is not there yet.
+fn index_of<T: PartialEq>(list: &mut Vec<T>, x: T) -> usize {
+    list.iter().position(|y| *y == x).unwrap_or_else(|| {
+        list.push(x);
+        list.len() - 1
+    })
 }
 
 /// A point's values of the check's metric, by trial index.
