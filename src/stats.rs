@@ -21,6 +21,9 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
+mod critical;
+pub use critical::Criticals;
+
 /// A closed interval [low, high].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Interval {
@@ -110,9 +113,36 @@ pub fn sample_sd(xs: &[f64]) -> Option<f64> {
     if xs.len() < 2 {
         return None;
     }
-    let m = mean(xs)?;
+    sd_about(xs, mean(xs)?)
+}
+
+/// The sample standard deviation of `xs` (at least 2 values) about their mean `m`.
+fn sd_about(xs: &[f64], m: f64) -> Option<f64> {
     let ss: f64 = xs.iter().map(|x| (x - m).powi(2)).sum();
     finite((ss / (xs.len() - 1) as f64).sqrt())
+}
+
+/// A sample's size, [`mean`] and [`sample_sd`]: all that a difference or a contrast of
+/// means asks of it, so a bootstrap comparing one point's drawn trials in many checks
+/// computes them once per draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Moments {
+    pub n: usize,
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+}
+
+impl Moments {
+    /// The moments of `xs`.
+    pub fn of(xs: &[f64]) -> Moments {
+        let mean = mean(xs);
+        let sd = mean.filter(|_| xs.len() >= 2).and_then(|m| sd_about(xs, m));
+        Moments {
+            n: xs.len(),
+            mean,
+            sd,
+        }
+    }
 }
 
 /// Pearson's correlation of the pairs `(x, y)`; `None` with fewer than 3 pairs or when
@@ -220,40 +250,84 @@ impl Comparison {
 /// If `confidence` is not strictly between 0 and 1 (callers validate user input first).
 pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest) -> Comparison {
     assert_confidence(confidence);
-    let (n1, n2) = (baseline.len(), treatment.len());
-    let baseline_mean = mean(baseline);
-    let treatment_mean = mean(treatment);
-    let mut cmp = Comparison {
+    let e = difference(baseline, treatment, test);
+    Comparison {
         test,
         confidence,
-        n_baseline: n1,
-        n_treatment: n2,
-        baseline_mean,
-        treatment_mean,
-        difference: None,
-        df: None,
+        n_baseline: baseline.len(),
+        n_treatment: treatment.len(),
+        baseline_mean: mean(baseline),
+        treatment_mean: mean(treatment),
+        difference: e.estimate,
+        df: e.df,
+        se: e.se,
+        interval: e.interval(confidence),
+        p_value: e.p_value(),
+    }
+}
+
+/// An estimate with its standard error and degrees of freedom: what [`compare`] and
+/// [`contrast`] compute before they give a p-value and an interval (a bootstrap judging
+/// thousands of intervals needs no p-value, see [`Criticals`]). `se` and `df` are both
+/// given or both `None`, and only beside an estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    pub estimate: Option<f64>,
+    pub se: Option<f64>,
+    pub df: Option<f64>,
+}
+
+impl Estimate {
+    const NONE: Estimate = Estimate {
+        estimate: None,
         se: None,
-        interval: None,
-        p_value: None,
+        df: None,
     };
-    let (Some(m1), Some(m2)) = (baseline_mean, treatment_mean) else {
-        return cmp;
+
+    /// (estimate, se, df) when all three are known.
+    pub fn parts(&self) -> Option<(f64, f64, f64)> {
+        Some((self.estimate?, self.se?, self.df?))
+    }
+
+    /// The two-sided p-value of "the true value is 0" (see [`p_at`]).
+    pub fn p_value(&self) -> Option<f64> {
+        self.parts().map(|(e, se, df)| p_at(e, se, df, 0.0))
+    }
+
+    /// `estimate ± t_{1-(1-c)/2, df} · se`; the point itself when `se == 0` (every
+    /// variance zero); `None` when an end overflows.
+    pub fn interval(&self, confidence: f64) -> Option<Interval> {
+        let (e, se, df) = self.parts()?;
+        if se == 0.0 {
+            return Some(Interval { low: e, high: e });
+        }
+        interval_around(e, se, df, confidence)
+    }
+}
+
+/// `mean(treatment) - mean(baseline)` with the standard error and degrees of freedom of
+/// `test`, as [`compare`] documents them (a zero `se` when both variances are zero).
+pub fn difference(baseline: &[f64], treatment: &[f64], test: TTest) -> Estimate {
+    difference_of(&Moments::of(baseline), &Moments::of(treatment), test)
+}
+
+/// [`difference`] of two samples' moments.
+pub fn difference_of(baseline: &Moments, treatment: &Moments, test: TTest) -> Estimate {
+    let (Some(m1), Some(m2)) = (baseline.mean, treatment.mean) else {
+        return Estimate::NONE;
     };
-    let d = m2 - m1;
-    cmp.difference = finite(d);
-    let (Some(s1), Some(s2)) = (sample_sd(baseline), sample_sd(treatment)) else {
-        return cmp;
+    let mut e = Estimate {
+        estimate: finite(m2 - m1),
+        ..Estimate::NONE
     };
-    let Some(d) = finite(d) else {
-        return cmp;
+    let (Some(s1), Some(s2), Some(_)) = (baseline.sd, treatment.sd, e.estimate) else {
+        return e;
     };
-    let (n1, n2) = (n1 as f64, n2 as f64);
+    let (n1, n2) = (baseline.n as f64, treatment.n as f64);
     if s1 == 0.0 && s2 == 0.0 {
-        cmp.df = Some(n1 + n2 - 2.0);
-        cmp.se = Some(0.0);
-        cmp.interval = Some(Interval { low: d, high: d });
-        cmp.p_value = Some(if d == 0.0 { 1.0 } else { 0.0 });
-        return cmp;
+        e.df = Some(n1 + n2 - 2.0);
+        e.se = Some(0.0);
+        return e;
     }
     let (v1, v2) = (s1 * s1 / n1, s2 * s2 / n2);
     let (df, se) = match test {
@@ -267,14 +341,11 @@ pub fn compare(baseline: &[f64], treatment: &[f64], confidence: f64, test: TTest
             (df, (sp2 * (1.0 / n1 + 1.0 / n2)).sqrt())
         }
     };
-    let (Some(df), Some(se)) = (finite(df), finite(se)) else {
-        return cmp;
-    };
-    cmp.df = Some(df);
-    cmp.se = Some(se);
-    cmp.p_value = Some((2.0 * t_dist(df).sf((d / se).abs())).clamp(0.0, 1.0));
-    cmp.interval = interval_around(d, se, df, confidence);
-    cmp
+    if let (Some(df), Some(se)) = (finite(df), finite(se)) {
+        e.df = Some(df);
+        e.se = Some(se);
+    }
+    e
 }
 
 /// An estimate of a linear contrast of sample means, with its Welch interval.
@@ -307,50 +378,60 @@ impl Contrast {
 /// If `confidence` is not strictly between 0 and 1.
 pub fn contrast(terms: &[(f64, &[f64])], confidence: f64) -> Contrast {
     assert_confidence(confidence);
-    let mut c = Contrast {
-        estimate: None,
-        df: None,
-        se: None,
-        interval: None,
-        p_value: None,
+    let e = contrast_estimate(terms);
+    Contrast {
+        estimate: e.estimate,
+        df: e.df,
+        se: e.se,
+        interval: e.interval(confidence),
+        p_value: e.p_value(),
         confidence,
-    };
+    }
+}
+
+/// `Σ cᵢ · mean(xᵢ)` with its Welch standard error and degrees of freedom, as
+/// [`contrast`] documents them (a zero `se`, and `Σ(nᵢ − 1)` degrees of freedom, when
+/// every variance is zero).
+pub fn contrast_estimate(terms: &[(f64, &[f64])]) -> Estimate {
+    let moments: Vec<(f64, Moments)> = terms.iter().map(|(k, xs)| (*k, Moments::of(xs))).collect();
+    contrast_of(&moments)
+}
+
+/// [`contrast_estimate`] of the samples' moments.
+pub fn contrast_of(terms: &[(f64, Moments)]) -> Estimate {
     let mut estimate = 0.0;
     for (coef, xs) in terms {
-        let Some(m) = mean(xs) else { return c };
+        let Some(m) = xs.mean else {
+            return Estimate::NONE;
+        };
         estimate += coef * m;
     }
-    let Some(estimate) = finite(estimate) else {
-        return c;
+    let mut e = Estimate {
+        estimate: finite(estimate),
+        ..Estimate::NONE
     };
-    c.estimate = Some(estimate);
+    if e.estimate.is_none() {
+        return e;
+    }
     let mut var = 0.0;
     let mut denom = 0.0;
     for (coef, xs) in terms {
-        let Some(sd) = sample_sd(xs) else { return c };
-        let n = xs.len() as f64;
+        let Some(sd) = xs.sd else { return e };
+        let n = xs.n as f64;
         let v = coef * coef * sd * sd / n;
         var += v;
         denom += v * v / (n - 1.0);
     }
     if var == 0.0 {
-        c.df = Some(terms.iter().map(|(_, xs)| xs.len() as f64 - 1.0).sum());
-        c.se = Some(0.0);
-        c.interval = Some(Interval {
-            low: estimate,
-            high: estimate,
-        });
-        c.p_value = Some(if estimate == 0.0 { 1.0 } else { 0.0 });
-        return c;
+        e.df = Some(terms.iter().map(|(_, xs)| xs.n as f64 - 1.0).sum());
+        e.se = Some(0.0);
+        return e;
     }
-    let (Some(df), Some(se)) = (finite(var * var / denom), finite(var.sqrt())) else {
-        return c;
-    };
-    c.df = Some(df);
-    c.se = Some(se);
-    c.p_value = Some((2.0 * t_dist(df).sf((estimate / se).abs())).clamp(0.0, 1.0));
-    c.interval = interval_around(estimate, se, df, confidence);
-    c
+    if let (Some(df), Some(se)) = (finite(var * var / denom), finite(var.sqrt())) {
+        e.df = Some(df);
+        e.se = Some(se);
+    }
+    e
 }
 
 /// The two-sided p-value of "the true value is `bound`" for an estimate with standard
@@ -495,7 +576,6 @@ fn t_quantile(df: f64, confidence: f64) -> f64 {
     -t_dist(df).inverse_cdf((1.0 - confidence) / 2.0)
 }
 
-/// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
 /// Wilson's score interval for a share of `successes` in `n` trials: within [0, 1] at
 /// any n, unlike a t interval of 0s and 1s (which at n = 2 runs far past both ends).
 /// `None` without trials.
@@ -516,8 +596,16 @@ pub fn wilson(successes: usize, n: usize, confidence: f64) -> Option<Interval> {
     })
 }
 
+/// `centre ± t_{1-(1-c)/2, df} · se`, or `None` if an end overflows.
 fn interval_around(centre: f64, se: f64, df: f64, confidence: f64) -> Option<Interval> {
-    let half = t_quantile(df, confidence) * se;
+    around(centre, se, t_quantile(df, confidence))
+}
+
+/// `centre ± t · se`, or `None` if an end overflows. For `se ≥ 0` each end moves
+/// monotonically with `t` (rounding is monotone), so a larger `t` gives an interval
+/// holding the smaller one.
+fn around(centre: f64, se: f64, t: f64) -> Option<Interval> {
+    let half = t * se;
     let (low, high) = (finite(centre - half)?, finite(centre + half)?);
     Some(Interval { low, high })
 }
@@ -1151,5 +1239,27 @@ mod tests {
         assert_eq!(gini(&[56; 15]), Some(0.0));
         assert!((gini(&[0, 0, 0, 9]).unwrap() - 0.75).abs() < 1e-12);
         assert!((gini(&[1, 2, 3, 4]).unwrap() - 0.25).abs() < 1e-12);
+    }
+
+    /// [`compare`] and [`contrast`] are [`difference`] and [`contrast_estimate`] with a
+    /// p-value and an interval.
+    #[test]
+    fn estimates_are_the_comparisons_parts() {
+        for test in [TTest::Welch, TTest::Pooled] {
+            let c = compare(&A, &B, 0.9, test);
+            let e = difference(&A, &B, test);
+            assert_eq!((e.estimate, e.se, e.df), (c.difference, c.se, c.df));
+            assert_eq!((e.interval(0.9), e.p_value()), (c.interval, c.p_value));
+        }
+        let terms = [
+            (1.0, &A[..]),
+            (-1.0, &B[..]),
+            (-1.0, &A[1..]),
+            (1.0, &B[2..]),
+        ];
+        let c = contrast(&terms, 0.95);
+        let e = contrast_estimate(&terms);
+        assert_eq!((e.estimate, e.se, e.df), (c.estimate, c.se, c.df));
+        assert_eq!((e.interval(0.95), e.p_value()), (c.interval, c.p_value));
     }
 }

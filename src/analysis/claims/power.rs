@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use super::{family, judge, judge_thesis, Assessment, Claim, Compared, Context, Expect, Verdict};
 use crate::experiments::Point;
-use crate::stats::{self, Interval, TTest};
+use crate::stats::{self, Criticals, Estimate, Interval, Moments, TTest};
 
 /// Replications behind every probability the report and the search give: a share's
 /// Monte Carlo standard error is then at most 1.1 points.
@@ -46,10 +46,11 @@ type ByTrial = Vec<Option<f64>>;
 struct PooledCheck {
     judged: Expect,
     delta: f64,
-    confidence: f64,
-    /// Coefficient and values of each mean in the estimate: treatment and baseline, or
-    /// the four of a growth's contrast.
-    terms: Vec<(f64, ByTrial)>,
+    /// Index of the check's confidence in [`Pool::confidences`].
+    confidence: usize,
+    /// Coefficient and values (an index into [`Pool::series`]) of each mean in the
+    /// estimate: treatment and baseline, or the four of a growth's contrast.
+    terms: Vec<(f64, usize)>,
     /// The estimate on every trial of the pool, where the ceiling's shift starts from.
     full: Option<f64>,
 }
@@ -127,14 +128,20 @@ pub struct Pool {
     /// Trial indices 0..trials exist at every point.
     trials: usize,
     test: TTest,
+    /// The checks' distinct confidences, each with its own grid of critical values.
+    confidences: Vec<f64>,
+    /// The distinct values by trial that the checks compare (a baseline point's serves
+    /// many checks), so that a replication computes each one's moments once.
+    series: Vec<ByTrial>,
 }
 
 impl Pool {
     /// The claims of `claims` that have data in `cx`'s trials (a claim lacking trials
     /// at any point is left out), with `cx`'s t-test.
     pub fn new<'c>(cx: &Context<'_>, claims: impl IntoIterator<Item = &'c Claim>) -> Pool {
-        let mut trials = 0;
         let mut pooled = Vec::new();
+        let (mut confidences, mut series) = (Vec::new(), Vec::new());
+        let mut of = |p: &Point, c: &super::Check| index_of(&mut series, by_trial(cx, p, c));
         for claim in claims {
             let a: Assessment = cx.assess(claim);
             if a.verdict == Verdict::NoData {
@@ -144,26 +151,22 @@ impl Pool {
                 .checks
                 .iter()
                 .map(|c| {
-                    let terms: Vec<(f64, ByTrial)> = match &c.compared {
+                    let terms = match &c.compared {
                         Compared::Difference {
                             treatment,
                             baseline,
-                        } => vec![
-                            (1.0, by_trial(cx, treatment, c)),
-                            (-1.0, by_trial(cx, baseline, c)),
-                        ],
+                        } => vec![(1.0, of(treatment, c)), (-1.0, of(baseline, c))],
                         Compared::Growth { to, from } => vec![
-                            (1.0, by_trial(cx, &to.0, c)),
-                            (-1.0, by_trial(cx, &to.1, c)),
-                            (-1.0, by_trial(cx, &from.0, c)),
-                            (1.0, by_trial(cx, &from.1, c)),
+                            (1.0, of(&to.0, c)),
+                            (-1.0, of(&to.1, c)),
+                            (-1.0, of(&from.0, c)),
+                            (1.0, of(&from.1, c)),
                         ],
                     };
-                    trials = terms.iter().map(|(_, v)| v.len()).fold(trials, usize::max);
                     PooledCheck {
                         judged: c.judged,
                         delta: c.delta,
-                        confidence: c.confidence,
+                        confidence: index_of(&mut confidences, c.confidence),
                         terms,
                         full: c.estimate,
                     }
@@ -177,8 +180,10 @@ impl Pool {
         }
         Pool {
             claims: pooled,
-            trials,
+            trials: series.iter().map(Vec::len).max().unwrap_or(0),
             test: cx.test,
+            confidences,
+            series,
         }
     }
 
@@ -206,19 +211,49 @@ impl Pool {
     }
 
     fn replicate(&self, n: usize, draws: usize, seed: u64, how: Draw) -> Outcomes {
+        // A contrast of four means of n values has at most 4(n − 1) degrees of freedom, a
+        // difference of two 2(n − 1).
+        self.replicate_on(n, draws, seed, how, 4.0 * n as f64)
+    }
+
+    /// [`Pool::replicate`] with critical values on a grid up to `max_df` degrees of
+    /// freedom (beyond it each is computed exactly: the tests compare the two).
+    fn replicate_on(&self, n: usize, draws: usize, seed: u64, how: Draw, max_df: f64) -> Outcomes {
+        let criticals: Vec<Criticals> = self
+            .confidences
+            .iter()
+            .map(|&c| Criticals::new(c, max_df))
+            .collect();
+        let on = Drawn {
+            test: self.test,
+            shift: how == Draw::Bootstrap,
+            criticals: &criticals,
+        };
         let results: Vec<Vec<(bool, bool)>> = (0..draws)
             .into_par_iter()
-            .map(|r| {
+            .map_init(Vec::new, |values: &mut Vec<f64>, r| {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(r as u64);
                 let picked: Vec<usize> = match how {
                     Draw::Without => rand::seq::index::sample(&mut rng, self.trials, n).into_vec(),
                     Draw::Bootstrap => (0..n).map(|_| rng.random_range(0..self.trials)).collect(),
                 };
-                let shift = how == Draw::Bootstrap;
+                let moments: Vec<Moments> = self
+                    .series
+                    .iter()
+                    .map(|by_trial| {
+                        values.clear();
+                        values.extend(
+                            picked
+                                .iter()
+                                .filter_map(|&t| by_trial.get(t).copied().flatten()),
+                        );
+                        Moments::of(values)
+                    })
+                    .collect();
                 self.claims
                     .iter()
-                    .map(|c| c.outcome(&picked, self.test, shift))
+                    .map(|c| c.outcome(&moments, &on))
                     .collect()
             })
             .collect();
@@ -260,90 +295,104 @@ enum Draw {
     Bootstrap,
 }
 
+/// What every check of a replication is judged with.
+struct Drawn<'a> {
+    test: TTest,
+    /// Whether each check is moved to the claim's value (the ceiling).
+    shift: bool,
+    /// The critical values of each of [`Pool::confidences`].
+    criticals: &'a [Criticals],
+}
+
+/// One check's verdicts on drawn trials.
+struct Judged {
+    /// By the thesis's rule.
+    thesis: Verdict,
+    /// By the strict rule.
+    strict: Verdict,
+    /// The (moved) estimate, its standard error and degrees of freedom, from which the
+    /// p-value of a strict failure comes.
+    parts: Option<(f64, f64, f64)>,
+}
+
 impl PooledClaim {
-    /// Whether the claim comes out on the picked trials: by the thesis's rule, and
-    /// family-wise by the strict rule.
-    fn outcome(&self, picked: &[usize], test: TTest, shift: bool) -> (bool, bool) {
-        let mut thesis = true;
-        let mut strict = Vec::with_capacity(self.checks.len());
-        for c in &self.checks {
-            let (verdict, failure) = c.judge(picked, test, shift);
-            thesis &= verdict.0 == Verdict::Reproduced;
-            strict.push((verdict.1, failure));
+    /// Whether the claim comes out on the drawn trials, given the moments of each of
+    /// [`Pool::series`] on them: by the thesis's rule, and family-wise by the strict rule.
+    fn outcome(&self, moments: &[Moments], on: &Drawn<'_>) -> (bool, bool) {
+        let judged: Vec<(Judged, &PooledCheck)> = self
+            .checks
+            .iter()
+            .map(|c| (c.judge(moments, on), c))
+            .collect();
+        let thesis = judged.iter().all(|(j, _)| j.thesis == Verdict::Reproduced);
+        let strict = judged.iter().map(|(j, _)| j.strict);
+        // Holm's correction only turns failures into inconclusives: without a failure the
+        // family's verdict is the checks' own, and no p-value (a t CDF each) is needed.
+        if !strict.clone().any(|v| v == Verdict::NotReproduced) {
+            return (thesis, Verdict::all(strict) == Verdict::Reproduced);
         }
         let alpha = 1.0 - self.confidence;
-        let (ps, index): (Vec<f64>, Vec<usize>) = strict
+        let (ps, index): (Vec<f64>, Vec<usize>) = judged
             .iter()
             .enumerate()
-            .filter_map(|(i, (_, p))| p.map(|p| (p, i)))
+            .filter_map(|(i, (j, c))| {
+                let p = family::failure_p_of(c.judged, j.strict, j.parts?, c.delta);
+                Some((p, i))
+            })
             .unzip();
-        let mut held = vec![None; strict.len()];
+        let mut held = vec![None; judged.len()];
         for (i, adjusted) in index.into_iter().zip(stats::holm(&ps)) {
             held[i] = Some(adjusted);
         }
-        let family = Verdict::all(strict.iter().zip(&held).map(|((v, _), h)| match (v, h) {
+        let family = Verdict::all(strict.zip(&held).map(|(v, h)| match (v, h) {
             (Verdict::NotReproduced, Some(h)) if *h >= alpha => Verdict::Inconclusive,
-            (v, _) => *v,
+            (v, _) => v,
         }));
         (thesis, family == Verdict::Reproduced)
     }
 }
 
 impl PooledCheck {
-    /// The check's verdicts on the picked trials ((thesis's rule, strict rule)) and the
-    /// p-value of its strict failure; moved to the claim's value when `shift`.
-    fn judge(
-        &self,
-        picked: &[usize],
-        test: TTest,
-        shift: bool,
-    ) -> ((Verdict, Verdict), Option<f64>) {
-        let samples: Vec<Vec<f64>> = self
-            .terms
-            .iter()
-            .map(|(_, v)| {
-                picked
-                    .iter()
-                    .filter_map(|&t| v.get(t).copied().flatten())
-                    .collect()
-            })
-            .collect();
-        let (estimate, interval, se, df) = if samples.len() == 2 {
-            let c = stats::compare(&samples[1], &samples[0], self.confidence, test);
-            (c.difference, c.interval, c.se, c.df)
-        } else {
-            let terms: Vec<(f64, &[f64])> = self
-                .terms
-                .iter()
-                .zip(&samples)
-                .map(|((k, _), xs)| (*k, xs.as_slice()))
-                .collect();
-            let c = stats::contrast(&terms, self.confidence);
-            (c.estimate, c.interval, c.se, c.df)
-        };
-        let by = match (shift, self.full) {
+    /// The check's verdicts on the drawn trials, moved to the claim's value when
+    /// `on.shift`. The interval's critical value comes from `on`'s grid
+    /// ([`Criticals::judge`]: the same verdicts as the exact interval, mostly without it).
+    fn judge(&self, moments: &[Moments], on: &Drawn<'_>) -> Judged {
+        let estimate = self.estimate(moments, on.test);
+        let by = match (on.shift, self.full) {
             (true, Some(full)) => self.target(full) - full,
             _ => 0.0,
         };
-        let estimate = estimate.map(|e| e + by);
-        let interval = interval.map(|i| Interval {
-            low: i.low + by,
-            high: i.high + by,
+        let moved = estimate.estimate.map(|e| e + by);
+        let (thesis, strict) = on.criticals[self.confidence].judge(&estimate, |interval| {
+            let interval = interval.map(|i| Interval {
+                low: i.low + by,
+                high: i.high + by,
+            });
+            (
+                judge_thesis(self.judged, moved, interval),
+                judge(self.judged, interval, self.delta),
+            )
         });
-        let strict = judge(self.judged, interval, self.delta);
-        let failure = match (estimate, se, df) {
-            (Some(e), Some(se), Some(df)) => Some(family::failure_p_of(
-                self.judged,
-                strict,
-                (e, se, df),
-                self.delta,
-            )),
-            _ => None,
-        };
-        (
-            (judge_thesis(self.judged, estimate, interval), strict),
-            failure,
-        )
+        Judged {
+            thesis,
+            strict,
+            parts: estimate.parts().map(|(e, se, df)| (e + by, se, df)),
+        }
+    }
+
+    /// The check's estimate on the drawn trials (unmoved), from the moments of each of
+    /// [`Pool::series`] on them.
+    fn estimate(&self, moments: &[Moments], test: TTest) -> Estimate {
+        match self.terms[..] {
+            [(_, treatment), (_, baseline)] => {
+                stats::difference_of(&moments[baseline], &moments[treatment], test)
+            }
+            _ => {
+                let terms: Vec<(f64, Moments)> =
+                    self.terms.iter().map(|&(k, i)| (k, moments[i])).collect();
+                stats::contrast_of(&terms)
+            }
+        }
     }
 
     /// Where the ceiling's world puts this check's estimate (the module's documentation).
@@ -358,6 +407,14 @@ impl PooledCheck {
             Expect::AtLeast(v) => full.max(v),
         }
     }
+}
+
+/// The index of `x` in `list`, where it is put if it is not there yet.
+fn index_of<T: PartialEq>(list: &mut Vec<T>, x: T) -> usize {
+    list.iter().position(|y| *y == x).unwrap_or_else(|| {
+        list.push(x);
+        list.len() - 1
+    })
 }
 
 /// A point's values of the check's metric, by trial index.
@@ -505,5 +562,70 @@ mod tests {
         let iv = wilson(0.0, 50);
         assert_eq!(iv.low, 0.0);
         assert!(iv.high > 0.05 && iv.high < 0.08);
+    }
+
+    /// The fast path ([`Criticals::judge`]) decides each interval as the exact one does:
+    /// replications with the grid and with every critical value computed exactly agree,
+    /// for the ceiling and the power, Welch's and the pooled test.
+    #[test]
+    fn the_grid_of_critical_values_changes_no_outcome() {
+        let (exp, records) = world(30, 8_000.0, 0.3);
+        let mut pool = pool(&exp, &records);
+        for test in [TTest::Welch, TTest::Pooled] {
+            pool.test = test;
+            for (n, how) in [
+                (10, Draw::Without),
+                (10, Draw::Bootstrap),
+                (30, Draw::Bootstrap),
+            ] {
+                let fast = pool.replicate(n, 400, 9, how);
+                let exact = pool.replicate_on(n, 400, 9, how, 0.0);
+                assert_eq!(fast, exact, "{test} n={n} {how:?}");
+            }
+        }
+    }
+
+    /// [`Criticals::judge`] needs each rule's verdicts convex in the interval: as an
+    /// interval widens about its centre, a verdict once left never comes back. Every rule,
+    /// strict and the thesis's, on centres and bounds at and beside the interval's ends.
+    #[test]
+    fn the_rules_are_convex_in_the_interval() {
+        let rules = [
+            Expect::Rise,
+            Expect::Fall,
+            Expect::NoChange,
+            Expect::NoRise,
+            Expect::AtLeast(0.5),
+            Expect::AtLeast(-0.5),
+        ];
+        let widths: Vec<f64> = (0..=60).map(|i| i as f64 * 0.05).collect();
+        for expect in rules {
+            for c in -40..=40 {
+                let centre = c as f64 * 0.05;
+                let verdicts: Vec<(Verdict, Verdict)> = widths
+                    .iter()
+                    .map(|&w| {
+                        let iv = Some(Interval {
+                            low: centre - w,
+                            high: centre + w,
+                        });
+                        (
+                            judge(expect, iv, 1.0),
+                            judge_thesis(expect, Some(centre), iv),
+                        )
+                    })
+                    .collect();
+                let mut left = Vec::new();
+                for pair in verdicts.windows(2) {
+                    if pair[0] != pair[1] {
+                        left.push(pair[0]);
+                        assert!(
+                            !left.contains(&pair[1]),
+                            "{expect} at {centre}: {verdicts:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
