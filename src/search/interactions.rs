@@ -239,24 +239,7 @@ pub fn text(effects: &[Effect], trials: u32, drawn: &[String]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::claims::{Expect, Verdict};
-    use crate::search::scoring::tests::{assessment, check};
-    use crate::search::scoring::Held;
-
-    /// A run whose one check's estimate on `claim` is `s`.
-    fn run(claim: u32, s: f64) -> Scored {
-        let a = assessment(
-            claim,
-            Verdict::Reproduced,
-            vec![check(Expect::Rise, s, 0.5, 1.0)],
-        );
-        Scored {
-            reading: Reading::literal(),
-            assessments: vec![(Held::Calibration, a)],
-            censored: 0,
-            odds: Vec::new(),
-        }
-    }
+    use crate::search::scoring::tests::scored as run;
 
     /// A planted credit × counter-prior interaction and an M main effect come back
     /// exactly, and every other effect and interaction is 0: the design keeps them apart.

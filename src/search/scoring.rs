@@ -542,6 +542,22 @@ pub(super) mod tests {
         }
     }
 
+    /// A literal reading's run whose one check on calibration claim `claim` has the
+    /// estimate `s` (se 0.5, δ 1).
+    pub(crate) fn scored(claim: u32, s: f64) -> Scored {
+        let a = assessment(
+            claim,
+            Verdict::Reproduced,
+            vec![check(Expect::Rise, s, 0.5, 1.0)],
+        );
+        Scored {
+            reading: Reading::literal(),
+            assessments: vec![(Held::Calibration, a)],
+            censored: 0,
+            odds: Vec::new(),
+        }
+    }
+
     pub(crate) fn assessment(claim: u32, family: Verdict, checks: Vec<Check>) -> Assessment {
         Assessment {
             claim,
@@ -591,17 +607,7 @@ pub(super) mod tests {
             .map(|r| {
                 let m = [0.0, -1.0, 4.0][design.level(r)];
                 let s = 1.0 + m + if design.high(r, planted) { 2.0 } else { 0.0 };
-                let a = assessment(
-                    target,
-                    Verdict::Reproduced,
-                    vec![check(Expect::Rise, s, 0.5, 1.0)],
-                );
-                Scored {
-                    reading: Reading::literal(),
-                    assessments: vec![(Held::Calibration, a)],
-                    censored: 0,
-                    odds: Vec::new(),
-                }
+                scored(target, s)
             })
             .collect();
         let effects = main_effects(&design, &runs, &claims);
