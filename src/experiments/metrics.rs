@@ -74,6 +74,9 @@ pub enum Metric {
     TasksTransferred,
     #[strum(message = "Gini coefficient of the robots' goals achieved")]
     GoalGini,
+    /// The leader's rank by its peers' utility at the mission's end (0 = the top).
+    #[strum(message = "the leader's rank by its peers' utility (0 = the top)")]
+    LeaderRank,
     #[strum(message = "changes of leader per mission")]
     LeaderChanges,
     #[strum(
@@ -114,6 +117,7 @@ impl Metric {
             Metric::RtcMessages
                 | Metric::TasksTransferred
                 | Metric::GoalGini
+                | Metric::LeaderRank
                 | Metric::LeaderChanges
                 | Metric::SuccessionDelay
         )
@@ -145,6 +149,6 @@ mod tests {
             Metric::MeanMapContribution.label(),
             "map contribution (routes per robot)"
         );
-        assert_eq!(Metric::all().count(), 27);
+        assert_eq!(Metric::all().count(), 28);
     }
 }

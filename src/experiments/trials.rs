@@ -67,7 +67,8 @@ macro_rules! team_measures {
             detection_delay: Option<Option<u64>>,
             /// Task co-operation (§5.2's RTC), only where the point names an RTC rule: RTCs
             /// and rRTCs sent, goals transferred, the Gini of the robots' goals achieved,
-            /// the robot that took on most (empty if none did), how often the lead changed
+            /// the robot that took on most (empty if none did) and its rank by its peers'
+            /// utility at the end (0 the top), how often the lead changed
             /// hands, and with a fault (the first) the leader at the fault and the steps until
             /// another robot led (empty unless the faulty robot led and was succeeded).
             #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -80,6 +81,8 @@ macro_rules! team_measures {
             goal_gini: Option<f64>,
             #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
             leader: Option<Option<usize>>,
+            #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
+            leader_rank: Option<Option<usize>>,
             #[serde(default, skip_serializing_if = "Option::is_none")]
             leader_changes: Option<u64>,
             #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
@@ -213,6 +216,7 @@ impl TeamMeasures {
             tasks_transferred: r.tasks.as_ref().map(|t| t.tasks_transferred),
             goal_gini: crate::stats::gini(&achieved),
             leader: r.tasks.as_ref().map(|t| t.leader),
+            leader_rank: r.tasks.as_ref().map(|t| t.leader_rank),
             leader_changes: r.tasks.as_ref().map(|t| t.leader_changes),
             leader_at_fault: r.tasks.as_ref().map(|t| t.leader_at_fault),
             succession_delay: r.tasks.as_ref().map(|t| t.succession_delay),
@@ -229,6 +233,7 @@ impl TeamMeasures {
             self.tasks_transferred.get_or_insert(0);
             self.goal_gini.get_or_insert(0.0);
             self.leader.get_or_insert(None);
+            self.leader_rank.get_or_insert(None);
             self.leader_changes.get_or_insert(0);
             self.leader_at_fault.get_or_insert(None);
             self.succession_delay.get_or_insert(None);
@@ -238,6 +243,7 @@ impl TeamMeasures {
             self.tasks_transferred = None;
             self.goal_gini = None;
             self.leader = None;
+            self.leader_rank = None;
             self.leader_changes = None;
             self.leader_at_fault = None;
             self.succession_delay = None;
@@ -317,6 +323,7 @@ impl TrialRecord {
             Metric::RtcMessages => self.rtc_messages? as f64,
             Metric::TasksTransferred => self.tasks_transferred? as f64,
             Metric::GoalGini => self.goal_gini?,
+            Metric::LeaderRank => self.leader_rank?? as f64,
             Metric::LeaderChanges => self.leader_changes? as f64,
             Metric::SuccessionDelay => self.succession_delay?? as f64,
         })
@@ -441,6 +448,7 @@ pub fn columns_of(faults: bool, search: bool, rtc: bool, changes: bool) -> Vec<S
         tasks_transferred: m.tasks_transferred,
         goal_gini: m.goal_gini,
         leader: m.leader,
+        leader_rank: m.leader_rank,
         leader_changes: m.leader_changes,
         leader_at_fault: m.leader_at_fault,
         succession_delay: m.succession_delay,

@@ -119,6 +119,14 @@ fn most_taken(
     }
 }
 
+/// Robot `leader`'s rank by its peers' rating (§5.2's utility, [`PeerCounters::utility`]):
+/// how many robots have a utility strictly above its own, so 0 is the top (shared on a
+/// tie).
+pub fn leader_rank(counters: &PeerCounters, robots: usize, leader: usize) -> usize {
+    let u = counters.utility(leader);
+    (0..robots).filter(|&i| counters.utility(i) > u).count()
+}
+
 /// The first step of the trailing window that ends at `step`: the last
 /// [`LEADER_WINDOW`] steps, `step` included.
 fn window_start(step: u64) -> u64 {
@@ -153,6 +161,12 @@ pub struct TaskOutcome {
     /// The robot that took on the most goals over the mission (the lowest index on a
     /// tie); `None` if no goal moved.
     pub leader: Option<usize>,
+    /// §5.2's "a hierarchy ... with the most intelligent robots at the top": the
+    /// leader's rank by its peers' rating at the mission's end, the number of robots
+    /// whose utility u_i (the mean over peers j of c[j][i], [`PeerCounters::utility`])
+    /// is strictly above the leader's (0: none is, the leader is at the top, tied or
+    /// alone); `None` if no goal moved.
+    pub leader_rank: Option<usize>,
     /// How often the trailing-window leader passed from one robot to another.
     pub leader_changes: u64,
     /// With a fault on some robot from step F (the mission's first fault): the leader at
@@ -295,11 +309,13 @@ impl<R: Recorder> Mission<'_, R> {
         let t = self.tasks.as_deref()?;
         let n = self.team.len();
         let all = t.transfers.iter().map(|x| (x.step, x.to));
+        let leader = most_taken(all, 0, n, None);
         let mut out = TaskOutcome {
             tasks_transferred: t.transfers.len() as u64,
             taken: t.taken.clone(),
             given: t.given.clone(),
-            leader: most_taken(all, 0, n, None),
+            leader,
+            leader_rank: leader.map(|l| leader_rank(&self.counters, n, l)),
             // The first lead is taken, not changed hands.
             leader_changes: t.lead.len().saturating_sub(1) as u64,
             ..TaskOutcome::default()
@@ -435,6 +451,32 @@ mod tests {
         assert_eq!(window_start(3), 0);
     }
 
+    /// The leader's rank counts the robots its peers rate strictly above it: u_i is
+    /// the mean over the peers j of c[j][i], and a tie at the top is the top.
+    #[test]
+    fn the_leader_rank_counts_robots_rated_above_it() {
+        // u = (1, 3, 3, 0.5) over 3 peers each: robots 1 and 2 share the top.
+        let c = counters(
+            4,
+            &[
+                (1, 0, 3),
+                (0, 1, 5),
+                (2, 1, 4),
+                (0, 2, 9),
+                (3, 0, 0),
+                (1, 3, 1),
+                (2, 3, 1),
+            ],
+        );
+        let u: Vec<f64> = (0..4).map(|i| c.utility(i)).collect();
+        assert_eq!(u, [1.0, 3.0, 3.0, 2.0 / 3.0]);
+        assert_eq!(leader_rank(&c, 4, 1), 0);
+        assert_eq!(leader_rank(&c, 4, 2), 0, "a tie at the top is the top");
+        assert_eq!(leader_rank(&c, 4, 0), 2);
+        assert_eq!(leader_rank(&c, 4, 3), 3);
+        assert_eq!(leader_rank(&PeerCounters::new(4), 4, 3), 0, "nobody rated");
+    }
+
     /// A three-robot team with goals A and B: robot 0, having achieved A, sends an RTC
     /// for its last goal B, and the acceptance moves B to robot 1's list.
     #[test]
@@ -476,6 +518,8 @@ mod tests {
         assert_eq!(m.team()[0].tally().goals_achieved, 1, "A only, not B");
         let out = m.task_outcome().unwrap();
         assert_eq!((out.tasks_transferred, out.leader), (1, Some(1)));
+        // Robot 1 is rated 3/2 by its peers, robot 0 4/2: the leader is second.
+        assert_eq!(out.leader_rank, Some(1));
         assert_eq!((out.taken[1], out.given[0]), (1, 1));
         assert_eq!(m.bus().total().rtc + m.bus().total().rrtc, 2);
     }
