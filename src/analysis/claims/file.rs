@@ -9,7 +9,9 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 use super::alarm::{AlarmClaim, RawAlarmClaim};
+use super::directed::{DirectedClaim, RawDirectedClaim};
 pub use super::point::PointSpec;
+use super::rtc::{RawRtcClaim, RtcClaim};
 use crate::experiments::spec::{read_axis, read_point, RawAxes, RawParams};
 use crate::experiments::spec_json::{not_an_object_at, serde_message};
 use crate::experiments::{Metric, Param, ParamValue, Point, SpecError};
@@ -90,6 +92,10 @@ struct RawFile {
     left_out: Vec<RawLeftOut>,
     #[serde(default)]
     alarm_claims: Vec<RawAlarmClaim>,
+    #[serde(default)]
+    rtc_claims: Vec<RawRtcClaim>,
+    #[serde(default)]
+    directed_claims: Vec<RawDirectedClaim>,
 }
 
 /// What a test expects of its estimates.
@@ -170,6 +176,9 @@ pub struct LeftOut {
     pub why: String,
 }
 
+/// §5.2's families of claims, as a file holds them: alarm, RTC, directed search.
+type Section52 = (Vec<AlarmClaim>, Vec<RtcClaim>, Vec<DirectedClaim>);
+
 /// A validated claims file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClaimSet {
@@ -185,6 +194,12 @@ pub struct ClaimSet {
     /// §5.2's statements about the alarm (issue 22), scored on a malfunction run
     /// (`super::alarm`).
     pub alarm_claims: Vec<AlarmClaim>,
+    /// §5.2's statements about the hierarchy RTC makes (issue 23), scored on a task
+    /// co-operation run (`super::rtc`).
+    pub rtc_claims: Vec<RtcClaim>,
+    /// §5.2's statement about directed search (issue 23), scored on a directed-search
+    /// run (`super::directed`).
+    pub directed_claims: Vec<DirectedClaim>,
 }
 
 impl ClaimSet {
@@ -277,7 +292,7 @@ impl Validator<'_> {
 
     /// One configuration: the parameters it sets, each read by the parameter table's
     /// rule (the spec's).
-    fn point(&self, key: &str, raw: &RawParams) -> Result<PointSpec, ClaimsError> {
+    pub(super) fn point(&self, key: &str, raw: &RawParams) -> Result<PointSpec, ClaimsError> {
         let (values, given) = read_point(self.origin, key, raw).map_err(|e| self.spec_fault(e))?;
         for &p in &given {
             self.counts(&format!("{key}.{}", p.name()), p, values.get(p))?;
@@ -568,6 +583,43 @@ impl Validator<'_> {
         })
     }
 
+    /// §5.2's families of claims (alarm, RTC, directed search), their ids unique among
+    /// the chapter-4 claims' (`seen`) and each other's.
+    fn section_5_2(
+        &self,
+        raw: &RawFile,
+        seen: &mut BTreeMap<u32, usize>,
+    ) -> Result<Section52, ClaimsError> {
+        let unique = |seen: &mut BTreeMap<u32, usize>, key: &str, id: u32| match seen
+            .insert(id, usize::MAX)
+        {
+            Some(_) => Err(self.err(
+                &format!("{key}.id"),
+                format!("{id} is the id of another claim too"),
+            )),
+            None => Ok(()),
+        };
+        let mut alarm_claims = Vec::new();
+        for (i, c) in raw.alarm_claims.iter().enumerate() {
+            let key = format!("alarm_claims[{i}]");
+            alarm_claims.push(self.alarm_claim(&key, c)?);
+            unique(seen, &key, alarm_claims[i].id)?;
+        }
+        let mut rtc_claims = Vec::new();
+        for (i, c) in raw.rtc_claims.iter().enumerate() {
+            let key = format!("rtc_claims[{i}]");
+            rtc_claims.push(self.rtc_claim(&key, c)?);
+            unique(seen, &key, rtc_claims[i].id)?;
+        }
+        let mut directed_claims = Vec::new();
+        for (i, c) in raw.directed_claims.iter().enumerate() {
+            let key = format!("directed_claims[{i}]");
+            directed_claims.push(self.directed_claim(&key, c)?);
+            unique(seen, &key, directed_claims[i].id)?;
+        }
+        Ok((alarm_claims, rtc_claims, directed_claims))
+    }
+
     fn file(&self, raw: RawFile) -> Result<ClaimSet, ClaimsError> {
         if raw.claims.is_empty() {
             return Err(self.err("claims", "lists no claims"));
@@ -616,18 +668,7 @@ impl Validator<'_> {
                 c.conflicts.sort_unstable();
             }
         }
-        let mut alarm_claims = Vec::new();
-        for (i, c) in raw.alarm_claims.iter().enumerate() {
-            let key = format!("alarm_claims[{i}]");
-            let claim = self.alarm_claim(&key, c)?;
-            if seen.insert(claim.id, usize::MAX).is_some() {
-                return Err(self.err(
-                    &format!("{key}.id"),
-                    format!("{} is the id of another claim too", claim.id),
-                ));
-            }
-            alarm_claims.push(claim);
-        }
+        let (alarm_claims, rtc_claims, directed_claims) = self.section_5_2(&raw, &mut seen)?;
         let left_out = raw
             .left_out
             .into_iter()
@@ -645,6 +686,8 @@ impl Validator<'_> {
             claims,
             left_out,
             alarm_claims,
+            rtc_claims,
+            directed_claims,
         })
     }
 }
@@ -727,6 +770,16 @@ mod tests {
                 set.alarm_claims
                     .iter()
                     .map(|c| (format!("alarm claim {}", c.id), &c.quote)),
+            )
+            .chain(
+                set.rtc_claims
+                    .iter()
+                    .map(|c| (format!("RTC claim {}", c.id), &c.quote)),
+            )
+            .chain(
+                set.directed_claims
+                    .iter()
+                    .map(|c| (format!("directed-search claim {}", c.id), &c.quote)),
             );
         for (what, quote) in quotes {
             assert!(

@@ -49,10 +49,12 @@ use crate::model::policy::{Credit, PolicyKind, K};
 use crate::stats::{self, Interval, TTest};
 
 pub mod alarm;
+pub mod directed;
 pub mod family;
 pub mod file;
 mod point;
 pub mod power;
+pub mod rtc;
 
 pub use file::{Claim, ClaimSet, ClaimsError, Expectation, LeftOut, PointSpec, Shape, Test};
 
