@@ -1,9 +1,11 @@
-//! The report's sections on chapter 5's questions that need no new model: the local approximation on Experiments 3 and 4, and the subgoal ratio.
+//! The report's sections on chapter 5's questions that need no new model: the local approximation on Experiments 3 and 4, the subgoal ratio, and directed search with its claims.
 
 use std::fmt::{self, Write as _};
 
 use super::numbers::{fmt_difference, pct, thousands, two};
 use super::RunData;
+use crate::analysis::claims::directed::{self, score};
+use crate::analysis::claims::ClaimSet;
 use crate::experiments::tables::Samples;
 use crate::experiments::{Metric, Param, Plan, Point};
 use crate::model::policy::{PolicyKind, K};
@@ -279,8 +281,9 @@ fn directed_row(
 
 /// §5.2's directed search: Experiment 2's k sweep under random and directed search,
 /// with the spread of mission time and the increase over k = ∞ at each k, and for each
-/// search how clear the effect of k is (a `directed` run).
-pub(super) fn directed_search(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+/// search how clear the effect of k is (a `directed` run); then each directed-search
+/// claim of `set` with its verdict.
+pub(super) fn directed_search(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> fmt::Result {
     let plan = &run.manifest.plan;
     let samples = run.samples();
     writeln!(w, "## Directed search\n")?;
@@ -332,5 +335,55 @@ pub(super) fn directed_search(w: &mut String, run: &RunData<'_>) -> fmt::Result 
         )?;
     }
     writeln!(w)?;
+    claims(w, run, set)?;
     super::beyond::links(w, run)
+}
+
+/// Each directed-search claim of `set`, scored on the run: the significant effects and
+/// mean |t| of each search, and the verdict.
+fn claims(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> fmt::Result {
+    let plan = &run.manifest.plan;
+    let samples = run.samples();
+    for claim in &set.directed_claims {
+        writeln!(
+            w,
+            "### Claim {} (§{}): {}\n",
+            claim.id, claim.section, claim.summary
+        )?;
+        writeln!(w, "> {}\n", claim.quote)?;
+        if let Some(note) = &claim.note {
+            writeln!(w, "{note}\n")?;
+        }
+        for check in score(claim, &plan.points, &samples, plan.test) {
+            writeln!(
+                w,
+                "| search | {} − k = ∞: significant at {} | mean \\|t\\| |\n|---|---|---|",
+                check.metric.name(),
+                pct(Some(claim.confidence))
+            )?;
+            for side in [&check.than, &check.under] {
+                clarity_row(w, side)?;
+            }
+            writeln!(
+                w,
+                "\nThe test asks for more significant increases under {} than under {}, or as \
+                 many and a larger mean |t|: the claim is **{}**.\n",
+                check.under.label, check.than.label, check.verdict
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// One search's row of a directed-search claim: its significant effects of the points
+/// measured, and their mean |t|.
+fn clarity_row(w: &mut String, c: &directed::Clarity) -> fmt::Result {
+    let measured = c.effects.iter().filter(|e| e.1.is_some()).count();
+    writeln!(
+        w,
+        "| {} | {} of {measured} | {} |",
+        c.label,
+        c.significant(),
+        two(c.mean_t())
+    )
 }

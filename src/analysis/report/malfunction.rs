@@ -9,7 +9,8 @@ use crate::analysis::claims::ClaimSet;
 use crate::experiments::tables::Samples;
 use crate::experiments::{Plan, Point};
 
-fn yes(x: Option<bool>) -> &'static str {
+/// A check's yes or no, or a dash without one.
+pub(super) fn yes(x: Option<bool>) -> &'static str {
     match x {
         Some(true) => "yes",
         Some(false) => "no",

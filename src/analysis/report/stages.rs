@@ -112,7 +112,7 @@ pub const STAGES: [StageInfo; 11] = [
         experiment: Some("directed"),
         trials_flag: "--directed-trials",
         holds: "`experiments/directed.json`",
-        section: Some(|w, run, _| directed_search(w, run)),
+        section: Some(directed_search),
     },
     StageInfo {
         stage: Stage::Malfunction,
@@ -136,7 +136,7 @@ pub const STAGES: [StageInfo; 11] = [
         experiment: Some("rtc"),
         trials_flag: "--rtc-trials",
         holds: "`experiments/rtc.json`",
-        section: Some(|w, run, _| task_cooperation(w, run)),
+        section: Some(task_cooperation),
     },
 ];
 

@@ -1,9 +1,12 @@
-//! The report's section on §5.2's task co-operation (issue 23, item 1): by RTC rule, k and fault, the load balance (Gini of goals achieved), the transfers, the leader and its succession after a fault.
+//! The report's section on §5.2's task co-operation (issue 23, item 1): by RTC rule, k and fault, the load balance (Gini of goals achieved), the transfers, the leader and its succession after a fault, and the RTC claims of the claims file scored on it.
 
 use std::fmt::{self, Write as _};
 
-use super::numbers::{pct, thousands, two};
+use super::malfunction::yes;
+use super::numbers::{mean_with_interval, pct, thousands, two};
 use super::RunData;
+use crate::analysis::claims::rtc::{score, RtcCheck, RtcExpect};
+use crate::analysis::claims::ClaimSet;
 use crate::experiments::trials::TrialRecord;
 use crate::experiments::Metric;
 use crate::stats;
@@ -67,8 +70,8 @@ fn row(
 /// §5.2's RTC: each point of an `rtc` run as a row: mission time, the Gini of goals
 /// achieved per robot, the transfers, the changes of leader, and under a fault how often
 /// the faulty robot was leading at the fault and how often and how fast another robot
-/// took its place.
-pub(super) fn task_cooperation(w: &mut String, run: &RunData<'_>) -> fmt::Result {
+/// took its place; then each RTC claim of `set` with its checks.
+pub(super) fn task_cooperation(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> fmt::Result {
     let plan = &run.manifest.plan;
     let samples = run.samples();
     writeln!(w, "## Task co-operation\n")?;
@@ -100,5 +103,119 @@ pub(super) fn task_cooperation(w: &mut String, run: &RunData<'_>) -> fmt::Result
         row(w, label, first.map(|f| f.robot), trials)?;
     }
     writeln!(w)?;
+    for claim in &set.rtc_claims {
+        writeln!(
+            w,
+            "### Claim {} (§{}): {}\n",
+            claim.id, claim.section, claim.summary
+        )?;
+        writeln!(w, "> {}\n", claim.quote)?;
+        if let Some(note) = &claim.note {
+            writeln!(w, "{note}\n")?;
+        }
+        let checks = score(claim, &plan.points, &samples);
+        if checks.is_empty() {
+            writeln!(w, "This run holds none of the claim's points.\n")?;
+            continue;
+        }
+        claim_table(w, &checks, claim.confidence)?;
+    }
     super::beyond::links(w, run)
+}
+
+/// What a claim's checks say together: it holds when every check holds by the
+/// intervals, by the means only when every check holds by its means.
+pub(super) fn claim_verdict<T>(
+    checks: &[T],
+    holds: fn(&T) -> Option<bool>,
+    strictly: fn(&T) -> Option<bool>,
+) -> &'static str {
+    let all = |f: fn(&T) -> Option<bool>| checks.iter().all(|k| f(k) == Some(true));
+    if checks.iter().any(|k| holds(k).is_none()) {
+        "cannot be judged (a check has no mission that counts)"
+    } else if all(strictly) {
+        "holds"
+    } else if all(holds) {
+        "holds by the means only"
+    } else {
+        "does not hold"
+    }
+}
+
+/// An RTC claim's checks, one row each (the checks of one claim share an
+/// expectation), and its verdict by the means and the intervals.
+fn claim_table(w: &mut String, checks: &[RtcCheck], confidence: f64) -> fmt::Result {
+    let first = &checks[0];
+    let (counted, met) = match first.expect {
+        RtcExpect::LeaderRatedHighest => ("with a leader", "leader rated highest"),
+        RtcExpect::SucceededWithin(_) => ("faulty robot leading at its fault", "succeeded in time"),
+    };
+    writeln!(
+        w,
+        "| point | missions | {counted} | {met} (Wilson {c} interval) | means meet it | \
+         intervals meet it |\n|---|---|---|---|---|---|",
+        c = pct(Some(confidence))
+    )?;
+    for k in checks {
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} |",
+            k.label,
+            k.missions,
+            k.counted,
+            mean_with_interval(&k.share, pct),
+            yes(k.holds()),
+            yes(k.holds_strictly())
+        )?;
+    }
+    let asks = match first.expect {
+        RtcExpect::LeaderRatedHighest => format!(
+            "the leader rated highest by its peers in at least {} of the missions with a \
+             leader (a leader drawn at random: {})",
+            pct(Some(first.share_needed)),
+            pct(first.chance)
+        ),
+        RtcExpect::SucceededWithin(s) => format!(
+            "another robot leading within {} steps of the fault in at least {} of the {} \
+             missions whose faulty robot was leading at its fault (of {} faulty missions)",
+            thousands(s as f64),
+            pct(Some(first.share_needed)),
+            checks.iter().map(|k| k.counted).sum::<usize>(),
+            checks.iter().map(|k| k.missions).sum::<usize>()
+        ),
+    };
+    let by =
+        |f: fn(&RtcCheck) -> Option<bool>| checks.iter().filter(|k| f(k) == Some(true)).count();
+    writeln!(
+        w,
+        "\nThe test asks for {asks}. It holds at {} of {} {} by the means and at {} by the \
+         intervals: the claim **{}**.\n",
+        by(RtcCheck::holds),
+        checks.len(),
+        super::numbers::plural(checks.len(), "check", "checks"),
+        by(RtcCheck::holds_strictly),
+        claim_verdict(checks, RtcCheck::holds, RtcCheck::holds_strictly)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A claim holds only when every check does by its intervals, by the means only
+    /// when every check does by its means, and cannot be judged with a check missing.
+    #[test]
+    fn a_claim_verdict_needs_every_check() {
+        let v = |checks: &[(Option<bool>, Option<bool>)]| claim_verdict(checks, |c| c.0, |c| c.1);
+        assert_eq!(v(&[(Some(true), Some(true))]), "holds");
+        assert_eq!(
+            v(&[(Some(true), Some(true)), (Some(true), Some(false))]),
+            "holds by the means only"
+        );
+        assert_eq!(
+            v(&[(Some(true), Some(true)), (Some(false), Some(false))]),
+            "does not hold"
+        );
+        assert!(v(&[(Some(true), Some(true)), (None, None)]).starts_with("cannot be judged"));
+    }
 }
