@@ -2,7 +2,8 @@
 
 use serde::Deserialize;
 
-use super::file::{ClaimsError, PointSpec, Validator};
+use super::point::PointSpec;
+use super::validator::{ClaimsError, Validator};
 use super::Verdict;
 use crate::experiments::spec::{RawAxes, RawParams};
 use crate::experiments::tables::Samples;

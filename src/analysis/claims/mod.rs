@@ -55,6 +55,7 @@ pub mod file;
 mod point;
 pub mod power;
 pub mod rtc;
+mod validator;
 
 pub use file::{Claim, ClaimSet, ClaimsError, Expectation, LeftOut, PointSpec, Shape, Test};
 

@@ -2,7 +2,8 @@
 
 use serde::Deserialize;
 
-use super::file::{ClaimsError, PointSpec, Validator};
+use super::point::PointSpec;
+use super::validator::{ClaimsError, Validator};
 use crate::experiments::spec::RawAxes;
 use crate::experiments::tables::Samples;
 use crate::experiments::trials::TrialRecord;
