@@ -7,10 +7,9 @@ use super::error::CliError;
 use super::options;
 use super::print::{print_run, RunRecord};
 use super::run_args::RunArgs;
-use super::testbed::load_testbed;
+use super::testbed::{cut_off_warning, load_testbed};
 use super::watch;
 use crate::model::policy::{check_tau, PolicyKind};
-use crate::model::testbed::{CuePlace, World};
 
 /// Runs one mission and prints it, writing the page to `page` and what `args` asks to
 /// record.
@@ -53,13 +52,4 @@ pub(super) fn run_mission(
         watch::tell_written(&written, out)?;
     }
     Ok(())
-}
-
-/// The warning for a cue that change `i` of `world` cuts off ([`World::cut_off`]).
-pub(super) fn cut_off_warning(i: usize, world: &World, place: CuePlace) -> String {
-    format!(
-        "changes[{i}] (step {}) leaves cue {place} with no free path from a start cell to a \
-         cell beside it; a mission with it among its goals then cannot finish",
-        world.stages()[i].step
-    )
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::args::{ColourChoice, TestbedCommand};
 use super::error::CliError;
-use crate::model::testbed::{self, Changes, Testbed, World};
+use crate::model::testbed::{self, Changes, CuePlace, Testbed, World};
 use crate::pictures as plot;
 
 /// The testbed a `--testbed` names, by the one lookup every command and spec uses (a
@@ -94,7 +94,7 @@ fn check_stages(
         message: e.to_string(),
     })?;
     for (i, place) in world.cut_off() {
-        let why = super::mission::cut_off_warning(i, &world, place);
+        let why = cut_off_warning(i, &world, place);
         writeln!(err, "warning: --changes: {why}")?;
     }
     if !json {
@@ -141,4 +141,13 @@ fn show_testbed(
     };
     write!(out, "{}", testbed.render(colour))?;
     Ok(())
+}
+
+/// The warning for a cue that change `i` of `world` cuts off ([`World::cut_off`]).
+pub(super) fn cut_off_warning(i: usize, world: &World, place: CuePlace) -> String {
+    format!(
+        "changes[{i}] (step {}) leaves cue {place} with no free path from a start cell to a \
+         cell beside it; a mission with it among its goals then cannot finish",
+        world.stages()[i].step
+    )
 }
