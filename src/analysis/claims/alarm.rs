@@ -64,12 +64,7 @@ impl Validator<'_> {
         key: &str,
         c: &RawAlarmClaim,
     ) -> Result<AlarmClaim, ClaimsError> {
-        if !(c.confidence > 0.0 && c.confidence < 1.0) {
-            return Err(self.err(&format!("{key}.confidence"), "must be between 0 and 1"));
-        }
-        if c.tests.is_empty() {
-            return Err(self.err(&format!("{key}.tests"), "lists no tests"));
-        }
+        self.family_claim(key, c.confidence, c.tests.len())?;
         let mut tests = Vec::new();
         for (i, t) in c.tests.iter().enumerate() {
             let key = format!("{key}.tests[{i}]");

@@ -33,6 +33,23 @@ impl<'a> Validator<'a> {
         }
     }
 
+    /// What every §5.2 family asks of a claim before its tests: a confidence strictly
+    /// between 0 and 1, and at least one test.
+    pub(super) fn family_claim(
+        &self,
+        key: &str,
+        confidence: f64,
+        tests: usize,
+    ) -> Result<(), ClaimsError> {
+        if !(confidence > 0.0 && confidence < 1.0) {
+            return Err(self.err(&format!("{key}.confidence"), "must be between 0 and 1"));
+        }
+        if tests == 0 {
+            return Err(self.err(&format!("{key}.tests"), "lists no tests"));
+        }
+        Ok(())
+    }
+
     /// A fault the parameter table's own rule found, as this file's.
     fn spec_fault(&self, e: SpecError) -> ClaimsError {
         ClaimsError {
