@@ -2,6 +2,7 @@
 
 use std::fmt::{self, Write as _};
 
+use super::claimed::family_heading;
 use super::numbers::{fmt_difference, pct, thousands, two};
 use super::RunData;
 use crate::analysis::claims::directed::{self, score};
@@ -345,15 +346,12 @@ fn claims(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> fmt::Result {
     let plan = &run.manifest.plan;
     let samples = run.samples();
     for claim in &set.directed_claims {
-        writeln!(
+        family_heading(
             w,
-            "### Claim {} (§{}): {}\n",
-            claim.id, claim.section, claim.summary
+            (claim.id, &claim.section, &claim.summary),
+            &claim.quote,
+            claim.note.as_deref(),
         )?;
-        writeln!(w, "> {}\n", claim.quote)?;
-        if let Some(note) = &claim.note {
-            writeln!(w, "{note}\n")?;
-        }
         for check in score(claim, &plan.points, &samples, plan.test) {
             writeln!(
                 w,

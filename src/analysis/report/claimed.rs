@@ -568,6 +568,22 @@ pub(super) fn claim_by_claim(
     Ok(())
 }
 
+/// A §5.2 claim's heading in its stage's section: its id, section and summary, the
+/// thesis's words quoted, and the note on how they are read.
+pub(super) fn family_heading(
+    w: &mut String,
+    (id, section, summary): (u32, &str, &str),
+    quote: &str,
+    note: Option<&str>,
+) -> fmt::Result {
+    writeln!(w, "### Claim {id} (§{section}): {summary}\n")?;
+    writeln!(w, "> {quote}\n")?;
+    if let Some(note) = note {
+        writeln!(w, "{note}\n")?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,6 +2,7 @@
 
 use std::fmt::{self, Write as _};
 
+use super::claimed::family_heading;
 use super::numbers::{count, mean_with_interval, pct, thousands, two};
 use super::RunData;
 use crate::analysis::claims::alarm::{score, AlarmCheck};
@@ -109,15 +110,12 @@ pub(super) fn malfunction(w: &mut String, run: &RunData<'_>, set: &ClaimSet) -> 
     writeln!(w)?;
     for claim in &set.alarm_claims {
         let checks = score(claim, &plan.points, &samples);
-        writeln!(
+        family_heading(
             w,
-            "### Claim {} (§{}): {}\n",
-            claim.id, claim.section, claim.summary
+            (claim.id, &claim.section, &claim.summary),
+            &claim.quote,
+            claim.note.as_deref(),
         )?;
-        writeln!(w, "> {}\n", claim.quote)?;
-        if let Some(note) = &claim.note {
-            writeln!(w, "{note}\n")?;
-        }
         if checks.is_empty() {
             writeln!(w, "This run holds none of the claim's points.\n")?;
             continue;
